@@ -1,0 +1,183 @@
+//! `cargo run --release -p fmu-build` — the one packaging step of the project.
+//!
+//! Builds the FMU `cdylib`s (same profile as this binary unless `--profile` says otherwise), then
+//! writes `target/fmu/<modelIdentifier>.fmu` for each FMU with
+//! `modelDescription.xml`, `binaries/<platform>/<modelIdentifier>.<ext>` and
+//! `documentation/index.html`. The model descriptions come from the variable declarations in
+//! the library, and are checked against the copies kept in `modelDescription/`
+//! (`--update-model-descriptions` rewrites those copies).
+
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+use uav_track_fmu::fmi2::model_description::{documentation_html, model_description};
+use uav_track_fmu::fmi2::Model;
+use uav_track_fmu::models::{TrackingControllerFmu, UavPlantFmu};
+use zip::write::SimpleFileOptions;
+use zip::{CompressionMethod, ZipWriter};
+
+/// One FMU: its model type's artifacts and the cargo package that builds its library.
+struct FmuSpec {
+    identifier: &'static str,
+    package: &'static str,
+    library: &'static str,
+    model_description: String,
+    documentation: String,
+}
+
+fn spec<M: Model>(package: &'static str, library: &'static str) -> FmuSpec {
+    FmuSpec {
+        identifier: M::MODEL_IDENTIFIER,
+        package,
+        library,
+        model_description: model_description::<M>(),
+        documentation: documentation_html::<M>(),
+    }
+}
+
+fn fmus() -> Vec<FmuSpec> {
+    vec![
+        spec::<UavPlantFmu>("uav-plant-fmu", "uav_plant"),
+        spec::<TrackingControllerFmu>("tracking-controller-fmu", "tracking_controller"),
+    ]
+}
+
+/// FMI 2.0 platform folder and shared-library naming of the machine we build on.
+fn platform() -> (&'static str, &'static str, &'static str) {
+    match (std::env::consts::OS, std::env::consts::ARCH) {
+        ("linux", "x86_64") => ("linux64", "lib", "so"),
+        ("linux", _) => ("linux32", "lib", "so"),
+        ("macos", _) => ("darwin64", "lib", "dylib"),
+        ("windows", "x86_64") => ("win64", "", "dll"),
+        _ => ("win32", "", "dll"),
+    }
+}
+
+struct Options {
+    profile: String,
+    out: Option<PathBuf>,
+    update_descriptions: bool,
+    skip_build: bool,
+}
+
+fn parse_args() -> Result<Options, String> {
+    let mut options = Options {
+        profile: if cfg!(debug_assertions) { "dev".into() } else { "release".into() },
+        out: None,
+        update_descriptions: false,
+        skip_build: false,
+    };
+    let mut args = std::env::args().skip(1);
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "--profile" => options.profile = args.next().ok_or("--profile needs a value")?,
+            "--out" => options.out = Some(args.next().ok_or("--out needs a folder")?.into()),
+            "--update-model-descriptions" => options.update_descriptions = true,
+            "--skip-build" => options.skip_build = true,
+            "-h" | "--help" => {
+                println!(
+                    "usage: fmu-build [--profile release|dev] [--out DIR] [--skip-build] \
+                     [--update-model-descriptions]"
+                );
+                std::process::exit(0);
+            }
+            other => return Err(format!("unknown argument {other:?} (see --help)")),
+        }
+    }
+    Ok(options)
+}
+
+fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("fmu-build lives in the workspace").into()
+}
+
+fn target_dir(root: &Path) -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root.join("target"))
+}
+
+fn build_libraries(root: &Path, profile: &str, specs: &[FmuSpec]) -> Result<(), String> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let mut command = Command::new(cargo);
+    command.current_dir(root).args(["build", "--profile", profile]);
+    for s in specs {
+        command.args(["-p", s.package]);
+    }
+    let status = command.status().map_err(|e| format!("cannot run cargo: {e}"))?;
+    status.success().then_some(()).ok_or_else(|| format!("cargo build failed ({status})"))
+}
+
+fn write_fmu(path: &Path, spec: &FmuSpec, library: &Path) -> Result<(), String> {
+    let (platform, _, extension) = platform();
+    let binary = fs::read(library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
+    let file = fs::File::create(path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
+    let mut zip = ZipWriter::new(file);
+    let text = SimpleFileOptions::default().compression_method(CompressionMethod::Deflated);
+    let entries: [(String, &[u8], SimpleFileOptions); 3] = [
+        ("modelDescription.xml".into(), spec.model_description.as_bytes(), text),
+        (
+            format!("binaries/{platform}/{}.{extension}", spec.identifier),
+            &binary,
+            text.unix_permissions(0o755),
+        ),
+        ("documentation/index.html".into(), spec.documentation.as_bytes(), text),
+    ];
+    for (name, bytes, options) in entries {
+        zip.start_file(name.as_str(), options).map_err(|e| format!("{name}: {e}"))?;
+        zip.write_all(bytes).map_err(|e| format!("{name}: {e}"))?;
+    }
+    zip.finish().map_err(|e| format!("cannot finish {}: {e}", path.display()))?;
+    Ok(())
+}
+
+/// Compares (or rewrites) the copy in `modelDescription/`; returns whether it was current.
+fn check_kept_description(root: &Path, spec: &FmuSpec, update: bool) -> Result<bool, String> {
+    let kept = root.join("modelDescription").join(format!("{}.xml", spec.identifier));
+    let current = fs::read_to_string(&kept).map(|k| k == spec.model_description).unwrap_or(false);
+    if update && !current {
+        fs::write(&kept, &spec.model_description)
+            .map_err(|e| format!("cannot write {}: {e}", kept.display()))?;
+        println!("updated {}", kept.display());
+        return Ok(true);
+    }
+    Ok(current)
+}
+
+fn run() -> Result<(), String> {
+    let options = parse_args()?;
+    let root = workspace_root();
+    let specs = fmus();
+    if !options.skip_build {
+        build_libraries(&root, &options.profile, &specs)?;
+    }
+    let target = target_dir(&root);
+    let profile_dir = if options.profile == "dev" { "debug" } else { options.profile.as_str() };
+    let out = options.out.clone().unwrap_or_else(|| target.join("fmu"));
+    fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let (_, prefix, extension) = platform();
+    for spec in &specs {
+        if !check_kept_description(&root, spec, options.update_descriptions)? {
+            eprintln!(
+                "warning: modelDescription/{}.xml is stale; the FMU gets the one generated from \
+                 the code. Run `cargo run -p fmu-build -- --update-model-descriptions`.",
+                spec.identifier
+            );
+        }
+        let library = target.join(profile_dir).join(format!("{prefix}{}.{extension}", spec.library));
+        let path = out.join(format!("{}.fmu", spec.identifier));
+        write_fmu(&path, spec, &library)?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("fmu-build: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

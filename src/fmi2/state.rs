@@ -1,0 +1,164 @@
+//! The FMI 2.0 Co-Simulation state machine (standard §4.2.4) as a table of allowed states per
+//! function, in the manner of the Reference FMUs' call-sequence masks.
+
+/// The states of a co-simulation slave. `StepInProgress`/`StepCanceled` never occur here
+/// (`fmi2DoStep` always completes synchronously) but are kept so the table reads like the
+/// standard's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum State {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepInProgress,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    /// Entered after a function returned `fmi2Error`; left by `fmi2Reset` or `fmi2SetFMUstate`.
+    Error,
+    /// Entered after `fmi2Fatal`; only `fmi2FreeInstance` remains.
+    Fatal,
+}
+
+impl State {
+    const fn bit(self) -> u16 {
+        1 << self as u16
+    }
+}
+
+/// Every exported function that takes an instance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Function {
+    SetDebugLogging,
+    FreeInstance,
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    Reset,
+    GetValue,
+    SetValue,
+    GetFMUstate,
+    SetFMUstate,
+    FreeFMUstate,
+    SerializedFMUstateSize,
+    SerializeFMUstate,
+    DeSerializeFMUstate,
+    GetDirectionalDerivative,
+    SetRealInputDerivatives,
+    GetRealOutputDerivatives,
+    DoStep,
+    CancelStep,
+    GetStatus,
+}
+
+const fn mask(states: &[State]) -> u16 {
+    let mut m = 0;
+    let mut i = 0;
+    while i < states.len() {
+        m |= states[i].bit();
+        i += 1;
+    }
+    m
+}
+
+use State::*;
+
+const ANY_BUT_FATAL: u16 = mask(&[
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepInProgress,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    Error,
+]);
+const CAN_FREE: u16 = mask(&[
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    Error,
+    Fatal,
+]);
+const CAN_GET: u16 = mask(&[
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    Error,
+]);
+const CAN_SET: u16 = mask(&[Instantiated, InitializationMode, StepComplete]);
+const STATE_FUNCTIONS: u16 = mask(&[
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    Error,
+]);
+
+impl Function {
+    /// The states in which the standard allows this function.
+    pub const fn allowed(self) -> u16 {
+        match self {
+            Function::SetDebugLogging => ANY_BUT_FATAL,
+            Function::FreeInstance => CAN_FREE,
+            Function::SetupExperiment | Function::EnterInitializationMode => mask(&[Instantiated]),
+            Function::ExitInitializationMode => mask(&[InitializationMode]),
+            Function::Terminate => mask(&[StepComplete, StepFailed, StepCanceled]),
+            Function::Reset => STATE_FUNCTIONS,
+            Function::GetValue | Function::GetDirectionalDerivative => CAN_GET,
+            Function::SetValue => CAN_SET,
+            Function::GetFMUstate
+            | Function::SetFMUstate
+            | Function::FreeFMUstate
+            | Function::SerializedFMUstateSize
+            | Function::SerializeFMUstate
+            | Function::DeSerializeFMUstate => STATE_FUNCTIONS,
+            Function::SetRealInputDerivatives => CAN_SET,
+            Function::GetRealOutputDerivatives => {
+                mask(&[StepComplete, StepFailed, StepCanceled, Terminated, Error])
+            }
+            Function::DoStep => mask(&[StepComplete]),
+            Function::CancelStep => mask(&[StepInProgress]),
+            Function::GetStatus => mask(&[StepComplete, StepInProgress, StepFailed, Terminated]),
+        }
+    }
+
+    pub const fn is_allowed_in(self, state: State) -> bool {
+        self.allowed() & state.bit() != 0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn table_matches_the_standard_for_the_common_sequence() {
+        assert!(Function::SetupExperiment.is_allowed_in(Instantiated));
+        assert!(!Function::SetupExperiment.is_allowed_in(StepComplete));
+        assert!(!Function::DoStep.is_allowed_in(Instantiated));
+        assert!(!Function::DoStep.is_allowed_in(InitializationMode));
+        assert!(Function::DoStep.is_allowed_in(StepComplete));
+        assert!(!Function::DoStep.is_allowed_in(Terminated));
+        assert!(!Function::DoStep.is_allowed_in(Error));
+        // Values can be read but not written in the error state; reset recovers.
+        assert!(Function::GetValue.is_allowed_in(Error));
+        assert!(!Function::SetValue.is_allowed_in(Error));
+        assert!(Function::Reset.is_allowed_in(Error));
+        assert!(Function::SetFMUstate.is_allowed_in(Error));
+        // Reading values before initialization mode is not allowed by FMI 2.0.
+        assert!(!Function::GetValue.is_allowed_in(Instantiated));
+        // After fatal only freeing remains.
+        for f in [Function::GetValue, Function::Reset, Function::DoStep, Function::SetDebugLogging] {
+            assert!(!f.is_allowed_in(Fatal), "{f:?}");
+        }
+        assert!(Function::FreeInstance.is_allowed_in(Fatal));
+    }
+}

@@ -1,0 +1,369 @@
+//! The layer driven through its generic C-ABI bodies with a toy model, as a master would.
+
+use std::ffi::{c_char, CStr, CString};
+use std::ptr;
+use std::sync::Mutex;
+
+use serde::{Deserialize, Serialize};
+
+use super::abi;
+use super::ffi::*;
+use super::*;
+use crate::fmi2_variables;
+
+fmi2_variables! {
+    enum ToyVar in TOY_VARIABLES {
+        U = Variable::input("u", "1/s", 0.0, "Forcing"),
+        Rate = Variable::parameter("rate", "1/s", 1.0, "Decay rate, > 0"),
+        PanicAt = Variable::parameter("panicAt", "s", 1e9, "The model panics at this time"),
+        X = Variable::output("x", "m", "State"),
+        Y = Variable::output("y", "m", "State plus input").depends_on(&[ToyVar::U as u32]),
+        Count = Variable::output("count", "", "Steps taken").integer(),
+    }
+}
+
+/// x' = −rate·x + u, exact discretisation; x(0) = 1.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct Toy {
+    x: f64,
+    steps: u32,
+    rate: f64,
+    panic_at: f64,
+}
+
+impl Model for Toy {
+    const MODEL_IDENTIFIER: &'static str = "Toy";
+    const DESCRIPTION: &'static str = "A first-order lag";
+    const VARIABLES: &'static [Variable] = TOY_VARIABLES;
+
+    fn new(values: &Values, _start: f64) -> Result<Self, String> {
+        let rate = values.get(ToyVar::Rate);
+        if rate <= 0.0 {
+            return Err(format!("rate must be > 0, got {rate}"));
+        }
+        Ok(Toy { x: 1.0, steps: 0, rate, panic_at: values.get(ToyVar::PanicAt) })
+    }
+
+    fn do_step(&mut self, values: &Values, time: f64, step: f64) -> Result<(), String> {
+        if time + step > self.panic_at {
+            panic!("deliberate panic at t = {time}");
+        }
+        let u = values.get(ToyVar::U);
+        let decay = (-self.rate * step).exp();
+        self.x = self.x * decay + u / self.rate * (1.0 - decay);
+        self.steps += 1;
+        Ok(())
+    }
+
+    fn calculate_outputs(&self, values: &mut Values) {
+        values.set(ToyVar::X, self.x);
+        values.set(ToyVar::Y, self.x + values.get(ToyVar::U));
+        values.set(ToyVar::Count, self.steps as f64);
+    }
+}
+
+/// Messages the logger received, as (status, text).
+struct Log(Mutex<Vec<(fmi2Status, String)>>);
+
+unsafe extern "C" fn capture(
+    env: fmi2ComponentEnvironment,
+    _name: fmi2String,
+    status: fmi2Status,
+    _category: fmi2String,
+    format: fmi2String,
+    message: *const c_char,
+) {
+    assert_eq!(CStr::from_ptr(format).to_str().unwrap(), "%s");
+    let log = &*(env as *const Log);
+    log.0.lock().unwrap().push((status, CStr::from_ptr(message).to_string_lossy().into()));
+}
+
+struct Master {
+    log: Box<Log>,
+    functions: fmi2CallbackFunctions,
+}
+
+impl Master {
+    fn new() -> Self {
+        let log = Box::new(Log(Mutex::new(Vec::new())));
+        // SAFETY: on the C ABIs we target, a variadic callee called with one extra pointer
+        // argument reads it exactly as this non-variadic one does (how ctypes masters do it).
+        let logger: fmi2CallbackLogger = unsafe { std::mem::transmute(capture as *const ()) };
+        let functions = fmi2CallbackFunctions {
+            logger,
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: &*log as *const Log as *mut _,
+        };
+        Master { log, functions }
+    }
+
+    fn instantiate_with(&self, name: &str, guid: &str) -> fmi2Component {
+        let name = CString::new(name).unwrap();
+        let guid = CString::new(guid).unwrap();
+        unsafe {
+            abi::instantiate::<Toy>(
+                name.as_ptr(),
+                FMI2_CO_SIMULATION,
+                guid.as_ptr(),
+                ptr::null(),
+                &self.functions,
+                0,
+                0,
+            )
+        }
+    }
+
+    fn instantiate(&self) -> fmi2Component {
+        let c = self.instantiate_with("toy", &Toy::guid());
+        assert!(!c.is_null());
+        c
+    }
+
+    fn initialized(&self) -> fmi2Component {
+        let c = self.instantiate();
+        unsafe {
+            assert_eq!(abi::setup_experiment::<Toy>(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status::OK);
+            assert_eq!(abi::enter_initialization_mode::<Toy>(c), fmi2Status::OK);
+            assert_eq!(abi::exit_initialization_mode::<Toy>(c), fmi2Status::OK);
+        }
+        c
+    }
+
+    fn last_message(&self) -> String {
+        self.log.0.lock().unwrap().last().map(|m| m.1.clone()).unwrap_or_default()
+    }
+}
+
+fn get_real(c: fmi2Component, vr: u32) -> (fmi2Status, f64) {
+    let mut v = f64::NAN;
+    let s = unsafe { abi::get_values::<Toy, _>(c, Kind::Real, &vr, 1, &mut v, |x| x) };
+    (s, v)
+}
+
+fn set_real(c: fmi2Component, vr: u32, value: f64) -> fmi2Status {
+    unsafe { abi::set_values::<Toy, _>(c, Kind::Real, &vr, 1, &value, |x| x) }
+}
+
+fn step(c: fmi2Component, t: f64, h: f64) -> fmi2Status {
+    unsafe { abi::do_step::<Toy>(c, t, h, 1) }
+}
+
+fn state_of(c: fmi2Component) -> State {
+    unsafe { (*(c as *mut Instance<Toy>)).state() }
+}
+
+#[test]
+fn wrong_guid_and_bad_instance_names_are_refused_with_a_message() {
+    let m = Master::new();
+    assert!(m.instantiate_with("toy", "{00000000-0000-0000-0000-000000000000}").is_null());
+    assert!(m.last_message().contains("GUID"), "{}", m.last_message());
+    assert!(m.instantiate_with("", &Toy::guid()).is_null());
+    assert!(m.last_message().contains("empty"));
+    let guid = CString::new(Toy::guid()).unwrap();
+    let c = unsafe {
+        abi::instantiate::<Toy>(ptr::null(), 1, guid.as_ptr(), ptr::null(), &m.functions, 0, 0)
+    };
+    assert!(c.is_null());
+    assert!(m.last_message().contains("NULL"));
+    let c = unsafe {
+        abi::instantiate::<Toy>(c"me".as_ptr(), FMI2_MODEL_EXCHANGE, guid.as_ptr(), ptr::null(), &m.functions, 0, 0)
+    };
+    assert!(c.is_null());
+    assert!(m.last_message().contains("Co-Simulation"));
+}
+
+#[test]
+fn calls_out_of_sequence_are_refused_and_leave_the_state_alone() {
+    let m = Master::new();
+    let c = m.instantiate();
+    assert_eq!(step(c, 0.0, 0.1), fmi2Status::Error);
+    assert!(m.last_message().contains("illegal call sequence"), "{}", m.last_message());
+    assert_eq!(state_of(c), State::Instantiated);
+    assert_eq!(get_real(c, ToyVar::X.vr()).0, fmi2Status::Error, "no reads before initialization");
+    unsafe {
+        assert_eq!(abi::exit_initialization_mode::<Toy>(c), fmi2Status::Error);
+        assert_eq!(abi::enter_initialization_mode::<Toy>(c), fmi2Status::OK);
+        assert_eq!(abi::setup_experiment::<Toy>(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status::Error);
+        assert_eq!(abi::exit_initialization_mode::<Toy>(c), fmi2Status::OK);
+        assert_eq!(step(c, 0.0, 0.1), fmi2Status::OK);
+        assert_eq!(abi::terminate::<Toy>(c), fmi2Status::OK);
+        assert_eq!(step(c, 0.1, 0.1), fmi2Status::Error);
+        assert_eq!(state_of(c), State::Terminated);
+        abi::free_instance::<Toy>(c);
+    }
+}
+
+#[test]
+fn unknown_references_wrong_types_and_outputs_are_refused() {
+    let m = Master::new();
+    let c = m.initialized();
+    assert_eq!(get_real(c, 99).0, fmi2Status::Error);
+    assert!(m.last_message().contains("unknown valueReference 99"));
+    assert_eq!(get_real(c, ToyVar::Count.vr()).0, fmi2Status::Error);
+    assert!(m.last_message().contains("Integer"));
+    let m = Master::new();
+    let c = m.initialized();
+    assert_eq!(set_real(c, ToyVar::X.vr(), 1.0), fmi2Status::Error);
+    assert!(m.last_message().contains("cannot be set"));
+    let m = Master::new();
+    let c = m.initialized();
+    assert_eq!(set_real(c, ToyVar::Rate.vr(), 2.0), fmi2Status::Error, "fixed after init");
+    let m = Master::new();
+    let c = m.initialized();
+    let s = unsafe { abi::get_values::<Toy, f64>(c, Kind::Real, ptr::null(), 2, ptr::null_mut(), |x| x) };
+    assert_eq!(s, fmi2Status::Error);
+    assert!(m.last_message().contains("NULL"));
+}
+
+#[test]
+fn non_finite_input_is_refused_and_the_state_kept() {
+    let m = Master::new();
+    let c = m.initialized();
+    assert_eq!(set_real(c, ToyVar::U.vr(), 2.0), fmi2Status::OK);
+    assert_eq!(step(c, 0.0, 0.5), fmi2Status::OK);
+    let before = get_real(c, ToyVar::Y.vr()).1;
+    assert_eq!(set_real(c, ToyVar::U.vr(), f64::NAN), fmi2Status::Error);
+    assert!(m.last_message().contains("finite"));
+    assert_eq!(state_of(c), State::Error);
+    let (status, after) = get_real(c, ToyVar::Y.vr());
+    assert_eq!(status, fmi2Status::OK, "values stay readable in the error state");
+    assert_eq!(after.to_bits(), before.to_bits());
+    assert_eq!(step(c, 0.5, 0.5), fmi2Status::Error, "no stepping after an error");
+    assert_eq!(unsafe { abi::reset::<Toy>(c) }, fmi2Status::OK);
+    assert_eq!(state_of(c), State::Instantiated);
+}
+
+#[test]
+fn invalid_parameter_is_refused_at_exit_initialization_naming_it() {
+    let m = Master::new();
+    let c = m.instantiate();
+    assert_eq!(set_real(c, ToyVar::Rate.vr(), -1.0), fmi2Status::OK);
+    unsafe {
+        assert_eq!(abi::enter_initialization_mode::<Toy>(c), fmi2Status::OK);
+        assert_eq!(abi::exit_initialization_mode::<Toy>(c), fmi2Status::Error);
+    }
+    assert!(m.last_message().contains("rate must be > 0"), "{}", m.last_message());
+}
+
+#[test]
+fn steps_must_be_positive_and_contiguous() {
+    let m = Master::new();
+    let c = m.initialized();
+    for h in [0.0, -0.1, f64::NAN, f64::INFINITY] {
+        let m2 = Master::new();
+        let c2 = m2.initialized();
+        assert_eq!(step(c2, 0.0, h), fmi2Status::Error, "h = {h}");
+        assert!(m2.last_message().contains("communicationStepSize"));
+    }
+    assert_eq!(step(c, 0.0, 0.1), fmi2Status::OK);
+    assert_eq!(step(c, 0.5, 0.1), fmi2Status::Error, "skipping ahead");
+    assert!(m.last_message().contains("does not match"));
+}
+
+#[test]
+fn a_panic_becomes_fatal_and_only_free_remains() {
+    let m = Master::new();
+    let c = m.instantiate();
+    assert_eq!(set_real(c, ToyVar::PanicAt.vr(), 0.05), fmi2Status::OK);
+    unsafe {
+        abi::enter_initialization_mode::<Toy>(c);
+        abi::exit_initialization_mode::<Toy>(c);
+    }
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let status = step(c, 0.0, 0.1);
+    std::panic::set_hook(hook);
+    assert_eq!(status, fmi2Status::Fatal);
+    assert!(m.last_message().contains("deliberate panic"));
+    assert_eq!(get_real(c, ToyVar::X.vr()).0, fmi2Status::Error);
+    unsafe { abi::free_instance::<Toy>(c) };
+}
+
+#[test]
+fn state_round_trip_is_bit_exact_through_memory_and_bytes() {
+    let m = Master::new();
+    let c = m.initialized();
+    set_real(c, ToyVar::U.vr(), 0.7);
+    let mut t = 0.0;
+    for _ in 0..5 {
+        assert_eq!(step(c, t, 0.1), fmi2Status::OK);
+        t += 0.1;
+    }
+    let mut saved: fmi2FMUstate = ptr::null_mut();
+    unsafe { assert_eq!(abi::get_fmu_state::<Toy>(c, &mut saved), fmi2Status::OK) };
+    let run = |c: fmi2Component, t0: f64| -> Vec<u64> {
+        let mut t = t0;
+        (0..7)
+            .map(|_| {
+                assert_eq!(step(c, t, 0.1), fmi2Status::OK);
+                t += 0.1;
+                get_real(c, ToyVar::X.vr()).1.to_bits()
+            })
+            .collect()
+    };
+    let first = run(c, t);
+    unsafe { assert_eq!(abi::set_fmu_state::<Toy>(c, saved), fmi2Status::OK) };
+    assert_eq!(run(c, t), first, "rollback reproduces the trajectory bit for bit");
+
+    let mut size = 0usize;
+    let mut bytes;
+    unsafe {
+        assert_eq!(abi::serialized_fmu_state_size::<Toy>(c, saved, &mut size), fmi2Status::OK);
+        bytes = vec![0 as c_char; size];
+        assert_eq!(abi::serialize_fmu_state::<Toy>(c, saved, bytes.as_mut_ptr(), size), fmi2Status::OK);
+    }
+    let other = m.initialized();
+    let mut restored: fmi2FMUstate = ptr::null_mut();
+    unsafe {
+        assert_eq!(abi::deserialize_fmu_state::<Toy>(other, bytes.as_ptr(), size, &mut restored), fmi2Status::OK);
+        assert_eq!(abi::set_fmu_state::<Toy>(other, restored), fmi2Status::OK);
+    }
+    assert_eq!(run(other, t), first, "another instance continues identically");
+
+    // Truncated, corrupted and foreign blobs are refused without reading past their end.
+    for (what, blob) in [
+        ("truncated", bytes[..size - 3].to_vec()),
+        ("header only", bytes[..20].to_vec()),
+        ("corrupted", {
+            let mut b = bytes.clone();
+            b[size - 2] ^= 0x55;
+            b
+        }),
+    ] {
+        let mut s: fmi2FMUstate = ptr::null_mut();
+        let m3 = Master::new();
+        let c3 = m3.initialized();
+        let status = unsafe { abi::deserialize_fmu_state::<Toy>(c3, blob.as_ptr(), blob.len(), &mut s) };
+        assert_eq!(status, fmi2Status::Error, "{what}");
+        assert!(s.is_null());
+    }
+    unsafe {
+        assert_eq!(abi::free_fmu_state::<Toy>(c, &mut saved), fmi2Status::OK);
+        assert!(saved.is_null());
+        abi::free_fmu_state::<Toy>(other, &mut restored);
+        abi::free_instance::<Toy>(c);
+        abi::free_instance::<Toy>(other);
+    }
+}
+
+#[test]
+fn outputs_with_direct_feedthrough_follow_inputs_without_a_step() {
+    let m = Master::new();
+    let c = m.initialized();
+    let x = get_real(c, ToyVar::X.vr()).1;
+    set_real(c, ToyVar::U.vr(), 3.0);
+    assert_eq!(get_real(c, ToyVar::Y.vr()).1, x + 3.0);
+}
+
+#[test]
+fn model_description_declares_what_the_layer_does() {
+    let xml = model_description::model_description::<Toy>();
+    assert!(xml.contains(&format!("guid=\"{}\"", Toy::guid())));
+    assert!(xml.contains("canGetAndSetFMUstate=\"true\""));
+    assert!(xml.contains("<Unknown index=\"5\" dependencies=\"1\" dependenciesKind=\"dependent\"/>"));
+    assert!(xml.contains("<Unknown index=\"4\" dependencies=\"\" dependenciesKind=\"\"/>"));
+    assert!(xml.contains("<Integer/>"));
+    assert!(xml.contains("<Unit name=\"1/s\">"));
+}

@@ -1,0 +1,398 @@
+//! One declaration per FMU variable. Value references, start values, the model description,
+//! the documentation table and the GUID are all derived from the table built here.
+
+use std::fmt::Write as _;
+
+/// The FMI base type of a variable. All values are held as `f64` inside the layer (integers are
+/// exact up to 2^53); the type decides which `fmi2Get*`/`fmi2Set*` may touch it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    Real,
+    Integer,
+    Boolean,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    Input,
+    Output,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+/// A model variable as declared by a model: everything the layer needs to check a call and to
+/// describe the variable. Value reference = position in the model's table.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Variable {
+    /// Structured name, e.g. `position.north`.
+    pub name: &'static str,
+    pub kind: Kind,
+    pub causality: Causality,
+    pub variability: Variability,
+    /// Unit symbol (one of [`UNITS`]), empty when dimensionless-without-unit.
+    pub unit: &'static str,
+    /// Start value of inputs and parameters (outputs are calculated and have none).
+    pub start: f64,
+    /// Declared range; `fmi2Set*` refuses values outside it.
+    pub min: f64,
+    pub max: f64,
+    pub description: &'static str,
+    /// For outputs: value references of the inputs they depend on *directly* (within one
+    /// communication point). Empty: no direct feed-through.
+    pub depends_on: &'static [u32],
+}
+
+impl Variable {
+    const fn base(
+        name: &'static str,
+        causality: Causality,
+        variability: Variability,
+        unit: &'static str,
+        start: f64,
+        description: &'static str,
+    ) -> Self {
+        Variable {
+            name,
+            kind: Kind::Real,
+            causality,
+            variability,
+            unit,
+            start,
+            min: f64::NEG_INFINITY,
+            max: f64::INFINITY,
+            description,
+            depends_on: &[],
+        }
+    }
+
+    /// A continuous real input with a start value.
+    pub const fn input(
+        name: &'static str,
+        unit: &'static str,
+        start: f64,
+        description: &'static str,
+    ) -> Self {
+        Self::base(name, Causality::Input, Variability::Continuous, unit, start, description)
+    }
+
+    /// A fixed real parameter: set before `fmi2ExitInitializationMode`, then constant.
+    pub const fn parameter(
+        name: &'static str,
+        unit: &'static str,
+        start: f64,
+        description: &'static str,
+    ) -> Self {
+        Self::base(name, Causality::Parameter, Variability::Fixed, unit, start, description)
+    }
+
+    /// A continuous real output, calculated by the model.
+    pub const fn output(name: &'static str, unit: &'static str, description: &'static str) -> Self {
+        Self::base(name, Causality::Output, Variability::Continuous, unit, 0.0, description)
+    }
+
+    /// The same variable as an `Integer` (outputs become discrete).
+    pub const fn integer(self) -> Self {
+        Variable { kind: Kind::Integer, variability: self.discrete_variability(), ..self }
+    }
+
+    /// The same variable as a `Boolean` (outputs become discrete); start 0 = false.
+    pub const fn boolean(self) -> Self {
+        Variable {
+            kind: Kind::Boolean,
+            variability: self.discrete_variability(),
+            unit: "",
+            ..self
+        }
+    }
+
+    const fn discrete_variability(&self) -> Variability {
+        match self.variability {
+            Variability::Continuous => Variability::Discrete,
+            v => v,
+        }
+    }
+
+    /// Declares the range `[min, max]` checked by `fmi2Set*` and written to the model description.
+    pub const fn range(self, min: f64, max: f64) -> Self {
+        Variable { min, max, ..self }
+    }
+
+    /// Declares the inputs an output depends on directly.
+    pub const fn depends_on(self, inputs: &'static [u32]) -> Self {
+        Variable { depends_on: inputs, ..self }
+    }
+
+    pub fn has_start(&self) -> bool {
+        self.causality != Causality::Output
+    }
+
+    pub fn type_name(&self) -> &'static str {
+        match self.kind {
+            Kind::Real => "Real",
+            Kind::Integer => "Integer",
+            Kind::Boolean => "Boolean",
+        }
+    }
+
+    pub fn causality_name(&self) -> &'static str {
+        match self.causality {
+            Causality::Parameter => "parameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+        }
+    }
+
+    pub fn variability_name(&self) -> &'static str {
+        match self.variability {
+            Variability::Fixed => "fixed",
+            Variability::Tunable => "tunable",
+            Variability::Discrete => "discrete",
+            Variability::Continuous => "continuous",
+        }
+    }
+
+    /// The start value as written in XML (`true`/`false` for booleans).
+    pub fn start_text(&self) -> String {
+        match self.kind {
+            Kind::Boolean => (if self.start != 0.0 { "true" } else { "false" }).to_string(),
+            Kind::Integer => format!("{}", self.start as i64),
+            Kind::Real => format_real(self.start),
+        }
+    }
+
+    /// Why `value` may not be stored in this variable, if it may not.
+    pub fn check_value(&self, value: f64) -> Result<(), String> {
+        if !value.is_finite() {
+            return Err(format!("{} = {value} refused: value must be finite", self.name));
+        }
+        if value < self.min || value > self.max {
+            return Err(format!(
+                "{} = {value} refused: outside the declared range [{}, {}] {}",
+                self.name,
+                format_real(self.min),
+                format_real(self.max),
+                self.unit
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Shortest text that reads back as the same `f64`.
+pub fn format_real(x: f64) -> String {
+    if x == x.trunc() && x.abs() < 1e15 {
+        format!("{x:.1}")
+    } else {
+        format!("{x:?}")
+    }
+}
+
+/// A unit used by some variable, with its SI base-unit exponents for `UnitDefinitions`.
+#[derive(Debug, Clone, Copy)]
+pub struct Unit {
+    pub name: &'static str,
+    /// Exponents of (kg, m, s, rad).
+    pub kg: i8,
+    pub m: i8,
+    pub s: i8,
+    pub rad: i8,
+}
+
+/// Every unit a variable may use. An unknown unit is a programming error caught by a test.
+pub const UNITS: &[Unit] = &[
+    Unit { name: "m", kg: 0, m: 1, s: 0, rad: 0 },
+    Unit { name: "m/s", kg: 0, m: 1, s: -1, rad: 0 },
+    Unit { name: "m/s2", kg: 0, m: 1, s: -2, rad: 0 },
+    Unit { name: "rad", kg: 0, m: 0, s: 0, rad: 1 },
+    Unit { name: "rad/s", kg: 0, m: 0, s: -1, rad: 1 },
+    Unit { name: "1/s", kg: 0, m: 0, s: -1, rad: 0 },
+    Unit { name: "s", kg: 0, m: 0, s: 1, rad: 0 },
+    Unit { name: "kg", kg: 1, m: 0, s: 0, rad: 0 },
+    Unit { name: "m2", kg: 0, m: 2, s: 0, rad: 0 },
+    Unit { name: "kg/m3", kg: 1, m: -3, s: 0, rad: 0 },
+    Unit { name: "N", kg: 1, m: 1, s: -2, rad: 0 },
+    Unit { name: "1", kg: 0, m: 0, s: 0, rad: 0 },
+];
+
+pub fn unit(name: &str) -> Option<&'static Unit> {
+    UNITS.iter().find(|u| u.name == name)
+}
+
+/// 128-bit FNV-1a: a stable hash (unlike `DefaultHasher`) for the interface GUID.
+fn fnv1a_128(bytes: &[u8]) -> u128 {
+    const OFFSET: u128 = 0x6c62272e07bb014262b821756295c58d;
+    const PRIME: u128 = 0x0000000001000000000000000000013B;
+    bytes.iter().fold(OFFSET, |h, &b| (h ^ b as u128).wrapping_mul(PRIME))
+}
+
+/// The GUID of an interface: a hash of the model identifier and every variable's name, type,
+/// causality, variability, unit, start and range, so it changes whenever the interface does.
+pub fn interface_guid(model_identifier: &str, variables: &[Variable]) -> String {
+    let mut text = String::from(model_identifier);
+    for (vr, v) in variables.iter().enumerate() {
+        let _ = write!(
+            text,
+            "|{vr}:{}:{}:{}:{}:{}:{}:{:?}:{:?}:{:?}",
+            v.name,
+            v.type_name(),
+            v.causality_name(),
+            v.variability_name(),
+            v.unit,
+            if v.has_start() { v.start_text() } else { String::new() },
+            v.min,
+            v.max,
+            v.depends_on
+        );
+    }
+    let h = fnv1a_128(text.as_bytes());
+    let hex = format!("{h:032x}");
+    format!("{{{}-{}-{}-{}-{}}}", &hex[0..8], &hex[8..12], &hex[12..16], &hex[16..20], &hex[20..32])
+}
+
+/// The values of all variables of one instance, indexed by value reference.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Values(pub Vec<f64>);
+
+impl Values {
+    /// The start values of a table (outputs start at 0 until first calculated).
+    pub fn from_start(variables: &[Variable]) -> Self {
+        Values(variables.iter().map(|v| if v.has_start() { v.start } else { 0.0 }).collect())
+    }
+
+    pub fn get<I: VariableId>(&self, id: I) -> f64 {
+        self.0[id.vr() as usize]
+    }
+
+    pub fn set<I: VariableId>(&mut self, id: I, value: f64) {
+        self.0[id.vr() as usize] = value;
+    }
+
+    pub fn get_bool<I: VariableId>(&self, id: I) -> bool {
+        self.get(id) != 0.0
+    }
+
+    pub fn set_bool<I: VariableId>(&mut self, id: I, value: bool) {
+        self.set(id, if value { 1.0 } else { 0.0 });
+    }
+
+    /// Three consecutive variables as a vector (e.g. `position.north/east/down`).
+    pub fn vector3<I: VariableId>(&self, first: I) -> nalgebra::Vector3<f64> {
+        let i = first.vr() as usize;
+        nalgebra::Vector3::new(self.0[i], self.0[i + 1], self.0[i + 2])
+    }
+
+    pub fn set_vector3<I: VariableId>(&mut self, first: I, v: &nalgebra::Vector3<f64>) {
+        let i = first.vr() as usize;
+        self.0[i..i + 3].copy_from_slice(v.as_slice());
+    }
+}
+
+/// Implemented by the enum that [`fmi2_variables!`](crate::fmi2_variables) generates.
+pub trait VariableId: Copy {
+    fn vr(self) -> u32;
+}
+
+/// Declares the variables of one FMU, once: generates a `#[repr(u32)]` enum whose discriminants
+/// are the value references and a `const` table of [`Variable`]s in the same order.
+///
+/// ```ignore
+/// fmi2_variables! {
+///     pub enum Var in VARIABLES {
+///         Gain = Variable::parameter("gain", "1", 2.0, "Amplification"),
+///         Out = Variable::output("y", "m", "Output"),
+///     }
+/// }
+/// ```
+#[macro_export]
+macro_rules! fmi2_variables {
+    (
+        $(#[$meta:meta])*
+        $vis:vis enum $name:ident in $table:ident {
+            $( $(#[$vmeta:meta])* $var:ident = $decl:expr ),+ $(,)?
+        }
+    ) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+        #[repr(u32)]
+        $vis enum $name { $( $(#[$vmeta])* $var ),+ }
+
+        impl $crate::fmi2::VariableId for $name {
+            fn vr(self) -> u32 {
+                self as u32
+            }
+        }
+
+        impl $name {
+            /// Value reference of this variable.
+            pub const fn vr(self) -> u32 {
+                self as u32
+            }
+        }
+
+        /// The variable table, in value-reference order.
+        $vis const $table: &[$crate::fmi2::Variable] = &[ $( $decl ),+ ];
+    };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fmi2_variables! {
+        enum TestVar in TEST_VARIABLES {
+            U = Variable::input("u", "m", 1.5, "an input"),
+            K = Variable::parameter("k", "1/s", 2.0, "a gain").range(0.0, 10.0),
+            Y = Variable::output("y", "m", "an output").depends_on(&[TestVar::U as u32]),
+            On = Variable::parameter("on", "", 1.0, "a switch").boolean(),
+        }
+    }
+
+    #[test]
+    fn value_references_follow_declaration_order() {
+        assert_eq!(TestVar::U.vr(), 0);
+        assert_eq!(TestVar::On.vr(), 3);
+        assert_eq!(TEST_VARIABLES[TestVar::Y as usize].name, "y");
+        assert_eq!(TEST_VARIABLES[TestVar::On as usize].kind, Kind::Boolean);
+        let values = Values::from_start(TEST_VARIABLES);
+        assert_eq!(values.get(TestVar::K), 2.0);
+        assert!(values.get_bool(TestVar::On));
+    }
+
+    #[test]
+    fn guid_changes_with_the_interface() {
+        let g1 = interface_guid("M", TEST_VARIABLES);
+        assert_eq!(g1, interface_guid("M", TEST_VARIABLES), "stable");
+        assert_eq!(g1.len(), 38);
+        let mut changed = TEST_VARIABLES.to_vec();
+        changed[1].start = 3.0;
+        assert_ne!(g1, interface_guid("M", &changed));
+        changed[1] = TEST_VARIABLES[1];
+        changed[0].unit = "m/s";
+        assert_ne!(g1, interface_guid("M", &changed));
+        assert_ne!(g1, interface_guid("N", TEST_VARIABLES));
+    }
+
+    #[test]
+    fn check_value_refuses_non_finite_and_out_of_range() {
+        let k = TEST_VARIABLES[1];
+        assert!(k.check_value(5.0).is_ok());
+        assert!(k.check_value(f64::NAN).unwrap_err().contains("finite"));
+        assert!(k.check_value(f64::INFINITY).is_err());
+        assert!(k.check_value(11.0).unwrap_err().contains("range"));
+    }
+
+    #[test]
+    fn start_text_reads_back() {
+        assert_eq!(format_real(0.1), "0.1");
+        assert_eq!(format_real(200.0), "200.0");
+        assert_eq!("-1.234e-7".parse::<f64>().unwrap(), -1.234e-7);
+        assert_eq!(format_real(-1.234e-7).parse::<f64>().unwrap(), -1.234e-7);
+    }
+}

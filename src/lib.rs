@@ -1,0 +1,17 @@
+//! Trajectory tracking for a fixed-wing UAV with an unmodifiable autopilot in the loop
+//! (L. Sun, R. W. Beard, D. Pack), packaged as FMI 2.0 Co-Simulation units.
+//!
+//! Layers, from the physics outwards (see `ARCHITECTURE.md`):
+//! - [`airframe`]: aircraft parameters as data, shared by the plant and the design model;
+//! - [`plant`]: the UAV with its autopilot (pure Rust, no FFI);
+//! - [`control`]: the design model, the reference trajectory and the augmented backstepping law
+//!   (pure Rust, no FFI);
+//! - [`fmi2`]: one generic FMI 2.0 Co-Simulation layer that turns any [`fmi2::Model`] into an
+//!   exported C ABI (`export_fmi2!`), writes its `modelDescription.xml` and checks every call;
+//! - [`models`]: the two FMUs, each a variable declaration plus a thin adapter onto the layer.
+
+pub mod airframe;
+pub mod control;
+pub mod fmi2;
+pub mod models;
+pub mod plant;
