@@ -86,7 +86,9 @@ impl Airframe {
         ];
         for (name, value) in checks {
             if !(value.is_finite() && value > 0.0) {
-                return Err(format!("airframe.{name} must be finite and > 0, got {value}"));
+                return Err(format!(
+                    "airframe.{name} must be finite and > 0, got {value}"
+                ));
             }
         }
         if !(self.parasitic_drag.is_finite() && self.parasitic_drag >= 0.0) {

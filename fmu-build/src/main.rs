@@ -64,7 +64,11 @@ struct Options {
 
 fn parse_args() -> Result<Options, String> {
     let mut options = Options {
-        profile: if cfg!(debug_assertions) { "dev".into() } else { "release".into() },
+        profile: if cfg!(debug_assertions) {
+            "dev".into()
+        } else {
+            "release".into()
+        },
         out: None,
         update_descriptions: false,
         skip_build: false,
@@ -90,51 +94,79 @@ fn parse_args() -> Result<Options, String> {
 }
 
 fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("fmu-build lives in the workspace").into()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("fmu-build lives in the workspace")
+        .into()
 }
 
 fn target_dir(root: &Path) -> PathBuf {
-    std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root.join("target"))
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join("target"))
 }
 
 fn build_libraries(root: &Path, profile: &str, specs: &[FmuSpec]) -> Result<(), String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let mut command = Command::new(cargo);
-    command.current_dir(root).args(["build", "--profile", profile]);
+    command
+        .current_dir(root)
+        .args(["build", "--profile", profile]);
     for s in specs {
         command.args(["-p", s.package]);
     }
-    let status = command.status().map_err(|e| format!("cannot run cargo: {e}"))?;
-    status.success().then_some(()).ok_or_else(|| format!("cargo build failed ({status})"))
+    let status = command
+        .status()
+        .map_err(|e| format!("cannot run cargo: {e}"))?;
+    status
+        .success()
+        .then_some(())
+        .ok_or_else(|| format!("cargo build failed ({status})"))
 }
 
 fn write_fmu(path: &Path, spec: &FmuSpec, library: &Path) -> Result<(), String> {
     let (platform, _, extension) = platform();
-    let binary = fs::read(library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
-    let file = fs::File::create(path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
+    let binary =
+        fs::read(library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
+    let file =
+        fs::File::create(path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
     let mut zip = ZipWriter::new(file);
     let text = SimpleFileOptions::default().compression_method(CompressionMethod::Deflated);
     let entries: [(String, &[u8], SimpleFileOptions); 3] = [
-        ("modelDescription.xml".into(), spec.model_description.as_bytes(), text),
+        (
+            "modelDescription.xml".into(),
+            spec.model_description.as_bytes(),
+            text,
+        ),
         (
             format!("binaries/{platform}/{}.{extension}", spec.identifier),
             &binary,
             text.unix_permissions(0o755),
         ),
-        ("documentation/index.html".into(), spec.documentation.as_bytes(), text),
+        (
+            "documentation/index.html".into(),
+            spec.documentation.as_bytes(),
+            text,
+        ),
     ];
     for (name, bytes, options) in entries {
-        zip.start_file(name.as_str(), options).map_err(|e| format!("{name}: {e}"))?;
+        zip.start_file(name.as_str(), options)
+            .map_err(|e| format!("{name}: {e}"))?;
         zip.write_all(bytes).map_err(|e| format!("{name}: {e}"))?;
     }
-    zip.finish().map_err(|e| format!("cannot finish {}: {e}", path.display()))?;
+    zip.finish()
+        .map_err(|e| format!("cannot finish {}: {e}", path.display()))?;
     Ok(())
 }
 
 /// Compares (or rewrites) the copy in `modelDescription/`; returns whether it was current.
 fn check_kept_description(root: &Path, spec: &FmuSpec, update: bool) -> Result<bool, String> {
-    let kept = root.join("modelDescription").join(format!("{}.xml", spec.identifier));
-    let current = fs::read_to_string(&kept).map(|k| k == spec.model_description).unwrap_or(false);
+    let kept = root
+        .join("modelDescription")
+        .join(format!("{}.xml", spec.identifier));
+    let current = fs::read_to_string(&kept)
+        .map(|k| k == spec.model_description)
+        .unwrap_or(false);
     if update && !current {
         fs::write(&kept, &spec.model_description)
             .map_err(|e| format!("cannot write {}: {e}", kept.display()))?;
@@ -152,7 +184,11 @@ fn run() -> Result<(), String> {
         build_libraries(&root, &options.profile, &specs)?;
     }
     let target = target_dir(&root);
-    let profile_dir = if options.profile == "dev" { "debug" } else { options.profile.as_str() };
+    let profile_dir = if options.profile == "dev" {
+        "debug"
+    } else {
+        options.profile.as_str()
+    };
     let out = options.out.clone().unwrap_or_else(|| target.join("fmu"));
     fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let (_, prefix, extension) = platform();
@@ -164,7 +200,9 @@ fn run() -> Result<(), String> {
                 spec.identifier
             );
         }
-        let library = target.join(profile_dir).join(format!("{prefix}{}.{extension}", spec.library));
+        let library = target
+            .join(profile_dir)
+            .join(format!("{prefix}{}.{extension}", spec.library));
         let path = out.join(format!("{}.fmu", spec.identifier));
         write_fmu(&path, spec, &library)?;
         println!("wrote {}", path.display());

@@ -139,7 +139,14 @@ impl<M: Model> Instance<M> {
         if !(always || self.category_enabled(category)) {
             return;
         }
-        log_with(self.logger, self.environment, &self.name, status, category, message);
+        log_with(
+            self.logger,
+            self.environment,
+            &self.name,
+            status,
+            category,
+            message,
+        );
     }
 
     fn log_call(&self, message: impl FnOnce() -> String) {
@@ -173,7 +180,9 @@ impl<M: Model> Instance<M> {
         }
         if let Some(stop) = stop_time {
             if !(stop.is_finite() && stop >= start_time) {
-                return Err(format!("stopTime must be finite and >= startTime, got {stop}"));
+                return Err(format!(
+                    "stopTime must be finite and >= startTime, got {stop}"
+                ));
             }
         }
         self.core.start_time = start_time;
@@ -287,7 +296,9 @@ impl<M: Model> Instance<M> {
     /// Advances one communication step. A refused or failed step leaves the instance as it was.
     pub fn do_step(&mut self, current: f64, step: f64) -> Outcome {
         if !(step.is_finite() && step > 0.0) {
-            return Err(format!("communicationStepSize must be finite and > 0, got {step}"));
+            return Err(format!(
+                "communicationStepSize must be finite and > 0, got {step}"
+            ));
         }
         let tolerance = 1e-9 * (1.0 + self.core.time.abs());
         if !current.is_finite() || (current - self.core.time).abs() > tolerance {
@@ -300,7 +311,10 @@ impl<M: Model> Instance<M> {
         }
         if let Some(stop) = self.core.stop_time {
             if current + step > stop + tolerance {
-                return Err(format!("step to {} goes beyond stopTime = {stop}", current + step));
+                return Err(format!(
+                    "step to {} goes beyond stopTime = {stop}",
+                    current + step
+                ));
             }
         }
         let Some(model) = self.core.model.as_mut() else {
@@ -320,7 +334,9 @@ impl<M: Model> Instance<M> {
         if let Some(message) = failure {
             self.core.model = Some(saved_model);
             self.core.values.0.copy_from_slice(&self.rollback_values.0);
-            return Err(format!("{message}; the instance is left as it was before the step"));
+            return Err(format!(
+                "{message}; the instance is left as it was before the step"
+            ));
         }
         self.core.time = current + step;
         self.core.outputs_current = true;
@@ -328,7 +344,10 @@ impl<M: Model> Instance<M> {
     }
 
     fn snapshot(&self) -> Box<Snapshot<M>> {
-        Box::new(Snapshot { magic: SNAPSHOT_MAGIC, core: self.core.clone() })
+        Box::new(Snapshot {
+            magic: SNAPSHOT_MAGIC,
+            core: self.core.clone(),
+        })
     }
 
     /// Serialized FMU state (see [`serialize`] for the format).
@@ -406,7 +425,11 @@ unsafe fn call<M: Model>(
     match catch_unwind(AssertUnwindSafe(|| body(&mut *instance))) {
         Ok(Ok(status)) => status,
         Ok(Err(message)) => {
-            instance.log(fmi2Status::Error, "logStatusError", &format!("fmi2{function:?}: {message}"));
+            instance.log(
+                fmi2Status::Error,
+                "logStatusError",
+                &format!("fmi2{function:?}: {message}"),
+            );
             if instance.core.state != State::Fatal {
                 instance.core.state = State::Error;
             }
@@ -496,7 +519,10 @@ pub unsafe fn instantiate<M: Model>(
         if fmu_type != FMI2_CO_SIMULATION {
             return refuse(
                 name,
-                format!("{} supports Co-Simulation only (fmuType = {fmu_type})", M::MODEL_IDENTIFIER),
+                format!(
+                    "{} supports Co-Simulation only (fmuType = {fmu_type})",
+                    M::MODEL_IDENTIFIER
+                ),
             );
         }
         let expected = M::guid();
@@ -583,13 +609,17 @@ pub unsafe fn setup_experiment<M: Model>(
 /// # Safety
 /// `c` as returned by `instantiate::<M>`, or null.
 pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    call::<M>(c, Function::EnterInitializationMode, |i| i.enter_initialization_mode())
+    call::<M>(c, Function::EnterInitializationMode, |i| {
+        i.enter_initialization_mode()
+    })
 }
 
 /// # Safety
 /// `c` as returned by `instantiate::<M>`, or null.
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    call::<M>(c, Function::ExitInitializationMode, |i| i.exit_initialization_mode())
+    call::<M>(c, Function::ExitInitializationMode, |i| {
+        i.exit_initialization_mode()
+    })
 }
 
 /// # Safety
@@ -668,7 +698,10 @@ pub unsafe fn string_values<M: Model>(
             Some(&r) => {
                 i.check_references(Kind::Real, &[r])
                     .and_then(|_| i.check_references(Kind::Integer, &[r]))?;
-                Err(format!("valueReference {r} is not a String: {} has no String variables", M::MODEL_IDENTIFIER))
+                Err(format!(
+                    "valueReference {r} is not a String: {} has no String variables",
+                    M::MODEL_IDENTIFIER
+                ))
             }
         }
     })
@@ -721,7 +754,10 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
         }
         snapshot_ref::<M>(*state)?;
         let snapshot = Box::from_raw(*state as *mut Snapshot<M>);
-        drop(Snapshot { magic: 0, ..*snapshot });
+        drop(Snapshot {
+            magic: 0,
+            ..*snapshot
+        });
         *state = ptr::null_mut();
         Ok(fmi2Status::OK)
     })
@@ -756,7 +792,10 @@ pub unsafe fn serialize_fmu_state<M: Model>(
         let snapshot = snapshot_ref::<M>(state)?;
         let encoded = serialize::encode(&i.guid, &snapshot.core)?;
         if size < encoded.len() {
-            return Err(format!("buffer of {size} bytes is too small: {} needed", encoded.len()));
+            return Err(format!(
+                "buffer of {size} bytes is too small: {} needed",
+                encoded.len()
+            ));
         }
         let out = slice_mut(bytes as *mut u8, encoded.len(), "serializedState")?;
         out.copy_from_slice(&encoded);
@@ -782,7 +821,10 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
         if !existing.is_null() && (*existing).magic == SNAPSHOT_MAGIC {
             (*existing).core = core;
         } else {
-            *state = Box::into_raw(Box::new(Snapshot { magic: SNAPSHOT_MAGIC, core })) as fmi2FMUstate;
+            *state = Box::into_raw(Box::new(Snapshot {
+                magic: SNAPSHOT_MAGIC,
+                core,
+            })) as fmi2FMUstate;
         }
         Ok(fmi2Status::OK)
     })
@@ -842,7 +884,9 @@ pub fn status_answer<M: Model>(_: &Instance<M>, kind: fmi2StatusKind) -> Option<
 pub fn real_status_answer<M: Model>(i: &Instance<M>, kind: fmi2StatusKind) -> Option<fmi2Real> {
     (kind == FMI2_LAST_SUCCESSFUL_TIME).then_some(i.core.time)
 }
-pub fn boolean_status_answer<M: Model>(_: &Instance<M>, kind: fmi2StatusKind) -> Option<fmi2Boolean> {
+pub fn boolean_status_answer<M: Model>(
+    _: &Instance<M>,
+    kind: fmi2StatusKind,
+) -> Option<fmi2Boolean> {
     (kind == FMI2_TERMINATED).then_some(FMI2_FALSE)
 }
-

@@ -8,9 +8,9 @@
 //! the C entry points in a `cdylib`.
 
 pub mod abi;
+mod export;
 pub mod ffi;
 pub mod model_description;
-mod export;
 mod serialize;
 pub mod state;
 pub mod variables;

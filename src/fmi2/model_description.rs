@@ -59,26 +59,28 @@ fn write_model_description<M: Model>() -> io::Result<String> {
                     ("providesDirectionalDerivative", "false"),
                 ])
                 .write_empty()?;
-            w.create_element("UnitDefinitions").write_inner_content(|w| {
-                for name in units_used(variables) {
-                    let u = unit(name).unwrap_or_else(|| panic!("unit {name:?} is not in UNITS"));
-                    let exps = [("kg", u.kg), ("m", u.m), ("s", u.s), ("rad", u.rad)];
-                    let exps: Vec<(&str, String)> = exps
-                        .iter()
-                        .filter(|(_, e)| *e != 0)
-                        .map(|(n, e)| (*n, e.to_string()))
-                        .collect();
-                    w.create_element("Unit").with_attribute(("name", name)).write_inner_content(
-                        |w| {
-                            w.create_element("BaseUnit")
-                                .with_attributes(exps.iter().map(|(n, e)| (*n, e.as_str())))
-                                .write_empty()?;
-                            Ok::<_, io::Error>(())
-                        },
-                    )?;
-                }
-                Ok::<_, io::Error>(())
-            })?;
+            w.create_element("UnitDefinitions")
+                .write_inner_content(|w| {
+                    for name in units_used(variables) {
+                        let u =
+                            unit(name).unwrap_or_else(|| panic!("unit {name:?} is not in UNITS"));
+                        let exps = [("kg", u.kg), ("m", u.m), ("s", u.s), ("rad", u.rad)];
+                        let exps: Vec<(&str, String)> = exps
+                            .iter()
+                            .filter(|(_, e)| *e != 0)
+                            .map(|(n, e)| (*n, e.to_string()))
+                            .collect();
+                        w.create_element("Unit")
+                            .with_attribute(("name", name))
+                            .write_inner_content(|w| {
+                                w.create_element("BaseUnit")
+                                    .with_attributes(exps.iter().map(|(n, e)| (*n, e.as_str())))
+                                    .write_empty()?;
+                                Ok::<_, io::Error>(())
+                            })?;
+                    }
+                    Ok::<_, io::Error>(())
+                })?;
             w.create_element("LogCategories").write_inner_content(|w| {
                 for (name, description) in LOG_CATEGORIES {
                     w.create_element("Category")
@@ -94,44 +96,47 @@ fn write_model_description<M: Model>() -> io::Result<String> {
                     ("stepSize", format_real(step).as_str()),
                 ])
                 .write_empty()?;
-            w.create_element("ModelVariables").write_inner_content(|w| {
-                for (vr, v) in variables.iter().enumerate() {
-                    write_variable(w, vr, v)?;
-                }
-                Ok::<_, io::Error>(())
-            })?;
-            w.create_element("ModelStructure").write_inner_content(|w| {
-                let outputs: Vec<(usize, &Variable)> = variables
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, v)| v.causality == Causality::Output)
-                    .collect();
-                w.create_element("Outputs").write_inner_content(|w| {
-                    for (vr, v) in &outputs {
-                        // Indices in ModelStructure count ModelVariables from 1.
-                        let deps: Vec<String> =
-                            v.depends_on.iter().map(|d| (d + 1).to_string()).collect();
-                        let kinds = vec!["dependent"; deps.len()].join(" ");
-                        w.create_element("Unknown")
-                            .with_attributes([
-                                ("index", (vr + 1).to_string().as_str()),
-                                ("dependencies", deps.join(" ").as_str()),
-                                ("dependenciesKind", kinds.as_str()),
-                            ])
-                            .write_empty()?;
+            w.create_element("ModelVariables")
+                .write_inner_content(|w| {
+                    for (vr, v) in variables.iter().enumerate() {
+                        write_variable(w, vr, v)?;
                     }
                     Ok::<_, io::Error>(())
                 })?;
-                w.create_element("InitialUnknowns").write_inner_content(|w| {
-                    for (vr, _) in &outputs {
-                        w.create_element("Unknown")
-                            .with_attribute(("index", (vr + 1).to_string().as_str()))
-                            .write_empty()?;
-                    }
+            w.create_element("ModelStructure")
+                .write_inner_content(|w| {
+                    let outputs: Vec<(usize, &Variable)> = variables
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, v)| v.causality == Causality::Output)
+                        .collect();
+                    w.create_element("Outputs").write_inner_content(|w| {
+                        for (vr, v) in &outputs {
+                            // Indices in ModelStructure count ModelVariables from 1.
+                            let deps: Vec<String> =
+                                v.depends_on.iter().map(|d| (d + 1).to_string()).collect();
+                            let kinds = vec!["dependent"; deps.len()].join(" ");
+                            w.create_element("Unknown")
+                                .with_attributes([
+                                    ("index", (vr + 1).to_string().as_str()),
+                                    ("dependencies", deps.join(" ").as_str()),
+                                    ("dependenciesKind", kinds.as_str()),
+                                ])
+                                .write_empty()?;
+                        }
+                        Ok::<_, io::Error>(())
+                    })?;
+                    w.create_element("InitialUnknowns")
+                        .write_inner_content(|w| {
+                            for (vr, _) in &outputs {
+                                w.create_element("Unknown")
+                                    .with_attribute(("index", (vr + 1).to_string().as_str()))
+                                    .write_empty()?;
+                            }
+                            Ok::<_, io::Error>(())
+                        })?;
                     Ok::<_, io::Error>(())
                 })?;
-                Ok::<_, io::Error>(())
-            })?;
             Ok::<_, io::Error>(())
         })?;
     let mut xml = String::from_utf8(w.into_inner()).map_err(io::Error::other)?;
@@ -154,7 +159,14 @@ fn write_variable(w: &mut Writer<Vec<u8>>, vr: usize, v: &Variable) -> io::Resul
         Causality::Input => {}
     }
     let start = v.start_text();
-    let (min, max) = (format_real(v.min), format_real(v.max));
+    let bound = |x: f64| {
+        if v.kind == Kind::Integer {
+            format!("{}", x as i64)
+        } else {
+            format_real(x)
+        }
+    };
+    let (min, max) = (bound(v.min), bound(v.max));
     let mut type_attributes: Vec<(&str, &str)> = Vec::new();
     if v.kind == Kind::Real && !v.unit.is_empty() {
         type_attributes.push(("unit", v.unit));
@@ -170,15 +182,21 @@ fn write_variable(w: &mut Writer<Vec<u8>>, vr: usize, v: &Variable) -> io::Resul
     if v.has_start() {
         type_attributes.push(("start", &start));
     }
-    w.create_element("ScalarVariable").with_attributes(attributes).write_inner_content(|w| {
-        w.create_element(v.type_name()).with_attributes(type_attributes).write_empty()?;
-        Ok::<_, io::Error>(())
-    })?;
+    w.create_element("ScalarVariable")
+        .with_attributes(attributes)
+        .write_inner_content(|w| {
+            w.create_element(v.type_name())
+                .with_attributes(type_attributes)
+                .write_empty()?;
+            Ok::<_, io::Error>(())
+        })?;
     Ok(())
 }
 
 fn escape_html(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }
 
 fn start_column(v: &Variable) -> String {

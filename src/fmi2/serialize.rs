@@ -26,15 +26,21 @@ const HEADER_LEN: usize = 8 + 4 + GUID_LEN + 8 + 8;
 const MAX_PAYLOAD: u64 = 1 << 20;
 
 fn checksum(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3))
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+    })
 }
 
 fn options() -> impl Options {
-    bincode::DefaultOptions::new().with_limit(MAX_PAYLOAD).reject_trailing_bytes()
+    bincode::DefaultOptions::new()
+        .with_limit(MAX_PAYLOAD)
+        .reject_trailing_bytes()
 }
 
 pub(crate) fn encode<M: Model>(guid: &str, core: &Core<M>) -> Result<Vec<u8>, String> {
-    let payload = options().serialize(core).map_err(|e| format!("cannot serialize state: {e}"))?;
+    let payload = options()
+        .serialize(core)
+        .map_err(|e| format!("cannot serialize state: {e}"))?;
     let mut out = Vec::with_capacity(HEADER_LEN + payload.len());
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(&VERSION.to_le_bytes());
@@ -56,18 +62,25 @@ fn u64_at(bytes: &[u8], at: usize) -> u64 {
 
 pub(crate) fn decode<M: Model>(guid: &str, bytes: &[u8]) -> Result<Core<M>, String> {
     if bytes.len() < HEADER_LEN {
-        return Err(format!("serialized state is {} bytes, shorter than its {HEADER_LEN}-byte header", bytes.len()));
+        return Err(format!(
+            "serialized state is {} bytes, shorter than its {HEADER_LEN}-byte header",
+            bytes.len()
+        ));
     }
     if &bytes[..8] != MAGIC {
         return Err("serialized state does not start with this FMU family's magic bytes".into());
     }
     let version = u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]);
     if version != VERSION {
-        return Err(format!("serialized state has format version {version}, expected {VERSION}"));
+        return Err(format!(
+            "serialized state has format version {version}, expected {VERSION}"
+        ));
     }
     let written_by = String::from_utf8_lossy(&bytes[12..12 + GUID_LEN]);
     if written_by.trim_end() != guid {
-        return Err(format!("serialized state was written by FMU {written_by}, not by this one ({guid})"));
+        return Err(format!(
+            "serialized state was written by FMU {written_by}, not by this one ({guid})"
+        ));
     }
     let length = u64_at(bytes, 12 + GUID_LEN);
     let payload = &bytes[HEADER_LEN..];
@@ -80,8 +93,9 @@ pub(crate) fn decode<M: Model>(guid: &str, bytes: &[u8]) -> Result<Core<M>, Stri
     if checksum(payload) != u64_at(bytes, 20 + GUID_LEN) {
         return Err("serialized state is corrupted: checksum mismatch".into());
     }
-    let core: Core<M> =
-        options().deserialize(payload).map_err(|e| format!("serialized state is malformed: {e}"))?;
+    let core: Core<M> = options()
+        .deserialize(payload)
+        .map_err(|e| format!("serialized state is malformed: {e}"))?;
     check(&core)?;
     Ok(core)
 }
@@ -101,14 +115,20 @@ fn check<M: Model>(core: &Core<M>) -> Result<(), String> {
         .zip(&core.values.0)
         .find(|(v, x)| v.causality != Causality::Output && v.check_value(**x).is_err());
     if let Some((v, x)) = bad_value {
-        return Err(format!("serialized state holds an invalid {} = {x}", v.name));
+        return Err(format!(
+            "serialized state holds an invalid {} = {x}",
+            v.name
+        ));
     }
     let needs_model = !matches!(core.state, State::Instantiated | State::InitializationMode);
     if needs_model && core.model.is_none() && core.state != State::Error {
         return Err(format!("serialized state in {:?} has no model", core.state));
     }
     if matches!(core.state, State::StepInProgress | State::Fatal) || !core.time.is_finite() {
-        return Err(format!("serialized state in {:?} at t = {} cannot be restored", core.state, core.time));
+        return Err(format!(
+            "serialized state in {:?} at t = {} cannot be restored",
+            core.state, core.time
+        ));
     }
     Ok(())
 }

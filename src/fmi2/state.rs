@@ -156,7 +156,12 @@ mod tests {
         // Reading values before initialization mode is not allowed by FMI 2.0.
         assert!(!Function::GetValue.is_allowed_in(Instantiated));
         // After fatal only freeing remains.
-        for f in [Function::GetValue, Function::Reset, Function::DoStep, Function::SetDebugLogging] {
+        for f in [
+            Function::GetValue,
+            Function::Reset,
+            Function::DoStep,
+            Function::SetDebugLogging,
+        ] {
             assert!(!f.is_allowed_in(Fatal), "{f:?}");
         }
         assert!(Function::FreeInstance.is_allowed_in(Fatal));

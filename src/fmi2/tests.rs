@@ -41,7 +41,12 @@ impl Model for Toy {
         if rate <= 0.0 {
             return Err(format!("rate must be > 0, got {rate}"));
         }
-        Ok(Toy { x: 1.0, steps: 0, rate, panic_at: values.get(ToyVar::PanicAt) })
+        Ok(Toy {
+            x: 1.0,
+            steps: 0,
+            rate,
+            panic_at: values.get(ToyVar::PanicAt),
+        })
     }
 
     fn do_step(&mut self, values: &Values, time: f64, step: f64) -> Result<(), String> {
@@ -75,7 +80,10 @@ unsafe extern "C" fn capture(
 ) {
     assert_eq!(CStr::from_ptr(format).to_str().unwrap(), "%s");
     let log = &*(env as *const Log);
-    log.0.lock().unwrap().push((status, CStr::from_ptr(message).to_string_lossy().into()));
+    log.0
+        .lock()
+        .unwrap()
+        .push((status, CStr::from_ptr(message).to_string_lossy().into()));
 }
 
 struct Master {
@@ -124,7 +132,10 @@ impl Master {
     fn initialized(&self) -> fmi2Component {
         let c = self.instantiate();
         unsafe {
-            assert_eq!(abi::setup_experiment::<Toy>(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status::OK);
+            assert_eq!(
+                abi::setup_experiment::<Toy>(c, 0, 0.0, 0.0, 0, 0.0),
+                fmi2Status::OK
+            );
             assert_eq!(abi::enter_initialization_mode::<Toy>(c), fmi2Status::OK);
             assert_eq!(abi::exit_initialization_mode::<Toy>(c), fmi2Status::OK);
         }
@@ -132,7 +143,13 @@ impl Master {
     }
 
     fn last_message(&self) -> String {
-        self.log.0.lock().unwrap().last().map(|m| m.1.clone()).unwrap_or_default()
+        self.log
+            .0
+            .lock()
+            .unwrap()
+            .last()
+            .map(|m| m.1.clone())
+            .unwrap_or_default()
     }
 }
 
@@ -157,18 +174,36 @@ fn state_of(c: fmi2Component) -> State {
 #[test]
 fn wrong_guid_and_bad_instance_names_are_refused_with_a_message() {
     let m = Master::new();
-    assert!(m.instantiate_with("toy", "{00000000-0000-0000-0000-000000000000}").is_null());
+    assert!(m
+        .instantiate_with("toy", "{00000000-0000-0000-0000-000000000000}")
+        .is_null());
     assert!(m.last_message().contains("GUID"), "{}", m.last_message());
     assert!(m.instantiate_with("", &Toy::guid()).is_null());
     assert!(m.last_message().contains("empty"));
     let guid = CString::new(Toy::guid()).unwrap();
     let c = unsafe {
-        abi::instantiate::<Toy>(ptr::null(), 1, guid.as_ptr(), ptr::null(), &m.functions, 0, 0)
+        abi::instantiate::<Toy>(
+            ptr::null(),
+            1,
+            guid.as_ptr(),
+            ptr::null(),
+            &m.functions,
+            0,
+            0,
+        )
     };
     assert!(c.is_null());
     assert!(m.last_message().contains("NULL"));
     let c = unsafe {
-        abi::instantiate::<Toy>(c"me".as_ptr(), FMI2_MODEL_EXCHANGE, guid.as_ptr(), ptr::null(), &m.functions, 0, 0)
+        abi::instantiate::<Toy>(
+            c"me".as_ptr(),
+            FMI2_MODEL_EXCHANGE,
+            guid.as_ptr(),
+            ptr::null(),
+            &m.functions,
+            0,
+            0,
+        )
     };
     assert!(c.is_null());
     assert!(m.last_message().contains("Co-Simulation"));
@@ -179,13 +214,24 @@ fn calls_out_of_sequence_are_refused_and_leave_the_state_alone() {
     let m = Master::new();
     let c = m.instantiate();
     assert_eq!(step(c, 0.0, 0.1), fmi2Status::Error);
-    assert!(m.last_message().contains("illegal call sequence"), "{}", m.last_message());
+    assert!(
+        m.last_message().contains("illegal call sequence"),
+        "{}",
+        m.last_message()
+    );
     assert_eq!(state_of(c), State::Instantiated);
-    assert_eq!(get_real(c, ToyVar::X.vr()).0, fmi2Status::Error, "no reads before initialization");
+    assert_eq!(
+        get_real(c, ToyVar::X.vr()).0,
+        fmi2Status::Error,
+        "no reads before initialization"
+    );
     unsafe {
         assert_eq!(abi::exit_initialization_mode::<Toy>(c), fmi2Status::Error);
         assert_eq!(abi::enter_initialization_mode::<Toy>(c), fmi2Status::OK);
-        assert_eq!(abi::setup_experiment::<Toy>(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status::Error);
+        assert_eq!(
+            abi::setup_experiment::<Toy>(c, 0, 0.0, 0.0, 0, 0.0),
+            fmi2Status::Error
+        );
         assert_eq!(abi::exit_initialization_mode::<Toy>(c), fmi2Status::OK);
         assert_eq!(step(c, 0.0, 0.1), fmi2Status::OK);
         assert_eq!(abi::terminate::<Toy>(c), fmi2Status::OK);
@@ -209,10 +255,16 @@ fn unknown_references_wrong_types_and_outputs_are_refused() {
     assert!(m.last_message().contains("cannot be set"));
     let m = Master::new();
     let c = m.initialized();
-    assert_eq!(set_real(c, ToyVar::Rate.vr(), 2.0), fmi2Status::Error, "fixed after init");
+    assert_eq!(
+        set_real(c, ToyVar::Rate.vr(), 2.0),
+        fmi2Status::Error,
+        "fixed after init"
+    );
     let m = Master::new();
     let c = m.initialized();
-    let s = unsafe { abi::get_values::<Toy, f64>(c, Kind::Real, ptr::null(), 2, ptr::null_mut(), |x| x) };
+    let s = unsafe {
+        abi::get_values::<Toy, f64>(c, Kind::Real, ptr::null(), 2, ptr::null_mut(), |x| x)
+    };
     assert_eq!(s, fmi2Status::Error);
     assert!(m.last_message().contains("NULL"));
 }
@@ -228,9 +280,17 @@ fn non_finite_input_is_refused_and_the_state_kept() {
     assert!(m.last_message().contains("finite"));
     assert_eq!(state_of(c), State::Error);
     let (status, after) = get_real(c, ToyVar::Y.vr());
-    assert_eq!(status, fmi2Status::OK, "values stay readable in the error state");
+    assert_eq!(
+        status,
+        fmi2Status::OK,
+        "values stay readable in the error state"
+    );
     assert_eq!(after.to_bits(), before.to_bits());
-    assert_eq!(step(c, 0.5, 0.5), fmi2Status::Error, "no stepping after an error");
+    assert_eq!(
+        step(c, 0.5, 0.5),
+        fmi2Status::Error,
+        "no stepping after an error"
+    );
     assert_eq!(unsafe { abi::reset::<Toy>(c) }, fmi2Status::OK);
     assert_eq!(state_of(c), State::Instantiated);
 }
@@ -244,7 +304,11 @@ fn invalid_parameter_is_refused_at_exit_initialization_naming_it() {
         assert_eq!(abi::enter_initialization_mode::<Toy>(c), fmi2Status::OK);
         assert_eq!(abi::exit_initialization_mode::<Toy>(c), fmi2Status::Error);
     }
-    assert!(m.last_message().contains("rate must be > 0"), "{}", m.last_message());
+    assert!(
+        m.last_message().contains("rate must be > 0"),
+        "{}",
+        m.last_message()
+    );
 }
 
 #[test]
@@ -305,22 +369,39 @@ fn state_round_trip_is_bit_exact_through_memory_and_bytes() {
     };
     let first = run(c, t);
     unsafe { assert_eq!(abi::set_fmu_state::<Toy>(c, saved), fmi2Status::OK) };
-    assert_eq!(run(c, t), first, "rollback reproduces the trajectory bit for bit");
+    assert_eq!(
+        run(c, t),
+        first,
+        "rollback reproduces the trajectory bit for bit"
+    );
 
     let mut size = 0usize;
     let mut bytes;
     unsafe {
-        assert_eq!(abi::serialized_fmu_state_size::<Toy>(c, saved, &mut size), fmi2Status::OK);
+        assert_eq!(
+            abi::serialized_fmu_state_size::<Toy>(c, saved, &mut size),
+            fmi2Status::OK
+        );
         bytes = vec![0 as c_char; size];
-        assert_eq!(abi::serialize_fmu_state::<Toy>(c, saved, bytes.as_mut_ptr(), size), fmi2Status::OK);
+        assert_eq!(
+            abi::serialize_fmu_state::<Toy>(c, saved, bytes.as_mut_ptr(), size),
+            fmi2Status::OK
+        );
     }
     let other = m.initialized();
     let mut restored: fmi2FMUstate = ptr::null_mut();
     unsafe {
-        assert_eq!(abi::deserialize_fmu_state::<Toy>(other, bytes.as_ptr(), size, &mut restored), fmi2Status::OK);
+        assert_eq!(
+            abi::deserialize_fmu_state::<Toy>(other, bytes.as_ptr(), size, &mut restored),
+            fmi2Status::OK
+        );
         assert_eq!(abi::set_fmu_state::<Toy>(other, restored), fmi2Status::OK);
     }
-    assert_eq!(run(other, t), first, "another instance continues identically");
+    assert_eq!(
+        run(other, t),
+        first,
+        "another instance continues identically"
+    );
 
     // Truncated, corrupted and foreign blobs are refused without reading past their end.
     for (what, blob) in [
@@ -335,7 +416,8 @@ fn state_round_trip_is_bit_exact_through_memory_and_bytes() {
         let mut s: fmi2FMUstate = ptr::null_mut();
         let m3 = Master::new();
         let c3 = m3.initialized();
-        let status = unsafe { abi::deserialize_fmu_state::<Toy>(c3, blob.as_ptr(), blob.len(), &mut s) };
+        let status =
+            unsafe { abi::deserialize_fmu_state::<Toy>(c3, blob.as_ptr(), blob.len(), &mut s) };
         assert_eq!(status, fmi2Status::Error, "{what}");
         assert!(s.is_null());
     }
@@ -362,7 +444,9 @@ fn model_description_declares_what_the_layer_does() {
     let xml = model_description::model_description::<Toy>();
     assert!(xml.contains(&format!("guid=\"{}\"", Toy::guid())));
     assert!(xml.contains("canGetAndSetFMUstate=\"true\""));
-    assert!(xml.contains("<Unknown index=\"5\" dependencies=\"1\" dependenciesKind=\"dependent\"/>"));
+    assert!(
+        xml.contains("<Unknown index=\"5\" dependencies=\"1\" dependenciesKind=\"dependent\"/>")
+    );
     assert!(xml.contains("<Unknown index=\"4\" dependencies=\"\" dependenciesKind=\"\"/>"));
     assert!(xml.contains("<Integer/>"));
     assert!(xml.contains("<Unit name=\"1/s\">"));

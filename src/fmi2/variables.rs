@@ -79,7 +79,14 @@ impl Variable {
         start: f64,
         description: &'static str,
     ) -> Self {
-        Self::base(name, Causality::Input, Variability::Continuous, unit, start, description)
+        Self::base(
+            name,
+            Causality::Input,
+            Variability::Continuous,
+            unit,
+            start,
+            description,
+        )
     }
 
     /// A fixed real parameter: set before `fmi2ExitInitializationMode`, then constant.
@@ -89,17 +96,35 @@ impl Variable {
         start: f64,
         description: &'static str,
     ) -> Self {
-        Self::base(name, Causality::Parameter, Variability::Fixed, unit, start, description)
+        Self::base(
+            name,
+            Causality::Parameter,
+            Variability::Fixed,
+            unit,
+            start,
+            description,
+        )
     }
 
     /// A continuous real output, calculated by the model.
     pub const fn output(name: &'static str, unit: &'static str, description: &'static str) -> Self {
-        Self::base(name, Causality::Output, Variability::Continuous, unit, 0.0, description)
+        Self::base(
+            name,
+            Causality::Output,
+            Variability::Continuous,
+            unit,
+            0.0,
+            description,
+        )
     }
 
     /// The same variable as an `Integer` (outputs become discrete).
     pub const fn integer(self) -> Self {
-        Variable { kind: Kind::Integer, variability: self.discrete_variability(), ..self }
+        Variable {
+            kind: Kind::Integer,
+            variability: self.discrete_variability(),
+            ..self
+        }
     }
 
     /// The same variable as a `Boolean` (outputs become discrete); start 0 = false.
@@ -126,7 +151,10 @@ impl Variable {
 
     /// Declares the inputs an output depends on directly.
     pub const fn depends_on(self, inputs: &'static [u32]) -> Self {
-        Variable { depends_on: inputs, ..self }
+        Variable {
+            depends_on: inputs,
+            ..self
+        }
     }
 
     pub fn has_start(&self) -> bool {
@@ -170,7 +198,10 @@ impl Variable {
     /// Why `value` may not be stored in this variable, if it may not.
     pub fn check_value(&self, value: f64) -> Result<(), String> {
         if !value.is_finite() {
-            return Err(format!("{} = {value} refused: value must be finite", self.name));
+            return Err(format!(
+                "{} = {value} refused: value must be finite",
+                self.name
+            ));
         }
         if value < self.min || value > self.max {
             return Err(format!(
@@ -207,18 +238,90 @@ pub struct Unit {
 
 /// Every unit a variable may use. An unknown unit is a programming error caught by a test.
 pub const UNITS: &[Unit] = &[
-    Unit { name: "m", kg: 0, m: 1, s: 0, rad: 0 },
-    Unit { name: "m/s", kg: 0, m: 1, s: -1, rad: 0 },
-    Unit { name: "m/s2", kg: 0, m: 1, s: -2, rad: 0 },
-    Unit { name: "rad", kg: 0, m: 0, s: 0, rad: 1 },
-    Unit { name: "rad/s", kg: 0, m: 0, s: -1, rad: 1 },
-    Unit { name: "1/s", kg: 0, m: 0, s: -1, rad: 0 },
-    Unit { name: "s", kg: 0, m: 0, s: 1, rad: 0 },
-    Unit { name: "kg", kg: 1, m: 0, s: 0, rad: 0 },
-    Unit { name: "m2", kg: 0, m: 2, s: 0, rad: 0 },
-    Unit { name: "kg/m3", kg: 1, m: -3, s: 0, rad: 0 },
-    Unit { name: "N", kg: 1, m: 1, s: -2, rad: 0 },
-    Unit { name: "1", kg: 0, m: 0, s: 0, rad: 0 },
+    Unit {
+        name: "m",
+        kg: 0,
+        m: 1,
+        s: 0,
+        rad: 0,
+    },
+    Unit {
+        name: "m/s",
+        kg: 0,
+        m: 1,
+        s: -1,
+        rad: 0,
+    },
+    Unit {
+        name: "m/s2",
+        kg: 0,
+        m: 1,
+        s: -2,
+        rad: 0,
+    },
+    Unit {
+        name: "rad",
+        kg: 0,
+        m: 0,
+        s: 0,
+        rad: 1,
+    },
+    Unit {
+        name: "rad/s",
+        kg: 0,
+        m: 0,
+        s: -1,
+        rad: 1,
+    },
+    Unit {
+        name: "1/s",
+        kg: 0,
+        m: 0,
+        s: -1,
+        rad: 0,
+    },
+    Unit {
+        name: "s",
+        kg: 0,
+        m: 0,
+        s: 1,
+        rad: 0,
+    },
+    Unit {
+        name: "kg",
+        kg: 1,
+        m: 0,
+        s: 0,
+        rad: 0,
+    },
+    Unit {
+        name: "m2",
+        kg: 0,
+        m: 2,
+        s: 0,
+        rad: 0,
+    },
+    Unit {
+        name: "kg/m3",
+        kg: 1,
+        m: -3,
+        s: 0,
+        rad: 0,
+    },
+    Unit {
+        name: "N",
+        kg: 1,
+        m: 1,
+        s: -2,
+        rad: 0,
+    },
+    Unit {
+        name: "1",
+        kg: 0,
+        m: 0,
+        s: 0,
+        rad: 0,
+    },
 ];
 
 pub fn unit(name: &str) -> Option<&'static Unit> {
@@ -229,7 +332,9 @@ pub fn unit(name: &str) -> Option<&'static Unit> {
 fn fnv1a_128(bytes: &[u8]) -> u128 {
     const OFFSET: u128 = 0x6c62272e07bb014262b821756295c58d;
     const PRIME: u128 = 0x0000000001000000000000000000013B;
-    bytes.iter().fold(OFFSET, |h, &b| (h ^ b as u128).wrapping_mul(PRIME))
+    bytes
+        .iter()
+        .fold(OFFSET, |h, &b| (h ^ b as u128).wrapping_mul(PRIME))
 }
 
 /// The GUID of an interface: a hash of the model identifier and every variable's name, type,
@@ -245,7 +350,11 @@ pub fn interface_guid(model_identifier: &str, variables: &[Variable]) -> String 
             v.causality_name(),
             v.variability_name(),
             v.unit,
-            if v.has_start() { v.start_text() } else { String::new() },
+            if v.has_start() {
+                v.start_text()
+            } else {
+                String::new()
+            },
             v.min,
             v.max,
             v.depends_on
@@ -253,7 +362,14 @@ pub fn interface_guid(model_identifier: &str, variables: &[Variable]) -> String 
     }
     let h = fnv1a_128(text.as_bytes());
     let hex = format!("{h:032x}");
-    format!("{{{}-{}-{}-{}-{}}}", &hex[0..8], &hex[8..12], &hex[12..16], &hex[16..20], &hex[20..32])
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &hex[0..8],
+        &hex[8..12],
+        &hex[12..16],
+        &hex[16..20],
+        &hex[20..32]
+    )
 }
 
 /// The values of all variables of one instance, indexed by value reference.
@@ -263,7 +379,12 @@ pub struct Values(pub Vec<f64>);
 impl Values {
     /// The start values of a table (outputs start at 0 until first calculated).
     pub fn from_start(variables: &[Variable]) -> Self {
-        Values(variables.iter().map(|v| if v.has_start() { v.start } else { 0.0 }).collect())
+        Values(
+            variables
+                .iter()
+                .map(|v| if v.has_start() { v.start } else { 0.0 })
+                .collect(),
+        )
     }
 
     pub fn get<I: VariableId>(&self, id: I) -> f64 {

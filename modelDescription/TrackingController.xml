@@ -1,0 +1,285 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="TrackingController" guid="{05c0f3e1-39ec-ffcf-3577-ec0066b5249e}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="TrackingController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="1">
+      <BaseUnit/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="m2">
+      <BaseUnit m="2"/>
+    </Unit>
+    <Unit name="kg/m3">
+      <BaseUnit kg="1" m="-3"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusWarning" description="Warnings"/>
+    <Category name="logStatusError" description="Errors (always reported)"/>
+    <Category name="logStatusFatal" description="Fatal errors (always reported)"/>
+    <Category name="logCalls" description="Every FMI function call with its arguments"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="300.0" stepSize="0.2"/>
+  <ModelVariables>
+    <ScalarVariable name="position.north" valueReference="0" description="Measured UAV position eta, north" causality="input" variability="continuous">
+      <Real unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="position.east" valueReference="1" description="Measured UAV position eta, east" causality="input" variability="continuous">
+      <Real unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="position.down" valueReference="2" description="Measured UAV position eta, down" causality="input" variability="continuous">
+      <Real unit="m" min="-10000000.0" max="10000000.0" start="-100.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="velocity.north" valueReference="3" description="Measured ground velocity eta&apos;, north (for delta&apos; = ell (eta&apos; - eta_hat&apos;))" causality="input" variability="continuous">
+      <Real unit="m/s" min="-1000.0" max="1000.0" start="15.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="velocity.east" valueReference="4" description="Measured ground velocity eta&apos;, east" causality="input" variability="continuous">
+      <Real unit="m/s" min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="velocity.down" valueReference="5" description="Measured ground velocity eta&apos;, down" causality="input" variability="continuous">
+      <Real unit="m/s" min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="wind.north" valueReference="6" description="Wind estimate w_c, north" causality="input" variability="continuous">
+      <Real unit="m/s" min="-100.0" max="100.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="wind.east" valueReference="7" description="Wind estimate w_c, east" causality="input" variability="continuous">
+      <Real unit="m/s" min="-100.0" max="100.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="wind.down" valueReference="8" description="Wind estimate w_c, down" causality="input" variability="continuous">
+      <Real unit="m/s" min="-100.0" max="100.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="command.airspeed" valueReference="9" description="Airspeed command: design-model airspeed V_hat_a" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="command.course" valueReference="10" description="Course command chi_hat = atan2(V_hat sin psi_hat cos gamma_hat + w_e, V_hat cos psi_hat cos gamma_hat + w_n)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="command.altitude" valueReference="11" description="Altitude command: design-model altitude -p_hat_d" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="reference.north" valueReference="12" description="Reference eta_d(t) of eq. (16), north" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="reference.east" valueReference="13" description="Reference eta_d(t), east" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="reference.down" valueReference="14" description="Reference eta_d(t), down" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="model.north" valueReference="15" description="Design-model position eta_hat, north" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="model.east" valueReference="16" description="Design-model position eta_hat, east" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="model.down" valueReference="17" description="Design-model position eta_hat, down" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="model.airspeed" valueReference="18" description="Design-model airspeed V_hat_a" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="model.flightPathAngle" valueReference="19" description="Design-model flight-path angle gamma_hat_a" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="model.heading" valueReference="20" description="Design-model heading psi_hat" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="model.roll" valueReference="21" description="Design-model roll phi_hat" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="model.velocity.north" valueReference="22" description="Design-model ground velocity f1 + w_c, north" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="model.velocity.east" valueReference="23" description="Design-model ground velocity, east" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="model.velocity.down" valueReference="24" description="Design-model ground velocity, down" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="model.thrust" valueReference="25" description="Design-model input u_tau (eq. 6)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="model.loadFactor" valueReference="26" description="Design-model input u_n (eq. 6)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="model.rollRate" valueReference="27" description="Design-model input u_phi (eq. 7)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="error.tracking" valueReference="28" description="Tracking error |eta - eta_d|" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="error.model" valueReference="29" description="Design-model error |eta_hat - eta_d| (Lemma 1)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="error.observer" valueReference="30" description="Observer error |eta - eta_hat| (Theorem 1, bound N/ell)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="lyapunov" valueReference="31" description="V3 of Lemma 1 (eq. 11) on the design model" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="saturated" valueReference="32" description="A flight-envelope limit of the design model is active" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="k1" valueReference="33" description="Backstepping gain k1 &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" start="0.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="k2" valueReference="34" description="Backstepping gain k2 &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="k3" valueReference="35" description="Backstepping gain k3 &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" start="10.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="ell" valueReference="36" description="Pull of the design model toward the measured position, delta = ell (eta - eta_hat); 0 = Lemma 1 alone" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.radius" valueReference="37" description="Orbit radius R" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="200.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.groundSpeed" valueReference="38" description="Ground speed V_g; omega0 = V_g/R" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="15.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.altitude" valueReference="39" description="Mean altitude h0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="100.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.altitudeAmplitude" valueReference="40" description="Altitude amplitude h_c" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="5.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.centerNorth" valueReference="41" description="Orbit centre, north" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.centerEast" valueReference="42" description="Orbit centre, east" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.blendTime" valueReference="43" description="The initial offset to the orbit is faded out of the reference over this time (C3 blend); 0 = off" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="60.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="envelope.minAirspeed" valueReference="44" description="Lowest design-model airspeed" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="10.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="envelope.maxAirspeed" valueReference="45" description="Highest design-model airspeed" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="25.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="envelope.maxRoll" valueReference="46" description="Largest design-model |roll| (45 deg)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="0.7853981633974483"/>
+    </ScalarVariable>
+    <ScalarVariable name="envelope.maxFlightPathAngle" valueReference="47" description="Largest design-model |flight-path angle| (15 deg)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="0.2617993877991494"/>
+    </ScalarVariable>
+    <ScalarVariable name="envelope.minLoadFactor" valueReference="48" description="Lowest design-model load factor" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="envelope.maxLoadFactor" valueReference="49" description="Highest design-model load factor (also limited by stall)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="2.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="envelope.maxRollRate" valueReference="50" description="Largest design-model |roll rate|" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="airframe.mass" valueReference="51" description="Design-model mass m" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" start="1.56"/>
+    </ScalarVariable>
+    <ScalarVariable name="airframe.wingArea" valueReference="52" description="Design-model wing area S" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" start="0.2589"/>
+    </ScalarVariable>
+    <ScalarVariable name="airframe.wingSpan" valueReference="53" description="Design-model wing span b" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="1.4224"/>
+    </ScalarVariable>
+    <ScalarVariable name="airframe.airDensity" valueReference="54" description="Design-model air density rho" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m3" start="1.2682"/>
+    </ScalarVariable>
+    <ScalarVariable name="airframe.parasiticDrag" valueReference="55" description="Design-model parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0.025"/>
+    </ScalarVariable>
+    <ScalarVariable name="airframe.oswaldEfficiency" valueReference="56" description="Design-model Oswald efficiency e" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0.9"/>
+    </ScalarVariable>
+    <ScalarVariable name="airframe.maxLiftCoefficient" valueReference="57" description="Design-model maximum lift coefficient" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="1.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="airframe.maxThrust" valueReference="58" description="Design-model thrust limit" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" start="10.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="useVelocityInput" valueReference="59" description="delta&apos; from the velocity.* inputs (true) or from successive position samples (false, for plants without velocity)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="integration.step" valueReference="60" description="Fixed RK4 step of the design model inside each communication step" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0.01"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="10" dependencies="" dependenciesKind=""/>
+      <Unknown index="11" dependencies="" dependenciesKind=""/>
+      <Unknown index="12" dependencies="" dependenciesKind=""/>
+      <Unknown index="13" dependencies="" dependenciesKind=""/>
+      <Unknown index="14" dependencies="" dependenciesKind=""/>
+      <Unknown index="15" dependencies="" dependenciesKind=""/>
+      <Unknown index="16" dependencies="" dependenciesKind=""/>
+      <Unknown index="17" dependencies="" dependenciesKind=""/>
+      <Unknown index="18" dependencies="" dependenciesKind=""/>
+      <Unknown index="19" dependencies="" dependenciesKind=""/>
+      <Unknown index="20" dependencies="" dependenciesKind=""/>
+      <Unknown index="21" dependencies="" dependenciesKind=""/>
+      <Unknown index="22" dependencies="" dependenciesKind=""/>
+      <Unknown index="23" dependencies="" dependenciesKind=""/>
+      <Unknown index="24" dependencies="" dependenciesKind=""/>
+      <Unknown index="25" dependencies="" dependenciesKind=""/>
+      <Unknown index="26" dependencies="" dependenciesKind=""/>
+      <Unknown index="27" dependencies="" dependenciesKind=""/>
+      <Unknown index="28" dependencies="" dependenciesKind=""/>
+      <Unknown index="29" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="30" dependencies="" dependenciesKind=""/>
+      <Unknown index="31" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="32" dependencies="" dependenciesKind=""/>
+      <Unknown index="33" dependencies="" dependenciesKind=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
+      <Unknown index="18"/>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

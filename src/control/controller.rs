@@ -1,0 +1,401 @@
+//! The flyable tracking controller: the augmented design model of Theorem 1 integrated with a
+//! fixed-step RK4, its states sent to the autopilot as ŷ = (V̂_a, χ̂, −p̂_d) (Section III-A).
+//!
+//! Per communication step the measurement is held (η extrapolated linearly with the measured
+//! velocity, see [`super::law`]); the internal step is at most [`ControllerConfig::step`]. The
+//! controller is plain data (`Copy` fields only): cloning is the FMU state, nothing allocates.
+
+use super::design_model::{DesignModel, FixedWingUav};
+use super::envelope::{Envelope, Saturation};
+use super::law::{evaluate, integrate_step, Gains, Held, LawOutput, ModelState};
+use super::reference::{Blend, Blended, InclinedOrbit, RefPoint, Reference};
+use crate::airframe::Airframe;
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+/// Airspeed the design model starts at when the measured airspeed is unusable, m/s.
+pub const FALLBACK_AIRSPEED: f64 = 15.0;
+/// Time constant of the low-pass filter on finite-difference velocity estimates, s.
+pub const VELOCITY_FILTER_TIME_CONSTANT: f64 = 0.5;
+
+/// Where δ' = ℓ(η' − η̂') gets the UAV's ground velocity η' from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum VelocitySource {
+    /// The measured ground-velocity input (`velocity.*`).
+    #[default]
+    Input,
+    /// Finite differences of successive sampled positions, low-pass filtered with
+    /// [`VELOCITY_FILTER_TIME_CONSTANT`] (for plants that give no velocity; the velocity input
+    /// is then ignored, also at start).
+    FiniteDifference,
+}
+
+/// Every parameter of the controller.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ControllerConfig {
+    /// k1, k2, k3, ℓ.
+    pub gains: Gains,
+    /// Airframe of the design model (mass, drag polar, stall, thrust limit).
+    pub airframe: Airframe,
+    /// Flight envelope of the design model.
+    pub envelope: Envelope,
+    /// η_d, eq. (16).
+    pub orbit: InclinedOrbit,
+    /// T_b of the initial-offset fade, s (0 = track η_d from the start).
+    pub blend_time: f64,
+    /// Internal RK4 step, s.
+    pub step: f64,
+    /// Source of η' for δ'.
+    pub velocity_source: VelocitySource,
+}
+
+impl Default for ControllerConfig {
+    fn default() -> Self {
+        Self {
+            gains: Gains::default(),
+            airframe: Airframe::ZAGI,
+            envelope: Envelope::default(),
+            orbit: InclinedOrbit::default(),
+            blend_time: 60.0,
+            step: 0.01,
+            velocity_source: VelocitySource::Input,
+        }
+    }
+}
+
+impl ControllerConfig {
+    /// Checks every parameter; the message names the FMU parameter.
+    pub fn validate(&self) -> Result<(), String> {
+        self.gains.validate()?;
+        self.orbit.validate()?;
+        self.airframe.validate()?;
+        self.envelope.validate()?;
+        if !(self.blend_time.is_finite() && self.blend_time >= 0.0) {
+            return Err(format!("blendTime must be >= 0, got {}", self.blend_time));
+        }
+        if !(self.step.is_finite() && self.step > 0.0 && self.step <= 1.0) {
+            return Err(format!("step must be in (0, 1], got {}", self.step));
+        }
+        Ok(())
+    }
+}
+
+/// One sample of the UAV as the controller receives it (NED, m, m/s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measurement {
+    /// η.
+    pub position: Vector3<f64>,
+    /// η' (ground velocity).
+    pub velocity: Vector3<f64>,
+    /// w_c (wind estimate).
+    pub wind: Vector3<f64>,
+}
+
+/// What the controller reports at its current time.
+#[derive(Debug, Clone, Copy)]
+pub struct ControllerOutputs {
+    /// V̂_a, m/s.
+    pub command_airspeed: f64,
+    /// χ̂ = atan2(V̂_a sinψ̂ cosγ̂ + w_e, V̂_a cosψ̂ cosγ̂ + w_n), rad.
+    pub command_course: f64,
+    /// −p̂_d, m.
+    pub command_altitude: f64,
+    /// η_d(t): the paper's orbit (not the blended reference), m.
+    pub reference: Vector3<f64>,
+    /// η̂, m.
+    pub model_position: Vector3<f64>,
+    /// η̂' = f1(ξ̂) + w_c + δ, m/s.
+    pub model_velocity: Vector3<f64>,
+    /// V̂_a, m/s.
+    pub model_airspeed: f64,
+    /// γ̂, rad.
+    pub model_flight_path_angle: f64,
+    /// ψ̂, rad in (−π, π].
+    pub model_heading: f64,
+    /// φ̂, rad.
+    pub model_roll: f64,
+    /// ‖η − η_d‖, m.
+    pub error_tracking: f64,
+    /// ‖η̂ − η_d‖, m.
+    pub error_model: f64,
+    /// ‖η − η̂‖, m.
+    pub error_observer: f64,
+    /// V3 of eq. (11) with respect to the tracked (blended) reference.
+    pub lyapunov: f64,
+    /// True if any envelope limit or guard acted now or during the last step.
+    pub saturated: bool,
+    /// Which limits acted (see [`Saturation::names`]).
+    pub saturation: Saturation,
+    /// û1 = thrust, N.
+    pub thrust: f64,
+    /// û2 = load factor, 1.
+    pub load_factor: f64,
+    /// û3 = roll rate, rad/s.
+    pub roll_rate: f64,
+}
+
+/// Finite-difference velocity estimate (used with [`VelocitySource::FiniteDifference`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+struct VelocityEstimate {
+    time: f64,
+    position: Vector3<f64>,
+    velocity: Vector3<f64>,
+}
+
+/// The trajectory-tracking controller of Theorem 1 for the fixed-wing UAV.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct TrackingController {
+    config: ControllerConfig,
+    started: bool,
+    time: f64,
+    state: ModelState,
+    blend: Blend,
+    estimate: VelocityEstimate,
+    /// Limits that acted during the last `advance`.
+    step_saturation: Saturation,
+}
+
+impl TrackingController {
+    /// A controller with a validated configuration; not started.
+    pub fn new(config: &ControllerConfig) -> Result<Self, String> {
+        config.validate()?;
+        Ok(Self {
+            config: *config,
+            started: false,
+            time: 0.0,
+            state: ModelState::default(),
+            blend: Blend::default(),
+            estimate: VelocityEstimate::default(),
+            step_saturation: Saturation::NONE,
+        })
+    }
+
+    /// Starts the design model at the measured position, with V̂_a, γ̂, ψ̂ from the measured
+    /// velocity minus wind (level flight north at [`FALLBACK_AIRSPEED`] if that airspeed is
+    /// below the envelope or unavailable), φ̂ = 0, and records the blend offsets.
+    pub fn start(&mut self, time: f64, measured: &Measurement) {
+        let time = if time.is_finite() { time } else { 0.0 };
+        let (m, bad) = self.sanitize(measured);
+        let env = self.config.envelope;
+        let air = m.velocity - m.wind;
+        let speed = air.norm();
+        let use_measured = self.config.velocity_source == VelocitySource::Input
+            && speed.is_finite()
+            && speed >= env.airspeed_min;
+        let xi = if use_measured {
+            Vector3::new(
+                speed,
+                (-air[2] / speed).clamp(-1.0, 1.0).asin(),
+                air[1].atan2(air[0]),
+            )
+        } else {
+            Vector3::new(FALLBACK_AIRSPEED, 0.0, 0.0)
+        };
+        let model = self.model();
+        let mut state = ModelState {
+            position: m.position,
+            xi,
+            phi: 0.0,
+        };
+        let projected = model.project(&mut state.xi, &mut state.phi);
+        let velocity = model.f1(&state.xi) + m.wind;
+        let base = self.config.orbit.at(time);
+        self.state = state;
+        self.time = time;
+        self.started = true;
+        self.blend = Blend {
+            start_time: time,
+            duration: self.config.blend_time,
+            offset: state.position - base.position,
+            velocity_offset: velocity - base.velocity,
+        };
+        self.estimate = VelocityEstimate {
+            time,
+            position: m.position,
+            velocity,
+        };
+        self.step_saturation = bad | projected;
+    }
+
+    /// Integrates the augmented design model over [time, time + duration] with the measurement
+    /// held; starts first if not started.
+    pub fn advance(&mut self, time: f64, duration: f64, measured: &Measurement) {
+        if !self.started {
+            self.start(time, measured);
+        }
+        if !(time.is_finite() && duration.is_finite() && duration > 0.0) {
+            return;
+        }
+        let (m, mut saturation) = self.sanitize(measured);
+        if self.config.velocity_source == VelocitySource::FiniteDifference {
+            self.update_estimate(time, &m.position);
+        }
+        let held = self.held(time, &m);
+        let model = self.model();
+        let gains = self.config.gains;
+        let n = (duration / self.config.step - 1e-9).ceil().max(1.0);
+        let h = duration / n;
+        let mut x = self.state;
+        let blend = self.blend;
+        let reference = Blended {
+            base: &self.config.orbit,
+            blend: &blend,
+        };
+        // Count steps in integers so that t stays exact.
+        for i in 0..(n as u64) {
+            let t = time + i as f64 * h;
+            let (next, s) = integrate_step(&model, &gains, t, h, &x, &reference, &held);
+            x = next;
+            saturation |= s;
+        }
+        self.state = x;
+        self.time = time + duration;
+        self.step_saturation = saturation;
+    }
+
+    /// Outputs at the controller's current time, using `measured` for η (errors, δ) and w_c (χ̂).
+    pub fn outputs(&self, measured: &Measurement) -> ControllerOutputs {
+        if !self.started {
+            let mut started = self.clone();
+            started.start(self.time, measured);
+            return started.outputs(measured);
+        }
+        let (m, bad) = self.sanitize(measured);
+        let law = self.law_output_sanitized(&m);
+        let x = &self.state;
+        let (v, gam, psi) = (x.xi[0], x.xi[1], x.xi[2]);
+        let course =
+            (v * psi.sin() * gam.cos() + m.wind[1]).atan2(v * psi.cos() * gam.cos() + m.wind[0]);
+        let eta_d = self.config.orbit.at(self.time).position;
+        let saturation = law.saturation | self.step_saturation | bad;
+        ControllerOutputs {
+            command_airspeed: v,
+            command_course: course,
+            command_altitude: -x.position[2],
+            reference: eta_d,
+            model_position: x.position,
+            model_velocity: law.position_dot,
+            model_airspeed: v,
+            model_flight_path_angle: gam,
+            model_heading: psi,
+            model_roll: x.phi,
+            error_tracking: (m.position - eta_d).norm(),
+            error_model: (x.position - eta_d).norm(),
+            error_observer: (m.position - x.position).norm(),
+            lyapunov: law.lyapunov,
+            saturated: saturation.any(),
+            saturation,
+            thrust: law.inputs[0],
+            load_factor: law.inputs[1],
+            roll_rate: law.inputs[2],
+        }
+    }
+
+    /// The full law evaluation at the current time (for diagnostics).
+    pub fn law_output(&self, measured: &Measurement) -> LawOutput {
+        let (m, _) = self.sanitize(measured);
+        self.law_output_sanitized(&m)
+    }
+
+    /// The controller's current time, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// True once [`Self::start`] ran.
+    pub fn is_started(&self) -> bool {
+        self.started
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &ControllerConfig {
+        &self.config
+    }
+
+    /// The design-model state (η̂, ξ̂, φ̂).
+    pub fn state(&self) -> &ModelState {
+        &self.state
+    }
+
+    /// The tracked reference η_r(t) (η_d with the initial offset faded out) and its derivatives.
+    pub fn tracked_reference(&self, t: f64) -> RefPoint {
+        self.blend.apply(t, self.config.orbit.at(t))
+    }
+
+    /// The velocity estimate in use with [`VelocitySource::FiniteDifference`], m/s.
+    pub fn estimated_velocity(&self) -> Vector3<f64> {
+        self.estimate.velocity
+    }
+
+    fn model(&self) -> FixedWingUav {
+        FixedWingUav::new(self.config.airframe, self.config.envelope)
+    }
+
+    fn law_output_sanitized(&self, m: &Measurement) -> LawOutput {
+        let held = self.held(self.time, m);
+        evaluate(
+            &self.model(),
+            &self.config.gains,
+            self.time,
+            &self.state,
+            &self.tracked_reference(self.time),
+            &held,
+        )
+    }
+
+    fn held(&self, time: f64, m: &Measurement) -> Held {
+        let velocity = match self.config.velocity_source {
+            VelocitySource::Input => m.velocity,
+            VelocitySource::FiniteDifference => self.estimate.velocity,
+        };
+        Held {
+            time,
+            position: m.position,
+            velocity,
+            wind: m.wind,
+        }
+    }
+
+    /// Replaces non-finite measurements: position → η̂ (δ = 0), velocity → η̂' without δ,
+    /// wind → 0; reported as [`Saturation::INVALID_INPUT`].
+    fn sanitize(&self, measured: &Measurement) -> (Measurement, Saturation) {
+        let finite = |v: &Vector3<f64>| v.iter().all(|c| c.is_finite() && c.abs() < 1e12);
+        let mut m = *measured;
+        let mut bad = Saturation::NONE;
+        if !finite(&m.wind) {
+            m.wind = Vector3::zeros();
+            bad |= Saturation::INVALID_INPUT;
+        }
+        if !finite(&m.position) {
+            m.position = if self.started {
+                self.state.position
+            } else {
+                Vector3::zeros()
+            };
+            bad |= Saturation::INVALID_INPUT;
+        }
+        if !finite(&m.velocity) {
+            m.velocity = if self.started {
+                self.model().f1(&self.state.xi) + m.wind
+            } else {
+                Vector3::new(FALLBACK_AIRSPEED, 0.0, 0.0) + m.wind
+            };
+            bad |= Saturation::INVALID_INPUT;
+        }
+        (m, bad)
+    }
+
+    fn update_estimate(&mut self, time: f64, position: &Vector3<f64>) {
+        let e = &mut self.estimate;
+        let dt = time - e.time;
+        if dt > 1e-9 {
+            let raw = (position - e.position) / dt;
+            let a = dt / (VELOCITY_FILTER_TIME_CONSTANT + dt);
+            e.velocity += (raw - e.velocity) * a;
+        }
+        if dt.abs() > 1e-9 {
+            e.time = time;
+            e.position = *position;
+        }
+    }
+}

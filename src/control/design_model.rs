@@ -1,0 +1,480 @@
+//! The generalized design model of Lemma 1, eqs. (1)–(3), and its fixed-wing instance
+//! (Section III-A, eqs. (17)–(23)).
+//!
+//! ```text
+//! η̂' = f1(ξ̂) + w_c            (1)
+//! ξ̂' = f2(ξ̂, φ̂) + g(ξ̂, φ̂) û_c  (2)   û_c = (û1, û2, σ(φ̂))
+//! φ̂' = û3                      (3)
+//! ```
+//!
+//! Every function is generic over the scalar ([`Real`]) so that the law can be evaluated in
+//! dual numbers and α̂₃' is exact. f2 and g also receive û_c: in the fixed-wing model the drag
+//! (in f2) and the lift L = m g_c u_n (in g₃₃) depend on the applied load factor û₂. Lemma 1 goes
+//! through unchanged as long as α̂ solves L_f2 f1 + L_g f1 α̂ = a *with f2, g evaluated at
+//! û₂ = α̂₂* — which is what [`DesignModel::solve_alpha`] does.
+
+use super::dual::{clamp_flag, dot, mat_mul, mat_vec, Real};
+use super::envelope::{Envelope, Saturation};
+use crate::airframe::{Airframe, GRAVITY};
+use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+
+/// Denominator guards: values below these are treated as these (and reported as singular).
+pub const AIRSPEED_EPS: f64 = 0.5;
+/// Smallest |cos| used in a division (cos γ̂, cos φ̂).
+pub const COS_EPS: f64 = 1e-3;
+/// Smallest load factor used in a division.
+pub const LOAD_FACTOR_EPS: f64 = 1e-3;
+
+/// A design model in the form of Lemma 1, eqs. (1)–(3).
+///
+/// Implementations supply f1, ∂f1/∂ξ, f2, g, σ, ∂σ/∂φ and the solution α̂ of eq. (4);
+/// envelope hooks default to "no limits".
+pub trait DesignModel {
+    /// f1(ξ̂) of eq. (1): the ground velocity without wind.
+    fn f1<S: Real>(&self, xi: &Vector3<S>) -> Vector3<S>;
+    /// The Jacobian ∂f1/∂ξ̂.
+    fn df1<S: Real>(&self, xi: &Vector3<S>) -> Matrix3<S>;
+    /// f2(ξ̂, φ̂) of eq. (2), evaluated at the applied intermediate input û_c.
+    fn f2<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Vector3<S>;
+    /// g(ξ̂, φ̂) of eq. (2), evaluated at the applied intermediate input û_c.
+    fn g<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Matrix3<S>;
+    /// σ(φ̂), the attitude map of û_c₃.
+    fn sigma<S: Real>(&self, phi: S) -> S;
+    /// ∂σ/∂φ̂ (∇σ of Lemma 1).
+    fn dsigma<S: Real>(&self, phi: S) -> S;
+
+    /// L_g f1 = (∂f1/∂ξ) g.
+    fn lie_g_f1<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Matrix3<S> {
+        mat_mul(&self.df1(xi), &self.g(xi, phi, uc))
+    }
+    /// L_f2 f1 = (∂f1/∂ξ) f2.
+    fn lie_f2_f1<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Vector3<S> {
+        mat_vec(&self.df1(xi), &self.f2(xi, phi, uc))
+    }
+    /// ξ̂' of eq. (2).
+    fn xi_dot<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Vector3<S> {
+        self.f2(xi, phi, uc) + mat_vec(&self.g(xi, phi, uc), uc)
+    }
+    /// α̂ of eq. (4): the û_c with L_f2 f1 + L_g f1 û_c = `a`, where `a` is the wanted
+    /// d/dt f1. Envelope limits (if any) act here and are reported.
+    fn solve_alpha<S: Real>(
+        &self,
+        xi: &Vector3<S>,
+        phi: S,
+        a: &Vector3<S>,
+    ) -> (Vector3<S>, Saturation);
+    /// Limits the attitude input û3 (default: none).
+    fn limit_attitude_rate(&self, _xi: &Vector3<f64>, _phi: f64, u3: f64) -> (f64, Saturation) {
+        (u3, Saturation::NONE)
+    }
+    /// Projects a state into the envelope after an integration step (default: none).
+    fn project(&self, _xi: &mut Vector3<f64>, _phi: &mut f64) -> Saturation {
+        Saturation::NONE
+    }
+}
+
+/// α̂ = (L_g f1)⁻¹ (a − L_f2 f1) by the adjugate, for models whose f2 and g do not depend on û_c.
+/// A near-singular L_g f1 is regularised (and reported) instead of producing Inf.
+pub fn solve_alpha_affine<M: DesignModel, S: Real>(
+    model: &M,
+    xi: &Vector3<S>,
+    phi: S,
+    a: &Vector3<S>,
+) -> (Vector3<S>, Saturation) {
+    let zero = Vector3::new(S::cst(0.0), S::cst(0.0), S::cst(0.0));
+    let m = model.lie_g_f1(xi, phi, &zero);
+    let rhs = *a - model.lie_f2_f1(xi, phi, &zero);
+    let c = |r: usize, k: usize| m[(r, k)];
+    // Cofactors; inverse = adj / det.
+    let adj = Matrix3::new(
+        c(1, 1) * c(2, 2) - c(1, 2) * c(2, 1),
+        c(0, 2) * c(2, 1) - c(0, 1) * c(2, 2),
+        c(0, 1) * c(1, 2) - c(0, 2) * c(1, 1),
+        c(1, 2) * c(2, 0) - c(1, 0) * c(2, 2),
+        c(0, 0) * c(2, 2) - c(0, 2) * c(2, 0),
+        c(0, 2) * c(1, 0) - c(0, 0) * c(1, 2),
+        c(1, 0) * c(2, 1) - c(1, 1) * c(2, 0),
+        c(0, 1) * c(2, 0) - c(0, 0) * c(2, 1),
+        c(0, 0) * c(1, 1) - c(0, 1) * c(1, 0),
+    );
+    let mut det = c(0, 0) * adj[(0, 0)] + c(0, 1) * adj[(1, 0)] + c(0, 2) * adj[(2, 0)];
+    let mut sat = Saturation::NONE;
+    if det.re().abs() < 1e-9 {
+        det = S::cst(if det.re() < 0.0 { -1e-9 } else { 1e-9 });
+        sat |= Saturation::SINGULAR;
+    }
+    let alpha = mat_vec(&adj, &rhs);
+    (
+        Vector3::new(alpha[0] / det, alpha[1] / det, alpha[2] / det),
+        sat,
+    )
+}
+
+/// The fixed-wing UAV of Section III-A in coordinated flight, eqs. (17)–(23):
+/// ξ̂ = (V_a, γ_a, ψ), φ̂ = φ, û = (u_τ, u_n, u_φ), σ = sin.
+///
+/// ```text
+/// f1 = (V cosψ cosγ, V sinψ cosγ, −V sinγ)
+/// f2 = (−D/m − g_c sinγ, −(g_c/V) cosγ, 0)
+/// g  = diag(1/m, (g_c/V) cosφ, L/(m V cosγ)),   L = m g_c u_n
+/// ```
+///
+/// Decisions on what the paper leaves open:
+/// - **Lift in g₃₃**: L = m g_c û₂ with û₂ = α̂₂, the load factor the law applies. α̂₂ follows
+///   from the γ̂-row alone (it does not involve L), α̂₃ then divides by it; the dual-number
+///   derivative of α̂₃ carries this dependence automatically.
+/// - **Drag in f2**: the airframe's polar [`Airframe::drag`]`(V, u_n)` at the applied load factor,
+///   so the commanded thrust is what the aircraft would really need; the polar's coefficients
+///   are parameters (the [`Airframe`]). For dual numbers it is evaluated through its exact
+///   scaling D(V, n) = V² D(1, 0) + (n²/V²)(D(1, 1) − D(1, 0)) (checked against
+///   `Airframe::drag` in a test), so the polar is not restated here.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FixedWingUav {
+    /// Mass, drag polar, stall limit, thrust limit.
+    pub airframe: Airframe,
+    /// Flight envelope of the design model.
+    pub envelope: Envelope,
+}
+
+impl FixedWingUav {
+    /// The UAV with the given airframe and envelope.
+    pub fn new(airframe: Airframe, envelope: Envelope) -> Self {
+        Self { airframe, envelope }
+    }
+
+    /// Drag D(V_a, u_n), N, from [`Airframe::drag`] (see the type's documentation).
+    pub fn drag<S: Real>(&self, airspeed: S, load_factor: S) -> S {
+        let parasitic = self.airframe.drag(1.0, 0.0);
+        let induced = self.airframe.drag(1.0, 1.0) - parasitic;
+        let v2 = airspeed * airspeed;
+        v2 * S::cst(parasitic) + load_factor * load_factor / v2 * S::cst(induced)
+    }
+
+    /// Stall limit on the load factor at airspeed V_a, from [`Airframe::max_load_factor`]
+    /// (which is ∝ V²).
+    pub fn stall_load_factor<S: Real>(&self, airspeed: S) -> S {
+        airspeed * airspeed * S::cst(self.airframe.max_load_factor(1.0))
+    }
+
+    /// Upper load-factor bound at V_a: min(n_max, stall), never below n_min.
+    fn load_factor_ceiling<S: Real>(&self, airspeed: S) -> S {
+        let env = &self.envelope;
+        self.stall_load_factor(airspeed)
+            .min(S::cst(env.load_factor_max))
+            .max(S::cst(env.load_factor_min))
+    }
+}
+
+impl DesignModel for FixedWingUav {
+    fn f1<S: Real>(&self, xi: &Vector3<S>) -> Vector3<S> {
+        let (v, gam, psi) = (xi[0], xi[1], xi[2]);
+        let vc = v * gam.cos();
+        Vector3::new(vc * psi.cos(), vc * psi.sin(), -(v * gam.sin()))
+    }
+
+    fn df1<S: Real>(&self, xi: &Vector3<S>) -> Matrix3<S> {
+        let (v, gam, psi) = (xi[0], xi[1], xi[2]);
+        let (sg, cg, sp, cp) = (gam.sin(), gam.cos(), psi.sin(), psi.cos());
+        let zero = S::cst(0.0);
+        Matrix3::new(
+            cp * cg,
+            -(v * cp * sg),
+            -(v * sp * cg),
+            sp * cg,
+            -(v * sp * sg),
+            v * cp * cg,
+            -sg,
+            -(v * cg),
+            zero,
+        )
+    }
+
+    fn f2<S: Real>(&self, xi: &Vector3<S>, _phi: S, uc: &Vector3<S>) -> Vector3<S> {
+        let (v, gam) = (xi[0].max(S::cst(AIRSPEED_EPS)), xi[1]);
+        let gc = S::cst(GRAVITY);
+        Vector3::new(
+            -(self.drag(v, uc[1]) / S::cst(self.airframe.mass)) - gc * gam.sin(),
+            -(gc / v * gam.cos()),
+            S::cst(0.0),
+        )
+    }
+
+    fn g<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Matrix3<S> {
+        let v = xi[0].max(S::cst(AIRSPEED_EPS));
+        let cg = xi[1].cos().max(S::cst(COS_EPS));
+        let gc = S::cst(GRAVITY);
+        let zero = S::cst(0.0);
+        // L/(m V cosγ) with L = m g_c u_n.
+        let g33 = gc * uc[1] / (v * cg);
+        Matrix3::new(
+            S::cst(1.0 / self.airframe.mass),
+            zero,
+            zero,
+            zero,
+            gc / v * phi.cos(),
+            zero,
+            zero,
+            zero,
+            g33,
+        )
+    }
+
+    fn sigma<S: Real>(&self, phi: S) -> S {
+        phi.sin()
+    }
+
+    fn dsigma<S: Real>(&self, phi: S) -> S {
+        phi.cos()
+    }
+
+    /// Closed form of eq. (4): ∂f1/∂ξ = R diag(1, V, V cosγ) with R orthonormal
+    /// (e_V, e_γ, e_ψ), so the wanted ξ̂' is (e_V·a, e_γ·a/V, e_ψ·a/(V cosγ)); then the rows of
+    /// (2) are solved in the order u_n (γ-row), sinφ (ψ-row, divides by L ∝ u_n), u_τ (V-row,
+    /// drag at u_n). Envelope layers 1–2 act here.
+    fn solve_alpha<S: Real>(
+        &self,
+        xi: &Vector3<S>,
+        phi: S,
+        a: &Vector3<S>,
+    ) -> (Vector3<S>, Saturation) {
+        let env = &self.envelope;
+        let c = S::cst;
+        let mut sat = Saturation::NONE;
+        let (v, gam, psi) = (xi[0], xi[1], xi[2]);
+        sat.set_if(v.re() < AIRSPEED_EPS, Saturation::SINGULAR);
+        let v_s = v.max(c(AIRSPEED_EPS));
+        let (sg, cg, sp, cp) = (gam.sin(), gam.cos(), psi.sin(), psi.cos());
+        sat.set_if(cg.re() < COS_EPS, Saturation::SINGULAR);
+        let cg_s = cg.max(c(COS_EPS));
+
+        let e_v = Vector3::new(cp * cg, sp * cg, -sg);
+        let e_g = Vector3::new(-(cp * sg), -(sp * sg), -cg);
+        let e_p = Vector3::new(-sp, cp, c(0.0));
+        let v_dot = dot(&e_v, a);
+        let gam_dot = dot(&e_g, a) / v_s;
+        let psi_dot = dot(&e_p, a) / (v_s * cg_s);
+
+        // Layer 1: rate governor on V̂_a and γ̂.
+        let lv = c(env.airspeed_recovery_rate);
+        let (v_dot, hit) = clamp_flag(
+            v_dot,
+            lv * (c(env.airspeed_min) - v),
+            lv * (c(env.airspeed_max) - v),
+        );
+        sat.set_if(hit, Saturation::AIRSPEED);
+        let lg = c(env.flight_path_recovery_rate);
+        let (gam_dot, hit) = clamp_flag(
+            gam_dot,
+            lg * (c(-env.flight_path_max) - gam),
+            lg * (c(env.flight_path_max) - gam),
+        );
+        sat.set_if(hit, Saturation::FLIGHT_PATH);
+
+        // Layer 2: load factor from the γ-row, γ' = (g_c/V)(u_n cosφ − cosγ).
+        let gc = c(GRAVITY);
+        let cphi = phi.cos();
+        sat.set_if(cphi.re() < COS_EPS, Saturation::SINGULAR);
+        let cphi_s = cphi.max(c(COS_EPS));
+        let n_hi = self.load_factor_ceiling(v_s);
+        let (n, hit) = clamp_flag(
+            (v_s * gam_dot / gc + cg) / cphi_s,
+            c(env.load_factor_min),
+            n_hi,
+        );
+        sat.set_if(hit, Saturation::LOAD_FACTOR);
+        let n_s = n.max(c(LOAD_FACTOR_EPS));
+
+        // Wanted sinφ from the ψ-row, ψ' = g_c u_n sinφ/(V cosγ). The bank limit is the
+        // smaller of roll_max and the bank at which a level turn reaches the load-factor ceiling.
+        let sin_wanted = v_s * cg_s * psi_dot / (gc * n_s);
+        let (cos_lim, _) = clamp_flag(cg / n_hi, c(env.roll_max.cos()), c(1.0));
+        let sin_lim = (c(1.0) - cos_lim * cos_lim).sqrt();
+        let (sin_phi, hit) = clamp_flag(sin_wanted, -sin_lim, sin_lim);
+        sat.set_if(hit, Saturation::ROLL);
+
+        // Thrust from the V-row, V' = (u_τ − D)/m − g_c sinγ.
+        let m = c(self.airframe.mass);
+        let (thrust, hit) = clamp_flag(
+            m * (v_dot + gc * sg) + self.drag(v_s, n),
+            c(0.0),
+            c(self.airframe.max_thrust),
+        );
+        sat.set_if(hit, Saturation::THRUST);
+        (Vector3::new(thrust, n, sin_phi), sat)
+    }
+
+    fn limit_attitude_rate(&self, _xi: &Vector3<f64>, phi: f64, u3: f64) -> (f64, Saturation) {
+        let env = &self.envelope;
+        let lo = (-env.roll_rate_max).max(env.roll_recovery_rate * (-env.roll_max - phi));
+        let hi = env
+            .roll_rate_max
+            .min(env.roll_recovery_rate * (env.roll_max - phi));
+        let (p, hit) = clamp_flag(u3, lo, hi);
+        let sat = if hit {
+            Saturation::ROLL_RATE
+        } else {
+            Saturation::NONE
+        };
+        (p, sat)
+    }
+
+    fn project(&self, xi: &mut Vector3<f64>, phi: &mut f64) -> Saturation {
+        let env = &self.envelope;
+        let mut sat = Saturation::NONE;
+        let (v, hit) = clamp_flag(xi[0], env.airspeed_min, env.airspeed_max);
+        sat.set_if(hit, Saturation::AIRSPEED);
+        let (gam, hit) = clamp_flag(xi[1], -env.flight_path_max, env.flight_path_max);
+        sat.set_if(hit, Saturation::FLIGHT_PATH);
+        let (p, hit) = clamp_flag(*phi, -env.roll_max, env.roll_max);
+        sat.set_if(hit, Saturation::ROLL);
+        *xi = Vector3::new(v, gam, wrap_angle(xi[2]));
+        *phi = p;
+        sat
+    }
+}
+
+/// Wraps an angle to (−π, π].
+pub fn wrap_angle(angle: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    if !angle.is_finite() {
+        return 0.0;
+    }
+    let y = angle.rem_euclid(TAU);
+    if y > PI {
+        y - TAU
+    } else {
+        y
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    /// A second vehicle, to show the law is not tied to the UAV: a point mass whose velocity is
+    /// ξ (f1 = ξ), accelerated by û₁, û₂ horizontally and by σ(φ) = φ + φ³/3 vertically, with
+    /// linear drag. f2 and g do not depend on û_c, so the generic solver applies.
+    #[derive(Debug, Clone, Copy)]
+    pub(crate) struct PointMass;
+
+    impl DesignModel for PointMass {
+        fn f1<S: Real>(&self, xi: &Vector3<S>) -> Vector3<S> {
+            *xi
+        }
+        fn df1<S: Real>(&self, _xi: &Vector3<S>) -> Matrix3<S> {
+            let (o, z) = (S::cst(1.0), S::cst(0.0));
+            Matrix3::new(o, z, z, z, o, z, z, z, o)
+        }
+        fn f2<S: Real>(&self, xi: &Vector3<S>, _phi: S, _uc: &Vector3<S>) -> Vector3<S> {
+            *xi * S::cst(-0.1)
+        }
+        fn g<S: Real>(&self, _xi: &Vector3<S>, _phi: S, _uc: &Vector3<S>) -> Matrix3<S> {
+            let (o, z) = (S::cst(2.0), S::cst(0.0));
+            Matrix3::new(o, z, z, z, o, z, z, z, S::cst(0.5))
+        }
+        fn sigma<S: Real>(&self, phi: S) -> S {
+            phi + phi * phi * phi / S::cst(3.0)
+        }
+        fn dsigma<S: Real>(&self, phi: S) -> S {
+            S::cst(1.0) + phi * phi
+        }
+        fn solve_alpha<S: Real>(
+            &self,
+            xi: &Vector3<S>,
+            phi: S,
+            a: &Vector3<S>,
+        ) -> (Vector3<S>, Saturation) {
+            solve_alpha_affine(self, xi, phi, a)
+        }
+    }
+
+    fn uav() -> FixedWingUav {
+        FixedWingUav::new(Airframe::ZAGI, Envelope::default())
+    }
+
+    #[test]
+    fn drag_and_stall_match_the_airframe() {
+        let m = uav();
+        for &(v, n) in &[(10.0, 0.5), (15.0, 1.0), (22.0, 1.7), (25.0, 2.9)] {
+            assert_relative_eq!(
+                m.drag(v, n),
+                Airframe::ZAGI.drag(v, n),
+                max_relative = 1e-12
+            );
+            assert_relative_eq!(
+                m.stall_load_factor(v),
+                Airframe::ZAGI.max_load_factor(v),
+                max_relative = 1e-12
+            );
+        }
+    }
+
+    #[test]
+    fn jacobian_matches_finite_difference() {
+        let m = uav();
+        let xi = Vector3::new(17.0, 0.1, -2.0);
+        let j = m.df1(&xi);
+        for k in 0..3 {
+            let mut d = Vector3::zeros();
+            d[k] = 1e-6;
+            let fd = (m.f1(&(xi + d)) - m.f1(&(xi - d))) / 2e-6;
+            for r in 0..3 {
+                assert_relative_eq!(j[(r, k)], fd[r], epsilon = 1e-7);
+            }
+        }
+    }
+
+    /// Inside the envelope, α̂ solves L_f2 f1 + L_g f1 α̂ = a with f2, g evaluated at û₂ = α̂₂.
+    #[test]
+    fn uav_alpha_solves_eq4() {
+        let m = uav();
+        let xi = Vector3::new(16.0, 0.05, 0.7);
+        let phi = 0.2;
+        let a = Vector3::new(0.3, -0.4, 0.1);
+        let (alpha, sat) = m.solve_alpha(&xi, phi, &a);
+        assert_eq!(sat, Saturation::NONE);
+        let back = m.lie_f2_f1(&xi, phi, &alpha) + mat_vec(&m.lie_g_f1(&xi, phi, &alpha), &alpha);
+        for r in 0..3 {
+            assert_relative_eq!(back[r], a[r], epsilon = 1e-12);
+        }
+        // The generic adjugate solver agrees on a model without û_c dependence.
+        let (alpha, _) = PointMass.solve_alpha(&xi, phi, &a);
+        let back = PointMass.lie_f2_f1(&xi, phi, &alpha)
+            + mat_vec(&PointMass.lie_g_f1(&xi, phi, &alpha), &alpha);
+        for r in 0..3 {
+            assert_relative_eq!(back[r], a[r], epsilon = 1e-12);
+        }
+    }
+
+    #[test]
+    fn limits_act_and_are_reported() {
+        let m = uav();
+        // A violent demand at low speed, steep and banked: every rate limit acts, all finite.
+        let (alpha, sat) = m.solve_alpha(
+            &Vector3::new(10.0, 0.2, 0.0),
+            0.7,
+            &Vector3::new(-50.0, 80.0, -60.0),
+        );
+        assert!(alpha.iter().all(|x| x.is_finite()));
+        assert!(sat.contains(Saturation::AIRSPEED) && sat.contains(Saturation::FLIGHT_PATH));
+        assert!(alpha[2].abs() <= 45f64.to_radians().sin() + 1e-12);
+        assert!((0.0..=Airframe::ZAGI.max_thrust).contains(&alpha[0]));
+        // Degenerate states: V = 0, γ = 90°, φ = 90°: guarded, finite, reported.
+        let (alpha, sat) = m.solve_alpha(
+            &Vector3::new(0.0, std::f64::consts::FRAC_PI_2, 0.0),
+            std::f64::consts::FRAC_PI_2,
+            &Vector3::new(1.0, 1.0, 1.0),
+        );
+        assert!(alpha.iter().all(|x| x.is_finite()));
+        assert!(sat.contains(Saturation::SINGULAR));
+        let (p, sat) = m.limit_attitude_rate(&Vector3::zeros(), 0.0, 100.0);
+        assert_eq!((p, sat), (1.0, Saturation::ROLL_RATE));
+        let (mut xi, mut phi) = (Vector3::new(3.0, 1.0, 7.0), -2.0);
+        let sat = m.project(&mut xi, &mut phi);
+        assert!(sat.contains(Saturation::AIRSPEED | Saturation::FLIGHT_PATH | Saturation::ROLL));
+        assert_eq!(xi[0], 10.0);
+        assert!(xi[2].abs() <= std::f64::consts::PI);
+    }
+}

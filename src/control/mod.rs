@@ -1,0 +1,30 @@
+//! The controller of Sun, Beard & Pack: the backstepping trajectory-tracking law of Lemma 1 on a
+//! generalized design model, augmented for an unmodifiable autopilot in the loop (Theorem 1),
+//! for the fixed-wing UAV of Section III, kept inside a flight envelope (pure Rust, no FFI,
+//! no allocation per step).
+//!
+//! - [`dual`]: forward-mode dual numbers (exact α̂₃');
+//! - [`design_model`]: the Lemma 1 model as a trait, and the UAV of eqs. (17)–(23);
+//! - [`reference`]: reference trajectories (the inclined orbit of eq. (16), the initial-offset fade);
+//! - [`law`]: eqs. (4)–(7) with δ and ν of Theorem 1, and one RK4 step of the augmented model;
+//! - [`envelope`]: flight-envelope parameters and the saturation report;
+//! - [`controller`]: [`TrackingController`], what the FMU adapter drives.
+
+pub mod controller;
+pub mod design_model;
+pub mod dual;
+pub mod envelope;
+pub mod law;
+pub mod reference;
+
+#[cfg(test)]
+mod tests;
+
+pub use controller::{
+    ControllerConfig, ControllerOutputs, Measurement, TrackingController, VelocitySource,
+    FALLBACK_AIRSPEED, VELOCITY_FILTER_TIME_CONSTANT,
+};
+pub use design_model::{DesignModel, FixedWingUav};
+pub use envelope::{Envelope, Saturation};
+pub use law::{Gains, Held, LawOutput, ModelState};
+pub use reference::{Blend, InclinedOrbit, RefPoint, Reference};

@@ -1,0 +1,226 @@
+//! `TrackingController.fmu`: the augmented backstepping controller with its internal design
+//! model ([`crate::control`]) behind the FMI layer. Interface: `shared/INTERFACE.md`,
+//! TrackingController section.
+
+use serde::{Deserialize, Serialize};
+
+use super::airframe_from;
+use crate::control::{
+    ControllerConfig, Envelope, Gains, InclinedOrbit, Measurement, TrackingController,
+    VelocitySource,
+};
+use crate::fmi2::{Model, Values, Variable};
+use crate::fmi2_variables;
+
+/// Inputs a master may leave unconnected start as a UAV in level flight at 15 m/s.
+const POSITION: [u32; 3] = [
+    CtrlVar::PositionNorth as u32,
+    CtrlVar::PositionEast as u32,
+    CtrlVar::PositionDown as u32,
+];
+
+fmi2_variables! {
+    /// The variables of `TrackingController.fmu`, in value-reference order.
+    pub enum CtrlVar in CONTROLLER_VARIABLES {
+        PositionNorth = Variable::input("position.north", "m", 0.0, "Measured UAV position eta, north")
+            .range(-1e7, 1e7),
+        PositionEast = Variable::input("position.east", "m", 0.0, "Measured UAV position eta, east")
+            .range(-1e7, 1e7),
+        PositionDown = Variable::input("position.down", "m", -100.0, "Measured UAV position eta, down")
+            .range(-1e7, 1e7),
+        VelocityNorth = Variable::input("velocity.north", "m/s", 15.0,
+            "Measured ground velocity eta', north (for delta' = ell (eta' - eta_hat'))").range(-1e3, 1e3),
+        VelocityEast = Variable::input("velocity.east", "m/s", 0.0, "Measured ground velocity eta', east")
+            .range(-1e3, 1e3),
+        VelocityDown = Variable::input("velocity.down", "m/s", 0.0, "Measured ground velocity eta', down")
+            .range(-1e3, 1e3),
+        WindNorth = Variable::input("wind.north", "m/s", 0.0, "Wind estimate w_c, north").range(-1e2, 1e2),
+        WindEast = Variable::input("wind.east", "m/s", 0.0, "Wind estimate w_c, east").range(-1e2, 1e2),
+        WindDown = Variable::input("wind.down", "m/s", 0.0, "Wind estimate w_c, down").range(-1e2, 1e2),
+        CommandAirspeed = Variable::output("command.airspeed", "m/s", "Airspeed command: design-model airspeed V_hat_a"),
+        CommandCourse = Variable::output("command.course", "rad",
+            "Course command chi_hat = atan2(V_hat sin psi_hat cos gamma_hat + w_e, V_hat cos psi_hat cos gamma_hat + w_n)"),
+        CommandAltitude = Variable::output("command.altitude", "m", "Altitude command: design-model altitude -p_hat_d"),
+        ReferenceNorth = Variable::output("reference.north", "m", "Reference eta_d(t) of eq. (16), north"),
+        ReferenceEast = Variable::output("reference.east", "m", "Reference eta_d(t), east"),
+        ReferenceDown = Variable::output("reference.down", "m", "Reference eta_d(t), down"),
+        ModelNorth = Variable::output("model.north", "m", "Design-model position eta_hat, north"),
+        ModelEast = Variable::output("model.east", "m", "Design-model position eta_hat, east"),
+        ModelDown = Variable::output("model.down", "m", "Design-model position eta_hat, down"),
+        ModelAirspeed = Variable::output("model.airspeed", "m/s", "Design-model airspeed V_hat_a"),
+        ModelFlightPathAngle = Variable::output("model.flightPathAngle", "rad", "Design-model flight-path angle gamma_hat_a"),
+        ModelHeading = Variable::output("model.heading", "rad", "Design-model heading psi_hat"),
+        ModelRoll = Variable::output("model.roll", "rad", "Design-model roll phi_hat"),
+        ModelVelocityNorth = Variable::output("model.velocity.north", "m/s", "Design-model ground velocity f1 + w_c, north"),
+        ModelVelocityEast = Variable::output("model.velocity.east", "m/s", "Design-model ground velocity, east"),
+        ModelVelocityDown = Variable::output("model.velocity.down", "m/s", "Design-model ground velocity, down"),
+        ModelThrust = Variable::output("model.thrust", "N", "Design-model input u_tau (eq. 6)"),
+        ModelLoadFactor = Variable::output("model.loadFactor", "1", "Design-model input u_n (eq. 6)"),
+        ModelRollRate = Variable::output("model.rollRate", "rad/s", "Design-model input u_phi (eq. 7)"),
+        ErrorTracking = Variable::output("error.tracking", "m", "Tracking error |eta - eta_d|")
+            .depends_on(&POSITION),
+        ErrorModel = Variable::output("error.model", "m", "Design-model error |eta_hat - eta_d| (Lemma 1)"),
+        ErrorObserver = Variable::output("error.observer", "m", "Observer error |eta - eta_hat| (Theorem 1, bound N/ell)")
+            .depends_on(&POSITION),
+        Lyapunov = Variable::output("lyapunov", "1", "V3 of Lemma 1 (eq. 11) on the design model"),
+        Saturated = Variable::output("saturated", "", "A flight-envelope limit of the design model is active").boolean(),
+        K1 = Variable::parameter("k1", "1/s", 0.2, "Backstepping gain k1 > 0"),
+        K2 = Variable::parameter("k2", "1/s", 1.0, "Backstepping gain k2 > 0"),
+        K3 = Variable::parameter("k3", "1/s", 10.0, "Backstepping gain k3 > 0"),
+        Ell = Variable::parameter("ell", "1/s", 0.1,
+            "Pull of the design model toward the measured position, delta = ell (eta - eta_hat); 0 = Lemma 1 alone"),
+        TrajectoryRadius = Variable::parameter("trajectory.radius", "m", 200.0, "Orbit radius R"),
+        TrajectoryGroundSpeed = Variable::parameter("trajectory.groundSpeed", "m/s", 15.0, "Ground speed V_g; omega0 = V_g/R"),
+        TrajectoryAltitude = Variable::parameter("trajectory.altitude", "m", 100.0, "Mean altitude h0"),
+        TrajectoryAltitudeAmplitude = Variable::parameter("trajectory.altitudeAmplitude", "m", 5.0, "Altitude amplitude h_c"),
+        TrajectoryCenterNorth = Variable::parameter("trajectory.centerNorth", "m", 0.0, "Orbit centre, north"),
+        TrajectoryCenterEast = Variable::parameter("trajectory.centerEast", "m", 0.0, "Orbit centre, east"),
+        TrajectoryBlendTime = Variable::parameter("trajectory.blendTime", "s", 60.0,
+            "The initial offset to the orbit is faded out of the reference over this time (C3 blend); 0 = off"),
+        EnvelopeMinAirspeed = Variable::parameter("envelope.minAirspeed", "m/s", 10.0, "Lowest design-model airspeed"),
+        EnvelopeMaxAirspeed = Variable::parameter("envelope.maxAirspeed", "m/s", 25.0, "Highest design-model airspeed"),
+        EnvelopeMaxRoll = Variable::parameter("envelope.maxRoll", "rad", 0.7853981633974483, "Largest design-model |roll| (45 deg)"),
+        EnvelopeMaxFlightPathAngle = Variable::parameter("envelope.maxFlightPathAngle", "rad", 0.2617993877991494,
+            "Largest design-model |flight-path angle| (15 deg)"),
+        EnvelopeMinLoadFactor = Variable::parameter("envelope.minLoadFactor", "1", 0.2, "Lowest design-model load factor"),
+        EnvelopeMaxLoadFactor = Variable::parameter("envelope.maxLoadFactor", "1", 2.5,
+            "Highest design-model load factor (also limited by stall)"),
+        EnvelopeMaxRollRate = Variable::parameter("envelope.maxRollRate", "rad/s", 1.0, "Largest design-model |roll rate|"),
+        AirframeMass = Variable::parameter("airframe.mass", "kg", 1.56, "Design-model mass m"),
+        AirframeWingArea = Variable::parameter("airframe.wingArea", "m2", 0.2589, "Design-model wing area S"),
+        AirframeWingSpan = Variable::parameter("airframe.wingSpan", "m", 1.4224, "Design-model wing span b"),
+        AirframeAirDensity = Variable::parameter("airframe.airDensity", "kg/m3", 1.2682, "Design-model air density rho"),
+        AirframeParasiticDrag = Variable::parameter("airframe.parasiticDrag", "1", 0.025,
+            "Design-model parasitic drag coefficient C_D0"),
+        AirframeOswaldEfficiency = Variable::parameter("airframe.oswaldEfficiency", "1", 0.9,
+            "Design-model Oswald efficiency e"),
+        AirframeMaxLiftCoefficient = Variable::parameter("airframe.maxLiftCoefficient", "1", 1.2,
+            "Design-model maximum lift coefficient"),
+        AirframeMaxThrust = Variable::parameter("airframe.maxThrust", "N", 10.0, "Design-model thrust limit"),
+        UseVelocityInput = Variable::parameter("useVelocityInput", "", 1.0,
+            "delta' from the velocity.* inputs (true) or from successive position samples (false, for plants without velocity)")
+            .boolean(),
+        IntegrationStep = Variable::parameter("integration.step", "s", 0.01,
+            "Fixed RK4 step of the design model inside each communication step"),
+    }
+}
+
+/// The controller as the FMI layer sees it.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct TrackingControllerFmu {
+    controller: TrackingController,
+    /// The design model is started again from the measurement at the first step, so that
+    /// masters that set inputs only after initialization (libcosim) start it in the same place.
+    has_stepped: bool,
+}
+
+/// The controller configuration the parameters describe.
+pub fn controller_config(values: &Values) -> ControllerConfig {
+    use CtrlVar::*;
+    ControllerConfig {
+        gains: Gains {
+            k1: values.get(K1),
+            k2: values.get(K2),
+            k3: values.get(K3),
+            ell: values.get(Ell),
+        },
+        airframe: airframe_from(values, AirframeMass),
+        envelope: Envelope {
+            airspeed_min: values.get(EnvelopeMinAirspeed),
+            airspeed_max: values.get(EnvelopeMaxAirspeed),
+            roll_max: values.get(EnvelopeMaxRoll),
+            flight_path_max: values.get(EnvelopeMaxFlightPathAngle),
+            load_factor_min: values.get(EnvelopeMinLoadFactor),
+            load_factor_max: values.get(EnvelopeMaxLoadFactor),
+            roll_rate_max: values.get(EnvelopeMaxRollRate),
+            ..Envelope::default()
+        },
+        orbit: InclinedOrbit {
+            radius: values.get(TrajectoryRadius),
+            ground_speed: values.get(TrajectoryGroundSpeed),
+            altitude: values.get(TrajectoryAltitude),
+            altitude_amplitude: values.get(TrajectoryAltitudeAmplitude),
+            center_north: values.get(TrajectoryCenterNorth),
+            center_east: values.get(TrajectoryCenterEast),
+        },
+        blend_time: values.get(TrajectoryBlendTime),
+        step: values.get(IntegrationStep),
+        velocity_source: if values.get_bool(UseVelocityInput) {
+            VelocitySource::Input
+        } else {
+            VelocitySource::FiniteDifference
+        },
+    }
+}
+
+fn measurement(values: &Values) -> Measurement {
+    use CtrlVar::*;
+    Measurement {
+        position: values.vector3(PositionNorth),
+        velocity: values.vector3(VelocityNorth),
+        wind: values.vector3(WindNorth),
+    }
+}
+
+impl Model for TrackingControllerFmu {
+    const MODEL_IDENTIFIER: &'static str = "TrackingController";
+    const DESCRIPTION: &'static str =
+        "Trajectory-tracking backstepping controller with an autopilot \
+        in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured \
+        position, and commands its airspeed, course and altitude";
+    const VARIABLES: &'static [Variable] = CONTROLLER_VARIABLES;
+    const DEFAULT_EXPERIMENT: (f64, f64, f64) = (0.0, 300.0, 0.2);
+
+    fn new(values: &Values, start_time: f64) -> Result<Self, String> {
+        let mut controller = TrackingController::new(&controller_config(values))?;
+        controller.start(start_time, &measurement(values));
+        Ok(TrackingControllerFmu {
+            controller,
+            has_stepped: false,
+        })
+    }
+
+    fn do_step(&mut self, values: &Values, time: f64, step: f64) -> Result<(), String> {
+        let measured = measurement(values);
+        if !self.has_stepped {
+            self.controller.start(time, &measured);
+            self.has_stepped = true;
+        }
+        self.controller.advance(time, step, &measured);
+        Ok(())
+    }
+
+    fn calculate_outputs(&self, values: &mut Values) {
+        use CtrlVar::*;
+        let o = self.controller.outputs(&measurement(values));
+        values.set_vector3(ReferenceNorth, &o.reference);
+        values.set_vector3(ModelNorth, &o.model_position);
+        values.set_vector3(ModelVelocityNorth, &o.model_velocity);
+        for (var, value) in [
+            (CommandAirspeed, o.command_airspeed),
+            (CommandCourse, o.command_course),
+            (CommandAltitude, o.command_altitude),
+            (ModelAirspeed, o.model_airspeed),
+            (ModelFlightPathAngle, o.model_flight_path_angle),
+            (ModelHeading, o.model_heading),
+            (ModelRoll, o.model_roll),
+            (ModelThrust, o.thrust),
+            (ModelLoadFactor, o.load_factor),
+            (ModelRollRate, o.roll_rate),
+            (ErrorTracking, o.error_tracking),
+            (ErrorModel, o.error_model),
+            (ErrorObserver, o.error_observer),
+            (Lyapunov, o.lyapunov),
+        ] {
+            values.set(var, value);
+        }
+        values.set_bool(Saturated, o.saturated);
+    }
+}
+
+impl TrackingControllerFmu {
+    /// The wrapped controller, for tests.
+    pub fn controller(&self) -> &TrackingController {
+        &self.controller
+    }
+}

@@ -1,0 +1,151 @@
+//! `UavPlant.fmu`: the fixed-wing UAV with its airspeed, course and altitude autopilot
+//! ([`crate::plant`]) behind the FMI layer. Interface: `shared/INTERFACE.md`, UavPlant section.
+
+use serde::{Deserialize, Serialize};
+
+use super::airframe_from;
+use crate::fmi2::{Model, Values, Variable};
+use crate::fmi2_variables;
+use crate::plant::turbulence::TurbulenceConfig;
+use crate::plant::{Commands, InitialState, PlantConfig, UavPlant};
+
+fmi2_variables! {
+    /// The variables of `UavPlant.fmu`, in value-reference order.
+    pub enum PlantVar in PLANT_VARIABLES {
+        CommandAirspeed = Variable::input("command.airspeed", "m/s", 15.0,
+            "Airspeed command V_a^c to the autopilot (clamped to the autopilot's [10, 25] m/s)")
+            .range(-1e3, 1e3),
+        CommandCourse = Variable::input("command.course", "rad", 0.0,
+            "Ground-track course command chi^c; any angle, the error is wrapped to +-pi")
+            .range(-1e4, 1e4),
+        CommandAltitude = Variable::input("command.altitude", "m", 100.0,
+            "Altitude command h^c = -p_d^c").range(-1e5, 1e5),
+        PositionNorth = Variable::output("position.north", "m", "North position p_n"),
+        PositionEast = Variable::output("position.east", "m", "East position p_e"),
+        PositionDown = Variable::output("position.down", "m", "Down position p_d"),
+        VelocityNorth = Variable::output("velocity.north", "m/s", "Ground velocity, north"),
+        VelocityEast = Variable::output("velocity.east", "m/s", "Ground velocity, east"),
+        VelocityDown = Variable::output("velocity.down", "m/s", "Ground velocity, down"),
+        WindNorth = Variable::output("wind.north", "m/s", "Autopilot's wind estimate, north"),
+        WindEast = Variable::output("wind.east", "m/s", "Autopilot's wind estimate, east"),
+        WindDown = Variable::output("wind.down", "m/s", "Autopilot's wind estimate, down"),
+        Airspeed = Variable::output("airspeed", "m/s", "Airspeed V_a"),
+        Course = Variable::output("course", "rad", "Ground-track course chi in (-pi, pi]"),
+        Heading = Variable::output("heading", "rad", "Heading psi in (-pi, pi]"),
+        FlightPathAngle = Variable::output("flightPathAngle", "rad", "Air-mass flight-path angle gamma_a"),
+        Roll = Variable::output("roll", "rad", "Roll angle phi"),
+        Altitude = Variable::output("altitude", "m", "Altitude h = -p_d"),
+        Thrust = Variable::output("thrust", "N", "Thrust u_tau"),
+        LoadFactor = Variable::output("loadFactor", "1", "Load factor u_n = L/(m g)"),
+        EnvironmentWindNorth = Variable::parameter("environment.windNorth", "m/s", 0.0,
+            "Steady wind w_n, north (the paper: 0)"),
+        EnvironmentWindEast = Variable::parameter("environment.windEast", "m/s", 0.0,
+            "Steady wind w_e, east (the paper: 3, i.e. from the west)"),
+        EnvironmentWindDown = Variable::parameter("environment.windDown", "m/s", 0.0,
+            "Steady wind w_d, down"),
+        Turbulence = Variable::parameter("environment.turbulence", "", 0.0,
+            "Dryden turbulence (MIL-F-8785C, low altitude) on top of the steady wind").boolean(),
+        TurbulenceSeed = Variable::parameter("environment.turbulenceSeed", "", 1.0,
+            "Seed of the turbulence noise; equal seeds give identical gusts")
+            .integer().range(0.0, 2147483647.0),
+        TurbulenceW20 = Variable::parameter("environment.turbulenceW20", "m/s", 7.716,
+            "Wind speed at 20 ft, W20 (turbulence intensity; 15 kt = light)"),
+        InitialNorth = Variable::parameter("initial.north", "m", -60.0, "Initial north position"),
+        InitialEast = Variable::parameter("initial.east", "m", -40.0, "Initial east position"),
+        InitialAltitude = Variable::parameter("initial.altitude", "m", 100.0, "Initial altitude"),
+        InitialAirspeed = Variable::parameter("initial.airspeed", "m/s", 15.0,
+            "Initial airspeed (trimmed level flight)"),
+        InitialHeading = Variable::parameter("initial.heading", "rad", 0.0, "Initial heading (0 = north)"),
+        AirframeMass = Variable::parameter("airframe.mass", "kg", 1.56, "Mass m"),
+        AirframeWingArea = Variable::parameter("airframe.wingArea", "m2", 0.2589, "Wing area S"),
+        AirframeWingSpan = Variable::parameter("airframe.wingSpan", "m", 1.4224, "Wing span b"),
+        AirframeAirDensity = Variable::parameter("airframe.airDensity", "kg/m3", 1.2682, "Air density rho"),
+        AirframeParasiticDrag = Variable::parameter("airframe.parasiticDrag", "1", 0.025,
+            "Parasitic drag coefficient C_D0"),
+        AirframeOswaldEfficiency = Variable::parameter("airframe.oswaldEfficiency", "1", 0.9,
+            "Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)"),
+        AirframeMaxLiftCoefficient = Variable::parameter("airframe.maxLiftCoefficient", "1", 1.2,
+            "Maximum lift coefficient (stall)"),
+        AirframeMaxThrust = Variable::parameter("airframe.maxThrust", "N", 10.0, "Thrust limit"),
+    }
+}
+
+/// The plant model as the FMI layer sees it.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct UavPlantFmu {
+    plant: UavPlant,
+}
+
+/// The plant configuration the parameters describe.
+pub fn plant_config(values: &Values) -> PlantConfig {
+    use PlantVar::*;
+    let defaults = PlantConfig::default();
+    PlantConfig {
+        airframe: airframe_from(values, AirframeMass),
+        steady_wind: values.vector3(EnvironmentWindNorth),
+        turbulence: values.get_bool(Turbulence).then(|| TurbulenceConfig {
+            seed: values.get(TurbulenceSeed) as u64,
+            w20: values.get(TurbulenceW20),
+        }),
+        initial: InitialState {
+            north: values.get(InitialNorth),
+            east: values.get(InitialEast),
+            altitude: values.get(InitialAltitude),
+            airspeed: values.get(InitialAirspeed),
+            heading: values.get(InitialHeading),
+        },
+        ..defaults
+    }
+}
+
+impl Model for UavPlantFmu {
+    const MODEL_IDENTIFIER: &'static str = "UavPlant";
+    const DESCRIPTION: &'static str = "Fixed-wing UAV (Zagi-class point mass, coordinated flight, \
+        eqs. 17-23 of Sun, Beard and Pack) with an airspeed, course and altitude hold autopilot";
+    const VARIABLES: &'static [Variable] = PLANT_VARIABLES;
+    const DEFAULT_EXPERIMENT: (f64, f64, f64) = (0.0, 300.0, 0.2);
+
+    fn new(values: &Values, _start_time: f64) -> Result<Self, String> {
+        Ok(UavPlantFmu {
+            plant: UavPlant::new(&plant_config(values))?,
+        })
+    }
+
+    fn do_step(&mut self, values: &Values, _time: f64, step: f64) -> Result<(), String> {
+        use PlantVar::*;
+        let commands = Commands {
+            airspeed: values.get(CommandAirspeed),
+            course: values.get(CommandCourse),
+            altitude: values.get(CommandAltitude),
+        };
+        self.plant.advance(&commands, step);
+        Ok(())
+    }
+
+    fn calculate_outputs(&self, values: &mut Values) {
+        use PlantVar::*;
+        let o = self.plant.outputs();
+        values.set_vector3(PositionNorth, &o.position);
+        values.set_vector3(VelocityNorth, &o.velocity);
+        values.set_vector3(WindNorth, &o.wind_estimate);
+        for (var, value) in [
+            (Airspeed, o.airspeed),
+            (Course, o.course),
+            (Heading, o.heading),
+            (FlightPathAngle, o.flight_path_angle),
+            (Roll, o.roll),
+            (Altitude, o.altitude),
+            (Thrust, o.thrust),
+            (LoadFactor, o.load_factor),
+        ] {
+            values.set(var, value);
+        }
+    }
+}
+
+impl UavPlantFmu {
+    /// The wrapped plant, for tests.
+    pub fn plant(&self) -> &UavPlant {
+        &self.plant
+    }
+}

@@ -1,0 +1,350 @@
+//! The UAV with its autopilot: the "real aircraft" of the paper's Fig. 1, in pure Rust.
+//!
+//! - [`dynamics`]: point-mass coordinated flight, eqs. (17)–(23) of Sun, Beard & Pack, with
+//!   thrust and load-factor lags and a roll-rate limit the design model does not have;
+//! - [`autopilot`]: successive loop closure (Beard & McLain, *Small Unmanned Aircraft*, ch. 6)
+//!   holding airspeed, ground-track course and altitude, plus the wind estimate it reports;
+//! - [`turbulence`]: Dryden gusts (MIL-F-8785C low altitude, Beard & McLain ch. 4, atmospheric disturbances), off by
+//!   default.
+//!
+//! [`UavPlant::advance`] integrates with classical RK4 at a fixed internal step (default 0.01 s,
+//! 100 Hz); the autopilot runs once per internal step and holds its outputs over it, like a
+//! 100 Hz flight computer. The state is a handful of `f64`s: cloning is a copy and stepping never
+//! allocates.
+
+pub mod autopilot;
+pub mod dynamics;
+pub mod turbulence;
+
+use crate::airframe::Airframe;
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+pub use autopilot::{Autopilot, AutopilotConfig, Measurements};
+pub use dynamics::{ActuatorCommands, AirframeState, DynamicsConfig};
+pub use turbulence::{DrydenTurbulence, TurbulenceConfig};
+
+/// Largest |coordinate| accepted for the initial position, m.
+pub const MAX_POSITION: f64 = 1e6;
+/// Accepted range of the initial airspeed, m/s.
+pub const INITIAL_AIRSPEED_RANGE: (f64, f64) = (8.0, 40.0);
+/// Largest |component| accepted for the steady wind, m/s.
+pub const MAX_WIND: f64 = 50.0;
+/// Largest internal integration step, s (the airframe's fastest lag is 0.2 s).
+pub const MAX_STEP: f64 = 0.05;
+
+/// Wraps an angle to (−π, π], rad. Non-finite input is returned unchanged.
+pub fn wrap_angle(angle: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    let y = angle.rem_euclid(TAU);
+    if y > PI {
+        y - TAU
+    } else {
+        y
+    }
+}
+
+/// Where and how the aircraft starts: trimmed, level, wings level, γ = φ = 0.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct InitialState {
+    /// p_n, m (FMU `initial.north`).
+    pub north: f64,
+    /// p_e, m (FMU `initial.east`).
+    pub east: f64,
+    /// −p_d, m (FMU `initial.altitude`).
+    pub altitude: f64,
+    /// V_a, m/s (FMU `initial.airspeed`).
+    pub airspeed: f64,
+    /// ψ, rad (FMU `initial.heading`).
+    pub heading: f64,
+}
+
+impl Default for InitialState {
+    /// The paper's start, (p_n, p_e) ≈ (−60, −40) m, at 100 m and 15 m/s heading north.
+    fn default() -> Self {
+        Self {
+            north: -60.0,
+            east: -40.0,
+            altitude: 100.0,
+            airspeed: 15.0,
+            heading: 0.0,
+        }
+    }
+}
+
+/// Everything that defines a plant run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PlantConfig {
+    pub airframe: Airframe,
+    /// Lags and rate limit of the airframe's response.
+    pub dynamics: DynamicsConfig,
+    pub autopilot: AutopilotConfig,
+    /// Steady wind (w_n, w_e, w_d), NED, m/s (FMU `environment.wind*`).
+    pub steady_wind: Vector3<f64>,
+    /// Dryden turbulence on top of the steady wind; `None` (default) for none.
+    pub turbulence: Option<TurbulenceConfig>,
+    pub initial: InitialState,
+    /// Internal fixed RK4 step, s.
+    pub step: f64,
+}
+
+impl Default for PlantConfig {
+    /// Zagi airframe, default autopilot, no wind (the FMU sets the paper's 3 m/s east through its
+    /// parameters), no turbulence, the paper's start, 100 Hz.
+    fn default() -> Self {
+        Self {
+            airframe: Airframe::ZAGI,
+            dynamics: DynamicsConfig::default(),
+            autopilot: AutopilotConfig::default(),
+            steady_wind: Vector3::zeros(),
+            turbulence: None,
+            initial: InitialState::default(),
+            step: 0.01,
+        }
+    }
+}
+
+impl PlantConfig {
+    /// Checks every parameter; the message names the offending one by its FMU name.
+    pub fn validate(&self) -> Result<(), String> {
+        self.airframe.validate()?;
+        self.dynamics.validate()?;
+        self.autopilot.validate()?;
+        let wind = [
+            ("environment.windNorth", self.steady_wind.x),
+            ("environment.windEast", self.steady_wind.y),
+            ("environment.windDown", self.steady_wind.z),
+        ];
+        for (name, value) in wind {
+            if !(value.is_finite() && value.abs() <= MAX_WIND) {
+                return Err(format!(
+                    "{name} must be in [-{MAX_WIND}, {MAX_WIND}] m/s, got {value}"
+                ));
+            }
+        }
+        if let Some(t) = &self.turbulence {
+            t.validate()?;
+        }
+        let i = &self.initial;
+        let position = [
+            ("initial.north", i.north),
+            ("initial.east", i.east),
+            ("initial.altitude", i.altitude),
+        ];
+        for (name, value) in position {
+            if !(value.is_finite() && value.abs() <= MAX_POSITION) {
+                return Err(format!(
+                    "{name} must be in [-{MAX_POSITION:e}, {MAX_POSITION:e}] m, got {value}"
+                ));
+            }
+        }
+        let (vmin, vmax) = INITIAL_AIRSPEED_RANGE;
+        if !(i.airspeed.is_finite() && (vmin..=vmax).contains(&i.airspeed)) {
+            return Err(format!(
+                "initial.airspeed must be in [{vmin}, {vmax}] m/s, got {}",
+                i.airspeed
+            ));
+        }
+        if self.airframe.max_load_factor(i.airspeed) < 1.0 {
+            return Err(format!(
+                "initial.airspeed = {} m/s is below the stall speed of the airframe",
+                i.airspeed
+            ));
+        }
+        let trim_thrust = self.airframe.drag(i.airspeed, 1.0);
+        if trim_thrust > self.airframe.max_thrust {
+            return Err(format!(
+                "initial.airspeed = {} m/s needs {trim_thrust:.2} N of thrust, more than \
+                 airframe.maxThrust = {} N",
+                i.airspeed, self.airframe.max_thrust
+            ));
+        }
+        if !(i.heading.is_finite() && i.heading.abs() <= 1e3) {
+            return Err(format!(
+                "initial.heading must be in [-1000, 1000] rad, got {}",
+                i.heading
+            ));
+        }
+        if !(self.step.is_finite() && self.step > 0.0 && self.step <= MAX_STEP) {
+            return Err(format!(
+                "step must be in (0, {MAX_STEP}] s, got {}",
+                self.step
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Autopilot commands, the paper's ŷ = (V̂_a, χ̂, −p̂_d).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Commands {
+    /// Airspeed command, m/s (clamped by the autopilot to its envelope).
+    pub airspeed: f64,
+    /// Ground-track course command, rad, any real (the error is wrapped to ±π).
+    pub course: f64,
+    /// Altitude command, m (clamped by the autopilot to its envelope).
+    pub altitude: f64,
+}
+
+/// What the plant reports (FMU outputs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlantOutputs {
+    /// η = (p_n, p_e, p_d), NED, m.
+    pub position: Vector3<f64>,
+    /// Ground velocity η', NED, m/s (air velocity + total wind, eqs. 17–19).
+    pub velocity: Vector3<f64>,
+    /// The autopilot's wind estimate, NED, m/s.
+    pub wind_estimate: Vector3<f64>,
+    /// V_a, m/s.
+    pub airspeed: f64,
+    /// Ground-track course χ = atan2(v_e, v_n), rad, in (−π, π].
+    pub course: f64,
+    /// ψ, rad, in (−π, π].
+    pub heading: f64,
+    /// γ_a, rad.
+    pub flight_path_angle: f64,
+    /// φ, rad.
+    pub roll: f64,
+    /// −p_d, m.
+    pub altitude: f64,
+    /// Thrust u_τ, N.
+    pub thrust: f64,
+    /// Load factor u_n, 1.
+    pub load_factor: f64,
+}
+
+/// The UAV with its autopilot.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct UavPlant {
+    airframe: Airframe,
+    dynamics: DynamicsConfig,
+    autopilot: Autopilot,
+    steady_wind: Vector3<f64>,
+    turbulence: Option<DrydenTurbulence>,
+    state: AirframeState,
+    step: f64,
+    time: f64,
+}
+
+impl UavPlant {
+    /// Validates `config` and starts trimmed at its initial state, at time 0.
+    pub fn new(config: &PlantConfig) -> Result<Self, String> {
+        config.validate()?;
+        let i = &config.initial;
+        let position = Vector3::new(i.north, i.east, -i.altitude);
+        Ok(Self {
+            airframe: config.airframe,
+            dynamics: config.dynamics,
+            autopilot: Autopilot::new(&config.autopilot, config.steady_wind),
+            steady_wind: config.steady_wind,
+            turbulence: config.turbulence.as_ref().map(DrydenTurbulence::new),
+            state: AirframeState::trimmed(
+                &config.airframe,
+                position,
+                i.airspeed,
+                wrap_angle(i.heading),
+            ),
+            step: config.step,
+            time: 0.0,
+        })
+    }
+
+    /// Advances by `duration` (s) with `commands` held: n = ⌈duration/step⌉ equal RK4 substeps,
+    /// the autopilot updated at the start of each. Ignores non-positive or non-finite durations.
+    pub fn advance(&mut self, commands: &Commands, duration: f64) {
+        if !(duration.is_finite() && duration > 0.0) {
+            return;
+        }
+        // The tolerance keeps 0.2/0.01 = 20.000000000000004 at 20 substeps.
+        let n = (duration / self.step - 1e-9).ceil().max(1.0);
+        let h = duration / n;
+        for _ in 0..n as u64 {
+            self.substep(commands, h);
+        }
+        self.time += duration;
+    }
+
+    fn substep(&mut self, commands: &Commands, h: f64) {
+        let wind = self.wind_at_aircraft();
+        let measured = self.measurements(&wind);
+        let actuators = self
+            .autopilot
+            .update(&self.airframe, commands, &measured, h);
+        self.state = dynamics::rk4_step(
+            &self.airframe,
+            &self.dynamics,
+            &self.state,
+            &actuators,
+            &wind,
+            h,
+        );
+        if let Some(t) = &mut self.turbulence {
+            t.step(self.state.airspeed, -self.state.position.z, h);
+        }
+        let wind = self.wind_at_aircraft();
+        self.autopilot.update_wind_estimate(&wind, h);
+    }
+
+    /// Total wind at the aircraft (steady + gust), NED, m/s.
+    pub fn wind_at_aircraft(&self) -> Vector3<f64> {
+        match &self.turbulence {
+            Some(t) => self.steady_wind + t.gust_ned(self.state.heading),
+            None => self.steady_wind,
+        }
+    }
+
+    fn measurements(&self, wind: &Vector3<f64>) -> Measurements {
+        let v = self.state.air_velocity() + wind;
+        Measurements {
+            airspeed: self.state.airspeed,
+            course: v.y.atan2(v.x),
+            altitude: -self.state.position.z,
+            flight_path_angle: self.state.flight_path_angle,
+            roll: self.state.roll,
+            load_factor: self.state.effective_load_factor(&self.airframe),
+        }
+    }
+
+    /// Current outputs.
+    pub fn outputs(&self) -> PlantOutputs {
+        let s = &self.state;
+        let velocity = s.air_velocity() + self.wind_at_aircraft();
+        PlantOutputs {
+            position: s.position,
+            velocity,
+            wind_estimate: self.autopilot.wind_estimate(),
+            airspeed: s.airspeed,
+            course: wrap_angle(velocity.y.atan2(velocity.x)),
+            heading: wrap_angle(s.heading),
+            flight_path_angle: s.flight_path_angle,
+            roll: s.roll,
+            altitude: -s.position.z,
+            thrust: s.thrust,
+            load_factor: s.effective_load_factor(&self.airframe),
+        }
+    }
+
+    /// Commands that hold the current flight condition: current airspeed, ground course and
+    /// altitude (useful as FMU start values).
+    pub fn hold_commands(&self) -> Commands {
+        let o = self.outputs();
+        Commands {
+            airspeed: o.airspeed,
+            course: o.course,
+            altitude: o.altitude,
+        }
+    }
+
+    /// Simulated time since [`UavPlant::new`], s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// The airframe state (for inspection and tests).
+    pub fn state(&self) -> &AirframeState {
+        &self.state
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,215 @@
+//! The public interface of both FMUs: the names of `shared/INTERFACE.md` are a contract, the
+//! kept model descriptions are current, and start values are the Rust defaults.
+
+use uav_track_fmu::control::ControllerConfig;
+use uav_track_fmu::fmi2::model_description::model_description;
+use uav_track_fmu::fmi2::{Causality, Model, Values, Variable};
+use uav_track_fmu::models::tracking_controller::controller_config;
+use uav_track_fmu::models::uav_plant::plant_config;
+use uav_track_fmu::models::{TrackingControllerFmu, UavPlantFmu};
+use uav_track_fmu::plant::PlantConfig;
+
+fn find<'a>(vars: &'a [Variable], name: &str) -> &'a Variable {
+    vars.iter()
+        .find(|v| v.name == name)
+        .unwrap_or_else(|| panic!("{name} is missing"))
+}
+
+fn assert_contract(vars: &[Variable], causality: Causality, unit: &str, names: &[&str]) {
+    for name in names {
+        let v = find(vars, name);
+        assert_eq!(v.causality, causality, "{name}");
+        assert_eq!(v.unit, unit, "{name}");
+    }
+}
+
+#[test]
+fn controller_has_the_contracted_names_and_units() {
+    let v = TrackingControllerFmu::VARIABLES;
+    use Causality::*;
+    assert_contract(
+        v,
+        Input,
+        "m",
+        &["position.north", "position.east", "position.down"],
+    );
+    assert_contract(
+        v,
+        Input,
+        "m/s",
+        &["velocity.north", "velocity.east", "velocity.down"],
+    );
+    assert_contract(v, Input, "m/s", &["wind.north", "wind.east", "wind.down"]);
+    assert_contract(v, Output, "m/s", &["command.airspeed", "model.airspeed"]);
+    assert_contract(
+        v,
+        Output,
+        "rad",
+        &[
+            "command.course",
+            "model.flightPathAngle",
+            "model.heading",
+            "model.roll",
+        ],
+    );
+    assert_contract(
+        v,
+        Output,
+        "m",
+        &[
+            "command.altitude",
+            "reference.north",
+            "reference.east",
+            "reference.down",
+            "model.north",
+            "model.east",
+            "model.down",
+            "error.tracking",
+            "error.model",
+            "error.observer",
+        ],
+    );
+    assert_contract(v, Output, "1", &["lyapunov"]);
+    assert_contract(v, Parameter, "1/s", &["k1", "k2", "k3", "ell"]);
+    assert_contract(
+        v,
+        Parameter,
+        "m",
+        &[
+            "trajectory.radius",
+            "trajectory.altitude",
+            "trajectory.altitudeAmplitude",
+            "trajectory.centerNorth",
+            "trajectory.centerEast",
+        ],
+    );
+    assert_contract(v, Parameter, "m/s", &["trajectory.groundSpeed"]);
+    for (name, start) in [
+        ("k1", 0.2),
+        ("k2", 1.0),
+        ("k3", 10.0),
+        ("ell", 0.1),
+        ("trajectory.radius", 200.0),
+        ("trajectory.groundSpeed", 15.0),
+        ("trajectory.altitude", 100.0),
+        ("trajectory.altitudeAmplitude", 5.0),
+    ] {
+        assert_eq!(find(v, name).start, start, "{name}");
+    }
+}
+
+#[test]
+fn plant_has_the_contracted_names_and_units() {
+    let v = UavPlantFmu::VARIABLES;
+    use Causality::*;
+    assert_contract(v, Input, "m/s", &["command.airspeed"]);
+    assert_contract(v, Input, "rad", &["command.course"]);
+    assert_contract(v, Input, "m", &["command.altitude"]);
+    assert_contract(
+        v,
+        Output,
+        "m",
+        &[
+            "position.north",
+            "position.east",
+            "position.down",
+            "altitude",
+        ],
+    );
+    assert_contract(
+        v,
+        Output,
+        "m/s",
+        &[
+            "velocity.north",
+            "velocity.east",
+            "velocity.down",
+            "wind.north",
+            "wind.east",
+            "wind.down",
+            "airspeed",
+        ],
+    );
+    assert_contract(
+        v,
+        Output,
+        "rad",
+        &["course", "heading", "flightPathAngle", "roll"],
+    );
+    assert_contract(
+        v,
+        Parameter,
+        "m/s",
+        &[
+            "environment.windNorth",
+            "environment.windEast",
+            "environment.windDown",
+            "initial.airspeed",
+        ],
+    );
+    assert_contract(
+        v,
+        Parameter,
+        "m",
+        &["initial.north", "initial.east", "initial.altitude"],
+    );
+    assert_contract(v, Parameter, "rad", &["initial.heading"]);
+    for (name, start) in [
+        ("initial.north", -60.0),
+        ("initial.east", -40.0),
+        ("initial.altitude", 100.0),
+        ("initial.airspeed", 15.0),
+        ("initial.heading", 0.0),
+    ] {
+        assert_eq!(find(v, name).start, start, "{name}");
+    }
+}
+
+#[test]
+fn start_values_are_the_rust_defaults() {
+    assert_eq!(
+        plant_config(&Values::from_start(UavPlantFmu::VARIABLES)),
+        PlantConfig::default()
+    );
+    assert_eq!(
+        controller_config(&Values::from_start(TrackingControllerFmu::VARIABLES)),
+        ControllerConfig::default()
+    );
+}
+
+fn assert_kept_description_is_current<M: Model>() {
+    let path = format!(
+        "{}/modelDescription/{}.xml",
+        env!("CARGO_MANIFEST_DIR"),
+        M::MODEL_IDENTIFIER
+    );
+    let kept = std::fs::read_to_string(&path).unwrap_or_default();
+    assert!(
+        kept == model_description::<M>(),
+        "{path} is stale: run `cargo run -p fmu-build -- --update-model-descriptions`"
+    );
+}
+
+#[test]
+fn kept_model_descriptions_are_current() {
+    assert_kept_description_is_current::<UavPlantFmu>();
+    assert_kept_description_is_current::<TrackingControllerFmu>();
+}
+
+#[test]
+fn the_two_fmus_connect_by_name() {
+    // Every plant output the controller takes, and every controller command the plant takes,
+    // exists on the other side with the same unit.
+    let plant = UavPlantFmu::VARIABLES;
+    let controller = TrackingControllerFmu::VARIABLES;
+    let mut connections = 0;
+    for (from, to) in [(plant, controller), (controller, plant)] {
+        for input in to.iter().filter(|v| v.causality == Causality::Input) {
+            let output = find(from, input.name);
+            assert_eq!(output.causality, Causality::Output, "{}", input.name);
+            assert_eq!(output.unit, input.unit, "{}", input.name);
+            connections += 1;
+        }
+    }
+    assert_eq!(connections, 12);
+}
