@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TrackingController" guid="{05c0f3e1-39ec-ffcf-3577-ec0066b5249e}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TrackingController" guid="{a2cc9167-993e-6063-0ee1-8291f4480c19}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TrackingController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -189,10 +189,10 @@
       <Real unit="rad" start="0.2617993877991494"/>
     </ScalarVariable>
     <ScalarVariable name="envelope.minLoadFactor" valueReference="48" description="Lowest design-model load factor" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="0.2"/>
+      <Real unit="1" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="envelope.maxLoadFactor" valueReference="49" description="Highest design-model load factor (also limited by stall)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="2.5"/>
+      <Real unit="1" start="3.0"/>
     </ScalarVariable>
     <ScalarVariable name="envelope.maxRollRate" valueReference="50" description="Largest design-model |roll rate|" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" start="1.0"/>

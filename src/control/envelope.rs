@@ -55,7 +55,7 @@ impl Default for Envelope {
             roll_rate_max: 1.0,
             airspeed_recovery_rate: 0.5,
             flight_path_recovery_rate: 1.0,
-            roll_recovery_rate: 2.0,
+            roll_recovery_rate: 5.0,
         }
     }
 }
@@ -64,9 +64,9 @@ impl Envelope {
     /// Names the first parameter that is not usable.
     pub fn validate(&self) -> Result<(), String> {
         let positive = [
-            ("envelope.airspeedMin", self.airspeed_min),
-            ("envelope.loadFactorMin", self.load_factor_min),
-            ("envelope.rollRateMax", self.roll_rate_max),
+            ("envelope.minAirspeed", self.airspeed_min),
+            ("envelope.minLoadFactor", self.load_factor_min),
+            ("envelope.maxRollRate", self.roll_rate_max),
             ("envelope.airspeedRecoveryRate", self.airspeed_recovery_rate),
             (
                 "envelope.flightPathRecoveryRate",
@@ -81,8 +81,8 @@ impl Envelope {
         }
         let half_pi = std::f64::consts::FRAC_PI_2;
         for (name, value) in [
-            ("envelope.rollMax", self.roll_max),
-            ("envelope.flightPathMax", self.flight_path_max),
+            ("envelope.maxRoll", self.roll_max),
+            ("envelope.maxFlightPathAngle", self.flight_path_max),
         ] {
             if !(value.is_finite() && value > 0.0 && value < half_pi) {
                 return Err(format!("{name} must be in (0, pi/2), got {value}"));
@@ -90,13 +90,13 @@ impl Envelope {
         }
         if !(self.airspeed_max.is_finite() && self.airspeed_max > self.airspeed_min) {
             return Err(format!(
-                "envelope.airspeedMax must be finite and > envelope.airspeedMin, got {}",
+                "envelope.maxAirspeed must be finite and > envelope.minAirspeed, got {}",
                 self.airspeed_max
             ));
         }
         if !(self.load_factor_max.is_finite() && self.load_factor_max > self.load_factor_min) {
             return Err(format!(
-                "envelope.loadFactorMax must be finite and > envelope.loadFactorMin, got {}",
+                "envelope.maxLoadFactor must be finite and > envelope.minLoadFactor, got {}",
                 self.load_factor_max
             ));
         }
@@ -194,17 +194,17 @@ mod tests {
             airspeed_max: 5.0,
             ..Envelope::default()
         };
-        assert!(e.validate().unwrap_err().contains("envelope.airspeedMax"));
+        assert!(e.validate().unwrap_err().contains("envelope.maxAirspeed"));
         let e = Envelope {
             roll_max: f64::NAN,
             ..Envelope::default()
         };
-        assert!(e.validate().unwrap_err().contains("envelope.rollMax"));
+        assert!(e.validate().unwrap_err().contains("envelope.maxRoll"));
         let e = Envelope {
             load_factor_min: 0.0,
             ..Envelope::default()
         };
-        assert!(e.validate().unwrap_err().contains("envelope.loadFactorMin"));
+        assert!(e.validate().unwrap_err().contains("envelope.minLoadFactor"));
     }
 
     #[test]

@@ -145,7 +145,7 @@ pub struct Blend {
 impl Blend {
     /// The blended reference at t, given the unblended η_d(t).
     pub fn apply(&self, t: f64, base: RefPoint) -> RefPoint {
-        if !(self.duration > 0.0) {
+        if self.duration.is_nan() || self.duration <= 0.0 {
             return base;
         }
         let tau = t - self.start_time;

@@ -1,1 +1,708 @@
+//! Property tests of the law and the controller (derive first, then check numerically).
 
+use super::design_model::tests::PointMass;
+use super::design_model::{DesignModel, FixedWingUav};
+use super::law::{
+    evaluate, evaluate_with, integrate_step, integrate_step_with, Gains, Held, LawOutput,
+    ModelState,
+};
+use super::reference::{InclinedOrbit, Reference};
+use super::*;
+use crate::airframe::Airframe;
+use nalgebra::Vector3;
+
+fn uav() -> FixedWingUav {
+    FixedWingUav::new(Airframe::ZAGI, Envelope::default())
+}
+
+fn gains(ell: f64) -> Gains {
+    Gains {
+        ell,
+        ..Gains::default()
+    }
+}
+
+/// The UAV with a roll-rate limit wide enough for the unmodified law near the orbit: the
+/// backstepping cross term zᵀ L_g f1 I₃ alone asks ≈ k1 g_c |e| ≈ 2 rad/s per metre of position
+/// error, above the default 1 rad/s (the blend keeps |e| small in flight).
+fn agile_uav() -> FixedWingUav {
+    FixedWingUav::new(
+        Airframe::ZAGI,
+        Envelope {
+            roll_rate_max: 4.0,
+            roll_recovery_rate: 20.0,
+            ..Envelope::default()
+        },
+    )
+}
+
+fn held(wind: Vector3<f64>) -> Held {
+    Held {
+        wind,
+        ..Held::default()
+    }
+}
+
+/// A state `outward` m radially outside and `up` m above η_d(t), flying with the orbit's ground
+/// velocity, rolled to the bank the law wants (z_φ = 0). Offsets across the track need no
+/// deceleration (thrust ≥ 0 allows only ≈ 0.9 m/s² at 15 m/s), so no limit acts.
+fn near_orbit(
+    orbit: &InclinedOrbit,
+    t: f64,
+    outward: f64,
+    up: f64,
+    wind: Vector3<f64>,
+    g: &Gains,
+) -> ModelState {
+    let r = orbit.at(t);
+    let radial = Vector3::new(
+        r.position[0] - orbit.center_north,
+        r.position[1] - orbit.center_east,
+        0.0,
+    )
+    .normalize();
+    let offset = radial * outward + Vector3::new(0.0, 0.0, -up);
+    let air = r.velocity - wind;
+    let v = air.norm();
+    let mut x = ModelState {
+        position: r.position + offset,
+        xi: Vector3::new(v, (-air[2] / v).asin(), air[1].atan2(air[0])),
+        phi: 0.0,
+    };
+    settle_roll(&mut x, t, orbit, &held(wind), g);
+    x
+}
+
+/// Rolls the model to the bank the law wants: α̂₃ at φ̂ = 0 is tan φ_w (α̂₃ = cos φ̂ tan φ_w).
+fn settle_roll(x: &mut ModelState, t: f64, orbit: &InclinedOrbit, hold: &Held, g: &Gains) {
+    x.phi = 0.0;
+    x.phi = evaluate(&uav(), g, t, x, &orbit.at(t), hold).alpha[2].atan();
+}
+
+/// Least-squares slope of (x, y).
+fn slope(points: &[(f64, f64)]) -> f64 {
+    let n = points.len() as f64;
+    let (sx, sy) = points
+        .iter()
+        .fold((0.0, 0.0), |a, p| (a.0 + p.0, a.1 + p.1));
+    let (mx, my) = (sx / n, sy / n);
+    let num: f64 = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let den: f64 = points.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    num / den
+}
+
+/// Runs the design model alone (held measurement) and returns (t, law output) at every step.
+#[allow(clippy::too_many_arguments)]
+fn simulate<M: DesignModel, R: Reference>(
+    model: &M,
+    g: &Gains,
+    reference: &R,
+    held: &Held,
+    x0: ModelState,
+    t0: f64,
+    h: f64,
+    steps: usize,
+    cancel: bool,
+) -> Vec<(f64, LawOutput)> {
+    let mut x = x0;
+    let mut out = Vec::with_capacity(steps + 1);
+    for i in 0..=steps {
+        let t = t0 + i as f64 * h;
+        let o = evaluate_with(model, g, t, &x, &reference.at(t), held, cancel);
+        out.push((t, o));
+        let (next, s) = integrate_step_with(model, g, t, h, &x, reference, held, cancel);
+        assert!(
+            !s.any(),
+            "a limit acted at t = {t}: {:?}",
+            s.names().collect::<Vec<_>>()
+        );
+        x = next;
+    }
+    out
+}
+
+/// Largest |FD dV3/dt − formula| relative to max(|formula|, floor) over interior points
+/// (fourth-order central difference, error ~ h⁴ V3⁽⁵⁾/30).
+fn lyapunov_mismatch(run: &[(f64, LawOutput)], h: f64, floor: f64) -> f64 {
+    run.windows(5)
+        .map(|w| {
+            let v = |i: usize| w[i].1.lyapunov;
+            let fd = (v(0) - 8.0 * v(1) + 8.0 * v(3) - v(4)) / (12.0 * h);
+            let f = w[2].1.lyapunov_dot;
+            (fd - f).abs() / f.abs().max(floor)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Lemma 1: along the design model alone, V3' = −k1|e|² − k2|z|² − k3 z_φ² (eq. 12),
+/// V3 decays at least at 2 min(k1, k2, k3), and e → 0 exponentially.
+#[test]
+fn lemma1_lyapunov_derivative_and_rate() {
+    let orbit = InclinedOrbit::default();
+    let wind = Vector3::new(0.0, 3.0, 0.0);
+    let g = gains(0.0);
+    let x0 = near_orbit(&orbit, 0.0, 2.0, 1.0, wind, &g);
+    let h = 0.002;
+    let run = simulate(
+        &agile_uav(),
+        &g,
+        &orbit,
+        &held(wind),
+        x0,
+        0.0,
+        h,
+        30_000,
+        true,
+    );
+    let v30 = run[0].1.lyapunov;
+    assert!(v30 > 1.0, "V3(0) = {v30}");
+    // FD of V3 (error ~ h² V3'''/6) against the formula.
+    let mismatch = lyapunov_mismatch(&run[..10_000], h, 1e-6 * v30);
+    assert!(mismatch < 1e-4, "relative V3' mismatch {mismatch}");
+    // Guaranteed rate: V3(t+h) ≤ V3(t) e^{−2μh}, μ = min k = 0.2.
+    let mu = 0.2;
+    for w in run.windows(2).take(20_000) {
+        assert!(w[1].1.lyapunov <= w[0].1.lyapunov * (-2.0 * mu * h).exp() * (1.0 + 1e-9));
+    }
+    // Measured rates: ln V3 over [5, 40] s, and the 5-s peaks of |e| over [0, 50] s.
+    let pts: Vec<_> = run
+        .iter()
+        .filter(|(t, _)| (5.0..40.0).contains(t))
+        .map(|(t, o)| (*t, o.lyapunov.ln()))
+        .collect();
+    let v3_rate = -slope(&pts);
+    let peaks: Vec<_> = (0..10)
+        .map(|k| {
+            let lo = 5.0 * k as f64;
+            let m = run
+                .iter()
+                .filter(|(t, _)| (lo..lo + 5.0).contains(t))
+                .map(|(_, o)| o.e.norm())
+                .fold(0.0, f64::max);
+            (lo, m.ln())
+        })
+        .collect();
+    let e_rate = -slope(&peaks);
+    eprintln!(
+        "lemma1: V3' FD mismatch {mismatch:.2e}; V3 rate {v3_rate:.3}/s; |e| rate {e_rate:.3}/s"
+    );
+    assert!(v3_rate >= 2.0 * mu, "V3 rate {v3_rate}");
+    assert!(e_rate >= mu, "|e| rate {e_rate}");
+    assert!(run[25_000].1.e.norm() < 1e-4 * run[0].1.e.norm());
+}
+
+/// The law is generic: the same code drives a different vehicle with V3' = eq. (12).
+#[test]
+fn lemma1_holds_for_another_vehicle() {
+    let orbit = InclinedOrbit::default();
+    let x0 = ModelState {
+        position: orbit.at(0.0).position + Vector3::new(3.0, -2.0, 1.0),
+        xi: Vector3::new(14.0, 1.0, 0.0),
+        phi: 0.1,
+    };
+    let g = gains(0.0);
+    let h = 0.002;
+    let run = simulate(
+        &PointMass,
+        &g,
+        &orbit,
+        &held(Vector3::zeros()),
+        x0,
+        0.0,
+        h,
+        5_000,
+        true,
+    );
+    let mismatch = lyapunov_mismatch(&run, h, 1e-6 * run[0].1.lyapunov);
+    assert!(mismatch < 1e-4, "relative V3' mismatch {mismatch}");
+    assert!(run[5_000].1.lyapunov < 1e-3 * run[0].1.lyapunov);
+}
+
+/// α̂₃' (dual numbers, including δ'' and the implicit û3 dependence) against a central
+/// difference of α̂₃ along the closed-loop trajectory with ℓ > 0 and a moving measurement.
+#[test]
+fn alpha3_dot_matches_central_difference() {
+    let orbit = InclinedOrbit::default();
+    let wind = Vector3::new(0.0, 3.0, 0.0);
+    let g = gains(0.1);
+    let t0 = 10.0;
+    let mut x = near_orbit(&orbit, t0, 1.5, -1.0, wind, &gains(0.0));
+    let hold = Held {
+        time: t0,
+        position: x.position + Vector3::new(2.0, -1.0, 1.0),
+        velocity: orbit.at(t0).velocity + Vector3::new(0.3, -0.2, 0.1),
+        wind,
+    };
+    settle_roll(&mut x, t0, &orbit, &hold, &g);
+    let m = agile_uav();
+    let advance = |x: &ModelState, t: f64, dt: f64, n: usize| {
+        let mut y = *x;
+        for i in 0..n {
+            y = integrate_step(&m, &g, t + i as f64 * dt, dt, &y, &orbit, &hold).0;
+        }
+        y
+    };
+    let mut worst: f64 = 0.0;
+    let mut t = t0;
+    for k in 0..6 {
+        let dt = if k == 0 { 0.05 } else { 0.3 };
+        x = advance(&x, t, dt / 100.0, 100);
+        t += dt;
+        let o = evaluate(&m, &g, t, &x, &orbit.at(t), &hold);
+        let a = |y: &ModelState, s: f64| evaluate(&m, &g, s, y, &orbit.at(s), &hold).alpha[2];
+        // Truncation error ~ h² α̂₃'''/6, checked to fall as h² (1e-3 gives 1.6e-4, 1e-4 gives 1.6e-6).
+        let hf = 1e-4;
+        let fwd = advance(&x, t, hf / 10.0, 10);
+        let bwd = advance(&x, t, -hf / 10.0, 10);
+        let fd = (a(&fwd, t + hf) - a(&bwd, t - hf)) / (2.0 * hf);
+        assert!(
+            o.alpha3_dot.abs() > 1e-3,
+            "α̂₃' = {} too small to test",
+            o.alpha3_dot
+        );
+        assert!(
+            !o.saturation.any(),
+            "{:?}",
+            o.saturation.names().collect::<Vec<_>>()
+        );
+        let rel = (fd - o.alpha3_dot).abs() / o.alpha3_dot.abs();
+        worst = worst.max(rel);
+    }
+    eprintln!("alpha3_dot: worst relative error vs central difference {worst:.2e}");
+    assert!(worst < 1e-5, "relative error {worst}");
+}
+
+/// Theorem 1: with δ in the disturbance and ν = −(L_g f1)⁻¹ δ' folded into α̂, eq. (12) still holds
+/// along the augmented model over a communication step; without ν it does not.
+#[test]
+fn nu_cancels_delta_dot_in_the_lyapunov_derivative() {
+    let orbit = InclinedOrbit::default();
+    let wind = Vector3::new(0.0, 3.0, 0.0);
+    let g = gains(0.1);
+    let t0 = 5.0;
+    let mut x0 = near_orbit(&orbit, t0, 2.0, 0.5, wind, &gains(0.0));
+    let hold = Held {
+        time: t0,
+        position: x0.position + Vector3::new(3.0, -2.0, 1.5),
+        velocity: orbit.at(t0).velocity + Vector3::new(0.4, 0.3, -0.1),
+        wind,
+    };
+    settle_roll(&mut x0, t0, &orbit, &hold, &g);
+    let h = 0.001;
+    let with_nu = simulate(&agile_uav(), &g, &orbit, &hold, x0, t0, h, 1_000, true);
+    let floor = 1e-6 * with_nu[0].1.lyapunov;
+    let mismatch = lyapunov_mismatch(&with_nu, h, floor);
+    let without_nu = simulate(&agile_uav(), &g, &orbit, &hold, x0, t0, h, 1_000, false);
+    let mismatch_without = lyapunov_mismatch(&without_nu, h, floor);
+    eprintln!("nu: V3' mismatch with ν {mismatch:.2e}, without ν {mismatch_without:.2e}");
+    assert!(mismatch < 1e-4, "with ν: {mismatch}");
+    assert!(mismatch_without > 1e-2, "without ν: {mismatch_without}");
+}
+
+/// Closed loop with a fake UAV that flies the commanded ξ̂ exactly (Assumption 1) plus a bounded
+/// velocity disturbance |N| ≤ 1 m/s: ẽ stays within N̄/ℓ = 10 m, and η̂ still converges.
+#[test]
+fn observer_error_stays_within_the_ultimate_bound() {
+    let cfg = ControllerConfig {
+        blend_time: 0.0,
+        ..ControllerConfig::default()
+    };
+    let ell = cfg.gains.ell;
+    let orbit = cfg.orbit;
+    let wind = Vector3::new(0.0, 3.0, 0.0);
+    let x0 = near_orbit(&orbit, 0.0, 1.0, 0.5, wind, &gains(0.0));
+    let mut c = TrackingController::new(&cfg).unwrap();
+    let w_n = 0.05;
+    let n_at = |t: f64| Vector3::new((w_n * t).cos(), (w_n * t).sin(), 0.0);
+    let n_int = |a: f64, b: f64| {
+        Vector3::new(
+            (w_n * b).sin() - (w_n * a).sin(),
+            (w_n * a).cos() - (w_n * b).cos(),
+            0.0,
+        ) / w_n
+    };
+    let mut m = Measurement {
+        position: x0.position,
+        velocity: uav().f1(&x0.xi) + wind,
+        wind,
+    };
+    c.start(0.0, &m);
+    let big_h = 0.2;
+    let mut max_obs: f64 = 0.0;
+    let mut late_obs: f64 = 0.0;
+    let mut last = None;
+    for k in 0..2_000 {
+        let t = k as f64 * big_h;
+        let before = *c.state();
+        c.advance(t, big_h, &m);
+        let after = *c.state();
+        // The fake UAV: η' = f1(ξ̂) + w + N = η̂' − δ_used + N, δ_used trapezoid over the step.
+        let d0 = (m.position - before.position) * ell;
+        let d1 = (m.position + m.velocity * big_h - after.position) * ell;
+        let position = m.position + (after.position - before.position) - (d0 + d1) * (0.5 * big_h)
+            + n_int(t, t + big_h);
+        let velocity = uav().f1(&after.xi) + wind + n_at(t + big_h);
+        m = Measurement {
+            position,
+            velocity,
+            wind,
+        };
+        let o = c.outputs(&m);
+        assert!(
+            !o.saturated || t < 5.0,
+            "limit at t = {t}: {:?}",
+            o.saturation.names().collect::<Vec<_>>()
+        );
+        max_obs = max_obs.max(o.error_observer);
+        if t > 200.0 {
+            late_obs = late_obs.max(o.error_observer);
+        }
+        last = Some(o);
+    }
+    let o = last.unwrap();
+    eprintln!(
+        "theorem1: max ‖η−η̂‖ {max_obs:.2} m (bound {:.1}), late {late_obs:.2} m, final ‖η̂−η_d‖ {:.2e} m",
+        1.0 / ell,
+        o.error_model
+    );
+    assert!(max_obs <= 1.0 / ell, "ẽ = {max_obs}");
+    // Close to the analytic steady state 1/√(ℓ² + ω²) = 8.9 m: the bound is not vacuous.
+    assert!(late_obs > 8.0, "late ẽ = {late_obs}");
+    assert!(o.error_model < 0.05, "e = {}", o.error_model);
+}
+
+/// Runs the controller in the loop with an ideal autopilot (the measurement is the design model
+/// itself); returns (time after which error_model < tol, min airspeed, max airspeed).
+fn ideal_autopilot(
+    cfg: &ControllerConfig,
+    m0: Measurement,
+    seconds: f64,
+    tol: f64,
+) -> (Option<f64>, f64, f64) {
+    let mut c = TrackingController::new(cfg).unwrap();
+    let mut m = m0;
+    c.start(0.0, &m);
+    let env = cfg.envelope;
+    let (mut vmin, mut vmax) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut reached: Option<f64> = None;
+    let big_h = 0.2;
+    for k in 0..=((seconds / big_h).round() as usize) {
+        let t = k as f64 * big_h;
+        if k > 0 {
+            c.advance(t - big_h, big_h, &m);
+        }
+        let o = c.outputs(&m);
+        let values = [
+            o.command_airspeed,
+            o.command_course,
+            o.command_altitude,
+            o.model_roll,
+            o.model_flight_path_angle,
+            o.error_model,
+            o.lyapunov,
+            o.thrust,
+            o.load_factor,
+            o.roll_rate,
+        ];
+        assert!(
+            values.iter().all(|v| v.is_finite()),
+            "non-finite output at t = {t}"
+        );
+        assert!((env.airspeed_min..=env.airspeed_max).contains(&o.command_airspeed));
+        assert!(o.model_roll.abs() <= env.roll_max + 1e-12);
+        assert!(o.model_flight_path_angle.abs() <= env.flight_path_max + 1e-12);
+        vmin = vmin.min(o.command_airspeed);
+        vmax = vmax.max(o.command_airspeed);
+        if o.error_model < tol {
+            reached.get_or_insert(t);
+        } else {
+            reached = None;
+        }
+        m = Measurement {
+            position: o.model_position,
+            velocity: o.model_velocity,
+            wind: m.wind,
+        };
+    }
+    (reached, vmin, vmax)
+}
+
+#[test]
+fn ideal_autopilot_from_12_m_off_the_orbit() {
+    let orbit = InclinedOrbit::default();
+    let r = orbit.at(0.0);
+    // 12 m outside the orbit (radially), flying along it.
+    let m0 = Measurement {
+        position: r.position + Vector3::new(0.0, 12.0, 0.0),
+        velocity: r.velocity,
+        wind: Vector3::zeros(),
+    };
+    for blend_time in [60.0, 0.0] {
+        let cfg = ControllerConfig {
+            gains: gains(0.0),
+            blend_time,
+            ..ControllerConfig::default()
+        };
+        let (reached, vmin, vmax) = ideal_autopilot(&cfg, m0, 90.0, 0.05);
+        eprintln!("12 m start, T_b = {blend_time}: error_model < 0.05 m from t = {reached:?} s, V in [{vmin:.2}, {vmax:.2}]");
+        assert!(reached.is_some_and(|t| t <= 60.0), "{reached:?}");
+    }
+}
+
+#[test]
+fn ideal_autopilot_from_the_papers_far_start() {
+    for wind in [Vector3::zeros(), Vector3::new(0.0, 3.0, 0.0)] {
+        let m0 = Measurement {
+            position: Vector3::new(-60.0, -40.0, -100.0),
+            velocity: Vector3::new(15.0, 0.0, 0.0) + wind,
+            wind,
+        };
+        let cfg = ControllerConfig {
+            gains: gains(0.0),
+            ..ControllerConfig::default()
+        };
+        let (reached, vmin, vmax) = ideal_autopilot(&cfg, m0, 200.0, 0.5);
+        eprintln!(
+            "far start, wind {:?}: error_model < 0.5 m from t = {reached:?} s, V in [{vmin:.2}, {vmax:.2}]",
+            wind.as_slice()
+        );
+        assert!(reached.is_some_and(|t| t <= 150.0), "{reached:?}");
+    }
+}
+
+/// No velocity input: finite differences of the sampled positions give η' (exact for constant
+/// velocity after the filter settles), and the loop still converges.
+#[test]
+fn finite_difference_velocity_source() {
+    let cfg = ControllerConfig {
+        velocity_source: VelocitySource::FiniteDifference,
+        ..ControllerConfig::default()
+    };
+    let mut c = TrackingController::new(&cfg).unwrap();
+    let v = Vector3::new(12.0, 5.0, -1.0);
+    let garbage = Vector3::new(f64::NAN, 0.0, 0.0);
+    for k in 0..50 {
+        let t = 0.2 * k as f64;
+        let m = Measurement {
+            position: Vector3::new(-60.0, -40.0, -100.0) + v * t,
+            velocity: garbage,
+            wind: Vector3::zeros(),
+        };
+        c.advance(t, 0.2, &m);
+    }
+    assert!(
+        (c.estimated_velocity() - v).norm() < 1e-6,
+        "{:?}",
+        c.estimated_velocity()
+    );
+    // Ideal loop without velocity input, ℓ > 0.
+    let (reached, _, _) = ideal_autopilot(
+        &cfg,
+        Measurement {
+            position: Vector3::new(-60.0, -40.0, -100.0),
+            velocity: Vector3::zeros(),
+            wind: Vector3::zeros(),
+        },
+        200.0,
+        0.5,
+    );
+    assert!(reached.is_some_and(|t| t <= 150.0), "{reached:?}");
+}
+
+/// Extreme states and inputs give finite outputs, and the limit that acts is reported.
+#[test]
+fn singularity_guards() {
+    let orbit = InclinedOrbit::default();
+    let m = uav();
+    let g = Gains::default();
+    let half_pi = std::f64::consts::FRAC_PI_2;
+    let hold = Held {
+        time: 0.0,
+        position: Vector3::new(1e7, -1e7, 1e5),
+        velocity: Vector3::new(300.0, 0.0, 0.0),
+        wind: Vector3::new(0.0, 3.0, 0.0),
+    };
+    for &(v, gam, phi) in &[
+        (1e-9, 0.0, 0.0),
+        (0.0, half_pi, 0.0),
+        (15.0, -half_pi, 0.0),
+        (15.0, 0.0, half_pi),
+        (15.0, 0.0, -half_pi),
+        (-5.0, 3.0, 2.0),
+    ] {
+        for &t in &[0.0, 1e9] {
+            let x = ModelState {
+                position: Vector3::new(-60.0, -40.0, -100.0),
+                xi: Vector3::new(v, gam, 0.3),
+                phi,
+            };
+            let o = evaluate(&m, &g, t, &x, &orbit.at(t), &hold);
+            let all = [o.position_dot, o.xi_dot, o.inputs, o.alpha, o.e, o.z];
+            assert!(
+                all.iter().all(|w| w.iter().all(|c| c.is_finite())),
+                "{v} {gam} {phi}: {o:?}"
+            );
+            assert!(o.phi_dot.is_finite() && o.lyapunov.is_finite() && o.alpha3_dot.is_finite());
+            assert!(o.saturation.any(), "{v} {gam} {phi}");
+            let (next, s) = integrate_step(&m, &g, t, 0.01, &x, &orbit, &hold);
+            assert!(next.xi.iter().all(|c| c.is_finite()) && next.phi.is_finite() && s.any());
+            assert!((10.0..=25.0).contains(&next.xi[0]));
+        }
+    }
+    // The controller: absurd measurements, huge errors, huge times, NaN.
+    let mut c = TrackingController::new(&ControllerConfig::default()).unwrap();
+    let cases = [
+        Measurement {
+            position: Vector3::new(1e7, 1e7, -1e6),
+            velocity: Vector3::new(0.0, 0.0, -40.0),
+            wind: Vector3::zeros(),
+        },
+        Measurement {
+            position: Vector3::new(f64::NAN, 0.0, 0.0),
+            velocity: Vector3::new(f64::INFINITY, 0.0, 0.0),
+            wind: Vector3::new(f64::NAN, 1.0, 1.0),
+        },
+        Measurement {
+            position: Vector3::new(-1e6, 5e5, 1e4),
+            velocity: Vector3::new(-200.0, 150.0, 90.0),
+            wind: Vector3::new(20.0, -20.0, 5.0),
+        },
+    ];
+    let mut t = 1e9;
+    for m in cases.iter().cycle().take(300) {
+        c.advance(t, 0.2, m);
+        t += 0.2;
+        let o = c.outputs(m);
+        let values = [
+            o.command_airspeed,
+            o.command_course,
+            o.command_altitude,
+            o.lyapunov,
+            o.error_tracking,
+            o.thrust,
+            o.load_factor,
+            o.roll_rate,
+            o.model_roll,
+        ];
+        assert!(values.iter().all(|v| v.is_finite()), "{o:?}");
+        assert!(o.saturated);
+        assert!((10.0..=25.0).contains(&o.command_airspeed));
+    }
+    let o = c.outputs(&cases[1]);
+    assert!(o.saturation.contains(Saturation::INVALID_INPUT));
+}
+
+#[test]
+fn start_uses_the_measured_air_velocity_or_falls_back() {
+    let mut c = TrackingController::new(&ControllerConfig::default()).unwrap();
+    let wind = Vector3::new(0.0, 3.0, 0.0);
+    let m = Measurement {
+        position: Vector3::new(-60.0, -40.0, -100.0),
+        velocity: Vector3::new(0.0, 18.0, -1.0) + wind,
+        wind,
+    };
+    assert!(!c.is_started());
+    c.start(3.0, &m);
+    assert!(c.is_started() && c.time() == 3.0);
+    let o = c.outputs(&m);
+    assert!((o.model_airspeed - 18.0f64.hypot(1.0)).abs() < 1e-12);
+    assert!((o.model_heading - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+    assert!((o.model_flight_path_angle - (1.0 / 18.0f64.hypot(1.0)).asin()).abs() < 1e-12);
+    assert_eq!(o.model_roll, 0.0);
+    assert_eq!(o.model_position, m.position);
+    // Blend: the tracked reference starts on the model, with its velocity.
+    let r = c.tracked_reference(3.0);
+    assert!(
+        (r.position - m.position).norm() < 1e-9 && (r.velocity - o.model_velocity).norm() < 1e-9
+    );
+    assert!(o.lyapunov < 1e-2, "V3 only from z_φ(0): {}", o.lyapunov);
+    // Course includes the wind: χ̂ = atan2(V sinψ cosγ + w_e, V cosψ cosγ + w_n).
+    assert!((o.command_course - (18.0 + 3.0f64).atan2(0.0)).abs() < 1e-12);
+    // Too slow (hovering in the wind): level, 15 m/s, north.
+    let mut c = TrackingController::new(&ControllerConfig::default()).unwrap();
+    c.advance(
+        0.0,
+        0.2,
+        &Measurement {
+            velocity: wind,
+            ..m
+        },
+    );
+    let s = c.state();
+    assert!(
+        s.xi[1].abs() < 0.2
+            && (s.xi[0] - 15.0).abs() < 1.0
+            && s.xi[2].abs() < 0.2
+            && c.time() == 0.2
+    );
+}
+
+#[test]
+fn validate_refuses_bad_parameters() {
+    let ok = ControllerConfig::default();
+    assert_eq!(ok.validate(), Ok(()));
+    let with = |f: &dyn Fn(&mut ControllerConfig)| {
+        let mut c = ok;
+        f(&mut c);
+        c.validate().unwrap_err()
+    };
+    assert_eq!(with(&|c| c.gains.k1 = -1.0), "k1 must be > 0, got -1");
+    assert!(with(&|c| c.gains.k2 = 0.0).starts_with("k2 must be > 0"));
+    assert!(with(&|c| c.gains.k3 = f64::NAN).starts_with("k3 must be > 0"));
+    assert!(with(&|c| c.gains.ell = -0.1).starts_with("ell must be >= 0"));
+    assert!(with(&|c| c.gains.ell = f64::INFINITY).starts_with("ell must be >= 0"));
+    assert!(with(&|c| c.orbit.radius = 0.0).starts_with("trajectory.radius must be > 0"));
+    assert!(
+        with(&|c| c.orbit.ground_speed = -15.0).starts_with("trajectory.groundSpeed must be > 0")
+    );
+    assert!(
+        with(&|c| c.orbit.altitude = f64::NAN).starts_with("trajectory.altitude must be finite")
+    );
+    assert!(with(&|c| c.airframe.mass = 0.0).starts_with("airframe.mass must be"));
+    assert!(with(&|c| c.blend_time = -1.0).starts_with("blendTime"));
+    assert!(with(&|c| c.step = 0.0).starts_with("step"));
+    assert!(TrackingController::new(&ControllerConfig {
+        gains: gains(-1.0),
+        ..ok
+    })
+    .is_err());
+    // ell = 0 is allowed (Lemma 1 exactly).
+    assert!(TrackingController::new(&ControllerConfig {
+        gains: gains(0.0),
+        ..ok
+    })
+    .is_ok());
+}
+
+/// The internal step does not depend on how the master slices time, and a cloned controller
+/// (the FMU state) continues identically.
+#[test]
+fn communication_step_independence_and_clone() {
+    let cfg = ControllerConfig::default();
+    let m = Measurement {
+        position: Vector3::new(-60.0, -40.0, -100.0),
+        velocity: Vector3::new(15.0, 3.0, 0.0),
+        wind: Vector3::new(0.0, 3.0, 0.0),
+    };
+    let mut a = TrackingController::new(&cfg).unwrap();
+    let mut b = a.clone();
+    a.advance(0.0, 1.0, &m);
+    b.start(0.0, &m);
+    let snapshot = b.clone();
+    for k in 0..5 {
+        // The same held measurement (its extrapolation base is re-set at each call, so
+        // compare with a measurement that moves with its own velocity).
+        let mk = Measurement {
+            position: m.position + m.velocity * (0.2 * k as f64),
+            ..m
+        };
+        b.advance(0.2 * k as f64, 0.2, &mk);
+    }
+    assert!((a.state().position - b.state().position).norm() < 1e-9);
+    assert!((a.time() - b.time()).abs() < 1e-12);
+    let mut c = snapshot.clone();
+    let mut d = snapshot;
+    c.advance(0.0, 0.37, &m);
+    d.advance(0.0, 0.37, &m);
+    assert_eq!(c.state(), d.state());
+}

@@ -1,0 +1,177 @@
+//! The paper's closed loop (Section III) flown in plain Rust, exchanging values the way a
+//! Gauss–Seidel co-simulation master does at a fixed communication step. Used by tests and
+//! benchmarks to measure the law with the plant without any FMI in between; the Python tests fly
+//! the same loop through the packaged FMUs.
+
+use nalgebra::Vector3;
+
+use crate::control::{ControllerConfig, Measurement, TrackingController};
+use crate::plant::{Commands, PlantConfig, UavPlant};
+
+/// One scenario: both configurations, the communication step and the duration.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    pub plant: PlantConfig,
+    pub controller: ControllerConfig,
+    /// Communication step, s (the paper: 0.2).
+    pub step: f64,
+    /// Flight time, s.
+    pub duration: f64,
+}
+
+impl Scenario {
+    /// The paper's scenario: wind 3 m/s from the west, 5 Hz link, 300 s.
+    pub fn paper() -> Self {
+        Scenario {
+            plant: PlantConfig {
+                steady_wind: Vector3::new(0.0, 3.0, 0.0),
+                ..PlantConfig::default()
+            },
+            controller: ControllerConfig::default(),
+            step: 0.2,
+            duration: 300.0,
+        }
+    }
+}
+
+/// One communication point of a flight.
+#[derive(Debug, Clone, Copy)]
+pub struct Sample {
+    pub time: f64,
+    pub position: Vector3<f64>,
+    pub reference: Vector3<f64>,
+    pub model_position: Vector3<f64>,
+    pub commands: Commands,
+    pub airspeed: f64,
+    pub course: f64,
+    pub saturated: bool,
+}
+
+impl Sample {
+    /// ‖η − η_d‖, m.
+    pub fn tracking_error(&self) -> f64 {
+        (self.position - self.reference).norm()
+    }
+    /// ‖η̂ − η_d‖, m.
+    pub fn model_error(&self) -> f64 {
+        (self.model_position - self.reference).norm()
+    }
+    /// ‖η − η̂‖, m.
+    pub fn observer_error(&self) -> f64 {
+        (self.position - self.model_position).norm()
+    }
+}
+
+/// Flies `scenario`, calling `record` at every communication point (t = 0 included).
+pub fn fly(scenario: &Scenario, mut record: impl FnMut(&Sample)) -> Result<(), String> {
+    let mut plant = UavPlant::new(&scenario.plant)?;
+    let mut controller = TrackingController::new(&scenario.controller)?;
+    let steps = (scenario.duration / scenario.step).round() as usize;
+    let measure = |plant: &UavPlant| {
+        let o = plant.outputs();
+        Measurement {
+            position: o.position,
+            velocity: o.velocity,
+            wind: o.wind_estimate,
+        }
+    };
+    let mut commands = plant.hold_commands();
+    for k in 0..=steps {
+        let t = k as f64 * scenario.step;
+        let measured = measure(&plant);
+        if k == 0 {
+            controller.start(t, &measured);
+        }
+        let c = controller.outputs(&measured);
+        if k > 0 {
+            commands = Commands {
+                airspeed: c.command_airspeed,
+                course: c.command_course,
+                altitude: c.command_altitude,
+            };
+        }
+        let o = plant.outputs();
+        record(&Sample {
+            time: t,
+            position: o.position,
+            reference: c.reference,
+            model_position: c.model_position,
+            commands,
+            airspeed: o.airspeed,
+            course: o.course,
+            saturated: c.saturated,
+        });
+        if k == steps {
+            break;
+        }
+        // Gauss–Seidel: the controller steps first on the measurement at t, the plant then flies
+        // the commands the controller holds at t + h.
+        controller.advance(t, scenario.step, &measured);
+        let c = controller.outputs(&measured);
+        commands = Commands {
+            airspeed: c.command_airspeed,
+            course: c.command_course,
+            altitude: c.command_altitude,
+        };
+        plant.advance(&commands, scenario.step);
+    }
+    Ok(())
+}
+
+/// The figures the paper reports, over `[from, end]`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Summary {
+    pub max_tracking_error: f64,
+    pub rms_tracking_error: f64,
+    pub max_model_error: f64,
+    pub max_observer_error: f64,
+    /// First time after which ‖η − η_d‖ stays within 10 m, s (NaN if never).
+    pub time_within_10m: f64,
+    /// Time with an envelope limit of the design model active, s.
+    pub saturation_time: f64,
+    pub min_airspeed_command: f64,
+    pub max_airspeed_command: f64,
+}
+
+/// Flies `scenario` and summarises it from `from` seconds on.
+pub fn summarize(scenario: &Scenario, from: f64) -> Result<Summary, String> {
+    let mut s = Summary {
+        min_airspeed_command: f64::INFINITY,
+        max_airspeed_command: f64::NEG_INFINITY,
+        time_within_10m: f64::NAN,
+        ..Summary::default()
+    };
+    let (mut sum_sq, mut n) = (0.0, 0usize);
+    let mut last_outside = f64::NAN;
+    let mut entered = false;
+    fly(scenario, |x| {
+        let e = x.tracking_error();
+        if e > 10.0 {
+            last_outside = x.time;
+            entered = false;
+        } else if !entered {
+            entered = true;
+        }
+        if x.saturated {
+            s.saturation_time += scenario.step;
+        }
+        s.min_airspeed_command = s.min_airspeed_command.min(x.commands.airspeed);
+        s.max_airspeed_command = s.max_airspeed_command.max(x.commands.airspeed);
+        if x.time >= from {
+            s.max_tracking_error = s.max_tracking_error.max(e);
+            s.max_model_error = s.max_model_error.max(x.model_error());
+            s.max_observer_error = s.max_observer_error.max(x.observer_error());
+            sum_sq += e * e;
+            n += 1;
+        }
+    })?;
+    s.rms_tracking_error = (sum_sq / n.max(1) as f64).sqrt();
+    if entered {
+        s.time_within_10m = if last_outside.is_nan() {
+            0.0
+        } else {
+            last_outside + scenario.step
+        };
+    }
+    Ok(s)
+}

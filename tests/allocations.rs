@@ -1,0 +1,100 @@
+//! A communication step allocates nothing: `fmi2SetReal` of the inputs, `fmi2DoStep` and
+//! `fmi2GetReal` of the outputs, counted by a global allocator around a closed-loop exchange.
+
+mod support;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use uav_track_fmu::fmi2::Kind;
+use uav_track_fmu::models::tracking_controller::CtrlVar;
+use uav_track_fmu::models::uav_plant::PlantVar;
+use uav_track_fmu::models::{TrackingControllerFmu, UavPlantFmu};
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        System.alloc(layout)
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        System.dealloc(ptr, layout)
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn closed_loop_steps_allocate_nothing() {
+    let mut plant =
+        support::initialized::<UavPlantFmu, PlantVar>(&[(PlantVar::EnvironmentWindEast, 3.0)]);
+    let mut controller = support::initialized::<TrackingControllerFmu, CtrlVar>(&[]);
+    let from_plant: Vec<u32> = [
+        PlantVar::PositionNorth,
+        PlantVar::PositionEast,
+        PlantVar::PositionDown,
+        PlantVar::VelocityNorth,
+        PlantVar::VelocityEast,
+        PlantVar::VelocityDown,
+        PlantVar::WindNorth,
+        PlantVar::WindEast,
+        PlantVar::WindDown,
+    ]
+    .iter()
+    .map(|v| v.vr())
+    .collect();
+    let to_controller: Vec<u32> = (CtrlVar::PositionNorth.vr()..=CtrlVar::WindDown.vr()).collect();
+    let commands: Vec<u32> = [
+        CtrlVar::CommandAirspeed,
+        CtrlVar::CommandCourse,
+        CtrlVar::CommandAltitude,
+    ]
+    .iter()
+    .map(|v| v.vr())
+    .collect();
+    let plant_inputs: Vec<u32> = [
+        PlantVar::CommandAirspeed,
+        PlantVar::CommandCourse,
+        PlantVar::CommandAltitude,
+    ]
+    .iter()
+    .map(|v| v.vr())
+    .collect();
+    let mut measured = [0.0; 9];
+    let mut command = [0.0; 3];
+    let mut exchange = |t: f64, h: f64| {
+        plant
+            .read(Kind::Real, &from_plant, |k, v| measured[k] = v)
+            .unwrap();
+        controller
+            .set(Kind::Real, &to_controller, &measured)
+            .unwrap();
+        controller.do_step(t, h).unwrap();
+        controller
+            .read(Kind::Real, &commands, |k, v| command[k] = v)
+            .unwrap();
+        plant.set(Kind::Real, &plant_inputs, &command).unwrap();
+        plant.do_step(t, h).unwrap();
+    };
+    let mut t = 0.0;
+    for h in [0.2, 0.02] {
+        // Warm up, then count over many steps (the first steps start the design model).
+        for _ in 0..10 {
+            exchange(t, h);
+            t += h;
+        }
+        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        for _ in 0..500 {
+            exchange(t, h);
+            t += h;
+        }
+        let allocated = ALLOCATIONS.load(Ordering::Relaxed) - before;
+        assert_eq!(
+            allocated, 0,
+            "{allocated} allocations in 500 steps of {h} s"
+        );
+    }
+}

@@ -1,0 +1,76 @@
+"""Shared fixtures of the packaged-FMU tests (fmpy and libcosimpy).
+
+The FMUs are (re)built once per session with ``cargo run --release -q -p fmu-build`` when they
+are missing or older than any Rust source, manifest or the lock file. ``examples/`` is put on
+``sys.path`` so the tests use the product's master library, ``cosim``.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+FMU_DIR = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "fmu"
+PLANT_FMU = FMU_DIR / "UavPlant.fmu"
+CONTROLLER_FMU = FMU_DIR / "TrackingController.fmu"
+
+sys.path.insert(0, str(ROOT / "examples"))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+
+def pytest_configure(config):
+    config.addinivalue_line("markers", "slow: long co-simulations (still part of the default run)")
+
+
+def _inputs_of_the_build() -> list[Path]:
+    """Everything fmu-build's output depends on: Rust sources, manifests, the lock file and
+    the kept model descriptions."""
+    files = [ROOT / "Cargo.toml", ROOT / "Cargo.lock"]
+    for folder in ("src", "fmus", "fmu-build", "modelDescription"):
+        for path in (ROOT / folder).rglob("*"):
+            if path.is_file() and path.suffix in (".rs", ".toml", ".xml"):
+                files.append(path)
+    return [f for f in files if f.exists()]
+
+
+def _fmus_are_stale() -> bool:
+    if not (PLANT_FMU.exists() and CONTROLLER_FMU.exists()):
+        return True
+    built = min(PLANT_FMU.stat().st_mtime, CONTROLLER_FMU.stat().st_mtime)
+    return any(f.stat().st_mtime > built for f in _inputs_of_the_build())
+
+
+@pytest.fixture(scope="session")
+def built_fmus() -> tuple[str, str]:
+    """Paths of (UavPlant.fmu, TrackingController.fmu), built first if stale."""
+    if _fmus_are_stale():
+        run = subprocess.run(
+            ["cargo", "run", "--release", "-q", "-p", "fmu-build"],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+        )
+        if run.returncode != 0:
+            pytest.exit(
+                f"fmu-build failed ({run.returncode}):\n{run.stdout}\n{run.stderr}", returncode=2
+            )
+    for fmu in (PLANT_FMU, CONTROLLER_FMU):
+        assert fmu.is_file(), f"fmu-build did not write {fmu}"
+    return str(PLANT_FMU), str(CONTROLLER_FMU)
+
+
+@pytest.fixture(scope="session")
+def plant_fmu(built_fmus) -> str:
+    """Path of target/fmu/UavPlant.fmu."""
+    return built_fmus[0]
+
+
+@pytest.fixture(scope="session")
+def controller_fmu(built_fmus) -> str:
+    """Path of target/fmu/TrackingController.fmu."""
+    return built_fmus[1]

@@ -1,0 +1,357 @@
+"""A thin ctypes binding of the FMI 2.0 Co-Simulation C API, for driving the packaged FMUs with
+arguments no well-behaved master would pass (NULL pointers, wrong GUIDs, bad states, NaN...).
+
+Every function is declared with `c_void_p` for its pointer arguments, so a test can pass `None`
+(NULL), a ctypes array or an address. The logger callback records every message, so tests can
+check that a refusal was *explained*.
+
+The FMUs are extracted once into a directory named after the FMU file's contents (or the one in
+$HOSTILE_FMU_DIR, set by the pytest fixture), so that child processes share one extraction.
+"""
+
+from __future__ import annotations
+
+import ctypes as C
+import hashlib
+import os
+import sys
+import tempfile
+import zipfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[3]
+FMU_DIR = Path(os.environ.get("HOSTILE_FMU_SOURCE", ROOT / "target" / "fmu"))
+NAMES = ("UavPlant", "TrackingController")
+
+OK, WARNING, DISCARD, ERROR, FATAL, PENDING = range(6)
+STATUS_NAMES = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
+CO_SIMULATION = 1
+
+LOGGER = C.CFUNCTYPE(None, C.c_void_p, C.c_char_p, C.c_int, C.c_char_p, C.c_char_p, C.c_char_p)
+ALLOCATE = C.CFUNCTYPE(C.c_void_p, C.c_size_t, C.c_size_t)
+FREE = C.CFUNCTYPE(None, C.c_void_p)
+STEP_FINISHED = C.CFUNCTYPE(None, C.c_void_p, C.c_int)
+
+
+class Callbacks(C.Structure):
+    _fields_ = [
+        ("logger", LOGGER),
+        ("allocateMemory", ALLOCATE),
+        ("freeMemory", FREE),
+        ("stepFinished", STEP_FINISHED),
+        ("componentEnvironment", C.c_void_p),
+    ]
+
+
+P = C.c_void_p
+I = C.c_int
+D = C.c_double
+Z = C.c_size_t
+
+# name: (restype, argtypes)
+SIGNATURES = {
+    "fmi2GetTypesPlatform": (C.c_char_p, []),
+    "fmi2GetVersion": (C.c_char_p, []),
+    "fmi2SetDebugLogging": (I, [P, I, Z, P]),
+    "fmi2Instantiate": (P, [C.c_char_p, I, C.c_char_p, C.c_char_p, P, I, I]),
+    "fmi2FreeInstance": (None, [P]),
+    "fmi2SetupExperiment": (I, [P, I, D, D, I, D]),
+    "fmi2EnterInitializationMode": (I, [P]),
+    "fmi2ExitInitializationMode": (I, [P]),
+    "fmi2Terminate": (I, [P]),
+    "fmi2Reset": (I, [P]),
+    "fmi2GetReal": (I, [P, P, Z, P]),
+    "fmi2GetInteger": (I, [P, P, Z, P]),
+    "fmi2GetBoolean": (I, [P, P, Z, P]),
+    "fmi2GetString": (I, [P, P, Z, P]),
+    "fmi2SetReal": (I, [P, P, Z, P]),
+    "fmi2SetInteger": (I, [P, P, Z, P]),
+    "fmi2SetBoolean": (I, [P, P, Z, P]),
+    "fmi2SetString": (I, [P, P, Z, P]),
+    "fmi2GetFMUstate": (I, [P, P]),
+    "fmi2SetFMUstate": (I, [P, P]),
+    "fmi2FreeFMUstate": (I, [P, P]),
+    "fmi2SerializedFMUstateSize": (I, [P, P, P]),
+    "fmi2SerializeFMUstate": (I, [P, P, P, Z]),
+    "fmi2DeSerializeFMUstate": (I, [P, P, Z, P]),
+    "fmi2GetDirectionalDerivative": (I, [P, P, Z, P, Z, P, P]),
+    "fmi2SetRealInputDerivatives": (I, [P, P, Z, P, P]),
+    "fmi2GetRealOutputDerivatives": (I, [P, P, Z, P, P]),
+    "fmi2DoStep": (I, [P, D, D, I]),
+    "fmi2CancelStep": (I, [P]),
+    "fmi2GetStatus": (I, [P, I, P]),
+    "fmi2GetRealStatus": (I, [P, I, P]),
+    "fmi2GetIntegerStatus": (I, [P, I, P]),
+    "fmi2GetBooleanStatus": (I, [P, I, P]),
+    "fmi2GetStringStatus": (I, [P, I, P]),
+}
+
+
+def fmu_path(name: str) -> Path:
+    return FMU_DIR / f"{name}.fmu"
+
+
+def extracted(name: str) -> Path:
+    """The directory the FMU is unzipped into (shared by processes, created atomically)."""
+    base = os.environ.get("HOSTILE_FMU_DIR")
+    if base:
+        d = Path(base) / name
+        if d.is_dir():
+            return d
+    data = fmu_path(name).read_bytes()
+    digest = hashlib.sha256(data).hexdigest()[:16]
+    d = Path(tempfile.gettempdir()) / f"uav-track-fmu-hostile-{digest}" / name
+    if not d.is_dir():
+        d.parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(dir=d.parent))
+        with zipfile.ZipFile(fmu_path(name)) as z:
+            z.extractall(tmp)
+        try:
+            os.rename(tmp, d)
+        except OSError:  # another process won
+            pass
+    return d
+
+
+def library_path(name: str) -> Path:
+    return extracted(name) / "binaries" / "linux64" / f"{name}.so"
+
+
+class Description:
+    """What the tests need from modelDescription.xml (parsed with fmpy)."""
+
+    def __init__(self, name: str):
+        from fmpy import read_model_description
+
+        md = read_model_description(str(extracted(name)))
+        self.name = name
+        self.guid = md.guid
+        self.variables = md.modelVariables
+        self.by_name = {v.name: v for v in md.modelVariables}
+        self.vr = {v.name: v.valueReference for v in md.modelVariables}
+
+    def of(self, causality=None, type_=None):
+        return [
+            v
+            for v in self.variables
+            if (causality is None or v.causality == causality)
+            and (type_ is None or v.type == type_)
+        ]
+
+
+_descriptions: dict[str, Description] = {}
+
+
+def description(name: str) -> Description:
+    if name not in _descriptions:
+        _descriptions[name] = Description(name)
+    return _descriptions[name]
+
+
+class Library:
+    """One dlopen of an FMU's shared library, with typed functions."""
+
+    def __init__(self, name: str, path: Path | None = None):
+        self.name = name
+        self.path = str(path or library_path(name))
+        self.dll = C.CDLL(self.path, mode=os.RTLD_NOW | os.RTLD_LOCAL)
+        for fn, (res, args) in SIGNATURES.items():
+            f = getattr(self.dll, fn)
+            f.restype = res
+            f.argtypes = args
+            setattr(self, fn[4:], f)
+
+    def close(self):
+        import _ctypes
+
+        _ctypes.dlclose(self.dll._handle)
+        self.dll = None
+
+
+class Log:
+    """Records logger calls: (instance name, status, category, message)."""
+
+    def __init__(self):
+        self.records: list[tuple[str, int, str, str]] = []
+
+    def __call__(self, env, name, status, category, fmt, arg):
+        assert fmt == b"%s", f"logger called with format {fmt!r}, expected '%s'"
+        self.records.append(
+            (
+                (name or b"").decode(errors="replace"),
+                status,
+                (category or b"").decode(errors="replace"),
+                (arg or b"").decode(errors="replace"),
+            )
+        )
+
+    def clear(self):
+        self.records.clear()
+
+    def messages(self):
+        return [r[3] for r in self.records]
+
+    def errors(self):
+        return [r[3] for r in self.records if r[1] >= ERROR]
+
+    def last(self):
+        return self.records[-1][3] if self.records else ""
+
+    def __str__(self):
+        return "\n".join(f"[{STATUS_NAMES[s] if 0 <= s < 6 else s}] {n} {c}: {m}" for n, s, c, m in self.records)
+
+
+def make_callbacks(log: Log | None = None, logger=True):
+    """A callback struct that stays alive as long as the returned tuple does."""
+    cb = Callbacks()
+    keep = []
+    if logger and log is not None:
+        f = LOGGER(log)
+        keep.append(f)
+        cb.logger = f
+    # NULL allocateMemory/freeMemory: canNotUseMemoryManagementFunctions = true.
+    cb.componentEnvironment = None
+    return cb, keep
+
+
+def vr_array(vrs):
+    return (C.c_uint * len(vrs))(*vrs)
+
+
+def real_array(values):
+    return (C.c_double * len(values))(*values)
+
+
+class Instance:
+    """An instance of one FMU, with helpers that return the raw status (never raise)."""
+
+    def __init__(self, lib: Library, instance_name: str = "inst", logging_on: int = 0, guid=None,
+                 log: Log | None = None, resource_location: bytes | None = None):
+        self.lib = lib
+        self.md = description(lib.name)
+        self.log = log if log is not None else Log()
+        self.callbacks, self._keep = make_callbacks(self.log)
+        if resource_location is None:
+            resource_location = (extracted(lib.name) / "resources").as_uri().encode()
+        self.c = lib.Instantiate(
+            instance_name.encode(),
+            CO_SIMULATION,
+            (guid if guid is not None else self.md.guid).encode(),
+            resource_location,
+            C.byref(self.callbacks),
+            0,
+            logging_on,
+        )
+        if not self.c:
+            raise RuntimeError(f"fmi2Instantiate returned NULL: {self.log}")
+        self.time = 0.0
+
+    # --- sequence helpers ---
+    def setup(self, start=0.0, stop=None):
+        return self.lib.SetupExperiment(self.c, 0, 0.0, start, 0 if stop is None else 1, stop or 0.0)
+
+    def enter(self):
+        return self.lib.EnterInitializationMode(self.c)
+
+    def exit(self):
+        return self.lib.ExitInitializationMode(self.c)
+
+    def init(self, params: dict | None = None, start=0.0, stop=None):
+        s = [self.setup(start, stop)]
+        if params:
+            s.append(self.set_reals(params))
+        s += [self.enter(), self.exit()]
+        assert all(x == OK for x in s), f"initialization failed {s}: {self.log}"
+        self.time = start
+        return OK
+
+    def step(self, h, t=None):
+        t = self.time if t is None else t
+        s = self.lib.DoStep(self.c, t, h, 1)
+        if s == OK:
+            self.time = t + h
+        return s
+
+    def free(self):
+        if self.c:
+            self.lib.FreeInstance(self.c)
+            self.c = None
+
+    # --- values ---
+    def get_reals(self, names):
+        vrs = [self.md.vr[n] for n in names]
+        out = (C.c_double * len(vrs))()
+        s = self.lib.GetReal(self.c, vr_array(vrs), len(vrs), out)
+        return s, list(out)
+
+    def get(self, name):
+        s, v = self.get_reals([name])
+        assert s == OK, f"fmi2GetReal({name}) = {s}: {self.log}"
+        return v[0]
+
+    def set_reals(self, mapping: dict):
+        names = list(mapping)
+        vrs = [self.md.vr[n] for n in names]
+        return self.lib.SetReal(self.c, vr_array(vrs), len(vrs), real_array([mapping[n] for n in names]))
+
+    def all_reals(self):
+        """Every Real variable's value (for bit-for-bit comparisons); raw status too."""
+        names = [v.name for v in self.md.of(type_="Real")]
+        return self.get_reals(names)
+
+    # --- FMU state ---
+    def get_state(self, existing=None):
+        st = C.c_void_p(existing)
+        s = self.lib.GetFMUstate(self.c, C.byref(st))
+        return s, st.value
+
+    def set_state(self, st):
+        return self.lib.SetFMUstate(self.c, st)
+
+    def free_state(self, st):
+        p = C.c_void_p(st)
+        return self.lib.FreeFMUstate(self.c, C.byref(p))
+
+    def serialize(self, st) -> tuple[int, bytes]:
+        size = C.c_size_t()
+        s = self.lib.SerializedFMUstateSize(self.c, st, C.byref(size))
+        if s != OK:
+            return s, b""
+        buf = C.create_string_buffer(size.value)
+        s = self.lib.SerializeFMUstate(self.c, st, buf, size.value)
+        return s, buf.raw
+
+    def deserialize(self, blob: bytes):
+        """Deserializes from an exactly-sized heap copy, so reading past its end is caught by
+        valgrind (and usually by nothing else: test also with guard bytes)."""
+        buf = (C.c_char * len(blob)).from_buffer_copy(blob) if blob else None
+        st = C.c_void_p()
+        s = self.lib.DeSerializeFMUstate(self.c, buf, len(blob), C.byref(st))
+        return s, st.value
+
+
+def fail(msg):
+    print("FAIL:", msg, file=sys.stderr)
+    sys.exit(1)
+
+
+def paper_plant_params():
+    return {"environment.windEast": 3.0}
+
+
+PLANT_TO_CTRL = {f"{g}.{a}": f"{g}.{a}" for g in ("position", "velocity", "wind") for a in ("north", "east", "down")}
+CTRL_TO_PLANT = {f"command.{a}": f"command.{a}" for a in ("airspeed", "course", "altitude")}
+
+
+def exchange_step(plant: Instance, ctrl: Instance, h: float, p2c=PLANT_TO_CTRL, c2p=CTRL_TO_PLANT):
+    """One Gauss-Seidel step: plant outputs -> controller, controller steps, commands -> plant,
+    plant steps. Returns (plant status, controller status)."""
+    s, v = plant.get_reals(list(p2c))
+    assert s == OK, plant.log
+    assert ctrl.set_reals(dict(zip(p2c.values(), v))) == OK, ctrl.log
+    sc = ctrl.step(h)
+    s, v = ctrl.get_reals(list(c2p))
+    assert s == OK, ctrl.log
+    assert plant.set_reals(dict(zip(c2p.values(), v))) == OK, plant.log
+    sp = plant.step(h)
+    return sp, sc
