@@ -487,6 +487,7 @@ def connect_by_name(
     controller_start: Mapping[str, Any] | None = None,
     name_map: Mapping[str, str] | None = None,
     start_time: float = 0.0,
+    progress: Callable[[float], None] | None = None,
 ) -> CoSimulationResult:
     """Co-simulates a plant and a controller FMU connected by matching variable names.
 
@@ -500,6 +501,8 @@ def connect_by_name(
                    not named as in ``shared/INTERFACE.md`` (e.g. ``{"position.north": "x"}``);
                    names not in the map are matched as they are
         start_time: time of the first communication point
+        progress:  called with the simulated time about once per 1 % of the run (for a
+                   progress line in long runs)
 
     Initialization: the plant is initialized first; its outputs are set on the controller's
     inputs in the controller's initialization mode (so the controller starts from the measured
@@ -563,6 +566,8 @@ def connect_by_name(
                 times.append(start_time + (k + 1) * step)
                 plant_rec.sample()
                 controller_rec.sample()
+                if progress is not None and (k + 1) % max(1, n_steps // 100) == 0:
+                    progress(t)
             plant.terminate()
             controller.terminate()
         except FMICallException as e:

@@ -2,7 +2,9 @@
 //! kept model descriptions are current, and start values are the Rust defaults.
 
 use uav_track_fmu::control::ControllerConfig;
-use uav_track_fmu::fmi2::model_description::model_description;
+use uav_track_fmu::fmi2::model_description::{
+    model_description, readme_with_variable_table, variable_table_markdown,
+};
 use uav_track_fmu::fmi2::{Causality, Model, Values, Variable};
 use uav_track_fmu::models::tracking_controller::controller_config;
 use uav_track_fmu::models::uav_plant::plant_config;
@@ -187,6 +189,15 @@ fn assert_kept_description_is_current<M: Model>() {
     assert!(
         kept == model_description::<M>(),
         "{path} is stale: run `cargo run -p fmu-build -- --update-model-descriptions`"
+    );
+    let readme_path = format!("{}/README.md", env!("CARGO_MANIFEST_DIR"));
+    let readme = std::fs::read_to_string(&readme_path).unwrap();
+    let marker = format!("<!-- variables:{} -->", M::MODEL_IDENTIFIER);
+    assert!(readme.contains(&marker), "README.md lacks {marker}");
+    assert!(
+        readme_with_variable_table(&readme, M::MODEL_IDENTIFIER, &variable_table_markdown::<M>()) == readme,
+        "the {} table in README.md is stale: run `cargo run -p fmu-build -- --update-model-descriptions`",
+        M::MODEL_IDENTIFIER
     );
 }
 

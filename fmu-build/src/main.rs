@@ -12,7 +12,9 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
-use uav_track_fmu::fmi2::model_description::{documentation_html, model_description};
+use uav_track_fmu::fmi2::model_description::{
+    documentation_html, model_description, readme_with_variable_table, variable_table_markdown,
+};
 use uav_track_fmu::fmi2::Model;
 use uav_track_fmu::models::{TrackingControllerFmu, UavPlantFmu};
 use zip::write::SimpleFileOptions;
@@ -25,6 +27,7 @@ struct FmuSpec {
     library: &'static str,
     model_description: String,
     documentation: String,
+    variable_table: String,
 }
 
 fn spec<M: Model>(package: &'static str, library: &'static str) -> FmuSpec {
@@ -34,6 +37,7 @@ fn spec<M: Model>(package: &'static str, library: &'static str) -> FmuSpec {
         library,
         model_description: model_description::<M>(),
         documentation: documentation_html::<M>(),
+        variable_table: variable_table_markdown::<M>(),
     }
 }
 
@@ -159,19 +163,28 @@ fn write_fmu(path: &Path, spec: &FmuSpec, library: &Path) -> Result<(), String> 
     Ok(())
 }
 
-/// Compares (or rewrites) the copy in `modelDescription/`; returns whether it was current.
+/// Compares (or rewrites) the generated interface documents kept in the repository — the
+/// copy in `modelDescription/` and the variable table in README.md; returns whether both were
+/// current.
 fn check_kept_description(root: &Path, spec: &FmuSpec, update: bool) -> Result<bool, String> {
-    let kept = root
-        .join("modelDescription")
-        .join(format!("{}.xml", spec.identifier));
-    let current = fs::read_to_string(&kept)
-        .map(|k| k == spec.model_description)
-        .unwrap_or(false);
-    if update && !current {
-        fs::write(&kept, &spec.model_description)
-            .map_err(|e| format!("cannot write {}: {e}", kept.display()))?;
-        println!("updated {}", kept.display());
-        return Ok(true);
+    let kept = root.join("modelDescription").join(format!("{}.xml", spec.identifier));
+    let readme = root.join("README.md");
+    let readme_text = fs::read_to_string(&readme).unwrap_or_default();
+    let readme_new = readme_with_variable_table(&readme_text, spec.identifier, &spec.variable_table);
+    let mut current = true;
+    for (path, old, new) in [
+        (&kept, fs::read_to_string(&kept).unwrap_or_default(), spec.model_description.clone()),
+        (&readme, readme_text, readme_new),
+    ] {
+        if old == new {
+            continue;
+        }
+        if update {
+            fs::write(path, new).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            println!("updated {}", path.display());
+        } else {
+            current = false;
+        }
     }
     Ok(current)
 }
@@ -195,8 +208,9 @@ fn run() -> Result<(), String> {
     for spec in &specs {
         if !check_kept_description(&root, spec, options.update_descriptions)? {
             eprintln!(
-                "warning: modelDescription/{}.xml is stale; the FMU gets the one generated from \
-                 the code. Run `cargo run -p fmu-build -- --update-model-descriptions`.",
+                "warning: modelDescription/{}.xml or its README table is stale; the FMU gets the \
+                 description generated from the code. Run \
+                 `cargo run -p fmu-build -- --update-model-descriptions`.",
                 spec.identifier
             );
         }

@@ -15,6 +15,8 @@ use serde::{Deserialize, Serialize};
 
 /// Airspeed the design model starts at when the measured airspeed is unusable, m/s.
 pub const FALLBACK_AIRSPEED: f64 = 15.0;
+/// Most internal steps per `advance` call (beyond it the internal step grows).
+pub const MAX_SUBSTEPS: f64 = 1e7;
 /// Time constant of the low-pass filter on finite-difference velocity estimates, s.
 pub const VELOCITY_FILTER_TIME_CONSTANT: f64 = 0.5;
 
@@ -71,10 +73,16 @@ impl ControllerConfig {
         self.airframe.validate()?;
         self.envelope.validate()?;
         if !(self.blend_time.is_finite() && self.blend_time >= 0.0) {
-            return Err(format!("blendTime must be >= 0, got {}", self.blend_time));
+            return Err(format!(
+                "trajectory.blendTime must be >= 0, got {}",
+                self.blend_time
+            ));
         }
         if !(self.step.is_finite() && self.step > 0.0 && self.step <= 1.0) {
-            return Err(format!("step must be in (0, 1], got {}", self.step));
+            return Err(format!(
+                "integration.step must be in (0, 1], got {}",
+                self.step
+            ));
         }
         Ok(())
     }
@@ -151,6 +159,8 @@ pub struct TrackingController {
     state: ModelState,
     blend: Blend,
     estimate: VelocityEstimate,
+    /// The measurement held over the last step (start: the start measurement).
+    held: Held,
     /// Limits that acted during the last `advance`.
     step_saturation: Saturation,
 }
@@ -166,6 +176,7 @@ impl TrackingController {
             state: ModelState::default(),
             blend: Blend::default(),
             estimate: VelocityEstimate::default(),
+            held: Held::default(),
             step_saturation: Saturation::NONE,
         })
     }
@@ -214,6 +225,7 @@ impl TrackingController {
             position: m.position,
             velocity,
         };
+        self.held = self.hold(time, &m);
         self.step_saturation = bad | projected;
     }
 
@@ -230,10 +242,13 @@ impl TrackingController {
         if self.config.velocity_source == VelocitySource::FiniteDifference {
             self.update_estimate(time, &m.position);
         }
-        let held = self.held(time, &m);
+        let held = self.hold(time, &m);
         let model = self.model();
         let gains = self.config.gains;
-        let n = (duration / self.config.step - 1e-9).ceil().max(1.0);
+        // At most MAX_SUBSTEPS per call, so an absurd duration cannot hang the caller.
+        let n = (duration / self.config.step - 1e-9)
+            .ceil()
+            .clamp(1.0, MAX_SUBSTEPS);
         let h = duration / n;
         let mut x = self.state;
         let blend = self.blend;
@@ -250,10 +265,16 @@ impl TrackingController {
         }
         self.state = x;
         self.time = time + duration;
+        self.held = held;
         self.step_saturation = saturation;
     }
 
-    /// Outputs at the controller's current time, using `measured` for η (errors, δ) and w_c (χ̂).
+    /// Outputs at the controller's current time.
+    ///
+    /// Only `error_tracking` and `error_observer` use `measured` (its position: direct
+    /// feedthrough); everything else is a function of the controller state and of the
+    /// measurement held over the last step (δ with η extrapolated to the current time, w_c in χ̂),
+    /// so the commands have no direct feedthrough and cannot close an algebraic loop.
     pub fn outputs(&self, measured: &Measurement) -> ControllerOutputs {
         if !self.started {
             let mut started = self.clone();
@@ -261,11 +282,11 @@ impl TrackingController {
             return started.outputs(measured);
         }
         let (m, bad) = self.sanitize(measured);
-        let law = self.law_output_sanitized(&m);
+        let law = self.law_output();
         let x = &self.state;
         let (v, gam, psi) = (x.xi[0], x.xi[1], x.xi[2]);
-        let course =
-            (v * psi.sin() * gam.cos() + m.wind[1]).atan2(v * psi.cos() * gam.cos() + m.wind[0]);
+        let w = self.held.wind;
+        let course = (v * psi.sin() * gam.cos() + w[1]).atan2(v * psi.cos() * gam.cos() + w[0]);
         let eta_d = self.config.orbit.at(self.time).position;
         let saturation = law.saturation | self.step_saturation | bad;
         ControllerOutputs {
@@ -291,10 +312,21 @@ impl TrackingController {
         }
     }
 
-    /// The full law evaluation at the current time (for diagnostics).
-    pub fn law_output(&self, measured: &Measurement) -> LawOutput {
-        let (m, _) = self.sanitize(measured);
-        self.law_output_sanitized(&m)
+    /// The full law evaluation at the current time with the held measurement (diagnostics).
+    pub fn law_output(&self) -> LawOutput {
+        evaluate(
+            &self.model(),
+            &self.config.gains,
+            self.time,
+            &self.state,
+            &self.tracked_reference(self.time),
+            &self.held,
+        )
+    }
+
+    /// The measurement held over the last step.
+    pub fn held(&self) -> &Held {
+        &self.held
     }
 
     /// The controller's current time, s.
@@ -331,19 +363,7 @@ impl TrackingController {
         FixedWingUav::new(self.config.airframe, self.config.envelope)
     }
 
-    fn law_output_sanitized(&self, m: &Measurement) -> LawOutput {
-        let held = self.held(self.time, m);
-        evaluate(
-            &self.model(),
-            &self.config.gains,
-            self.time,
-            &self.state,
-            &self.tracked_reference(self.time),
-            &held,
-        )
-    }
-
-    fn held(&self, time: f64, m: &Measurement) -> Held {
+    fn hold(&self, time: f64, m: &Measurement) -> Held {
         let velocity = match self.config.velocity_source {
             VelocitySource::Input => m.velocity,
             VelocitySource::FiniteDifference => self.estimate.velocity,

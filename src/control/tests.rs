@@ -659,8 +659,8 @@ fn validate_refuses_bad_parameters() {
         with(&|c| c.orbit.altitude = f64::NAN).starts_with("trajectory.altitude must be finite")
     );
     assert!(with(&|c| c.airframe.mass = 0.0).starts_with("airframe.mass must be"));
-    assert!(with(&|c| c.blend_time = -1.0).starts_with("blendTime"));
-    assert!(with(&|c| c.step = 0.0).starts_with("step"));
+    assert!(with(&|c| c.blend_time = -1.0).starts_with("trajectory.blendTime"));
+    assert!(with(&|c| c.step = 0.0).starts_with("integration.step"));
     assert!(TrackingController::new(&ControllerConfig {
         gains: gains(-1.0),
         ..ok

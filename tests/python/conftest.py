@@ -7,6 +7,7 @@ are missing or older than any Rust source, manifest or the lock file. ``examples
 
 from __future__ import annotations
 
+import numbers
 import os
 import subprocess
 import sys
@@ -74,3 +75,30 @@ def plant_fmu(built_fmus) -> str:
 def controller_fmu(built_fmus) -> str:
     """Path of target/fmu/TrackingController.fmu."""
     return built_fmus[1]
+
+
+# ---- measured figures ----------------------------------------------------------------------
+# Tests report what they measured (settling times, errors) through the `figures` fixture; the
+# figures are printed in the terminal summary, so a run documents the FMUs' performance and a
+# failing threshold shows how far off it is.
+
+_FIGURES: list[tuple[str, str, str]] = []
+
+
+@pytest.fixture
+def figures(request):
+    """``figures(name, value, fmt="{:.6g}")`` records one measured figure of this test."""
+
+    def record(name: str, value, fmt: str = "{:.6g}") -> None:
+        text = fmt.format(float(value)) if isinstance(value, numbers.Real) else str(value)
+        _FIGURES.append((request.node.nodeid.split("::", 1)[-1], name, text))
+
+    return record
+
+
+def pytest_terminal_summary(terminalreporter):
+    if not _FIGURES:
+        return
+    terminalreporter.section("measured figures")
+    for test, name, text in _FIGURES:
+        terminalreporter.write_line(f"{test}: {name} = {text}")

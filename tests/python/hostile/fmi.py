@@ -117,18 +117,33 @@ def library_path(name: str) -> Path:
     return extracted(name) / "binaries" / "linux64" / f"{name}.so"
 
 
+class Var:
+    def __init__(self, e, vr_type):
+        self.name = e.get("name")
+        self.valueReference = int(e.get("valueReference"))
+        self.causality = e.get("causality", "local")
+        self.variability = e.get("variability", "continuous")
+        self.type = vr_type
+        t = e.find(vr_type)
+        self.start = t.get("start") if t is not None else None
+
+
 class Description:
-    """What the tests need from modelDescription.xml (parsed with fmpy)."""
+    """What the tests need from modelDescription.xml (stdlib XML only, so that the fuzzer runs
+    under valgrind without importing fmpy, lxml, numpy)."""
 
     def __init__(self, name: str):
-        from fmpy import read_model_description
+        import xml.etree.ElementTree as ET
 
-        md = read_model_description(str(extracted(name)))
+        root = ET.parse(extracted(name) / "modelDescription.xml").getroot()
         self.name = name
-        self.guid = md.guid
-        self.variables = md.modelVariables
-        self.by_name = {v.name: v for v in md.modelVariables}
-        self.vr = {v.name: v.valueReference for v in md.modelVariables}
+        self.guid = root.get("guid")
+        self.variables = []
+        for e in root.find("ModelVariables"):
+            t = next(iter(e)).tag
+            self.variables.append(Var(e, t))
+        self.by_name = {v.name: v for v in self.variables}
+        self.vr = {v.name: v.valueReference for v in self.variables}
 
     def of(self, causality=None, type_=None):
         return [

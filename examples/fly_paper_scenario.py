@@ -1,0 +1,240 @@
+#!/usr/bin/env python3
+"""Fly the paper's scenario (Sun, Beard, Pack, Section III) with the packaged FMUs and draw Fig. 3.
+
+UavPlant.fmu and TrackingController.fmu are connected by name through fmpy (examples/cosim.py,
+Gauss-Seidel, controller first) and flown from the paper's start, (-60, -40) m at 100 m heading
+north at 15 m/s, along the inclined orbit of eq. (16) in a 3 m/s wind from the west. Writes
+
+* ``<out>/paper_scenario.csv``: every signal of both FMUs at every communication point;
+* ``<out>/paper_scenario.png``: the panels of the paper's Fig. 3 -- top-down view, side view,
+  north/east/altitude errors, distance with the 10 m ultimate bound, commanded vs actual
+  airspeed/course/altitude, wind estimate;
+
+and prints the tracking figures beside the paper's. The distance to the reference is computed
+here from the plant's position and eq. (16), not read back from the controller.
+
+Run through ``scripts/fly-paper-scenario.sh`` (which builds the FMUs first), or directly once
+``target/fmu/*.fmu`` exist.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+import os
+import sys
+import time as wallclock
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cosim import connect_by_name  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ULTIMATE_BOUND = 10.0  # N/ell = (1 m/s) / (0.1 1/s), the paper's Section III-A
+TWO_ORBITS = 170.0  # 2 * 2 pi R / V_g = 167.6 s, rounded up
+
+
+def reference(t: np.ndarray, radius=200.0, ground_speed=15.0, altitude=100.0, amplitude=5.0):
+    """eta_d(t) of eq. (16), NED, as an (n, 3) array."""
+    w = ground_speed / radius
+    return np.column_stack([radius * np.sin(w * t), radius * np.cos(w * t), -altitude + amplitude * np.sin(w * t)])
+
+
+def wind_vector(speed: float, from_deg: float) -> tuple[float, float]:
+    """(north, east) components of a wind of `speed` blowing FROM `from_deg` (0 = north, 270 = west)."""
+    to = math.radians(from_deg) + math.pi
+    return speed * math.cos(to), speed * math.sin(to)
+
+
+def summary(t, position, model_position, saturated, step):
+    """The figures of the paper's Fig. 3 (d) and what we add, as a dict."""
+    distance = np.linalg.norm(position - reference(t), axis=1)
+    after = t >= TWO_ORBITS
+    outside = np.nonzero(distance > ULTIMATE_BOUND)[0]
+    if len(outside) == 0:
+        enter = 0.0
+    elif outside[-1] + 1 < len(t):
+        enter = t[outside[-1] + 1]
+    else:
+        enter = math.nan
+    return {
+        "max distance after two orbits (m)": float(distance[after].max()) if after.any() else math.nan,
+        "RMS distance after two orbits (m)": float(np.sqrt(np.mean(distance[after] ** 2))) if after.any() else math.nan,
+        "time to enter and stay within 10 m (s)": float(enter),
+        "max |eta - eta_hat| after two orbits (m)": float(np.linalg.norm(position - model_position, axis=1)[after].max())
+        if after.any()
+        else math.nan,
+        "design-model saturation time (s)": float(np.count_nonzero(saturated) * step),
+    }, distance
+
+
+def write_csv(path, result):
+    names = [("plant", n) for n in result.plant] + [("controller", n) for n in result.controller]
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["time"] + [f"{fmu}:{n}" for fmu, n in names])
+        columns = [getattr(result, fmu)[n].astype(float) for fmu, n in names]
+        for k, t in enumerate(result.time):
+            w.writerow([repr(float(t))] + [repr(float(c[k])) for c in columns])
+
+
+def plot(path, t, result, distance, title):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    p, c = result.plant, result.controller
+    eta = np.column_stack([p["position.north"], p["position.east"], p["position.down"]])
+    eta_hat = np.column_stack([c["model.north"], c["model.east"], c["model.down"]])
+    eta_d = reference(t)
+    fig, ax = plt.subplots(3, 3, figsize=(16, 13))
+    fig.suptitle(title)
+
+    a = ax[0, 0]
+    a.plot(eta_d[:, 1], eta_d[:, 0], "k-", lw=1, label="reference $\\eta^d$ (eq. 16)")
+    a.plot(eta[:, 1], eta[:, 0], "r-", lw=1, label="UAV $\\eta$")
+    a.plot(eta_hat[::25, 1], eta_hat[::25, 0], "bd", ms=3, label="design model $\\hat\\eta$")
+    a.plot(eta[0, 1], eta[0, 0], "r*", ms=10)
+    a.set(xlabel="east (m)", ylabel="north (m)", title="(a) top-down view", aspect="equal")
+    a.legend(fontsize=8, loc="lower left")
+
+    a = ax[0, 1]
+    a.plot(t, -eta_d[:, 2], "k-", lw=1, label="reference")
+    a.plot(t, -eta[:, 2], "r-", lw=1, label="UAV")
+    a.plot(t, -eta_hat[:, 2], "b--", lw=1, label="design model")
+    a.set(xlabel="time (s)", ylabel="altitude (m)", title="(b) side view: altitude")
+    a.legend(fontsize=8)
+
+    a = ax[0, 2]
+    err = eta - eta_d
+    for k, (name, sign) in enumerate([("north", 1), ("east", 1), ("altitude", -1)]):
+        a.plot(t, sign * err[:, k], lw=1, label=name)
+    a.axhline(ULTIMATE_BOUND, color="gray", ls=":")
+    a.axhline(-ULTIMATE_BOUND, color="gray", ls=":")
+    a.set(xlabel="time (s)", ylabel="error (m)", title="(c) tracking errors $\\eta - \\eta^d$", ylim=(-40, 40))
+    a.legend(fontsize=8)
+
+    a = ax[1, 0]
+    a.plot(t, distance, "r-", lw=1, label="$\\|\\eta - \\eta^d\\|$")
+    a.plot(t, np.linalg.norm(eta_hat - eta_d, axis=1), "b-", lw=1, label="$\\|\\hat\\eta - \\eta^d\\|$")
+    a.axhline(ULTIMATE_BOUND, color="k", ls="--", label="ultimate bound $\\bar N/\\ell$ = 10 m")
+    a.axvline(TWO_ORBITS, color="gray", ls=":")
+    a.set(xlabel="time (s)", ylabel="distance (m)", title="(d) distance to the reference", yscale="log", ylim=(1e-3, 500))
+    a.legend(fontsize=8)
+
+    for a, (cmd, actual, unit, scale, label) in zip(
+        [ax[1, 1], ax[1, 2], ax[2, 0]],
+        [
+            ("command.airspeed", "airspeed", "m/s", 1.0, "airspeed"),
+            ("command.course", "course", "deg", 180 / math.pi, "course"),
+            ("command.altitude", "altitude", "m", 1.0, "altitude"),
+        ],
+    ):
+        commanded = c[cmd] * scale
+        flown = p[actual] * scale
+        style = ("b.", "r.") if label == "course" else ("b-", "r--")  # course wraps at +-180 deg
+        a.plot(t, commanded, style[0], ms=2, lw=1, label="commanded (design model)")
+        a.plot(t, flown, style[1], ms=1, lw=1, label="actual (UAV)")
+        a.set(xlabel="time (s)", ylabel=f"{label} ({unit})", title=f"(e) {label}")
+        a.legend(fontsize=8)
+
+    a = ax[2, 1]
+    for name in ["wind.north", "wind.east", "wind.down"]:
+        a.plot(t, p[name], lw=1, label=name)
+    a.set(xlabel="time (s)", ylabel="wind (m/s)", title="(f) autopilot wind estimate")
+    a.legend(fontsize=8)
+
+    a = ax[2, 2]
+    a.plot(t, c["lyapunov"], "g-", lw=1)
+    a.set(xlabel="time (s)", ylabel="$V_3$", title="Lyapunov function $V_3$ of Lemma 1", yscale="log")
+
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--step", type=float, default=0.2, help="communication step in s (paper: 0.2)")
+    parser.add_argument("--duration", type=float, default=300.0, help="flight time in s (default 300)")
+    parser.add_argument("--wind", type=float, default=3.0, help="steady wind speed in m/s (paper: 3)")
+    parser.add_argument("--wind-from", type=float, default=270.0, help="direction the wind blows from, deg (paper: 270 = west)")
+    parser.add_argument("--turbulence", action="store_true", help="add Dryden turbulence (light)")
+    parser.add_argument("--ell", type=float, default=None, help="override the controller gain ell")
+    parser.add_argument("--out", default=os.path.join(ROOT, "out"), help="output folder (default out/)")
+    parser.add_argument("--fmu-dir", default=os.path.join(ROOT, "target", "fmu"), help="folder of the .fmu files")
+    args = parser.parse_args(argv)
+
+    wn, we = wind_vector(args.wind, args.wind_from)
+    plant_start = {"environment.windNorth": wn, "environment.windEast": we}
+    if args.turbulence:
+        plant_start["environment.turbulence"] = True
+    controller_start = {} if args.ell is None else {"ell": args.ell}
+    os.makedirs(args.out, exist_ok=True)
+
+    n_steps = int(round(args.duration / args.step))
+    print(f"flying {args.duration:g} s at a {args.step:g} s communication step ({n_steps} steps), "
+          f"wind {args.wind:g} m/s from {args.wind_from:g} deg{' with turbulence' if args.turbulence else ''} ...",
+          flush=True)
+    started = wallclock.perf_counter()
+
+    tty = sys.stdout.isatty()
+    shown = [-1]
+
+    def progress(t):
+        # A live line on a terminal; one line per 10 % in a log.
+        tenth = int(10 * t / args.duration)
+        if tty:
+            print(f"\r  t = {t:7.1f} s / {args.duration:g} s", end="", flush=True)
+        elif tenth > shown[0]:
+            shown[0] = tenth
+            print(f"  t = {t:7.1f} s / {args.duration:g} s", flush=True)
+
+    result = connect_by_name(
+        os.path.join(args.fmu_dir, "UavPlant.fmu"),
+        os.path.join(args.fmu_dir, "TrackingController.fmu"),
+        step=args.step,
+        duration=args.duration,
+        plant_start=plant_start,
+        controller_start=controller_start,
+        progress=progress,
+    )
+    elapsed = wallclock.perf_counter() - started
+    print(f"{chr(13) if tty else ''}  done: {args.duration:g} s of flight in {elapsed:.1f} s of wall time")
+
+    t = result.time
+    p, c = result.plant, result.controller
+    eta = np.column_stack([p["position.north"], p["position.east"], p["position.down"]])
+    eta_hat = np.column_stack([c["model.north"], c["model.east"], c["model.down"]])
+    figures, distance = summary(t, eta, eta_hat, c["saturated"], args.step)
+
+    csv_path = os.path.join(args.out, "paper_scenario.csv")
+    png_path = os.path.join(args.out, "paper_scenario.png")
+    write_csv(csv_path, result)
+    plot(png_path, t, result, distance,
+         f"Sun, Beard & Pack, Fig. 3 reproduced: {args.step:g} s link, wind {args.wind:g} m/s from {args.wind_from:g} deg")
+
+    paper = {
+        "max distance after two orbits (m)": "~15",
+        "RMS distance after two orbits (m)": "-",
+        "time to enter and stay within 10 m (s)": "never (settles ~15 m)",
+        "max |eta - eta_hat| after two orbits (m)": "-",
+        "design-model saturation time (s)": "-",
+    }
+    print()
+    print(f"{'figure':45s} {'this run':>12s}   paper (SIL, Fig. 3)")
+    for name, value in figures.items():
+        print(f"{name:45s} {value:12.3f}   {paper[name]}")
+    commands_ok = (c["command.airspeed"].min() >= 10.0) and (c["command.airspeed"].max() <= 25.0)
+    finite = all(np.isfinite(v.astype(float)).all() for v in list(p.values()) + list(c.values()))
+    print(f"{'commanded airspeed range (m/s)':45s} {c['command.airspeed'].min():6.2f}..{c['command.airspeed'].max():5.2f}"
+          f"   envelope [10, 25]: {'inside' if commands_ok else 'OUTSIDE'}; all signals finite: {finite}")
+    print(f"\nwrote {csv_path}\nwrote {png_path}")
+    return 0 if finite else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

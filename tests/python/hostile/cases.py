@@ -1,0 +1,985 @@
+"""Hostile-master cases for the two FMUs, one per function, each meant to run in its own process
+(`python cases.py CASE`) so that a crash or a hang fails that case alone. `python cases.py --list`
+lists them. A case passes by returning; it fails by raising (exit code 1) or by crashing.
+
+Driven by test_hostile_cases.py; usable by hand: `.venv/bin/python tests/python/hostile/cases.py
+state_machine_UavPlant`.
+"""
+
+from __future__ import annotations
+
+import ctypes as C
+import math
+import mmap
+import os
+import struct
+import sys
+import threading
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from fmi import (  # noqa: E402
+    CO_SIMULATION,
+    CTRL_TO_PLANT,
+    ERROR,
+    NAMES,
+    OK,
+    PLANT_TO_CTRL,
+    Instance,
+    Library,
+    Log,
+    description,
+    exchange_step,
+    extracted,
+    library_path,
+    make_callbacks,
+    paper_plant_params,
+    real_array,
+    vr_array,
+)
+
+CASES = {}
+
+
+def case(fn=None, *, per_fmu=False):
+    def register(f):
+        if per_fmu:
+            for name in NAMES:
+                CASES[f"{f.__name__}_{name}"] = (lambda n=name: f(n))
+        else:
+            CASES[f.__name__] = f
+        return f
+
+    return register(fn) if fn else register
+
+
+_libs: dict[str, Library] = {}
+
+
+def lib(name) -> Library:
+    if name not in _libs:
+        _libs[name] = Library(name)
+    return _libs[name]
+
+
+def bits(values):
+    return struct.pack(f"<{len(values)}d", *values)
+
+
+def expect_refused(status, log: Log, *needles, what=""):
+    assert status == ERROR, f"{what}: expected fmi2Error (3), got {status}; log:\n{log}"
+    errors = log.errors()
+    assert errors, f"{what}: refused without a logged message"
+    for n in needles:
+        assert any(n in m for m in errors), f"{what}: no logged error mentions {n!r}; log:\n{log}"
+
+
+def finite_outputs(inst: Instance):
+    outs = [v.name for v in inst.md.of(causality="output", type_="Real")]
+    s, v = inst.get_reals(outs)
+    assert s == OK, f"fmi2GetReal(outputs) = {s}: {inst.log}"
+    bad = [n for n, x in zip(outs, v) if not math.isfinite(x)]
+    assert not bad, f"non-finite outputs {bad}"
+    return v
+
+
+def raw_instantiate(l: Library, name=b"x", guid=None, resource=b"file:///tmp", callbacks="default",
+                    fmu_type=CO_SIMULATION, log=None):
+    log = log if log is not None else Log()
+    keep = None
+    if callbacks == "default":
+        cb, keep = make_callbacks(log)
+        ptr = C.byref(cb)
+    elif callbacks == "null-logger":
+        cb, keep = make_callbacks(None, logger=False)
+        ptr = C.byref(cb)
+    else:
+        cb, ptr = None, None
+    g = description(l.name).guid.encode() if guid is None else guid
+    c = l.Instantiate(name, fmu_type, g, resource, ptr, 0, 0)
+    return c, log, (cb, keep)
+
+
+# ---------------------------------------------------------------------------------------------
+# fmi2Instantiate
+
+
+@case(per_fmu=True)
+def instantiate_refusals(name):
+    l = lib(name)
+    guid = description(name).guid
+    wrong = "{00000000-0000-0000-0000-000000000000}"
+    for label, kwargs, needle in [
+        ("wrong GUID", dict(guid=wrong.encode()), "GUID"),
+        ("GUID of the other FMU", dict(guid=description(NAMES[1 - NAMES.index(name)]).guid.encode()), "GUID"),
+        ("GUID without braces", dict(guid=guid.strip("{}").encode()), "GUID"),
+        ("NULL GUID", dict(guid=C.c_char_p(None)), "GUID"),
+        ("NULL instance name", dict(name=None), "instanceName"),
+        ("empty instance name", dict(name=b""), "instanceName"),
+        ("Model Exchange", dict(fmu_type=0), "Co-Simulation"),
+        ("fmuType 7", dict(fmu_type=7), "Co-Simulation"),
+    ]:
+        c, log, _keep = raw_instantiate(l, **kwargs)
+        assert not c, f"{label}: instance created"
+        assert log.errors() and any(needle in m for m in log.errors()), f"{label}: no message: {log}"
+    # NULL callbacks pointer: nothing to log to; must just refuse.
+    c, log, _keep = raw_instantiate(l, callbacks=None)
+    assert not c, "NULL callbacks: instance created"
+    # NULL logger: wrong GUID refused silently, a good instance works and errors do not crash.
+    c, log, keep = raw_instantiate(l, callbacks="null-logger", guid=wrong.encode())
+    assert not c
+    c, log, keep = raw_instantiate(l, callbacks="null-logger")
+    assert c, "NULL logger: instantiation refused"
+    assert l.DoStep(c, 0.0, 0.2, 1) == ERROR  # not initialized: refused, nothing to log to
+    assert l.SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) == ERROR  # in Error state now
+    assert l.Reset(c) == OK
+    assert l.SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) == OK
+    assert l.EnterInitializationMode(c) == OK and l.ExitInitializationMode(c) == OK
+    assert l.DoStep(c, 0.0, 0.2, 1) == OK
+    l.FreeInstance(c)
+
+
+@case(per_fmu=True)
+def instantiate_resource_locations(name):
+    l = lib(name)
+    d = Path("/tmp/a b")
+    d.mkdir(exist_ok=True)
+    for res in [b"file:///tmp/a%20b/resources", b"file:///tmp/a b/resources", b"file:/tmp/x",
+                b"http://example.invalid/%zz%", b"", None, b"%s%n%s%n", b"\xff\xfe"]:
+        c, log, keep = raw_instantiate(l, resource=res)
+        assert c, f"resourceLocation {res!r} refused: {log}"
+        inst_ok = [l.SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), l.EnterInitializationMode(c),
+                   l.ExitInitializationMode(c), l.DoStep(c, 0.0, 0.2, 1)]
+        assert inst_ok == [OK] * 4, (res, inst_ok, str(log))
+        l.FreeInstance(c)
+
+
+@case(per_fmu=True)
+def instance_names_with_format_characters(name):
+    """The logger must get '%s' and the text, whatever the instance name or message holds."""
+    l = lib(name)
+    for nm in [b"%s%s%s%n%n", b"\xff\xfe\xfd", b"a" * 100000, "ünï€ode".encode()]:
+        c, log, keep = raw_instantiate(l, name=nm)
+        assert c
+        cats = (C.c_char_p * 1)(b"%n%s%s%s%n")
+        s = l.SetDebugLogging(c, 1, 1, cats)
+        expect_refused(s, log, "%n%s%s%s%n", what="unknown category with % in it")
+        assert log.records[-1][0] == nm.decode(errors="replace"), "instance name not passed back"
+        l.FreeInstance(c)
+
+
+@case(per_fmu=True)
+def null_component(name):
+    l = lib(name)
+    z = C.c_size_t()
+    v = C.c_double()
+    st = C.c_void_p()
+    calls = {
+        "SetDebugLogging": lambda: l.SetDebugLogging(None, 1, 0, None),
+        "SetupExperiment": lambda: l.SetupExperiment(None, 0, 0.0, 0.0, 0, 0.0),
+        "EnterInitializationMode": lambda: l.EnterInitializationMode(None),
+        "ExitInitializationMode": lambda: l.ExitInitializationMode(None),
+        "Terminate": lambda: l.Terminate(None),
+        "Reset": lambda: l.Reset(None),
+        "GetReal": lambda: l.GetReal(None, vr_array([0]), 1, C.byref(v)),
+        "SetReal": lambda: l.SetReal(None, vr_array([0]), 1, real_array([1.0])),
+        "GetString": lambda: l.GetString(None, None, 0, None),
+        "GetFMUstate": lambda: l.GetFMUstate(None, C.byref(st)),
+        "SetFMUstate": lambda: l.SetFMUstate(None, None),
+        "FreeFMUstate": lambda: l.FreeFMUstate(None, C.byref(st)),
+        "SerializedFMUstateSize": lambda: l.SerializedFMUstateSize(None, None, C.byref(z)),
+        "DoStep": lambda: l.DoStep(None, 0.0, 0.2, 1),
+        "CancelStep": lambda: l.CancelStep(None),
+        "GetStatus": lambda: l.GetStatus(None, 0, C.byref(C.c_int())),
+        "GetRealStatus": lambda: l.GetRealStatus(None, 2, C.byref(v)),
+        "GetDirectionalDerivative": lambda: l.GetDirectionalDerivative(None, None, 0, None, 0, None, None),
+    }
+    for fn, call in calls.items():
+        s = call()
+        assert s == ERROR, f"fmi2{fn}(NULL) = {s}"
+    l.FreeInstance(None)  # must be a no-op
+    assert l.GetVersion() == b"2.0" and l.GetTypesPlatform() == b"default"
+
+
+# ---------------------------------------------------------------------------------------------
+# The call-sequence state machine (FMI 2.0 section 4.2.4), written here from the standard's
+# table, independently of src/fmi2/state.rs.
+
+STATES = ["Instantiated", "InitializationMode", "StepComplete", "Terminated", "Error"]
+A = set(STATES)
+ALLOWED = {
+    "SetDebugLogging": A,
+    "SetupExperiment": {"Instantiated"},
+    "EnterInitializationMode": {"Instantiated"},
+    "ExitInitializationMode": {"InitializationMode"},
+    "Terminate": {"StepComplete"},
+    "Reset": A,
+    "GetReal": A - {"Instantiated"},
+    "GetInteger": A - {"Instantiated"},
+    "GetBoolean": A - {"Instantiated"},
+    "SetReal": {"Instantiated", "InitializationMode", "StepComplete"},
+    "SetInteger": {"Instantiated", "InitializationMode", "StepComplete"},
+    "SetBoolean": {"Instantiated", "InitializationMode", "StepComplete"},
+    "GetFMUstate": A,
+    "SetFMUstate": A,
+    "FreeFMUstate": A,
+    "SerializedFMUstateSize": A,
+    "SerializeFMUstate": A,
+    "DeSerializeFMUstate": A,
+    "GetDirectionalDerivative": A - {"Instantiated"},
+    "SetRealInputDerivatives": {"Instantiated", "InitializationMode", "StepComplete"},
+    "GetRealOutputDerivatives": {"StepComplete", "Terminated", "Error"},
+    "DoStep": {"StepComplete"},
+    "CancelStep": set(),  # only in StepInProgress, which never occurs
+    "GetStatus": {"StepComplete", "Terminated"},
+    "GetRealStatus": {"StepComplete", "Terminated"},
+    "GetIntegerStatus": {"StepComplete", "Terminated"},
+    "GetBooleanStatus": {"StepComplete", "Terminated"},
+    "GetStringStatus": {"StepComplete", "Terminated"},
+}
+
+
+def bring_to(inst: Instance, state: str):
+    l, c = inst.lib, inst.c
+    if state == "Instantiated":
+        return
+    assert l.SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) == OK
+    assert l.EnterInitializationMode(c) == OK
+    if state == "InitializationMode":
+        return
+    assert l.ExitInitializationMode(c) == OK
+    assert l.DoStep(c, 0.0, 0.2, 1) == OK
+    inst.time = 0.2
+    if state == "StepComplete":
+        return
+    if state == "Terminated":
+        assert l.Terminate(c) == OK
+        return
+    if state == "Error":
+        assert l.DoStep(c, 0.2, -1.0, 1) == ERROR
+        return
+    raise ValueError(state)
+
+
+def still_in(inst: Instance, state: str) -> bool:
+    """Probes the state with a call allowed there (and forbidden in Error, where possible)."""
+    l, c = inst.lib, inst.c
+    v = C.c_double()
+    if state == "Instantiated":
+        return l.SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) == OK
+    if state == "InitializationMode":
+        return l.SetReal(c, vr_array([0]), 1, real_array([inst.md.variables[0].start and float(inst.md.variables[0].start) or 0.0])) == OK
+    if state == "StepComplete":
+        return l.GetRealStatus(c, 2, C.byref(v)) == OK and v.value == inst.time
+    if state == "Terminated":
+        return l.GetRealStatus(c, 2, C.byref(v)) == OK and l.Terminate(c) == ERROR
+    if state == "Error":
+        return l.DoStep(c, inst.time, 0.2, 1) == ERROR and l.Reset(c) == OK
+    raise ValueError(state)
+
+
+def call_any(inst: Instance, fn: str, state_ptr=None):
+    """Calls `fn` with valid arguments (so that only the state can make it fail)."""
+    l, c, md = inst.lib, inst.c, inst.md
+    real_in = next(v for v in md.variables if v.causality == "input")
+    out = next(v for v in md.variables if v.causality == "output" and v.type == "Real")
+    ivar = next((v for v in md.variables if v.type == "Integer"), None)
+    bvar = next(v for v in md.variables if v.type == "Boolean")
+    i = C.c_int()
+    d = C.c_double()
+    z = C.c_size_t()
+    p = C.c_void_p()
+    s = C.c_char_p()
+    if fn == "SetDebugLogging":
+        return l.SetDebugLogging(c, 0, 0, None)
+    if fn == "SetupExperiment":
+        return l.SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0)
+    if fn in ("EnterInitializationMode", "ExitInitializationMode", "Terminate", "Reset", "CancelStep"):
+        return getattr(l, fn)(c)
+    if fn == "GetReal":
+        return l.GetReal(c, vr_array([out.valueReference]), 1, C.byref(d))
+    if fn == "GetInteger":
+        if ivar is None:
+            return l.GetInteger(c, None, 0, None) if "Instantiated" not in ALLOWED[fn] else ERROR
+        return l.GetInteger(c, vr_array([ivar.valueReference]), 1, C.byref(i))
+    if fn == "GetBoolean":
+        return l.GetBoolean(c, vr_array([bvar.valueReference]), 1, C.byref(i))
+    if fn == "SetReal":
+        return l.SetReal(c, vr_array([real_in.valueReference]), 1, real_array([float(real_in.start)]))
+    if fn == "SetInteger":
+        return l.SetInteger(c, None, 0, None)
+    if fn == "SetBoolean":
+        return l.SetBoolean(c, None, 0, None)
+    if fn == "GetFMUstate":
+        st, ptr = inst.get_state()
+        if ptr:
+            inst.free_state(ptr)
+        return st
+    if fn == "SetFMUstate":
+        return l.SetFMUstate(c, state_ptr)
+    if fn == "FreeFMUstate":
+        p = C.c_void_p(None)
+        return l.FreeFMUstate(c, C.byref(p))
+    if fn == "SerializedFMUstateSize":
+        return l.SerializedFMUstateSize(c, state_ptr, C.byref(z))
+    if fn == "SerializeFMUstate":
+        buf = C.create_string_buffer(1 << 16)
+        return l.SerializeFMUstate(c, state_ptr, buf, 1 << 16)
+    if fn == "DeSerializeFMUstate":
+        return l.DeSerializeFMUstate(c, None, 0, C.byref(p))  # refused by content, not state
+    if fn == "GetDirectionalDerivative":
+        return l.GetDirectionalDerivative(c, None, 0, None, 0, None, None)
+    if fn == "SetRealInputDerivatives":
+        return l.SetRealInputDerivatives(c, None, 0, None, None)
+    if fn == "GetRealOutputDerivatives":
+        return l.GetRealOutputDerivatives(c, None, 0, None, None)
+    if fn == "DoStep":
+        return l.DoStep(c, inst.time, 0.2, 1)
+    if fn == "GetStatus":
+        return l.GetStatus(c, 0, C.byref(i))
+    if fn == "GetRealStatus":
+        return l.GetRealStatus(c, 2, C.byref(d))
+    if fn == "GetIntegerStatus":
+        return l.GetIntegerStatus(c, 0, C.byref(i))
+    if fn == "GetBooleanStatus":
+        return l.GetBooleanStatus(c, 3, C.byref(i))
+    if fn == "GetStringStatus":
+        return l.GetStringStatus(c, 1, C.byref(s))
+    raise ValueError(fn)
+
+
+@case(per_fmu=True)
+def state_machine(name):
+    l = lib(name)
+    # A state snapshot to hand to the state functions: taken from a second, stepped instance.
+    donor = Instance(l, "donor")
+    bring_to(donor, "StepComplete")
+    _, snap = donor.get_state()
+    checked = 0
+    for state in STATES:
+        for fn, allowed in ALLOWED.items():
+            inst = Instance(l, f"{state}-{fn}")
+            bring_to(inst, state)
+            inst.log.clear()
+            s = call_any(inst, fn, snap)
+            assert 0 <= s <= 4, f"fmi2{fn} in {state}: status {s}"
+            if state not in allowed:
+                expect_refused(s, inst.log, f"fmi2{fn}", what=f"fmi2{fn} in {state}")
+                assert any("illegal call sequence" in m or "not supported" in m for m in inst.log.errors()), inst.log
+                if fn not in ("Reset", "SetFMUstate"):
+                    assert still_in(inst, state), f"refused fmi2{fn} changed the state {state}: {inst.log}"
+                checked += 1
+            inst.free()
+    donor.free_state(snap)
+    donor.free()
+    assert checked > 50, checked
+
+
+@case(per_fmu=True)
+def error_state_keeps_values_and_recovers(name):
+    """After fmi2Error: values readable and unchanged, stepping refused; fmi2Reset gives a fresh
+    instance that reproduces a never-failed one bit for bit."""
+    l = lib(name)
+    ref = Instance(l, "ref")
+    ref.init()
+    for _ in range(5):
+        assert ref.step(0.2) == OK
+    ref_vals = ref.all_reals()[1]
+
+    inst = Instance(l, "victim")
+    inst.init()
+    assert inst.step(0.2) == OK
+    before = inst.all_reals()[1]
+    expect_refused(inst.lib.DoStep(inst.c, 0.2, float("nan"), 1), inst.log, "communicationStepSize")
+    s, after = inst.all_reals()
+    assert s == OK and bits(after) == bits(before), "values changed by a refused step"
+    finite_outputs(inst)
+    expect_refused(inst.lib.DoStep(inst.c, 0.2, 0.2, 1), inst.log, "illegal call sequence")
+    assert inst.lib.Reset(inst.c) == OK
+    inst.init()
+    for _ in range(5):
+        assert inst.step(0.2) == OK
+    assert bits(inst.all_reals()[1]) == bits(ref_vals), "reset instance differs from a fresh one"
+
+
+# ---------------------------------------------------------------------------------------------
+# fmi2DoStep arguments
+
+
+@case(per_fmu=True)
+def do_step_arguments(name):
+    l = lib(name)
+    inf, nan = float("inf"), float("nan")
+    for label, current, h, needle in [
+        ("negative step", 0.2, -0.2, "communicationStepSize"),
+        ("zero step", 0.2, 0.0, "communicationStepSize"),
+        ("NaN step", 0.2, nan, "communicationStepSize"),
+        ("+Inf step", 0.2, inf, "communicationStepSize"),
+        ("-Inf step", 0.2, -inf, "communicationStepSize"),
+        ("subnormal step", 0.2, 5e-324, None),
+        ("skip ahead", 0.4, 0.2, "does not match"),
+        ("go back", 0.0, 0.2, "does not match"),
+        ("NaN time", nan, 0.2, "does not match"),
+        ("1e300 step", 0.2, 1e300, None),
+        ("1e9 step", 0.2, 1e9, None),
+    ]:
+        inst = Instance(l, label)
+        inst.init()
+        assert inst.step(0.2) == OK
+        before = inst.all_reals()[1]
+        inst.log.clear()
+        s = l.DoStep(inst.c, current, h, 1)
+        if label == "subnormal step":
+            # Accepted (it is > 0) and must be harmless: one tiny substep.
+            assert s == OK, inst.log
+            finite_outputs(inst)
+        else:
+            expect_refused(s, inst.log, *( [needle] if needle else []), what=label)
+            assert bits(inst.all_reals()[1]) == bits(before), f"{label}: values changed"
+            finite_outputs(inst)
+        inst.free()
+    # A stop time is a promise: stepping beyond it is refused.
+    inst = Instance(l, "stop")
+    inst.init(stop=1.0)
+    for _ in range(5):
+        assert inst.step(0.2) == OK
+    expect_refused(inst.step(0.2), inst.log, "stopTime")
+    inst.free()
+
+
+@case(per_fmu=True)
+def do_step_huge(name):
+    """1000 s in one call: integrated with the same internal step (not one giant step), quickly."""
+    import time
+
+    l = lib(name)
+    inst = Instance(l, "huge")
+    if name == "UavPlant":
+        inst.init(paper_plant_params())
+    else:
+        inst.init()
+    t0 = time.perf_counter()
+    s = inst.step(1000.0)
+    dt = time.perf_counter() - t0
+    assert s == OK, inst.log
+    assert dt < 10, f"1000 s step took {dt:.1f} s"
+    finite_outputs(inst)
+    assert inst.step(0.2) == OK
+
+
+# ---------------------------------------------------------------------------------------------
+# Bad values
+
+BAD = [float("nan"), float("inf"), float("-inf"), 1e300, -1e300]
+
+
+@case(per_fmu=True)
+def bad_input_values(name):
+    l = lib(name)
+    md = description(name)
+    inputs = md.of(causality="input")
+    ref = Instance(l, "ref")
+    ref.init()
+    assert ref.step(0.2) == OK
+    for var in inputs:
+        for x in BAD:
+            for state in ("InitializationMode", "StepComplete"):
+                inst = Instance(l, "bad")
+                if state == "StepComplete":
+                    inst.init()
+                    assert inst.step(0.2) == OK
+                else:
+                    assert inst.setup() == OK and inst.enter() == OK
+                before = inst.all_reals()[1]
+                inst.log.clear()
+                # Set together with a valid value: all or nothing.
+                other = next(v for v in inputs if v.name != var.name)
+                s = inst.set_reals({other.name: float(other.start) + 1.0, var.name: x})
+                expect_refused(s, inst.log, var.name, what=f"{var.name} = {x} in {state}")
+                assert bits(inst.all_reals()[1]) == bits(before), f"{var.name} = {x}: values changed"
+                finite_outputs(inst)
+                inst.free()
+
+
+def try_parameter(l: Library, var, x):
+    """Returns (refused_at, log): 'set', 'exit' or None (accepted)."""
+    inst = Instance(l, "param")
+    assert inst.setup() == OK
+    md = inst.md
+    vr = vr_array([var.valueReference])
+    if var.type == "Real":
+        s = l.SetReal(inst.c, vr, 1, real_array([x]))
+    elif var.type == "Integer":
+        s = l.SetInteger(inst.c, vr, 1, (C.c_int * 1)(int(x)))
+    else:
+        s = l.SetBoolean(inst.c, vr, 1, (C.c_int * 1)(int(x)))
+    if s != OK:
+        expect_refused(s, inst.log, var.name, what=f"set {var.name} = {x}")
+        inst.free()
+        return "set", inst.log
+    assert inst.enter() == OK
+    s = inst.exit()
+    if s != OK:
+        expect_refused(s, inst.log, var.name, what=f"{var.name} = {x} at exit")
+        finite_outputs(inst)
+        inst.free()
+        return "exit", inst.log
+    # Accepted: stepping must still be well defined.
+    s = inst.step(0.2)
+    assert s in (OK, ERROR), s
+    finite_outputs(inst)
+    inst.free()
+    return None, inst.log
+
+
+@case(per_fmu=True)
+def bad_parameter_values(name):
+    l = lib(name)
+    md = description(name)
+    accepted = []
+    for var in md.of(causality="parameter"):
+        values = BAD if var.type == "Real" else [-1, -2147483648, 2147483647]
+        for x in values:
+            if var.type == "Boolean":
+                continue  # any integer is a valid C boolean
+            where, _ = try_parameter(l, var, x)
+            if where is None and not (var.type == "Integer" and x == 2147483647):
+                accepted.append(f"{var.name} = {x}")
+    assert not accepted, "absurd parameter values accepted:\n  " + "\n  ".join(accepted)
+
+
+@case(per_fmu=True)
+def type_and_reference_errors(name):
+    l = lib(name)
+    md = description(name)
+    inst = Instance(l, "refs")
+    inst.init()
+    c = inst.c
+    n = len(md.variables)
+    real = next(v for v in md.variables if v.type == "Real" and v.causality == "input")
+    boolean = next(v for v in md.variables if v.type == "Boolean")
+    d = (C.c_double * 4)()
+    i = (C.c_int * 4)()
+    sp = (C.c_char_p * 4)()
+    for vr in [n, n + 1, 10**6, 2**31, 2**32 - 1]:
+        for fn, arr in [("GetReal", d), ("GetInteger", i), ("GetBoolean", i), ("SetReal", d),
+                        ("SetInteger", i), ("SetBoolean", i), ("GetString", sp), ("SetString", sp)]:
+            inst.lib.Reset(c) if False else None
+            fresh = Instance(l, "r")
+            fresh.init()
+            s = getattr(l, fn)(fresh.c, vr_array([vr]), 1, arr)
+            expect_refused(s, fresh.log, "unknown valueReference", what=f"fmi2{fn}(vr={vr})")
+            fresh.free()
+    # nvr = 0 with NULL arrays: OK for every getter and setter.
+    for fn in ["GetReal", "GetInteger", "GetBoolean", "GetString", "SetReal", "SetInteger",
+               "SetBoolean", "SetString"]:
+        assert getattr(l, fn)(c, None, 0, None) == OK, f"fmi2{fn}(nvr=0, NULL) refused: {inst.log}"
+    # NULL arrays with nvr > 0: refused.
+    for fn in ["GetReal", "GetInteger", "GetBoolean", "GetString", "SetReal", "SetInteger",
+               "SetBoolean", "SetString"]:
+        for vr_arg, val_arg in [(None, d if "Real" in fn else (sp if "String" in fn else i)),
+                                (vr_array([real.valueReference] * 3), None), (None, None)]:
+            fresh = Instance(l, "null")
+            fresh.init()
+            s = getattr(l, fn)(fresh.c, vr_arg, 3, val_arg)
+            expect_refused(s, fresh.log, what=f"fmi2{fn}(vr={vr_arg is not None}, value={val_arg is not None}, nvr=3)")
+            fresh.free()
+    # Wrong type: a Real read as String, Integer or Boolean, and written as one; a Boolean as Real.
+    for fn, vr, arr, needle in [
+        ("GetString", real.valueReference, sp, "not a String"),
+        ("SetString", real.valueReference, sp, "not a String"),
+        ("GetInteger", real.valueReference, i, "type Real"),
+        ("GetBoolean", real.valueReference, i, "type Real"),
+        ("SetInteger", real.valueReference, i, "type Real"),
+        ("GetReal", boolean.valueReference, d, "type Boolean"),
+        ("SetReal", boolean.valueReference, d, "type Boolean"),
+    ]:
+        fresh = Instance(l, "type")
+        fresh.init()
+        s = getattr(l, fn)(fresh.c, vr_array([vr]), 1, arr)
+        expect_refused(s, fresh.log, needle, what=f"fmi2{fn} on {md.variables[vr].name}")
+        fresh.free()
+    # Outputs cannot be set; fixed parameters cannot be set after initialization.
+    out = next(v for v in md.variables if v.causality == "output" and v.type == "Real")
+    par = next(v for v in md.variables if v.causality == "parameter" and v.type == "Real")
+    for var in (out, par):
+        fresh = Instance(l, "cannot")
+        fresh.init()
+        s = fresh.set_reals({var.name: 1.0})
+        expect_refused(s, fresh.log, var.name, "cannot be set", what=f"set {var.name}")
+        fresh.free()
+    # Other NULL out-pointers and bad arguments.
+    for label, call in [
+        ("GetFMUstate(NULL)", lambda f: l.GetFMUstate(f.c, None)),
+        ("SetFMUstate(NULL)", lambda f: l.SetFMUstate(f.c, None)),
+        ("SerializedFMUstateSize(NULL state)", lambda f: l.SerializedFMUstateSize(f.c, None, C.byref(C.c_size_t()))),
+        ("DeSerializeFMUstate(NULL bytes, 100)", lambda f: l.DeSerializeFMUstate(f.c, None, 100, C.byref(C.c_void_p()))),
+        ("DeSerializeFMUstate(state NULL)", lambda f: l.DeSerializeFMUstate(f.c, None, 0, None)),
+        ("GetRealStatus(NULL)", lambda f: l.GetRealStatus(f.c, 2, None)),
+        ("GetStatus(NULL)", lambda f: l.GetStatus(f.c, 0, None)),
+        ("SetDebugLogging(NULL, 2)", lambda f: l.SetDebugLogging(f.c, 1, 2, None)),
+        ("SetDebugLogging([NULL])", lambda f: l.SetDebugLogging(f.c, 1, 1, (C.c_char_p * 1)(None))),
+        ("SetupExperiment(NaN)", None),
+        ("GetDirectionalDerivative", lambda f: l.GetDirectionalDerivative(f.c, None, 0, None, 0, None, None)),
+        ("SetRealInputDerivatives", lambda f: l.SetRealInputDerivatives(f.c, None, 0, None, None)),
+        ("GetRealOutputDerivatives", lambda f: l.GetRealOutputDerivatives(f.c, None, 0, None, None)),
+    ]:
+        fresh = Instance(l, "args")
+        if call is None:
+            for start, stop_def, stop in [(float("nan"), 0, 0.0), (float("inf"), 0, 0.0), (1.0, 1, 0.5),
+                                          (0.0, 1, float("nan"))]:
+                f2 = Instance(l, "setup")
+                s = l.SetupExperiment(f2.c, 0, 0.0, start, stop_def, stop)
+                expect_refused(s, f2.log, what=f"SetupExperiment({start}, {stop_def}, {stop})")
+                f2.free()
+            fresh.free()
+            continue
+        fresh.init()
+        assert fresh.step(0.2) == OK
+        s = call(fresh)
+        expect_refused(s, fresh.log, what=label)
+        fresh.free()
+    # Status queries with kinds that have no answer: fmi2Discard, not a crash.
+    fresh = Instance(l, "status")
+    fresh.init()
+    assert fresh.step(0.2) == OK
+    v = C.c_double()
+    assert l.GetRealStatus(fresh.c, 2, C.byref(v)) == OK and v.value == 0.2
+    for kind in (0, 1, 3, -1, 99):
+        assert l.GetRealStatus(fresh.c, kind, C.byref(v)) == 2
+    inst.free()
+    fresh.free()
+
+
+# ---------------------------------------------------------------------------------------------
+# Many instances, threads
+
+
+def run_pair(plant: Instance, ctrl: Instance, steps: int, h=0.2):
+    trace = []
+    for _ in range(steps):
+        sp, sc = exchange_step(plant, ctrl, h)
+        assert sp == OK and sc == OK, (plant.log, ctrl.log)
+        trace.append(bits(plant.all_reals()[1]) + bits(ctrl.all_reals()[1]))
+    return trace
+
+
+def pair_params(k):
+    return ({"environment.windEast": 3.0 + 0.01 * k, "initial.north": -60.0 + k},
+            {"k1": 0.2 + 0.001 * k})
+
+
+def new_pair(k, lp, lc, tag=""):
+    p = Instance(lp, f"plant{tag}{k}")
+    c = Instance(lc, f"ctrl{tag}{k}")
+    pp, cp = pair_params(k)
+    p.init(pp)
+    c.init(cp)
+    return p, c
+
+
+@case
+def many_instances_interleaved():
+    lp, lc = lib("UavPlant"), lib("TrackingController")
+    n, steps = 60, 50
+    alone = []
+    for k in range(n):
+        p, c = new_pair(k, lp, lc, "alone")
+        alone.append(run_pair(p, c, steps))
+        p.free()
+        c.free()
+    pairs = [new_pair(k, lp, lc) for k in range(n)]
+    traces = [[] for _ in range(n)]
+    for _ in range(steps):
+        for k, (p, c) in enumerate(pairs):
+            traces[k] += run_pair(p, c, 1)
+    for k in range(n):
+        assert traces[k] == alone[k], f"pair {k} interleaved differs from alone"
+    assert alone[0] != alone[1], "pairs should differ (parameters differ)"
+    for p, c in pairs:
+        p.free()
+        c.free()
+
+
+@case
+def threads():
+    """8 threads, each driving 3 pairs of its own; ctypes releases the GIL in foreign calls."""
+    lp, lc = lib("UavPlant"), lib("TrackingController")
+    steps, per = 60, 3
+    keys = list(range(8 * per))
+    alone = {}
+    for k in keys:
+        p, c = new_pair(k, lp, lc, "alone")
+        alone[k] = run_pair(p, c, steps)
+        p.free()
+        c.free()
+    results, errors = {}, []
+    barrier = threading.Barrier(8)
+
+    def worker(t):
+        try:
+            mine = keys[t * per:(t + 1) * per]
+            barrier.wait()
+            pairs = {k: new_pair(k, lp, lc, f"t{t}-") for k in mine}
+            tr = {k: [] for k in mine}
+            for _ in range(steps):
+                for k, (p, c) in pairs.items():
+                    tr[k] += run_pair(p, c, 1)
+            for p, c in pairs.values():
+                p.free()
+                c.free()
+            results.update(tr)
+        except BaseException as e:  # noqa: BLE001
+            errors.append(repr(e))
+
+    ts = [threading.Thread(target=worker, args=(t,)) for t in range(8)]
+    for t in ts:
+        t.start()
+    for t in ts:
+        t.join()
+    assert not errors, errors
+    for k in keys:
+        assert results[k] == alone[k], f"pair {k} differs when run on a thread"
+
+
+@case
+def load_unload_cycles():
+    """200 x (load, instantiate, step, free, dlclose) through fmpy's FMU2Slave: resident size
+    must not grow linearly."""
+    from fmpy.fmi2 import FMU2Slave
+
+    def rss_kib():
+        with open("/proc/self/statm") as f:
+            return int(f.read().split()[1]) * (os.sysconf("SC_PAGE_SIZE") // 1024)
+
+    rss = []
+    for k in range(200):
+        for name in NAMES:
+            md = description(name)
+            fmu = FMU2Slave(guid=md.guid, unzipDirectory=str(extracted(name)), modelIdentifier=name,
+                            instanceName=f"{name}{k}")
+            fmu.instantiate()
+            fmu.setupExperiment(startTime=0.0)
+            fmu.enterInitializationMode()
+            fmu.exitInitializationMode()
+            for j in range(5):
+                fmu.doStep(currentCommunicationPoint=0.2 * j, communicationStepSize=0.2)
+            _, st = None, fmu.getFMUstate()
+            fmu.serializeFMUstate(st)
+            fmu.freeFMUstate(st)
+            fmu.terminate()
+            fmu.freeInstance()  # fmi2FreeInstance + dlclose
+        rss.append(rss_kib())
+    early, mid, late = rss[40], rss[120], rss[199]
+    print(f"RSS KiB at cycles 40/120/200: {early} {mid} {late}")
+    growth1, growth2 = mid - early, late - mid
+    assert late - early < 4096, f"RSS grew {late - early} KiB over 160 cycles: {rss[::20]}"
+    assert growth2 <= max(1024, 2 * growth1 + 512), f"RSS growth not levelling off: {rss[::20]}"
+    with open("/proc/self/maps") as f:
+        still = [line for line in f if "UavPlant.so" in line or "TrackingController.so" in line]
+    print("libraries still mapped after the last unload:", len(still))
+
+
+# ---------------------------------------------------------------------------------------------
+# FMU state
+
+
+@case
+def state_roundtrip_closed_loop():
+    lp, lc = lib("UavPlant"), lib("TrackingController")
+    p, c = new_pair(0, lp, lc)
+    run_pair(p, c, 100)
+    sp, stp = p.get_state()
+    sc, stc = c.get_state()
+    assert sp == sc == OK
+    t = p.time
+    first = run_pair(p, c, 50)
+    assert p.set_state(stp) == OK and c.set_state(stc) == OK
+    p.time = c.time = t
+    second = run_pair(p, c, 50)
+    assert first == second, "getFMUstate/step/setFMUstate/step is not reproducible"
+    # Overwriting an existing state (the standard lets the master pass it back).
+    s, stp2 = p.get_state(stp)
+    assert s == OK and stp2 == stp
+    # Restoring a state also leaves the Error state.
+    assert p.lib.DoStep(p.c, p.time, -1.0, 1) == ERROR
+    assert p.set_state(stp) == OK
+    p.time = p.get("position.north") and t
+    # Serialized in one instance, deserialized into another (fresh, not even initialized).
+    for fresh_state in ("Instantiated", "StepComplete"):
+        sp, blob_p = p.serialize(stp)
+        sc, blob_c = c.serialize(stc)
+        assert sp == sc == OK and blob_p and blob_c
+        p2, c2 = Instance(lp, "p2"), Instance(lc, "c2")
+        if fresh_state == "StepComplete":
+            p2.init()
+            c2.init()
+        s1, st1 = p2.deserialize(blob_p)
+        s2, st2 = c2.deserialize(blob_c)
+        assert s1 == s2 == OK, (p2.log, c2.log)
+        assert p2.set_state(st1) == OK and c2.set_state(st2) == OK
+        assert p.set_state(stp) == OK and c.set_state(stc) == OK
+        p.time = c.time = p2.time = c2.time = t
+        a = run_pair(p, c, 30)
+        b = run_pair(p2, c2, 30)
+        assert a == b, f"deserialized copy ({fresh_state}) diverges"
+        assert a == first[:30]
+        # Serialization is deterministic.
+        assert p2.serialize(st1)[1] == blob_p
+        for inst, st in ((p2, st1), (c2, st2)):
+            assert inst.free_state(st) == OK
+            inst.free()
+    for inst, st in ((p, stp), (c, stc)):
+        assert inst.free_state(st) == OK
+        inst.free()
+
+
+class Guarded:
+    """A blob placed so that its last byte is the last byte of a readable page, followed by an
+    inaccessible page: any read past the end segfaults (and fails the case)."""
+
+    libc = C.CDLL(None, use_errno=True)
+
+    def __init__(self, blob: bytes):
+        page = mmap.PAGESIZE
+        n = (len(blob) + page - 1) // page + 1
+        self.map = mmap.mmap(-1, n * page, prot=mmap.PROT_READ | mmap.PROT_WRITE)
+        base = C.addressof(C.c_char.from_buffer(self.map))
+        self.libc.mprotect.argtypes = [C.c_void_p, C.c_size_t, C.c_int]
+        assert self.libc.mprotect(base + (n - 1) * page, page, 0) == 0
+        start = (n - 1) * page - len(blob)
+        self.map[start:start + len(blob)] = blob
+        self.address = base + start
+        self.size = len(blob)
+
+
+def deserialize_guarded(inst: Instance, blob: bytes):
+    g = Guarded(blob)
+    st = C.c_void_p()
+    s = inst.lib.DeSerializeFMUstate(inst.c, g.address, g.size, C.byref(st))
+    return s, st.value
+
+
+def fnv(b: bytes) -> int:
+    h = 0xCBF29CE484222325
+    for x in b:
+        h = ((h ^ x) * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+@case(per_fmu=True)
+def corrupted_state_blobs(name):
+    l = lib(name)
+    other = lib(NAMES[1 - NAMES.index(name)])
+    src = Instance(l, "src")
+    src.init()
+    for _ in range(10):
+        assert src.step(0.2) == OK
+    _, st = src.get_state()
+    s, blob = src.serialize(st)
+    assert s == OK
+    osrc = Instance(other, "osrc")
+    osrc.init()
+    _, ost = osrc.get_state()
+    _, foreign = osrc.serialize(ost)
+    n = len(blob)
+    # The good blob, guarded, is accepted.
+    dst = Instance(l, "dst")
+    dst.init()
+    s, good = deserialize_guarded(dst, blob)
+    assert s == OK, dst.log
+    cases = []
+    for k in sorted({0, 1, 7, 8, 12, 49, 50, 57, 58, 65, 66, 67, n // 2, n - 9, n - 1}):
+        cases.append((f"truncated to {k}", blob[:k], None))
+    cases.append(("padded by one byte", blob + b"\0", "truncated or padded"))
+    for off in sorted({0, 7, 8, 11, 12, 30, 49, 50, 55, 57, 58, 65, 66, 70, n // 3, n // 2, n - 8, n - 1}):
+        b = bytearray(blob)
+        b[off] ^= 0x5A
+        cases.append((f"byte {off} flipped", bytes(b), None))
+    cases.append(("blob of the other FMU", foreign, "written by FMU"))
+    for label, b, needle in cases:
+        dst.log.clear()
+        s, ptr = deserialize_guarded(dst, b) if b else dst.deserialize(b)
+        expect_refused(s, dst.log, *([needle] if needle else []), what=label)
+        assert ptr is None, f"{label}: a state was returned"
+        assert dst.lib.Reset(dst.c) == OK
+    # Payload corruption that passes the checksum (a hostile, not an accidental, blob): decoding
+    # and the sanity check must refuse it or produce a state that can be used safely.
+    accepted = 0
+    for off in range(66, n, max(1, (n - 66) // 120)):
+        for mask in (0x01, 0x80, 0xFF):
+            b = bytearray(blob)
+            b[off] ^= mask
+            b[58:66] = struct.pack("<Q", fnv(bytes(b[66:])))
+            inst = Instance(l, "crafted")
+            s, ptr = deserialize_guarded(inst, bytes(b))
+            assert s in (OK, ERROR), s
+            if s == OK:
+                accepted += 1
+                assert inst.set_state(ptr) == OK
+                z = C.c_double()
+                st2 = inst.lib.GetRealStatus(inst.c, 2, C.byref(z))
+                assert 0 <= st2 <= 4
+                vals = inst.all_reals()
+                assert 0 <= vals[0] <= 4
+                # Whatever the blob said, a step either works with finite outputs or is refused.
+                if st2 == OK:
+                    s3 = inst.lib.DoStep(inst.c, z.value, 0.2, 1)
+                    assert 0 <= s3 <= 4
+                    if s3 == OK:
+                        finite_outputs(inst)
+                inst.free_state(ptr)
+            inst.free()
+    print(f"checksum-valid corrupted payloads accepted: {accepted}")
+    # A state pointer of the other FMU (in memory, not serialized) must be refused, not read.
+    dst.log.clear()
+    if name == "TrackingController":
+        pass
+    s = l.SetFMUstate(dst.c, ost)
+    expect_refused(s, dst.log, what="fmi2SetFMUstate with the other FMU's state")
+    size = C.c_size_t()
+    for fn, call in [("SerializedFMUstateSize", lambda: l.SerializedFMUstateSize(dst.c, ost, C.byref(size))),
+                     ("FreeFMUstate", lambda: l.FreeFMUstate(dst.c, C.byref(C.c_void_p(ost))))]:
+        assert l.Reset(dst.c) == OK
+        dst.log.clear()
+        expect_refused(call(), dst.log, what=f"fmi2{fn} with the other FMU's state")
+    # Buffer too small for the serialization: refused, nothing written past `size`.
+    assert l.Reset(dst.c) == OK
+    buf = C.create_string_buffer(b"\xAA" * (n + 16))
+    expect_refused(l.SerializeFMUstate(dst.c, st, buf, n - 1), dst.log, "too small")
+    assert buf.raw[: n + 16] == b"\xAA" * (n + 16) or buf.raw[n - 1:n + 16] == b"\xAA" * 17
+    src.free_state(st)
+    osrc.free_state(ost)
+    if good:
+        dst.free_state(good)
+    for i in (src, osrc, dst):
+        i.free()
+
+
+@case(per_fmu=True)
+def free_state_twice(name):
+    l = lib(name)
+    inst = Instance(l, "twice")
+    inst.init()
+    _, st = inst.get_state()
+    p = C.c_void_p(st)
+    assert l.FreeFMUstate(inst.c, C.byref(p)) == OK and p.value is None
+    assert l.FreeFMUstate(inst.c, C.byref(p)) == OK  # *state is NULL now: nothing to do
+    inst.free()
+
+
+def main(argv):
+    if not argv or argv[0] in ("-h", "--help"):
+        print(__doc__)
+        return 0
+    if argv[0] == "--list":
+        print("\n".join(CASES))
+        return 0
+    for name in argv:
+        CASES[name]()
+        print(f"PASS {name}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

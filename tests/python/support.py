@@ -1,0 +1,56 @@
+"""Helpers shared by the tests (imported as ``support``; conftest puts this folder on sys.path)."""
+
+from __future__ import annotations
+
+import math
+import re
+from typing import Callable
+
+import numpy as np
+import pytest
+
+from cosim import FMICallException, Slave
+
+FMI2_ERROR = 3
+
+
+def settling_time(t: np.ndarray, error: np.ndarray, band: float) -> float:
+    """First time from which |error| stays within band until the end (inf if never)."""
+    outside = np.nonzero(np.abs(error) > band)[0]
+    if len(outside) == 0:
+        return float(t[0])
+    last = outside[-1]
+    return float(t[last + 1]) if last + 1 < len(t) else math.inf
+
+
+def wrap(angle):
+    """Angle(s) wrapped to (-pi, pi]."""
+    return np.angle(np.exp(1j * np.asarray(angle)))
+
+
+def expect_error(slave: Slave, call: Callable, *args, match: str, status: int = FMI2_ERROR) -> str:
+    """Calls ``call(*args)``, asserts that it fails with FMI status ``status`` and that the FMU
+    logged a new message with that status matching the regular expression ``match``; returns
+    the message."""
+    logged = len(slave.log)
+    with pytest.raises(FMICallException) as failure:
+        call(*args)
+    assert failure.value.status == status, f"{failure.value} (expected status {status})"
+    new = [m for m in slave.log[logged:] if m.status == status]
+    assert new, f"{failure.value.function} failed without logging a message"
+    text = " | ".join(m.message for m in new)
+    assert re.search(match, text), f"logged {text!r}, expected to match {match!r}"
+    return text
+
+
+def initialized(path: str, start_values=None, steps: int = 0, step: float = 0.2, name=None) -> Slave:
+    """A slave initialized at t = 0 with the given start values, advanced ``steps`` steps."""
+    slave = Slave(path, name)
+    slave.initialize(start_values)
+    for _ in range(steps):
+        slave.step(step)
+    return slave
+
+
+def real_outputs(slave: Slave) -> list[str]:
+    return [n for n in slave.names("output") if slave.type_of(n) == "Real"]

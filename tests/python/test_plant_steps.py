@@ -1,0 +1,133 @@
+"""Step responses of UavPlant.fmu's autopilot, run by fmpy's own master (simulate_fmu), and a
+course ramp run by a hand-written master. The initial state flies level north at 15 m/s at
+100 m (heading 0); commands are set as start values, so each response is a step at t = 0."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from fmpy import simulate_fmu
+
+from support import initialized, settling_time, wrap
+
+SIGNALS = ["position.north", "position.east", "altitude", "airspeed", "course", "heading",
+           "flightPathAngle", "roll", "velocity.north", "velocity.east", "velocity.down"]
+DT = 0.05
+
+
+def simulate(path: str, stop: float, start_values=None, dt: float = DT):
+    messages = []
+    result = simulate_fmu(
+        path,
+        stop_time=stop,
+        output_interval=dt,
+        start_values=dict(start_values or {}),
+        output=SIGNALS,
+        logger=lambda env, name, status, category, message: messages.append((status, message)),
+    )
+    assert [m for s, m in messages if s >= 3] == []
+    assert result["time"][0] == 0.0 and math.isclose(result["time"][-1], stop)
+    for name in SIGNALS:
+        assert np.all(np.isfinite(result[name])), name
+    return result
+
+
+def test_level_flight_holds_altitude(plant_fmu, figures):
+    r = simulate(plant_fmu, 60.0)
+    deviation = np.max(np.abs(r["altitude"] - 100.0))
+    figures("max |altitude - 100| (m)", deviation)
+    assert deviation <= 1.0
+    assert np.max(np.abs(np.degrees(wrap(r["course"])))) <= 1.0
+    assert np.max(np.abs(r["airspeed"] - 15.0)) <= 0.5
+    # It flies north at 15 m/s: 900 m in 60 s from initial.north = -60.
+    assert r["position.north"][-1] - r["position.north"][0] == pytest.approx(900.0, rel=0.01)
+
+
+def test_course_step_of_90_degrees(plant_fmu, figures):
+    r = simulate(plant_fmu, 60.0, {"command.course": math.pi / 2})
+    error = np.degrees(wrap(r["course"] - math.pi / 2))
+    settle = settling_time(r["time"], error, 3.0)
+    max_roll = np.degrees(np.max(np.abs(r["roll"])))
+    figures("settling time to 3 deg (s)", settle)
+    figures("overshoot (deg)", float(np.max(error)))
+    figures("max |roll| (deg)", max_roll)
+    assert settle <= 20.0
+    assert max_roll <= 45.0 + 1e-6
+    # It turns the short way, to the right (positive roll first).
+    assert r["roll"][np.argmax(np.abs(r["roll"]))] > 0
+
+
+def test_altitude_step_of_20_m(plant_fmu, figures):
+    r = simulate(plant_fmu, 80.0, {"command.altitude": 120.0})
+    error = r["altitude"] - 120.0
+    settle = settling_time(r["time"], error, 2.0)
+    max_gamma = np.degrees(np.max(np.abs(r["flightPathAngle"])))
+    figures("settling time to 2 m (s)", settle)
+    figures("overshoot (m)", float(np.max(error)))
+    figures("max |flightPathAngle| (deg)", max_gamma)
+    assert settle <= 40.0
+    assert max_gamma <= 15.0 + 1e-6
+    # Climbing means a negative down velocity.
+    assert np.min(r["velocity.down"]) < -1.0
+
+
+def test_airspeed_step_of_3_m_per_s(plant_fmu, figures):
+    r = simulate(plant_fmu, 60.0, {"command.airspeed": 18.0})
+    error = r["airspeed"] - 18.0
+    settle = settling_time(r["time"], error, 0.5)
+    figures("settling time to 0.5 m/s (s)", settle)
+    figures("overshoot (m/s)", float(np.max(error)))
+    assert settle <= 20.0
+    # Speeding up in level flight: altitude disturbed by at most a few metres.
+    assert np.max(np.abs(r["altitude"] - 100.0)) <= 5.0
+
+
+def test_crosswind_course_hold_while_crabbing(plant_fmu, figures):
+    wind = 3.0
+    r = simulate(plant_fmu, 60.0, {"environment.windEast": wind, "command.course": 0.0})
+    t = r["time"]
+    course = np.degrees(wrap(r["course"]))
+    crab = np.degrees(wrap(r["heading"] - r["course"]))
+    held = t >= 20.0
+    figures("settling time to 2 deg (s)", settling_time(t, course, 2.0))
+    figures("max |course| after 20 s (deg)", float(np.max(np.abs(course[held]))))
+    figures("crab angle after 20 s (deg)", float(np.mean(crab[held])))
+    assert np.max(np.abs(course[held])) <= 2.0
+    assert np.min(np.abs(crab[held])) > 5.0
+    # The wind triangle: heading into the wind (west, negative) by asin(w / Va); ground speed
+    # along the track sqrt(Va^2 - w^2), no drift east.
+    expected_crab = -math.degrees(math.asin(wind / 15.0))
+    assert np.mean(crab[held]) == pytest.approx(expected_crab, abs=1.0)
+    assert np.mean(r["velocity.north"][held]) == pytest.approx(math.sqrt(15.0**2 - wind**2), abs=0.3)
+    assert np.max(np.abs(r["velocity.east"][held])) <= 0.6
+
+
+@pytest.mark.parametrize("h", [0.05, 0.2])
+def test_course_ramp_is_followed(plant_fmu, figures, h):
+    """A hand-written master commands command.course = 0.075 t (sample and hold each step);
+    once settled (t >= 30 s) the course follows within 5 degrees."""
+    rate = 0.075
+    times, courses, rolls = [], [], []
+    with initialized(plant_fmu) as plant:
+        t = 0.0
+        for _ in range(int(round(90.0 / h))):
+            plant.set("command.course", rate * t)
+            plant.step(h)
+            t = plant.time
+            times.append(t)
+            c, phi = plant.get_many(["course", "roll"])
+            courses.append(c)
+            rolls.append(phi)
+        assert plant.errors() == []
+    t = np.asarray(times)
+    error = np.degrees(wrap(np.asarray(courses) - rate * t))
+    settled = t >= 30.0
+    figures("max |course error| after 30 s (deg)", float(np.max(np.abs(error[settled]))))
+    assert np.max(np.abs(error[settled])) <= 5.0
+    # A steady coordinated turn at 0.075 rad/s and 15 m/s needs roll atan(V omega / g).
+    steady_roll = math.degrees(math.atan(15.0 * rate / 9.81))
+    mean_roll = float(np.degrees(np.mean(np.asarray(rolls)[settled])))
+    figures("mean roll after 30 s (deg)", mean_roll)
+    assert mean_roll == pytest.approx(steady_roll, abs=1.5)
