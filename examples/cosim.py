@@ -41,6 +41,7 @@ from fmpy.fmi2 import (
     fmi2CallbackFreeMemoryTYPE,
     fmi2CallbackFunctions,
     fmi2CallbackLoggerTYPE,
+    fmi2LastSuccessfulTime,
 )
 
 __all__ = [
@@ -312,8 +313,17 @@ class Slave:
     def get_state(self):
         return self.fmu.getFMUstate()
 
-    def set_state(self, state) -> None:
+    def set_state(self, state, time: float | None = None) -> None:
+        """``fmi2SetFMUstate``; :attr:`time` becomes ``time`` if given, else the restored
+        state's time as the FMU reports it (``fmi2GetRealStatus(fmi2LastSuccessfulTime)``)."""
         self.fmu.setFMUstate(state)
+        if time is not None:
+            self.time = float(time)
+            return
+        try:
+            self.time = self.fmu.getRealStatus(fmi2LastSuccessfulTime)
+        except FMICallException:
+            pass  # the FMU does not know (e.g. a state taken before initialization)
 
     def free_state(self, state) -> None:
         self.fmu.freeFMUstate(state)

@@ -7,7 +7,6 @@ are missing or older than any Rust source, manifest or the lock file. ``examples
 
 from __future__ import annotations
 
-import numbers
 import os
 import subprocess
 import sys
@@ -90,7 +89,8 @@ def figures(request):
     """``figures(name, value, fmt="{:.6g}")`` records one measured figure of this test."""
 
     def record(name: str, value, fmt: str = "{:.6g}") -> None:
-        text = fmt.format(float(value)) if isinstance(value, numbers.Real) else str(value)
+        # Numbers (also numpy scalars and 0-d arrays) are formatted; anything else is text.
+        text = str(value) if isinstance(value, str) else fmt.format(float(value))
         _FIGURES.append((request.node.nodeid.split("::", 1)[-1], name, text))
 
     return record

@@ -1,0 +1,122 @@
+"""The paper's scenario end to end through the packaged FMUs (closed-loop issue).
+
+Inclined orbit R = 200 m, V_g = 15 m/s, h0 = 100 m, h_c = 5 m; k1 = 0.2, k2 = 1, k3 = 10,
+ell = 0.1; wind 3 m/s from the west; UAV from (-60, -40) m, 100 m, heading north, 15 m/s.
+Targets after the transient (from 170 s = two orbits, to 300 s): at 5 Hz the 3-D distance
+|eta - eta_d| <= 10 m (inside the paper's ultimate bound, where the paper measured ~15 m); at
+50 Hz <= 2 m; the design model on the reference, error.model <= 0.5 m; no command outside the
+plant's envelope and no NaN at any time. The distance is computed here from the plant's position
+and eq. (16), never read back from the controller.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from cosim import connect_by_name
+
+R, VG, H0, HC = 200.0, 15.0, 100.0, 5.0
+TWO_ORBITS = 170.0
+ULTIMATE_BOUND = 10.0  # N/ell with N = 1 m/s, ell = 0.1 1/s (paper, Section III-A)
+PAPER_WIND = {"environment.windEast": 3.0}
+
+
+def reference(t):
+    """eta_d(t), eq. (16), as an (n, 3) NED array."""
+    w = VG / R
+    t = np.asarray(t, dtype=float)
+    return np.column_stack([R * np.sin(w * t), R * np.cos(w * t), -H0 + HC * np.sin(w * t)])
+
+
+def distance(t, north, east, down):
+    return np.linalg.norm(np.column_stack([north, east, down]) - reference(t), axis=1)
+
+
+def plant_distance(result):
+    p = result.plant
+    return distance(result.time, p["position.north"], p["position.east"], p["position.down"])
+
+
+def assert_flyable_everywhere(result):
+    c = result.controller
+    for fmu in (result.plant, result.controller):
+        for name, values in fmu.items():
+            assert np.all(np.isfinite(values.astype(float))), name
+    assert c["command.airspeed"].min() >= 10.0 and c["command.airspeed"].max() <= 25.0
+    assert np.all(np.abs(c["model.roll"]) <= math.radians(45.0) + 1e-12)
+    assert np.all(np.abs(c["model.flightPathAngle"]) <= math.radians(15.0) + 1e-12)
+    # What the plant flew is what the controller commanded.
+    assert np.array_equal(result.plant["command.airspeed"][1:], c["command.airspeed"][1:])
+
+
+def fly(plant_fmu, controller_fmu, step, plant_start=PAPER_WIND, duration=300.0, **kw):
+    return connect_by_name(plant_fmu, controller_fmu, step=step, duration=duration,
+                           plant_start=plant_start, **kw)
+
+
+@pytest.mark.parametrize("step, bound", [(0.2, ULTIMATE_BOUND), (0.02, 2.0)], ids=["5Hz", "50Hz"])
+def test_fmpy_master_meets_the_paper_targets(plant_fmu, controller_fmu, figures, step, bound):
+    result = fly(plant_fmu, controller_fmu, step)
+    t = result.time
+    d = plant_distance(result)
+    after = t >= TWO_ORBITS
+    figures("max |eta - eta_d| 170-300 s (m)", d[after].max())
+    figures("rms |eta - eta_d| 170-300 s (m)", math.sqrt(np.mean(d[after] ** 2)))
+    figures("max error.model 170-300 s (m)", result.controller["error.model"][after].max())
+    assert d[after].max() <= bound
+    assert result.controller["error.model"][after].max() <= 0.5
+    # The controller's own diagnostic agrees with the independent computation.
+    assert np.allclose(result.controller["error.tracking"], d, atol=1e-9)
+    assert_flyable_everywhere(result)
+
+
+def test_libcosim_by_name_meets_the_5hz_targets(plant_fmu, controller_fmu, figures):
+    from test_libcosim import COMMANDS, CONNECTED, Execution
+
+    ex = Execution(0.2)
+    ex.add(plant_fmu, "plant")
+    ex.add(controller_fmu, "controller")
+    ex.initial("plant", "environment.windEast", 3.0)
+    for name in CONNECTED:
+        ex.connect("plant", name, "controller", name)
+    for name in COMMANDS:
+        ex.connect("controller", name, "plant", name)
+    for name in ("position.north", "position.east", "position.down"):
+        ex.watch("plant", name)
+    for name in ("command.airspeed", "error.model"):
+        ex.watch("controller", name)
+    ex.run_until(300.0)
+    n = 1500
+    t, north = ex.samples("plant", "position.north", n + 10)
+    _, east = ex.samples("plant", "position.east", n + 10)
+    _, down = ex.samples("plant", "position.down", n + 10)
+    _, model_error = ex.samples("controller", "error.model", n + 10)
+    _, airspeed = ex.samples("controller", "command.airspeed", n + 10)
+    assert len(t) == n and t[-1] == pytest.approx(300.0 - 0.2)
+    d = distance(t, north, east, down)
+    after = t >= TWO_ORBITS
+    figures("libcosim max |eta - eta_d| 170-300 s (m)", d[after].max())
+    assert np.all(np.isfinite(d))
+    assert d[after].max() <= ULTIMATE_BOUND
+    assert model_error[after].max() <= 0.5
+    assert airspeed.min() >= 10.0 and airspeed.max() <= 25.0
+
+
+WINDS = [(speed, frm) for speed in (0.0, 3.0, 6.0) for frm in (0.0, 90.0, 180.0, 270.0)]
+
+
+@pytest.mark.parametrize("speed, frm", WINDS, ids=[f"{s:g}mps-from{f:g}" for s, f in WINDS])
+def test_wind_sweep_stays_bounded(plant_fmu, controller_fmu, figures, speed, frm):
+    to = math.radians(frm) + math.pi
+    start = {"environment.windNorth": speed * math.cos(to), "environment.windEast": speed * math.sin(to)}
+    result = fly(plant_fmu, controller_fmu, 0.2, plant_start=start)
+    d = plant_distance(result)
+    after = result.time >= TWO_ORBITS
+    figures("max |eta - eta_d| 170-300 s (m)", d[after].max())
+    # At 6 m/s the downwind leg needs ~9 m/s of airspeed, below the design model's 10 m/s
+    # floor: the envelope saturates and the error grows, but stays inside the 10 m bound.
+    assert d[after].max() <= ULTIMATE_BOUND
+    assert_flyable_everywhere(result)
