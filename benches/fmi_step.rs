@@ -1,71 +1,104 @@
 //! Cost of one `fmi2DoStep` of each FMU at the paper's 0.2 s and at 0.02 s communication steps,
-//! through the generic FMI layer (the same code the exported C functions run), inputs set and
-//! outputs read as a master does. `cargo bench --bench fmi_step`.
+//! through the generic FMI layer (the same code the exported C functions run), timed along the
+//! paper's closed loop after a 100 s transient; and the whole 300 s scenario in plain Rust.
+//! `cargo bench --bench fmi_step`.
 
 #[path = "../tests/support/mod.rs"]
 mod support;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use uav_track_fmu::fmi2::Kind;
+use std::time::{Duration, Instant};
+
+use uav_track_fmu::fmi2::{Instance, Kind};
 use uav_track_fmu::models::tracking_controller::CtrlVar;
 use uav_track_fmu::models::uav_plant::PlantVar;
 use uav_track_fmu::models::{TrackingControllerFmu, UavPlantFmu};
 use uav_track_fmu::scenario::{summarize, Scenario};
 
-fn controller_step(c: &mut Criterion) {
-    let mut group = c.benchmark_group("TrackingController fmi2DoStep");
-    for h in [0.2, 0.02] {
-        let mut fmu = support::initialized::<TrackingControllerFmu, CtrlVar>(&[
-            (CtrlVar::PositionNorth, 1.0),
-            (CtrlVar::PositionEast, 190.0),
-        ]);
-        let inputs: Vec<u32> = (CtrlVar::PositionNorth.vr()..=CtrlVar::WindDown.vr()).collect();
-        let commands = [
-            CtrlVar::CommandAirspeed.vr(),
-            CtrlVar::CommandCourse.vr(),
-            CtrlVar::CommandAltitude.vr(),
-        ];
-        let mut t = 0.0;
-        let mut out = [0.0; 3];
-        group.bench_function(BenchmarkId::from_parameter(h), |b| {
-            b.iter(|| {
-                let measured = [1.0 + t, 190.0, -100.0, 15.0, 0.0, 0.0, 0.0, 3.0, 0.0];
-                fmu.set(Kind::Real, &inputs, &measured).unwrap();
-                fmu.do_step(t, h).unwrap();
-                fmu.read(Kind::Real, &commands, |k, v| out[k] = v).unwrap();
-                t += h;
-                out[0]
-            })
-        });
-    }
-    group.finish();
+/// The two FMUs exchanging values along the paper's scenario, as a master drives them; the
+/// benchmark times only the `fmi2DoStep` of one of them, so its inputs are realistic.
+struct ClosedLoop {
+    plant: Instance<UavPlantFmu>,
+    controller: Instance<TrackingControllerFmu>,
+    t: f64,
+    h: f64,
 }
 
-fn plant_step(c: &mut Criterion) {
-    let mut group = c.benchmark_group("UavPlant fmi2DoStep");
-    for h in [0.2, 0.02] {
-        let mut fmu =
-            support::initialized::<UavPlantFmu, PlantVar>(&[(PlantVar::EnvironmentWindEast, 3.0)]);
-        let inputs = [
-            PlantVar::CommandAirspeed.vr(),
-            PlantVar::CommandCourse.vr(),
-            PlantVar::CommandAltitude.vr(),
-        ];
-        let outputs: Vec<u32> = (PlantVar::PositionNorth.vr()..=PlantVar::WindDown.vr()).collect();
-        let mut t = 0.0;
-        let mut out = [0.0; 9];
-        group.bench_function(BenchmarkId::from_parameter(h), |b| {
-            b.iter(|| {
-                fmu.set(Kind::Real, &inputs, &[15.0, 0.075 * t, 100.0])
-                    .unwrap();
-                fmu.do_step(t, h).unwrap();
-                fmu.read(Kind::Real, &outputs, |k, v| out[k] = v).unwrap();
-                t += h;
-                out[0]
-            })
-        });
+impl ClosedLoop {
+    fn new(h: f64) -> Self {
+        ClosedLoop {
+            plant: support::initialized::<UavPlantFmu, PlantVar>(&[(
+                PlantVar::EnvironmentWindEast,
+                3.0,
+            )]),
+            controller: support::initialized::<TrackingControllerFmu, CtrlVar>(&[]),
+            t: 0.0,
+            h,
+        }
     }
-    group.finish();
+
+    /// One communication step; returns the time spent in the selected FMU's `fmi2DoStep`.
+    fn step(&mut self, time_controller: bool) -> Duration {
+        let from_plant: [u32; 9] = std::array::from_fn(|k| PlantVar::PositionNorth.vr() + k as u32);
+        let to_controller: [u32; 9] =
+            std::array::from_fn(|k| CtrlVar::PositionNorth.vr() + k as u32);
+        let commands: [u32; 3] = std::array::from_fn(|k| CtrlVar::CommandAirspeed.vr() + k as u32);
+        let plant_inputs: [u32; 3] =
+            std::array::from_fn(|k| PlantVar::CommandAirspeed.vr() + k as u32);
+        let (mut measured, mut command) = ([0.0; 9], [0.0; 3]);
+        self.plant
+            .read(Kind::Real, &from_plant, |k, v| measured[k] = v)
+            .unwrap();
+        self.controller
+            .set(Kind::Real, &to_controller, &measured)
+            .unwrap();
+        let started = Instant::now();
+        self.controller.do_step(self.t, self.h).unwrap();
+        let controller_time = started.elapsed();
+        self.controller
+            .read(Kind::Real, &commands, |k, v| command[k] = v)
+            .unwrap();
+        self.plant.set(Kind::Real, &plant_inputs, &command).unwrap();
+        let started = Instant::now();
+        self.plant.do_step(self.t, self.h).unwrap();
+        let plant_time = started.elapsed();
+        self.t += self.h;
+        if time_controller {
+            controller_time
+        } else {
+            plant_time
+        }
+    }
+}
+
+fn fmu_steps(c: &mut Criterion) {
+    for (name, time_controller) in [
+        ("TrackingController fmi2DoStep", true),
+        ("UavPlant fmi2DoStep", false),
+    ] {
+        let mut group = c.benchmark_group(name);
+        for h in [0.2, 0.02] {
+            group.bench_function(BenchmarkId::from_parameter(h), |b| {
+                b.iter_custom(|iters| {
+                    // A fresh flight per batch, so the benchmark flies the paper's orbit and
+                    // never runs past the plant's declared input ranges.
+                    let mut run = ClosedLoop::new(h);
+                    let mut total = Duration::ZERO;
+                    for k in 0..iters {
+                        if run.t > 600.0 || k == 0 {
+                            run = ClosedLoop::new(h);
+                            for _ in 0..(100.0 / h) as usize {
+                                run.step(time_controller);
+                            }
+                        }
+                        total += run.step(time_controller);
+                    }
+                    total
+                })
+            });
+        }
+        group.finish();
+    }
 }
 
 fn paper_scenario(c: &mut Criterion) {
@@ -83,5 +116,5 @@ fn paper_scenario(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, controller_step, plant_step, paper_scenario);
+criterion_group!(benches, fmu_steps, paper_scenario);
 criterion_main!(benches);

@@ -87,6 +87,8 @@ class LogMessage:
 # Python function, but it keeps ONE Python function for the whole process: the last one
 # registered. So this module registers a single dispatcher and routes each message by the
 # componentEnvironment pointer, which the FMU hands back unchanged: each Slave passes its own id.
+# Caveat: fmpy.simulate_fmu(..., logger=f) registers f in the same place, after which messages
+# of Slaves created earlier go to f; Slaves created afterwards register the dispatcher again.
 
 _sinks: dict[int, list[LogMessage]] = {}
 _ids = itertools.count(1)

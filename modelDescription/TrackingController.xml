@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TrackingController" guid="{a2cc9167-993e-6063-0ee1-8291f4480c19}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TrackingController" guid="{7f42940d-d2e1-3f98-c05b-8fa7482b8080}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TrackingController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -144,88 +144,88 @@
       <Boolean/>
     </ScalarVariable>
     <ScalarVariable name="k1" valueReference="33" description="Backstepping gain k1 &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="0.2"/>
+      <Real unit="1/s" min="0.0" max="1000.0" start="0.2"/>
     </ScalarVariable>
     <ScalarVariable name="k2" valueReference="34" description="Backstepping gain k2 &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="1.0"/>
+      <Real unit="1/s" min="0.0" max="1000.0" start="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="k3" valueReference="35" description="Backstepping gain k3 &gt; 0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="10.0"/>
+      <Real unit="1/s" min="0.0" max="1000.0" start="10.0"/>
     </ScalarVariable>
     <ScalarVariable name="ell" valueReference="36" description="Pull of the design model toward the measured position, delta = ell (eta - eta_hat); 0 = Lemma 1 alone" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="0.1"/>
+      <Real unit="1/s" min="0.0" max="1000.0" start="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="trajectory.radius" valueReference="37" description="Orbit radius R" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="200.0"/>
+      <Real unit="m" min="0.0" max="1000000.0" start="200.0"/>
     </ScalarVariable>
     <ScalarVariable name="trajectory.groundSpeed" valueReference="38" description="Ground speed V_g; omega0 = V_g/R" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="15.0"/>
+      <Real unit="m/s" min="0.0" max="1000.0" start="15.0"/>
     </ScalarVariable>
     <ScalarVariable name="trajectory.altitude" valueReference="39" description="Mean altitude h0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="100.0"/>
+      <Real unit="m" min="-100000.0" max="100000.0" start="100.0"/>
     </ScalarVariable>
     <ScalarVariable name="trajectory.altitudeAmplitude" valueReference="40" description="Altitude amplitude h_c" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="5.0"/>
+      <Real unit="m" min="-10000.0" max="10000.0" start="5.0"/>
     </ScalarVariable>
     <ScalarVariable name="trajectory.centerNorth" valueReference="41" description="Orbit centre, north" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="trajectory.centerEast" valueReference="42" description="Orbit centre, east" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="trajectory.blendTime" valueReference="43" description="The initial offset to the orbit is faded out of the reference over this time (C3 blend); 0 = off" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="60.0"/>
+      <Real unit="s" min="0.0" max="1000000.0" start="60.0"/>
     </ScalarVariable>
     <ScalarVariable name="envelope.minAirspeed" valueReference="44" description="Lowest design-model airspeed" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="10.0"/>
+      <Real unit="m/s" min="0.0" max="1000.0" start="10.0"/>
     </ScalarVariable>
     <ScalarVariable name="envelope.maxAirspeed" valueReference="45" description="Highest design-model airspeed" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="25.0"/>
+      <Real unit="m/s" min="0.0" max="1000.0" start="25.0"/>
     </ScalarVariable>
     <ScalarVariable name="envelope.maxRoll" valueReference="46" description="Largest design-model |roll| (45 deg)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="0.7853981633974483"/>
+      <Real unit="rad" min="0.0" max="1.5707963267948966" start="0.7853981633974483"/>
     </ScalarVariable>
     <ScalarVariable name="envelope.maxFlightPathAngle" valueReference="47" description="Largest design-model |flight-path angle| (15 deg)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="0.2617993877991494"/>
+      <Real unit="rad" min="0.0" max="1.5707963267948966" start="0.2617993877991494"/>
     </ScalarVariable>
     <ScalarVariable name="envelope.minLoadFactor" valueReference="48" description="Lowest design-model load factor" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="0.5"/>
+      <Real unit="1" min="0.0" max="100.0" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="envelope.maxLoadFactor" valueReference="49" description="Highest design-model load factor (also limited by stall)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="3.0"/>
+      <Real unit="1" min="0.0" max="100.0" start="3.0"/>
     </ScalarVariable>
     <ScalarVariable name="envelope.maxRollRate" valueReference="50" description="Largest design-model |roll rate|" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" start="1.0"/>
+      <Real unit="rad/s" min="0.0" max="100.0" start="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="airframe.mass" valueReference="51" description="Design-model mass m" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="1.56"/>
+      <Real unit="kg" min="0.001" max="100000.0" start="1.56"/>
     </ScalarVariable>
     <ScalarVariable name="airframe.wingArea" valueReference="52" description="Design-model wing area S" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" start="0.2589"/>
+      <Real unit="m2" min="0.0001" max="1000.0" start="0.2589"/>
     </ScalarVariable>
     <ScalarVariable name="airframe.wingSpan" valueReference="53" description="Design-model wing span b" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="1.4224"/>
+      <Real unit="m" min="0.01" max="100.0" start="1.4224"/>
     </ScalarVariable>
     <ScalarVariable name="airframe.airDensity" valueReference="54" description="Design-model air density rho" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg/m3" start="1.2682"/>
+      <Real unit="kg/m3" min="0.001" max="10.0" start="1.2682"/>
     </ScalarVariable>
     <ScalarVariable name="airframe.parasiticDrag" valueReference="55" description="Design-model parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="0.025"/>
+      <Real unit="1" min="0.0" max="10.0" start="0.025"/>
     </ScalarVariable>
     <ScalarVariable name="airframe.oswaldEfficiency" valueReference="56" description="Design-model Oswald efficiency e" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="0.9"/>
+      <Real unit="1" min="0.01" max="1.0" start="0.9"/>
     </ScalarVariable>
     <ScalarVariable name="airframe.maxLiftCoefficient" valueReference="57" description="Design-model maximum lift coefficient" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1.2"/>
+      <Real unit="1" min="0.01" max="10.0" start="1.2"/>
     </ScalarVariable>
     <ScalarVariable name="airframe.maxThrust" valueReference="58" description="Design-model thrust limit" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" start="10.0"/>
+      <Real unit="N" min="0.0" max="1000000.0" start="10.0"/>
     </ScalarVariable>
     <ScalarVariable name="useVelocityInput" valueReference="59" description="delta&apos; from the velocity.* inputs (true) or from successive position samples (false, for plants without velocity)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
     <ScalarVariable name="integration.step" valueReference="60" description="Fixed RK4 step of the design model inside each communication step" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.01"/>
+      <Real unit="s" min="0.0001" max="1.0" start="0.01"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="UavPlant" guid="{03118dfd-8d9e-db95-f337-19ee5a8637b4}" description="Fixed-wing UAV (Zagi-class point mass, coordinated flight, eqs. 17-23 of Sun, Beard and Pack) with an airspeed, course and altitude hold autopilot" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="UavPlant" guid="{2e7b573e-4e69-5459-0f4a-b3d828e6d7dd}" description="Fixed-wing UAV (Zagi-class point mass, coordinated flight, eqs. 17-23 of Sun, Beard and Pack) with an airspeed, course and altitude hold autopilot" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="UavPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m/s">
@@ -96,13 +96,13 @@
       <Real unit="1"/>
     </ScalarVariable>
     <ScalarVariable name="environment.windNorth" valueReference="20" description="Steady wind w_n, north (the paper: 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="0.0"/>
+      <Real unit="m/s" min="-50.0" max="50.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="environment.windEast" valueReference="21" description="Steady wind w_e, east (the paper: 3, i.e. from the west)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="0.0"/>
+      <Real unit="m/s" min="-50.0" max="50.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="environment.windDown" valueReference="22" description="Steady wind w_d, down" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="0.0"/>
+      <Real unit="m/s" min="-50.0" max="50.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="environment.turbulence" valueReference="23" description="Dryden turbulence (MIL-F-8785C, low altitude) on top of the steady wind" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
@@ -111,46 +111,46 @@
       <Integer min="0" max="2147483647" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="environment.turbulenceW20" valueReference="25" description="Wind speed at 20 ft, W20 (turbulence intensity; 15 kt = light)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="7.716"/>
+      <Real unit="m/s" min="0.0" max="51.44444444444445" start="7.716"/>
     </ScalarVariable>
     <ScalarVariable name="initial.north" valueReference="26" description="Initial north position" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="-60.0"/>
+      <Real unit="m" min="-1000000.0" max="1000000.0" start="-60.0"/>
     </ScalarVariable>
     <ScalarVariable name="initial.east" valueReference="27" description="Initial east position" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="-40.0"/>
+      <Real unit="m" min="-1000000.0" max="1000000.0" start="-40.0"/>
     </ScalarVariable>
     <ScalarVariable name="initial.altitude" valueReference="28" description="Initial altitude" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="100.0"/>
+      <Real unit="m" min="-1000000.0" max="1000000.0" start="100.0"/>
     </ScalarVariable>
     <ScalarVariable name="initial.airspeed" valueReference="29" description="Initial airspeed (trimmed level flight)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="15.0"/>
+      <Real unit="m/s" min="8.0" max="40.0" start="15.0"/>
     </ScalarVariable>
     <ScalarVariable name="initial.heading" valueReference="30" description="Initial heading (0 = north)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" min="-1000.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="airframe.mass" valueReference="31" description="Mass m" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="1.56"/>
+      <Real unit="kg" min="0.001" max="100000.0" start="1.56"/>
     </ScalarVariable>
     <ScalarVariable name="airframe.wingArea" valueReference="32" description="Wing area S" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" start="0.2589"/>
+      <Real unit="m2" min="0.0001" max="1000.0" start="0.2589"/>
     </ScalarVariable>
     <ScalarVariable name="airframe.wingSpan" valueReference="33" description="Wing span b" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="1.4224"/>
+      <Real unit="m" min="0.01" max="100.0" start="1.4224"/>
     </ScalarVariable>
     <ScalarVariable name="airframe.airDensity" valueReference="34" description="Air density rho" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg/m3" start="1.2682"/>
+      <Real unit="kg/m3" min="0.001" max="10.0" start="1.2682"/>
     </ScalarVariable>
     <ScalarVariable name="airframe.parasiticDrag" valueReference="35" description="Parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="0.025"/>
+      <Real unit="1" min="0.0" max="10.0" start="0.025"/>
     </ScalarVariable>
     <ScalarVariable name="airframe.oswaldEfficiency" valueReference="36" description="Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="0.9"/>
+      <Real unit="1" min="0.01" max="1.0" start="0.9"/>
     </ScalarVariable>
     <ScalarVariable name="airframe.maxLiftCoefficient" valueReference="37" description="Maximum lift coefficient (stall)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1.2"/>
+      <Real unit="1" min="0.01" max="10.0" start="1.2"/>
     </ScalarVariable>
     <ScalarVariable name="airframe.maxThrust" valueReference="38" description="Thrust limit" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" start="10.0"/>
+      <Real unit="N" min="0.0" max="1000000.0" start="10.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -167,13 +167,20 @@ fn write_fmu(path: &Path, spec: &FmuSpec, library: &Path) -> Result<(), String> 
 /// copy in `modelDescription/` and the variable table in README.md; returns whether both were
 /// current.
 fn check_kept_description(root: &Path, spec: &FmuSpec, update: bool) -> Result<bool, String> {
-    let kept = root.join("modelDescription").join(format!("{}.xml", spec.identifier));
+    let kept = root
+        .join("modelDescription")
+        .join(format!("{}.xml", spec.identifier));
     let readme = root.join("README.md");
     let readme_text = fs::read_to_string(&readme).unwrap_or_default();
-    let readme_new = readme_with_variable_table(&readme_text, spec.identifier, &spec.variable_table);
+    let readme_new =
+        readme_with_variable_table(&readme_text, spec.identifier, &spec.variable_table);
     let mut current = true;
     for (path, old, new) in [
-        (&kept, fs::read_to_string(&kept).unwrap_or_default(), spec.model_description.clone()),
+        (
+            &kept,
+            fs::read_to_string(&kept).unwrap_or_default(),
+            spec.model_description.clone(),
+        ),
         (&readme, readme_text, readme_new),
     ] {
         if old == new {

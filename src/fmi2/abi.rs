@@ -73,9 +73,23 @@ impl<M: Model> Core<M> {
     }
 }
 
+#[repr(C)]
 struct Snapshot<M: Model> {
     magic: u64,
+    /// [`owner_tag`] of the FMU that made it: both FMUs share `SNAPSHOT_MAGIC`, and a state of
+    /// one handed to the other must be refused, not read with the wrong layout.
+    owner: u64,
     core: Core<M>,
+}
+
+/// Identifies the FMU a snapshot belongs to: FNV-1a of its model identifier and variable count.
+fn owner_tag<M: Model>() -> u64 {
+    M::MODEL_IDENTIFIER
+        .bytes()
+        .chain((M::VARIABLES.len() as u32).to_le_bytes())
+        .fold(0xcbf2_9ce4_8422_2325, |h, b| {
+            (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+        })
 }
 
 /// One FMU instance: everything is per instance, nothing global, so any number of instances of
@@ -346,6 +360,7 @@ impl<M: Model> Instance<M> {
     fn snapshot(&self) -> Box<Snapshot<M>> {
         Box::new(Snapshot {
             magic: SNAPSHOT_MAGIC,
+            owner: owner_tag::<M>(),
             core: self.core.clone(),
         })
     }
@@ -669,13 +684,20 @@ pub unsafe fn set_values<M: Model, T: Copy>(
         let vrs = slice(vr, nvr, "vr")?;
         let values = slice(value, nvr, "value")?;
         i.log_call(|| format!("fmi2Set{kind:?}(nvr = {nvr})"));
-        // Converted on the stack in chunks: no allocation on the per-step path.
+        // Converted on the stack in chunks: no allocation on the per-step path. A refusal in a
+        // later chunk undoes the earlier ones, so the whole call stays all or nothing.
         let mut buffer = [0.0; 32];
+        let outputs_current = i.core.outputs_current;
+        i.rollback_values.0.copy_from_slice(&i.core.values.0);
         for (vr_chunk, value_chunk) in vrs.chunks(32).zip(values.chunks(32)) {
             for (b, &v) in buffer.iter_mut().zip(value_chunk) {
                 *b = convert(v);
             }
-            i.set(kind, vr_chunk, &buffer[..vr_chunk.len()])?;
+            if let Err(e) = i.set(kind, vr_chunk, &buffer[..vr_chunk.len()]) {
+                i.core.values.0.copy_from_slice(&i.rollback_values.0);
+                i.core.outputs_current = outputs_current;
+                return Err(e);
+            }
         }
         Ok(fmi2Status::OK)
     })
@@ -691,18 +713,24 @@ pub unsafe fn string_values<M: Model>(
     vr: *const fmi2ValueReference,
     nvr: usize,
 ) -> fmi2Status {
-    call::<M>(c, function, |i| {
+    call::<M>(c, function, |_| {
         let vrs = slice(vr, nvr, "vr")?;
         match vrs.first() {
             None => Ok(fmi2Status::OK),
-            Some(&r) => {
-                i.check_references(Kind::Real, &[r])
-                    .and_then(|_| i.check_references(Kind::Integer, &[r]))?;
-                Err(format!(
-                    "valueReference {r} is not a String: {} has no String variables",
+            Some(&r) => match M::VARIABLES.get(r as usize) {
+                None => Err(format!(
+                    "unknown valueReference {r} ({} has {} variables)",
+                    M::MODEL_IDENTIFIER,
+                    M::VARIABLES.len()
+                )),
+                Some(v) => Err(format!(
+                    "valueReference {r} ({}) is of type {}, not a String: {} has no String \
+                     variables",
+                    v.name,
+                    v.type_name(),
                     M::MODEL_IDENTIFIER
-                ))
-            }
+                )),
+            },
         }
     })
 }
@@ -715,7 +743,7 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
             return Err("FMUstate is NULL".into());
         }
         let existing = *state as *mut Snapshot<M>;
-        if !existing.is_null() && (*existing).magic == SNAPSHOT_MAGIC {
+        if !existing.is_null() && snapshot_ref::<M>(*state).is_ok() {
             // The standard lets the master pass a previous state to be overwritten.
             (*existing).core = i.core.clone();
         } else {
@@ -730,7 +758,9 @@ unsafe fn snapshot_ref<'a, M: Model>(state: fmi2FMUstate) -> Result<&'a Snapshot
     if s.is_null() {
         return Err("FMUstate is NULL".into());
     }
-    if (*s).magic != SNAPSHOT_MAGIC {
+    // Read as plain u64 fields first: only when both match is the rest of the layout known.
+    let header = state as *const u64;
+    if *header != SNAPSHOT_MAGIC || *header.add(1) != owner_tag::<M>() {
         return Err("FMUstate was not created by this FMU or was already freed".into());
     }
     Ok(&*s)
@@ -753,11 +783,11 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
             return Ok(fmi2Status::OK);
         }
         snapshot_ref::<M>(*state)?;
-        let snapshot = Box::from_raw(*state as *mut Snapshot<M>);
-        drop(Snapshot {
-            magic: 0,
-            ..*snapshot
-        });
+        let snapshot = *state as *mut Snapshot<M>;
+        // Cleared in place, before the memory is released, so that a stale copy of the handle
+        // is refused (best effort, as for instances).
+        (*snapshot).magic = 0;
+        drop(Box::from_raw(snapshot));
         *state = ptr::null_mut();
         Ok(fmi2Status::OK)
     })
@@ -818,11 +848,12 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
         let input = slice(bytes as *const u8, size, "serializedState")?;
         let core = serialize::decode::<M>(&i.guid, input)?;
         let existing = *state as *mut Snapshot<M>;
-        if !existing.is_null() && (*existing).magic == SNAPSHOT_MAGIC {
+        if !existing.is_null() && snapshot_ref::<M>(*state).is_ok() {
             (*existing).core = core;
         } else {
             *state = Box::into_raw(Box::new(Snapshot {
                 magic: SNAPSHOT_MAGIC,
+                owner: owner_tag::<M>(),
                 core,
             })) as fmi2FMUstate;
         }

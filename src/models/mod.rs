@@ -26,3 +26,36 @@ pub(crate) fn airframe_from<I: VariableId>(values: &Values, mass: I) -> Airframe
         max_thrust: v[7],
     }
 }
+
+/// Declared ranges of the `airframe.*` parameters, the same in both FMUs: wide enough for any
+/// aircraft these models can describe, narrow enough that an absurd value (1e300) is refused by
+/// `fmi2SetReal` with its name instead of surfacing later as an overflow. The models' own checks
+/// (e.g. > 0, stall and thrust margins) still apply inside these ranges.
+pub(crate) mod airframe_range {
+    pub const MASS: (f64, f64) = (1e-3, 1e5);
+    pub const WING_AREA: (f64, f64) = (1e-4, 1e3);
+    pub const WING_SPAN: (f64, f64) = (1e-2, 1e2);
+    pub const AIR_DENSITY: (f64, f64) = (1e-3, 10.0);
+    pub const PARASITIC_DRAG: (f64, f64) = (0.0, 10.0);
+    pub const OSWALD_EFFICIENCY: (f64, f64) = (1e-2, 1.0);
+    pub const MAX_LIFT_COEFFICIENT: (f64, f64) = (1e-2, 10.0);
+    pub const MAX_THRUST: (f64, f64) = (0.0, 1e6);
+}
+
+/// The most internal integration steps one `fmi2DoStep` may take (about 0.3 s of work for the
+/// plant, 1 s for the controller): a larger communication step is refused with a message rather
+/// than left to run for hours (a step of 1e300 s would otherwise loop ~2^64 times).
+pub(crate) const MAX_SUBSTEPS: f64 = 1e6;
+
+/// Refuses a communication step that would need more than [`MAX_SUBSTEPS`] internal steps of
+/// `internal` seconds.
+pub(crate) fn check_substeps(step: f64, internal: f64, integrator: &str) -> Result<(), String> {
+    let n = (step / internal).ceil();
+    if n > MAX_SUBSTEPS {
+        return Err(format!(
+            "communicationStepSize = {step} s needs {n:e} steps of {integrator} ({internal} s), \
+             more than {MAX_SUBSTEPS:e} per fmi2DoStep: use shorter communication steps"
+        ));
+    }
+    Ok(())
+}

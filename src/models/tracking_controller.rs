@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::airframe_from;
+use super::{airframe_from, airframe_range, check_substeps};
 use crate::control::{
     ControllerConfig, Envelope, Gains, InclinedOrbit, Measurement, TrackingController,
     VelocitySource,
@@ -64,44 +64,71 @@ fmi2_variables! {
             .depends_on(&POSITION),
         Lyapunov = Variable::output("lyapunov", "1", "V3 of Lemma 1 (eq. 11) on the design model"),
         Saturated = Variable::output("saturated", "", "A flight-envelope limit of the design model is active").boolean(),
-        K1 = Variable::parameter("k1", "1/s", 0.2, "Backstepping gain k1 > 0"),
-        K2 = Variable::parameter("k2", "1/s", 1.0, "Backstepping gain k2 > 0"),
-        K3 = Variable::parameter("k3", "1/s", 10.0, "Backstepping gain k3 > 0"),
+        K1 = Variable::parameter("k1", "1/s", 0.2, "Backstepping gain k1 > 0")
+            .range(0.0, 1e3),
+        K2 = Variable::parameter("k2", "1/s", 1.0, "Backstepping gain k2 > 0")
+            .range(0.0, 1e3),
+        K3 = Variable::parameter("k3", "1/s", 10.0, "Backstepping gain k3 > 0")
+            .range(0.0, 1e3),
         Ell = Variable::parameter("ell", "1/s", 0.1,
-            "Pull of the design model toward the measured position, delta = ell (eta - eta_hat); 0 = Lemma 1 alone"),
-        TrajectoryRadius = Variable::parameter("trajectory.radius", "m", 200.0, "Orbit radius R"),
-        TrajectoryGroundSpeed = Variable::parameter("trajectory.groundSpeed", "m/s", 15.0, "Ground speed V_g; omega0 = V_g/R"),
-        TrajectoryAltitude = Variable::parameter("trajectory.altitude", "m", 100.0, "Mean altitude h0"),
-        TrajectoryAltitudeAmplitude = Variable::parameter("trajectory.altitudeAmplitude", "m", 5.0, "Altitude amplitude h_c"),
-        TrajectoryCenterNorth = Variable::parameter("trajectory.centerNorth", "m", 0.0, "Orbit centre, north"),
-        TrajectoryCenterEast = Variable::parameter("trajectory.centerEast", "m", 0.0, "Orbit centre, east"),
+            "Pull of the design model toward the measured position, delta = ell (eta - eta_hat); 0 = Lemma 1 alone")
+            .range(0.0, 1e3),
+        TrajectoryRadius = Variable::parameter("trajectory.radius", "m", 200.0, "Orbit radius R")
+            .range(0.0, 1e6),
+        TrajectoryGroundSpeed = Variable::parameter("trajectory.groundSpeed", "m/s", 15.0, "Ground speed V_g; omega0 = V_g/R")
+            .range(0.0, 1e3),
+        TrajectoryAltitude = Variable::parameter("trajectory.altitude", "m", 100.0, "Mean altitude h0")
+            .range(-1e5, 1e5),
+        TrajectoryAltitudeAmplitude = Variable::parameter("trajectory.altitudeAmplitude", "m", 5.0, "Altitude amplitude h_c")
+            .range(-1e4, 1e4),
+        TrajectoryCenterNorth = Variable::parameter("trajectory.centerNorth", "m", 0.0, "Orbit centre, north")
+            .range(-1e7, 1e7),
+        TrajectoryCenterEast = Variable::parameter("trajectory.centerEast", "m", 0.0, "Orbit centre, east")
+            .range(-1e7, 1e7),
         TrajectoryBlendTime = Variable::parameter("trajectory.blendTime", "s", 60.0,
-            "The initial offset to the orbit is faded out of the reference over this time (C3 blend); 0 = off"),
-        EnvelopeMinAirspeed = Variable::parameter("envelope.minAirspeed", "m/s", 10.0, "Lowest design-model airspeed"),
-        EnvelopeMaxAirspeed = Variable::parameter("envelope.maxAirspeed", "m/s", 25.0, "Highest design-model airspeed"),
-        EnvelopeMaxRoll = Variable::parameter("envelope.maxRoll", "rad", std::f64::consts::FRAC_PI_4, "Largest design-model |roll| (45 deg)"),
+            "The initial offset to the orbit is faded out of the reference over this time (C3 blend); 0 = off")
+            .range(0.0, 1e6),
+        EnvelopeMinAirspeed = Variable::parameter("envelope.minAirspeed", "m/s", 10.0, "Lowest design-model airspeed")
+            .range(0.0, 1e3),
+        EnvelopeMaxAirspeed = Variable::parameter("envelope.maxAirspeed", "m/s", 25.0, "Highest design-model airspeed")
+            .range(0.0, 1e3),
+        EnvelopeMaxRoll = Variable::parameter("envelope.maxRoll", "rad", std::f64::consts::FRAC_PI_4, "Largest design-model |roll| (45 deg)")
+            .range(0.0, 1.5707963267948966),
         EnvelopeMaxFlightPathAngle = Variable::parameter("envelope.maxFlightPathAngle", "rad", std::f64::consts::PI / 12.0,
-            "Largest design-model |flight-path angle| (15 deg)"),
-        EnvelopeMinLoadFactor = Variable::parameter("envelope.minLoadFactor", "1", 0.5, "Lowest design-model load factor"),
+            "Largest design-model |flight-path angle| (15 deg)")
+            .range(0.0, 1.5707963267948966),
+        EnvelopeMinLoadFactor = Variable::parameter("envelope.minLoadFactor", "1", 0.5, "Lowest design-model load factor")
+            .range(0.0, 100.0),
         EnvelopeMaxLoadFactor = Variable::parameter("envelope.maxLoadFactor", "1", 3.0,
-            "Highest design-model load factor (also limited by stall)"),
-        EnvelopeMaxRollRate = Variable::parameter("envelope.maxRollRate", "rad/s", 1.0, "Largest design-model |roll rate|"),
-        AirframeMass = Variable::parameter("airframe.mass", "kg", 1.56, "Design-model mass m"),
-        AirframeWingArea = Variable::parameter("airframe.wingArea", "m2", 0.2589, "Design-model wing area S"),
-        AirframeWingSpan = Variable::parameter("airframe.wingSpan", "m", 1.4224, "Design-model wing span b"),
-        AirframeAirDensity = Variable::parameter("airframe.airDensity", "kg/m3", 1.2682, "Design-model air density rho"),
+            "Highest design-model load factor (also limited by stall)")
+            .range(0.0, 100.0),
+        EnvelopeMaxRollRate = Variable::parameter("envelope.maxRollRate", "rad/s", 1.0, "Largest design-model |roll rate|")
+            .range(0.0, 100.0),
+        AirframeMass = Variable::parameter("airframe.mass", "kg", 1.56, "Design-model mass m")
+            .range(airframe_range::MASS.0, airframe_range::MASS.1),
+        AirframeWingArea = Variable::parameter("airframe.wingArea", "m2", 0.2589, "Design-model wing area S")
+            .range(airframe_range::WING_AREA.0, airframe_range::WING_AREA.1),
+        AirframeWingSpan = Variable::parameter("airframe.wingSpan", "m", 1.4224, "Design-model wing span b")
+            .range(airframe_range::WING_SPAN.0, airframe_range::WING_SPAN.1),
+        AirframeAirDensity = Variable::parameter("airframe.airDensity", "kg/m3", 1.2682, "Design-model air density rho")
+            .range(airframe_range::AIR_DENSITY.0, airframe_range::AIR_DENSITY.1),
         AirframeParasiticDrag = Variable::parameter("airframe.parasiticDrag", "1", 0.025,
-            "Design-model parasitic drag coefficient C_D0"),
+            "Design-model parasitic drag coefficient C_D0")
+            .range(airframe_range::PARASITIC_DRAG.0, airframe_range::PARASITIC_DRAG.1),
         AirframeOswaldEfficiency = Variable::parameter("airframe.oswaldEfficiency", "1", 0.9,
-            "Design-model Oswald efficiency e"),
+            "Design-model Oswald efficiency e")
+            .range(airframe_range::OSWALD_EFFICIENCY.0, airframe_range::OSWALD_EFFICIENCY.1),
         AirframeMaxLiftCoefficient = Variable::parameter("airframe.maxLiftCoefficient", "1", 1.2,
-            "Design-model maximum lift coefficient"),
-        AirframeMaxThrust = Variable::parameter("airframe.maxThrust", "N", 10.0, "Design-model thrust limit"),
+            "Design-model maximum lift coefficient")
+            .range(airframe_range::MAX_LIFT_COEFFICIENT.0, airframe_range::MAX_LIFT_COEFFICIENT.1),
+        AirframeMaxThrust = Variable::parameter("airframe.maxThrust", "N", 10.0, "Design-model thrust limit")
+            .range(airframe_range::MAX_THRUST.0, airframe_range::MAX_THRUST.1),
         UseVelocityInput = Variable::parameter("useVelocityInput", "", 1.0,
             "delta' from the velocity.* inputs (true) or from successive position samples (false, for plants without velocity)")
             .boolean(),
         IntegrationStep = Variable::parameter("integration.step", "s", 0.01,
-            "Fixed RK4 step of the design model inside each communication step"),
+            "Fixed RK4 step of the design model inside each communication step")
+            .range(1e-4, 1.0),
     }
 }
 
@@ -181,6 +208,11 @@ impl Model for TrackingControllerFmu {
     }
 
     fn do_step(&mut self, values: &Values, time: f64, step: f64) -> Result<(), String> {
+        check_substeps(
+            step,
+            values.get(CtrlVar::IntegrationStep),
+            "the design model's RK4 (integration.step)",
+        )?;
         let measured = measurement(values);
         if !self.has_stepped {
             self.controller.start(time, &measured);

@@ -3,11 +3,13 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::airframe_from;
+use super::{airframe_from, airframe_range, check_substeps};
 use crate::fmi2::{Model, Values, Variable};
 use crate::fmi2_variables;
-use crate::plant::turbulence::TurbulenceConfig;
-use crate::plant::{Commands, InitialState, PlantConfig, UavPlant};
+use crate::plant::turbulence::{TurbulenceConfig, KNOT};
+use crate::plant::{
+    Commands, InitialState, PlantConfig, UavPlant, INITIAL_AIRSPEED_RANGE, MAX_POSITION, MAX_WIND,
+};
 
 fmi2_variables! {
     /// The variables of `UavPlant.fmu`, in value-reference order.
@@ -38,35 +40,52 @@ fmi2_variables! {
         Thrust = Variable::output("thrust", "N", "Thrust u_tau"),
         LoadFactor = Variable::output("loadFactor", "1", "Load factor u_n = L/(m g)"),
         EnvironmentWindNorth = Variable::parameter("environment.windNorth", "m/s", 0.0,
-            "Steady wind w_n, north (the paper: 0)"),
+            "Steady wind w_n, north (the paper: 0)")
+            .range(-MAX_WIND, MAX_WIND),
         EnvironmentWindEast = Variable::parameter("environment.windEast", "m/s", 0.0,
-            "Steady wind w_e, east (the paper: 3, i.e. from the west)"),
+            "Steady wind w_e, east (the paper: 3, i.e. from the west)")
+            .range(-MAX_WIND, MAX_WIND),
         EnvironmentWindDown = Variable::parameter("environment.windDown", "m/s", 0.0,
-            "Steady wind w_d, down"),
+            "Steady wind w_d, down")
+            .range(-MAX_WIND, MAX_WIND),
         Turbulence = Variable::parameter("environment.turbulence", "", 0.0,
             "Dryden turbulence (MIL-F-8785C, low altitude) on top of the steady wind").boolean(),
         TurbulenceSeed = Variable::parameter("environment.turbulenceSeed", "", 1.0,
             "Seed of the turbulence noise; equal seeds give identical gusts")
             .integer().range(0.0, 2147483647.0),
         TurbulenceW20 = Variable::parameter("environment.turbulenceW20", "m/s", 7.716,
-            "Wind speed at 20 ft, W20 (turbulence intensity; 15 kt = light)"),
-        InitialNorth = Variable::parameter("initial.north", "m", -60.0, "Initial north position"),
-        InitialEast = Variable::parameter("initial.east", "m", -40.0, "Initial east position"),
-        InitialAltitude = Variable::parameter("initial.altitude", "m", 100.0, "Initial altitude"),
+            "Wind speed at 20 ft, W20 (turbulence intensity; 15 kt = light)")
+            .range(0.0, 100.0 * KNOT),
+        InitialNorth = Variable::parameter("initial.north", "m", -60.0, "Initial north position")
+            .range(-MAX_POSITION, MAX_POSITION),
+        InitialEast = Variable::parameter("initial.east", "m", -40.0, "Initial east position")
+            .range(-MAX_POSITION, MAX_POSITION),
+        InitialAltitude = Variable::parameter("initial.altitude", "m", 100.0, "Initial altitude")
+            .range(-MAX_POSITION, MAX_POSITION),
         InitialAirspeed = Variable::parameter("initial.airspeed", "m/s", 15.0,
-            "Initial airspeed (trimmed level flight)"),
-        InitialHeading = Variable::parameter("initial.heading", "rad", 0.0, "Initial heading (0 = north)"),
-        AirframeMass = Variable::parameter("airframe.mass", "kg", 1.56, "Mass m"),
-        AirframeWingArea = Variable::parameter("airframe.wingArea", "m2", 0.2589, "Wing area S"),
-        AirframeWingSpan = Variable::parameter("airframe.wingSpan", "m", 1.4224, "Wing span b"),
-        AirframeAirDensity = Variable::parameter("airframe.airDensity", "kg/m3", 1.2682, "Air density rho"),
+            "Initial airspeed (trimmed level flight)")
+            .range(INITIAL_AIRSPEED_RANGE.0, INITIAL_AIRSPEED_RANGE.1),
+        InitialHeading = Variable::parameter("initial.heading", "rad", 0.0, "Initial heading (0 = north)")
+            .range(-1e3, 1e3),
+        AirframeMass = Variable::parameter("airframe.mass", "kg", 1.56, "Mass m")
+            .range(airframe_range::MASS.0, airframe_range::MASS.1),
+        AirframeWingArea = Variable::parameter("airframe.wingArea", "m2", 0.2589, "Wing area S")
+            .range(airframe_range::WING_AREA.0, airframe_range::WING_AREA.1),
+        AirframeWingSpan = Variable::parameter("airframe.wingSpan", "m", 1.4224, "Wing span b")
+            .range(airframe_range::WING_SPAN.0, airframe_range::WING_SPAN.1),
+        AirframeAirDensity = Variable::parameter("airframe.airDensity", "kg/m3", 1.2682, "Air density rho")
+            .range(airframe_range::AIR_DENSITY.0, airframe_range::AIR_DENSITY.1),
         AirframeParasiticDrag = Variable::parameter("airframe.parasiticDrag", "1", 0.025,
-            "Parasitic drag coefficient C_D0"),
+            "Parasitic drag coefficient C_D0")
+            .range(airframe_range::PARASITIC_DRAG.0, airframe_range::PARASITIC_DRAG.1),
         AirframeOswaldEfficiency = Variable::parameter("airframe.oswaldEfficiency", "1", 0.9,
-            "Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)"),
+            "Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)")
+            .range(airframe_range::OSWALD_EFFICIENCY.0, airframe_range::OSWALD_EFFICIENCY.1),
         AirframeMaxLiftCoefficient = Variable::parameter("airframe.maxLiftCoefficient", "1", 1.2,
-            "Maximum lift coefficient (stall)"),
-        AirframeMaxThrust = Variable::parameter("airframe.maxThrust", "N", 10.0, "Thrust limit"),
+            "Maximum lift coefficient (stall)")
+            .range(airframe_range::MAX_LIFT_COEFFICIENT.0, airframe_range::MAX_LIFT_COEFFICIENT.1),
+        AirframeMaxThrust = Variable::parameter("airframe.maxThrust", "N", 10.0, "Thrust limit")
+            .range(airframe_range::MAX_THRUST.0, airframe_range::MAX_THRUST.1),
     }
 }
 
@@ -113,6 +132,7 @@ impl Model for UavPlantFmu {
 
     fn do_step(&mut self, values: &Values, _time: f64, step: f64) -> Result<(), String> {
         use PlantVar::*;
+        check_substeps(step, PlantConfig::default().step, "the plant's RK4")?;
         let commands = Commands {
             airspeed: values.get(CommandAirspeed),
             course: values.get(CommandCourse),

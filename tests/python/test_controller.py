@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from cosim import Slave
-from support import expect_error, initialized, real_outputs
+from support import expect_error, expect_parameter_refused, initialized, real_outputs
 
 H = 0.2
 POSITION = ["position.north", "position.east", "position.down"]
@@ -125,15 +125,12 @@ INVALID = [
 
 
 @pytest.mark.parametrize("name,value", INVALID, ids=[f"{n}={v}" for n, v in INVALID])
-def test_an_invalid_parameter_is_refused_at_exit_initialization_mode(controller_fmu, name, value):
+def test_an_invalid_parameter_is_refused(controller_fmu, name, value):
+    """fmi2Error with a message naming the parameter: at fmi2ExitInitializationMode, or already
+    at fmi2SetReal where the model description's declared range excludes the value."""
     with Slave(controller_fmu) as s:
         s.instantiate()
-        s.setup_experiment(0.0)
-        s.set(name, value)
-        s.enter_initialization_mode()
-        expect_error(s, s.exit_initialization_mode,
-                     match=rf"fmi2ExitInitializationMode: .*{name.replace('.', '[.]')}\b")
-        expect_error(s, s.do_step, 0.0, H, match="illegal call sequence")
+        expect_parameter_refused(s, name, value)
 
 
 def test_ell_zero_is_valid(controller_fmu):

@@ -25,6 +25,9 @@ def paper_run(plant_fmu, controller_fmu):
                            plant_start={"environment.windEast": 3.0})
 
 
+pytestmark = pytest.mark.slow  # the 300 s paper scenario (about a second)
+
+
 def test_one_row_per_communication_point(paper_run):
     r = paper_run
     assert len(r) == 1501

@@ -5,11 +5,12 @@ communication points, invalid parameters; fmi2Reset and fmi2SetFMUstate leave th
 from __future__ import annotations
 
 import math
+import re
 
 import pytest
 
 from cosim import FMICallException, Slave
-from support import FMI2_ERROR, expect_error, initialized
+from support import FMI2_ERROR, expect_error, expect_parameter_refused, initialized
 
 ILLEGAL = "illegal call sequence"
 
@@ -116,16 +117,18 @@ def test_value_reference_of_another_type(fmu):
 
 @pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf])
 def test_non_finite_input_is_refused_and_changes_nothing(fmu, value):
-    with initialized(fmu, steps=5) as s:
-        outputs = s.names("output")
-        before = s.get_many(outputs)
-        inputs_before = s.get_many(s.names("input"))
-        name = an_input(s)
-        expect_error(s, s.set, name, value, match=rf"{name} = .*refused.*finite")
-        after = s.get_many(outputs)
-        assert after == before
-        assert all(math.isfinite(x) for x in after if not isinstance(x, bool))
-        assert s.get_many(s.names("input")) == inputs_before
+    with Slave(fmu) as probe:
+        inputs = probe.names("input")
+    for name in inputs:
+        with initialized(fmu, steps=5) as s:
+            outputs = s.names("output")
+            before = s.get_many(outputs)
+            inputs_before = s.get_many(inputs)
+            expect_error(s, s.set, name, value, match=rf"{re.escape(name)} = .*refused.*finite")
+            after = s.get_many(outputs)
+            assert after == before, name
+            assert all(math.isfinite(x) for x in after if not isinstance(x, bool)), name
+            assert s.get_many(inputs) == inputs_before, name
 
 
 def test_out_of_range_input_is_refused(plant_fmu):
@@ -193,7 +196,7 @@ def test_a_step_beyond_stop_time_is_refused(fmu):
 # ---- the error state and leaving it ------------------------------------------------------------
 
 
-def test_after_an_error_only_reading_reset_and_states_are_allowed(fmu):
+def test_after_an_error_stepping_and_setting_are_refused_but_reading_is_not(fmu):
     with initialized(fmu, steps=1) as s:
         expect_error(s, s.set, an_input(s), math.nan, match="finite")
         expect_error(s, s.do_step, s.time, 0.2, match=rf"fmi2DoStep: {ILLEGAL}.*Error")
@@ -237,18 +240,33 @@ def test_set_fmu_state_recovers_from_the_error_state(fmu):
         s.free_state(state)
 
 
-def test_an_invalid_plant_parameter_is_refused_at_exit_initialization_mode(plant_fmu):
+@pytest.mark.parametrize("name,value", [
+    ("initial.airspeed", 2.0),
+    ("initial.airspeed", 100.0),
+    # Below the airframe's stall speed sqrt(2 m g / (rho S CLmax)) = 8.8 m/s: a check that
+    # needs the other parameters, so it can only happen at fmi2ExitInitializationMode.
+    ("initial.airspeed", 8.0),
+    ("airframe.mass", 0.0),
+    ("airframe.mass", -1.0),
+])
+def test_an_invalid_plant_parameter_is_refused(plant_fmu, name, value):
+    """Refused with a message naming it, at fmi2SetReal if the model description's range
+    excludes it, else at fmi2ExitInitializationMode; fmi2Reset then allows a valid start."""
     with Slave(plant_fmu) as s:
         s.instantiate()
-        s.setup_experiment(0.0)
-        s.set("initial.airspeed", 2.0)  # accepted here: parameters are checked together
-        s.enter_initialization_mode()
-        expect_error(s, s.exit_initialization_mode, match=r"fmi2ExitInitializationMode: .*initial\.airspeed.*2")
-        expect_error(s, s.do_step, 0.0, 0.2, match=ILLEGAL)
+        expect_parameter_refused(s, name, value)
         s.reset()
-        s.initialize({"initial.airspeed": 18.0})
+        s.initialize({"initial.airspeed": 18.0, "command.airspeed": 18.0})
         s.step(0.2)
-        assert s.get("airspeed") == pytest.approx(18.0, abs=0.2)
+        assert s.get("airspeed") == pytest.approx(18.0, abs=0.05)
+
+
+def test_a_valid_initial_airspeed_is_accepted(plant_fmu):
+    with Slave(plant_fmu) as s:
+        s.initialize({"initial.airspeed": 10.0, "command.airspeed": 10.0})
+        s.step(0.2)
+        assert s.errors() == []
+        assert s.get("airspeed") == pytest.approx(10.0, abs=0.05)
 
 
 def test_errors_are_logged_without_debug_logging_and_calls_only_with_it(plant_fmu):

@@ -9,12 +9,11 @@ import pytest
 
 from cosim import Slave
 
-libcosimpy = pytest.importorskip("libcosimpy")
-from libcosimpy.CosimEnums import CosimExecutionState, CosimVariableType  # noqa: E402
-from libcosimpy.CosimExecution import CosimExecution  # noqa: E402
-from libcosimpy.CosimLogging import CosimLogLevel, log_output_level  # noqa: E402
-from libcosimpy.CosimObserver import CosimObserver  # noqa: E402
-from libcosimpy.CosimSlave import CosimLocalSlave  # noqa: E402
+from libcosimpy.CosimEnums import CosimExecutionState, CosimVariableType
+from libcosimpy.CosimExecution import CosimExecution
+from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+from libcosimpy.CosimObserver import CosimObserver
+from libcosimpy.CosimSlave import CosimLocalSlave
 
 NS = 1_000_000_000
 H = 0.2

@@ -131,3 +131,28 @@ def test_course_ramp_is_followed(plant_fmu, figures, h):
     mean_roll = float(np.degrees(np.mean(np.asarray(rolls)[settled])))
     figures("mean roll after 30 s (deg)", mean_roll)
     assert mean_roll == pytest.approx(steady_roll, abs=1.5)
+
+
+def fly_in_turbulence(path: str, seed: int, enabled: bool = True, steps: int = 300):
+    with initialized(path, {"environment.turbulence": enabled, "environment.turbulenceSeed": seed}) as plant:
+        assert plant.get("environment.turbulence") is enabled
+        assert plant.get("environment.turbulenceSeed") == seed
+        rows = []
+        for _ in range(steps):
+            plant.step(0.2)
+            rows.append(plant.get_many(["altitude", "course", "airspeed"]))
+        return np.asarray(rows)
+
+
+def test_turbulence_is_seeded_and_the_autopilot_rides_it_out(plant_fmu, figures):
+    first, again, other = (fly_in_turbulence(plant_fmu, s) for s in (1, 1, 2))
+    calm = fly_in_turbulence(plant_fmu, 1, enabled=False)
+    assert np.array_equal(first, again)  # equal seeds, identical gusts
+    assert not np.array_equal(first, other)
+    altitude_error = np.max(np.abs(first[:, 0] - 100.0))
+    course_error = np.degrees(np.max(np.abs(wrap(first[:, 1]))))
+    figures("max |altitude - 100| in light turbulence, 60 s (m)", altitude_error)
+    figures("max |course| in light turbulence, 60 s (deg)", course_error)
+    assert np.max(np.abs(calm[:, 0] - 100.0)) < altitude_error  # the gusts do act
+    assert altitude_error > 0.1
+    assert altitude_error <= 5.0 and course_error <= 10.0

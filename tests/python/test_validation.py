@@ -116,7 +116,7 @@ def test_interface_contract(which, plant_fmu, controller_fmu):
     for name, (causality, unit) in contract.items():
         assert name in variables, f"{name} is missing"
         v = variables[name]
-        assert (v.causality, v.unit if v.unit is not None else v.declaredType) == (causality, unit), name
+        assert (v.causality, v.unit) == (causality, unit), name
         assert v.type == "Real", name
     for name, value in defaults.items():
         assert float(variables[name].start) == value, name
