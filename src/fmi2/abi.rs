@@ -213,6 +213,11 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn exit_initialization_mode(&mut self) -> Outcome {
+        for (v, &x) in M::VARIABLES.iter().zip(&self.core.values.0) {
+            if v.causality == Causality::Parameter {
+                v.check_value(x).map_err(|e| format!("invalid parameter: {e}"))?;
+            }
+        }
         let model = M::new(&self.core.values, self.core.start_time)
             .map_err(|e| format!("invalid parameters: {e}"))?;
         self.core.model = Some(model);
@@ -275,7 +280,13 @@ impl<M: Model> Instance<M> {
                     var.causality_name()
                 ));
             }
-            var.check_value(value)?;
+            // A parameter's range is checked with all the others at
+            // fmi2ExitInitializationMode, where the model names what is wrong; a non-finite
+            // value is never valid and is refused here.
+            match var.causality {
+                Causality::Parameter if value.is_finite() => {}
+                _ => var.check_value(value)?,
+            }
         }
         for (&vr, &value) in vrs.iter().zip(new) {
             self.core.values.0[vr as usize] = value;

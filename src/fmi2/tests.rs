@@ -14,7 +14,7 @@ use crate::fmi2_variables;
 fmi2_variables! {
     enum ToyVar in TOY_VARIABLES {
         U = Variable::input("u", "1/s", 0.0, "Forcing"),
-        Rate = Variable::parameter("rate", "1/s", 1.0, "Decay rate, > 0"),
+        Rate = Variable::parameter("rate", "1/s", 1.0, "Decay rate, > 0").range(0.0, 100.0),
         PanicAt = Variable::parameter("panicAt", "s", 1e9, "The model panics at this time"),
         X = Variable::output("x", "m", "State"),
         Y = Variable::output("y", "m", "State plus input").depends_on(&[ToyVar::U as u32]),
@@ -297,18 +297,23 @@ fn non_finite_input_is_refused_and_the_state_kept() {
 
 #[test]
 fn invalid_parameter_is_refused_at_exit_initialization_naming_it() {
+    // Outside the declared range (checked by the layer), inside it but invalid for the model
+    // (checked by the model), absurd: each accepted by fmi2SetReal, refused at exit.
+    for (value, expected) in [(-1.0, "rate = -1.0 refused"), (0.0, "rate must be > 0"), (1e300, "rate = 1e300 refused")] {
+        let m = Master::new();
+        let c = m.instantiate();
+        assert_eq!(set_real(c, ToyVar::Rate.vr(), value), fmi2Status::OK);
+        unsafe {
+            assert_eq!(abi::enter_initialization_mode::<Toy>(c), fmi2Status::OK);
+            assert_eq!(abi::exit_initialization_mode::<Toy>(c), fmi2Status::Error);
+        }
+        assert!(m.last_message().contains(expected), "{value}: {}", m.last_message());
+        assert_eq!(state_of(c), State::Error);
+    }
+    // A non-finite parameter is refused at once.
     let m = Master::new();
     let c = m.instantiate();
-    assert_eq!(set_real(c, ToyVar::Rate.vr(), -1.0), fmi2Status::OK);
-    unsafe {
-        assert_eq!(abi::enter_initialization_mode::<Toy>(c), fmi2Status::OK);
-        assert_eq!(abi::exit_initialization_mode::<Toy>(c), fmi2Status::Error);
-    }
-    assert!(
-        m.last_message().contains("rate must be > 0"),
-        "{}",
-        m.last_message()
-    );
+    assert_eq!(set_real(c, ToyVar::Rate.vr(), f64::NAN), fmi2Status::Error);
 }
 
 #[test]

@@ -205,8 +205,9 @@ impl Variable {
         }
         if value < self.min || value > self.max {
             return Err(format!(
-                "{} = {value} refused: outside the declared range [{}, {}] {}",
+                "{} = {} refused: outside the declared range [{}, {}] {}",
                 self.name,
+                format_real(value),
                 format_real(self.min),
                 format_real(self.max),
                 self.unit

@@ -58,21 +58,18 @@ def real_outputs(slave: Slave) -> list[str]:
 
 def expect_parameter_refused(slave: Slave, name: str, value: float) -> str:
     """Sets parameter ``name`` = ``value`` on an instantiated slave and asserts that the FMU
-    refuses it with fmi2Error and a message naming it: at fmi2SetReal when the value lies
-    outside the range the model description declares (the FMU must then say so), otherwise at
-    fmi2ExitInitializationMode. Either way the instance cannot step afterwards."""
+    accepts the (finite) value at fmi2SetReal and refuses it at fmi2ExitInitializationMode with
+    fmi2Error and a message naming it -- saying "outside the declared range" when the model
+    description's range excludes it. Either way the instance cannot step afterwards."""
     variable = slave.variable(name)
     low = float(variable.min) if variable.min is not None else -math.inf
     high = float(variable.max) if variable.max is not None else math.inf
     pattern = re.escape(name) + r"\b"
     slave.setup_experiment(0.0)
-    if not (low <= value <= high):
-        message = expect_error(slave, slave.set, name, value,
-                               match=rf"fmi2SetValue: {pattern}.*outside the declared range")
-    else:
-        slave.set(name, value)  # inside the declared range: accepted here, checked on exit
-        slave.enter_initialization_mode()
-        message = expect_error(slave, slave.exit_initialization_mode,
-                               match=rf"fmi2ExitInitializationMode: .*{pattern}")
+    slave.set(name, value)
+    slave.enter_initialization_mode()
+    reason = r".*outside the declared range" if not (low <= value <= high) else ""
+    message = expect_error(slave, slave.exit_initialization_mode,
+                           match=rf"fmi2ExitInitializationMode: .*{pattern}{reason}")
     expect_error(slave, slave.do_step, 0.0, 0.2, match="illegal call sequence")
     return message
