@@ -215,7 +215,8 @@ impl<M: Model> Instance<M> {
     pub fn exit_initialization_mode(&mut self) -> Outcome {
         for (v, &x) in M::VARIABLES.iter().zip(&self.core.values.0) {
             if v.causality == Causality::Parameter {
-                v.check_value(x).map_err(|e| format!("invalid parameter: {e}"))?;
+                v.check_value(x)
+                    .map_err(|e| format!("invalid parameter: {e}"))?;
             }
         }
         let model = M::new(&self.core.values, self.core.start_time)

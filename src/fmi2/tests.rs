@@ -299,7 +299,11 @@ fn non_finite_input_is_refused_and_the_state_kept() {
 fn invalid_parameter_is_refused_at_exit_initialization_naming_it() {
     // Outside the declared range (checked by the layer), inside it but invalid for the model
     // (checked by the model), absurd: each accepted by fmi2SetReal, refused at exit.
-    for (value, expected) in [(-1.0, "rate = -1.0 refused"), (0.0, "rate must be > 0"), (1e300, "rate = 1e300 refused")] {
+    for (value, expected) in [
+        (-1.0, "rate = -1.0 refused"),
+        (0.0, "rate must be > 0"),
+        (1e300, "rate = 1e300 refused"),
+    ] {
         let m = Master::new();
         let c = m.instantiate();
         assert_eq!(set_real(c, ToyVar::Rate.vr(), value), fmi2Status::OK);
@@ -307,7 +311,11 @@ fn invalid_parameter_is_refused_at_exit_initialization_naming_it() {
             assert_eq!(abi::enter_initialization_mode::<Toy>(c), fmi2Status::OK);
             assert_eq!(abi::exit_initialization_mode::<Toy>(c), fmi2Status::Error);
         }
-        assert!(m.last_message().contains(expected), "{value}: {}", m.last_message());
+        assert!(
+            m.last_message().contains(expected),
+            "{value}: {}",
+            m.last_message()
+        );
         assert_eq!(state_of(c), State::Error);
     }
     // A non-finite parameter is refused at once.

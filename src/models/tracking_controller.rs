@@ -93,10 +93,10 @@ fmi2_variables! {
         EnvelopeMaxAirspeed = Variable::parameter("envelope.maxAirspeed", "m/s", 25.0, "Highest design-model airspeed")
             .range(0.0, 1e3),
         EnvelopeMaxRoll = Variable::parameter("envelope.maxRoll", "rad", std::f64::consts::FRAC_PI_4, "Largest design-model |roll| (45 deg)")
-            .range(0.0, 1.5707963267948966),
+            .range(0.0, std::f64::consts::FRAC_PI_2),
         EnvelopeMaxFlightPathAngle = Variable::parameter("envelope.maxFlightPathAngle", "rad", std::f64::consts::PI / 12.0,
             "Largest design-model |flight-path angle| (15 deg)")
-            .range(0.0, 1.5707963267948966),
+            .range(0.0, std::f64::consts::FRAC_PI_2),
         EnvelopeMinLoadFactor = Variable::parameter("envelope.minLoadFactor", "1", 0.5, "Lowest design-model load factor")
             .range(0.0, 100.0),
         EnvelopeMaxLoadFactor = Variable::parameter("envelope.maxLoadFactor", "1", 3.0,
