@@ -6,12 +6,20 @@ use uav_track_fmu::plant::turbulence::TurbulenceConfig;
 use uav_track_fmu::scenario::{summarize, Scenario};
 
 fn main() {
-    let step = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(0.2);
-    println!("speed  from   max|eta-eta_d|  rms     within10m  max|eta_hat-eta_d|  sat(s)  Va range");
+    let step = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(0.2);
+    println!(
+        "speed  from   max|eta-eta_d|  rms     within10m  max|eta_hat-eta_d|  sat(s)  Va range"
+    );
     for speed in [0.0, 3.0, 6.0] {
         for from in [0.0f64, 90.0, 180.0, 270.0] {
             let to = from.to_radians() + std::f64::consts::PI;
-            let mut s = Scenario { step, ..Scenario::paper() };
+            let mut s = Scenario {
+                step,
+                ..Scenario::paper()
+            };
             s.plant.steady_wind = Vector3::new(speed * to.cos(), speed * to.sin(), 0.0);
             let r = summarize(&s, 170.0).unwrap();
             println!(
@@ -21,10 +29,19 @@ fn main() {
             );
         }
     }
-    for seed in 1..=3 {
-        let mut s = Scenario { step, ..Scenario::paper() };
-        s.plant.turbulence = Some(TurbulenceConfig { seed, ..TurbulenceConfig::default() });
+    for seed in 1..=10 {
+        let mut s = Scenario {
+            step,
+            ..Scenario::paper()
+        };
+        s.plant.turbulence = Some(TurbulenceConfig {
+            seed,
+            ..TurbulenceConfig::default()
+        });
         let r = summarize(&s, 170.0).unwrap();
-        println!("dryden seed {seed}: max {:.3} m rms {:.3} m, model {:.4} m, within 10 m from {:.1} s", r.max_tracking_error, r.rms_tracking_error, r.max_model_error, r.time_within_10m);
+        println!(
+            "dryden seed {seed}: max {:.3} m rms {:.3} m, model {:.4} m, within 10 m from {:.1} s",
+            r.max_tracking_error, r.rms_tracking_error, r.max_model_error, r.time_within_10m
+        );
     }
 }

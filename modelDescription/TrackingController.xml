@@ -68,7 +68,7 @@
     <ScalarVariable name="wind.east" valueReference="7" description="Wind estimate w_c, east" causality="input" variability="continuous">
       <Real unit="m/s" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="wind.down" valueReference="8" description="Wind estimate w_c, down" causality="input" variability="continuous">
+    <ScalarVariable name="wind.down" valueReference="8" description="Wind estimate w_c, down; accepted but not used: the design model flies in the horizontal wind, the autopilot holds altitude against vertical air motion" causality="input" variability="continuous">
       <Real unit="m/s" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="command.airspeed" valueReference="9" description="Airspeed command: design-model airspeed V_hat_a" causality="output" variability="continuous" initial="calculated">

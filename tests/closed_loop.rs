@@ -17,7 +17,10 @@ fn at_5_hz_the_uav_stays_inside_the_papers_ultimate_bound() {
 
 #[test]
 fn at_50_hz_the_error_is_within_2_m() {
-    let scenario = Scenario { step: 0.02, ..Scenario::paper() };
+    let scenario = Scenario {
+        step: 0.02,
+        ..Scenario::paper()
+    };
     let s = summarize(&scenario, 170.0).unwrap();
     assert!(s.max_tracking_error <= 2.0, "{s:?}");
     assert!(s.max_model_error <= 0.5, "{s:?}");
@@ -29,9 +32,22 @@ fn commands_stay_inside_the_plant_envelope_and_finite() {
     fly(&Scenario::paper(), |x| {
         count += 1;
         let c = x.commands;
-        assert!(c.airspeed.is_finite() && c.course.is_finite() && c.altitude.is_finite(), "{x:?}");
-        assert!((10.0..=25.0).contains(&c.airspeed), "t = {}: airspeed command {}", x.time, c.airspeed);
-        assert!((50.0..=150.0).contains(&c.altitude), "t = {}: altitude command {}", x.time, c.altitude);
+        assert!(
+            c.airspeed.is_finite() && c.course.is_finite() && c.altitude.is_finite(),
+            "{x:?}"
+        );
+        assert!(
+            (10.0..=25.0).contains(&c.airspeed),
+            "t = {}: airspeed command {}",
+            x.time,
+            c.airspeed
+        );
+        assert!(
+            (50.0..=150.0).contains(&c.altitude),
+            "t = {}: altitude command {}",
+            x.time,
+            c.altitude
+        );
     })
     .unwrap();
     assert_eq!(count, 1501);
@@ -40,7 +56,49 @@ fn commands_stay_inside_the_plant_envelope_and_finite() {
 #[test]
 fn a_faster_link_tracks_closer() {
     // The paper blames its 15 m on the 5 Hz link; the error must shrink as the link speeds up.
-    let error = |step| summarize(&Scenario { step, ..Scenario::paper() }, 170.0).unwrap().rms_tracking_error;
+    let error = |step| {
+        summarize(
+            &Scenario {
+                step,
+                ..Scenario::paper()
+            },
+            170.0,
+        )
+        .unwrap()
+        .rms_tracking_error
+    };
     let (slow, fast) = (error(0.2), error(0.02));
     assert!(fast < 0.5 * slow, "rms {slow} m at 5 Hz, {fast} m at 50 Hz");
+}
+
+#[test]
+fn light_turbulence_is_tracked_and_the_design_model_does_not_limit_cycle() {
+    // MIL-F-8785C light Dryden gusts on the paper's scenario, ten seeds. Before the fix (the
+    // design model flying the gusty w_d, the γ-row pulling the along-track share of the law at
+    // idle thrust, an altitude hold that dived at idle) seeds 2, 4, 5 reached 53–66 m, with
+    // ‖η̂ − η_d‖ 43–56 m: the design model itself limit-cycled between its ±15° limits.
+    use uav_track_fmu::plant::turbulence::TurbulenceConfig;
+    let mut worst = (0.0f64, 0.0f64);
+    for seed in 1..=10 {
+        let mut scenario = Scenario::paper();
+        scenario.plant.turbulence = Some(TurbulenceConfig {
+            seed,
+            ..TurbulenceConfig::default()
+        });
+        let s = summarize(&scenario, 170.0).unwrap();
+        eprintln!(
+            "seed {seed}: max ‖η−η_d‖ {:.2} m, rms {:.2} m, max ‖η̂−η_d‖ {:.2} m",
+            s.max_tracking_error, s.rms_tracking_error, s.max_model_error
+        );
+        assert!(s.max_tracking_error <= 20.0, "seed {seed}: {s:?}");
+        assert!(s.max_model_error <= 5.0, "seed {seed}: {s:?}");
+        worst = (
+            worst.0.max(s.max_tracking_error),
+            worst.1.max(s.max_model_error),
+        );
+    }
+    eprintln!(
+        "worst over 10 seeds: ‖η−η_d‖ {:.2} m, ‖η̂−η_d‖ {:.2} m",
+        worst.0, worst.1
+    );
 }

@@ -20,6 +20,27 @@ pub const MAX_SUBSTEPS: f64 = 1e7;
 /// Time constant of the low-pass filter on finite-difference velocity estimates, s.
 pub const VELOCITY_FILTER_TIME_CONSTANT: f64 = 0.5;
 
+/// The wind the design model flies in: the horizontal part (w_n, w_e, 0) of the estimate w_c.
+///
+/// The commands are ŷ = (V̂_a, χ̂, −p̂_d). Horizontal wind must be in the model: it decides which
+/// *airspeed* and heading give the reference's ground velocity, and χ̂. Vertical air motion
+/// decides none of the three: the autopilot holds the commanded altitude against it with its
+/// own altitude loop (it measures altitude, not climb through the air), so a w_d in η̂' only
+/// makes the design model fly a different γ̂ that is never commanded — and spend its thrust
+/// envelope on it. Measured (light Dryden turbulence, seed 2, t ≈ 235 s): the 2 s low-pass of
+/// the gust reached w_d = −1.9 m/s (an updraft); to hold its altitude the model had to sink
+/// through the air at 1.9 m/s at V̂_a ≈ 12 m/s, γ̂ ≈ −9°, where idle thrust sinks only
+/// V D/(m g) ≈ 0.8 m/s, so its thrust sat at 0 for 20 s, V̂_a rose to 16 m/s and η̂ ran 35 m
+/// ahead of η_d, with the commanded airspeed taking the aircraft along. With the horizontal
+/// wind only, ‖η̂ − η_d‖ stays below 3 m in the same flight; the aircraft's own reaction to the
+/// updraft is the autopilot's job ([`crate::plant::autopilot::AltitudeHold::speed_protection`]
+/// on the simulated plant) and shows up in Theorem 1 as part of the bounded disturbance N.
+/// In a steady downdraft this costs ≈ 0.1–0.3 m of tracking (w_d = +1 to +1.5 m/s); in a
+/// steady updraft it helps (w_d = −1 m/s: 20.3 m → 9.8 m).
+pub fn horizontal(wind: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(wind[0], wind[1], 0.0)
+}
+
 /// Where δ' = ℓ(η' − η̂') gets the UAV's ground velocity η' from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub enum VelocitySource {
@@ -95,7 +116,7 @@ pub struct Measurement {
     pub position: Vector3<f64>,
     /// η' (ground velocity).
     pub velocity: Vector3<f64>,
-    /// w_c (wind estimate).
+    /// w_c (wind estimate); the design model uses its horizontal part (see [`horizontal`]).
     pub wind: Vector3<f64>,
 }
 
@@ -188,7 +209,7 @@ impl TrackingController {
         let time = if time.is_finite() { time } else { 0.0 };
         let (m, bad) = self.sanitize(measured);
         let env = self.config.envelope;
-        let air = m.velocity - m.wind;
+        let air = m.velocity - horizontal(&m.wind);
         let speed = air.norm();
         let use_measured = self.config.velocity_source == VelocitySource::Input
             && speed.is_finite()
@@ -209,7 +230,7 @@ impl TrackingController {
             phi: 0.0,
         };
         let projected = model.project(&mut state.xi, &mut state.phi);
-        let velocity = model.f1(&state.xi) + m.wind;
+        let velocity = model.f1(&state.xi) + horizontal(&m.wind);
         let base = self.config.orbit.at(time);
         self.state = state;
         self.time = time;
@@ -372,7 +393,7 @@ impl TrackingController {
             time,
             position: m.position,
             velocity,
-            wind: m.wind,
+            wind: horizontal(&m.wind),
         }
     }
 
@@ -396,9 +417,9 @@ impl TrackingController {
         }
         if !finite(&m.velocity) {
             m.velocity = if self.started {
-                self.model().f1(&self.state.xi) + m.wind
+                self.model().f1(&self.state.xi) + horizontal(&m.wind)
             } else {
-                Vector3::new(FALLBACK_AIRSPEED, 0.0, 0.0) + m.wind
+                Vector3::new(FALLBACK_AIRSPEED, 0.0, 0.0) + horizontal(&m.wind)
             };
             bad |= Saturation::INVALID_INPUT;
         }

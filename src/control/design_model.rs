@@ -129,6 +129,21 @@ pub fn solve_alpha_affine<M: DesignModel, S: Real>(
 ///   are parameters (the [`Airframe`]). For dual numbers it is evaluated through its exact
 ///   scaling D(V, n) = V² D(1, 0) + (n²/V²)(D(1, 1) − D(1, 0)) (checked against
 ///   `Airframe::drag` in a test), so the polar is not restated here.
+///
+/// **Priority when the airspeed row is limited** (thrust at 0 or at its maximum, or the airspeed
+/// governor of layer 1 acting): the wanted acceleration `a` is split onto the wind axes
+/// (e_V, e_γ, e_ψ) and each row realises its share; e_V and e_γ both have a horizontal and a
+/// vertical part whenever γ̂ ≠ 0. Realising only the e_γ share when the e_V share is cut off
+/// is what made the model limit-cycle in turbulence (seed 2, t ≈ 230–260 s): ahead of the
+/// reference at idle thrust the law wants an along-track deceleration a = −A t_h; its e_γ share
+/// A sinγ/V pitches a descending model *down* further — a steeper dive does cut the horizontal
+/// speed — but at idle the dive speeds V̂_a up (−g sinγ), the model gets further ahead, A grows:
+/// positive feedback that ran γ̂ to −15° (V̂_a 11 → 19 m/s, 38 m ahead), then the vertical error
+/// flipped it to +15°, period ≈ 10 s. So the γ-row is re-solved for the *vertical* share of
+/// `a` given the V̂_a' that will really happen: flight path keeps priority, the along-track
+/// share is what is given up (V̂_a floats with the energy available, within the airspeed
+/// governor). The correction −tanγ (V'_real − V'_wanted)/V vanishes when no limit acts, so
+/// Lemma 1 is untouched (the drag at the corrected load factor comes from one fixed-point pass).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FixedWingUav {
     /// Mass, drag polar, stall limit, thrust limit.
@@ -255,34 +270,65 @@ impl DesignModel for FixedWingUav {
         let gam_dot = dot(&e_g, a) / v_s;
         let psi_dot = dot(&e_p, a) / (v_s * cg_s);
 
-        // Layer 1: rate governor on V̂_a and γ̂.
+        // Layer 1: rate governor on V̂_a.
         let lv = c(env.airspeed_recovery_rate);
-        let (v_dot, hit) = clamp_flag(
+        let (v_dot_gov, hit) = clamp_flag(
             v_dot,
             lv * (c(env.airspeed_min) - v),
             lv * (c(env.airspeed_max) - v),
         );
         sat.set_if(hit, Saturation::AIRSPEED);
-        let lg = c(env.flight_path_recovery_rate);
-        let (gam_dot, hit) = clamp_flag(
-            gam_dot,
-            lg * (c(-env.flight_path_max) - gam),
-            lg * (c(env.flight_path_max) - gam),
-        );
-        sat.set_if(hit, Saturation::FLIGHT_PATH);
 
-        // Layer 2: load factor from the γ-row, γ' = (g_c/V)(u_n cosφ − cosγ).
         let gc = c(GRAVITY);
+        let m = c(self.airframe.mass);
         let cphi = phi.cos();
         sat.set_if(cphi.re() < COS_EPS, Saturation::SINGULAR);
         let cphi_s = cphi.max(c(COS_EPS));
         let n_hi = self.load_factor_ceiling(v_s);
-        let (n, hit) = clamp_flag(
-            (v_s * gam_dot / gc + cg) / cphi_s,
-            c(env.load_factor_min),
-            n_hi,
-        );
-        sat.set_if(hit, Saturation::LOAD_FACTOR);
+        let lg = c(env.flight_path_recovery_rate);
+        // Layer 2: load factor from the γ-row, γ' = (g_c/V)(u_n cosφ − cosγ), after the γ̂ rate
+        // governor of layer 1.
+        let load_factor = |gam_dot: S| {
+            let (gam_dot, hit_g) = clamp_flag(
+                gam_dot,
+                lg * (c(-env.flight_path_max) - gam),
+                lg * (c(env.flight_path_max) - gam),
+            );
+            let (n, hit_n) = clamp_flag(
+                (v_s * gam_dot / gc + cg) / cphi_s,
+                c(env.load_factor_min),
+                n_hi,
+            );
+            (n, hit_g, hit_n)
+        };
+        let thrust_for = |n: S| {
+            clamp_flag(
+                m * (v_dot_gov + gc * sg) + self.drag(v_s, n),
+                c(0.0),
+                c(self.airframe.max_thrust),
+            )
+        };
+
+        // Priority when the V-row cannot do what is wanted (see the type's documentation): the
+        // V̂_a' that will really happen is v_real; the part of `a` lost along e_V,
+        // (v_real − v_dot) e_V, has the vertical component −sinγ (v_real − v_dot); the γ-row
+        // makes it up, so the wanted vertical acceleration is still realised and only the
+        // along-track part is given up: γ' = γ'_wanted − tanγ (v_real − v_dot)/V.
+        // Zero whenever neither the airspeed governor nor the thrust limit acts.
+        // The drag depends on the load factor and so on the corrected γ': one more pass makes
+        // the vertical share exact to ~1e-4 m/s² (the first alone leaves ~5e-3).
+        let corrected = |n: S| {
+            let (thrust, _) = thrust_for(n);
+            let v_real = (thrust - self.drag(v_s, n)) / m - gc * sg;
+            gam_dot - sg / cg_s * (v_real - v_dot) / v_s
+        };
+        let (n0, _, _) = load_factor(gam_dot);
+        let (n1, _, _) = load_factor(corrected(n0));
+        let gam_dot = corrected(n1);
+
+        let (n, hit_g, hit_n) = load_factor(gam_dot);
+        sat.set_if(hit_g, Saturation::FLIGHT_PATH);
+        sat.set_if(hit_n, Saturation::LOAD_FACTOR);
         let n_s = n.max(c(LOAD_FACTOR_EPS));
 
         // Wanted sinφ from the ψ-row, ψ' = g_c u_n sinφ/(V cosγ). The bank limit is the
@@ -294,12 +340,7 @@ impl DesignModel for FixedWingUav {
         sat.set_if(hit, Saturation::ROLL);
 
         // Thrust from the V-row, V' = (u_τ − D)/m − g_c sinγ.
-        let m = c(self.airframe.mass);
-        let (thrust, hit) = clamp_flag(
-            m * (v_dot + gc * sg) + self.drag(v_s, n),
-            c(0.0),
-            c(self.airframe.max_thrust),
-        );
+        let (thrust, hit) = thrust_for(n);
         sat.set_if(hit, Saturation::THRUST);
         (Vector3::new(thrust, n, sin_phi), sat)
     }
@@ -446,6 +487,51 @@ pub(crate) mod tests {
         for r in 0..3 {
             assert_relative_eq!(back[r], a[r], epsilon = 1e-12);
         }
+    }
+
+    /// At idle thrust, descending, far ahead of the reference (a = −A t_h + a_d ê_down): the
+    /// γ-row realises the vertical share a_d of `a` with the V̂_a' that really happens and gives
+    /// up the along-track share. Splitting `a` onto the wind axes instead would put A sinγ/V
+    /// into γ' (here −0.054 rad/s): a steeper dive, which at idle speeds the model up, which
+    /// puts it further ahead — the limit cycle seen in turbulence.
+    #[test]
+    fn limited_airspeed_row_keeps_the_vertical_share() {
+        let m = uav();
+        let (v, gam, psi, phi) = (13.0, -8f64.to_radians(), 0.3, 0.1);
+        let xi = Vector3::new(v, gam, psi);
+        let track = Vector3::new(psi.cos(), psi.sin(), 0.0);
+        let along = -5.0;
+        for a_d in [0.0, 0.3, -0.3] {
+            let a = track * along + Vector3::new(0.0, 0.0, a_d);
+            let (alpha, sat) = m.solve_alpha(&xi, phi, &a);
+            assert!(
+                sat.contains(Saturation::THRUST) && alpha[0] == 0.0,
+                "{alpha:?}"
+            );
+            assert!(
+                !sat.contains(Saturation::FLIGHT_PATH) && !sat.contains(Saturation::LOAD_FACTOR)
+            );
+            let uc = Vector3::new(alpha[0], alpha[1], phi.sin());
+            let xd = m.xi_dot(&xi, phi, &uc);
+            // d/dt of the down speed −V sinγ: the wanted a_d, up to the one-pass drag.
+            let vertical = -xd[0] * gam.sin() - v * gam.cos() * xd[1];
+            assert!(
+                (vertical - a_d).abs() < 1e-3,
+                "a_d {a_d}: realised {vertical}"
+            );
+            // At idle the model speeds up in the descent (the along-track share is given up).
+            assert!(xd[0] > 0.0);
+            if a_d == 0.0 {
+                // It pitches up a little to keep its sink rate, instead of diving steeper.
+                assert!(xd[1] > 0.0, "γ' = {}", xd[1]);
+            }
+        }
+        // With thrust available nothing changes: α̂ solves eq. (4) exactly (uav_alpha_solves_eq4).
+        let a = track * 1.5;
+        let (alpha, sat) = m.solve_alpha(&xi, phi, &a);
+        assert_eq!(sat, Saturation::NONE);
+        let back = m.lie_f2_f1(&xi, phi, &alpha) + mat_vec(&m.lie_g_f1(&xi, phi, &alpha), &alpha);
+        assert!((back - a).norm() < 1e-12);
     }
 
     #[test]

@@ -9,7 +9,11 @@
 //!    (e.g. V̂_a' ≤ λ_V (V_max − V̂_a));
 //! 2. *input limits*: thrust, load factor (including stall, [`crate::airframe::Airframe::max_load_factor`]),
 //!    the wanted sin φ (bank limit, tightened at low speed so a level turn does not stall) and
-//!    the roll rate;
+//!    the roll rate. When the airspeed row is cut off (thrust at a limit, or the airspeed
+//!    governor acting) the flight-path row keeps priority: it realises the vertical share of
+//!    the wanted acceleration with the V̂_a' that really happens, and the along-track share is
+//!    given up (see [`crate::control::FixedWingUav`]; without it the model limit-cycled between
+//!    ±15° in turbulence);
 //! 3. *projection*: after each integration step the states are clamped into the box — a safety
 //!    net that is inactive whenever layers 1–2 suffice.
 //!

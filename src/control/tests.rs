@@ -706,3 +706,32 @@ fn communication_step_independence_and_clone() {
     d.advance(0.0, 0.37, &m);
     assert_eq!(c.state(), d.state());
 }
+
+/// The design model flies in the horizontal wind only (`controller::horizontal`): a vertical
+/// wind estimate (a gust the autopilot's altitude hold rejects by itself) changes no command.
+#[test]
+fn vertical_wind_estimate_changes_no_command() {
+    let run = |w_d: f64| {
+        let mut c = TrackingController::new(&ControllerConfig::default()).unwrap();
+        let wind = Vector3::new(0.5, 3.0, w_d);
+        let mut m = Measurement {
+            position: Vector3::new(-60.0, -40.0, -100.0),
+            velocity: Vector3::new(15.0, 0.0, 0.0) + Vector3::new(0.5, 3.0, 0.0),
+            wind,
+        };
+        c.start(0.0, &m);
+        for k in 0..50 {
+            c.advance(k as f64 * 0.2, 0.2, &m);
+            m.position += m.velocity * 0.2;
+        }
+        let o = c.outputs(&m);
+        (
+            o.command_airspeed,
+            o.command_course,
+            o.command_altitude,
+            o.model_position,
+        )
+    };
+    assert_eq!(run(0.0), run(-2.0));
+    assert_eq!(run(0.0), run(1.5));
+}

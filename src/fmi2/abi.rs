@@ -56,8 +56,15 @@ impl<M: Model> Core<M> {
         match &self.model {
             Some(model) => model.calculate_outputs(&mut self.values),
             None => {
+                // Only during initialization (or after it failed): the allocation is harmless.
+                // Outputs that the provisional model cannot make finite (parameters not yet
+                // checked, e.g. an absurd orbit radius) keep their previous values.
                 if let Ok(model) = M::new(&self.values, self.start_time) {
-                    model.calculate_outputs(&mut self.values);
+                    let mut provisional = self.values.clone();
+                    model.calculate_outputs(&mut provisional);
+                    if provisional.0.iter().all(|x| x.is_finite()) {
+                        self.values = provisional;
+                    }
                 }
             }
         }
@@ -221,11 +228,14 @@ impl<M: Model> Instance<M> {
         }
         let model = M::new(&self.core.values, self.core.start_time)
             .map_err(|e| format!("invalid parameters: {e}"))?;
+        let before = self.core.values.clone();
         self.core.model = Some(model);
         self.core.outputs_current = false;
         self.core.refresh_outputs();
         if let Some(name) = self.core.first_non_finite_output() {
+            // Refused: the outputs a master may still read stay finite.
             self.core.model = None;
+            self.core.values = before;
             return Err(format!("initial output {name} is not finite"));
         }
         self.core.state = State::StepComplete;

@@ -36,7 +36,7 @@ fmi2_variables! {
             .range(-1e3, 1e3),
         WindNorth = Variable::input("wind.north", "m/s", 0.0, "Wind estimate w_c, north").range(-1e2, 1e2),
         WindEast = Variable::input("wind.east", "m/s", 0.0, "Wind estimate w_c, east").range(-1e2, 1e2),
-        WindDown = Variable::input("wind.down", "m/s", 0.0, "Wind estimate w_c, down").range(-1e2, 1e2),
+        WindDown = Variable::input("wind.down", "m/s", 0.0, "Wind estimate w_c, down; accepted but not used: the design model flies in the horizontal wind, the autopilot holds altitude against vertical air motion").range(-1e2, 1e2),
         CommandAirspeed = Variable::output("command.airspeed", "m/s", "Airspeed command: design-model airspeed V_hat_a"),
         CommandCourse = Variable::output("command.course", "rad",
             "Course command chi_hat = atan2(V_hat sin psi_hat cos gamma_hat + w_e, V_hat cos psi_hat cos gamma_hat + w_n)"),

@@ -8,7 +8,7 @@
 //! | loop | law | output, limit |
 //! |---|---|---|
 //! | [`AirspeedHold`] | PI on V_a error + feed-forward of D + m g sinγ | thrust ∈ [0, T_max] |
-//! | [`AltitudeHold`] | PI on h error | γ_c, \|γ_c\| ≤ 15° |
+//! | [`AltitudeHold`] | PI on h error | γ_c, \|γ_c\| ≤ 15°, within the speed-protection band |
 //! | [`FlightPathHold`] | n_c = (cosγ + (V/g) k_γ (γ_c − γ))/cosφ + roll lead | n_c ∈ [0, min(n_max, n_stall(V))] |
 //! | [`CourseHold`] | PI on wrapped χ error | φ_c, \|φ_c\| ≤ 45° |
 //! | [`RollHold`] | P on φ error | p_c, \|p_c\| ≤ 2 rad/s |
@@ -128,6 +128,10 @@ pub struct AltitudeHold {
     pub min_altitude_command: f64,
     /// Altitude commands above this are lowered to it, m.
     pub max_altitude_command: f64,
+    /// Gain k_s of the speed protection, 1/s (0 disables it; see [`SpeedProtection`]).
+    pub speed_protection_gain: f64,
+    /// Airspeed band ΔV beyond the command that the speed protection tolerates, m/s.
+    pub speed_protection_margin: f64,
 }
 
 impl AltitudeHold {
@@ -139,23 +143,103 @@ impl AltitudeHold {
             max_flight_path_angle: 15f64.to_radians(),
             min_altitude_command: -1_000.0,
             max_altitude_command: 10_000.0,
+            speed_protection_gain: SPEED_PROTECTION_GAIN,
+            speed_protection_margin: SPEED_PROTECTION_MARGIN,
         }
     }
 
-    /// Flight-path-angle command γ_c, rad.
-    pub fn update(&self, command: f64, altitude: f64, integrator: &mut f64, h: f64) -> f64 {
+    /// Flight-path-angle command γ_c, rad, within ±[`Self::max_flight_path_angle`] and the
+    /// `speed` band (see [`SpeedProtection`]); the integrator does not wind up against either.
+    pub fn update(
+        &self,
+        command: f64,
+        altitude: f64,
+        speed: &SpeedProtection,
+        integrator: &mut f64,
+        h: f64,
+    ) -> f64 {
         let command = command.clamp(self.min_altitude_command, self.max_altitude_command);
         let limit = self.max_flight_path_angle;
+        let lower = speed.lower.clamp(-limit, limit);
+        let upper = speed.upper.clamp(lower, limit);
         pi_step(
             self.kp,
             self.ki,
-            (-limit, limit),
+            (lower, upper),
             0.0,
             command - altitude,
             integrator,
             h,
         )
     }
+
+    /// The flight-path band in which the thrust limits can still hold the airspeed.
+    ///
+    /// At idle thrust V_a' = −D/m − g sinγ: a path steeper than the idle glide path speeds the
+    /// aircraft up whatever the airspeed loop does (an updraft it must descend through, a dive
+    /// the altitude loop asks for). Without a limit the altitude loop wins and the airspeed runs
+    /// away from its command (measured in light turbulence: 17–21 m/s against a 10–13 m/s
+    /// command, the aircraft 40 m ahead of where it was told to be). This is the standard fix
+    /// of real autopilots — the descend/climb zones of Beard & McLain ch. 6 and the speed
+    /// priority of total-energy control under a saturated throttle: the flight path may not be
+    /// steeper than the one along which idle thrust brings the airspeed back to within
+    /// ΔV of the command at rate k_s, V_a' = k_s (V_c + ΔV − V_a), i.e.
+    ///
+    /// ```text
+    /// sin γ_lo = (0 − D)/(m g) − k_s (V_c + ΔV − V_a)/g
+    /// sin γ_hi = (T_max − D)/(m g) − k_s (V_c − ΔV − V_a)/g
+    /// ```
+    ///
+    /// (γ_hi is the same protection against underspeed at full thrust). Inside the band the
+    /// altitude loop is unchanged; at its edge altitude yields (the aircraft rides the updraft
+    /// and gives the height back when it can), which costs far less position error than an
+    /// airspeed excess does, because along-track error integrates the airspeed error. With
+    /// ΔV > 0 the band always contains the flight path of steady flight at the command.
+    pub fn speed_protection(
+        &self,
+        airframe: &Airframe,
+        airspeed_command: f64,
+        airspeed: f64,
+        load_factor: f64,
+    ) -> SpeedProtection {
+        let k = self.speed_protection_gain;
+        if k <= 0.0 {
+            return SpeedProtection::NONE;
+        }
+        let mg = airframe.mass * GRAVITY;
+        let drag = airframe.drag(airspeed, load_factor);
+        let dv = self.speed_protection_margin;
+        let sin_lo = -drag / mg - k * (airspeed_command + dv - airspeed) / GRAVITY;
+        let sin_hi =
+            (airframe.max_thrust - drag) / mg - k * (airspeed_command - dv - airspeed) / GRAVITY;
+        SpeedProtection {
+            lower: sin_lo.clamp(-1.0, 1.0).asin(),
+            upper: sin_hi.clamp(-1.0, 1.0).asin(),
+        }
+    }
+}
+
+/// Default gain k_s of the altitude hold's speed protection, 1/s: slower than the flight-path
+/// loop (k_γ = 0.8 1/s) that realises it, so the protection does not excite the γ loop.
+pub const SPEED_PROTECTION_GAIN: f64 = 0.3;
+/// Default airspeed band of the speed protection, m/s.
+pub const SPEED_PROTECTION_MARGIN: f64 = 1.5;
+
+/// Flight-path limits from the airspeed ([`AltitudeHold::speed_protection`]), rad.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpeedProtection {
+    /// Lowest γ_c along which idle thrust still controls the airspeed, rad.
+    pub lower: f64,
+    /// Highest γ_c along which full thrust still controls the airspeed, rad.
+    pub upper: f64,
+}
+
+impl SpeedProtection {
+    /// No limit.
+    pub const NONE: Self = Self {
+        lower: f64::NEG_INFINITY,
+        upper: f64::INFINITY,
+    };
 }
 
 /// Flight-path-angle loop: the load factor that makes eq. (22) read γ' = k_γ (γ_c − γ).
@@ -437,9 +521,19 @@ impl Autopilot {
             &mut self.airspeed_integrator,
             h,
         );
+        let speed = c.altitude.speed_protection(
+            airframe,
+            commands.airspeed.clamp(
+                c.airspeed.min_airspeed_command,
+                c.airspeed.max_airspeed_command,
+            ),
+            m.airspeed,
+            m.load_factor,
+        );
         let gamma_c = c.altitude.update(
             commands.altitude,
             m.altitude,
+            &speed,
             &mut self.altitude_integrator,
             h,
         );

@@ -1,6 +1,7 @@
 //! Closed-loop tests of the plant: autopilot step responses (the future FMU acceptance tests),
 //! wind, turbulence, stepping and validation. Commands are held 0.2 s, as the 5 Hz master does.
 
+use super::autopilot::{AltitudeHold, SpeedProtection};
 use super::*;
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -199,9 +200,10 @@ fn absurd_commands_are_clamped_to_the_envelope() {
     };
     let a = Airframe::ZAGI;
     // 25 m/s is the airspeed clamp, but in a 15° dive at idle the Zagi's drag at 25 m/s is less
-    // than m g sin 15°: the aircraft speeds up towards its terminal dive speed, where
-    // D(V, cos 15°) = m g sin 15°. That overspeed is physics (the autopilot has no overspeed
-    // protection; the paper's orbit never dives), so the bound is the terminal speed.
+    // than m g sin 15°: without a limit the aircraft would speed up towards its terminal dive
+    // speed, where D(V, cos 15°) = m g sin 15°. The altitude hold's speed protection now
+    // flattens the dive near 25 + 1.5 m/s (see `descent_at_idle_does_not_overspeed`); the
+    // bound kept here is the physical one, the terminal speed.
     let (s15, c15) = 15f64.to_radians().sin_cos();
     let (mut lo, mut hi) = (25.0, 60.0);
     for _ in 0..60 {
@@ -520,30 +522,81 @@ fn clone_reproduces_the_run() {
     assert_eq!(a.outputs(), b.outputs());
 }
 
+/// A 40 m descent at a 12 m/s command: steeper than the idle glide path (≈ −4.5°), so at idle
+/// the altitude loop alone would speed the aircraft up. The speed protection holds V_a within
+/// the margin of the command, and the descent still completes.
 #[test]
-#[ignore = "timing report, run with --ignored --nocapture"]
-fn cost_of_advance() {
-    let mut p = turbulent(1);
-    let n = 20_000;
-    let start = std::time::Instant::now();
-    for k in 0..n {
-        let t = k as f64 * COMM;
-        p.advance(
-            &Commands {
-                airspeed: 15.0 + 3.0 * (0.075 * t).sin(),
-                course: 0.075 * t,
+fn descent_at_idle_does_not_overspeed() {
+    let ap = AutopilotConfig::default();
+    let margin = ap.altitude.speed_protection_margin;
+    for protected in [true, false] {
+        let mut c = config(Vector3::zeros());
+        if !protected {
+            c.autopilot.altitude.speed_protection_gain = 0.0;
+        }
+        let mut p = UavPlant::new(&c).unwrap();
+        let cmd = Commands {
+            airspeed: 12.0,
+            altitude: 60.0,
+            ..trim_commands()
+        };
+        // Settle at 12 m/s first (the deceleration from 15 m/s is not the point).
+        fly(
+            &mut p,
+            20.0,
+            |_| Commands {
                 altitude: 100.0,
+                ..cmd
             },
-            COMM,
+            |_, _| {},
         );
+        let mut errors = Vec::new();
+        let mut max_v: f64 = 0.0;
+        fly(
+            &mut p,
+            120.0,
+            |_| cmd,
+            |t, o| {
+                errors.push((t, 60.0 - o.altitude));
+                max_v = max_v.max(o.airspeed);
+            },
+        );
+        let ts = settling_time(&errors, 1.0) - 20.0;
+        eprintln!(
+            "descent of 40 m at 12 m/s, speed protection {protected}: max V_a {max_v:.2} m/s, \
+             within 1 m at {ts:.1} s"
+        );
+        if protected {
+            assert!(max_v <= 12.0 + margin + 0.3, "max V_a {max_v}");
+            assert!(ts < 100.0, "settling time {ts}");
+        } else {
+            // The overspeed the protection removes (so this test is not vacuous).
+            assert!(max_v > 12.0 + margin + 2.0, "max V_a {max_v}");
+        }
     }
-    let per = start.elapsed().as_secs_f64() / n as f64;
-    eprintln!(
-        "advance(0.2) with turbulence: {:.2} µs per call ({:.0} ns per 0.01 s substep); \
-         size_of::<UavPlant>() = {} bytes",
-        per * 1e6,
-        per * 1e9 / 20.0,
-        std::mem::size_of::<UavPlant>()
+}
+
+/// The band contains steady level flight at the command, and tightens from below as the
+/// airspeed exceeds the command (at idle, only a shallower path can slow the aircraft; well
+/// above the band, only a climb).
+#[test]
+fn speed_protection_band() {
+    let a = Airframe::ZAGI;
+    let hold = AutopilotConfig::default().altitude;
+    let at = |v: f64| hold.speed_protection(&a, 15.0, v, 1.0);
+    let trim = at(15.0);
+    assert!(
+        trim.lower < -3f64.to_radians() && trim.upper > 15f64.to_radians(),
+        "{trim:?}"
     );
-    assert!(p.outputs().position.norm().is_finite());
+    assert!(at(17.0).lower > trim.lower && at(22.0).lower > 0.0);
+    assert!(at(13.0).upper < trim.upper);
+    let off = AltitudeHold {
+        speed_protection_gain: 0.0,
+        ..hold
+    };
+    assert_eq!(
+        off.speed_protection(&a, 15.0, 30.0, 1.0),
+        SpeedProtection::NONE
+    );
 }

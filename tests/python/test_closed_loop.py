@@ -120,3 +120,21 @@ def test_wind_sweep_stays_bounded(plant_fmu, controller_fmu, figures, speed, frm
     # floor: the envelope saturates and the error grows, but stays inside the 10 m bound.
     assert d[after].max() <= ULTIMATE_BOUND
     assert_flyable_everywhere(result)
+
+
+@pytest.mark.parametrize("seed", [1, 2, 4])
+def test_dryden_turbulence_stays_bounded(plant_fmu, controller_fmu, figures, seed):
+    # Light turbulence (W20 = 15 kt, MIL-F-8785C low altitude) on the paper's wind. Gusts are
+    # an unknown disturbance N of about 1 m/s rms, so the paper's bound N/ell = 10 m holds only
+    # on average; peaks reach ~16 m (seed 4). The design model must stay near the reference.
+    start = dict(PAPER_WIND, **{"environment.turbulence": True, "environment.turbulenceSeed": seed})
+    result = fly(plant_fmu, controller_fmu, 0.2, plant_start=start)
+    d = plant_distance(result)
+    after = result.time >= TWO_ORBITS
+    figures("max |eta - eta_d| 170-300 s (m)", d[after].max())
+    figures("rms |eta - eta_d| 170-300 s (m)", math.sqrt(np.mean(d[after] ** 2)))
+    figures("max error.model 170-300 s (m)", result.controller["error.model"][after].max())
+    assert d[after].max() <= 20.0
+    assert math.sqrt(np.mean(d[after] ** 2)) <= ULTIMATE_BOUND
+    assert result.controller["error.model"][after].max() <= 5.0
+    assert_flyable_everywhere(result)
