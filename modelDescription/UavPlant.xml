@@ -128,28 +128,28 @@
     <ScalarVariable name="initial.heading" valueReference="30" description="Initial heading (0 = north)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" min="-1000.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.mass" valueReference="31" description="Mass m" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.mass" valueReference="31" description="Airframe mass m" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0.001" max="100000.0" start="1.56"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.wingArea" valueReference="32" description="Wing area S" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.wingArea" valueReference="32" description="Airframe wing area S" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m2" min="0.0001" max="1000.0" start="0.2589"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.wingSpan" valueReference="33" description="Wing span b" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.wingSpan" valueReference="33" description="Airframe wing span b" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.01" max="100.0" start="1.4224"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.airDensity" valueReference="34" description="Air density rho" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.airDensity" valueReference="34" description="Airframe air density rho" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg/m3" min="0.001" max="10.0" start="1.2682"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.parasiticDrag" valueReference="35" description="Parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.parasiticDrag" valueReference="35" description="Airframe parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.0" max="10.0" start="0.025"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.oswaldEfficiency" valueReference="36" description="Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.oswaldEfficiency" valueReference="36" description="Airframe Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.01" max="1.0" start="0.9"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.maxLiftCoefficient" valueReference="37" description="Maximum lift coefficient (stall)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.maxLiftCoefficient" valueReference="37" description="Airframe maximum lift coefficient (stall)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.01" max="10.0" start="1.2"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.maxThrust" valueReference="38" description="Thrust limit" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.maxThrust" valueReference="38" description="Airframe thrust limit" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" min="0.0" max="1000000.0" start="10.0"/>
     </ScalarVariable>
   </ModelVariables>

@@ -10,7 +10,6 @@ use crate::control::{
     VelocitySource,
 };
 use crate::fmi2::{Model, Values, Variable};
-use crate::fmi2_variables;
 
 /// Inputs a master may leave unconnected start as a UAV in level flight at 15 m/s.
 const POSITION: [u32; 3] = [
@@ -19,9 +18,9 @@ const POSITION: [u32; 3] = [
     CtrlVar::PositionDown as u32,
 ];
 
-fmi2_variables! {
+variables_with_airframe! {
     /// The variables of `TrackingController.fmu`, in value-reference order.
-    pub enum CtrlVar in CONTROLLER_VARIABLES {
+    pub enum CtrlVar in CONTROLLER_VARIABLES, airframe described as "Design-model " {
         PositionNorth = Variable::input("position.north", "m", 0.0, "Measured UAV position eta, north")
             .range(-1e7, 1e7),
         PositionEast = Variable::input("position.east", "m", 0.0, "Measured UAV position eta, east")
@@ -104,25 +103,6 @@ fmi2_variables! {
             .range(0.0, 100.0),
         EnvelopeMaxRollRate = Variable::parameter("envelope.maxRollRate", "rad/s", 1.0, "Largest design-model |roll rate|")
             .range(0.0, 100.0),
-        AirframeMass = Variable::parameter("airframe.mass", "kg", 1.56, "Design-model mass m")
-            .range(airframe_range::MASS.0, airframe_range::MASS.1),
-        AirframeWingArea = Variable::parameter("airframe.wingArea", "m2", 0.2589, "Design-model wing area S")
-            .range(airframe_range::WING_AREA.0, airframe_range::WING_AREA.1),
-        AirframeWingSpan = Variable::parameter("airframe.wingSpan", "m", 1.4224, "Design-model wing span b")
-            .range(airframe_range::WING_SPAN.0, airframe_range::WING_SPAN.1),
-        AirframeAirDensity = Variable::parameter("airframe.airDensity", "kg/m3", 1.2682, "Design-model air density rho")
-            .range(airframe_range::AIR_DENSITY.0, airframe_range::AIR_DENSITY.1),
-        AirframeParasiticDrag = Variable::parameter("airframe.parasiticDrag", "1", 0.025,
-            "Design-model parasitic drag coefficient C_D0")
-            .range(airframe_range::PARASITIC_DRAG.0, airframe_range::PARASITIC_DRAG.1),
-        AirframeOswaldEfficiency = Variable::parameter("airframe.oswaldEfficiency", "1", 0.9,
-            "Design-model Oswald efficiency e")
-            .range(airframe_range::OSWALD_EFFICIENCY.0, airframe_range::OSWALD_EFFICIENCY.1),
-        AirframeMaxLiftCoefficient = Variable::parameter("airframe.maxLiftCoefficient", "1", 1.2,
-            "Design-model maximum lift coefficient")
-            .range(airframe_range::MAX_LIFT_COEFFICIENT.0, airframe_range::MAX_LIFT_COEFFICIENT.1),
-        AirframeMaxThrust = Variable::parameter("airframe.maxThrust", "N", 10.0, "Design-model thrust limit")
-            .range(airframe_range::MAX_THRUST.0, airframe_range::MAX_THRUST.1),
         UseVelocityInput = Variable::parameter("useVelocityInput", "", 1.0,
             "delta' from the velocity.* inputs (true) or from successive position samples (false, for plants without velocity)")
             .boolean(),

@@ -5,15 +5,14 @@ use serde::{Deserialize, Serialize};
 
 use super::{airframe_from, airframe_range, check_substeps};
 use crate::fmi2::{Model, Values, Variable};
-use crate::fmi2_variables;
 use crate::plant::turbulence::{TurbulenceConfig, KNOT};
 use crate::plant::{
     Commands, InitialState, PlantConfig, UavPlant, INITIAL_AIRSPEED_RANGE, MAX_POSITION, MAX_WIND,
 };
 
-fmi2_variables! {
+variables_with_airframe! {
     /// The variables of `UavPlant.fmu`, in value-reference order.
-    pub enum PlantVar in PLANT_VARIABLES {
+    pub enum PlantVar in PLANT_VARIABLES, airframe described as "Airframe " {
         CommandAirspeed = Variable::input("command.airspeed", "m/s", 15.0,
             "Airspeed command V_a^c to the autopilot (clamped to the autopilot's [10, 25] m/s)")
             .range(-1e3, 1e3),
@@ -67,25 +66,6 @@ fmi2_variables! {
             .range(INITIAL_AIRSPEED_RANGE.0, INITIAL_AIRSPEED_RANGE.1),
         InitialHeading = Variable::parameter("initial.heading", "rad", 0.0, "Initial heading (0 = north)")
             .range(-1e3, 1e3),
-        AirframeMass = Variable::parameter("airframe.mass", "kg", 1.56, "Mass m")
-            .range(airframe_range::MASS.0, airframe_range::MASS.1),
-        AirframeWingArea = Variable::parameter("airframe.wingArea", "m2", 0.2589, "Wing area S")
-            .range(airframe_range::WING_AREA.0, airframe_range::WING_AREA.1),
-        AirframeWingSpan = Variable::parameter("airframe.wingSpan", "m", 1.4224, "Wing span b")
-            .range(airframe_range::WING_SPAN.0, airframe_range::WING_SPAN.1),
-        AirframeAirDensity = Variable::parameter("airframe.airDensity", "kg/m3", 1.2682, "Air density rho")
-            .range(airframe_range::AIR_DENSITY.0, airframe_range::AIR_DENSITY.1),
-        AirframeParasiticDrag = Variable::parameter("airframe.parasiticDrag", "1", 0.025,
-            "Parasitic drag coefficient C_D0")
-            .range(airframe_range::PARASITIC_DRAG.0, airframe_range::PARASITIC_DRAG.1),
-        AirframeOswaldEfficiency = Variable::parameter("airframe.oswaldEfficiency", "1", 0.9,
-            "Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)")
-            .range(airframe_range::OSWALD_EFFICIENCY.0, airframe_range::OSWALD_EFFICIENCY.1),
-        AirframeMaxLiftCoefficient = Variable::parameter("airframe.maxLiftCoefficient", "1", 1.2,
-            "Maximum lift coefficient (stall)")
-            .range(airframe_range::MAX_LIFT_COEFFICIENT.0, airframe_range::MAX_LIFT_COEFFICIENT.1),
-        AirframeMaxThrust = Variable::parameter("airframe.maxThrust", "N", 10.0, "Thrust limit")
-            .range(airframe_range::MAX_THRUST.0, airframe_range::MAX_THRUST.1),
     }
 }
 

@@ -74,16 +74,9 @@ def test_fmpy_master_meets_the_paper_targets(plant_fmu, controller_fmu, figures,
 
 
 def test_libcosim_by_name_meets_the_5hz_targets(plant_fmu, controller_fmu, figures):
-    from test_libcosim import COMMANDS, CONNECTED, Execution
+    from test_libcosim import Execution
 
-    ex = Execution(0.2)
-    ex.add(plant_fmu, "plant")
-    ex.add(controller_fmu, "controller")
-    ex.initial("plant", "environment.windEast", 3.0)
-    for name in CONNECTED:
-        ex.connect("plant", name, "controller", name)
-    for name in COMMANDS:
-        ex.connect("controller", name, "plant", name)
+    ex = Execution.paper_pair(plant_fmu, controller_fmu, 0.2)
     for name in ("position.north", "position.east", "position.down"):
         ex.watch("plant", name)
     for name in ("command.airspeed", "error.model"):

@@ -67,6 +67,23 @@ class Execution:
             self.slaves[slave], self.ref(slave, name), from_step=0, sample_count=count)
         return np.asarray(times) / NS, np.asarray(values)
 
+    def connect_pair(self, plant: str = "plant", controller: str = "controller") -> None:
+        """Connects a plant and a controller by matching names, as INTERFACE.md promises."""
+        for name in CONNECTED:
+            self.connect(plant, name, controller, name)
+        for name in COMMANDS:
+            self.connect(controller, name, plant, name)
+
+    @classmethod
+    def paper_pair(cls, plant_fmu: str, controller_fmu: str, step: float = H) -> "Execution":
+        """Both FMUs connected by name, in the paper's 3 m/s wind from the west."""
+        ex = cls(step)
+        ex.add(plant_fmu, "plant")
+        ex.add(controller_fmu, "controller")
+        ex.initial("plant", "environment.windEast", 3.0)
+        ex.connect_pair()
+        return ex
+
     def run_until(self, t: float) -> None:
         assert self.execution.simulate_until(int(round(t * NS)))
         status = self.execution.status()
@@ -112,14 +129,8 @@ def test_the_plant_alone_flies_at_15_m_per_s(plant_fmu, figures):
 
 
 def test_the_connected_pair_runs_30_s_with_finite_commands(plant_fmu, controller_fmu, figures):
-    ex = Execution()
-    ex.add(plant_fmu, "plant")
-    ex.add(controller_fmu, "controller")
-    ex.initial("plant", "environment.windEast", 3.0)
-    for name in CONNECTED:
-        ex.connect("plant", name, "controller", name)
+    ex = Execution.paper_pair(plant_fmu, controller_fmu)
     for name in COMMANDS:
-        ex.connect("controller", name, "plant", name)
         ex.watch("controller", name)
     ex.watch("controller", "error.tracking")
     ex.run_until(30.0)
