@@ -15,3 +15,5 @@ echo "== fmu-build"
 cargo run --release --quiet -p fmu-build
 echo "== pytest (packaged FMUs through fmpy and libcosimpy)"
 .venv/bin/python -m pytest tests/python -q "$@"
+echo "== valgrind memcheck (C master closed loop, FMU states, fuzzer)"
+SKIP_BUILD=1 bash scripts/valgrind.sh

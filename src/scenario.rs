@@ -17,6 +17,9 @@ pub struct Scenario {
     pub step: f64,
     /// Flight time, s.
     pub duration: f64,
+    /// Extra latency of the command link, in communication steps (0: commands reach the plant
+    /// in the step they are computed, as in a Gauss–Seidel master).
+    pub link_delay: usize,
 }
 
 impl Scenario {
@@ -30,6 +33,7 @@ impl Scenario {
             controller: ControllerConfig::default(),
             step: 0.2,
             duration: 300.0,
+            link_delay: 0,
         }
     }
 }
@@ -76,6 +80,7 @@ pub fn fly(scenario: &Scenario, mut record: impl FnMut(&Sample)) -> Result<(), S
         }
     };
     let mut commands = plant.hold_commands();
+    let mut in_flight = std::collections::VecDeque::from(vec![commands; scenario.link_delay]);
     for k in 0..=steps {
         let t = k as f64 * scenario.step;
         let measured = measure(&plant);
@@ -83,13 +88,6 @@ pub fn fly(scenario: &Scenario, mut record: impl FnMut(&Sample)) -> Result<(), S
             controller.start(t, &measured);
         }
         let c = controller.outputs(&measured);
-        if k > 0 {
-            commands = Commands {
-                airspeed: c.command_airspeed,
-                course: c.command_course,
-                altitude: c.command_altitude,
-            };
-        }
         let o = plant.outputs();
         record(&Sample {
             time: t,
@@ -108,11 +106,14 @@ pub fn fly(scenario: &Scenario, mut record: impl FnMut(&Sample)) -> Result<(), S
         // the commands the controller holds at t + h.
         controller.advance(t, scenario.step, &measured);
         let c = controller.outputs(&measured);
-        commands = Commands {
+        in_flight.push_back(Commands {
             airspeed: c.command_airspeed,
             course: c.command_course,
             altitude: c.command_altitude,
-        };
+        });
+        commands = in_flight
+            .pop_front()
+            .expect("one command is always in flight");
         plant.advance(&commands, scenario.step);
     }
     Ok(())

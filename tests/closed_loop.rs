@@ -102,3 +102,30 @@ fn light_turbulence_is_tracked_and_the_design_model_does_not_limit_cycle() {
         worst.0, worst.1
     );
 }
+
+#[test]
+fn link_latency_explains_the_papers_15_m() {
+    // A command latency τ turns the commanded velocity by ω0·τ, a velocity error N = V_g ω0 τ
+    // that the δ-loop (gain ℓ, rotating at ω0) turns into a position error N / √(ℓ² + ω0²):
+    // 9 m per second of latency with the paper's numbers, 15 m at about 1.6 s.
+    let (vg, omega, ell) = (15.0, 15.0 / 200.0, 0.1);
+    for delay_steps in [5, 8, 10] {
+        let scenario = Scenario {
+            link_delay: delay_steps,
+            ..Scenario::paper()
+        };
+        let tau = delay_steps as f64 * scenario.step;
+        let predicted = vg * omega * tau / (ell * ell + omega * omega).sqrt();
+        let s = summarize(&scenario, 170.0).unwrap();
+        let relative = (s.rms_tracking_error - predicted).abs() / predicted;
+        assert!(
+            relative < 0.1,
+            "τ = {tau} s: rms {} m, predicted {predicted} m",
+            s.rms_tracking_error
+        );
+        assert!(
+            s.max_model_error <= 0.5,
+            "the design model stays on the reference: {s:?}"
+        );
+    }
+}

@@ -131,7 +131,8 @@ def instantiate_refusals(name):
     c, log, keep = raw_instantiate(l, callbacks="null-logger")
     assert c, "NULL logger: instantiation refused"
     assert l.DoStep(c, 0.0, 0.2, 1) == ERROR  # not initialized: refused, nothing to log to
-    assert l.SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) == ERROR  # in Error state now
+    assert l.SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) == OK  # a refused call changes no state
+    assert l.DoStep(c, 0.0, -0.2, 1) == ERROR  # now in Error, silently
     assert l.Reset(c) == OK
     assert l.SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) == OK
     assert l.EnterInitializationMode(c) == OK and l.ExitInitializationMode(c) == OK
@@ -236,6 +237,14 @@ ALLOWED = {
     "GetIntegerStatus": {"StepComplete", "Terminated"},
     "GetBooleanStatus": {"StepComplete", "Terminated"},
     "GetStringStatus": {"StepComplete", "Terminated"},
+}
+
+
+# The layer names a family of functions by one name in its messages.
+LOGGED_AS = {
+    **{f"Get{t}": "fmi2GetValue" for t in ("Real", "Integer", "Boolean", "String")},
+    **{f"Set{t}": "fmi2SetValue" for t in ("Real", "Integer", "Boolean", "String")},
+    **{f"Get{t}Status": "fmi2GetStatus" for t in ("Real", "Integer", "Boolean", "String")},
 }
 
 
@@ -364,7 +373,7 @@ def state_machine(name):
             s = call_any(inst, fn, snap)
             assert 0 <= s <= 4, f"fmi2{fn} in {state}: status {s}"
             if state not in allowed:
-                expect_refused(s, inst.log, f"fmi2{fn}", what=f"fmi2{fn} in {state}")
+                expect_refused(s, inst.log, LOGGED_AS.get(fn, f"fmi2{fn}"), what=f"fmi2{fn} in {state}")
                 assert any("illegal call sequence" in m or "not supported" in m for m in inst.log.errors()), inst.log
                 if fn not in ("Reset", "SetFMUstate"):
                     assert still_in(inst, state), f"refused fmi2{fn} changed the state {state}: {inst.log}"
@@ -564,7 +573,6 @@ def type_and_reference_errors(name):
     for vr in [n, n + 1, 10**6, 2**31, 2**32 - 1]:
         for fn, arr in [("GetReal", d), ("GetInteger", i), ("GetBoolean", i), ("SetReal", d),
                         ("SetInteger", i), ("SetBoolean", i), ("GetString", sp), ("SetString", sp)]:
-            inst.lib.Reset(c) if False else None
             fresh = Instance(l, "r")
             fresh.init()
             s = getattr(l, fn)(fresh.c, vr_array([vr]), 1, arr)
@@ -659,7 +667,7 @@ def run_pair(plant: Instance, ctrl: Instance, steps: int, h=0.2):
     trace = []
     for _ in range(steps):
         sp, sc = exchange_step(plant, ctrl, h)
-        assert sp == OK and sc == OK, (plant.log, ctrl.log)
+        assert sp == OK and sc == OK, f"plant {sp}: {plant.log}\ncontroller {sc}: {ctrl.log}"
         trace.append(bits(plant.all_reals()[1]) + bits(ctrl.all_reals()[1]))
     return trace
 
@@ -798,13 +806,13 @@ def state_roundtrip_closed_loop():
     p.time = c.time = t
     second = run_pair(p, c, 50)
     assert first == second, "getFMUstate/step/setFMUstate/step is not reproducible"
-    # Overwriting an existing state (the standard lets the master pass it back).
-    s, stp2 = p.get_state(stp)
-    assert s == OK and stp2 == stp
     # Restoring a state also leaves the Error state.
     assert p.lib.DoStep(p.c, p.time, -1.0, 1) == ERROR
     assert p.set_state(stp) == OK
-    p.time = p.get("position.north") and t
+    p.time = t
+    # Overwriting an existing state (the standard lets the master pass it back).
+    s, stp2 = p.get_state(stp)
+    assert s == OK and stp2 == stp
     # Serialized in one instance, deserialized into another (fresh, not even initialized).
     for fresh_state in ("Instantiated", "StepComplete"):
         sp, blob_p = p.serialize(stp)
@@ -933,8 +941,6 @@ def corrupted_state_blobs(name):
     print(f"checksum-valid corrupted payloads accepted: {accepted}")
     # A state pointer of the other FMU (in memory, not serialized) must be refused, not read.
     dst.log.clear()
-    if name == "TrackingController":
-        pass
     s = l.SetFMUstate(dst.c, ost)
     expect_refused(s, dst.log, what="fmi2SetFMUstate with the other FMU's state")
     size = C.c_size_t()
