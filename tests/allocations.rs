@@ -98,3 +98,22 @@ fn closed_loop_steps_allocate_nothing() {
         );
     }
 }
+
+#[test]
+fn an_instance_is_small_and_its_serialized_state_too() {
+    // The models hold no heap data (nalgebra fixed-size types), which is what lets a failed
+    // step be rolled back by a stack copy; both fit in a kilobyte.
+    assert!(std::mem::size_of::<UavPlantFmu>() <= 1024);
+    assert!(std::mem::size_of::<TrackingControllerFmu>() <= 1024);
+    let plant = support::initialized::<UavPlantFmu, PlantVar>(&[]);
+    let controller = support::initialized::<TrackingControllerFmu, CtrlVar>(&[]);
+    let sizes = [
+        plant.serialize_state().unwrap().len(),
+        controller.serialize_state().unwrap().len(),
+    ];
+    println!(
+        "serialized FMU state: UavPlant {} bytes, TrackingController {} bytes",
+        sizes[0], sizes[1]
+    );
+    assert!(sizes.iter().all(|&n| n < 2048), "{sizes:?}");
+}
