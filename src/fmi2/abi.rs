@@ -683,7 +683,7 @@ pub unsafe fn get_values<M: Model, T>(
     value: *mut T,
     convert: impl Fn(f64) -> T,
 ) -> fmi2Status {
-    call::<M>(c, Function::GetValue, |i| {
+    call::<M>(c, Function::getter(kind), |i| {
         let vrs = slice(vr, nvr, "vr")?;
         let out = slice_mut(value, nvr, "value")?;
         i.read(kind, vrs, |k, v| out[k] = convert(v))
@@ -702,7 +702,7 @@ pub unsafe fn set_values<M: Model, T: Copy>(
     value: *const T,
     convert: impl Fn(T) -> f64,
 ) -> fmi2Status {
-    call::<M>(c, Function::SetValue, |i| {
+    call::<M>(c, Function::setter(kind), |i| {
         let vrs = slice(vr, nvr, "vr")?;
         let values = slice(value, nvr, "value")?;
         i.log_call(|| format!("fmi2Set{kind:?}(nvr = {nvr})"));
@@ -912,11 +912,12 @@ pub unsafe fn do_step<M: Model>(
 /// `value` writable.
 pub unsafe fn get_status<M: Model, T>(
     c: fmi2Component,
+    function: Function,
     kind: fmi2StatusKind,
     value: *mut T,
     answer: impl FnOnce(&Instance<M>, fmi2StatusKind) -> Option<T>,
 ) -> fmi2Status {
-    call::<M>(c, Function::GetStatus, |i| {
+    call::<M>(c, function, |i| {
         if value.is_null() {
             return Err("value is NULL".into());
         }

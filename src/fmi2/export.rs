@@ -130,7 +130,7 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 _value: *mut fmi2String,
             ) -> fmi2Status {
-                abi::string_values::<M>(c, Function::GetValue, vr, nvr)
+                abi::string_values::<M>(c, Function::GetString, vr, nvr)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetReal(
@@ -172,7 +172,7 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 _value: *const fmi2String,
             ) -> fmi2Status {
-                abi::string_values::<M>(c, Function::SetValue, vr, nvr)
+                abi::string_values::<M>(c, Function::SetString, vr, nvr)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetFMUstate(
@@ -288,7 +288,13 @@ macro_rules! export_fmi2 {
                 kind: fmi2StatusKind,
                 value: *mut fmi2Status,
             ) -> fmi2Status {
-                abi::get_status::<M, _>(c, kind, value, abi::status_answer::<M>)
+                abi::get_status::<M, _>(
+                    c,
+                    Function::GetStatus,
+                    kind,
+                    value,
+                    abi::status_answer::<M>,
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetRealStatus(
@@ -296,7 +302,13 @@ macro_rules! export_fmi2 {
                 kind: fmi2StatusKind,
                 value: *mut fmi2Real,
             ) -> fmi2Status {
-                abi::get_status::<M, _>(c, kind, value, abi::real_status_answer::<M>)
+                abi::get_status::<M, _>(
+                    c,
+                    Function::GetRealStatus,
+                    kind,
+                    value,
+                    abi::real_status_answer::<M>,
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetIntegerStatus(
@@ -304,7 +316,7 @@ macro_rules! export_fmi2 {
                 kind: fmi2StatusKind,
                 value: *mut fmi2Integer,
             ) -> fmi2Status {
-                abi::get_status::<M, _>(c, kind, value, |_, _| None)
+                abi::get_status::<M, _>(c, Function::GetIntegerStatus, kind, value, |_, _| None)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetBooleanStatus(
@@ -312,7 +324,13 @@ macro_rules! export_fmi2 {
                 kind: fmi2StatusKind,
                 value: *mut fmi2Boolean,
             ) -> fmi2Status {
-                abi::get_status::<M, _>(c, kind, value, abi::boolean_status_answer::<M>)
+                abi::get_status::<M, _>(
+                    c,
+                    Function::GetBooleanStatus,
+                    kind,
+                    value,
+                    abi::boolean_status_answer::<M>,
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetStringStatus(
@@ -320,7 +338,7 @@ macro_rules! export_fmi2 {
                 kind: fmi2StatusKind,
                 value: *mut fmi2String,
             ) -> fmi2Status {
-                abi::get_status::<M, _>(c, kind, value, |_, _| None)
+                abi::get_status::<M, _>(c, Function::GetStringStatus, kind, value, |_, _| None)
             }
         }
     };

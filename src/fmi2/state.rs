@@ -35,8 +35,14 @@ pub enum Function {
     ExitInitializationMode,
     Terminate,
     Reset,
-    GetValue,
-    SetValue,
+    GetReal,
+    GetInteger,
+    GetBoolean,
+    GetString,
+    SetReal,
+    SetInteger,
+    SetBoolean,
+    SetString,
     GetFMUstate,
     SetFMUstate,
     FreeFMUstate,
@@ -49,6 +55,10 @@ pub enum Function {
     DoStep,
     CancelStep,
     GetStatus,
+    GetRealStatus,
+    GetIntegerStatus,
+    GetBooleanStatus,
+    GetStringStatus,
 }
 
 const fn mask(states: &[State]) -> u16 {
@@ -112,8 +122,15 @@ impl Function {
             Function::ExitInitializationMode => mask(&[InitializationMode]),
             Function::Terminate => mask(&[StepComplete, StepFailed, StepCanceled]),
             Function::Reset => STATE_FUNCTIONS,
-            Function::GetValue | Function::GetDirectionalDerivative => CAN_GET,
-            Function::SetValue => CAN_SET,
+            Function::GetReal
+            | Function::GetInteger
+            | Function::GetBoolean
+            | Function::GetString
+            | Function::GetDirectionalDerivative => CAN_GET,
+            Function::SetReal
+            | Function::SetInteger
+            | Function::SetBoolean
+            | Function::SetString => CAN_SET,
             Function::GetFMUstate
             | Function::SetFMUstate
             | Function::FreeFMUstate
@@ -126,7 +143,31 @@ impl Function {
             }
             Function::DoStep => mask(&[StepComplete]),
             Function::CancelStep => mask(&[StepInProgress]),
-            Function::GetStatus => mask(&[StepComplete, StepInProgress, StepFailed, Terminated]),
+            Function::GetStatus
+            | Function::GetRealStatus
+            | Function::GetIntegerStatus
+            | Function::GetBooleanStatus
+            | Function::GetStringStatus => {
+                mask(&[StepComplete, StepInProgress, StepFailed, Terminated])
+            }
+        }
+    }
+
+    /// `fmi2Get<kind>` for a base type.
+    pub const fn getter(kind: super::Kind) -> Self {
+        match kind {
+            super::Kind::Real => Function::GetReal,
+            super::Kind::Integer => Function::GetInteger,
+            super::Kind::Boolean => Function::GetBoolean,
+        }
+    }
+
+    /// `fmi2Set<kind>` for a base type.
+    pub const fn setter(kind: super::Kind) -> Self {
+        match kind {
+            super::Kind::Real => Function::SetReal,
+            super::Kind::Integer => Function::SetInteger,
+            super::Kind::Boolean => Function::SetBoolean,
         }
     }
 
@@ -149,15 +190,15 @@ mod tests {
         assert!(!Function::DoStep.is_allowed_in(Terminated));
         assert!(!Function::DoStep.is_allowed_in(Error));
         // Values can be read but not written in the error state; reset recovers.
-        assert!(Function::GetValue.is_allowed_in(Error));
-        assert!(!Function::SetValue.is_allowed_in(Error));
+        assert!(Function::GetReal.is_allowed_in(Error));
+        assert!(!Function::SetReal.is_allowed_in(Error));
         assert!(Function::Reset.is_allowed_in(Error));
         assert!(Function::SetFMUstate.is_allowed_in(Error));
         // Reading values before initialization mode is not allowed by FMI 2.0.
-        assert!(!Function::GetValue.is_allowed_in(Instantiated));
+        assert!(!Function::GetReal.is_allowed_in(Instantiated));
         // After fatal only freeing remains.
         for f in [
-            Function::GetValue,
+            Function::GetReal,
             Function::Reset,
             Function::DoStep,
             Function::SetDebugLogging,

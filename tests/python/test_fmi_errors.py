@@ -51,7 +51,7 @@ def test_do_step_before_initialization(fmu):
 def test_get_real_before_initialization_mode(fmu):
     with Slave(fmu) as s:
         s.instantiate()
-        expect_error(s, s.get, an_output(s), match=rf"fmi2GetValue: {ILLEGAL}.*Instantiated")
+        expect_error(s, s.get, an_output(s), match=rf"fmi2Get(Real|Boolean|Integer): {ILLEGAL}.*Instantiated")
         s.setup_experiment(0.0)
         s.enter_initialization_mode()
         assert math.isfinite(s.get(an_output(s)))  # allowed from initialization mode on

@@ -240,12 +240,8 @@ ALLOWED = {
 }
 
 
-# The layer names a family of functions by one name in its messages.
-LOGGED_AS = {
-    **{f"Get{t}": "fmi2GetValue" for t in ("Real", "Integer", "Boolean", "String")},
-    **{f"Set{t}": "fmi2SetValue" for t in ("Real", "Integer", "Boolean", "String")},
-    **{f"Get{t}Status": "fmi2GetStatus" for t in ("Real", "Integer", "Boolean", "String")},
-}
+
+
 
 
 def bring_to(inst: Instance, state: str):
@@ -373,7 +369,7 @@ def state_machine(name):
             s = call_any(inst, fn, snap)
             assert 0 <= s <= 4, f"fmi2{fn} in {state}: status {s}"
             if state not in allowed:
-                expect_refused(s, inst.log, LOGGED_AS.get(fn, f"fmi2{fn}"), what=f"fmi2{fn} in {state}")
+                expect_refused(s, inst.log, f"fmi2{fn}", what=f"fmi2{fn} in {state}")
                 assert any("illegal call sequence" in m or "not supported" in m for m in inst.log.errors()), inst.log
                 if fn not in ("Reset", "SetFMUstate"):
                     assert still_in(inst, state), f"refused fmi2{fn} changed the state {state}: {inst.log}"
