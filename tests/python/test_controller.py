@@ -22,7 +22,6 @@ POSITION = ["position.north", "position.east", "position.down"]
 VELOCITY = ["velocity.north", "velocity.east", "velocity.down"]
 MODEL_POSITION = ["model.north", "model.east", "model.down"]
 MODEL_VELOCITY = ["model.velocity.north", "model.velocity.east", "model.velocity.down"]
-INPUTS = POSITION + VELOCITY + ["wind.north", "wind.east", "wind.down"]
 
 # The default orbit (trajectory.* parameters): R = 200 m, V_g = 15 m/s, h0 = 100 m, h_c = 5 m,
 # so eta_d(0) = (0, R, -h0) and eta_d'(0) = (R w0, 0, h_c w0) with w0 = V_g / R.
@@ -138,15 +137,5 @@ def test_ell_zero_is_valid(controller_fmu):
         assert s.errors() == []
 
 
-@pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf], ids=["nan", "inf", "-inf"])
-@pytest.mark.parametrize("name", INPUTS)
-def test_a_non_finite_input_is_refused_and_changes_nothing(controller_fmu, name, value):
-    with initialized(controller_fmu, steps=5) as s:
-        outputs = s.names("output")
-        before = s.get_many(outputs)
-        inputs = s.get_many(INPUTS)
-        expect_error(s, s.set, name, value, match=rf"{name.replace('.', '[.]')} = .*refused.*finite")
-        after = s.get_many(outputs)
-        assert after == before
-        assert all(math.isfinite(x) for x in after if not isinstance(x, bool))
-        assert s.get_many(INPUTS) == inputs
+# NaN and +-Inf on every controller input: test_fmi_errors.py
+# (test_non_finite_input_is_refused_and_changes_nothing runs on both FMUs).
