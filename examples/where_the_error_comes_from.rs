@@ -25,6 +25,11 @@ fn main() {
             &scenario,
         );
     }
+    for ell in [0.2, 0.4] {
+        let mut scenario = Scenario { link_delay: 8, ..Scenario::paper() };
+        scenario.controller.gains.ell = ell;
+        report(&format!("latency 1.6 s with ell = {ell}"), &scenario);
+    }
     let nominal = Scenario::paper().plant.autopilot.altitude;
     for omega in [0.5, 0.2, 0.1, 0.05] {
         let mut scenario = Scenario::paper();
