@@ -26,7 +26,10 @@ fn main() {
         );
     }
     for ell in [0.2, 0.4] {
-        let mut scenario = Scenario { link_delay: 8, ..Scenario::paper() };
+        let mut scenario = Scenario {
+            link_delay: 8,
+            ..Scenario::paper()
+        };
         scenario.controller.gains.ell = ell;
         report(&format!("latency 1.6 s with ell = {ell}"), &scenario);
     }

@@ -227,7 +227,7 @@ impl<M: Model> Instance<M> {
             }
         }
         let model = M::new(&self.core.values, self.core.start_time)
-            .map_err(|e| format!("invalid parameters: {e}"))?;
+            .map_err(|e| format!("invalid parameter: {e}"))?;
         let before = self.core.values.clone();
         self.core.model = Some(model);
         self.core.outputs_current = false;
