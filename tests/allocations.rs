@@ -4,7 +4,7 @@
 mod support;
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use uav_track_fmu::fmi2::Kind;
 use uav_track_fmu::models::tracking_controller::CtrlVar;
@@ -12,11 +12,19 @@ use uav_track_fmu::models::uav_plant::PlantVar;
 use uav_track_fmu::models::{TrackingControllerFmu, UavPlantFmu};
 
 struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    // Per thread: the test harness runs other tests, which allocate, on other threads.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
         System.alloc(layout)
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -79,6 +87,10 @@ fn closed_loop_steps_allocate_nothing() {
         plant.set(Kind::Real, &plant_inputs, &command).unwrap();
         plant.do_step(t, h).unwrap();
     };
+    // The counter sees this thread's allocations.
+    let before = allocations();
+    let probe = std::hint::black_box(vec![0u8; 16]);
+    assert!(allocations() > before && probe.len() == 16);
     let mut t = 0.0;
     for h in [0.2, 0.02] {
         // Warm up, then count over many steps (the first steps start the design model).
@@ -86,12 +98,12 @@ fn closed_loop_steps_allocate_nothing() {
             exchange(t, h);
             t += h;
         }
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let before = allocations();
         for _ in 0..500 {
             exchange(t, h);
             t += h;
         }
-        let allocated = ALLOCATIONS.load(Ordering::Relaxed) - before;
+        let allocated = allocations() - before;
         assert_eq!(
             allocated, 0,
             "{allocated} allocations in 500 steps of {h} s"

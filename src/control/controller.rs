@@ -360,6 +360,37 @@ impl TrackingController {
         self.started
     }
 
+    /// Checks a controller that did not come from [`Self::new`] (a deserialized FMU state): the
+    /// configuration is valid and the design model, the blend and the held measurement are
+    /// finite, with a positive airspeed.
+    pub fn check_consistency(&self) -> Result<(), String> {
+        self.config.validate()?;
+        let (st, b, e, h) = (&self.state, &self.blend, &self.estimate, &self.held);
+        let vectors = [
+            st.position,
+            st.xi,
+            b.offset,
+            b.velocity_offset,
+            e.position,
+            e.velocity,
+            h.position,
+            h.velocity,
+            h.wind,
+        ];
+        let scalars = [st.phi, self.time, b.start_time, b.duration, e.time, h.time];
+        let finite = vectors
+            .iter()
+            .flat_map(|v| v.iter())
+            .chain(&scalars)
+            .all(|x| x.is_finite());
+        if !finite || st.xi.x <= 0.0 {
+            return Err(format!(
+                "design-model state is not finite or not physical: {st:?}"
+            ));
+        }
+        Ok(())
+    }
+
     /// The configuration.
     pub fn config(&self) -> &ControllerConfig {
         &self.config

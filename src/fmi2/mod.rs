@@ -45,6 +45,12 @@ pub trait Model: Clone + Serialize + DeserializeOwned + 'static {
     /// of the model state and the inputs: it is called lazily whenever an input changed.
     fn calculate_outputs(&self, values: &mut Values);
 
+    /// Checks a model restored by `fmi2DeSerializeFMUstate` from bytes that passed the format
+    /// checks (a blob can be well formed and still describe an impossible state).
+    fn check_restored(&self) -> Result<(), String> {
+        Ok(())
+    }
+
     /// The interface GUID, derived from the declaration (see [`variables::interface_guid`]).
     fn guid() -> String {
         variables::interface_guid(Self::MODEL_IDENTIFIER, Self::VARIABLES)

@@ -102,6 +102,11 @@ pub(crate) fn decode<M: Model>(guid: &str, bytes: &[u8]) -> Result<Core<M>, Stri
 
 /// A well-formed blob must still describe a state this FMU can be in.
 fn check<M: Model>(core: &Core<M>) -> Result<(), String> {
+    if let Some(model) = &core.model {
+        model
+            .check_restored()
+            .map_err(|e| format!("serialized state is inconsistent: {e}"))?;
+    }
     if core.values.0.len() != M::VARIABLES.len() {
         return Err(format!(
             "serialized state has {} values, {} has {}",
@@ -124,6 +129,11 @@ fn check<M: Model>(core: &Core<M>) -> Result<(), String> {
     if needs_model && core.model.is_none() && core.state != State::Error {
         return Err(format!("serialized state in {:?} has no model", core.state));
     }
+    if let Some(model) = &core.model {
+        model
+            .check_restored()
+            .map_err(|e| format!("serialized state is inconsistent: {e}"))?;
+    }
     if matches!(core.state, State::StepInProgress | State::Fatal) || !core.time.is_finite() {
         return Err(format!(
             "serialized state in {:?} at t = {} cannot be restored",
@@ -131,4 +141,46 @@ fn check<M: Model>(core: &Core<M>) -> Result<(), String> {
         ));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fmi2::Instance;
+    use crate::models::{TrackingControllerFmu, UavPlantFmu};
+
+    /// A blob that passes every format check (its checksum recomputed) but whose model holds
+    /// NaN where the initial airspeed was.
+    fn forged<M: Model>() -> (Instance<M>, Vec<u8>) {
+        let mut instance = Instance::<M>::standalone("forger");
+        instance.setup_experiment(0.0, None).unwrap();
+        instance.enter_initialization_mode().unwrap();
+        instance.exit_initialization_mode().unwrap();
+        let bytes = instance.serialize_state().unwrap();
+        let (header, payload) = bytes.split_at(HEADER_LEN);
+        let (fifteen, nan) = (15.0f64.to_le_bytes(), f64::NAN.to_le_bytes());
+        let mut payload = payload.to_vec();
+        let mut replaced = 0;
+        for i in 0..payload.len().saturating_sub(7) {
+            if payload[i..i + 8] == fifteen {
+                payload[i..i + 8].copy_from_slice(&nan);
+                replaced += 1;
+            }
+        }
+        assert!(replaced > 0);
+        let mut blob = header.to_vec();
+        blob[58..66].copy_from_slice(&checksum(&payload).to_le_bytes());
+        blob.extend_from_slice(&payload);
+        (instance, blob)
+    }
+
+    #[test]
+    fn a_well_formed_blob_with_an_impossible_model_state_is_refused() {
+        let (mut plant, blob) = forged::<UavPlantFmu>();
+        let e = plant.deserialize_state(&blob).unwrap_err();
+        assert!(e.contains("inconsistent"), "{e}");
+        let (mut controller, blob) = forged::<TrackingControllerFmu>();
+        let e = controller.deserialize_state(&blob).unwrap_err();
+        assert!(e.contains("inconsistent"), "{e}");
+    }
 }

@@ -202,6 +202,10 @@ impl Model for TrackingControllerFmu {
         Ok(())
     }
 
+    fn check_restored(&self) -> Result<(), String> {
+        self.controller.check_consistency()
+    }
+
     fn calculate_outputs(&self, values: &mut Values) {
         use CtrlVar::*;
         let o = self.controller.outputs(&measurement(values));

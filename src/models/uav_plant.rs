@@ -122,6 +122,10 @@ impl Model for UavPlantFmu {
         Ok(())
     }
 
+    fn check_restored(&self) -> Result<(), String> {
+        self.plant.check_consistency()
+    }
+
     fn calculate_outputs(&self, values: &mut Values) {
         use PlantVar::*;
         let o = self.plant.outputs();

@@ -486,6 +486,24 @@ pub struct Autopilot {
 }
 
 impl Autopilot {
+    /// Every integrator and the wind estimate finite (see [`super::UavPlant::check_consistency`]).
+    pub fn check_consistency(&self) -> Result<(), String> {
+        let states = [
+            self.airspeed_integrator,
+            self.altitude_integrator,
+            self.course_integrator,
+        ];
+        if states
+            .iter()
+            .chain(self.wind_estimate.iter())
+            .all(|x| x.is_finite())
+        {
+            Ok(())
+        } else {
+            Err("autopilot integrators or wind estimate are not finite".into())
+        }
+    }
+
     /// Integrators at trim: with the thrust feed-forward, level wings-level flight needs zero
     /// integrator state in every loop. The wind estimate starts at `initial_wind`.
     pub fn new(config: &AutopilotConfig, initial_wind: Vector3<f64>) -> Self {

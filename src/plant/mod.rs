@@ -344,6 +344,41 @@ impl UavPlant {
     pub fn state(&self) -> &AirframeState {
         &self.state
     }
+
+    /// Checks a plant that did not come from [`UavPlant::new`] (a deserialized FMU state): the
+    /// configuration is valid and every state is finite and physical, so that a well-formed but
+    /// inconsistent blob is refused instead of tripping an assertion in a later step.
+    pub fn check_consistency(&self) -> Result<(), String> {
+        self.airframe.validate()?;
+        self.dynamics.validate()?;
+        self.autopilot.config.validate()?;
+        self.autopilot.check_consistency()?;
+        if let Some(t) = &self.turbulence {
+            t.check_consistency()?;
+        }
+        let s = &self.state;
+        let scalars = [
+            s.airspeed,
+            s.flight_path_angle,
+            s.heading,
+            s.roll,
+            s.thrust,
+            s.load_factor,
+        ];
+        let finite = s
+            .position
+            .iter()
+            .chain(&scalars)
+            .chain(&[self.step, self.time])
+            .all(|x| x.is_finite());
+        if !(finite && self.step > 0.0 && self.step <= MAX_STEP && s.airspeed > 0.0) {
+            return Err(format!(
+                "plant state is not finite or not physical: {s:?}, step {}",
+                self.step
+            ));
+        }
+        Ok(())
+    }
 }
 
 #[cfg(test)]

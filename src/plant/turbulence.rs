@@ -173,6 +173,18 @@ pub struct DrydenTurbulence {
 }
 
 impl DrydenTurbulence {
+    /// A valid configuration and finite filter states (see
+    /// [`super::UavPlant::check_consistency`]).
+    pub fn check_consistency(&self) -> Result<(), String> {
+        self.config.validate()?;
+        let states = [self.u, self.v[0], self.v[1], self.w[0], self.w[1]];
+        if states.iter().chain(self.gust.iter()).all(|x| x.is_finite()) {
+            Ok(())
+        } else {
+            Err("turbulence filter states are not finite".into())
+        }
+    }
+
     /// Starts from calm filters (zero gust): the turbulence builds up over a few L/V.
     pub fn new(config: &TurbulenceConfig) -> Self {
         Self {
