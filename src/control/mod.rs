@@ -5,7 +5,7 @@
 //!
 //! - [`dual`]: forward-mode dual numbers (exact α̂₃');
 //! - [`design_model`]: the Lemma 1 model as a trait, and the UAV of eqs. (17)–(23);
-//! - [`reference`]: reference trajectories (the inclined orbit of eq. (16), the initial-offset fade);
+//! - [`reference`](mod@reference): reference trajectories (the inclined orbit of eq. (16), the initial-offset fade);
 //! - [`law`]: eqs. (4)–(7) with δ and ν of Theorem 1, and one RK4 step of the augmented model;
 //! - [`envelope`]: flight-envelope parameters and the saturation report;
 //! - [`controller`]: [`TrackingController`], what the FMU adapter drives.

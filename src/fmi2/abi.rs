@@ -387,7 +387,7 @@ impl<M: Model> Instance<M> {
         })
     }
 
-    /// Serialized FMU state (see [`serialize`] for the format).
+    /// Serialized FMU state (the format is described in `src/fmi2/serialize.rs`).
     pub fn serialize_state(&self) -> Result<Vec<u8>, String> {
         serialize::encode(&self.guid, &self.core)
     }
