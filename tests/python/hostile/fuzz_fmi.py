@@ -246,6 +246,7 @@ class Fuzzer:
                 if existing is not None and existing[0] is l:
                     if p.value != existing[1]:
                         raise Failure("fmi2GetFMUstate did not overwrite the given state")
+                    self.forged.discard(p.value)  # now holds a genuine snapshot
                 else:
                     self.states.append((l, p.value))
             elif existing is None and p.value is not None:
@@ -271,6 +272,9 @@ class Fuzzer:
                     if p.value is not None:
                         raise Failure("fmi2FreeFMUstate did not set *state to NULL")
                     del self.states[k]
+                    # The address may be handed out again by malloc (how soon depends on the
+                    # allocator, e.g. valgrind's): it must not stay marked as forged.
+                    self.forged.discard(st)
             else:
                 p = C.c_void_p(None)
                 self.call(inst, "fmi2FreeFMUstate(&NULL)", lambda: l.FreeFMUstate(c, C.byref(p)))
@@ -305,6 +309,8 @@ class Fuzzer:
                     self.states.append((l, p.value))
                 if forged:
                     self.forged.add(p.value)
+                else:
+                    self.forged.discard(p.value)
         elif kind == "unsupported":
             fn = rng.choice(["GetDirectionalDerivative", "SetRealInputDerivatives", "GetRealOutputDerivatives", "CancelStep"])
             vr = (C.c_uint * 1)(0)
