@@ -11,6 +11,5 @@ fi
 python=${PYTHON:-python3}
 echo "setting up $venv with $($python --version)"
 "$python" -m venv "$venv"
-"$venv/bin/python" -m pip install --quiet --upgrade pip
 "$venv/bin/python" -m pip install --quiet -r "$root/requirements.txt"
 echo "$want" > "$stamp"
