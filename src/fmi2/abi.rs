@@ -379,14 +379,6 @@ impl<M: Model> Instance<M> {
         Ok(fmi2Status::OK)
     }
 
-    fn snapshot(&self) -> Box<Snapshot<M>> {
-        Box::new(Snapshot {
-            magic: SNAPSHOT_MAGIC,
-            owner: owner_tag::<M>(),
-            core: self.core.clone(),
-        })
-    }
-
     /// Serialized FMU state (the format is described in `src/fmi2/serialize.rs`).
     pub fn serialize_state(&self) -> Result<Vec<u8>, String> {
         serialize::encode(&self.guid, &self.core)
@@ -764,15 +756,24 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
         if state.is_null() {
             return Err("FMUstate is NULL".into());
         }
-        let existing = *state as *mut Snapshot<M>;
-        if !existing.is_null() && snapshot_ref::<M>(*state).is_ok() {
-            // The standard lets the master pass a previous state to be overwritten.
-            (*existing).core = i.core.clone();
-        } else {
-            *state = Box::into_raw(i.snapshot()) as fmi2FMUstate;
-        }
+        store_snapshot(state, i.core.clone());
         Ok(fmi2Status::OK)
     })
+}
+
+/// Puts `core` into `*state`: into the snapshot it already points to, if that is one of ours
+/// (the standard lets a master pass a previous state to be overwritten), else a new one.
+unsafe fn store_snapshot<M: Model>(state: *mut fmi2FMUstate, core: Core<M>) {
+    if snapshot_ref::<M>(*state).is_ok() {
+        (*(*state as *mut Snapshot<M>)).core = core;
+    } else {
+        let snapshot = Snapshot {
+            magic: SNAPSHOT_MAGIC,
+            owner: owner_tag::<M>(),
+            core,
+        };
+        *state = Box::into_raw(Box::new(snapshot)) as fmi2FMUstate;
+    }
 }
 
 unsafe fn snapshot_ref<'a, M: Model>(state: fmi2FMUstate) -> Result<&'a Snapshot<M>, String> {
@@ -869,16 +870,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
         }
         let input = slice(bytes as *const u8, size, "serializedState")?;
         let core = serialize::decode::<M>(&i.guid, input)?;
-        let existing = *state as *mut Snapshot<M>;
-        if !existing.is_null() && snapshot_ref::<M>(*state).is_ok() {
-            (*existing).core = core;
-        } else {
-            *state = Box::into_raw(Box::new(Snapshot {
-                magic: SNAPSHOT_MAGIC,
-                owner: owner_tag::<M>(),
-                core,
-            })) as fmi2FMUstate;
-        }
+        store_snapshot(state, core);
         Ok(fmi2Status::OK)
     })
 }
