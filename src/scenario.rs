@@ -71,24 +71,20 @@ pub fn fly(scenario: &Scenario, mut record: impl FnMut(&Sample)) -> Result<(), S
     let mut plant = UavPlant::new(&scenario.plant)?;
     let mut controller = TrackingController::new(&scenario.controller)?;
     let steps = (scenario.duration / scenario.step).round() as usize;
-    let measure = |plant: &UavPlant| {
-        let o = plant.outputs();
-        Measurement {
-            position: o.position,
-            velocity: o.velocity,
-            wind: o.wind_estimate,
-        }
-    };
     let mut commands = plant.hold_commands();
     let mut in_flight = std::collections::VecDeque::from(vec![commands; scenario.link_delay]);
     for k in 0..=steps {
         let t = k as f64 * scenario.step;
-        let measured = measure(&plant);
+        let o = plant.outputs();
+        let measured = Measurement {
+            position: o.position,
+            velocity: o.velocity,
+            wind: o.wind_estimate,
+        };
         if k == 0 {
             controller.start(t, &measured);
         }
         let c = controller.outputs(&measured);
-        let o = plant.outputs();
         record(&Sample {
             time: t,
             position: o.position,
@@ -144,14 +140,12 @@ pub fn summarize(scenario: &Scenario, from: f64) -> Result<Summary, String> {
     };
     let (mut sum_sq, mut n) = (0.0, 0usize);
     let mut last_outside = f64::NAN;
-    let mut entered = false;
+    let mut within = false;
     fly(scenario, |x| {
         let e = x.tracking_error();
-        if e > 10.0 {
+        within = e <= 10.0;
+        if !within {
             last_outside = x.time;
-            entered = false;
-        } else if !entered {
-            entered = true;
         }
         if x.saturated {
             s.saturation_time += scenario.step;
@@ -167,7 +161,7 @@ pub fn summarize(scenario: &Scenario, from: f64) -> Result<Summary, String> {
         }
     })?;
     s.rms_tracking_error = (sum_sq / n.max(1) as f64).sqrt();
-    if entered {
+    if within {
         s.time_within_10m = if last_outside.is_nan() {
             0.0
         } else {
