@@ -27,6 +27,7 @@ Example::
 from __future__ import annotations
 
 import itertools
+import math
 import shutil
 from ctypes import byref
 from dataclasses import dataclass, field
@@ -52,6 +53,8 @@ __all__ = [
     "CoSimulationResult",
     "CoSimulationError",
     "connect_by_name",
+    "inclined_orbit",
+    "wind_vector",
     "CONNECTED_PREFIXES",
 ]
 
@@ -600,3 +603,18 @@ def connect_by_name(
     finally:
         plant.free()
         controller.free()
+
+
+def inclined_orbit(t, radius=200.0, ground_speed=15.0, altitude=100.0, amplitude=5.0):
+    """The paper's reference eta_d(t), eq. (16), NED, as an (n, 3) array (defaults: Section
+    III). Computed here, independently of the controller, so a master can judge the flight."""
+    w = ground_speed / radius
+    t = np.asarray(t, dtype=float)
+    return np.column_stack([radius * np.sin(w * t), radius * np.cos(w * t), -altitude + amplitude * np.sin(w * t)])
+
+
+def wind_vector(speed: float, from_deg: float) -> tuple[float, float]:
+    """(north, east) components of a wind of `speed` blowing FROM `from_deg` (0 = north,
+    270 = west: the paper's wind is ``wind_vector(3, 270) == (0, 3)``)."""
+    to = math.radians(from_deg) + math.pi
+    return speed * math.cos(to), speed * math.sin(to)

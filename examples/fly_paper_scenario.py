@@ -29,23 +29,11 @@ import time as wallclock
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from cosim import connect_by_name  # noqa: E402
+from cosim import connect_by_name, inclined_orbit as reference, wind_vector  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ULTIMATE_BOUND = 10.0  # N/ell = (1 m/s) / (0.1 1/s), the paper's Section III-A
 TWO_ORBITS = 170.0  # 2 * 2 pi R / V_g = 167.6 s, rounded up
-
-
-def reference(t: np.ndarray, radius=200.0, ground_speed=15.0, altitude=100.0, amplitude=5.0):
-    """eta_d(t) of eq. (16), NED, as an (n, 3) array."""
-    w = ground_speed / radius
-    return np.column_stack([radius * np.sin(w * t), radius * np.cos(w * t), -altitude + amplitude * np.sin(w * t)])
-
-
-def wind_vector(speed: float, from_deg: float) -> tuple[float, float]:
-    """(north, east) components of a wind of `speed` blowing FROM `from_deg` (0 = north, 270 = west)."""
-    to = math.radians(from_deg) + math.pi
-    return speed * math.cos(to), speed * math.sin(to)
 
 
 def summary(t, position, model_position, saturated, step):

@@ -16,23 +16,15 @@ import math
 import numpy as np
 import pytest
 
-from cosim import connect_by_name
+from cosim import connect_by_name, inclined_orbit, wind_vector
 
-R, VG, H0, HC = 200.0, 15.0, 100.0, 5.0
 TWO_ORBITS = 170.0
 ULTIMATE_BOUND = 10.0  # N/ell with N = 1 m/s, ell = 0.1 1/s (paper, Section III-A)
 PAPER_WIND = {"environment.windEast": 3.0}
 
 
-def reference(t):
-    """eta_d(t), eq. (16), as an (n, 3) NED array."""
-    w = VG / R
-    t = np.asarray(t, dtype=float)
-    return np.column_stack([R * np.sin(w * t), R * np.cos(w * t), -H0 + HC * np.sin(w * t)])
-
-
 def distance(t, north, east, down):
-    return np.linalg.norm(np.column_stack([north, east, down]) - reference(t), axis=1)
+    return np.linalg.norm(np.column_stack([north, east, down]) - inclined_orbit(t), axis=1)
 
 
 def plant_distance(result):
@@ -103,8 +95,8 @@ WINDS = [(speed, frm) for speed in (0.0, 3.0, 6.0) for frm in (0.0, 90.0, 180.0,
 
 @pytest.mark.parametrize("speed, frm", WINDS, ids=[f"{s:g}mps-from{f:g}" for s, f in WINDS])
 def test_wind_sweep_stays_bounded(plant_fmu, controller_fmu, figures, speed, frm):
-    to = math.radians(frm) + math.pi
-    start = {"environment.windNorth": speed * math.cos(to), "environment.windEast": speed * math.sin(to)}
+    north, east = wind_vector(speed, frm)
+    start = {"environment.windNorth": north, "environment.windEast": east}
     result = fly(plant_fmu, controller_fmu, 0.2, plant_start=start)
     d = plant_distance(result)
     after = result.time >= TWO_ORBITS

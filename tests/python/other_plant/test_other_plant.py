@@ -12,6 +12,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[2]
 sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(ROOT / "examples"))
+from cosim import inclined_orbit  # noqa: E402
 
 PLANT_FMU = ROOT / "target" / "fmu" / "UavPlant.fmu"
 CONTROLLER_FMU = ROOT / "target" / "fmu" / "TrackingController.fmu"
@@ -23,13 +24,6 @@ NAME_MAP = {
     "wind.north": "wind_n", "wind.east": "wind_e", "wind.down": "wind_d",
     "command.airspeed": "cmd_airspeed", "command.course": "cmd_course", "command.altitude": "cmd_alt",
 }
-R, VG, H0, HC = 200.0, 15.0, 100.0, 5.0
-
-
-def eta_d(t):
-    """Eq. (16) of the paper: the inclined orbit (NED)."""
-    w = VG / R
-    return np.stack([R * np.sin(w * t), R * np.cos(w * t), -H0 + HC * np.sin(w * t)], axis=1)
 
 
 @pytest.fixture(scope="module")
@@ -48,7 +42,7 @@ def fly(plant_fmu, name_map, controller_start=None):
                         controller_start=controller_start, name_map=name_map)  # 100 m, north, 15 m/s
     t = r.time
     eta = np.stack([r.plant["pos_n"], r.plant["pos_e"], r.plant["pos_d"]], axis=1)
-    err = np.linalg.norm(eta - eta_d(t), axis=1)
+    err = np.linalg.norm(eta - inclined_orbit(t), axis=1)
     return r, t, err
 
 
@@ -67,7 +61,7 @@ def test_point_mass_plant_converges(other_plants, velocity):
     assert err[window].max() < 10.0
     # The controller's own reference is eq. (16) once the start blend (60 s) is over.
     ref = np.stack([r.controller[f"reference.{a}"] for a in ("north", "east", "down")], axis=1)
-    assert np.abs(ref - eta_d(t))[t >= 60.0].max() < 1e-6
+    assert np.abs(ref - inclined_orbit(t))[t >= 60.0].max() < 1e-6
     assert np.allclose(r.controller["error.tracking"], err, atol=1e-6)
     assert (r.unconnected == []) == velocity
 
@@ -94,5 +88,5 @@ def test_container_fmu_matches_gauss_seidel(tmp_path):
     print(f"container vs Gauss-Seidel: max position difference {gap.max():.2f} m")
     assert gap.max() < 3.0
     window = g.time >= 170.0
-    for err in (c["trackingError"], np.linalg.norm(pc - eta_d(g.time), axis=1)):
+    for err in (c["trackingError"], np.linalg.norm(pc - inclined_orbit(g.time), axis=1)):
         assert err[window].max() < 10.0
