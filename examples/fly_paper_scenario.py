@@ -144,17 +144,50 @@ def plot(path, t, result, distance, title):
     plt.close(fig)
 
 
+def _number(kind):
+    """An argparse type: a finite float that is positive (``"positive"``) or >= 0 (``"nonnegative"``)
+    or any finite value (``"finite"``), so a bad value is one line from argparse, not a traceback."""
+
+    def parse(text):
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+        if not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"{text!r} is not finite")
+        if kind == "positive" and value <= 0.0:
+            raise argparse.ArgumentTypeError(f"{text!r} must be > 0")
+        if kind == "nonnegative" and value < 0.0:
+            raise argparse.ArgumentTypeError(f"{text!r} must be >= 0")
+        return value
+
+    parse.__name__ = f"{kind} number"
+    return parse
+
+
+class _OneLineParser(argparse.ArgumentParser):
+    """Bad arguments get one line on stderr and exit status 2, without the usage block."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
+
+
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--step", type=float, default=0.2, help="communication step in s (paper: 0.2)")
-    parser.add_argument("--duration", type=float, default=300.0, help="flight time in s (default 300)")
-    parser.add_argument("--wind", type=float, default=3.0, help="steady wind speed in m/s (paper: 3)")
-    parser.add_argument("--wind-from", type=float, default=270.0, help="direction the wind blows from, deg (paper: 270 = west)")
+    parser = _OneLineParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--step", type=_number("positive"), default=0.2, help="communication step in s (paper: 0.2)")
+    parser.add_argument("--duration", type=_number("positive"), default=300.0, help="flight time in s (default 300)")
+    parser.add_argument("--wind", type=_number("nonnegative"), default=3.0, help="steady wind speed in m/s (paper: 3)")
+    parser.add_argument("--wind-from", type=_number("finite"), default=270.0, help="direction the wind blows from, deg (paper: 270 = west)")
     parser.add_argument("--turbulence", action="store_true", help="add Dryden turbulence (light)")
-    parser.add_argument("--ell", type=float, default=None, help="override the controller gain ell")
+    parser.add_argument("--ell", type=_number("nonnegative"), default=None, help="override the controller gain ell")
     parser.add_argument("--out", default=os.path.join(ROOT, "out"), help="output folder (default out/)")
     parser.add_argument("--fmu-dir", default=os.path.join(ROOT, "target", "fmu"), help="folder of the .fmu files")
     args = parser.parse_args(argv)
+    if args.step > args.duration:
+        parser.error(f"--step {args.step:g} is longer than --duration {args.duration:g}")
+    for name in ("UavPlant.fmu", "TrackingController.fmu"):
+        if not os.path.isfile(os.path.join(args.fmu_dir, name)):
+            parser.error(f"{os.path.join(args.fmu_dir, name)} not found (build it: cargo run --release -p fmu-build)")
 
     wn, we = wind_vector(args.wind, args.wind_from)
     plant_start = {"environment.windNorth": wn, "environment.windEast": we}
@@ -181,15 +214,19 @@ def main(argv=None):
             shown[0] = tenth
             print(f"  t = {t:7.1f} s / {args.duration:g} s", flush=True)
 
-    result = connect_by_name(
-        os.path.join(args.fmu_dir, "UavPlant.fmu"),
-        os.path.join(args.fmu_dir, "TrackingController.fmu"),
-        step=args.step,
-        duration=args.duration,
-        plant_start=plant_start,
-        controller_start=controller_start,
-        progress=progress,
-    )
+    try:
+        result = connect_by_name(
+            os.path.join(args.fmu_dir, "UavPlant.fmu"),
+            os.path.join(args.fmu_dir, "TrackingController.fmu"),
+            step=args.step,
+            duration=args.duration,
+            plant_start=plant_start,
+            controller_start=controller_start,
+            progress=progress,
+        )
+    except Exception as error:  # an FMU refusing a value or a step: one line, not a traceback
+        print(f"\nfly_paper_scenario: the flight failed: {error}", file=sys.stderr)
+        return 1
     elapsed = wallclock.perf_counter() - started
     print(f"{chr(13) if tty else ''}  done: {args.duration:g} s of flight in {elapsed:.1f} s of wall time")
 
