@@ -55,6 +55,10 @@ __all__ = [
     "connect_by_name",
     "inclined_orbit",
     "wind_vector",
+    "ParameterSet",
+    "ParameterSetError",
+    "read_parameter_set",
+    "write_parameter_set",
     "CONNECTED_PREFIXES",
 ]
 
@@ -618,3 +622,92 @@ def wind_vector(speed: float, from_deg: float) -> tuple[float, float]:
     270 = west: the paper's wind is ``wind_vector(3, 270) == (0, 3)``)."""
     to = math.radians(from_deg) + math.pi
     return speed * math.cos(to), speed * math.sin(to)
+
+
+@dataclass
+class ParameterSet:
+    """Start values for the two FMUs of a closed loop, by FMU variable name.
+
+    Stored as a JSON file (``read_parameter_set`` / ``write_parameter_set``)::
+
+        {
+          "comment": "what these values are for, where they came from",
+          "controller": {"link.latency": 1.6, "ell": 0.1},
+          "plant": {"environment.windEast": 3.0}
+        }
+
+    ``controller`` and ``plant`` map variable names (as in ``docs`` / the model descriptions) to
+    numbers, booleans or strings; both are optional. ``fly_paper_scenario.py --params FILE`` and
+    ``connect_by_name(**parameter_set.start_values())`` take it. Values given on the command line
+    win over the file.
+    """
+
+    controller: dict[str, Any] = field(default_factory=dict)
+    plant: dict[str, Any] = field(default_factory=dict)
+    comment: str = ""
+
+    def start_values(self) -> dict[str, dict[str, Any]]:
+        """``plant_start`` and ``controller_start`` for :func:`connect_by_name`."""
+        return {"plant_start": dict(self.plant), "controller_start": dict(self.controller)}
+
+    def merged(self, other: "ParameterSet") -> "ParameterSet":
+        """This set with ``other``'s values on top."""
+        return ParameterSet(
+            controller={**self.controller, **other.controller},
+            plant={**self.plant, **other.plant},
+            comment=self.comment or other.comment,
+        )
+
+
+class ParameterSetError(ValueError):
+    """A parameter file that cannot be used; the message names the file and what is wrong."""
+
+
+def read_parameter_set(path: str) -> ParameterSet:
+    """Reads a :class:`ParameterSet` JSON file; raises :class:`ParameterSetError` naming the file
+    and the problem (missing, not JSON, unknown section, a value that is not a finite number, a
+    boolean or a string)."""
+    import json
+
+    try:
+        with open(path, encoding="utf-8") as f:
+            data = json.load(f)
+    except OSError as e:
+        raise ParameterSetError(f"{path}: cannot read: {e.strerror}") from None
+    except json.JSONDecodeError as e:
+        raise ParameterSetError(f"{path}: line {e.lineno}: not JSON: {e.msg}") from None
+    if not isinstance(data, dict):
+        raise ParameterSetError(f"{path}: expected a JSON object with 'controller' and/or 'plant'")
+    unknown = sorted(set(data) - {"controller", "plant", "comment"})
+    if unknown:
+        raise ParameterSetError(f"{path}: unknown section {unknown[0]!r} (sections: controller, plant, comment)")
+    sections = {}
+    for section in ("controller", "plant"):
+        values = data.get(section, {})
+        if not isinstance(values, dict):
+            raise ParameterSetError(f"{path}: '{section}' must be an object of name: value")
+        for name, value in values.items():
+            ok = isinstance(value, (bool, str)) or (
+                isinstance(value, (int, float)) and math.isfinite(value)
+            )
+            if not ok:
+                raise ParameterSetError(f"{path}: {section}.{name} = {value!r} is not a finite number, a boolean or a string")
+        sections[section] = dict(values)
+    comment = data.get("comment", "")
+    if not isinstance(comment, str):
+        raise ParameterSetError(f"{path}: 'comment' must be a string")
+    return ParameterSet(comment=comment, **sections)
+
+
+def write_parameter_set(path: str, parameters: ParameterSet) -> None:
+    """Writes a :class:`ParameterSet` as the JSON that :func:`read_parameter_set` reads."""
+    import json
+
+    data: dict[str, Any] = {}
+    if parameters.comment:
+        data["comment"] = parameters.comment
+    data["controller"] = dict(parameters.controller)
+    data["plant"] = dict(parameters.plant)
+    with open(path, "w", encoding="utf-8") as f:
+        json.dump(data, f, indent=2)
+        f.write("\n")

@@ -29,7 +29,7 @@ import time as wallclock
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from cosim import connect_by_name, inclined_orbit as reference, wind_vector  # noqa: E402
+from cosim import ParameterSet, ParameterSetError, connect_by_name, inclined_orbit as reference, read_parameter_set, wind_vector  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ULTIMATE_BOUND = 10.0  # N/ell = (1 m/s) / (0.1 1/s), the paper's Section III-A
@@ -176,10 +176,13 @@ def main(argv=None):
     parser = _OneLineParser(description=__doc__.split("\n")[0])
     parser.add_argument("--step", type=_number("positive"), default=0.2, help="communication step in s (paper: 0.2)")
     parser.add_argument("--duration", type=_number("positive"), default=300.0, help="flight time in s (default 300)")
-    parser.add_argument("--wind", type=_number("nonnegative"), default=3.0, help="steady wind speed in m/s (paper: 3)")
-    parser.add_argument("--wind-from", type=_number("finite"), default=270.0, help="direction the wind blows from, deg (paper: 270 = west)")
+    parser.add_argument("--wind", type=_number("nonnegative"), default=None, help="steady wind speed in m/s (paper: 3)")
+    parser.add_argument("--wind-from", type=_number("finite"), default=None, help="direction the wind blows from, deg (paper: 270 = west)")
     parser.add_argument("--turbulence", action="store_true", help="add Dryden turbulence (light)")
     parser.add_argument("--ell", type=_number("nonnegative"), default=None, help="override the controller gain ell")
+    parser.add_argument("--params", metavar="FILE", default=None,
+                        help="JSON parameter set for the two FMUs (examples/cosim.py, ParameterSet); "
+                        "the options above win over it")
     parser.add_argument("--out", default=os.path.join(ROOT, "out"), help="output folder (default out/)")
     parser.add_argument("--fmu-dir", default=os.path.join(ROOT, "target", "fmu"), help="folder of the .fmu files")
     args = parser.parse_args(argv)
@@ -189,11 +192,24 @@ def main(argv=None):
         if not os.path.isfile(os.path.join(args.fmu_dir, name)):
             parser.error(f"{os.path.join(args.fmu_dir, name)} not found (build it: cargo run --release -p fmu-build)")
 
+    try:
+        from_file = read_parameter_set(args.params) if args.params else ParameterSet()
+    except ParameterSetError as error:
+        parser.error(str(error))
+    # The paper's wind unless the parameter file sets one; --wind / --wind-from win over both.
+    file_wind = [from_file.plant.get(f"environment.wind{c}") for c in ("North", "East")]
+    if args.wind is None and args.wind_from is None and any(w is not None for w in file_wind):
+        wn, we = (float(w or 0.0) for w in file_wind)
+        args.wind, args.wind_from = math.hypot(wn, we), math.degrees(math.atan2(-we, -wn)) % 360.0
+    args.wind = 3.0 if args.wind is None else args.wind
+    args.wind_from = 270.0 if args.wind_from is None else args.wind_from
     wn, we = wind_vector(args.wind, args.wind_from)
     plant_start = {"environment.windNorth": wn, "environment.windEast": we}
     if args.turbulence:
         plant_start["environment.turbulence"] = True
     controller_start = {} if args.ell is None else {"ell": args.ell}
+    start = from_file.merged(ParameterSet(controller=controller_start, plant=plant_start))
+    plant_start, controller_start = start.plant, start.controller
     os.makedirs(args.out, exist_ok=True)
 
     n_steps = int(round(args.duration / args.step))

@@ -32,3 +32,53 @@ def test_main_job_refuses_bad_arguments_in_one_line(arguments, says):
     assert len(lines) == 1, run.stderr
     assert says in lines[0]
     assert run.stdout == ""
+
+
+def test_parameter_set_round_trips(tmp_path):
+    from cosim import ParameterSet, read_parameter_set, write_parameter_set
+
+    written = ParameterSet(
+        controller={"ell": 0.2, "useVelocityInput": False},
+        plant={"environment.windEast": 3.0, "environment.turbulenceSeed": 4},
+        comment="test",
+    )
+    path = tmp_path / "set.json"
+    write_parameter_set(str(path), written)
+    assert read_parameter_set(str(path)) == written
+
+
+@pytest.mark.parametrize(
+    "text, says",
+    [
+        ("{", "line 1: not JSON"),
+        ('{"controllers": {}}', "unknown section 'controllers'"),
+        ('{"plant": [1, 2]}', "'plant' must be an object"),
+        ('{"plant": {"environment.windEast": NaN}}', "plant.environment.windEast = nan is not a finite number"),
+        ('{"controller": {"ell": null}}', "controller.ell = None is not a finite number"),
+    ],
+)
+def test_bad_parameter_files_are_named(tmp_path, text, says):
+    from cosim import ParameterSetError, read_parameter_set
+
+    path = tmp_path / "bad.json"
+    path.write_text(text)
+    with pytest.raises(ParameterSetError) as error:
+        read_parameter_set(str(path))
+    assert str(error.value).startswith(str(path))
+    assert says in str(error.value)
+    run = subprocess.run([sys.executable, MAIN_JOB, "--params", str(path)], capture_output=True, text=True, timeout=60)
+    assert run.returncode == 2 and "Traceback" not in run.stderr
+    assert len(run.stderr.strip().splitlines()) == 1 and says in run.stderr
+
+
+def test_main_job_flies_a_parameter_file(tmp_path, built_fmus):
+    path = tmp_path / "calm.json"
+    path.write_text('{"plant": {"environment.windNorth": 2.0, "environment.windEast": 0.0}, "controller": {"ell": 0.2}}')
+    run = subprocess.run(
+        [sys.executable, MAIN_JOB, "--params", str(path), "--duration", "4", "--out", str(tmp_path)],
+        capture_output=True, text=True, timeout=120,
+    )
+    assert run.returncode == 0, run.stderr
+    # The file's wind (2 m/s towards the north = from 180 deg) replaced the paper's default.
+    assert "wind 2 m/s from 180 deg" in run.stdout
+    assert (tmp_path / "paper_scenario.csv").exists()
