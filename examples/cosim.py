@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import os
 import shutil
 from ctypes import byref
 from dataclasses import dataclass, field
@@ -138,14 +139,15 @@ def _callbacks(environment: int) -> fmi2CallbackFunctions:
 
 # ---- one FMU instance ----------------------------------------------------------------------
 
-_TYPES = ("Real", "Integer", "Boolean")
+_TYPES = ("Real", "Integer", "Boolean", "String")
 
 
 class Slave:
     """One co-simulation instance of an FMI 2.0 FMU, addressed by variable names.
 
     Parameters:
-        path:           the ``.fmu`` file
+        path:           the ``.fmu`` file, or a folder it was already extracted to (used in
+                        place and kept by :meth:`close`: a campaign worker extracts once)
         instance_name:  FMI instance name (default: the model identifier)
         guid:           GUID passed to ``fmi2Instantiate`` (default: the model description's;
                         pass another one to test the FMU's GUID check)
@@ -180,7 +182,8 @@ class Slave:
         self.time = 0.0
         self._id = next(_ids)
         self._callbacks = _callbacks(self._id)
-        self._unzipdir = extract(self.path)
+        self._owns_unzipdir = not os.path.isdir(self.path)
+        self._unzipdir = extract(self.path) if self._owns_unzipdir else self.path
         self.fmu = FMU2Slave(
             guid=guid or self.model_description.guid,
             unzipDirectory=self._unzipdir,
@@ -206,7 +209,7 @@ class Slave:
         return self.variable(name).valueReference
 
     def type_of(self, name: str) -> str:
-        """``'Real'``, ``'Integer'`` or ``'Boolean'``."""
+        """``'Real'``, ``'Integer'``, ``'Boolean'`` or ``'String'``."""
         t = self.variable(name).type
         if t not in _TYPES:
             raise TypeError(f"{name} is of type {t}, which this master does not handle")
@@ -226,7 +229,7 @@ class Slave:
         return groups
 
     def set(self, name: str, value: Any) -> None:
-        """Sets one variable (``fmi2SetReal``/``Integer``/``Boolean`` by its type)."""
+        """Sets one variable (``fmi2SetReal``/``Integer``/``Boolean``/``String`` by its type)."""
         self.set_many({name: value})
 
     def set_many(self, values: Mapping[str, Any]) -> None:
@@ -238,6 +241,8 @@ class Slave:
                 self.fmu.setReal(vrs, [float(values[n]) for _, n in entries])
             elif kind == "Integer":
                 self.fmu.setInteger(vrs, [int(values[n]) for _, n in entries])
+            elif kind == "String":
+                self.fmu.setString(vrs, [str(values[n]) for _, n in entries])
             else:
                 self.fmu.setBoolean(vrs, [1 if values[n] else 0 for _, n in entries])
 
@@ -254,6 +259,8 @@ class Slave:
                 got = self.fmu.getReal(vrs)
             elif kind == "Integer":
                 got = self.fmu.getInteger(vrs)
+            elif kind == "String":
+                got = [b.decode("utf-8", "replace") if isinstance(b, bytes) else b for b in self.fmu.getString(vrs)]
             else:
                 got = [bool(b) for b in self.fmu.getBoolean(vrs)]
             for (position, _), value in zip(entries, got):
@@ -367,7 +374,8 @@ class Slave:
                 self.fmu.freeLibrary()
         finally:
             _sinks.pop(self._id, None)
-            shutil.rmtree(self._unzipdir, ignore_errors=True)
+            if self._owns_unzipdir:
+                shutil.rmtree(self._unzipdir, ignore_errors=True)
 
     def close(self) -> None:
         """Terminates when possible (errors ignored), then :meth:`free`."""
@@ -408,7 +416,7 @@ class _Recorder:
         columns = list(zip(*self.rows)) if self.rows else [() for _ in self.names]
         out = {}
         for name, column in zip(self.names, columns):
-            dtype = {"Real": float, "Integer": np.int64, "Boolean": bool}[self.slave.type_of(name)]
+            dtype = {"Real": float, "Integer": np.int64, "Boolean": bool, "String": object}[self.slave.type_of(name)]
             out[name] = np.asarray(column, dtype=dtype)
         return out
 
@@ -498,8 +506,8 @@ def _connections(
 
 
 def connect_by_name(
-    plant_path: str,
-    controller_path: str,
+    plant_path: str | Slave,
+    controller_path: str | Slave,
     step: float = 0.2,
     duration: float = 300.0,
     plant_start: Mapping[str, Any] | None = None,
@@ -507,6 +515,8 @@ def connect_by_name(
     name_map: Mapping[str, str] | None = None,
     start_time: float = 0.0,
     progress: Callable[[float], None] | None = None,
+    plant_signals: Sequence[str] | None = None,
+    controller_signals: Sequence[str] | None = None,
 ) -> CoSimulationResult:
     """Co-simulates a plant and a controller FMU connected by matching variable names.
 
@@ -522,6 +532,12 @@ def connect_by_name(
         start_time: time of the first communication point
         progress:  called with the simulated time about once per 1 % of the run (for a
                    progress line in long runs)
+        plant_signals, controller_signals: the variables to record (default: every input,
+                   output and local); fewer make long campaigns faster
+
+    Either FMU may be given as a :class:`Slave` instead of a path: it is then reused (after
+    ``fmi2Reset`` if it was instantiated before, its log cleared) and left instantiated, for
+    the caller to free -- a campaign worker keeps its instances between runs this way.
 
     Initialization: the plant is initialized first; its outputs are set on the controller's
     inputs in the controller's initialization mode (so the controller starts from the measured
@@ -544,8 +560,9 @@ def connect_by_name(
         raise ValueError(f"duration must be >= 0, got {duration}")
     stop_time = start_time + n_steps * step
 
-    plant = Slave(plant_path, "plant")
-    controller = Slave(controller_path, "controller")
+    owned = [not isinstance(p, Slave) for p in (plant_path, controller_path)]
+    plant = plant_path if isinstance(plant_path, Slave) else Slave(plant_path, "plant")
+    controller = controller_path if isinstance(controller_path, Slave) else Slave(controller_path, "controller")
     t = start_time
     try:
         to_controller, to_plant, unconnected = _connections(plant, controller, dict(name_map or {}))
@@ -559,8 +576,13 @@ def connect_by_name(
             return {target: value for (_, target), value in zip(to_plant, controller.get_many(commands))}
 
         try:
+            for reused in (plant, controller):
+                if reused._instantiated:
+                    reused.reset()
+                    del reused.log[:]
             plant.initialize(plant_start, start_time, stop_time)
-            controller.instantiate()
+            if not controller._instantiated:
+                controller.instantiate()
             controller.setup_experiment(start_time, stop_time)
             if controller_start:
                 controller.set_many(controller_start)
@@ -569,8 +591,8 @@ def connect_by_name(
             controller.exit_initialization_mode()
             plant.set_many(commanded())
 
-            plant_rec = _Recorder(plant, _signals(plant))
-            controller_rec = _Recorder(controller, _signals(controller))
+            plant_rec = _Recorder(plant, _signals(plant) if plant_signals is None else plant_signals)
+            controller_rec = _Recorder(controller, _signals(controller) if controller_signals is None else controller_signals)
             times = [t]
             plant_rec.sample()
             controller_rec.sample()
@@ -605,8 +627,10 @@ def connect_by_name(
             controller_log=list(controller.log),
         )
     finally:
-        plant.free()
-        controller.free()
+        if owned[0]:
+            plant.free()
+        if owned[1]:
+            controller.free()
 
 
 def inclined_orbit(t, radius=200.0, ground_speed=15.0, altitude=100.0, amplitude=5.0):

@@ -4,6 +4,7 @@ for other plants, and the closed loop of the two FMUs it produces."""
 from __future__ import annotations
 
 import math
+import os
 import re
 import zipfile
 from pathlib import Path
@@ -148,3 +149,39 @@ def test_an_fmu_error_is_raised_with_its_message(plant_fmu, controller_fmu):
         connect_by_name(plant_fmu, controller_fmu, duration=1.0, plant_start={"initial.airspeed": 2.0})
     assert failure.value.time == 0.0
     assert any("initial.airspeed" in m.message for m in failure.value.plant_log)
+
+
+def test_reused_instances_fly_the_same_loop_after_reset(plant_fmu, controller_fmu, paper_run, tmp_path):
+    """A campaign worker keeps two Slaves (from folders extracted once) and flies many loops:
+    after fmi2Reset every run equals a fresh one, also after a run with other parameters and
+    after a run the plant refused; the folder survives the Slaves."""
+    from fmpy import extract
+
+    from cosim import Slave
+
+    folders = [extract(plant_fmu, unzipdir=str(tmp_path / "p")), extract(controller_fmu, unzipdir=str(tmp_path / "c"))]
+    plant, controller = Slave(folders[0], "plant"), Slave(folders[1], "controller")
+    try:
+        wanted = ["position.north", "position.east", "position.down"]
+
+        def fly(**start):
+            return connect_by_name(plant, controller, step=0.2, duration=60.0, plant_signals=wanted,
+                                   controller_signals=["command.course"], plant_start=start)
+
+        first = fly(**{"environment.windEast": 3.0})
+        assert set(first.plant) == set(wanted) and set(first.controller) == {"command.course"}
+        other = fly(**{"environment.windNorth": -5.0})
+        assert not np.array_equal(other.plant["position.north"], first.plant["position.north"])
+        with pytest.raises(CoSimulationError, match=r"initial\.airspeed"):
+            fly(**{"initial.airspeed": 2.0})
+        again = fly(**{"environment.windEast": 3.0})
+        n = len(again)
+        for name in wanted:
+            assert np.array_equal(first.plant[name], paper_run.plant[name][:n]), name
+            assert np.array_equal(again.plant[name], first.plant[name]), name
+        assert np.array_equal(again.controller["command.course"], paper_run.controller["command.course"][:n])
+        assert not any("initial.airspeed" in m.message for m in again.plant_log)  # log of this run only
+    finally:
+        plant.close()
+        controller.close()
+    assert all(os.path.isdir(f) for f in folders)
