@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TrackingController" guid="{80a0495b-673e-65c0-16f4-d32971e9cc76}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TrackingController" guid="{b1a3145e-cf82-bf2f-04d9-aa416b8fec1f}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TrackingController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -176,55 +176,58 @@
     <ScalarVariable name="trajectory.blendTime" valueReference="43" description="The initial offset to the orbit is faded out of the reference over this time (C3 blend); 0 = off" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" max="1000000.0" start="60.0"/>
     </ScalarVariable>
-    <ScalarVariable name="envelope.minAirspeed" valueReference="44" description="Lowest design-model airspeed" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="trajectory.kind" valueReference="44" description="Which trajectory eta_d(t) to fly: inclinedOrbit (eq. 16)" causality="parameter" variability="fixed" initial="exact">
+      <String start="inclinedOrbit"/>
+    </ScalarVariable>
+    <ScalarVariable name="envelope.minAirspeed" valueReference="45" description="Lowest design-model airspeed" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="0.0" max="1000.0" start="10.0"/>
     </ScalarVariable>
-    <ScalarVariable name="envelope.maxAirspeed" valueReference="45" description="Highest design-model airspeed" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="envelope.maxAirspeed" valueReference="46" description="Highest design-model airspeed" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="0.0" max="1000.0" start="25.0"/>
     </ScalarVariable>
-    <ScalarVariable name="envelope.maxRoll" valueReference="46" description="Largest design-model |roll| (45 deg)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="envelope.maxRoll" valueReference="47" description="Largest design-model |roll| (45 deg)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" min="0.0" max="1.5707963267948966" start="0.7853981633974483"/>
     </ScalarVariable>
-    <ScalarVariable name="envelope.maxFlightPathAngle" valueReference="47" description="Largest design-model |flight-path angle| (15 deg)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="envelope.maxFlightPathAngle" valueReference="48" description="Largest design-model |flight-path angle| (15 deg)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" min="0.0" max="1.5707963267948966" start="0.2617993877991494"/>
     </ScalarVariable>
-    <ScalarVariable name="envelope.minLoadFactor" valueReference="48" description="Lowest design-model load factor" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="envelope.minLoadFactor" valueReference="49" description="Lowest design-model load factor" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.0" max="100.0" start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="envelope.maxLoadFactor" valueReference="49" description="Highest design-model load factor (also limited by stall)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="envelope.maxLoadFactor" valueReference="50" description="Highest design-model load factor (also limited by stall)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.0" max="100.0" start="3.0"/>
     </ScalarVariable>
-    <ScalarVariable name="envelope.maxRollRate" valueReference="50" description="Largest design-model |roll rate|" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="envelope.maxRollRate" valueReference="51" description="Largest design-model |roll rate|" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" min="0.0" max="100.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="useVelocityInput" valueReference="51" description="delta&apos; from the velocity.* inputs (true) or from successive position samples (false, for plants without velocity)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="useVelocityInput" valueReference="52" description="delta&apos; from the velocity.* inputs (true) or from successive position samples (false, for plants without velocity)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="integration.step" valueReference="52" description="Fixed RK4 step of the design model inside each communication step" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="integration.step" valueReference="53" description="Fixed RK4 step of the design model inside each communication step" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0001" max="1.0" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.mass" valueReference="53" description="Design-model mass m" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.mass" valueReference="54" description="Design-model mass m" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0.001" max="100000.0" start="1.56"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.wingArea" valueReference="54" description="Design-model wing area S" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.wingArea" valueReference="55" description="Design-model wing area S" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m2" min="0.0001" max="1000.0" start="0.2589"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.wingSpan" valueReference="55" description="Design-model wing span b" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.wingSpan" valueReference="56" description="Design-model wing span b" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.01" max="100.0" start="1.4224"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.airDensity" valueReference="56" description="Design-model air density rho" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.airDensity" valueReference="57" description="Design-model air density rho" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg/m3" min="0.001" max="10.0" start="1.2682"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.parasiticDrag" valueReference="57" description="Design-model parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.parasiticDrag" valueReference="58" description="Design-model parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.0" max="10.0" start="0.025"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.oswaldEfficiency" valueReference="58" description="Design-model Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.oswaldEfficiency" valueReference="59" description="Design-model Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.01" max="1.0" start="0.9"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.maxLiftCoefficient" valueReference="59" description="Design-model maximum lift coefficient (stall)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.maxLiftCoefficient" valueReference="60" description="Design-model maximum lift coefficient (stall)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.01" max="10.0" start="1.2"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.maxThrust" valueReference="60" description="Design-model thrust limit" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.maxThrust" valueReference="61" description="Design-model thrust limit" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" min="0.0" max="1000000.0" start="10.0"/>
     </ScalarVariable>
   </ModelVariables>

@@ -4,6 +4,7 @@
 
 use std::ffi::{CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::{Path, PathBuf};
 use std::ptr;
 
 use serde::{Deserialize, Serialize};
@@ -11,8 +12,10 @@ use serde::{Deserialize, Serialize};
 use super::ffi::*;
 use super::serialize;
 use super::state::{Function, State};
-use super::variables::{Causality, Kind, Values, Variability};
-use super::{Model, LOG_CATEGORIES};
+use super::variables::{
+    check_table, Causality, Kind, Values, Variability, Variable, MAX_STRING_BYTES,
+};
+use super::{Context, Model, LOG_CATEGORIES};
 
 /// Marks a live instance; cleared when it is freed so a dangling handle is caught (best effort).
 const INSTANCE_MAGIC: u64 = 0x5541_5654_524b_464d; // "UAVTRKFM"
@@ -49,7 +52,7 @@ impl<M: Model> Core<M> {
     /// Brings the outputs up to date with the inputs. During initialization there is no model
     /// yet; a provisional one is built so that initial outputs can be read, when the parameters
     /// allow it.
-    fn refresh_outputs(&mut self) {
+    fn refresh_outputs(&mut self, resources: Option<&Path>) {
         if self.outputs_current {
             return;
         }
@@ -59,7 +62,8 @@ impl<M: Model> Core<M> {
                 // Only during initialization (or after it failed): the allocation is harmless.
                 // Outputs that the provisional model cannot make finite (parameters not yet
                 // checked, e.g. an absurd orbit radius) keep their previous values.
-                if let Ok(model) = M::new(&self.values, self.start_time) {
+                let mut context = self.context(resources);
+                if let Ok(model) = M::new_in(&self.values, &mut context) {
                     let mut provisional = self.values.clone();
                     model.calculate_outputs(&mut provisional);
                     if provisional.0.iter().all(|x| x.is_finite()) {
@@ -69,6 +73,15 @@ impl<M: Model> Core<M> {
             }
         }
         self.outputs_current = true;
+    }
+
+    fn context<'a>(&self, resources: Option<&'a Path>) -> Context<'a> {
+        Context {
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+            resources,
+            warnings: Vec::new(),
+        }
     }
 
     fn first_non_finite_output(&self) -> Option<&'static str> {
@@ -110,6 +123,9 @@ pub struct Instance<M: Model> {
     logging_on: bool,
     categories: [bool; LOG_CATEGORIES.len()],
     guid: String,
+    /// The FMU's `resources/` folder, from `fmuResourceLocation` (None when the master gave
+    /// none or not a `file:` URI).
+    resources: Option<PathBuf>,
     core: Core<M>,
     /// Scratch copy of the values, so that a failed step can be undone without allocating.
     rollback_values: Values,
@@ -118,7 +134,13 @@ pub struct Instance<M: Model> {
 type Outcome = Result<fmi2Status, String>;
 
 impl<M: Model> Instance<M> {
-    fn new(name: &CStr, callbacks: &fmi2CallbackFunctions, logging_on: bool, guid: String) -> Self {
+    fn new(
+        name: &CStr,
+        callbacks: &fmi2CallbackFunctions,
+        logging_on: bool,
+        guid: String,
+        resources: Option<PathBuf>,
+    ) -> Self {
         let core = Core::<M>::new();
         Instance {
             magic: INSTANCE_MAGIC,
@@ -128,6 +150,7 @@ impl<M: Model> Instance<M> {
             logging_on,
             categories: [logging_on; LOG_CATEGORIES.len()],
             guid,
+            resources,
             rollback_values: core.values.clone(),
             core,
         }
@@ -144,7 +167,14 @@ impl<M: Model> Instance<M> {
             step_finished: None,
             component_environment: ptr::null_mut(),
         };
-        Self::new(&name, &callbacks, false, M::guid())
+        Self::new(&name, &callbacks, false, M::guid(), None)
+    }
+
+    /// [`Instance::standalone`] with a `resources/` folder, as `fmuResourceLocation` gives it.
+    pub fn standalone_with_resources(name: &str, resources: Option<PathBuf>) -> Self {
+        let mut instance = Self::standalone(name);
+        instance.resources = resources;
+        instance
     }
 
     fn category_enabled(&self, category: &str) -> bool {
@@ -185,7 +215,7 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn values(&mut self) -> &Values {
-        self.core.refresh_outputs();
+        self.core.refresh_outputs(self.resources.as_deref());
         &self.core.values
     }
 
@@ -226,12 +256,14 @@ impl<M: Model> Instance<M> {
                     .map_err(|e| format!("invalid parameter: {e}"))?;
             }
         }
-        let model = M::new(&self.core.values, self.core.start_time)
+        let mut context = self.core.context(self.resources.as_deref());
+        let model = M::new_in(&self.core.values, &mut context)
             .map_err(|e| format!("invalid parameter: {e}"))?;
+        let warnings = context.warnings;
         let before = self.core.values.clone();
         self.core.model = Some(model);
         self.core.outputs_current = false;
-        self.core.refresh_outputs();
+        self.core.refresh_outputs(self.resources.as_deref());
         if let Some(name) = self.core.first_non_finite_output() {
             // Refused: the outputs a master may still read stay finite.
             self.core.model = None;
@@ -239,7 +271,18 @@ impl<M: Model> Instance<M> {
             return Err(format!("initial output {name} is not finite"));
         }
         self.core.state = State::StepComplete;
-        Ok(fmi2Status::OK)
+        for w in &warnings {
+            self.log(
+                fmi2Status::Warning,
+                "logStatusWarning",
+                &format!("fmi2ExitInitializationMode: {w}"),
+            );
+        }
+        Ok(if warnings.is_empty() {
+            fmi2Status::OK
+        } else {
+            fmi2Status::Warning
+        })
     }
 
     pub fn terminate(&mut self) -> Outcome {
@@ -261,7 +304,7 @@ impl<M: Model> Instance<M> {
         mut sink: impl FnMut(usize, f64),
     ) -> Outcome {
         self.check_references(kind, vrs)?;
-        self.core.refresh_outputs();
+        self.core.refresh_outputs(self.resources.as_deref());
         for (k, &vr) in vrs.iter().enumerate() {
             sink(k, self.core.values.0[vr as usize]);
         }
@@ -275,22 +318,7 @@ impl<M: Model> Instance<M> {
         let state = self.core.state;
         for (&vr, &value) in vrs.iter().zip(new) {
             let var = &M::VARIABLES[vr as usize];
-            let settable = match var.causality {
-                Causality::Input => true,
-                Causality::Parameter => {
-                    matches!(state, State::Instantiated | State::InitializationMode)
-                        || var.variability == Variability::Tunable
-                }
-                Causality::Output => false,
-            };
-            if !settable {
-                return Err(format!(
-                    "{} (valueReference {vr}) is a {} {} and cannot be set in state {state:?}",
-                    var.name,
-                    var.variability_name(),
-                    var.causality_name()
-                ));
-            }
+            check_settable(var, vr, state)?;
             // A parameter's range is checked with all the others at
             // fmi2ExitInitializationMode, where the model names what is wrong; a non-finite
             // value is never valid and is refused here.
@@ -301,6 +329,45 @@ impl<M: Model> Instance<M> {
         }
         for (&vr, &value) in vrs.iter().zip(new) {
             self.core.values.0[vr as usize] = value;
+        }
+        self.core.outputs_current = false;
+        Ok(fmi2Status::OK)
+    }
+
+    /// Reads `String` values as pointers to the instance's own NUL-terminated copies, valid until
+    /// the variable is set again, the instance is reset or restored, or it is freed.
+    pub fn read_strings(
+        &mut self,
+        vrs: &[fmi2ValueReference],
+        mut sink: impl FnMut(usize, &CStr),
+    ) -> Outcome {
+        self.check_references(Kind::String, vrs)?;
+        for (k, &vr) in vrs.iter().enumerate() {
+            sink(k, &self.core.values.1[vr as usize]);
+        }
+        Ok(fmi2Status::OK)
+    }
+
+    /// Writes `String` values, all or nothing, with the checks of [`Instance::set`] plus the
+    /// length limit and UTF-8. `None` stands for a NULL pointer from the master.
+    pub fn set_strings(&mut self, vrs: &[fmi2ValueReference], new: &[Option<&CStr>]) -> Outcome {
+        self.check_references(Kind::String, vrs)?;
+        let state = self.core.state;
+        for (&vr, value) in vrs.iter().zip(new) {
+            let var = &M::VARIABLES[vr as usize];
+            check_settable(var, vr, state)?;
+            let value = value.ok_or_else(|| {
+                format!(
+                    "{} (valueReference {vr}) refused: the string pointer is NULL",
+                    var.name
+                )
+            })?;
+            var.check_string(value.to_bytes())?;
+        }
+        for (&vr, value) in vrs.iter().zip(new) {
+            if let Some(value) = value {
+                self.core.values.1[vr as usize] = (*value).to_owned();
+            }
         }
         self.core.outputs_current = false;
         Ok(fmi2Status::OK)
@@ -317,11 +384,15 @@ impl<M: Model> Instance<M> {
                     ))
                 }
                 Some(v) if v.kind != kind => {
+                    let wanted = match kind {
+                        Kind::String => "a String".to_string(),
+                        k => format!("{k:?}"),
+                    };
                     return Err(format!(
-                        "valueReference {vr} ({}) is of type {}, not {kind:?}",
+                        "valueReference {vr} ({}) is of type {}, not {wanted}",
                         v.name,
                         v.type_name()
-                    ))
+                    ));
                 }
                 Some(_) => {}
             }
@@ -389,6 +460,79 @@ impl<M: Model> Instance<M> {
         self.core = serialize::decode::<M>(&self.guid, bytes)?;
         Ok(fmi2Status::OK)
     }
+}
+
+/// Why `var` cannot be set in `state`, if it cannot: inputs always, fixed parameters only
+/// before `fmi2ExitInitializationMode`, tunable ones also between steps, outputs never.
+fn check_settable(var: &Variable, vr: fmi2ValueReference, state: State) -> Result<(), String> {
+    let settable = match var.causality {
+        Causality::Input => true,
+        Causality::Parameter => {
+            matches!(state, State::Instantiated | State::InitializationMode)
+                || var.variability == Variability::Tunable
+        }
+        Causality::Output => false,
+    };
+    if settable {
+        Ok(())
+    } else {
+        Err(format!(
+            "{} (valueReference {vr}) is a {} {} and cannot be set in state {state:?}",
+            var.name,
+            var.variability_name(),
+            var.causality_name()
+        ))
+    }
+}
+
+/// The folder a `fmuResourceLocation` URI names: `file:///abs/path`, `file://localhost/abs`,
+/// `file:/abs` (percent-escapes decoded; a Windows drive keeps its letter), or a plain absolute
+/// path as some masters pass. Anything else (another scheme, a relative path, escapes that do
+/// not decode to UTF-8) gives None.
+pub fn resource_folder(location: &str) -> Option<PathBuf> {
+    let rest = if let Some(r) = location.strip_prefix("file://") {
+        // An authority: empty or "localhost"; any other host is not a local file.
+        let slash = r.find('/')?;
+        match &r[..slash] {
+            "" | "localhost" => &r[slash..],
+            _ => return None,
+        }
+    } else if let Some(r) = location.strip_prefix("file:") {
+        r
+    } else if location.starts_with('/') {
+        return Some(PathBuf::from(location));
+    } else {
+        return None;
+    };
+    let decoded = percent_decode(rest)?;
+    // "/C:/x" is the path "C:/x" on Windows.
+    let b = decoded.as_bytes();
+    let path = if cfg!(windows) && b.len() >= 3 && b[0] == b'/' && b[2] == b':' {
+        decoded[1..].to_string()
+    } else {
+        decoded
+    };
+    path.starts_with('/')
+        .then(|| PathBuf::from(&path))
+        .or_else(|| cfg!(windows).then(|| PathBuf::from(&path)))
+}
+
+/// `%XX` escapes decoded (RFC 3986); None for a malformed escape or a result that is not UTF-8.
+pub fn percent_decode(text: &str) -> Option<String> {
+    let bytes = text.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' {
+            let hex = text.get(i + 1..i + 3)?;
+            out.push(u8::from_str_radix(hex, 16).ok()?);
+            i += 3;
+        } else {
+            out.push(bytes[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8(out).ok()
 }
 
 fn log_with(
@@ -517,7 +661,7 @@ pub unsafe fn instantiate<M: Model>(
     instance_name: fmi2String,
     fmu_type: fmi2Type,
     fmu_guid: fmi2String,
-    _resource_location: fmi2String,
+    resource_location: fmi2String,
     functions: *const fmi2CallbackFunctions,
     _visible: fmi2Boolean,
     logging_on: fmi2Boolean,
@@ -568,7 +712,20 @@ pub unsafe fn instantiate<M: Model>(
                 )
             }
         }
-        let instance = Instance::<M>::new(name, &callbacks, fmi_bool(logging_on), expected);
+        if let Err(e) = check_table(M::VARIABLES) {
+            return refuse(
+                name,
+                format!(
+                    "{} declares its variables wrongly: {e}",
+                    M::MODEL_IDENTIFIER
+                ),
+            );
+        }
+        let resources = c_str(resource_location)
+            .and_then(|l| l.to_str().ok())
+            .and_then(resource_folder);
+        let instance =
+            Instance::<M>::new(name, &callbacks, fmi_bool(logging_on), expected, resources);
         instance.log_call(|| format!("fmi2Instantiate({})", name.to_string_lossy()));
         Box::into_raw(Box::new(instance)) as fmi2Component
     }));
@@ -717,36 +874,68 @@ pub unsafe fn set_values<M: Model, T: Copy>(
     })
 }
 
-/// Strings: these FMUs declare none, so any reference is unknown.
+/// `fmi2GetString`: pointers to the instance's copies (see [`Instance::read_strings`]).
 ///
 /// # Safety
 /// Arrays of at least `nvr` elements, or null when `nvr` is 0.
-pub unsafe fn string_values<M: Model>(
+pub unsafe fn get_strings<M: Model>(
     c: fmi2Component,
-    function: Function,
     vr: *const fmi2ValueReference,
     nvr: usize,
+    value: *mut fmi2String,
 ) -> fmi2Status {
-    call::<M>(c, function, |_| {
+    call::<M>(c, Function::GetString, |i| {
         let vrs = slice(vr, nvr, "vr")?;
-        match vrs.first() {
-            None => Ok(fmi2Status::OK),
-            Some(&r) => match M::VARIABLES.get(r as usize) {
-                None => Err(format!(
-                    "unknown valueReference {r} ({} has {} variables)",
-                    M::MODEL_IDENTIFIER,
-                    M::VARIABLES.len()
-                )),
-                Some(v) => Err(format!(
-                    "valueReference {r} ({}) is of type {}, not a String: {} has no String \
-                     variables",
-                    v.name,
-                    v.type_name(),
-                    M::MODEL_IDENTIFIER
-                )),
-            },
-        }
+        let out = slice_mut(value, nvr, "value")?;
+        i.read_strings(vrs, |k, s| out[k] = s.as_ptr())
     })
+}
+
+/// `fmi2SetString`, all or nothing. Strings are parameters: copying them here is the only
+/// allocation, and it happens before the first step.
+///
+/// # Safety
+/// Arrays of at least `nvr` elements, or null when `nvr` is 0; each string NUL-terminated.
+pub unsafe fn set_strings<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
+    call::<M>(c, Function::SetString, |i| {
+        let vrs = slice(vr, nvr, "vr")?;
+        let pointers = slice(value, nvr, "value")?;
+        i.log_call(|| format!("fmi2SetString(nvr = {nvr})"));
+        // References are checked before any pointer is read, and each string is read at most
+        // one byte past the limit, so a wild pointer for a refused variable is never followed.
+        i.check_references(Kind::String, vrs)?;
+        let mut strings = Vec::with_capacity(nvr);
+        for (&r, &p) in vrs.iter().zip(pointers) {
+            let var = &M::VARIABLES[r as usize];
+            check_settable(var, r, i.core.state)?;
+            strings.push(
+                bounded_c_str(p, MAX_STRING_BYTES)
+                    .map_err(|e| format!("{} (valueReference {r}) refused: {e}", var.name))?,
+            );
+        }
+        i.set_strings(vrs, &strings)
+    })
+}
+
+/// A C string of at most `limit` bytes, read no further than its NUL or one byte past the
+/// limit; None for a NULL pointer (refused later, naming the variable).
+unsafe fn bounded_c_str<'a>(p: fmi2String, limit: usize) -> Result<Option<&'a CStr>, String> {
+    if p.is_null() {
+        return Ok(None);
+    }
+    for n in 0..=limit {
+        if *p.add(n) == 0 {
+            return Ok(Some(CStr::from_ptr(p)));
+        }
+    }
+    Err(format!(
+        "the string is longer than the limit of {limit} bytes"
+    ))
 }
 
 /// # Safety

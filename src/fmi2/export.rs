@@ -128,9 +128,9 @@ macro_rules! export_fmi2 {
                 c: fmi2Component,
                 vr: *const fmi2ValueReference,
                 nvr: usize,
-                _value: *mut fmi2String,
+                value: *mut fmi2String,
             ) -> fmi2Status {
-                abi::string_values::<M>(c, Function::GetString, vr, nvr)
+                abi::get_strings::<M>(c, vr, nvr, value)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetReal(
@@ -170,9 +170,9 @@ macro_rules! export_fmi2 {
                 c: fmi2Component,
                 vr: *const fmi2ValueReference,
                 nvr: usize,
-                _value: *const fmi2String,
+                value: *const fmi2String,
             ) -> fmi2Status {
-                abi::string_values::<M>(c, Function::SetString, vr, nvr)
+                abi::set_strings::<M>(c, vr, nvr, value)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetFMUstate(

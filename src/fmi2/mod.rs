@@ -19,7 +19,7 @@ use serde::{de::DeserializeOwned, Serialize};
 
 pub use abi::Instance;
 pub use state::State;
-pub use variables::{Causality, Kind, Values, Variability, Variable, VariableId};
+pub use variables::{Causality, Kind, Values, Variability, Variable, VariableId, MAX_STRING_BYTES};
 
 /// What a model provides to become an FMU. No FFI appears here: values arrive already checked
 /// (finite, in range, of the right type and causality).
@@ -36,6 +36,13 @@ pub trait Model: Clone + Serialize + DeserializeOwned + 'static {
     /// Builds the model from the parameter and input values at the end of initialization.
     /// An `Err` names the offending parameter; it is reported by `fmi2ExitInitializationMode`.
     fn new(values: &Values, start_time: f64) -> Result<Self, String>;
+
+    /// [`Model::new`] with what the layer knows of the FMU's surroundings: the experiment's
+    /// times and the `resources/` folder. Warnings pushed to `context.warnings` are logged and
+    /// make `fmi2ExitInitializationMode` return `fmi2Warning`. Default: [`Model::new`].
+    fn new_in(values: &Values, context: &mut Context) -> Result<Self, String> {
+        Self::new(values, context.start_time)
+    }
 
     /// Advances from `time` to `time + step` with the inputs in `values` held constant.
     /// An `Err` leaves the instance as it was before the call.
@@ -55,6 +62,19 @@ pub trait Model: Clone + Serialize + DeserializeOwned + 'static {
     fn guid() -> String {
         variables::interface_guid(Self::MODEL_IDENTIFIER, Self::VARIABLES)
     }
+}
+
+/// What a model may know of its surroundings when it is built (see [`Model::new_in`]).
+#[derive(Debug, Clone, Default)]
+pub struct Context<'a> {
+    /// `startTime` of `fmi2SetupExperiment`, s.
+    pub start_time: f64,
+    /// `stopTime`, s, when the master defined one.
+    pub stop_time: Option<f64>,
+    /// The FMU's `resources/` folder (from `fmuResourceLocation`), when known.
+    pub resources: Option<&'a std::path::Path>,
+    /// Warnings to log at the end of initialization.
+    pub warnings: Vec<String>,
 }
 
 /// Log categories declared in every model description; errors and fatal errors are reported

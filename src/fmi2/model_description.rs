@@ -171,7 +171,7 @@ fn write_variable(w: &mut Writer<Vec<u8>>, vr: usize, v: &Variable) -> io::Resul
     if v.kind == Kind::Real && !v.unit.is_empty() {
         type_attributes.push(("unit", v.unit));
     }
-    if v.kind != Kind::Boolean {
+    if !matches!(v.kind, Kind::Boolean | Kind::String) {
         if v.min.is_finite() {
             type_attributes.push(("min", &min));
         }

@@ -15,7 +15,7 @@ use bincode::Options;
 
 use super::abi::Core;
 use super::state::State;
-use super::variables::Causality;
+use super::variables::{Causality, Kind};
 use super::Model;
 
 const MAGIC: &[u8; 8] = b"UTFMUST\0";
@@ -114,6 +114,24 @@ fn check<M: Model>(core: &Core<M>) -> Result<(), String> {
             M::MODEL_IDENTIFIER,
             M::VARIABLES.len()
         ));
+    }
+    if core.values.1.len() != M::VARIABLES.len() {
+        return Err(format!(
+            "serialized state has {} string slots, {} has {} variables",
+            core.values.1.len(),
+            M::MODEL_IDENTIFIER,
+            M::VARIABLES.len()
+        ));
+    }
+    for (v, s) in M::VARIABLES.iter().zip(&core.values.1) {
+        let bad = match v.kind {
+            Kind::String => v.check_string(s.to_bytes()).err(),
+            _ => (!s.to_bytes().is_empty())
+                .then(|| format!("{} is a {}, not a String", v.name, v.type_name())),
+        };
+        if let Some(e) = bad {
+            return Err(format!("serialized state holds an invalid string: {e}"));
+        }
     }
     let bad_value = M::VARIABLES
         .iter()

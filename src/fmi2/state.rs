@@ -159,6 +159,7 @@ impl Function {
             super::Kind::Real => Function::GetReal,
             super::Kind::Integer => Function::GetInteger,
             super::Kind::Boolean => Function::GetBoolean,
+            super::Kind::String => Function::GetString,
         }
     }
 
@@ -168,6 +169,7 @@ impl Function {
             super::Kind::Real => Function::SetReal,
             super::Kind::Integer => Function::SetInteger,
             super::Kind::Boolean => Function::SetBoolean,
+            super::Kind::String => Function::SetString,
         }
     }
 

@@ -19,6 +19,8 @@ fmi2_variables! {
         X = Variable::output("x", "m", "State"),
         Y = Variable::output("y", "m", "State plus input").depends_on(&[ToyVar::U as u32]),
         Count = Variable::output("count", "", "Steps taken").integer(),
+        Label = Variable::parameter("label", "", 0.0, "A name; \"bad\" is refused, \"warn\" warns")
+            .string("toy"),
     }
 }
 
@@ -29,6 +31,8 @@ struct Toy {
     steps: u32,
     rate: f64,
     panic_at: f64,
+    /// The resources folder the layer passed, to check it arrives decoded.
+    resources: Option<std::path::PathBuf>,
 }
 
 impl Model for Toy {
@@ -41,11 +45,25 @@ impl Model for Toy {
         if rate <= 0.0 {
             return Err(format!("rate must be > 0, got {rate}"));
         }
+        if values.string(ToyVar::Label) == "bad" {
+            return Err("label = \"bad\" refused".into());
+        }
         Ok(Toy {
             x: 1.0,
             steps: 0,
             rate,
             panic_at: values.get(ToyVar::PanicAt),
+            resources: None,
+        })
+    }
+
+    fn new_in(values: &Values, context: &mut Context) -> Result<Self, String> {
+        if values.string(ToyVar::Label) == "warn" {
+            context.warnings.push("label asks for a warning".into());
+        }
+        Ok(Toy {
+            resources: context.resources.map(|p| p.to_path_buf()),
+            ..Self::new(values, context.start_time)?
         })
     }
 
@@ -108,14 +126,19 @@ impl Master {
     }
 
     fn instantiate_with(&self, name: &str, guid: &str) -> fmi2Component {
+        self.instantiate_at(name, guid, None)
+    }
+
+    fn instantiate_at(&self, name: &str, guid: &str, resources: Option<&str>) -> fmi2Component {
         let name = CString::new(name).unwrap();
         let guid = CString::new(guid).unwrap();
+        let resources = resources.map(|r| CString::new(r).unwrap());
         unsafe {
             abi::instantiate::<Toy>(
                 name.as_ptr(),
                 FMI2_CO_SIMULATION,
                 guid.as_ptr(),
-                ptr::null(),
+                resources.as_ref().map_or(ptr::null(), |r| r.as_ptr()),
                 &self.functions,
                 0,
                 0,
@@ -463,4 +486,323 @@ fn model_description_declares_what_the_layer_does() {
     assert!(xml.contains("<Unknown index=\"4\" dependencies=\"\" dependenciesKind=\"\"/>"));
     assert!(xml.contains("<Integer/>"));
     assert!(xml.contains("<Unit name=\"1/s\">"));
+}
+
+fn get_string(c: fmi2Component, vr: u32) -> (fmi2Status, Option<String>) {
+    let mut p: fmi2String = ptr::null();
+    let s = unsafe { abi::get_strings::<Toy>(c, &vr, 1, &mut p) };
+    let text = (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned());
+    (s, text)
+}
+
+fn set_strings(c: fmi2Component, vrs: &[u32], values: &[Option<&CStr>]) -> fmi2Status {
+    let pointers: Vec<fmi2String> = values
+        .iter()
+        .map(|v| v.map_or(ptr::null(), |s| s.as_ptr()))
+        .collect();
+    unsafe { abi::set_strings::<Toy>(c, vrs.as_ptr(), vrs.len(), pointers.as_ptr()) }
+}
+
+fn set_string(c: fmi2Component, vr: u32, value: &str) -> fmi2Status {
+    let value = CString::new(value).unwrap();
+    set_strings(c, &[vr], &[Some(&value)])
+}
+
+fn enter_and_exit(c: fmi2Component) -> fmi2Status {
+    unsafe {
+        assert_eq!(abi::enter_initialization_mode::<Toy>(c), fmi2Status::OK);
+        abi::exit_initialization_mode::<Toy>(c)
+    }
+}
+
+#[test]
+fn string_parameters_start_set_read_and_reach_the_model() {
+    let label = ToyVar::Label.vr();
+    let m = Master::new();
+    let c = m.instantiate();
+    unsafe { abi::enter_initialization_mode::<Toy>(c) };
+    assert_eq!(get_string(c, label), (fmi2Status::OK, Some("toy".into())));
+    assert_eq!(set_string(c, label, "bad"), fmi2Status::OK);
+    assert_eq!(get_string(c, label).1.as_deref(), Some("bad"));
+    assert_eq!(
+        unsafe { abi::exit_initialization_mode::<Toy>(c) },
+        fmi2Status::Error
+    );
+    assert!(
+        m.last_message().contains("label = \"bad\""),
+        "{}",
+        m.last_message()
+    );
+    // Error state: still readable, not writable; reset brings back the start value.
+    assert_eq!(get_string(c, label), (fmi2Status::OK, Some("bad".into())));
+    assert_eq!(set_string(c, label, "ok"), fmi2Status::Error);
+    assert!(m.last_message().contains("illegal call sequence"));
+    assert_eq!(unsafe { abi::reset::<Toy>(c) }, fmi2Status::OK);
+    unsafe { abi::enter_initialization_mode::<Toy>(c) };
+    assert_eq!(get_string(c, label).1.as_deref(), Some("toy"));
+
+    // A string with a non-ASCII character survives the round trip unchanged.
+    let m = Master::new();
+    let c = m.instantiate();
+    assert_eq!(set_string(c, label, "Höhe 100 %s"), fmi2Status::OK);
+    assert_eq!(enter_and_exit(c), fmi2Status::OK);
+    assert_eq!(get_string(c, label).1.as_deref(), Some("Höhe 100 %s"));
+    // A fixed String parameter cannot be set after initialization, and the refusal names it.
+    assert_eq!(set_string(c, label, "later"), fmi2Status::Error);
+    assert!(
+        m.last_message()
+            .contains("label (valueReference 6) is a fixed parameter"),
+        "{}",
+        m.last_message()
+    );
+}
+
+#[test]
+fn string_sets_are_checked_and_all_or_nothing() {
+    let label = ToyVar::Label.vr();
+    let m = Master::new();
+    let c = m.instantiate();
+    // NULL element: refused, naming the variable, and the earlier element is not applied.
+    let a = CString::new("first").unwrap();
+    assert_eq!(
+        set_strings(c, &[label, label], &[Some(&a), None]),
+        fmi2Status::Error
+    );
+    assert!(
+        m.last_message()
+            .contains("label (valueReference 6) refused: the string pointer is NULL"),
+        "{}",
+        m.last_message()
+    );
+    unsafe { abi::reset::<Toy>(c) };
+    unsafe { abi::enter_initialization_mode::<Toy>(c) };
+    assert_eq!(get_string(c, label).1.as_deref(), Some("toy"));
+
+    // Length limit: exactly MAX_STRING_BYTES is accepted, one more byte is refused.
+    let m = Master::new();
+    let c = m.instantiate();
+    assert_eq!(
+        set_string(c, label, &"x".repeat(MAX_STRING_BYTES)),
+        fmi2Status::OK
+    );
+    assert_eq!(
+        set_string(c, label, &"x".repeat(MAX_STRING_BYTES + 1)),
+        fmi2Status::Error
+    );
+    assert!(
+        m.last_message().contains(
+            "label (valueReference 6) refused: the string is longer than the limit of 4096 bytes"
+        ),
+        "{}",
+        m.last_message()
+    );
+
+    // Not UTF-8.
+    let m = Master::new();
+    let c = m.instantiate();
+    let latin1 = CString::new(vec![b'H', 0xf6, b'h', b'e']).unwrap();
+    assert_eq!(
+        set_strings(c, &[label], &[Some(&latin1)]),
+        fmi2Status::Error
+    );
+    assert!(
+        m.last_message().contains("not valid UTF-8"),
+        "{}",
+        m.last_message()
+    );
+
+    // NULL arrays with nvr > 0; nvr = 0 with NULL arrays is fine.
+    let m = Master::new();
+    let c = m.initialized();
+    let mut p: fmi2String = ptr::null();
+    unsafe {
+        assert_eq!(
+            abi::get_strings::<Toy>(c, ptr::null(), 0, ptr::null_mut()),
+            fmi2Status::OK
+        );
+        assert_eq!(
+            abi::set_strings::<Toy>(c, ptr::null(), 0, ptr::null()),
+            fmi2Status::OK
+        );
+        assert_eq!(
+            abi::get_strings::<Toy>(c, &label, 1, ptr::null_mut()),
+            fmi2Status::Error
+        );
+        assert!(m.last_message().contains("value is NULL"));
+    }
+    let m = Master::new();
+    let c = m.instantiate();
+    unsafe {
+        assert_eq!(
+            abi::set_strings::<Toy>(c, &label, 1, ptr::null()),
+            fmi2Status::Error
+        );
+        assert!(m.last_message().contains("value is NULL"));
+    }
+
+    // Unknown and wrong-typed references, both directions.
+    let m = Master::new();
+    let c = m.initialized();
+    assert_eq!(
+        unsafe { abi::get_strings::<Toy>(c, &99, 1, &mut p) },
+        fmi2Status::Error
+    );
+    assert!(m.last_message().contains("unknown valueReference 99"));
+    let m = Master::new();
+    let c = m.initialized();
+    assert_eq!(get_string(c, ToyVar::Rate.vr()).0, fmi2Status::Error);
+    assert!(
+        m.last_message()
+            .contains("(rate) is of type Real, not a String"),
+        "{}",
+        m.last_message()
+    );
+    let m = Master::new();
+    let c = m.instantiate();
+    assert_eq!(set_string(c, ToyVar::Rate.vr(), "1"), fmi2Status::Error);
+    assert!(m.last_message().contains("not a String"));
+    let m = Master::new();
+    let c = m.initialized();
+    assert_eq!(get_real(c, label).0, fmi2Status::Error);
+    assert!(
+        m.last_message()
+            .contains("(label) is of type String, not Real"),
+        "{}",
+        m.last_message()
+    );
+}
+
+#[test]
+fn string_values_are_part_of_the_fmu_state_and_its_serialization() {
+    let label = ToyVar::Label.vr();
+    let m = Master::new();
+    let c = m.instantiate();
+    assert_eq!(set_string(c, label, "saved"), fmi2Status::OK);
+    let mut saved: fmi2FMUstate = ptr::null_mut();
+    unsafe { assert_eq!(abi::get_fmu_state::<Toy>(c, &mut saved), fmi2Status::OK) };
+    assert_eq!(set_string(c, label, "changed"), fmi2Status::OK);
+    unsafe { assert_eq!(abi::set_fmu_state::<Toy>(c, saved), fmi2Status::OK) };
+    unsafe { abi::enter_initialization_mode::<Toy>(c) };
+    assert_eq!(get_string(c, label).1.as_deref(), Some("saved"));
+
+    let mut size = 0usize;
+    let mut bytes;
+    unsafe {
+        assert_eq!(
+            abi::serialized_fmu_state_size::<Toy>(c, saved, &mut size),
+            fmi2Status::OK
+        );
+        bytes = vec![0 as c_char; size];
+        assert_eq!(
+            abi::serialize_fmu_state::<Toy>(c, saved, bytes.as_mut_ptr(), size),
+            fmi2Status::OK
+        );
+    }
+    let other = m.instantiate();
+    let mut restored: fmi2FMUstate = ptr::null_mut();
+    unsafe {
+        assert_eq!(
+            abi::deserialize_fmu_state::<Toy>(other, bytes.as_ptr(), size, &mut restored),
+            fmi2Status::OK
+        );
+        assert_eq!(abi::set_fmu_state::<Toy>(other, restored), fmi2Status::OK);
+        abi::enter_initialization_mode::<Toy>(other);
+    }
+    assert_eq!(get_string(other, label).1.as_deref(), Some("saved"));
+
+    // A well-formed blob whose string is over the limit is refused (checksum recomputed).
+    let mut instance = Instance::<Toy>::standalone("forger");
+    let mut values = instance.values().clone();
+    values.1[label as usize] = CString::new("y".repeat(MAX_STRING_BYTES + 1)).unwrap();
+    let forged: Vec<u8> = {
+        let good = instance.serialize_state().unwrap();
+        let (header, payload) = good.split_at(66);
+        let pattern = b"toy";
+        let at = payload.windows(3).position(|w| w == pattern).unwrap();
+        let mut p = payload[..at - 1].to_vec();
+        // bincode varint length 4097 = 0xfb + u16 LE.
+        p.extend_from_slice(&[0xfb, 0x01, 0x10]);
+        p.extend(std::iter::repeat_n(b'y', 4097));
+        p.extend_from_slice(&payload[at + 3..]);
+        let mut h = header.to_vec();
+        h[50..58].copy_from_slice(&(p.len() as u64).to_le_bytes());
+        let sum = p.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+            (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+        });
+        h[58..66].copy_from_slice(&sum.to_le_bytes());
+        h.extend_from_slice(&p);
+        h
+    };
+    let e = instance.deserialize_state(&forged).unwrap_err();
+    assert!(e.contains("invalid string: label refused"), "{e}");
+    unsafe {
+        abi::free_fmu_state::<Toy>(c, &mut saved);
+        abi::free_fmu_state::<Toy>(other, &mut restored);
+    }
+}
+
+#[test]
+fn resource_location_reaches_the_model_decoded() {
+    assert_eq!(
+        abi::resource_folder("file:///tmp/a%20b/r%C3%A9s/resources"),
+        Some("/tmp/a b/rés/resources".into())
+    );
+    assert_eq!(
+        abi::resource_folder("file://localhost/x/resources"),
+        Some("/x/resources".into())
+    );
+    assert_eq!(
+        abi::resource_folder("file:/x/resources/"),
+        Some("/x/resources/".into())
+    );
+    assert_eq!(
+        abi::resource_folder("/plain/path"),
+        Some("/plain/path".into())
+    );
+    assert_eq!(abi::resource_folder("http://host/x"), None);
+    assert_eq!(abi::resource_folder("file://otherhost/x"), None);
+    assert_eq!(abi::resource_folder("file:///bad%2"), None);
+    assert_eq!(abi::resource_folder("file:///bad%zz"), None);
+    assert_eq!(abi::resource_folder("relative/dir"), None);
+
+    let m = Master::new();
+    let c = m.instantiate_at("toy", &Toy::guid(), Some("file:///tmp/my%20fmu/resources"));
+    assert_eq!(enter_and_exit(c), fmi2Status::OK);
+    let instance = unsafe { &*(c as *mut Instance<Toy>) };
+    assert_eq!(
+        instance.model().unwrap().resources.as_deref(),
+        Some(std::path::Path::new("/tmp/my fmu/resources"))
+    );
+}
+
+#[test]
+fn model_warnings_at_initialization_are_logged_and_returned() {
+    let m = Master::new();
+    let c = m.instantiate();
+    // Warnings follow the master's logging settings (errors are always reported).
+    unsafe { abi::set_debug_logging::<Toy>(c, 1, 0, ptr::null()) };
+    assert_eq!(set_string(c, ToyVar::Label.vr(), "warn"), fmi2Status::OK);
+    assert_eq!(enter_and_exit(c), fmi2Status::Warning);
+    let log = m.log.0.lock().unwrap().clone();
+    assert!(
+        log.contains(&(
+            fmi2Status::Warning,
+            "fmi2ExitInitializationMode: label asks for a warning".into()
+        )),
+        "{log:?}"
+    );
+    drop(log);
+    assert_eq!(state_of(c), State::StepComplete);
+    assert_eq!(step(c, 0.0, 0.1), fmi2Status::OK);
+}
+
+#[test]
+fn string_start_values_are_in_the_model_description() {
+    let xml = model_description::model_description::<Toy>();
+    assert!(xml.contains("<String start=\"toy\"/>"), "{xml}");
+    assert!(variables::check_table(TOY_VARIABLES).is_ok());
+    let input = [Variable::input("s", "", 0.0, "a string input").string("")];
+    assert!(variables::check_table(&input)
+        .unwrap_err()
+        .contains("must be parameters"));
 }

@@ -1,16 +1,24 @@
 //! One declaration per FMU variable. Value references, start values, the model description,
 //! the documentation table and the GUID are all derived from the table built here.
 
+use std::ffi::CString;
 use std::fmt::Write as _;
 
-/// The FMI base type of a variable. All values are held as `f64` inside the layer (integers are
-/// exact up to 2^53); the type decides which `fmi2Get*`/`fmi2Set*` may touch it.
+/// The FMI base type of a variable. Numbers are held as `f64` inside the layer (integers are
+/// exact up to 2^53), strings beside them ([`Values`]); the type decides which
+/// `fmi2Get*`/`fmi2Set*` may touch it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kind {
     Real,
     Integer,
     Boolean,
+    /// Parameters only (a file name, a mode): set during initialization, never per step.
+    String,
 }
+
+/// Longest `String` value accepted, in bytes (without the terminating NUL): `PATH_MAX` on Linux,
+/// so any path a user can open fits, and a runaway pointer is refused instead of copied.
+pub const MAX_STRING_BYTES: usize = 4096;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Causality {
@@ -40,6 +48,8 @@ pub struct Variable {
     pub unit: &'static str,
     /// Start value of inputs and parameters (outputs are calculated and have none).
     pub start: f64,
+    /// Start value of a `String` parameter.
+    pub start_string: &'static str,
     /// Declared range; `fmi2Set*` refuses values outside it.
     pub min: f64,
     pub max: f64,
@@ -65,6 +75,7 @@ impl Variable {
             variability,
             unit,
             start,
+            start_string: "",
             min: f64::NEG_INFINITY,
             max: f64::INFINITY,
             description,
@@ -137,6 +148,19 @@ impl Variable {
         }
     }
 
+    /// The same parameter as a `String` with start value `start` (its numeric start is unused).
+    /// Only parameters may be strings: the layer refuses to build a table with a String input
+    /// or output (see [`check_table`]).
+    pub const fn string(self, start: &'static str) -> Self {
+        Variable {
+            kind: Kind::String,
+            unit: "",
+            start: 0.0,
+            start_string: start,
+            ..self
+        }
+    }
+
     const fn discrete_variability(&self) -> Variability {
         match self.variability {
             Variability::Continuous => Variability::Discrete,
@@ -166,6 +190,7 @@ impl Variable {
             Kind::Real => "Real",
             Kind::Integer => "Integer",
             Kind::Boolean => "Boolean",
+            Kind::String => "String",
         }
     }
 
@@ -192,7 +217,26 @@ impl Variable {
             Kind::Boolean => (if self.start != 0.0 { "true" } else { "false" }).to_string(),
             Kind::Integer => format!("{}", self.start as i64),
             Kind::Real => format_real(self.start),
+            Kind::String => self.start_string.to_string(),
         }
+    }
+
+    /// Why `text` may not be stored in this `String` variable, if it may not.
+    pub fn check_string(&self, text: &[u8]) -> Result<(), String> {
+        if text.len() > MAX_STRING_BYTES {
+            return Err(format!(
+                "{} refused: the string is {} bytes long, the limit is {MAX_STRING_BYTES}",
+                self.name,
+                text.len()
+            ));
+        }
+        if std::str::from_utf8(text).is_err() {
+            return Err(format!(
+                "{} refused: the string is not valid UTF-8",
+                self.name
+            ));
+        }
+        Ok(())
     }
 
     /// Why `value` may not be stored in this variable, if it may not.
@@ -373,9 +417,30 @@ pub fn interface_guid(model_identifier: &str, variables: &[Variable]) -> String 
     )
 }
 
-/// The values of all variables of one instance, indexed by value reference.
+/// Why a variable table cannot be served by the layer, if it cannot: a `String` that is not a
+/// parameter, or a `String` start value the layer would refuse from a master.
+pub fn check_table(variables: &[Variable]) -> Result<(), String> {
+    for v in variables.iter().filter(|v| v.kind == Kind::String) {
+        if v.causality != Causality::Parameter {
+            return Err(format!(
+                "{}: String variables must be parameters, not {}s",
+                v.name,
+                v.causality_name()
+            ));
+        }
+        if v.start_string.contains('\0') {
+            return Err(format!("{}: the start value contains a NUL", v.name));
+        }
+        v.check_string(v.start_string.as_bytes())?;
+    }
+    Ok(())
+}
+
+/// The values of all variables of one instance, indexed by value reference: numbers in `.0`,
+/// strings in `.1` (empty for every variable that is not a `String`). Strings are kept
+/// NUL-terminated so that `fmi2GetString` hands out pointers without copying.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Values(pub Vec<f64>);
+pub struct Values(pub Vec<f64>, pub Vec<CString>);
 
 impl Values {
     /// The start values of a table (outputs start at 0 until first calculated).
@@ -385,7 +450,30 @@ impl Values {
                 .iter()
                 .map(|v| if v.has_start() { v.start } else { 0.0 })
                 .collect(),
+            variables
+                .iter()
+                .map(|v| match v.kind {
+                    // A start value is a literal of the declaration; one with a NUL is a
+                    // programming error caught by check_table's test.
+                    Kind::String => CString::new(v.start_string).unwrap_or_default(),
+                    _ => CString::default(),
+                })
+                .collect(),
         )
+    }
+
+    /// The value of a `String` variable (empty for any other).
+    pub fn string<I: VariableId>(&self, id: I) -> &str {
+        self.1
+            .get(id.vr() as usize)
+            .and_then(|s| s.to_str().ok())
+            .unwrap_or("")
+    }
+
+    pub fn set_string<I: VariableId>(&mut self, id: I, value: &str) {
+        if let Ok(s) = CString::new(value) {
+            self.1[id.vr() as usize] = s;
+        }
     }
 
     pub fn get<I: VariableId>(&self, id: I) -> f64 {

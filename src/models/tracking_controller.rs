@@ -87,6 +87,9 @@ variables_with_airframe! {
         TrajectoryBlendTime = Variable::parameter("trajectory.blendTime", "s", 60.0,
             "The initial offset to the orbit is faded out of the reference over this time (C3 blend); 0 = off")
             .range(0.0, 1e6),
+        TrajectoryKind = Variable::parameter("trajectory.kind", "", 0.0,
+            "Which trajectory eta_d(t) to fly: inclinedOrbit (eq. 16)")
+            .string("inclinedOrbit"),
         EnvelopeMinAirspeed = Variable::parameter("envelope.minAirspeed", "m/s", 10.0, "Lowest design-model airspeed")
             .range(0.0, 1e3),
         EnvelopeMaxAirspeed = Variable::parameter("envelope.maxAirspeed", "m/s", 25.0, "Highest design-model airspeed")
@@ -160,6 +163,19 @@ pub fn controller_config(values: &Values) -> ControllerConfig {
     }
 }
 
+/// The values `trajectory.kind` accepts.
+pub const TRAJECTORY_KINDS: &[&str] = &["inclinedOrbit"];
+
+fn check_kind(kind: &str) -> Result<(), String> {
+    if TRAJECTORY_KINDS.contains(&kind) {
+        return Ok(());
+    }
+    Err(format!(
+        "trajectory.kind = {kind:?} is not a trajectory kind; the kinds are {}",
+        TRAJECTORY_KINDS.join(", ")
+    ))
+}
+
 fn measurement(values: &Values) -> Measurement {
     use CtrlVar::*;
     Measurement {
@@ -179,6 +195,7 @@ impl Model for TrackingControllerFmu {
     const DEFAULT_EXPERIMENT: (f64, f64, f64) = (0.0, 300.0, 0.2);
 
     fn new(values: &Values, start_time: f64) -> Result<Self, String> {
+        check_kind(values.string(CtrlVar::TrajectoryKind))?;
         let mut controller = TrackingController::new(&controller_config(values))?;
         controller.start(start_time, &measurement(values));
         Ok(TrackingControllerFmu {

@@ -476,6 +476,9 @@ def do_step_huge(name):
 # Bad values
 
 BAD = [float("nan"), float("inf"), float("-inf"), 1e300, -1e300]
+# Strings no String parameter of these FMUs accepts: empty, unknown, over the 4096-byte limit,
+# not UTF-8, a format directive.
+BAD_STRINGS = [b"", b"no such thing", b"x" * 5000, b"\xff\xfe", b"%s%s%n"]
 
 
 @case(per_fmu=True)
@@ -514,6 +517,8 @@ def try_parameter(l: Library, var, x):
     vr = vr_array([var.valueReference])
     if var.type == "Real":
         s = l.SetReal(inst.c, vr, 1, real_array([x]))
+    elif var.type == "String":
+        s = l.SetString(inst.c, vr, 1, (C.c_char_p * 1)(x))
     elif var.type == "Integer":
         s = l.SetInteger(inst.c, vr, 1, (C.c_int * 1)(int(x)))
     else:
@@ -543,7 +548,8 @@ def bad_parameter_values(name):
     md = description(name)
     accepted = []
     for var in md.of(causality="parameter"):
-        values = BAD if var.type == "Real" else [-1, -2147483648, 2147483647]
+        values = (BAD if var.type == "Real" else BAD_STRINGS if var.type == "String"
+                  else [-1, -2147483648, 2147483647])
         for x in values:
             if var.type == "Boolean":
                 continue  # any integer is a valid C boolean
@@ -981,6 +987,80 @@ def main(argv):
         CASES[name]()
         print(f"PASS {name}")
     return 0
+
+
+@case
+def string_parameters():
+    """fmi2SetString/fmi2GetString on TrackingController's String parameter: NULL array, NULL
+    element, unknown and wrong-typed references, wrong state, over-long and non-UTF-8 strings,
+    each refused with a message naming the problem; a refused set changes nothing."""
+    name = "TrackingController"
+    l = lib(name)
+    md = description(name)
+    kind = next(v for v in md.variables if v.type == "String")
+    real = next(v for v in md.variables if v.type == "Real" and v.causality == "parameter")
+    n = len(md.variables)
+
+    def fresh(initialized=False):
+        inst = Instance(l, "strings")
+        assert inst.setup() == OK
+        if initialized:
+            assert inst.enter() == OK and inst.exit() == OK, inst.log
+        return inst
+
+    def get(inst, vr):
+        out = (C.c_char_p * 1)()
+        return inst.lib.GetString(inst.c, vr_array([vr]), 1, out), out[0]
+
+    def set_(inst, vrs, values):
+        return inst.lib.SetString(inst.c, vr_array(vrs), len(vrs), (C.c_char_p * len(vrs))(*values))
+
+    inst = fresh()
+    assert inst.enter() == OK
+    assert get(inst, kind.valueReference) == (OK, kind.start.encode()), inst.log
+    for label, vrs, values, needles in [
+        ("NULL element", [kind.valueReference], [None], [kind.name, "NULL"]),
+        ("NULL after a good one", [kind.valueReference, kind.valueReference], [b"line", None],
+         [kind.name, "NULL"]),
+        ("over-long", [kind.valueReference], [b"y" * 4097], [kind.name, "limit of 4096 bytes"]),
+        ("not UTF-8", [kind.valueReference], [b"\xff"], [kind.name, "UTF-8"]),
+        ("unknown vr", [n + 3], [b"x"], ["unknown valueReference"]),
+        ("a Real", [real.valueReference], [b"1.0"], [real.name, "not a String"]),
+    ]:
+        f = fresh()
+        s = set_(f, vrs, values)
+        expect_refused(s, f.log, *needles, what=f"fmi2SetString {label}")
+        assert f.lib.Reset(f.c) == OK
+        assert f.enter() == OK
+        assert get(f, kind.valueReference) == (OK, kind.start.encode()), f"{label}: value changed"
+        f.free()
+    # NULL arrays with nvr > 0.
+    for label, args in [("vr NULL", (None, 1, (C.c_char_p * 1)(b"x"))),
+                        ("value NULL", (vr_array([kind.valueReference]), 1, None))]:
+        f = fresh()
+        expect_refused(f.lib.SetString(f.c, *args), f.log, "NULL", what=f"fmi2SetString {label}")
+        f.free()
+        f = fresh(initialized=True)
+        expect_refused(f.lib.GetString(f.c, *args[:2], None if "value" in label else (C.c_char_p * 1)()),
+                       f.log, "NULL", what=f"fmi2GetString {label}")
+        f.free()
+    # Wrong state: a fixed String parameter after initialization; GetString before it.
+    f = fresh(initialized=True)
+    expect_refused(set_(f, [kind.valueReference], [b"inclinedOrbit"]), f.log, kind.name,
+                   "cannot be set", what="fmi2SetString after initialization")
+    assert get(f, kind.valueReference)[0] == OK, "readable in the error state"
+    f.free()
+    f = fresh()
+    expect_refused(get(f, kind.valueReference)[0], f.log, "illegal call sequence",
+                   what="fmi2GetString before initialization mode")
+    f.free()
+    # A value the model refuses: accepted by fmi2SetString, refused at exit naming the kinds.
+    f = fresh()
+    assert set_(f, [kind.valueReference], [b"spiral"]) == OK
+    assert f.enter() == OK
+    expect_refused(f.exit(), f.log, kind.name, "spiral", "inclinedOrbit",
+                   what="unknown trajectory.kind at fmi2ExitInitializationMode")
+    f.free()
 
 
 if __name__ == "__main__":
