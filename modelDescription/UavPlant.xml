@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="UavPlant" guid="{2e7b573e-4e69-5459-0f4a-b3d828e6d7dd}" description="Fixed-wing UAV (Zagi-class point mass, coordinated flight, eqs. 17-23 of Sun, Beard and Pack) with an airspeed, course and altitude hold autopilot" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="UavPlant" guid="{eccd27cb-d69c-9c5a-395c-c66783e3383a}" description="Fixed-wing UAV (Zagi-class point mass, coordinated flight, eqs. 17-23 of Sun, Beard and Pack) with an airspeed, course and altitude hold autopilot" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="UavPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m/s">
@@ -16,6 +16,9 @@
     </Unit>
     <Unit name="1">
       <BaseUnit/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
     </Unit>
     <Unit name="kg">
       <BaseUnit kg="1"/>
@@ -128,28 +131,31 @@
     <ScalarVariable name="initial.heading" valueReference="30" description="Initial heading (0 = north)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" min="-1000.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.mass" valueReference="31" description="Airframe mass m" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="link.latency" valueReference="31" description="Transport delay of the three commands on their way to the autopilot (0 = none), rounded to the 0.01 s internal step; with a delay the communication step must be a multiple of 0.01 s" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="5.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="airframe.mass" valueReference="32" description="Airframe mass m" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0.001" max="100000.0" start="1.56"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.wingArea" valueReference="32" description="Airframe wing area S" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.wingArea" valueReference="33" description="Airframe wing area S" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m2" min="0.0001" max="1000.0" start="0.2589"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.wingSpan" valueReference="33" description="Airframe wing span b" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.wingSpan" valueReference="34" description="Airframe wing span b" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.01" max="100.0" start="1.4224"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.airDensity" valueReference="34" description="Airframe air density rho" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.airDensity" valueReference="35" description="Airframe air density rho" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg/m3" min="0.001" max="10.0" start="1.2682"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.parasiticDrag" valueReference="35" description="Airframe parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.parasiticDrag" valueReference="36" description="Airframe parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.0" max="10.0" start="0.025"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.oswaldEfficiency" valueReference="36" description="Airframe Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.oswaldEfficiency" valueReference="37" description="Airframe Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.01" max="1.0" start="0.9"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.maxLiftCoefficient" valueReference="37" description="Airframe maximum lift coefficient (stall)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.maxLiftCoefficient" valueReference="38" description="Airframe maximum lift coefficient (stall)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.01" max="10.0" start="1.2"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.maxThrust" valueReference="38" description="Airframe thrust limit" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.maxThrust" valueReference="39" description="Airframe thrust limit" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" min="0.0" max="1000000.0" start="10.0"/>
     </ScalarVariable>
   </ModelVariables>

@@ -8,11 +8,13 @@
 //!   (pure Rust, no FFI);
 //! - [`fmi2`]: one generic FMI 2.0 Co-Simulation layer that turns any [`fmi2::Model`] into an
 //!   exported C ABI (`export_fmi2!`), writes its `modelDescription.xml` and checks every call;
+//! - [`link`]: a fixed-capacity transport delay (the radio link's latency, any model's history);
 //! - [`models`]: the two FMUs, each a variable declaration plus a thin adapter onto the layer.
 
 pub mod airframe;
 pub mod control;
 pub mod fmi2;
+pub mod link;
 pub mod models;
 pub mod plant;
 pub mod scenario;

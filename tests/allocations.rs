@@ -37,8 +37,20 @@ static GLOBAL: Counting = Counting;
 
 #[test]
 fn closed_loop_steps_allocate_nothing() {
-    let mut plant =
-        support::initialized::<UavPlantFmu, PlantVar>(&[(PlantVar::EnvironmentWindEast, 3.0)]);
+    closed_loop_allocates_nothing(&[(PlantVar::EnvironmentWindEast, 3.0)]);
+}
+
+#[test]
+fn closed_loop_steps_through_a_full_command_link_allocate_nothing() {
+    // 1.6 s = 160 samples in the plant's link ring, copied with the model on every step.
+    closed_loop_allocates_nothing(&[
+        (PlantVar::EnvironmentWindEast, 3.0),
+        (PlantVar::LinkLatency, 1.6),
+    ]);
+}
+
+fn closed_loop_allocates_nothing(plant_start: &[(PlantVar, f64)]) {
+    let mut plant = support::initialized::<UavPlantFmu, PlantVar>(plant_start);
     let mut controller = support::initialized::<TrackingControllerFmu, CtrlVar>(&[]);
     let from_plant: Vec<u32> = [
         PlantVar::PositionNorth,
@@ -114,8 +126,10 @@ fn closed_loop_steps_allocate_nothing() {
 #[test]
 fn an_instance_is_small_and_its_serialized_state_too() {
     // The models hold no heap data (nalgebra fixed-size types), which is what lets a failed
-    // step be rolled back by a stack copy; both fit in a kilobyte.
-    assert!(std::mem::size_of::<UavPlantFmu>() <= 1024);
+    // step be rolled back by a stack copy; both fit in a kilobyte, besides the plant's command
+    // link (a fixed ring of 512 commands, 12 KiB, that `link.latency` fills).
+    let link = std::mem::size_of::<uav_track_fmu::plant::CommandLink>();
+    assert!(std::mem::size_of::<UavPlantFmu>() <= 1024 + link);
     assert!(std::mem::size_of::<TrackingControllerFmu>() <= 1024);
     let plant = support::initialized::<UavPlantFmu, PlantVar>(&[]);
     let controller = support::initialized::<TrackingControllerFmu, CtrlVar>(&[]);

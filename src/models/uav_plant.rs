@@ -7,7 +7,8 @@ use super::{airframe_from, airframe_range, check_substeps};
 use crate::fmi2::{Model, Values, Variable};
 use crate::plant::turbulence::{TurbulenceConfig, KNOT};
 use crate::plant::{
-    Commands, InitialState, PlantConfig, UavPlant, INITIAL_AIRSPEED_RANGE, MAX_POSITION, MAX_WIND,
+    Commands, InitialState, PlantConfig, UavPlant, INITIAL_AIRSPEED_RANGE, MAX_LINK_LATENCY,
+    MAX_POSITION, MAX_WIND,
 };
 
 variables_with_airframe! {
@@ -66,6 +67,11 @@ variables_with_airframe! {
             .range(INITIAL_AIRSPEED_RANGE.0, INITIAL_AIRSPEED_RANGE.1),
         InitialHeading = Variable::parameter("initial.heading", "rad", 0.0, "Initial heading (0 = north)")
             .range(-1e3, 1e3),
+        LinkLatency = Variable::parameter("link.latency", "s", 0.0,
+            "Transport delay of the three commands on their way to the autopilot (0 = none), \
+             rounded to the 0.01 s internal step; with a delay the communication step must be \
+             a multiple of 0.01 s")
+            .range(0.0, MAX_LINK_LATENCY),
     }
 }
 
@@ -93,6 +99,7 @@ pub fn plant_config(values: &Values) -> PlantConfig {
             airspeed: values.get(InitialAirspeed),
             heading: values.get(InitialHeading),
         },
+        link_latency: values.get(LinkLatency),
         ..defaults
     }
 }
@@ -113,6 +120,7 @@ impl Model for UavPlantFmu {
     fn do_step(&mut self, values: &Values, _time: f64, step: f64) -> Result<(), String> {
         use PlantVar::*;
         check_substeps(step, PlantConfig::default().step, "the plant's RK4")?;
+        self.plant.check_step(step)?;
         let commands = Commands {
             airspeed: values.get(CommandAirspeed),
             course: values.get(CommandCourse),

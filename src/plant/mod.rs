@@ -9,14 +9,18 @@
 //!
 //! [`UavPlant::advance`] integrates with classical RK4 at a fixed internal step (default 0.01 s,
 //! 100 Hz); the autopilot runs once per internal step and holds its outputs over it, like a
-//! 100 Hz flight computer. The state is a handful of `f64`s: cloning is a copy and stepping never
-//! allocates.
+//! 100 Hz flight computer. The state is a handful of `f64`s and the command link's fixed ring
+//! ([`crate::link::TransportDelay`]): cloning is a copy and stepping never allocates.
+//!
+//! The link (`link.latency` = τ, default 0) delays the three commands on their way to the
+//! autopilot: see [`PlantConfig::link_latency`].
 
 pub mod autopilot;
 pub mod dynamics;
 pub mod turbulence;
 
 use crate::airframe::Airframe;
+use crate::link::TransportDelay;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -32,6 +36,13 @@ pub const INITIAL_AIRSPEED_RANGE: (f64, f64) = (8.0, 40.0);
 pub const MAX_WIND: f64 = 50.0;
 /// Largest internal integration step, s (the airframe's fastest lag is 0.2 s).
 pub const MAX_STEP: f64 = 0.05;
+/// Samples the command link holds: a latency of up to 511 internal steps (5.11 s at 100 Hz).
+pub const LINK_CAPACITY: usize = 512;
+/// Declared maximum of `link.latency`, s (within [`LINK_CAPACITY`] at the default 0.01 s step).
+pub const MAX_LINK_LATENCY: f64 = 5.0;
+
+/// The command link: a transport delay of the three commands, one sample per internal step.
+pub type CommandLink = TransportDelay<Commands, LINK_CAPACITY>;
 
 /// Wraps an angle to (−π, π], rad. Non-finite input is returned unchanged.
 pub fn wrap_angle(angle: f64) -> f64 {
@@ -86,6 +97,22 @@ pub struct PlantConfig {
     pub initial: InitialState,
     /// Internal fixed RK4 step, s.
     pub step: f64,
+    /// Transport delay τ of the commands, s (FMU `link.latency`; 0 = none, the default).
+    ///
+    /// What is delayed: the three commands (airspeed, course, altitude) between the plant's
+    /// inputs and its autopilot, as by a radio link. Nothing else is: the outputs (position,
+    /// velocity, ...) are reported without delay, and the wind estimate is the autopilot's own.
+    ///
+    /// How: the link is sampled once per internal step h ([`Self::step`]). The autopilot's
+    /// update at the start of internal step k uses the command the plant held at the start of
+    /// step k − d, with d = round(τ/h): a τ that is not a multiple of h is rounded to the
+    /// nearest multiple (the effective delay d·h is within h/2 of τ). Before the first d steps
+    /// have passed, the autopilot receives the commands that hold the initial trim
+    /// ([`UavPlant::hold_commands`] at t = 0). With τ > 0, [`UavPlant::advance`] must be
+    /// called with whole multiples of h so that d steps are d·h seconds
+    /// ([`UavPlant::check_step`]; the FMU refuses other communication steps). τ = 0 bypasses
+    /// the link: the plant is then bit for bit the plant without one.
+    pub link_latency: f64,
 }
 
 impl Default for PlantConfig {
@@ -100,6 +127,7 @@ impl Default for PlantConfig {
             turbulence: None,
             initial: InitialState::default(),
             step: 0.01,
+            link_latency: 0.0,
         }
     }
 }
@@ -171,6 +199,14 @@ impl PlantConfig {
                 self.step
             ));
         }
+        if !(self.link_latency.is_finite() && (0.0..=MAX_LINK_LATENCY).contains(&self.link_latency))
+        {
+            return Err(format!(
+                "link.latency must be in [0, {MAX_LINK_LATENCY}] s, got {}",
+                self.link_latency
+            ));
+        }
+        CommandLink::samples_for("link.latency", self.link_latency, self.step)?;
         Ok(())
     }
 }
@@ -224,6 +260,8 @@ pub struct UavPlant {
     state: AirframeState,
     step: f64,
     time: f64,
+    /// The command link (a delay of 0 samples when `link.latency` = 0, then bypassed).
+    link: CommandLink,
 }
 
 impl UavPlant {
@@ -232,7 +270,13 @@ impl UavPlant {
         config.validate()?;
         let i = &config.initial;
         let position = Vector3::new(i.north, i.east, -i.altitude);
-        Ok(Self {
+        let delay = CommandLink::samples_for("link.latency", config.link_latency, config.step)?;
+        let trim = Commands {
+            airspeed: i.airspeed,
+            course: 0.0,
+            altitude: i.altitude,
+        };
+        let mut plant = Self {
             airframe: config.airframe,
             dynamics: config.dynamics,
             autopilot: Autopilot::new(&config.autopilot, config.steady_wind),
@@ -246,11 +290,38 @@ impl UavPlant {
             ),
             step: config.step,
             time: 0.0,
-        })
+            link: CommandLink::new(0, trim)?,
+        };
+        plant.link = CommandLink::new(delay, plant.hold_commands())?;
+        Ok(plant)
+    }
+
+    /// The transport delay of the commands in internal steps, d = round(τ/h).
+    pub fn link_delay_steps(&self) -> usize {
+        self.link.delay()
+    }
+
+    /// Whether [`Self::advance`] may take `duration`: with a link latency the duration must be a
+    /// whole number of internal steps (within 1e-9 of one), so that the delay of d steps is
+    /// d·h seconds. Any duration is accepted without one.
+    pub fn check_step(&self, duration: f64) -> Result<(), String> {
+        if self.link.delay() == 0 {
+            return Ok(());
+        }
+        let n = duration / self.step;
+        if (n - n.round()).abs() > 1e-9 * n.max(1.0) || n.round() < 1.0 {
+            return Err(format!(
+                "with link.latency > 0 the communication step must be a whole multiple of the \
+                 plant's internal step {} s (the link is sampled at it), got {duration} s",
+                self.step
+            ));
+        }
+        Ok(())
     }
 
     /// Advances by `duration` (s) with `commands` held: n = ⌈duration/step⌉ equal RK4 substeps,
-    /// the autopilot updated at the start of each. Ignores non-positive or non-finite durations.
+    /// the autopilot updated at the start of each, on the commands as they leave the link
+    /// ([`PlantConfig::link_latency`]). Ignores non-positive or non-finite durations.
     pub fn advance(&mut self, commands: &Commands, duration: f64) {
         if !(duration.is_finite() && duration > 0.0) {
             return;
@@ -265,6 +336,13 @@ impl UavPlant {
     }
 
     fn substep(&mut self, commands: &Commands, h: f64) {
+        let delayed;
+        let commands = if self.link.delay() == 0 {
+            commands
+        } else {
+            delayed = self.link.push(*commands);
+            &delayed
+        };
         let wind = self.wind_at_aircraft();
         let measured = self.measurements(&wind);
         let actuators = self
@@ -353,6 +431,13 @@ impl UavPlant {
         self.dynamics.validate()?;
         self.autopilot.config.validate()?;
         self.autopilot.check_consistency()?;
+        if !self
+            .link
+            .live()
+            .all(|c| c.airspeed.is_finite() && c.course.is_finite() && c.altitude.is_finite())
+        {
+            return Err("commands in the link are not finite".into());
+        }
         if let Some(t) = &self.turbulence {
             t.check_consistency()?;
         }
@@ -381,5 +466,7 @@ impl UavPlant {
     }
 }
 
+#[cfg(test)]
+mod link_tests;
 #[cfg(test)]
 mod tests;
