@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TrackingController" guid="{b1a3145e-cf82-bf2f-04d9-aa416b8fec1f}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TrackingController" guid="{50220262-5ce1-7f8d-4003-d9786d22b73b}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TrackingController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -204,7 +204,7 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <ScalarVariable name="integration.step" valueReference="53" description="Fixed RK4 step of the design model inside each communication step" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.0001" max="1.0" start="0.01"/>
+      <Real unit="s" min="0.0001" max="1.0" start="0.05"/>
     </ScalarVariable>
     <ScalarVariable name="airframe.mass" valueReference="54" description="Design-model mass m" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0.001" max="100000.0" start="1.56"/>

@@ -170,3 +170,130 @@ pub fn summarize(scenario: &Scenario, from: f64) -> Result<Summary, String> {
     }
     Ok(s)
 }
+
+/// One row of the `integration.step` convergence study ([`integration_step_study`]).
+#[derive(Debug, Clone, Copy)]
+pub struct StepError {
+    /// The requested `integration.step`, s.
+    pub step: f64,
+    /// max ‖η̂_h − η̂_ref‖ over the whole flight (approach included), m.
+    pub max_position_error: f64,
+    /// max ‖η̂_h − η̂_ref‖ during the approach (t < `trajectory.blendTime`), m.
+    pub max_approach_position_error: f64,
+    /// max |V̂_a,h − V̂_a,ref| (the airspeed command), m/s.
+    pub max_airspeed_error: f64,
+    /// max |χ̂_h − χ̂_ref| (the course command, wrapped), rad.
+    pub max_course_error: f64,
+    /// Time with an envelope limit active in the run at this step, s.
+    pub saturation_time: f64,
+}
+
+/// Convergence of the design model's RK4 in `integration.step`, with the envelope acting.
+///
+/// The measurements are recorded once from the closed loop of `scenario` flown with a fine
+/// controller step `reference_step`; the controller is then replayed open loop on that same
+/// sequence at each of `steps` and at `reference_step`, so the differences come from the
+/// integrator alone (in closed loop the plant would feed them back and mix them with the
+/// link's sampling). The run includes the approach, where the airspeed floor and the rate
+/// governors of the envelope act; a clamp inside an RK4 stage is not smooth, so the error there
+/// need not fall as h⁴.
+pub fn integration_step_study(
+    scenario: &Scenario,
+    reference_step: f64,
+    steps: &[f64],
+) -> Result<Vec<StepError>, String> {
+    let fine = Scenario {
+        controller: ControllerConfig {
+            step: reference_step,
+            ..scenario.controller
+        },
+        ..scenario.clone()
+    };
+    let mut measurements = Vec::new();
+    {
+        let mut plant = UavPlant::new(&fine.plant)?;
+        let mut controller = TrackingController::new(&fine.controller)?;
+        let n = (fine.duration / fine.step).round() as usize;
+        for k in 0..=n {
+            let o = plant.outputs();
+            let m = Measurement {
+                position: o.position,
+                velocity: o.velocity,
+                wind: o.wind_estimate,
+            };
+            measurements.push(m);
+            if k == n {
+                break;
+            }
+            let t = k as f64 * fine.step;
+            if k == 0 {
+                controller.start(t, &m);
+            }
+            controller.advance(t, fine.step, &m);
+            let c = controller.outputs(&m);
+            plant.advance(
+                &Commands {
+                    airspeed: c.command_airspeed,
+                    course: c.command_course,
+                    altitude: c.command_altitude,
+                },
+                fine.step,
+            );
+        }
+    }
+    // (η̂, V̂_a, χ̂, saturated) at every communication point of an open-loop replay.
+    let replay = |step: f64| -> Result<Vec<(Vector3<f64>, f64, f64, bool)>, String> {
+        let mut controller = TrackingController::new(&ControllerConfig {
+            step,
+            ..scenario.controller
+        })?;
+        let mut out = Vec::with_capacity(measurements.len());
+        for (k, m) in measurements.iter().enumerate() {
+            let t = k as f64 * scenario.step;
+            if k == 0 {
+                controller.start(t, m);
+            } else {
+                controller.advance(t - scenario.step, scenario.step, &measurements[k - 1]);
+            }
+            let c = controller.outputs(m);
+            out.push((
+                c.model_position,
+                c.command_airspeed,
+                c.command_course,
+                c.saturated,
+            ));
+        }
+        Ok(out)
+    };
+    let reference = replay(reference_step)?;
+    let approach_end = scenario.controller.blend_time;
+    steps
+        .iter()
+        .map(|&step| {
+            let run = replay(step)?;
+            let mut row = StepError {
+                step,
+                max_position_error: 0.0,
+                max_approach_position_error: 0.0,
+                max_airspeed_error: 0.0,
+                max_course_error: 0.0,
+                saturation_time: 0.0,
+            };
+            for (k, (a, b)) in run.iter().zip(&reference).enumerate() {
+                let e = (a.0 - b.0).norm();
+                row.max_position_error = row.max_position_error.max(e);
+                if (k as f64) * scenario.step < approach_end {
+                    row.max_approach_position_error = row.max_approach_position_error.max(e);
+                }
+                row.max_airspeed_error = row.max_airspeed_error.max((a.1 - b.1).abs());
+                row.max_course_error = row
+                    .max_course_error
+                    .max(crate::plant::wrap_angle(a.2 - b.2).abs());
+                if a.3 {
+                    row.saturation_time += scenario.step;
+                }
+            }
+            Ok(row)
+        })
+        .collect()
+}

@@ -129,3 +129,36 @@ fn link_latency_explains_the_papers_15_m() {
         );
     }
 }
+
+#[test]
+fn the_default_integration_step_is_the_largest_within_0_1_mm_of_a_fine_reference() {
+    // docs/integration-step.md: the design model replayed on one flight's measurements (the
+    // approach with its airspeed floor included) against a 1 ms reference step. The criterion,
+    // 0.1 mm, is 1/80 of the design model's own error ‖η̂ − η_d‖ (8 mm) and 1/10⁴ of the
+    // tracking error. Measured: 0.05 s → 2.6e-5 m, 0.1 s → 1.9e-4 m, 0.2 s → 3.7e-3 m.
+    use uav_track_fmu::control::controller::DEFAULT_STEP;
+    use uav_track_fmu::control::ControllerConfig;
+    use uav_track_fmu::scenario::integration_step_study;
+    assert_eq!(ControllerConfig::default().step, DEFAULT_STEP);
+    let rows = integration_step_study(
+        &Scenario::paper(),
+        0.001,
+        &[DEFAULT_STEP, 2.0 * DEFAULT_STEP],
+    )
+    .unwrap();
+    let (default, twice) = (rows[0], rows[1]);
+    assert!(
+        default.saturation_time > 1.0,
+        "envelope inactive: {default:?}"
+    );
+    assert!(default.max_position_error <= 1e-4, "{default:?}");
+    assert!(
+        twice.max_position_error > 1e-4,
+        "a larger default would do: {twice:?}"
+    );
+    // RK4 with clamps in its stages: still better than second order between the two.
+    assert!(
+        twice.max_position_error > 4.0 * default.max_position_error,
+        "{default:?} {twice:?}"
+    );
+}

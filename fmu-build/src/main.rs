@@ -97,17 +97,56 @@ fn parse_args() -> Result<Options, String> {
     Ok(options)
 }
 
-fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("fmu-build lives in the workspace")
-        .into()
+/// Where the workspace and its target folder are, found at run time (never compiled in: a copy
+/// of the tree must package its own libraries into its own `target/fmu`).
+struct Workspace {
+    root: PathBuf,
+    target: PathBuf,
 }
 
-fn target_dir(root: &Path) -> PathBuf {
-    std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root.join("target"))
+/// The workspace of the manifest `cargo run` names in `CARGO_MANIFEST_DIR` (set at run time for
+/// the binary it runs), else the one containing the current directory; asks `cargo metadata`,
+/// which applies `CARGO_TARGET_DIR` and the cargo configuration.
+fn workspace() -> Result<Workspace, String> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let mut command = Command::new(cargo);
+    command.args(["metadata", "--format-version", "1", "--no-deps"]);
+    if let Some(dir) = std::env::var_os("CARGO_MANIFEST_DIR") {
+        command
+            .arg("--manifest-path")
+            .arg(Path::new(&dir).join("Cargo.toml"));
+    }
+    let output = command
+        .output()
+        .map_err(|e| format!("cannot run cargo metadata: {e}"))?;
+    if !output.status.success() {
+        return Err(format!(
+            "cargo metadata failed (run fmu-build inside the uav-track-fmu workspace): {}",
+            String::from_utf8_lossy(&output.stderr).trim()
+        ));
+    }
+    let metadata: serde_json::Value = serde_json::from_slice(&output.stdout)
+        .map_err(|e| format!("cannot read cargo metadata: {e}"))?;
+    let path = |key: &str| {
+        metadata[key]
+            .as_str()
+            .map(PathBuf::from)
+            .ok_or_else(|| format!("cargo metadata gave no {key}"))
+    };
+    let root = path("workspace_root")?;
+    let ours = metadata["packages"]
+        .as_array()
+        .is_some_and(|p| p.iter().any(|p| p["name"] == "uav-track-fmu"));
+    if !ours {
+        return Err(format!(
+            "{} is not the uav-track-fmu workspace; run fmu-build inside it",
+            root.display()
+        ));
+    }
+    Ok(Workspace {
+        root,
+        target: path("target_directory")?,
+    })
 }
 
 fn build_libraries(root: &Path, profile: &str, specs: &[FmuSpec]) -> Result<(), String> {
@@ -198,12 +237,11 @@ fn check_kept_description(root: &Path, spec: &FmuSpec, update: bool) -> Result<b
 
 fn run() -> Result<(), String> {
     let options = parse_args()?;
-    let root = workspace_root();
+    let Workspace { root, target } = workspace()?;
     let specs = fmus();
     if !options.skip_build {
         build_libraries(&root, &options.profile, &specs)?;
     }
-    let target = target_dir(&root);
     let profile_dir = if options.profile == "dev" {
         "debug"
     } else {

@@ -17,6 +17,12 @@ use serde::{Deserialize, Serialize};
 pub const FALLBACK_AIRSPEED: f64 = 15.0;
 /// Most internal steps per `advance` call (beyond it the internal step grows).
 pub const MAX_SUBSTEPS: f64 = 1e7;
+/// Default internal RK4 step (`integration.step`), s: the largest step whose design model stays
+/// within 0.1 mm of a 0.5 ms reference over the paper's flight at 5 Hz, approach and envelope
+/// included (4 RK4 steps per 0.2 s link step; 0.1 s gives 0.19 mm, 0.2 s 3.7 mm, against a
+/// design-model error of 8 mm). The study: `cargo run --release --example integration_step`,
+/// docs/integration-step.md; asserted in tests/closed_loop.rs.
+pub const DEFAULT_STEP: f64 = 0.05;
 /// Time constant of the low-pass filter on finite-difference velocity estimates, s.
 pub const VELOCITY_FILTER_TIME_CONSTANT: f64 = 0.5;
 
@@ -80,7 +86,7 @@ impl Default for ControllerConfig {
             envelope: Envelope::default(),
             orbit: InclinedOrbit::default(),
             blend_time: 60.0,
-            step: 0.01,
+            step: DEFAULT_STEP,
             velocity_source: VelocitySource::Input,
         }
     }

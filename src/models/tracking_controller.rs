@@ -109,7 +109,7 @@ variables_with_airframe! {
         UseVelocityInput = Variable::parameter("useVelocityInput", "", 1.0,
             "delta' from the velocity.* inputs (true) or from successive position samples (false, for plants without velocity)")
             .boolean(),
-        IntegrationStep = Variable::parameter("integration.step", "s", 0.01,
+        IntegrationStep = Variable::parameter("integration.step", "s", crate::control::controller::DEFAULT_STEP,
             "Fixed RK4 step of the design model inside each communication step")
             .range(1e-4, 1.0),
     }
