@@ -23,7 +23,7 @@ fn main() -> Result<(), String> {
             REFERENCE_STEP * 1e3
         );
         println!(
-            "| integration.step (s) | RK4 steps per link step | max ‖η̂ − η̂_ref‖ (m) | during the approach (m) | max |ΔV̂_a| (m/s) | max |Δχ̂| (rad) | saturated (s) |"
+            "| integration.step (s) | RK4 steps per link step | max ‖η̂ − η̂_ref‖ (m) | during the approach (m) | max ΔV̂_a, abs (m/s) | max Δχ̂, abs (rad) | saturated (s) |"
         );
         println!("|---|---|---|---|---|---|---|");
         for r in integration_step_study(&scenario, REFERENCE_STEP, &STEPS)? {
