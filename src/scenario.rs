@@ -242,7 +242,8 @@ pub fn integration_step_study(
         }
     }
     // (η̂, V̂_a, χ̂, saturated) at every communication point of an open-loop replay.
-    let replay = |step: f64| -> Result<Vec<(Vector3<f64>, f64, f64, bool)>, String> {
+    type Replayed = Vec<(Vector3<f64>, f64, f64, bool)>;
+    let replay = |step: f64| -> Result<Replayed, String> {
         let mut controller = TrackingController::new(&ControllerConfig {
             step,
             ..scenario.controller
