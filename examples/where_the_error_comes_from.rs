@@ -7,9 +7,17 @@ use uav_track_fmu::scenario::{summarize, Scenario};
 
 fn report(label: &str, scenario: &Scenario) {
     let s = summarize(scenario, 170.0).expect("valid scenario");
+    let mut told = scenario.clone();
+    told.controller.compensation.latency = scenario.link_delay as f64 * scenario.step;
+    let c = summarize(&told, 170.0).expect("valid scenario");
     println!(
-        "{label:42} max {:6.2} m   rms {:6.2} m   design model {:6.3} m",
-        s.max_tracking_error, s.rms_tracking_error, s.max_model_error
+        "{label:42} max {:6.2} m   rms {:6.2} m   design model {:6.3} m   \
+         | latency told: max {:6.2} m   rms {:6.2} m",
+        s.max_tracking_error,
+        s.rms_tracking_error,
+        s.max_model_error,
+        c.max_tracking_error,
+        c.rms_tracking_error
     );
 }
 

@@ -6,7 +6,7 @@ mod support;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use uav_track_fmu::fmi2::Kind;
+use uav_track_fmu::fmi2::{Instance, Kind};
 use uav_track_fmu::models::tracking_controller::CtrlVar;
 use uav_track_fmu::models::uav_plant::PlantVar;
 use uav_track_fmu::models::{TrackingControllerFmu, UavPlantFmu};
@@ -37,21 +37,54 @@ static GLOBAL: Counting = Counting;
 
 #[test]
 fn closed_loop_steps_allocate_nothing() {
-    closed_loop_allocates_nothing(&[(PlantVar::EnvironmentWindEast, 3.0)]);
+    closed_loop_allocates_nothing(
+        &[(PlantVar::EnvironmentWindEast, 3.0)],
+        support::initialized::<TrackingControllerFmu, CtrlVar>(&[]),
+    );
 }
 
 #[test]
 fn closed_loop_steps_through_a_full_command_link_allocate_nothing() {
     // 1.6 s = 160 samples in the plant's link ring, copied with the model on every step.
-    closed_loop_allocates_nothing(&[
-        (PlantVar::EnvironmentWindEast, 3.0),
-        (PlantVar::LinkLatency, 1.6),
-    ]);
+    closed_loop_allocates_nothing(
+        &[
+            (PlantVar::EnvironmentWindEast, 3.0),
+            (PlantVar::LinkLatency, 1.6),
+        ],
+        support::initialized::<TrackingControllerFmu, CtrlVar>(&[]),
+    );
 }
 
-fn closed_loop_allocates_nothing(plant_start: &[(PlantVar, f64)]) {
+#[test]
+fn compensated_closed_loop_steps_allocate_nothing() {
+    // The controller's latency history, course lead and online estimator all at work.
+    let mut controller = Instance::<TrackingControllerFmu>::standalone("compensated");
+    controller.setup_experiment(0.0, None).unwrap();
+    controller.enter_initialization_mode().unwrap();
+    let reals = [CtrlVar::LinkLatency, CtrlVar::AutopilotCourseTimeConstant].map(|v| v.vr());
+    controller.set(Kind::Real, &reals, &[1.6, 5.0]).unwrap();
+    let booleans = [
+        CtrlVar::AutopilotHeadingRateForm,
+        CtrlVar::AutopilotEstimateLag,
+    ];
+    controller
+        .set(Kind::Boolean, &booleans.map(|v| v.vr()), &[1.0, 1.0])
+        .unwrap();
+    controller.exit_initialization_mode().unwrap();
+    closed_loop_allocates_nothing(
+        &[
+            (PlantVar::EnvironmentWindEast, 3.0),
+            (PlantVar::LinkLatency, 1.6),
+        ],
+        controller,
+    );
+}
+
+fn closed_loop_allocates_nothing(
+    plant_start: &[(PlantVar, f64)],
+    mut controller: Instance<TrackingControllerFmu>,
+) {
     let mut plant = support::initialized::<UavPlantFmu, PlantVar>(plant_start);
-    let mut controller = support::initialized::<TrackingControllerFmu, CtrlVar>(&[]);
     let from_plant: Vec<u32> = [
         PlantVar::PositionNorth,
         PlantVar::PositionEast,
@@ -127,10 +160,12 @@ fn closed_loop_allocates_nothing(plant_start: &[(PlantVar, f64)]) {
 fn an_instance_is_small_and_its_serialized_state_too() {
     // The models hold no heap data (nalgebra fixed-size types), which is what lets a failed
     // step be rolled back by a stack copy; both fit in a kilobyte, besides the plant's command
-    // link (a fixed ring of 512 commands, 12 KiB, that `link.latency` fills).
+    // link (a fixed ring of 512 commands, 12 KiB, that `link.latency` fills) and the
+    // controller's 16-sample history of the latency compensation.
     let link = std::mem::size_of::<uav_track_fmu::plant::CommandLink>();
+    let history = std::mem::size_of::<uav_track_fmu::control::compensation::History>();
     assert!(std::mem::size_of::<UavPlantFmu>() <= 1024 + link);
-    assert!(std::mem::size_of::<TrackingControllerFmu>() <= 1024);
+    assert!(std::mem::size_of::<TrackingControllerFmu>() <= 1024 + history);
     let plant = support::initialized::<UavPlantFmu, PlantVar>(&[]);
     let controller = support::initialized::<TrackingControllerFmu, CtrlVar>(&[]);
     let sizes = [

@@ -5,9 +5,10 @@
 //! velocity, see [`super::law`]); the internal step is at most [`ControllerConfig::step`]. The
 //! controller is plain data (`Copy` fields only): cloning is the FMU state, nothing allocates.
 
+use super::compensation::{lead, Ahead, Compensation, History, LagEstimator, Observed, Sample};
 use super::design_model::{DesignModel, FixedWingUav};
 use super::envelope::{Envelope, Saturation};
-use super::law::{evaluate, integrate_step, Gains, Held, LawOutput, ModelState};
+use super::law::{evaluate, integrate_step, DelayedModel, Gains, Held, LawOutput, ModelState};
 use super::reference::{Blend, Blended, InclinedOrbit, RefPoint, Reference};
 use crate::airframe::Airframe;
 use nalgebra::Vector3;
@@ -76,6 +77,8 @@ pub struct ControllerConfig {
     pub step: f64,
     /// Source of η' for δ'.
     pub velocity_source: VelocitySource,
+    /// Link latency and autopilot lags to compensate (docs/autopilot-compensation.md).
+    pub compensation: Compensation,
 }
 
 impl Default for ControllerConfig {
@@ -88,6 +91,7 @@ impl Default for ControllerConfig {
             blend_time: 60.0,
             step: DEFAULT_STEP,
             velocity_source: VelocitySource::Input,
+            compensation: Compensation::default(),
         }
     }
 }
@@ -99,6 +103,7 @@ impl ControllerConfig {
         self.orbit.validate()?;
         self.airframe.validate()?;
         self.envelope.validate()?;
+        self.compensation.validate()?;
         if !(self.blend_time.is_finite() && self.blend_time >= 0.0) {
             return Err(format!(
                 "trajectory.blendTime must be >= 0, got {}",
@@ -167,6 +172,38 @@ pub struct ControllerOutputs {
     pub load_factor: f64,
     /// û3 = roll rate, rad/s.
     pub roll_rate: f64,
+    /// (T_V, T_χ, T_h) the commands are led with now (told, or estimated), s.
+    pub time_constants: Vector3<f64>,
+}
+
+/// Warnings a controller reports once per instance (bit set).
+const WARN_COMPENSATION_CUT: u8 = 1 << 0;
+const WARN_DELAY_MARGIN: u8 = 1 << 1;
+const WARNINGS: [(u8, &str); 2] = [
+    (
+        WARN_COMPENSATION_CUT,
+        "a latency/autopilot-lag compensation hit a limit (airspeed envelope, course lead of \
+         90 deg or the altitude lead's climb limit): the commands are not fully led and \
+         'saturated' is true while it lasts",
+    ),
+    (
+        WARN_DELAY_MARGIN,
+        "ell * link.latency > 1/e: the observer bound N/ell of Theorem 1 no longer holds with \
+         this latency (the error loop oscillates; unstable at pi/2), see \
+         docs/autopilot-compensation.md (C4)",
+    ),
+];
+
+/// What the controller keeps for latency and lag compensation (all unused at the defaults).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+struct Compensator {
+    /// (η̂, η̂′) and the commands sent at past communication points, for η̂(t − τ) and the
+    /// estimator.
+    history: History,
+    estimator: LagEstimator,
+    /// Warnings raised and not yet reported, and those reported.
+    pending: u8,
+    reported: u8,
 }
 
 /// Finite-difference velocity estimate (used with [`VelocitySource::FiniteDifference`]).
@@ -190,6 +227,7 @@ pub struct TrackingController {
     held: Held,
     /// Limits that acted during the last `advance`.
     step_saturation: Saturation,
+    compensator: Compensator,
 }
 
 impl TrackingController {
@@ -205,6 +243,7 @@ impl TrackingController {
             estimate: VelocityEstimate::default(),
             held: Held::default(),
             step_saturation: Saturation::NONE,
+            compensator: Compensator::default(),
         })
     }
 
@@ -237,12 +276,19 @@ impl TrackingController {
         };
         let projected = model.project(&mut state.xi, &mut state.phi);
         let velocity = model.f1(&state.xi) + horizontal(&m.wind);
-        let base = self.config.orbit.at(time);
+        let comp = self.config.compensation;
+        let tau = comp.latency;
+        if tau > 0.0 {
+            // The model runs τ ahead (C1): it starts where the aircraft will be when the first
+            // command arrives, flying straight on its hold commands until then.
+            state.position += velocity * tau;
+        }
+        let base = self.config.orbit.at(time + tau);
         self.state = state;
         self.time = time;
         self.started = true;
         self.blend = Blend {
-            start_time: time,
+            start_time: time + tau,
             duration: self.config.blend_time,
             offset: state.position - base.position,
             velocity_offset: velocity - base.velocity,
@@ -254,6 +300,28 @@ impl TrackingController {
         };
         self.held = self.hold(time, &m);
         self.step_saturation = bad | projected;
+        let c = &mut self.compensator;
+        let reported = c.reported;
+        *c = Compensator::default();
+        c.reported = reported;
+        if comp.needs_history() {
+            c.history = History::new(tau);
+            c.estimator = LagEstimator::new(&comp.time_constants());
+            c.estimator.restart(Observed::new(
+                time,
+                &m.position,
+                &m.velocity,
+                &horizontal(&m.wind),
+            ));
+            // Until the first command arrives the aircraft flies straight (f1 + w, no δ).
+            self.record(Some(velocity));
+            if tau > 0.0 {
+                self.held.delayed_model = self.delayed_model(time);
+            }
+        }
+        if self.config.gains.ell * tau > (-1.0f64).exp() {
+            self.compensator.pending |= WARN_DELAY_MARGIN;
+        }
     }
 
     /// Integrates the augmented design model over [time, time + duration] with the measurement
@@ -269,7 +337,24 @@ impl TrackingController {
         if self.config.velocity_source == VelocitySource::FiniteDifference {
             self.update_estimate(time, &m.position);
         }
-        let held = self.hold(time, &m);
+        let comp = self.config.compensation;
+        if comp.estimate_lag {
+            // The step that just ended was flown on the commands sent τ before its middle.
+            let previous = self.held.time;
+            let command = self
+                .compensator
+                .history
+                .linear(0.5 * (previous + time) - comp.latency)
+                .unwrap_or_default();
+            let now = Observed::new(time, &m.position, &m.velocity, &horizontal(&m.wind));
+            self.compensator
+                .estimator
+                .update(now, &command, comp.heading_rate_form);
+        }
+        let mut held = self.hold(time, &m);
+        if comp.latency > 0.0 {
+            held.delayed_model = self.delayed_model(time);
+        }
         let model = self.model();
         let gains = self.config.gains;
         // At most MAX_SUBSTEPS per call, so an absurd duration cannot hang the caller.
@@ -279,9 +364,13 @@ impl TrackingController {
         let h = duration / n;
         let mut x = self.state;
         let blend = self.blend;
-        let reference = Blended {
+        let blended = Blended {
             base: &self.config.orbit,
             blend: &blend,
+        };
+        let reference = Ahead {
+            base: &blended,
+            by: comp.latency,
         };
         // Count steps in integers so that t stays exact.
         for i in 0..(n as u64) {
@@ -294,6 +383,85 @@ impl TrackingController {
         self.time = time + duration;
         self.held = held;
         self.step_saturation = saturation;
+        if comp.needs_history() {
+            self.record(None);
+        }
+    }
+
+    /// η̂(t − τ), η̂′(t − τ) from the history (C2).
+    fn delayed_model(&self, t: f64) -> Option<DelayedModel> {
+        let (position, velocity) = self
+            .compensator
+            .history
+            .hermite(t - self.config.compensation.latency)?;
+        Some(DelayedModel { position, velocity })
+    }
+
+    /// Stores the design model's position and velocity η̂′ now (`velocity`, or the law's) and
+    /// the commands sent now (the course unwrapped against the previous one); raises the
+    /// warning if a lead was cut.
+    fn record(&mut self, velocity: Option<Vector3<f64>>) {
+        let law = self.law_output();
+        let (mut commands, cut) = self.commands(&law);
+        if let Some(last) = self.compensator.history.newest() {
+            commands[1] =
+                last.command[1] + super::compensation::wrap(commands[1] - last.command[1]);
+        }
+        self.compensator.history.push(Sample {
+            time: self.time,
+            value: self.state.position,
+            rate: velocity.unwrap_or(law.position_dot),
+            command: commands,
+        });
+        if cut.any() {
+            self.compensator.pending |= WARN_COMPENSATION_CUT;
+        }
+    }
+
+    /// The time constants the commands are led with now (told, or estimated), s.
+    pub fn time_constants(&self) -> Vector3<f64> {
+        let comp = &self.config.compensation;
+        if comp.estimate_lag {
+            self.compensator.estimator.time_constants()
+        } else {
+            comp.time_constants()
+        }
+    }
+
+    /// The commands (V_c, χ_c, h_c) at the current time for a law evaluation `law` there, and
+    /// whether a lead was cut.
+    fn commands(&self, law: &LawOutput) -> (Vector3<f64>, Saturation) {
+        let x = &self.state;
+        let (v, gam, psi) = (x.xi[0], x.xi[1], x.xi[2]);
+        let w = self.held.wind;
+        let course = (v * psi.sin() * gam.cos() + w[1]).atan2(v * psi.cos() * gam.cos() + w[0]);
+        let plain = Vector3::new(v, course, -x.position[2]);
+        let lags = self.time_constants();
+        if lags == Vector3::zeros() {
+            return (plain, Saturation::NONE);
+        }
+        lead(
+            &self.model(),
+            &self.config.envelope,
+            x,
+            law,
+            &w,
+            &plain,
+            &lags,
+            self.config.compensation.heading_rate_form,
+        )
+    }
+
+    /// A warning raised since the last call, once per instance (for the master's logger).
+    pub fn take_warning(&mut self) -> Option<&'static str> {
+        let c = &mut self.compensator;
+        let new = c.pending & !c.reported;
+        c.pending = 0;
+        let (flag, message) = WARNINGS.iter().find(|(flag, _)| new & flag != 0)?;
+        c.reported |= flag;
+        // Any other new warning stays pending for the next call.
+        c.pending = new & !flag;
+        Some(message)
     }
 
     /// Outputs at the controller's current time.
@@ -312,14 +480,23 @@ impl TrackingController {
         let law = self.law_output();
         let x = &self.state;
         let (v, gam, psi) = (x.xi[0], x.xi[1], x.xi[2]);
-        let w = self.held.wind;
-        let course = (v * psi.sin() * gam.cos() + w[1]).atan2(v * psi.cos() * gam.cos() + w[0]);
+        let (commands, cut) = self.commands(&law);
+        let tau = self.config.compensation.latency;
         let eta_d = self.config.orbit.at(self.time).position;
-        let saturation = law.saturation | self.step_saturation | bad;
+        // With a latency the model tracks η_d(t + τ) and the aircraft flies η̂(t − τ).
+        let (model_target, compared) = if tau > 0.0 {
+            let delayed = self
+                .delayed_model(self.time)
+                .map_or(x.position, |d| d.position);
+            (self.config.orbit.at(self.time + tau).position, delayed)
+        } else {
+            (eta_d, x.position)
+        };
+        let saturation = law.saturation | self.step_saturation | bad | cut;
         ControllerOutputs {
-            command_airspeed: v,
-            command_course: course,
-            command_altitude: -x.position[2],
+            command_airspeed: commands[0],
+            command_course: commands[1],
+            command_altitude: commands[2],
             reference: eta_d,
             model_position: x.position,
             model_velocity: law.position_dot,
@@ -328,14 +505,15 @@ impl TrackingController {
             model_heading: psi,
             model_roll: x.phi,
             error_tracking: (m.position - eta_d).norm(),
-            error_model: (x.position - eta_d).norm(),
-            error_observer: (m.position - x.position).norm(),
+            error_model: (x.position - model_target).norm(),
+            error_observer: (m.position - compared).norm(),
             lyapunov: law.lyapunov,
             saturated: saturation.any(),
             saturation,
             thrust: law.inputs[0],
             load_factor: law.inputs[1],
             roll_rate: law.inputs[2],
+            time_constants: self.time_constants(),
         }
     }
 
@@ -394,6 +572,13 @@ impl TrackingController {
                 "design-model state is not finite or not physical: {st:?}"
             ));
         }
+        let c = &self.compensator;
+        let delayed_finite = h
+            .delayed_model
+            .is_none_or(|d| d.position.iter().chain(&d.velocity).all(|x| x.is_finite()));
+        if !(delayed_finite && c.history.is_consistent() && c.estimator.is_consistent()) {
+            return Err("latency/lag compensation state is not finite or not ordered".into());
+        }
         Ok(())
     }
 
@@ -409,7 +594,9 @@ impl TrackingController {
 
     /// The tracked reference η_r(t) (η_d with the initial offset faded out) and its derivatives.
     pub fn tracked_reference(&self, t: f64) -> RefPoint {
-        self.blend.apply(t, self.config.orbit.at(t))
+        let model_time = t + self.config.compensation.latency;
+        self.blend
+            .apply(model_time, self.config.orbit.at(model_time))
     }
 
     /// The velocity estimate in use with [`VelocitySource::FiniteDifference`], m/s.
@@ -431,6 +618,7 @@ impl TrackingController {
             position: m.position,
             velocity,
             wind: horizontal(&m.wind),
+            delayed_model: None,
         }
     }
 

@@ -131,8 +131,11 @@ impl Saturation {
     pub const SINGULAR: Self = Self(1 << 6);
     /// A measured input was not finite and was replaced.
     pub const INVALID_INPUT: Self = Self(1 << 7);
+    /// A latency or autopilot-lag compensation was cut by a limit
+    /// ([`crate::control::compensation::lead`]).
+    pub const COMPENSATION: Self = Self(1 << 8);
 
-    const NAMES: [(Self, &'static str); 8] = [
+    const NAMES: [(Self, &'static str); 9] = [
         (Self::AIRSPEED, "airspeed"),
         (Self::FLIGHT_PATH, "flightPathAngle"),
         (Self::ROLL, "roll"),
@@ -141,6 +144,7 @@ impl Saturation {
         (Self::THRUST, "thrust"),
         (Self::SINGULAR, "singularity"),
         (Self::INVALID_INPUT, "invalidInput"),
+        (Self::COMPENSATION, "compensation"),
     ];
 
     /// True if any limit acted.

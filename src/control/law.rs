@@ -86,6 +86,19 @@ pub struct Held {
     pub velocity: Vector3<f64>,
     /// w_c, m/s.
     pub wind: Vector3<f64>,
+    /// With a link latency τ: the design model as it was when the aircraft received the
+    /// commands it flies now, (η̂, η̂′)(t_k − τ); δ then compares η with it (docs (C2), (C3)).
+    /// `None`: δ = ℓ(η − η̂) with the current η̂ (no latency, the paper's law).
+    pub delayed_model: Option<DelayedModel>,
+}
+
+/// η̂(t_k − τ) and η̂′(t_k − τ), extrapolated linearly over the step like the measurement.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct DelayedModel {
+    /// η̂(t_k − τ), m.
+    pub position: Vector3<f64>,
+    /// η̂′(t_k − τ), m/s.
+    pub velocity: Vector3<f64>,
 }
 
 impl Held {
@@ -170,11 +183,19 @@ fn chain<S: Real, M: DesignModel>(
     let ell = c(gains.ell);
     let measured_velocity = cst3::<S>(&held.velocity);
     let measured = cst3::<S>(&held.position) + measured_velocity * (t - c(held.time));
-    let delta = (measured - *eta) * ell;
+    let compared = match &held.delayed_model {
+        None => *eta,
+        // (C3): exogenous over the step, δ′ = ℓ(v_k − q_k), δ″ = 0.
+        Some(d) => cst3::<S>(&d.position) + cst3::<S>(&d.velocity) * (t - c(held.time)),
+    };
+    let delta = (measured - compared) * ell;
     let position_dot = model.f1(xi) + cst3(&held.wind) + delta;
     let e = *eta - r[0];
     let e_dot = position_dot - r[1];
-    let delta_dot = (measured_velocity - position_dot) * ell;
+    let delta_dot = match &held.delayed_model {
+        None => (measured_velocity - position_dot) * ell,
+        Some(d) => (measured_velocity - cst3::<S>(&d.velocity)) * ell,
+    };
     let mut a = r[2] - e_dot * c(gains.k1 + gains.k2) - e * c(1.0 + gains.k1 * gains.k2);
     if cancel_delta_dot {
         a -= delta_dot; // ν of eq. (13)

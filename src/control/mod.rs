@@ -8,8 +8,11 @@
 //! - [`reference`](mod@reference): reference trajectories (the inclined orbit of eq. (16), the initial-offset fade);
 //! - [`law`]: eqs. (4)–(7) with δ and ν of Theorem 1, and one RK4 step of the augmented model;
 //! - [`envelope`]: flight-envelope parameters and the saturation report;
+//! - [`compensation`]: link latency and autopilot lag compensated inside the controller
+//!   (`docs/autopilot-compensation.md`);
 //! - [`controller`]: [`TrackingController`], what the FMU adapter drives.
 
+pub mod compensation;
 pub mod controller;
 pub mod design_model;
 pub mod dual;
@@ -20,11 +23,12 @@ pub mod reference;
 #[cfg(test)]
 mod tests;
 
+pub use compensation::Compensation;
 pub use controller::{
     ControllerConfig, ControllerOutputs, Measurement, TrackingController, VelocitySource,
     FALLBACK_AIRSPEED, VELOCITY_FILTER_TIME_CONSTANT,
 };
 pub use design_model::{DesignModel, FixedWingUav};
 pub use envelope::{Envelope, Saturation};
-pub use law::{Gains, Held, LawOutput, ModelState};
+pub use law::{DelayedModel, Gains, Held, LawOutput, ModelState};
 pub use reference::{Blend, InclinedOrbit, RefPoint, Reference};

@@ -226,50 +226,59 @@ fn alpha3_dot_matches_central_difference() {
     let wind = Vector3::new(0.0, 3.0, 0.0);
     let g = gains(0.1);
     let t0 = 10.0;
-    let mut x = near_orbit(&orbit, t0, 1.5, -1.0, wind, &gains(0.0));
-    let hold = Held {
-        time: t0,
-        position: x.position + Vector3::new(2.0, -1.0, 1.0),
-        velocity: orbit.at(t0).velocity + Vector3::new(0.3, -0.2, 0.1),
-        wind,
+    let x_start = near_orbit(&orbit, t0, 1.5, -1.0, wind, &gains(0.0));
+    // Both observers: δ against the current η̂, and against a delayed model (latency, (C3)).
+    let delayed = DelayedModel {
+        position: x_start.position + Vector3::new(-1.0, 2.0, 0.5),
+        velocity: orbit.at(t0).velocity + Vector3::new(-0.2, 0.4, 0.1),
     };
-    settle_roll(&mut x, t0, &orbit, &hold, &g);
-    let m = agile_uav();
-    let advance = |x: &ModelState, t: f64, dt: f64, n: usize| {
-        let mut y = *x;
-        for i in 0..n {
-            y = integrate_step(&m, &g, t + i as f64 * dt, dt, &y, &orbit, &hold).0;
+    for delayed_model in [None, Some(delayed)] {
+        let mut x = x_start;
+        let hold = Held {
+            time: t0,
+            position: x.position + Vector3::new(2.0, -1.0, 1.0),
+            velocity: orbit.at(t0).velocity + Vector3::new(0.3, -0.2, 0.1),
+            wind,
+            delayed_model,
+        };
+        settle_roll(&mut x, t0, &orbit, &hold, &g);
+        let m = agile_uav();
+        let advance = |x: &ModelState, t: f64, dt: f64, n: usize| {
+            let mut y = *x;
+            for i in 0..n {
+                y = integrate_step(&m, &g, t + i as f64 * dt, dt, &y, &orbit, &hold).0;
+            }
+            y
+        };
+        let mut worst: f64 = 0.0;
+        let mut t = t0;
+        for k in 0..6 {
+            let dt = if k == 0 { 0.05 } else { 0.3 };
+            x = advance(&x, t, dt / 100.0, 100);
+            t += dt;
+            let o = evaluate(&m, &g, t, &x, &orbit.at(t), &hold);
+            let a = |y: &ModelState, s: f64| evaluate(&m, &g, s, y, &orbit.at(s), &hold).alpha[2];
+            // Truncation error ~ h² α̂₃'''/6, checked to fall as h² (1e-3 gives 1.6e-4, 1e-4 gives 1.6e-6).
+            let hf = 1e-4;
+            let fwd = advance(&x, t, hf / 10.0, 10);
+            let bwd = advance(&x, t, -hf / 10.0, 10);
+            let fd = (a(&fwd, t + hf) - a(&bwd, t - hf)) / (2.0 * hf);
+            assert!(
+                o.alpha3_dot.abs() > 1e-3,
+                "α̂₃' = {} too small to test",
+                o.alpha3_dot
+            );
+            assert!(
+                !o.saturation.any(),
+                "{:?}",
+                o.saturation.names().collect::<Vec<_>>()
+            );
+            let rel = (fd - o.alpha3_dot).abs() / o.alpha3_dot.abs();
+            worst = worst.max(rel);
         }
-        y
-    };
-    let mut worst: f64 = 0.0;
-    let mut t = t0;
-    for k in 0..6 {
-        let dt = if k == 0 { 0.05 } else { 0.3 };
-        x = advance(&x, t, dt / 100.0, 100);
-        t += dt;
-        let o = evaluate(&m, &g, t, &x, &orbit.at(t), &hold);
-        let a = |y: &ModelState, s: f64| evaluate(&m, &g, s, y, &orbit.at(s), &hold).alpha[2];
-        // Truncation error ~ h² α̂₃'''/6, checked to fall as h² (1e-3 gives 1.6e-4, 1e-4 gives 1.6e-6).
-        let hf = 1e-4;
-        let fwd = advance(&x, t, hf / 10.0, 10);
-        let bwd = advance(&x, t, -hf / 10.0, 10);
-        let fd = (a(&fwd, t + hf) - a(&bwd, t - hf)) / (2.0 * hf);
-        assert!(
-            o.alpha3_dot.abs() > 1e-3,
-            "α̂₃' = {} too small to test",
-            o.alpha3_dot
-        );
-        assert!(
-            !o.saturation.any(),
-            "{:?}",
-            o.saturation.names().collect::<Vec<_>>()
-        );
-        let rel = (fd - o.alpha3_dot).abs() / o.alpha3_dot.abs();
-        worst = worst.max(rel);
+        eprintln!("alpha3_dot: worst relative error vs central difference {worst:.2e}");
+        assert!(worst < 1e-5, "relative error {worst}");
     }
-    eprintln!("alpha3_dot: worst relative error vs central difference {worst:.2e}");
-    assert!(worst < 1e-5, "relative error {worst}");
 }
 
 /// Theorem 1: with δ in the disturbance and ν = −(L_g f1)⁻¹ δ' folded into α̂, eq. (12) still holds
@@ -280,23 +289,31 @@ fn nu_cancels_delta_dot_in_the_lyapunov_derivative() {
     let wind = Vector3::new(0.0, 3.0, 0.0);
     let g = gains(0.1);
     let t0 = 5.0;
-    let mut x0 = near_orbit(&orbit, t0, 2.0, 0.5, wind, &gains(0.0));
-    let hold = Held {
-        time: t0,
-        position: x0.position + Vector3::new(3.0, -2.0, 1.5),
-        velocity: orbit.at(t0).velocity + Vector3::new(0.4, 0.3, -0.1),
-        wind,
+    let x_start = near_orbit(&orbit, t0, 2.0, 0.5, wind, &gains(0.0));
+    let delayed = DelayedModel {
+        position: x_start.position + Vector3::new(1.0, 1.0, -0.5),
+        velocity: orbit.at(t0).velocity + Vector3::new(0.3, -0.3, 0.0),
     };
-    settle_roll(&mut x0, t0, &orbit, &hold, &g);
-    let h = 0.001;
-    let with_nu = simulate(&agile_uav(), &g, &orbit, &hold, x0, t0, h, 1_000, true);
-    let floor = 1e-6 * with_nu[0].1.lyapunov;
-    let mismatch = lyapunov_mismatch(&with_nu, h, floor);
-    let without_nu = simulate(&agile_uav(), &g, &orbit, &hold, x0, t0, h, 1_000, false);
-    let mismatch_without = lyapunov_mismatch(&without_nu, h, floor);
-    eprintln!("nu: V3' mismatch with ν {mismatch:.2e}, without ν {mismatch_without:.2e}");
-    assert!(mismatch < 1e-4, "with ν: {mismatch}");
-    assert!(mismatch_without > 1e-2, "without ν: {mismatch_without}");
+    for delayed_model in [None, Some(delayed)] {
+        let mut x0 = x_start;
+        let hold = Held {
+            time: t0,
+            position: x0.position + Vector3::new(3.0, -2.0, 1.5),
+            velocity: orbit.at(t0).velocity + Vector3::new(0.4, 0.3, -0.1),
+            wind,
+            delayed_model,
+        };
+        settle_roll(&mut x0, t0, &orbit, &hold, &g);
+        let h = 0.001;
+        let with_nu = simulate(&agile_uav(), &g, &orbit, &hold, x0, t0, h, 1_000, true);
+        let floor = 1e-6 * with_nu[0].1.lyapunov;
+        let mismatch = lyapunov_mismatch(&with_nu, h, floor);
+        let without_nu = simulate(&agile_uav(), &g, &orbit, &hold, x0, t0, h, 1_000, false);
+        let mismatch_without = lyapunov_mismatch(&without_nu, h, floor);
+        eprintln!("nu: V3' mismatch with ν {mismatch:.2e}, without ν {mismatch_without:.2e}");
+        assert!(mismatch < 1e-4, "with ν: {mismatch}");
+        assert!(mismatch_without > 1e-2, "without ν: {mismatch_without}");
+    }
 }
 
 /// Closed loop with a fake UAV that flies the commanded ξ̂ exactly (Assumption 1) plus a bounded
@@ -521,6 +538,7 @@ fn singularity_guards() {
         position: Vector3::new(1e7, -1e7, 1e5),
         velocity: Vector3::new(300.0, 0.0, 0.0),
         wind: Vector3::new(0.0, 3.0, 0.0),
+        delayed_model: None,
     };
     for &(v, gam, phi) in &[
         (1e-9, 0.0, 0.0),

@@ -278,11 +278,24 @@ impl<M: Model> Instance<M> {
                 &format!("fmi2ExitInitializationMode: {w}"),
             );
         }
-        Ok(if warnings.is_empty() {
+        let reported = self.report_warning();
+        Ok(if warnings.is_empty() && !reported {
             fmi2Status::OK
         } else {
             fmi2Status::Warning
         })
+    }
+
+    /// Logs the model's pending warning, if any (each is reported once by the model); true if
+    /// one was logged.
+    fn report_warning(&mut self) -> bool {
+        match self.core.model.as_mut().and_then(|m| m.take_warning()) {
+            Some(message) => {
+                self.log(fmi2Status::Warning, "logStatusWarning", message);
+                true
+            }
+            None => false,
+        }
     }
 
     pub fn terminate(&mut self) -> Outcome {
@@ -447,6 +460,7 @@ impl<M: Model> Instance<M> {
         }
         self.core.time = current + step;
         self.core.outputs_current = true;
+        self.report_warning();
         Ok(fmi2Status::OK)
     }
 

@@ -58,6 +58,13 @@ pub trait Model: Clone + Serialize + DeserializeOwned + 'static {
         Ok(())
     }
 
+    /// A warning raised by the last step (or by initialization), reported once through the
+    /// master's logger with status fmi2Warning and category `logStatusWarning`; the step itself
+    /// still returns fmi2OK (default: none).
+    fn take_warning(&mut self) -> Option<&'static str> {
+        None
+    }
+
     /// The interface GUID, derived from the declaration (see [`variables::interface_guid`]).
     fn guid() -> String {
         variables::interface_guid(Self::MODEL_IDENTIFIER, Self::VARIABLES)

@@ -5,9 +5,10 @@
 use serde::{Deserialize, Serialize};
 
 use super::{airframe_from, airframe_range, check_substeps};
+use crate::control::compensation::{MAX_LATENCY, MAX_TIME_CONSTANT};
 use crate::control::{
-    ControllerConfig, Envelope, Gains, InclinedOrbit, Measurement, TrackingController,
-    VelocitySource,
+    Compensation, ControllerConfig, Envelope, Gains, InclinedOrbit, Measurement,
+    TrackingController, VelocitySource,
 };
 use crate::fmi2::{Model, Values, Variable};
 
@@ -112,6 +113,30 @@ variables_with_airframe! {
         IntegrationStep = Variable::parameter("integration.step", "s", crate::control::controller::DEFAULT_STEP,
             "Fixed RK4 step of the design model inside each communication step")
             .range(1e-4, 1.0),
+        LinkLatency = Variable::parameter("link.latency", "s", 0.0,
+            "Transport delay of the commands to compensate: the design model runs this far ahead and the observer compares with it as it was this long ago; 0 = none")
+            .range(0.0, MAX_LATENCY),
+        AutopilotAirspeedTimeConstant = Variable::parameter("autopilot.airspeedTimeConstant", "s", 0.0,
+            "First-order lag of the autopilot's airspeed channel, led by V_c = V_hat + T V_hat'; 0 = none")
+            .range(0.0, MAX_TIME_CONSTANT),
+        AutopilotCourseTimeConstant = Variable::parameter("autopilot.courseTimeConstant", "s", 0.0,
+            "First-order lag of the autopilot's course channel, led by chi_c = chi_hat + T chi_hat' (or T psi_hat' in heading-rate form); 0 = none")
+            .range(0.0, MAX_TIME_CONSTANT),
+        AutopilotAltitudeTimeConstant = Variable::parameter("autopilot.altitudeTimeConstant", "s", 0.0,
+            "First-order lag of the autopilot's altitude channel, led by h_c = h_hat + T h_hat'; 0 = none")
+            .range(0.0, MAX_TIME_CONSTANT),
+        AutopilotHeadingRateForm = Variable::parameter("autopilot.headingRateForm", "", 0.0,
+            "The course lag acts on the heading (bank proportional to course error: psi' = (chi_c - chi)/T), as in general-aviation autopilots")
+            .boolean(),
+        AutopilotEstimateLag = Variable::parameter("autopilot.estimateLag", "", 0.0,
+            "Estimate the three channel time constants online from the commands sent and the measured velocity and altitude, and lead with the estimates")
+            .boolean(),
+        EstimateAirspeedTimeConstant = Variable::output("estimate.airspeedTimeConstant", "s",
+            "Airspeed time constant the commands are led with now (told, or estimated with autopilot.estimateLag)"),
+        EstimateCourseTimeConstant = Variable::output("estimate.courseTimeConstant", "s",
+            "Course time constant the commands are led with now"),
+        EstimateAltitudeTimeConstant = Variable::output("estimate.altitudeTimeConstant", "s",
+            "Altitude time constant the commands are led with now"),
     }
 }
 
@@ -159,6 +184,14 @@ pub fn controller_config(values: &Values) -> ControllerConfig {
             VelocitySource::Input
         } else {
             VelocitySource::FiniteDifference
+        },
+        compensation: Compensation {
+            latency: values.get(LinkLatency),
+            airspeed_time_constant: values.get(AutopilotAirspeedTimeConstant),
+            course_time_constant: values.get(AutopilotCourseTimeConstant),
+            altitude_time_constant: values.get(AutopilotAltitudeTimeConstant),
+            heading_rate_form: values.get_bool(AutopilotHeadingRateForm),
+            estimate_lag: values.get_bool(AutopilotEstimateLag),
         },
     }
 }
@@ -223,12 +256,17 @@ impl Model for TrackingControllerFmu {
         self.controller.check_consistency()
     }
 
+    fn take_warning(&mut self) -> Option<&'static str> {
+        self.controller.take_warning()
+    }
+
     fn calculate_outputs(&self, values: &mut Values) {
         use CtrlVar::*;
         let o = self.controller.outputs(&measurement(values));
         values.set_vector3(ReferenceNorth, &o.reference);
         values.set_vector3(ModelNorth, &o.model_position);
         values.set_vector3(ModelVelocityNorth, &o.model_velocity);
+        values.set_vector3(EstimateAirspeedTimeConstant, &o.time_constants);
         for (var, value) in [
             (CommandAirspeed, o.command_airspeed),
             (CommandCourse, o.command_course),

@@ -1,0 +1,725 @@
+//! Link latency and autopilot lag, compensated inside the controller
+//! (derivation: `docs/autopilot-compensation.md`, equations (C1)–(C6)).
+//!
+//! - latency τ: the design model runs τ ahead of the wall clock (it tracks η_r(t + τ), (C1)), and
+//!   the observer compares η(t) with the model as it was τ ago, η̂(t − τ), read from a
+//!   fixed-capacity [`History`] ((C2), (C3));
+//! - first-order autopilot channels: each command is led by the exact inverse of its lag,
+//!   y_c = ŷ + T ŷ′ with ŷ′ from the design model ((C5); for a heading-rate course hold
+//!   χ_c = χ̂ + T ψ̂′, (C6)), see [`lead`];
+//! - the channel time constants can be estimated while flying ([`LagEstimator`]).
+//!
+//! Everything here is plain `Copy` data: the FMU state stays a clone, nothing allocates.
+
+use super::design_model::DesignModel;
+use super::envelope::{Envelope, Saturation};
+use super::law::{LawOutput, ModelState};
+use super::reference::{RefPoint, Reference};
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+
+/// Largest latency the controller compensates, s (`link.latency`).
+pub const MAX_LATENCY: f64 = 5.0;
+/// Largest autopilot time constant, told or estimated, s.
+pub const MAX_TIME_CONSTANT: f64 = 30.0;
+/// Samples kept by a [`History`].
+pub const HISTORY_CAPACITY: usize = 16;
+/// Largest course lead |χ_c − χ̂|, rad: beyond a quarter turn the autopilot's wrapped course
+/// error would turn the aircraft the other way round.
+pub const MAX_COURSE_LEAD: f64 = FRAC_PI_2;
+/// Memory (time constant of the exponential forgetting) of the lag estimator, s.
+pub const ESTIMATOR_MEMORY: f64 = 60.0;
+/// Flying time before the first estimate is used, s.
+pub const ESTIMATOR_SETTLING: f64 = 20.0;
+/// Smallest RMS regressor u − y per channel (airspeed m/s, course rad, altitude m) over the
+/// estimator's memory for an estimate to be formed: below, the data cannot tell the lag.
+pub const ESTIMATOR_MIN_EXCITATION: [f64; 3] = [0.1, 0.01, 0.1];
+
+/// What the controller is told about the link and the autopilot (all 0/false = the law as in
+/// the paper, bit for bit).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Compensation {
+    /// τ, s (`link.latency`).
+    pub latency: f64,
+    /// T_V, s (`autopilot.airspeedTimeConstant`).
+    pub airspeed_time_constant: f64,
+    /// T_χ, s (`autopilot.courseTimeConstant`).
+    pub course_time_constant: f64,
+    /// T_h, s (`autopilot.altitudeTimeConstant`).
+    pub altitude_time_constant: f64,
+    /// The course lag acts on the heading, ψ′ = (χ_c − χ)/T_χ (`autopilot.headingRateForm`).
+    pub heading_rate_form: bool,
+    /// Estimate T_V, T_χ, T_h online (`autopilot.estimateLag`).
+    pub estimate_lag: bool,
+}
+
+impl Compensation {
+    /// Checks every value; the message names the FMU parameter.
+    pub fn validate(&self) -> Result<(), String> {
+        if !(self.latency.is_finite() && (0.0..=MAX_LATENCY).contains(&self.latency)) {
+            return Err(format!(
+                "link.latency must be in [0, {MAX_LATENCY}] s, got {}",
+                self.latency
+            ));
+        }
+        for (name, value) in [
+            (
+                "autopilot.airspeedTimeConstant",
+                self.airspeed_time_constant,
+            ),
+            ("autopilot.courseTimeConstant", self.course_time_constant),
+            (
+                "autopilot.altitudeTimeConstant",
+                self.altitude_time_constant,
+            ),
+        ] {
+            if !(value.is_finite() && (0.0..=MAX_TIME_CONSTANT).contains(&value)) {
+                return Err(format!(
+                    "{name} must be in [0, {MAX_TIME_CONSTANT}] s, got {value}"
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The told time constants (T_V, T_χ, T_h), s.
+    pub fn time_constants(&self) -> Vector3<f64> {
+        Vector3::new(
+            self.airspeed_time_constant,
+            self.course_time_constant,
+            self.altitude_time_constant,
+        )
+    }
+
+    /// True if the controller must keep histories (latency, or estimation).
+    pub fn needs_history(&self) -> bool {
+        self.latency > 0.0 || self.estimate_lag
+    }
+}
+
+/// Wraps an angle into (−π, π].
+pub fn wrap(angle: f64) -> f64 {
+    let y = angle.rem_euclid(TAU);
+    if y > PI {
+        y - TAU
+    } else {
+        y
+    }
+}
+
+/// A reference evaluated τ ahead: η_r(t + τ) (C1).
+pub struct Ahead<'a, R: Reference> {
+    /// The reference in model time.
+    pub base: &'a R,
+    /// τ, s.
+    pub by: f64,
+}
+
+impl<R: Reference> Reference for Ahead<'_, R> {
+    fn at(&self, t: f64) -> RefPoint {
+        self.base.at(t + self.by)
+    }
+}
+
+/// One stored communication point: the design model's position and velocity, and the commands
+/// sent.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Sample {
+    /// Wall time, s.
+    pub time: f64,
+    /// η̂, m (read by [`History::hermite`]).
+    pub value: Vector3<f64>,
+    /// η̂′, m/s.
+    pub rate: Vector3<f64>,
+    /// (V_c, χ_c unwrapped, h_c) sent (read by [`History::linear`]).
+    pub command: Vector3<f64>,
+}
+
+/// A fixed-capacity record of the design model and its commands over the last `span` seconds.
+///
+/// A sample is kept when at least `span / (HISTORY_CAPACITY − 2)` has passed since the last kept
+/// one, so the record always reaches back more than `span` whatever the communication step:
+/// the capacity can never be exceeded. Reads interpolate between the two samples around the
+/// wanted time; before the first sample they extrapolate it linearly.
+///
+/// Serialized (FMU state) as its spacing and the live samples only, oldest first, so an unused
+/// history costs a few bytes.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct History {
+    samples: [Sample; HISTORY_CAPACITY],
+    len: usize,
+    /// Index of the newest sample.
+    newest: usize,
+    spacing: f64,
+}
+
+impl History {
+    /// An empty history that must reach back `span` seconds.
+    pub fn new(span: f64) -> Self {
+        Self {
+            spacing: span.max(0.0) / (HISTORY_CAPACITY - 2) as f64,
+            ..Self::default()
+        }
+    }
+
+    /// Number of samples kept.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// True if nothing was recorded.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// True if the record could have come from [`Self::push`]: in bounds, finite, in time order
+    /// (a check for deserialized FMU states).
+    pub fn is_consistent(&self) -> bool {
+        self.len <= HISTORY_CAPACITY
+            && self.newest < HISTORY_CAPACITY
+            && self.spacing.is_finite()
+            && self.spacing >= 0.0
+            && (0..self.len).all(|i| {
+                let s = self.get(i);
+                s.time.is_finite()
+                    && s.value
+                        .iter()
+                        .chain(&s.rate)
+                        .chain(&s.command)
+                        .all(|x| x.is_finite())
+                    && (i == 0 || self.get(i - 1).time < s.time)
+            })
+    }
+
+    /// The i-th sample, oldest first.
+    fn get(&self, i: usize) -> &Sample {
+        let oldest = (self.newest + HISTORY_CAPACITY + 1 - self.len) % HISTORY_CAPACITY;
+        &self.samples[(oldest + i) % HISTORY_CAPACITY]
+    }
+
+    /// The newest sample, if any.
+    pub fn newest(&self) -> Option<&Sample> {
+        (self.len > 0).then(|| &self.samples[self.newest])
+    }
+
+    /// Records `sample` if it is far enough from the newest one (see the type). A sample older
+    /// than the newest (time went back) starts the record afresh.
+    pub fn push(&mut self, sample: Sample) {
+        if let Some(last) = self.newest() {
+            if sample.time < last.time {
+                self.len = 0;
+            } else if sample.time - last.time < self.spacing * (1.0 - 1e-9)
+                || sample.time == last.time
+            {
+                return;
+            }
+        }
+        self.newest = if self.len == 0 {
+            0
+        } else {
+            (self.newest + 1) % HISTORY_CAPACITY
+        };
+        self.samples[self.newest] = sample;
+        self.len = (self.len + 1).min(HISTORY_CAPACITY);
+    }
+
+    /// The two samples around `t` (equal at the ends).
+    fn bracket(&self, t: f64) -> Option<(&Sample, &Sample)> {
+        if self.len == 0 {
+            return None;
+        }
+        let first = self.get(0);
+        if t <= first.time {
+            return Some((first, first));
+        }
+        // Newest first: the reads the controller makes are near the old end only when τ is
+        // close to the span, so either direction is a few comparisons at 16 samples.
+        for i in (0..self.len - 1).rev() {
+            let a = self.get(i);
+            if a.time <= t {
+                return Some((a, self.get(i + 1)));
+            }
+        }
+        Some((first, first))
+    }
+
+    /// Value and rate at `t` by cubic Hermite interpolation (C¹, exact for cubics); linear
+    /// extrapolation outside the record.
+    pub fn hermite(&self, t: f64) -> Option<(Vector3<f64>, Vector3<f64>)> {
+        let (a, b) = self.bracket(t)?;
+        let d = b.time - a.time;
+        if d <= 0.0 || t >= b.time {
+            let s = if t >= b.time { b } else { a };
+            return Some((s.value + s.rate * (t - s.time), s.rate));
+        }
+        let u = (t - a.time) / d;
+        let (u2, u3) = (u * u, u * u * u);
+        let value = a.value * (2.0 * u3 - 3.0 * u2 + 1.0)
+            + a.rate * (d * (u3 - 2.0 * u2 + u))
+            + b.value * (3.0 * u2 - 2.0 * u3)
+            + b.rate * (d * (u3 - u2));
+        let rate = (a.value - b.value) * ((6.0 * u2 - 6.0 * u) / d)
+            + a.rate * (3.0 * u2 - 4.0 * u + 1.0)
+            + b.rate * (3.0 * u2 - 2.0 * u);
+        Some((value, rate))
+    }
+
+    /// The command at `t` by linear interpolation; the end samples outside the record.
+    pub fn linear(&self, t: f64) -> Option<Vector3<f64>> {
+        let (a, b) = self.bracket(t)?;
+        let d = b.time - a.time;
+        if d <= 0.0 || t <= a.time {
+            return Some(a.command);
+        }
+        if t >= b.time {
+            return Some(b.command);
+        }
+        Some(a.command + (b.command - a.command) * ((t - a.time) / d))
+    }
+}
+
+/// The serialized form of a [`History`].
+#[derive(Serialize)]
+struct HistoryOut<'a> {
+    spacing: f64,
+    samples: LiveSamples<'a>,
+}
+
+struct LiveSamples<'a>(&'a History);
+
+impl Serialize for LiveSamples<'_> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_seq((0..self.0.len).map(|i| self.0.get(i)))
+    }
+}
+
+#[derive(Deserialize)]
+struct HistoryIn {
+    spacing: f64,
+    samples: Vec<Sample>,
+}
+
+impl Serialize for History {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        HistoryOut {
+            spacing: self.spacing,
+            samples: LiveSamples(self),
+        }
+        .serialize(serializer)
+    }
+}
+
+impl<'de> Deserialize<'de> for History {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let repr = HistoryIn::deserialize(deserializer)?;
+        if repr.samples.len() > HISTORY_CAPACITY {
+            return Err(serde::de::Error::custom(format!(
+                "a history holds at most {HISTORY_CAPACITY} samples, got {}",
+                repr.samples.len()
+            )));
+        }
+        let mut h = History {
+            spacing: repr.spacing,
+            ..History::default()
+        };
+        for (i, sample) in repr.samples.iter().enumerate() {
+            h.samples[i] = *sample;
+        }
+        h.len = repr.samples.len();
+        h.newest = h.len.saturating_sub(1);
+        Ok(h)
+    }
+}
+
+/// The commands (V_c, χ_c, h_c) led by the exact inverse of first-order channels with time
+/// constants `lags` = (T_V, T_χ, T_h), (C5)/(C6), at the design-model state `x` with its law
+/// evaluation `law` and the model's wind `wind`. `plain` are the unled commands (V̂_a, χ̂, ĥ).
+/// A channel with T = 0 is returned unchanged (bit for bit). Limits: airspeed within the
+/// envelope, |course lead| ≤ [`MAX_COURSE_LEAD`], |altitude lead| ≤ T_h V̂_a sin γ_max;
+/// a cut lead is reported as [`Saturation::COMPENSATION`].
+#[allow(clippy::too_many_arguments)]
+pub fn lead<M: DesignModel>(
+    model: &M,
+    envelope: &Envelope,
+    x: &ModelState,
+    law: &LawOutput,
+    wind: &Vector3<f64>,
+    plain: &Vector3<f64>,
+    lags: &Vector3<f64>,
+    heading_rate_form: bool,
+) -> (Vector3<f64>, Saturation) {
+    let mut out = *plain;
+    let mut cut = false;
+    if lags[0] > 0.0 {
+        let wanted = plain[0] + lags[0] * law.xi_dot[0];
+        out[0] = wanted.clamp(envelope.airspeed_min, envelope.airspeed_max);
+        cut |= out[0] != wanted;
+    }
+    if lags[1] > 0.0 {
+        let rate = if heading_rate_form {
+            law.xi_dot[2] // ψ̂′ (C6)
+        } else {
+            course_rate(model, x, law, wind)
+        };
+        let wanted = lags[1] * rate;
+        let limited = wanted.clamp(-MAX_COURSE_LEAD, MAX_COURSE_LEAD);
+        cut |= limited != wanted;
+        out[1] = wrap(plain[1] + limited);
+    }
+    if lags[2] > 0.0 {
+        let bound = lags[2] * x.xi[0].abs() * envelope.flight_path_max.sin();
+        let wanted = lags[2] * -law.position_dot[2]; // ĥ′ = −η̂′₃, δ included
+        let limited = wanted.clamp(-bound, bound);
+        cut |= limited != wanted;
+        out[2] = plain[2] + limited;
+    }
+    let mut saturation = Saturation::NONE;
+    saturation.set_if(cut, Saturation::COMPENSATION);
+    (out, saturation)
+}
+
+/// The part of the design model's course rate that its heading produces,
+/// (∂χ̂/∂ψ̂) ψ̂′: v̂ = f1(ξ̂) + w (horizontal), v̂_ψ′ = (∂f1/∂ψ) ψ̂′,
+/// χ̂_ψ′ = (v̂_n v̂_ψe′ − v̂_e v̂_ψn′)/(v̂_n² + v̂_e²); 0 where the ground speed vanishes.
+///
+/// What airspeed and flight-path changes do to the course in wind is kinematics, not the
+/// autopilot's course loop, so it is not led: including it counts it twice and feeds the law's
+/// thrust jitter (V̂_a′) into the course command (measured in `tests/compensation.rs`: 2.7 m
+/// instead of 1.3 m on a first-order course channel with T = 5 s).
+pub fn course_rate<M: DesignModel>(
+    model: &M,
+    x: &ModelState,
+    law: &LawOutput,
+    wind: &Vector3<f64>,
+) -> f64 {
+    let v = model.f1(&x.xi) + wind;
+    let dv = model.df1(&x.xi).column(2) * law.xi_dot[2];
+    let g2 = v[0] * v[0] + v[1] * v[1];
+    if g2 < 1e-6 {
+        0.0
+    } else {
+        (v[0] * dv[1] - v[1] * dv[0]) / g2
+    }
+}
+
+/// What the lag estimator observes at one communication point.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Observed {
+    /// t, s.
+    pub time: f64,
+    /// V_a = ‖v − w_c‖, m/s.
+    pub airspeed: f64,
+    /// χ = atan2(v_e, v_n), rad.
+    pub course: f64,
+    /// ψ = atan2(v_e − w_e, v_n − w_n), rad.
+    pub heading: f64,
+    /// h = −p_d, m.
+    pub altitude: f64,
+}
+
+impl Observed {
+    /// From the measured position, ground velocity and the model's (horizontal) wind.
+    pub fn new(
+        time: f64,
+        position: &Vector3<f64>,
+        velocity: &Vector3<f64>,
+        wind: &Vector3<f64>,
+    ) -> Self {
+        let air = velocity - wind;
+        Self {
+            time,
+            airspeed: air.norm(),
+            course: velocity[1].atan2(velocity[0]),
+            heading: air[1].atan2(air[0]),
+            altitude: -position[2],
+        }
+    }
+}
+
+/// Online least-squares estimate of the three channel time constants (docs §3).
+///
+/// Per communication step and channel, y′ ≈ (u − ȳ)/T with u the command the aircraft was
+/// flying (read from the command history at the middle of the step minus τ), ȳ the mean of the
+/// channel over the step, and y′ its change over the step divided by the step (the heading's in
+/// heading-rate form). a = 1/T by least squares with exponential forgetting; an estimate is
+/// formed once the regressor carried enough signal and the estimator has flown
+/// [`ESTIMATOR_SETTLING`] s.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct LagEstimator {
+    previous: Option<Observed>,
+    flown: f64,
+    sxy: [f64; 3],
+    sxx: [f64; 3],
+    weight: [f64; 3],
+    /// (T_V, T_χ, T_h) in use, s.
+    pub estimate: [f64; 3],
+}
+
+impl LagEstimator {
+    /// Starts from the told time constants.
+    pub fn new(told: &Vector3<f64>) -> Self {
+        Self {
+            estimate: [told[0], told[1], told[2]],
+            ..Self::default()
+        }
+    }
+
+    /// Forgets the previous observation (a new start).
+    pub fn restart(&mut self, at: Observed) {
+        self.previous = Some(at);
+    }
+
+    /// Adds the step from the previous observation to `now`, during which the aircraft was
+    /// flying `command` = (V_c, χ_c, h_c).
+    pub fn update(&mut self, now: Observed, command: &Vector3<f64>, heading_rate_form: bool) {
+        let Some(before) = self.previous.replace(now) else {
+            return;
+        };
+        let dt = now.time - before.time;
+        if dt.is_nan() || dt <= 0.0 {
+            return;
+        }
+        let d_course = wrap(now.course - before.course);
+        let d_heading = wrap(now.heading - before.heading);
+        let regressors = [
+            command[0] - 0.5 * (now.airspeed + before.airspeed),
+            wrap(command[1] - (before.course + 0.5 * d_course)),
+            command[2] - 0.5 * (now.altitude + before.altitude),
+        ];
+        let rates = [
+            (now.airspeed - before.airspeed) / dt,
+            (if heading_rate_form {
+                d_heading
+            } else {
+                d_course
+            }) / dt,
+            (now.altitude - before.altitude) / dt,
+        ];
+        let forget = (-dt / ESTIMATOR_MEMORY).exp();
+        self.flown += dt;
+        for i in 0..3 {
+            let (x, y) = (regressors[i], rates[i]);
+            if !(x.is_finite() && y.is_finite()) {
+                continue;
+            }
+            self.sxy[i] = forget * self.sxy[i] + x * y;
+            self.sxx[i] = forget * self.sxx[i] + x * x;
+            self.weight[i] = forget * self.weight[i] + 1.0;
+            let excited = self.sxx[i] / self.weight[i]
+                >= ESTIMATOR_MIN_EXCITATION[i] * ESTIMATOR_MIN_EXCITATION[i];
+            let a = self.sxy[i] / self.sxx[i];
+            if self.flown >= ESTIMATOR_SETTLING && excited && a > 0.0 {
+                self.estimate[i] = (1.0 / a).min(MAX_TIME_CONSTANT);
+            }
+        }
+    }
+
+    /// True if every number is finite and the estimates are in [0, MAX_TIME_CONSTANT].
+    pub fn is_consistent(&self) -> bool {
+        let previous = self.previous.is_none_or(|o| {
+            [o.time, o.airspeed, o.course, o.heading, o.altitude]
+                .iter()
+                .all(|x| x.is_finite())
+        });
+        previous
+            && self.flown.is_finite()
+            && self
+                .sxy
+                .iter()
+                .chain(&self.sxx)
+                .chain(&self.weight)
+                .all(|x| x.is_finite())
+            && self
+                .estimate
+                .iter()
+                .all(|t| (0.0..=MAX_TIME_CONSTANT).contains(t))
+    }
+
+    /// (T_V, T_χ, T_h) in use, s.
+    pub fn time_constants(&self) -> Vector3<f64> {
+        Vector3::new(self.estimate[0], self.estimate[1], self.estimate[2])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn sample(t: f64) -> Sample {
+        // A cubic and its derivative: Hermite interpolation must reproduce it exactly.
+        let p = |t: f64| Vector3::new(t * t * t - 2.0 * t, 3.0 * t * t, -t);
+        let dp = |t: f64| Vector3::new(3.0 * t * t - 2.0, 6.0 * t, -1.0);
+        Sample {
+            time: t,
+            value: p(t),
+            rate: dp(t),
+            command: Vector3::zeros(),
+        }
+    }
+
+    #[test]
+    fn hermite_is_exact_for_cubics_and_extrapolates_before_the_record() {
+        let mut h = History::new(3.0);
+        for k in 0..40 {
+            h.push(sample(0.2 * k as f64));
+        }
+        assert_eq!(h.len(), HISTORY_CAPACITY);
+        let newest = h.newest().unwrap().time;
+        for t in [newest - 3.0, newest - 1.37, newest - 0.05, newest] {
+            let (v, r) = h.hermite(t).unwrap();
+            let want = sample(t);
+            for i in 0..3 {
+                assert_relative_eq!(v[i], want.value[i], epsilon = 1e-9, max_relative = 1e-12);
+                assert_relative_eq!(r[i], want.rate[i], epsilon = 1e-9, max_relative = 1e-12);
+            }
+        }
+        // Before the first sample: the first sample flown straight.
+        let mut h = History::new(1.6);
+        h.push(sample(10.0));
+        let (v, r) = h.hermite(8.4).unwrap();
+        let s = sample(10.0);
+        assert_relative_eq!(v, s.value - s.rate * 1.6, epsilon = 1e-12);
+        assert_relative_eq!(r, s.rate, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn the_record_always_reaches_back_its_span() {
+        // Communication steps from much finer to much coarser than span / capacity.
+        for step in [0.001, 0.01, 0.05, 0.2, 1.0] {
+            let span = 5.0;
+            let mut h = History::new(span);
+            let mut t = 0.0;
+            while t < 20.0 {
+                h.push(sample(t));
+                t += step;
+                let newest = h.newest().unwrap().time;
+                let oldest = h.get(0).time;
+                if newest >= span + step {
+                    assert!(
+                        newest - oldest >= span,
+                        "step {step}: record {oldest}..{newest} shorter than {span}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn serialization_keeps_the_live_samples_only_and_restores_the_same_reads() {
+        let mut h = History::new(1.6);
+        for k in 0..50 {
+            h.push(sample(0.2 * k as f64));
+        }
+        let bytes = bincode::serialize(&h).unwrap();
+        let back: History = bincode::deserialize(&bytes).unwrap();
+        assert!(back.is_consistent());
+        for t in [8.0, 8.55, 9.3, 9.8] {
+            assert_eq!(back.hermite(t), h.hermite(t));
+            assert_eq!(back.linear(t), h.linear(t));
+        }
+        let empty = bincode::serialize(&History::new(0.0)).unwrap();
+        assert!(empty.len() <= 16, "{} bytes", empty.len());
+        // More samples than the capacity: refused, not truncated.
+        #[derive(Serialize)]
+        struct Forged {
+            spacing: f64,
+            samples: Vec<Sample>,
+        }
+        let forged = Forged {
+            spacing: 0.1,
+            samples: vec![Sample::default(); HISTORY_CAPACITY + 1],
+        };
+        let bytes = bincode::serialize(&forged).unwrap();
+        assert!(bincode::deserialize::<History>(&bytes).is_err());
+    }
+
+    #[test]
+    fn linear_interpolates_and_holds_the_ends() {
+        let mut h = History::new(1.0);
+        for (t, v) in [(0.0, 0.0), (0.5, 1.0), (1.0, 3.0)] {
+            h.push(Sample {
+                time: t,
+                command: Vector3::repeat(v),
+                ..Sample::default()
+            });
+        }
+        assert_relative_eq!(h.linear(0.25).unwrap()[0], 0.5);
+        assert_relative_eq!(h.linear(0.75).unwrap()[0], 2.0);
+        assert_relative_eq!(h.linear(-1.0).unwrap()[0], 0.0);
+        assert_relative_eq!(h.linear(2.0).unwrap()[0], 3.0);
+    }
+
+    #[test]
+    fn validation_names_the_parameter() {
+        assert_eq!(Compensation::default().validate(), Ok(()));
+        let c = Compensation {
+            latency: 5.5,
+            ..Compensation::default()
+        };
+        assert!(c.validate().unwrap_err().contains("link.latency"));
+        let c = Compensation {
+            course_time_constant: f64::NAN,
+            ..Compensation::default()
+        };
+        assert!(c
+            .validate()
+            .unwrap_err()
+            .contains("autopilot.courseTimeConstant"));
+        let c = Compensation {
+            altitude_time_constant: -1.0,
+            ..Compensation::default()
+        };
+        assert!(c
+            .validate()
+            .unwrap_err()
+            .contains("autopilot.altitudeTimeConstant"));
+    }
+
+    /// A first-order course hold (heading-rate form) in a steady turn, flown exactly: the
+    /// estimator recovers its time constant whatever lead the commands carry.
+    #[test]
+    fn estimator_recovers_a_first_order_lag_in_a_steady_turn() {
+        for (form, t_true) in [(true, 5.0), (false, 2.0)] {
+            let mut est = LagEstimator::new(&Vector3::zeros());
+            let (v, w, h) = (15.0, Vector3::new(0.0, 3.0, 0.0), 0.2);
+            let (mut psi, omega) = (0.3_f64, 0.075);
+            let observe = |t: f64, psi: f64| {
+                let vel = Vector3::new(v * psi.cos(), v * psi.sin(), 0.0) + w;
+                Observed::new(t, &Vector3::new(0.0, 0.0, -100.0 - 0.5 * t), &vel, &w)
+            };
+            est.restart(observe(0.0, psi));
+            for k in 0..1500 {
+                let t = k as f64 * h;
+                let o = observe(t, psi);
+                // The command carries some lead of its own (here T·ω exactly, but the
+                // estimate must not depend on it); altitude climbs at 0.5 m/s.
+                let chi_c = o.course + t_true * omega;
+                // Integrate the channel over the step with a fine Euler.
+                for _ in 0..20 {
+                    let vel = Vector3::new(v * psi.cos(), v * psi.sin(), 0.0) + w;
+                    let chi = vel[1].atan2(vel[0]);
+                    let rate = if form {
+                        wrap(chi_c - chi) / t_true // ψ′ = (χ_c − χ)/T
+                    } else {
+                        // χ′ = (χ_c − χ)/T, mapped to ψ′ through dχ/dψ = V (v·e_ψ)/V_g².
+                        let dchi_dpsi =
+                            v * (vel[0] * psi.cos() + vel[1] * psi.sin()) / vel.norm_squared();
+                        wrap(chi_c - chi) / t_true / dchi_dpsi
+                    };
+                    psi += rate * h / 20.0;
+                }
+                let now = observe(t + h, psi);
+                let cmd = Vector3::new(v, chi_c, 100.0 + 0.5 * (t + 0.5 * h) + 0.5 * 3.0);
+                est.update(now, &cmd, form);
+            }
+            let got = est.time_constants();
+            assert_relative_eq!(got[1], t_true, max_relative = 0.05);
+            // Altitude: h′ = 0.5 m/s with h_c − h = 1.5 m: T = 3 s.
+            assert_relative_eq!(got[2], 3.0, max_relative = 0.05);
+            // Airspeed never excited: stays at the told 0.
+            assert_eq!(got[0], 0.0);
+        }
+    }
+}

@@ -1,0 +1,207 @@
+//! Latency and autopilot-lag compensation (docs/autopilot-compensation.md) against an aircraft
+//! whose autopilot *is* three first-order channels behind a transport delay: the exact inverse
+//! must make it fly the design model again, and the online estimate must find the lags.
+
+use std::collections::VecDeque;
+
+use nalgebra::Vector3;
+use uav_track_fmu::control::compensation::wrap;
+use uav_track_fmu::control::{Compensation, ControllerConfig, Measurement, TrackingController};
+
+/// A kinematic aircraft: V′ = (V_c − V)/T_V; course channel ψ′ = (χ_c − χ)/T_χ (heading-rate
+/// form) or χ′ = (χ_c − χ)/T_χ; h′ = (h_c − h)/T_h; ground velocity V(cosψ, sinψ) cosγ + w with
+/// sinγ = h′/V. Commands reach it `delay` communication steps late.
+#[derive(Clone, Copy)]
+struct LagPlant {
+    lags: [f64; 3],
+    heading_rate_form: bool,
+    wind: Vector3<f64>,
+    north: f64,
+    east: f64,
+    airspeed: f64,
+    heading: f64,
+    altitude: f64,
+}
+
+impl LagPlant {
+    fn new(lags: [f64; 3], heading_rate_form: bool) -> Self {
+        Self {
+            lags,
+            heading_rate_form,
+            wind: Vector3::new(0.0, 3.0, 0.0),
+            north: -60.0,
+            east: -40.0,
+            airspeed: 15.0,
+            heading: 0.0,
+            altitude: 100.0,
+        }
+    }
+
+    fn course(&self) -> f64 {
+        let v = self.ground_velocity(0.0);
+        v[1].atan2(v[0])
+    }
+
+    fn ground_velocity(&self, climb: f64) -> Vector3<f64> {
+        let cg = (1.0 - (climb / self.airspeed).powi(2)).max(0.0).sqrt();
+        let (s, c) = self.heading.sin_cos();
+        Vector3::new(
+            self.airspeed * cg * c + self.wind[0],
+            self.airspeed * cg * s + self.wind[1],
+            -climb,
+        )
+    }
+
+    fn climb(&self, command: &Vector3<f64>) -> f64 {
+        let [_, _, th] = self.lags;
+        let c = if th > 0.0 {
+            (command[2] - self.altitude) / th
+        } else {
+            0.0
+        };
+        c.clamp(-0.9 * self.airspeed, 0.9 * self.airspeed)
+    }
+
+    /// Euler at 1 ms (exact enough for lags of seconds).
+    fn advance(&mut self, command: &Vector3<f64>, h: f64) {
+        let n = (h / 1e-3).round() as usize;
+        let dt = h / n as f64;
+        let [tv, tc, _] = self.lags;
+        for _ in 0..n {
+            let climb = self.climb(command);
+            let v = self.ground_velocity(climb);
+            let error = wrap(command[1] - self.course());
+            let heading_rate = if self.heading_rate_form {
+                error / tc
+            } else {
+                // χ′ = error/T_χ through dχ/dψ = V (v·e_ψ)/V_g².
+                let (s, c) = self.heading.sin_cos();
+                let vg2 = v[0] * v[0] + v[1] * v[1];
+                error / tc / (self.airspeed * (v[0] * c + v[1] * s) / vg2)
+            };
+            self.north += v[0] * dt;
+            self.east += v[1] * dt;
+            self.altitude += climb * dt;
+            self.heading += heading_rate * dt;
+            self.airspeed += (command[0] - self.airspeed) / tv * dt;
+        }
+    }
+
+    fn measurement(&self, command: &Vector3<f64>) -> Measurement {
+        Measurement {
+            position: Vector3::new(self.north, self.east, -self.altitude),
+            velocity: self.ground_velocity(self.climb(command)),
+            wind: self.wind,
+        }
+    }
+}
+
+struct Flight {
+    max_error: f64,
+    time_constants: Vector3<f64>,
+}
+
+/// The paper's scenario at 5 Hz (Gauss–Seidel, as `scenario::fly`), max ‖η − η_d‖ from `from`.
+fn fly(plant: LagPlant, delay: usize, told: Compensation, duration: f64, from: f64) -> Flight {
+    let step = 0.2;
+    let config = ControllerConfig {
+        compensation: told,
+        ..ControllerConfig::default()
+    };
+    let mut plant = plant;
+    let mut controller = TrackingController::new(&config).unwrap();
+    let mut command = Vector3::new(plant.airspeed, plant.course(), plant.altitude);
+    let mut in_flight = VecDeque::from(vec![command; delay]);
+    let mut max_error: f64 = 0.0;
+    let steps = (duration / step).round() as usize;
+    for k in 0..=steps {
+        let t = k as f64 * step;
+        let measured = plant.measurement(&command);
+        if k == 0 {
+            controller.start(t, &measured);
+        }
+        let o = controller.outputs(&measured);
+        if t >= from {
+            max_error = max_error.max(o.error_tracking);
+        }
+        controller.advance(t, step, &measured);
+        let o = controller.outputs(&measured);
+        in_flight.push_back(Vector3::new(
+            o.command_airspeed,
+            o.command_course,
+            o.command_altitude,
+        ));
+        command = in_flight.pop_front().unwrap();
+        plant.advance(&command, step);
+    }
+    Flight {
+        max_error,
+        time_constants: controller.time_constants(),
+    }
+}
+
+fn told(latency: f64, lags: [f64; 3], heading_rate_form: bool) -> Compensation {
+    Compensation {
+        latency,
+        airspeed_time_constant: lags[0],
+        course_time_constant: lags[1],
+        altitude_time_constant: lags[2],
+        heading_rate_form,
+        estimate_lag: false,
+    }
+}
+
+const LAGS: [f64; 3] = [2.0, 5.0, 3.0];
+
+#[test]
+fn a_led_first_order_autopilot_flies_the_design_model() {
+    for form in [true, false] {
+        let plant = LagPlant::new(LAGS, form);
+        let untold = fly(plant, 0, Compensation::default(), 300.0, 170.0).max_error;
+        let led = fly(plant, 0, told(0.0, LAGS, form), 300.0, 170.0).max_error;
+        eprintln!("heading-rate form {form}: untold {untold:.2} m, told {led:.2} m");
+        assert!(untold > 20.0, "the lags must matter: {untold} m");
+        assert!(led < 1.5, "told: {led} m");
+    }
+}
+
+#[test]
+fn the_course_form_lead_fails_on_a_heading_rate_autopilot_in_wind() {
+    // The trap of issue 8: a constant-T course lead on an autopilot that turns the heading.
+    let plant = LagPlant::new(LAGS, true);
+    let wrong = fly(plant, 0, told(0.0, LAGS, false), 300.0, 170.0).max_error;
+    let right = fly(plant, 0, told(0.0, LAGS, true), 300.0, 170.0).max_error;
+    eprintln!(
+        "heading-rate autopilot: course-form lead {wrong:.2} m, heading-rate lead {right:.2} m"
+    );
+    assert!(wrong > 3.0 * right && wrong > 3.0, "{wrong} m vs {right} m");
+}
+
+#[test]
+fn latency_and_lags_together() {
+    let plant = LagPlant::new(LAGS, true);
+    let untold = fly(plant, 5, Compensation::default(), 300.0, 170.0).max_error;
+    let both = fly(plant, 5, told(1.0, LAGS, true), 300.0, 170.0).max_error;
+    eprintln!("τ = 1 s and lags: untold {untold:.2} m, told {both:.2} m");
+    assert!(both < 2.0, "{both} m");
+}
+
+#[test]
+fn the_lags_are_estimated_online() {
+    let plant = LagPlant::new(LAGS, true);
+    let estimating = Compensation {
+        heading_rate_form: true,
+        estimate_lag: true,
+        ..Compensation::default()
+    };
+    let f = fly(plant, 0, estimating, 420.0, 300.0);
+    eprintln!(
+        "estimating: {:.2} m after 300 s, T = {:.2?} s",
+        f.max_error, f.time_constants
+    );
+    for (i, truth) in LAGS.iter().enumerate() {
+        let relative = (f.time_constants[i] - truth).abs() / truth;
+        assert!(relative < 0.2, "channel {i}: {:?}", f.time_constants);
+    }
+    assert!(f.max_error < 3.0, "{} m", f.max_error);
+}
