@@ -34,6 +34,7 @@ from cosim import ParameterSet, ParameterSetError, connect_by_name, inclined_orb
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ULTIMATE_BOUND = 10.0  # N/ell = (1 m/s) / (0.1 1/s), the paper's Section III-A
 TWO_ORBITS = 170.0  # 2 * 2 pi R / V_g = 167.6 s, rounded up
+MAX_LATENCY = 5.0  # s, the declared maximum of link.latency on both FMUs
 
 
 def summary(t, position, model_position, saturated, step):
@@ -180,6 +181,11 @@ def main(argv=None):
     parser.add_argument("--wind-from", type=_number("finite"), default=None, help="direction the wind blows from, deg (paper: 270 = west)")
     parser.add_argument("--turbulence", action="store_true", help="add Dryden turbulence (light)")
     parser.add_argument("--ell", type=_number("nonnegative"), default=None, help="override the controller gain ell")
+    parser.add_argument("--latency", type=_number("nonnegative"), default=None, metavar="S",
+                        help="transport delay of the commands in s, 0..5 (UavPlant link.latency); the controller "
+                        "is told it and compensates (TrackingController link.latency) unless --no-compensation")
+    parser.add_argument("--no-compensation", action="store_true",
+                        help="do not tell the controller the latency or the autopilot's lags (today's controller)")
     parser.add_argument("--params", metavar="FILE", default=None,
                         help="JSON parameter set for the two FMUs (examples/cosim.py, ParameterSet); "
                         "the options above win over it")
@@ -188,6 +194,8 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if args.step > args.duration:
         parser.error(f"--step {args.step:g} is longer than --duration {args.duration:g}")
+    if args.latency is not None and args.latency > MAX_LATENCY:
+        parser.error(f"--latency {args.latency:g} is longer than the {MAX_LATENCY:g} s both FMUs accept")
     for name in ("UavPlant.fmu", "TrackingController.fmu"):
         if not os.path.isfile(os.path.join(args.fmu_dir, name)):
             parser.error(f"{os.path.join(args.fmu_dir, name)} not found (build it: cargo run --release -p fmu-build)")
@@ -208,8 +216,15 @@ def main(argv=None):
     if args.turbulence:
         plant_start["environment.turbulence"] = True
     controller_start = {} if args.ell is None else {"ell": args.ell}
+    if args.latency is not None:
+        plant_start["link.latency"] = args.latency
+        if not args.no_compensation:
+            controller_start["link.latency"] = args.latency
     start = from_file.merged(ParameterSet(controller=controller_start, plant=plant_start))
     plant_start, controller_start = start.plant, start.controller
+    if args.no_compensation:
+        controller_start = {k: v for k, v in controller_start.items()
+                            if not (k == "link.latency" or k.startswith("autopilot."))}
     os.makedirs(args.out, exist_ok=True)
 
     n_steps = int(round(args.duration / args.step))

@@ -385,6 +385,12 @@ impl TrackingController {
         self.step_saturation = saturation;
         if comp.needs_history() {
             self.record(None);
+        } else if self.time_constants() != Vector3::zeros() {
+            // Only to see whether a lead is cut (the outputs lead the commands again).
+            let (_, cut) = self.commands(&self.law_output());
+            if cut.any() {
+                self.compensator.pending |= WARN_COMPENSATION_CUT;
+            }
         }
     }
 

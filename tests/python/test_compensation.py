@@ -1,0 +1,130 @@
+"""Issue 8, section 4: latency and autopilot-lag compensation inside TrackingController, on the
+packaged FMUs through fmpy (docs/autopilot-compensation.md).
+
+The paper's scenario at 5 Hz, UavPlant with its command link (`link.latency`) and, where named,
+the general-aviation autopilot; max |eta - eta_d| after two orbits (170 s), the distance
+computed here from the plant's position and eq. (16), never read back from the controller.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from cosim import Slave, connect_by_name
+from support import expect_parameter_refused
+from test_closed_loop import PAPER_WIND, TWO_ORBITS, plant_distance
+
+WARNING = 1  # fmi2Warning
+
+
+def fly(plant_fmu, controller_fmu, plant=None, controller=None, duration=300.0):
+    return connect_by_name(plant_fmu, controller_fmu, step=0.2, duration=duration,
+                           plant_start={**PAPER_WIND, **(plant or {})},
+                           controller_start=controller or {})
+
+
+def max_after(result, start=TWO_ORBITS):
+    d = plant_distance(result)
+    return d[result.time >= start].max()
+
+
+@pytest.mark.parametrize("latency, told, today, bound", [
+    (1.6, 1.6, (13.0, 17.0), 2.0),
+    (1.0, 1.0, (7.5, 10.5), 1.5),
+    (1.6, 1.2, None, 5.0),
+    (1.6, 2.0, None, 5.0),
+], ids=["1.6s-told", "1.0s-told", "1.6s-told-1.2s", "1.6s-told-2.0s"])
+def test_a_link_latency_told_to_the_controller_is_compensated(
+        plant_fmu, controller_fmu, figures, latency, told, today, bound):
+    plant = {"link.latency": latency}
+    compensated = fly(plant_fmu, controller_fmu, plant, {"link.latency": told})
+    error = max_after(compensated)
+    figures(f"latency {latency} s, told {told} s: max |eta - eta_d| 170-300 s (m)", error)
+    assert error <= bound
+    c = compensated.controller
+    assert not c["saturated"][compensated.time >= TWO_ORBITS].any()
+    # error.observer compares eta with the model as it was tau ago: Theorem 1's bound.
+    assert c["error.observer"][compensated.time >= TWO_ORBITS].max() <= 10.0
+    if today is not None:
+        uncompensated = max_after(fly(plant_fmu, controller_fmu, plant))
+        figures(f"latency {latency} s, not told: max |eta - eta_d| 170-300 s (m)", uncompensated)
+        assert today[0] <= uncompensated <= today[1]
+
+
+def test_nothing_told_is_todays_controller(plant_fmu, controller_fmu, figures):
+    error = max_after(fly(plant_fmu, controller_fmu))
+    figures("tau = 0, T = 0: max |eta - eta_d| 170-300 s (m)", error)
+    assert error == pytest.approx(1.01, abs=0.02)
+
+
+def fly_logged(plant_fmu, controller_fmu, plant, controller, duration):
+    """fly() with the controller's logging on (warnings are logged under logStatusWarning)."""
+    with Slave(controller_fmu, "controller") as logged:
+        logged.instantiate(logging_on=True)
+        result = connect_by_name(plant_fmu, logged, step=0.2, duration=duration,
+                                 plant_start={**PAPER_WIND, **plant}, controller_start=controller)
+    return result, [m.message for m in result.controller_log if m.status == WARNING]
+
+
+def test_a_latency_beyond_the_observer_margin_is_warned_once(plant_fmu, controller_fmu):
+    # ell * tau = 0.3 * 1.6 = 0.48 > 1/e: the bound N/ell no longer holds (docs (C4)).
+    _, warnings = fly_logged(plant_fmu, controller_fmu, {"link.latency": 1.6},
+                             {"link.latency": 1.6, "ell": 0.3}, duration=20.0)
+    assert len(warnings) == 1, warnings
+    assert "ell * link.latency > 1/e" in warnings[0]
+
+
+def test_a_lead_cut_by_a_limit_is_saturated_and_warned_once(plant_fmu, controller_fmu):
+    # T = 30 s on the orbit asks for a course lead of 30 * 0.075 rad/s = 2.25 rad > pi/2.
+    result, warnings = fly_logged(plant_fmu, controller_fmu, {},
+                                  {"autopilot.courseTimeConstant": 30.0,
+                                   "autopilot.headingRateForm": True}, duration=120.0)
+    assert len(warnings) == 1, warnings
+    assert "compensation hit a limit" in warnings[0]
+    assert result.controller["saturated"][result.time >= 60.0].any()
+
+
+@pytest.mark.parametrize("name, value", [
+    ("link.latency", 5.5), ("link.latency", -0.1),
+    ("autopilot.courseTimeConstant", 31.0), ("autopilot.airspeedTimeConstant", -1.0),
+    ("autopilot.altitudeTimeConstant", 1e9),
+])
+def test_out_of_range_compensation_parameters_are_refused_naming_them(controller_fmu, name, value):
+    with Slave(controller_fmu) as s:
+        s.instantiate()
+        expect_parameter_refused(s, name, value)
+
+
+def test_a_compensating_controller_restores_its_state_bit_for_bit(plant_fmu, controller_fmu):
+    start = {"link.latency": 1.6, "autopilot.courseTimeConstant": 5.0,
+             "autopilot.headingRateForm": True, "autopilot.estimateLag": True}
+
+    def drive(s: Slave, k: int) -> list:
+        t = 0.2 * k
+        s.set_many({"position.north": 200 * math.sin(0.075 * t), "position.east": 200 * math.cos(0.075 * t),
+                    "position.down": -100.0, "velocity.north": 15 * math.cos(0.075 * t),
+                    "velocity.east": -15 * math.sin(0.075 * t), "velocity.down": 0.0, "wind.east": 3.0})
+        s.step(0.2)
+        return s.get_many(["command.airspeed", "command.course", "command.altitude",
+                           "estimate.courseTimeConstant", "error.observer"])
+
+    with Slave(controller_fmu, "first") as s:
+        s.initialize(start)
+        for k in range(20):  # 4 s: the 1.6 s history is full
+            drive(s, k)
+        t = s.time
+        state = s.get_state()
+        blob = s.serialize_state(state)
+        expected = [drive(s, k) for k in range(20, 40)]
+        s.set_state(state, time=t)
+        assert [drive(s, k) for k in range(20, 40)] == expected
+        s.free_state(state)
+        assert s.errors() == []
+    with Slave(controller_fmu, "second") as s:
+        s.instantiate()
+        restored = s.deserialize_state(blob)
+        s.set_state(restored, time=t)
+        assert [drive(s, k) for k in range(20, 40)] == expected
+        s.free_state(restored)
