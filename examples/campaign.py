@@ -1,0 +1,341 @@
+#!/usr/bin/env python3
+"""Robustness campaigns: many closed-loop flights of the packaged FMUs on Dask, and their report.
+
+    campaign.py run SPEC [--out FILE] [--workers N | --scheduler ADDRESS] [--resume] [--seed N]
+    campaign.py check SPEC
+    campaign.py report RESULTS [--out DIR]
+
+``run`` reads a spec (TOML, see ``examples/campaign_spec.py`` and ``examples/campaign_winds.toml``),
+validates all of it against the FMUs' model descriptions before any run, and flies every run on a
+Dask cluster: by default a ``LocalCluster`` with one single-threaded worker process per core,
+started and stopped here; ``--scheduler ADDRESS`` uses an existing cluster instead (the FMUs and
+the worker code are sent to it: no shared file system is needed). Results are appended to a CSV
+file (default ``out/campaign/<spec>.csv``) as they arrive, one row per run: run index, seed,
+status, pass, the inputs, the FMU parameters set, the metrics (``examples/campaign_run.py``), the
+failure message, the FMU GUIDs and the campaign's fingerprint. When every run is done the file
+is rewritten in run order, so the same spec and seed give the same file. ``--resume`` continues a
+campaign that was killed: the runs already in the file are kept, the others flown.
+
+``check`` validates a spec and prints how many runs it has. ``report`` turns a results file into
+``report.html`` and ``report.png`` (``examples/campaign_report.py``).
+
+Run through ``scripts/campaign.sh``, which builds the FMUs and the Python environment first.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+import time
+from typing import Any, Callable
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import campaign_run  # noqa: E402
+import campaign_spec  # noqa: E402
+from campaign_run import METRICS, FmuBlob  # noqa: E402
+from campaign_spec import Campaign, SpecError  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+HERE = os.path.dirname(os.path.abspath(__file__))
+HEAD = ["run", "seed", "status", "pass"]
+TAIL = ["reference", "message", "plant_guid", "controller_guid", "campaign"]
+
+
+class CampaignError(RuntimeError):
+    """A campaign that cannot start or continue (one line for the user)."""
+
+
+def columns(campaign: Campaign) -> list[str]:
+    params = [c for c in campaign.parameter_columns() if c not in campaign.factor_names]
+    return HEAD + campaign.factor_names + params + list(METRICS) + TAIL
+
+
+def _cell(value: Any) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value)
+    return str(value)
+
+
+def read_rows(path: str) -> tuple[list[str], list[dict[str, str]]]:
+    """Header and complete rows of a results file; a last line cut off by a kill is dropped
+    (and cut from the file, so that appending goes on cleanly)."""
+    with open(path, "rb") as f:
+        data = f.read()
+    end = data.rfind(b"\n") + 1
+    if end < len(data):
+        with open(path, "r+b") as f:
+            f.truncate(end)
+        data = data[:end]
+    reader = csv.reader(data.decode("utf-8").splitlines())
+    header = next(reader, [])
+    rows = [dict(zip(header, r)) for r in reader if len(r) == len(header)]
+    return header, rows
+
+
+def _progress_printer(total: int, stream=None) -> Callable[[int, int, int, bool], None]:
+    stream = stream or sys.stdout
+    tty = stream.isatty()
+    last = [0.0]
+    started = time.perf_counter()
+
+    def show(done: int, failed: int, passed: int, final: bool = False) -> None:
+        now = time.perf_counter()
+        if not (final or (tty and now - last[0] > 0.2) or (not tty and now - last[0] > 10.0)):
+            return
+        last[0] = now
+        rate = f"{100.0 * passed / done:5.1f} %" if done else "  -  "
+        width = 30
+        filled = int(width * done / total) if total else width
+        line = (f"[{'#' * filled}{'.' * (width - filled)}] {done}/{total} runs, {failed} failed, "
+                f"pass rate {rate}, {done / max(now - started, 1e-9):.1f} runs/s")
+        stream.write(("\r" + line + ("\n" if final else "")) if tty else line + "\n")
+        stream.flush()
+
+    return show
+
+
+def run_campaign(
+    campaign: Campaign,
+    out: str,
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    resume: bool = False,
+    overwrite: bool = False,
+    progress: bool = True,
+    log: Callable[[str], None] = print,
+) -> dict[str, Any]:
+    """Flies every run of ``campaign`` not yet in ``out``; returns a summary dict (runs, flown,
+    failed, passed, wall time, the time from the cluster being up to the last result, workers,
+    the per-worker-process counters)."""
+    from dask import config as dask_config
+    from distributed import Client, KilledWorker, LocalCluster, as_completed
+
+    blobs = FmuBlob.of(campaign.plant_fmu), FmuBlob.of(campaign.controller_fmu)
+    fingerprint = campaign.fingerprint((blobs[0].sha256, blobs[1].sha256))
+    header = columns(campaign)
+    done: set[int] = set()
+    counts = {"failed": 0, "passed": 0}
+    if os.path.exists(out) and os.path.getsize(out) > 0:
+        if not resume and not overwrite:
+            raise CampaignError(f"{out} exists: --resume continues that campaign, --overwrite starts it again")
+        if resume:
+            old_header, rows = read_rows(out)
+            if old_header != header or any(r["campaign"] != fingerprint for r in rows):
+                raise CampaignError(f"{out} holds another campaign (spec, seed or FMUs changed): "
+                                    "use another --out, or --overwrite")
+            for r in rows:
+                if int(r["run"]) in done:
+                    raise CampaignError(f"{out}: run {r['run']} appears twice")
+                done.add(int(r["run"]))
+                counts["failed"] += r["status"] != "ok"
+                counts["passed"] += r["pass"] == "true"
+    if not done:
+        os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
+        with open(out, "w", newline="") as f:
+            csv.writer(f).writerow(header)
+    with open(out + ".json", "w") as f:
+        json.dump({"spec": os.path.abspath(campaign.path), "fingerprint": fingerprint, "factors": campaign.factor_names,
+                   "scenario": campaign.scenario, "plant_fmu": campaign.plant_fmu,
+                   "controller_fmu": campaign.controller_fmu, "name_map": campaign.name_map,
+                   "method": campaign.method, "seed": campaign.seed, "runs": len(campaign.runs)}, f, indent=2)
+    pending = [r for r in campaign.runs if r.run not in done]
+    summary = {"runs": len(campaign.runs), "already": len(done), "flown": 0, "workers": 0, "processes": {}}
+    if done:
+        log(f"resuming: {len(done)} of {len(campaign.runs)} runs are in {out}")
+    started = time.perf_counter()
+    show = _progress_printer(len(campaign.runs)) if progress else (lambda *a, **k: None)
+    cluster = None
+    # A run that kills its worker this many times is recorded as failed, not retried forever.
+    with dask_config.set({"distributed.scheduler.allowed-failures": 2}):
+        if scheduler:
+            client = Client(scheduler, timeout="20s")
+        else:
+            n = workers or len(os.sched_getaffinity(0))
+            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                                   silence_logs=50)
+            client = Client(cluster)
+    try:
+        for module in ("cosim.py", "campaign_run.py"):  # the worker code, for clusters without our files
+            client.upload_file(os.path.join(HERE, module))
+        summary["workers"] = len(client.scheduler_info()["workers"])
+        flying = time.perf_counter()
+        futures_blobs = [client.submit(campaign_run.hold, b, key=f"fmu-{b.sha256}", pure=False) for b in blobs]
+        base = {"scenario": campaign.scenario, "name_map": campaign.name_map}
+        futures = {}
+        for r in pending:
+            task = {**base, "run": r.run, "plant": r.plant, "controller": r.controller}
+            future = client.submit(campaign_run.fly, *futures_blobs, task, key=f"run-{fingerprint}-{r.run}", pure=False)
+            futures[future] = r
+        show(len(done), counts["failed"], counts["passed"])
+        with open(out, "a", newline="") as f:
+            writer = csv.writer(f)
+            for future in as_completed(list(futures)):
+                r = futures.pop(future)
+                try:
+                    result = future.result()
+                except KilledWorker:
+                    result = {"run": r.run, "status": "failed", "reference": "",
+                              "message": "the worker process running it died each time it was tried (KilledWorker)"}
+                except Exception as e:
+                    result = {"run": r.run, "status": "failed", "reference": "", "message": f"{type(e).__name__}: {e}"}
+                process = result.pop("_process", None)
+                if process:
+                    summary["processes"][process["pid"]] = process
+                row = _row(campaign, r, result, blobs, fingerprint)
+                writer.writerow([_cell(row.get(c)) for c in header])
+                f.flush()
+                done.add(r.run)
+                summary["flown"] += 1
+                counts["failed"] += row["status"] != "ok"
+                counts["passed"] += bool(row["pass"])
+                show(len(done), counts["failed"], counts["passed"])
+        show(len(done), counts["failed"], counts["passed"], final=True)
+        summary["flying"] = time.perf_counter() - flying
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    _sort(out)
+    summary.update(counts, wall=time.perf_counter() - started, done=len(done))
+    return summary
+
+
+def _row(campaign: Campaign, r, result: dict, blobs, fingerprint: str) -> dict[str, Any]:
+    row: dict[str, Any] = {"run": r.run, "seed": r.seed, **r.inputs}
+    for side in ("plant", "controller"):
+        for name, value in getattr(r, side).items():
+            row.setdefault(f"{side}.{name}", value)
+    ok = result.get("status") == "ok"
+    row.update({k: result.get(k) for k in METRICS})
+    row.update(
+        status="ok" if ok else "failed",
+        reference=result.get("reference", ""),
+        message=result.get("message", ""),
+        plant_guid=blobs[0].guid,
+        controller_guid=blobs[1].guid,
+        campaign=fingerprint,
+    )
+    row["pass"] = bool(ok and result["max_distance"] <= campaign.scenario["bound"])
+    return row
+
+
+def _sort(out: str) -> None:
+    """Rewrites the results in run order (atomically), so a campaign's file does not depend on
+    which worker finished first."""
+    header, rows = read_rows(out)
+    rows.sort(key=lambda r: int(r["run"]))
+    tmp = out + ".tmp"
+    with open(tmp, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        for r in rows:
+            w.writerow([r[c] for c in header])
+    os.replace(tmp, out)
+
+
+# ---- command line -------------------------------------------------------------------------------
+
+
+class _OneLineParser(argparse.ArgumentParser):
+    """Bad arguments get one line on stderr and exit status 2, without the usage block."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} must be >= 1")
+    return value
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"{text!r} must be >= 0")
+    return value
+
+
+def main(argv=None) -> int:
+    parser = _OneLineParser(prog="campaign", description=__doc__.split("\n")[0])
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_OneLineParser)
+    run = sub.add_parser("run", help="fly a campaign")
+    run.add_argument("spec", help="campaign spec (TOML)")
+    run.add_argument("--out", help="results CSV (default out/campaign/<spec name>.csv)")
+    group = run.add_mutually_exclusive_group()
+    group.add_argument("--workers", type=_positive_int, help="LocalCluster worker processes (default: one per core)")
+    group.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler, e.g. tcp://host:8786")
+    again = run.add_mutually_exclusive_group()
+    again.add_argument("--resume", action="store_true", help="continue the campaign in --out")
+    again.add_argument("--overwrite", action="store_true", help="start again even if --out exists")
+    run.add_argument("--seed", type=_seed, help="override sampling.seed")
+    run.add_argument("--quiet", action="store_true", help="no progress line")
+    check = sub.add_parser("check", help="validate a spec and count its runs")
+    check.add_argument("spec")
+    check.add_argument("--seed", type=_seed)
+    report = sub.add_parser("report", help="HTML and PNG report of a results file")
+    report.add_argument("results", help="results CSV of `campaign run`")
+    report.add_argument("--out", help="report folder (default: <results without .csv>-report/)")
+    args = parser.parse_args(argv)
+
+    if args.command == "report":
+        import campaign_report
+
+        try:
+            html = campaign_report.write_report(args.results, args.out)
+        except campaign_report.ReportError as e:
+            print(f"campaign: {e}", file=sys.stderr)
+            return 2
+        print(f"wrote {html}\nwrote {os.path.join(os.path.dirname(html), 'report.png')}")
+        return 0
+
+    try:
+        campaign = campaign_spec.load(args.spec, seed=args.seed)
+    except SpecError as e:
+        print(f"campaign: {e}", file=sys.stderr)
+        return 2
+    if args.command == "check":
+        print(f"{args.spec}: {len(campaign.runs)} runs ({campaign.method}, seed {campaign.seed}), "
+              f"factors: {', '.join(campaign.factor_names)}")
+        return 0
+    out = args.out or os.path.join(ROOT, "out", "campaign", os.path.splitext(os.path.basename(args.spec))[0] + ".csv")
+    s = campaign.scenario
+    print(f"{len(campaign.runs)} runs of {s['duration']:g} s at h = {s['step']:g} s "
+          f"({campaign.method}, seed {campaign.seed}) -> {out}", flush=True)
+    try:
+        summary = run_campaign(campaign, out, workers=args.workers, scheduler=args.scheduler, resume=args.resume,
+                               overwrite=args.overwrite, progress=not args.quiet)
+    except CampaignError as e:
+        print(f"campaign: {e}", file=sys.stderr)
+        return 2
+    except OSError as e:
+        print(f"campaign: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"\ncampaign: interrupted; the runs done are in {out}; --resume continues", file=sys.stderr)
+        return 130
+    done = summary["done"]
+    print(f"{done} runs ({summary['flown']} flown now on {summary['workers']} workers in {summary['wall']:.1f} s), "
+          f"{summary['failed']} failed, {summary['passed']} passed the {s['bound']:g} m bound "
+          f"({100.0 * summary['passed'] / max(done, 1):.1f} %)\nwrote {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

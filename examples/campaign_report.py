@@ -1,0 +1,199 @@
+"""The report of a campaign: one HTML page and one PNG sheet from a results CSV.
+
+Shows the distribution of the max distance after the settle time (histogram and CDF) against the
+bound, the pass rate, the max distance against each factor (box plots for a factor with few
+levels, scatter otherwise), the ten worst runs with their parameters, and for each of them a
+parameter file (``replay/run-NNNNN.json``, the main job's ParameterSet format) and the exact
+command that flies that run alone with the main job and draws its Fig. 3 panels.
+"""
+
+from __future__ import annotations
+
+import base64
+import csv
+import html
+import json
+import math
+import os
+import shlex
+
+import numpy as np
+
+from campaign_run import METRICS
+from cosim import ParameterSet, write_parameter_set
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+class ReportError(ValueError):
+    pass
+
+
+def _number(text: str) -> float:
+    try:
+        return float(text) if text != "" else math.nan
+    except ValueError:
+        return math.nan
+
+
+def _value(text: str):
+    """A table cell back as the value the FMU was given (bool, int, float or string)."""
+    if text in ("true", "false"):
+        return text == "true"
+    try:
+        return int(text)
+    except ValueError:
+        pass
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def _load(results: str):
+    try:
+        with open(results, newline="") as f:
+            rows = list(csv.DictReader(f))
+    except OSError as e:
+        raise ReportError(f"{results}: cannot read: {e.strerror}") from None
+    if not rows or "max_distance" not in rows[0]:
+        raise ReportError(f"{results}: not a campaign results file (no rows, or no max_distance column)")
+    try:
+        with open(results + ".json") as f:
+            meta = json.load(f)
+    except (OSError, ValueError):
+        raise ReportError(f"{results}.json (written by `campaign run` beside the results) is missing or unreadable") from None
+    return rows, meta
+
+
+def _worst(rows, n=10):
+    """The n runs that flew with the largest max distance (failures have their own table)."""
+    return sorted((r for r in rows if r["status"] == "ok"), key=lambda r: (-_number(r["max_distance"]), int(r["run"])))[:n]
+
+
+def _replay(row, meta, folder: str, scenario) -> tuple[str, str]:
+    """Writes the run's ParameterSet; returns (file, the main-job command that flies it)."""
+    plant = {k[6:]: _value(v) for k, v in row.items() if k.startswith("plant.") and v != ""}
+    controller = {k[11:]: _value(v) for k, v in row.items() if k.startswith("controller.") and v != ""}
+    # The main job flies the paper's wind unless the file sets one: always give the run's.
+    plant.setdefault("environment.windNorth", 0.0)
+    plant.setdefault("environment.windEast", 0.0)
+    os.makedirs(folder, exist_ok=True)
+    path = os.path.join(folder, f"run-{int(row['run']):05d}.json")
+    write_parameter_set(path, ParameterSet(controller=controller, plant=plant,
+                                           comment=f"run {row['run']} of campaign {row['campaign']} ({meta['spec']})"))
+    fmu_dir = os.path.dirname(meta["plant_fmu"])
+    rel = os.path.relpath(path, ROOT)
+    command = ["bash", "scripts/fly-paper-scenario.sh", "--params", rel if not rel.startswith("..") else path,
+               "--step", f"{scenario['step']:g}", "--duration", f"{scenario['duration']:g}",
+               "--out", os.path.join("out", "replay", f"run-{int(row['run']):05d}")]
+    standard = (os.path.basename(meta["plant_fmu"]), os.path.basename(meta["controller_fmu"])) == ("UavPlant.fmu", "TrackingController.fmu")
+    if standard and os.path.dirname(meta["controller_fmu"]) == fmu_dir and os.path.abspath(fmu_dir) != os.path.join(ROOT, "target", "fmu"):
+        command += ["--fmu-dir", fmu_dir]
+    return path, " ".join(shlex.quote(c) for c in command)
+
+
+def _figure(rows, meta, path: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    bound = float(meta["scenario"]["bound"])
+    ok = [r for r in rows if r["status"] == "ok"]
+    d = np.array([_number(r["max_distance"]) for r in ok])
+    factors = meta["factors"]
+    n_panels = 2 + len(factors)
+    cols = 3
+    n_rows = math.ceil(n_panels / cols)
+    fig, axes = plt.subplots(n_rows, cols, figsize=(15, 4.2 * n_rows), squeeze=False)
+    passed = sum(r["pass"] == "true" for r in rows)
+    fig.suptitle(f"{os.path.basename(meta['spec'])}: {len(rows)} runs, {len(rows) - len(ok)} failed, "
+                 f"pass rate {100.0 * passed / len(rows):.1f} % (max distance after {meta['scenario']['settle']:g} s "
+                 f"<= {bound:g} m)")
+    a = axes[0, 0]
+    if len(d):
+        a.hist(d, bins=min(40, max(10, len(d) // 8)), color="tab:blue", alpha=0.8)
+    a.axvline(bound, color="k", ls="--", label=f"bound {bound:g} m")
+    a.set(xlabel="max distance after settle (m)", ylabel="runs", title="max distance: histogram")
+    a.legend(fontsize=8)
+    a = axes[0, 1]
+    if len(d):
+        x = np.sort(d)
+        a.step(x, np.arange(1, len(x) + 1) / len(rows), where="post", color="tab:blue")
+    a.axvline(bound, color="k", ls="--", label=f"bound {bound:g} m")
+    a.set(xlabel="max distance after settle (m)", ylabel="fraction of all runs", title="max distance: CDF (failures never reach 1)", ylim=(0, 1.02))
+    a.legend(fontsize=8)
+    for k, name in enumerate(factors):
+        a = axes[(2 + k) // cols, (2 + k) % cols]
+        x = [_value(r.get(name, "")) for r in ok]
+        levels = sorted(set(x), key=lambda v: (isinstance(v, str), v))
+        if len(levels) <= 12:
+            data = [[di for xi, di in zip(x, d) if xi == level] for level in levels]
+            a.boxplot(data, tick_labels=[f"{v:g}" if isinstance(v, float) else str(v) for v in levels])
+        else:
+            a.plot(x, d, ".", ms=4)
+        a.axhline(bound, color="k", ls="--")
+        a.set(xlabel=name, ylabel="max distance (m)", title=f"max distance vs {name}")
+    for k in range(n_panels, n_rows * cols):
+        axes[k // cols, k % cols].axis("off")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def write_report(results: str, out: str | None = None) -> str:
+    """Writes ``report.html``, ``report.png`` and ``replay/*.json`` into ``out``; returns the HTML path."""
+    rows, meta = _load(results)
+    out = out or os.path.splitext(results)[0] + "-report"
+    os.makedirs(out, exist_ok=True)
+    png = os.path.join(out, "report.png")
+    _figure(rows, meta, png)
+    scenario = meta["scenario"]
+    ok = [r for r in rows if r["status"] == "ok"]
+    d = np.array([_number(r["max_distance"]) for r in ok])
+    passed = sum(r["pass"] == "true" for r in rows)
+    worst = _worst(rows)
+    shown = meta["factors"] + [c for c in rows[0] if c.startswith(("plant.", "controller.")) and c not in meta["factors"]]
+    e = html.escape
+    parts = [
+        "<!doctype html><meta charset='utf-8'><title>campaign report</title>",
+        "<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse;font-size:12px}"
+        "td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}code{font-size:12px}</style>",
+        f"<h1>Campaign {e(os.path.basename(meta['spec']))}</h1>",
+        f"<p>{len(rows)} runs ({e(meta['method'])}, seed {meta['seed']}), {scenario['duration']:g} s at h = {scenario['step']:g} s; "
+        f"{len(rows) - len(ok)} failed; <b>pass rate {100.0 * passed / len(rows):.1f} %</b> "
+        f"(max distance after {scenario['settle']:g} s &le; {scenario['bound']:g} m). "
+        f"Results: <code>{e(os.path.abspath(results))}</code>; campaign {e(meta['fingerprint'])}.</p>",
+    ]
+    if len(d):
+        q = np.percentile(d, [50, 90, 99, 100])
+        parts.append(f"<p>max distance over the runs that flew: median {q[0]:.2f} m, 90 % {q[1]:.2f} m, "
+                     f"99 % {q[2]:.2f} m, largest {q[3]:.2f} m.</p>")
+    with open(png, "rb") as f:
+        parts.append(f"<img alt='report' style='max-width:100%' src='data:image/png;base64,{base64.b64encode(f.read()).decode()}'>")
+    parts.append("<h2>The ten worst runs that flew</h2><table><tr><th>run</th><th>status</th><th>max distance (m)</th>"
+                 "<th>RMS (m)</th>" + "".join(f"<th>{e(c)}</th>" for c in shown) + "<th>message</th></tr>")
+    commands = []
+    for r in worst:
+        path, command = _replay(r, meta, os.path.join(out, "replay"), scenario)
+        commands.append((r["run"], command))
+        parts.append(f"<tr><td>{r['run']}</td><td>{e(r['status'])}</td><td>{e(r['max_distance'])}</td><td>{e(r['rms_distance'])}</td>"
+                     + "".join(f"<td>{e(r.get(c, ''))}</td>" for c in shown) + f"<td style='text-align:left'>{e(r['message'])}</td></tr>")
+    parts.append("</table><h2>Replaying one run alone (the main job: its Fig. 3 panels and CSV)</h2><ul>")
+    for run, command in commands:
+        parts.append(f"<li>run {run}: <code>{e(command)}</code></li>")
+    parts.append("</ul><p>The main job flies <code>UavPlant.fmu</code> and <code>TrackingController.fmu</code> from "
+                 "<code>--fmu-dir</code>; the parameter files hold every parameter the campaign set for that run.</p>")
+    failed = [r for r in rows if r["status"] != "ok"]
+    if failed:
+        parts.append(f"<h2>Failures ({len(failed)} runs{', the first 30 shown' if len(failed) > 30 else ''})</h2>"
+                     "<table><tr><th>run</th>" + "".join(f"<th>{e(c)}</th>" for c in shown) + "<th>message</th></tr>")
+        for r in failed[:30]:
+            parts.append(f"<tr><td>{r['run']}</td>" + "".join(f"<td>{e(r.get(c, ''))}</td>" for c in shown)
+                         + f"<td style='text-align:left'>{e(r['message'])}</td></tr>")
+        parts.append("</table>")
+    page = os.path.join(out, "report.html")
+    with open(page, "w", encoding="utf-8") as f:
+        f.write("\n".join(parts) + "\n")
+    return page

@@ -1,0 +1,250 @@
+"""One closed-loop flight of a campaign, as it runs on a Dask worker (or in any Python process).
+
+The FMUs travel as :class:`FmuBlob` (the ``.fmu`` bytes and their SHA-256), not as paths: no
+shared file system is assumed. Each worker process extracts each FMU once (keyed by its hash)
+and keeps one plant and one controller instance per FMU pair, reset with ``fmi2Reset`` between
+runs (``cosim.connect_by_name`` reuses :class:`cosim.Slave` objects). After a failed run the pair
+is freed and the next run instantiates again from the same extracted folders.
+
+:func:`fly` measures a run from the plant's position and the trajectory's own formula (eq. (16),
+``cosim.inclined_orbit``, with the controller's trajectory parameters), not from the controller's
+outputs; for another ``trajectory.kind`` it falls back to the controller's ``reference.*`` outputs
+and says so in the ``reference`` column. Metrics (:data:`METRICS`):
+
+=========================  =====  ============================================================
+``max_distance``           m      max ||eta - eta_d|| for t >= settle
+``rms_distance``           m      RMS of the same
+``final_distance``         m      ||eta - eta_d|| at the end of the flight
+``time_to_bound``          s      first time after which the distance stays <= bound
+                                  (empty: never)
+``saturation_time``        s      time a design-model envelope limit was active (``saturated``)
+``airspeed_command_min``,  m/s    range of ``command.airspeed``
+``airspeed_command_max``
+``altitude_command_min``,  m      range of ``command.altitude``
+``altitude_command_max``
+``course_rate_max``        rad/s  largest |d command.course / dt| (unwrapped)
+=========================  =====  ============================================================
+
+A run that raises, gets an FMI error status or produces a non-finite position or command is a
+failure: ``status = "failed"`` and ``message`` says what happened; it never stops the campaign.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import math
+import os
+import shutil
+import tempfile
+import zipfile
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from cosim import CoSimulationError, Slave, connect_by_name, inclined_orbit
+
+METRICS = (
+    "max_distance",
+    "rms_distance",
+    "final_distance",
+    "time_to_bound",
+    "saturation_time",
+    "airspeed_command_min",
+    "airspeed_command_max",
+    "altitude_command_min",
+    "altitude_command_max",
+    "course_rate_max",
+)
+AXES = ("north", "east", "down")
+COMMANDS = ("command.airspeed", "command.course", "command.altitude")
+ORBIT = {  # controller parameter -> inclined_orbit argument
+    "trajectory.radius": "radius",
+    "trajectory.groundSpeed": "ground_speed",
+    "trajectory.altitude": "altitude",
+    "trajectory.altitudeAmplitude": "amplitude",
+}
+
+
+@dataclass(frozen=True)
+class FmuBlob:
+    """An FMU's bytes, for shipping to workers; equal hashes mean the same FMU."""
+
+    name: str
+    sha256: str
+    guid: str
+    data: bytes
+
+    @classmethod
+    def of(cls, path: str) -> "FmuBlob":
+        from fmpy import read_model_description
+
+        with open(path, "rb") as f:
+            data = f.read()
+        return cls(os.path.basename(path), hashlib.sha256(data).hexdigest(), read_model_description(path).guid, data)
+
+    def __repr__(self) -> str:  # not the megabytes
+        return f"FmuBlob({self.name!r}, sha256={self.sha256[:12]})"
+
+
+def hold(blob: FmuBlob) -> FmuBlob:
+    """The task that makes a blob a Dask future (recomputable if the worker holding it dies)."""
+    return blob
+
+
+# ---- per-process cache ------------------------------------------------------------------------
+
+_folders: dict[str, str] = {}
+_pairs: dict[tuple, tuple[Slave, Slave]] = {}
+#: How often this process extracted an FMU and instantiated a pair (for the tests and benches).
+counters = {"extractions": 0, "instantiations": 0, "runs": 0}
+
+
+def _folder(blob: FmuBlob) -> str:
+    folder = _folders.get(blob.sha256)
+    if folder is None or not os.path.isdir(folder):
+        if hashlib.sha256(blob.data).hexdigest() != blob.sha256:
+            raise ValueError(f"{blob.name}: the bytes received do not match their SHA-256")
+        folder = tempfile.mkdtemp(prefix=f"uav-campaign-{blob.sha256[:12]}-")
+        with zipfile.ZipFile(io.BytesIO(blob.data)) as z:
+            z.extractall(folder)
+        _folders[blob.sha256] = folder
+        counters["extractions"] += 1
+    return folder
+
+
+def _pair(plant: FmuBlob, controller: FmuBlob) -> tuple[Slave, Slave]:
+    key = (plant.sha256, controller.sha256)
+    pair = _pairs.get(key)
+    if pair is None:
+        pair = (Slave(_folder(plant), "plant"), Slave(_folder(controller), "controller"))
+        _pairs[key] = pair
+        counters["instantiations"] += 1
+    return pair
+
+
+def _drop(plant: FmuBlob, controller: FmuBlob) -> None:
+    pair = _pairs.pop((plant.sha256, controller.sha256), None)
+    for slave in pair or ():
+        try:
+            slave.close()
+        except Exception:
+            pass  # an instance in the fatal state: the folder stays, the next pair starts anew
+
+
+def forget() -> None:
+    """Frees every kept instance and removes the extracted folders of this process."""
+    for key in list(_pairs):
+        for slave in _pairs.pop(key):
+            try:
+                slave.close()
+            except Exception:
+                pass
+    for folder in _folders.values():
+        shutil.rmtree(folder, ignore_errors=True)
+    _folders.clear()
+
+
+# ---- one run ----------------------------------------------------------------------------------
+
+
+def _effective(slave: Slave, given: dict[str, Any], name: str) -> Any:
+    if name in given:
+        return given[name]
+    v = slave.variables.get(name)
+    if v is None or v.start is None:
+        return None
+    return {"Real": float, "Integer": int}.get(v.type, str)(v.start)
+
+
+def fly(plant: FmuBlob, controller: FmuBlob, run: dict[str, Any]) -> dict[str, Any]:
+    """Flies one run; returns ``{"run", "status", "message", "reference", <METRICS>}`` (and
+    ``"_process"``: this process's counters, which the campaign does not write)."""
+    scenario = run["scenario"]
+    name_map = run.get("name_map") or {}
+    row: dict[str, Any] = {"run": run["run"], "status": "failed", "message": "", "reference": ""}
+    try:
+        p, c = _pair(plant, controller)
+        positions = [name_map.get(f"position.{a}", f"position.{a}") for a in AXES]
+        kind = _effective(c, run["controller"], "trajectory.kind")
+        formula = kind in (None, "inclinedOrbit")
+        wanted = [n for n in COMMANDS if n in c.variables]
+        if "saturated" in c.variables:
+            wanted.append("saturated")
+        if not formula:
+            wanted += [f"reference.{a}" for a in AXES]
+        try:
+            result = connect_by_name(
+                p, c, step=scenario["step"], duration=scenario["duration"],
+                plant_start=run["plant"], controller_start=run["controller"], name_map=name_map,
+                plant_signals=positions, controller_signals=wanted,
+            )
+        except BaseException:
+            _drop(plant, controller)
+            raise
+        counters["runs"] += 1
+        t = result.time
+        eta = np.column_stack([result.plant[n] for n in positions])
+        if formula:
+            orbit = {arg: _effective(c, run["controller"], name) for name, arg in ORBIT.items()}
+            eta_d = inclined_orbit(t, **{k: v for k, v in orbit.items() if v is not None})
+            eta_d[:, 0] += _effective(c, run["controller"], "trajectory.centerNorth") or 0.0
+            eta_d[:, 1] += _effective(c, run["controller"], "trajectory.centerEast") or 0.0
+            row["reference"] = "eq16"
+        else:
+            eta_d = np.column_stack([result.controller[f"reference.{a}"] for a in AXES])
+            row["reference"] = "controller"
+        bad = ~np.isfinite(eta).all(axis=1)
+        for name in wanted:
+            if name != "saturated":
+                bad |= ~np.isfinite(result.controller[name].astype(float))
+        if bad.any():
+            k = int(np.argmax(bad))
+            _drop(plant, controller)
+            row["message"] = f"non-finite position or command at t = {t[k]:g} s"
+            return _finish(row)
+        row.update(measure(t, eta, eta_d, result.controller, scenario))
+        row["status"] = "ok"
+    except CoSimulationError as e:
+        row["message"] = str(e)
+    except Exception as e:  # anything else a run raises is its failure, not the campaign's
+        row["message"] = f"{type(e).__name__}: {e}"
+    return _finish(row)
+
+
+def _finish(row: dict[str, Any]) -> dict[str, Any]:
+    row["message"] = " ".join(row["message"].split())  # one line in the table
+    row["_process"] = {"pid": os.getpid(), **counters}
+    return row
+
+
+def measure(t, eta, eta_d, controller: dict, scenario: dict) -> dict[str, float | None]:
+    """The metrics of one flight (see the module docstring)."""
+    distance = np.linalg.norm(eta - eta_d, axis=1)
+    after = t >= scenario["settle"] - 1e-9
+    outside = np.nonzero(distance > scenario["bound"])[0]
+    if len(outside) == 0:
+        enter = float(t[0])
+    elif outside[-1] + 1 < len(t):
+        enter = float(t[outside[-1] + 1])
+    else:
+        enter = None
+    out: dict[str, float | None] = {
+        "max_distance": float(distance[after].max()),
+        "rms_distance": float(math.sqrt(np.mean(distance[after] ** 2))),
+        "final_distance": float(distance[-1]),
+        "time_to_bound": enter,
+        "saturation_time": None,
+    }
+    if "saturated" in controller:  # each row after the first closes one step
+        out["saturation_time"] = float(np.count_nonzero(controller["saturated"][1:]) * scenario["step"])
+    for name, key in (("command.airspeed", "airspeed_command"), ("command.altitude", "altitude_command")):
+        values = controller.get(name)
+        out[f"{key}_min"] = float(values.min()) if values is not None else None
+        out[f"{key}_max"] = float(values.max()) if values is not None else None
+    course = controller.get("command.course")
+    out["course_rate_max"] = (
+        float(np.abs(np.diff(np.unwrap(course))).max() / scenario["step"]) if course is not None and len(course) > 1 else None
+    )
+    return out

@@ -1,0 +1,556 @@
+"""Campaign spec files: reading, validation against the FMUs' model descriptions, and sampling.
+
+A spec is a TOML file (``examples/campaign_winds.toml`` is the documented example)::
+
+    [fmus]                        # paths relative to the spec file
+    plant = "../target/fmu/UavPlant.fmu"
+    controller = "../target/fmu/TrackingController.fmu"
+
+    [name_map]                    # optional: controller-side name = plant-side name (connect_by_name)
+
+    [scenario]
+    step = 0.2                    # communication step h (s)
+    duration = 300.0              # flight time (s)
+    settle = 170.0                # the metrics look at t >= settle (s)
+    bound = 10.0                  # a run passes when its max distance after settle <= bound (m)
+
+    [sampling]
+    method = "grid"               # "grid" (every combination), "random" or "lhs" (Latin hypercube)
+    seed = 2026                   # the sample and every run's seed follow from it
+    runs = 200                    # random / lhs only
+    seed_to = ["plant.environment.turbulenceSeed"]   # optional: parameters given each run's seed
+
+    [fixed]                       # the same start value in every run
+    "plant.environment.turbulence" = true
+
+    [factors]                     # what varies
+    "wind.speed" = { values = [0, 2, 4, 6] }                    # a list (any type)
+    "wind.from" = { range = [0, 315], step = 45 }               # a range: step, count, or integers
+    "controller.ell" = { distribution = "uniform", low = 0.05, high = 0.2 }   # random / lhs
+
+Parameter names are ``plant.<variable>`` or ``controller.<variable>`` (the variable names of the
+model descriptions, ``shared/INTERFACE.md`` "Campaigns"); values are typed by each variable's
+declared type (Real, Integer, Boolean, String) and checked against its declared min and max.
+Derived factors name what a user thinks in and set FMU parameters from it:
+
+* ``wind.speed`` (m/s) and ``wind.from`` (deg, 0 = north, 270 = west) set
+  ``plant.environment.windNorth`` / ``windEast`` (one of them may be fixed instead);
+* ``mismatch.mass`` and ``mismatch.drag`` (ratios) set the plant's ``airframe.mass`` /
+  ``airframe.parasiticDrag`` to that ratio times the controller's (design-model) value.
+
+Ranges: ``range = [low, high]`` with ``count = n`` (n evenly spaced values, both ends included)
+or ``step = s`` (low, low + s, ... up to high); without either, an Integer parameter takes every
+integer of the range; in random / lhs sampling a range is sampled uniformly. Distributions
+(random / lhs only): ``uniform`` (low, high), ``loguniform`` (low, high > 0), ``normal`` (mean,
+std). Every problem is reported before any run as one line naming the spec file and line.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import math
+import os
+import re
+import tomllib
+from dataclasses import dataclass, field
+from statistics import NormalDist
+from typing import Any
+
+import numpy as np
+from fmpy import read_model_description
+
+from cosim import wind_vector
+
+SECTIONS = ("fmus", "name_map", "scenario", "sampling", "fixed", "factors")
+SCENARIO_DEFAULTS = {"step": 0.2, "duration": 300.0, "settle": 170.0, "bound": 10.0}
+METHODS = ("grid", "random", "lhs")
+DISTRIBUTIONS = {"uniform": ("low", "high"), "loguniform": ("low", "high"), "normal": ("mean", "std")}
+FACTOR_KEYS = {"values", "range", "count", "step", "distribution", "low", "high", "mean", "std"}
+#: Derived factors: name -> (unit, meaning).
+DERIVED = {
+    "wind.speed": ("m/s", "steady wind speed"),
+    "wind.from": ("deg", "direction the wind blows from (0 = north, 270 = west)"),
+    "mismatch.mass": ("1", "plant airframe.mass / controller airframe.mass"),
+    "mismatch.drag": ("1", "plant airframe.parasiticDrag / controller airframe.parasiticDrag"),
+}
+_MISMATCH = {"mismatch.mass": "airframe.mass", "mismatch.drag": "airframe.parasiticDrag"}
+
+
+class SpecError(ValueError):
+    """A spec that cannot be run; the message is ``FILE:LINE: what is wrong``."""
+
+
+@dataclass
+class Factor:
+    name: str
+    line: int
+    levels: list | None = None  # values, or the grid levels of a range
+    low: float | None = None
+    high: float | None = None
+    distribution: str | None = None
+    params: dict = field(default_factory=dict)
+    type: str = "Real"  # of the target variable ("Real" for derived factors)
+
+
+@dataclass
+class Run:
+    """One flight: its index, seed, the spec-level inputs and the FMU start values."""
+
+    run: int
+    seed: int
+    inputs: dict[str, Any]
+    plant: dict[str, Any]
+    controller: dict[str, Any]
+
+
+@dataclass
+class Campaign:
+    path: str
+    plant_fmu: str
+    controller_fmu: str
+    name_map: dict[str, str]
+    scenario: dict[str, float]
+    method: str
+    seed: int
+    factors: list[Factor]
+    fixed: dict[str, Any]
+    runs: list[Run]
+    plant_vars: dict = field(repr=False, default_factory=dict)
+    controller_vars: dict = field(repr=False, default_factory=dict)
+
+    @property
+    def factor_names(self) -> list[str]:
+        return [f.name for f in self.factors]
+
+    def parameter_columns(self) -> list[str]:
+        """Every FMU parameter some run sets, ``plant.*`` then ``controller.*``, first use first."""
+        seen: dict[str, None] = {}
+        for side in ("plant", "controller"):
+            for r in self.runs:
+                for name in getattr(r, side):
+                    seen.setdefault(f"{side}.{name}", None)
+        return list(seen)
+
+    def fingerprint(self, fmu_hashes: tuple[str, str]) -> str:
+        """Identifies the campaign: its runs, scenario, name map and the two FMUs' contents."""
+        body = json.dumps(
+            {
+                "runs": [[r.run, r.seed, r.plant, r.controller] for r in self.runs],
+                "scenario": self.scenario,
+                "name_map": self.name_map,
+                "fmus": list(fmu_hashes),
+            },
+            sort_keys=True,
+            default=str,
+        )
+        return hashlib.sha256(body.encode()).hexdigest()[:16]
+
+
+# ---- locating a key's line ---------------------------------------------------------------------
+
+
+def _normal(key: str) -> str:
+    return ".".join(part.strip().strip("\"'") for part in re.split(r"\.(?=(?:[^\"']*[\"'][^\"']*[\"'])*[^\"']*$)", key))
+
+
+class _Lines:
+    """Line numbers of tables and keys of a TOML text (1-based; 0 when not found)."""
+
+    _header = re.compile(r"^\s*\[([^\[\]]+)\]\s*(#.*)?$")
+    _key = re.compile(r"""^\s*((?:"[^"]*"|'[^']*'|[A-Za-z0-9_\-]+)(?:\s*\.\s*(?:"[^"]*"|'[^']*'|[A-Za-z0-9_\-]+))*)\s*=""")
+
+    def __init__(self, text: str) -> None:
+        self.where: dict[str, int] = {}
+        table = ""
+        for number, line in enumerate(text.splitlines(), 1):
+            m = self._header.match(line)
+            if m:
+                table = _normal(m.group(1))
+                self.where.setdefault(table, number)
+                continue
+            m = self._key.match(line)
+            if m:
+                full = (table + "." if table else "") + _normal(m.group(1))
+                self.where.setdefault(full, number)
+
+    def __call__(self, *path: str) -> int:
+        full = ".".join(path)
+        while full:
+            if full in self.where:
+                return self.where[full]
+            full = full.rpartition(".")[0]
+        return 0
+
+
+# ---- typing values by the model description -----------------------------------------------------
+
+
+def _bound(v, attr):
+    raw = getattr(v, attr, None)
+    try:
+        return float(raw) if raw not in (None, "") else None
+    except ValueError:
+        return None
+
+
+def typed(value: Any, variable, where: str) -> Any:
+    """``value`` as the declared type of ``variable``, inside its declared [min, max]; raises
+    SpecError("<where>: ...") otherwise."""
+    kind = variable.type
+    if kind == "Boolean":
+        if not isinstance(value, bool):
+            raise SpecError(f"{where}: {variable.name} is Boolean, got {value!r} (write true or false)")
+        return value
+    if kind == "String":
+        if not isinstance(value, str):
+            raise SpecError(f"{where}: {variable.name} is a String, got {value!r} (write it in quotes)")
+        return value
+    if kind not in ("Real", "Integer"):
+        raise SpecError(f"{where}: {variable.name} is of type {kind}, which campaigns do not set")
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise SpecError(f"{where}: {variable.name} is {kind}, got {value!r}")
+    if not math.isfinite(float(value)):
+        raise SpecError(f"{where}: {variable.name} = {value!r} is not finite")
+    if kind == "Integer":
+        if float(value) != int(value):
+            raise SpecError(f"{where}: {variable.name} is Integer, got {value!r}")
+        value = int(value)
+    else:
+        value = float(value)
+    lo, hi = _bound(variable, "min"), _bound(variable, "max")
+    if (lo is not None and value < lo) or (hi is not None and value > hi):
+        unit = f" {variable.unit}" if getattr(variable, "unit", None) else ""
+        raise SpecError(f"{where}: {variable.name} = {value!r} is outside its declared range [{lo:g}, {hi:g}]{unit}")
+    return value
+
+
+def start_value(variable) -> Any:
+    """The model description's start value, typed (None if it has none)."""
+    raw = variable.start
+    if raw is None:
+        return None
+    if variable.type == "Real":
+        return float(raw)
+    if variable.type == "Integer":
+        return int(raw)
+    if variable.type == "Boolean":
+        return raw in (True, "true", "1", 1)
+    return raw
+
+
+# ---- reading ----------------------------------------------------------------------------------
+
+
+def _flatten(table: dict, prefix: str = "") -> dict[str, Any]:
+    """Bare dotted keys (``plant.environment.windEast = ...``) become nested tables in TOML; a
+    factor is a table with one of FACTOR_KEYS, anything else nested is flattened back."""
+    out = {}
+    for key, value in table.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict) and not (set(value) & FACTOR_KEYS):
+            out.update(_flatten(value, name + "."))
+        else:
+            out[name] = value
+    return out
+
+
+def _variables(path: str) -> dict:
+    md = read_model_description(path)
+    return {v.name: v for v in md.modelVariables}
+
+
+def load(path: str, seed: int | None = None) -> Campaign:
+    """Reads, validates and samples a spec; raises SpecError naming the line of the first problem."""
+    try:
+        with open(path, "rb") as f:
+            text = f.read().decode("utf-8")
+    except OSError as e:
+        raise SpecError(f"{path}: cannot read: {e.strerror}") from None
+    except UnicodeDecodeError:
+        raise SpecError(f"{path}: not UTF-8 text") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        m = re.search(r"\(at line (\d+), column (\d+)\)", str(e))
+        where = f"{path}:{m.group(1)}" if m else path
+        raise SpecError(f"{where}: not valid TOML: {re.sub(r' *[(]at line.*', '', str(e))}") from None
+    lines = _Lines(text)
+
+    def at(*keys: str) -> str:
+        n = lines(*keys)
+        return f"{path}:{n}" if n else path
+
+    for section in data:
+        if section not in SECTIONS:
+            raise SpecError(f"{at(section)}: unknown section [{section}] (sections: {', '.join(SECTIONS)})")
+        if not isinstance(data[section], dict):
+            raise SpecError(f"{at(section)}: {section} must be a table [{section}]")
+    base = os.path.dirname(os.path.abspath(path))
+
+    # FMUs and their model descriptions.
+    fmus = data.get("fmus", {})
+    found = {}
+    for side in ("plant", "controller"):
+        if side not in fmus:
+            raise SpecError(f"{at('fmus')}: [fmus] needs {side} = \"path/to/{side}.fmu\"")
+        for key in fmus:
+            if key not in ("plant", "controller"):
+                raise SpecError(f"{at('fmus', key)}: unknown key fmus.{key} (plant, controller)")
+        if not isinstance(fmus[side], str):
+            raise SpecError(f"{at('fmus', side)}: fmus.{side} must be a path in quotes")
+        file = os.path.normpath(os.path.join(base, fmus[side]))
+        if not os.path.isfile(file):
+            hint = " (build it: cargo run --release -p fmu-build)" if file.endswith(("UavPlant.fmu", "TrackingController.fmu")) else ""
+            raise SpecError(f"{at('fmus', side)}: {side} FMU {file} not found{hint}")
+        try:
+            found[side] = (file, _variables(file))
+        except Exception as e:  # not a zip, no model description, ...
+            raise SpecError(f"{at('fmus', side)}: {file} is not a readable FMU: {e}") from None
+    (plant_fmu, pvars), (controller_fmu, cvars) = found["plant"], found["controller"]
+    sides = {"plant": pvars, "controller": cvars}
+
+    name_map = data.get("name_map", {})
+    for ours, theirs in name_map.items():
+        if not isinstance(theirs, str) or theirs not in pvars:
+            raise SpecError(f"{at('name_map', ours)}: name_map maps {ours!r} to {theirs!r}, which the plant FMU does not have")
+
+    scenario = dict(SCENARIO_DEFAULTS)
+    for key, value in data.get("scenario", {}).items():
+        if key not in SCENARIO_DEFAULTS:
+            raise SpecError(f"{at('scenario', key)}: unknown key scenario.{key} ({', '.join(SCENARIO_DEFAULTS)})")
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise SpecError(f"{at('scenario', key)}: scenario.{key} must be a number, got {value!r}")
+        scenario[key] = float(value)
+    for key in ("step", "duration", "bound"):
+        if scenario[key] <= 0:
+            raise SpecError(f"{at('scenario', key)}: scenario.{key} must be > 0, got {scenario[key]:g}")
+    if scenario["step"] > scenario["duration"]:
+        raise SpecError(f"{at('scenario', 'step')}: scenario.step {scenario['step']:g} s is longer than duration {scenario['duration']:g} s")
+    if not 0 <= scenario["settle"] < scenario["duration"]:
+        raise SpecError(f"{at('scenario', 'settle')}: scenario.settle must be in [0, duration), got {scenario['settle']:g}")
+
+    sampling = data.get("sampling", {})
+    for key in sampling:
+        if key not in ("method", "seed", "runs", "seed_to"):
+            raise SpecError(f"{at('sampling', key)}: unknown key sampling.{key} (method, seed, runs, seed_to)")
+    method = sampling.get("method", "grid")
+    if method not in METHODS:
+        raise SpecError(f"{at('sampling', 'method')}: sampling.method must be one of {', '.join(METHODS)}, got {method!r}")
+    campaign_seed = sampling.get("seed", 0) if seed is None else seed
+    if isinstance(campaign_seed, bool) or not isinstance(campaign_seed, int) or campaign_seed < 0:
+        raise SpecError(f"{at('sampling', 'seed')}: sampling.seed must be an integer >= 0, got {campaign_seed!r}")
+    n_runs = sampling.get("runs")
+    if method == "grid" and n_runs is not None:
+        raise SpecError(f"{at('sampling', 'runs')}: sampling.runs is for random / lhs; a grid flies every combination")
+    if method != "grid" and (isinstance(n_runs, bool) or not isinstance(n_runs, int) or n_runs < 1):
+        raise SpecError(f"{at('sampling', 'runs') if 'runs' in sampling else at('sampling')}: {method} sampling needs runs = N (an integer >= 1)")
+
+    def target(name: str, where: str):
+        side, _, variable = name.partition(".")
+        if name in DERIVED:
+            return None
+        if side not in sides or not variable:
+            raise SpecError(f"{where}: {name!r} is neither plant.<variable>, controller.<variable> nor one of {', '.join(DERIVED)}")
+        v = sides[side].get(variable)
+        if v is None:
+            close = [n for n in sides[side] if n.lower() == variable.lower() or n.split(".")[-1] == variable.split(".")[-1]]
+            hint = f" (did you mean {side}.{close[0]}?)" if close else ""
+            raise SpecError(f"{where}: the {side} FMU has no variable {variable!r}{hint}")
+        if v.causality != "parameter":
+            raise SpecError(f"{where}: {name} is {'an' if v.causality[0] in 'aeiou' else 'a'} {v.causality}, not a parameter")
+        return v
+
+    seed_to = sampling.get("seed_to", [])
+    if isinstance(seed_to, str):
+        seed_to = [seed_to]
+    for name in seed_to:
+        v = target(name, at("sampling", "seed_to"))
+        if v is None or v.type != "Integer":
+            raise SpecError(f"{at('sampling', 'seed_to')}: seed_to names Integer parameters; {name} is not one")
+
+    fixed = {}
+    for name, value in _flatten(data.get("fixed", {})).items():
+        where = at("fixed", name)
+        v = target(name, where)
+        fixed[name] = typed(value, v, where) if v is not None else _derived_value(name, value, where)
+
+    factors = []
+    for name, spec in _flatten(data.get("factors", {})).items():
+        where = at("factors", name)
+        if name in fixed:
+            raise SpecError(f"{where}: {name} is both fixed and a factor")
+        v = target(name, where)
+        factors.append(_factor(name, spec, v, method, where, lines("factors", name)))
+    if not factors and method == "grid":
+        raise SpecError(f"{at('factors')}: no [factors]: a campaign needs something that varies")
+
+    # Derived factors may not fight the parameters they set.
+    given = set(fixed) | {f.name for f in factors}
+    for derived, sets in (("wind.speed", ["plant.environment.windNorth", "plant.environment.windEast"]),
+                          ("wind.from", ["plant.environment.windNorth", "plant.environment.windEast"]),
+                          ("mismatch.mass", ["plant.airframe.mass"]), ("mismatch.drag", ["plant.airframe.parasiticDrag"])):
+        if derived in given:
+            for name in sets:
+                if name in given:
+                    raise SpecError(f"{at('factors', derived) if derived not in fixed else at('fixed', derived)}: {derived} sets {name}, which is given too")
+                if name.partition(".")[2] not in pvars:
+                    raise SpecError(f"{at('factors', derived) if derived not in fixed else at('fixed', derived)}: {derived} sets {name}, which the plant FMU does not have")
+            if derived.startswith("mismatch.") and _MISMATCH[derived] not in cvars:
+                raise SpecError(f"{at('factors', derived)}: {derived} needs controller.{_MISMATCH[derived]}, which the controller FMU does not have")
+    if ("wind.speed" in given) != ("wind.from" in given):
+        missing = "wind.from" if "wind.speed" in given else "wind.speed"
+        where = at("factors", "wind.speed" if "wind.speed" in given else "wind.from")
+        raise SpecError(f"{where}: wind.speed and wind.from go together; give {missing} as a factor or in [fixed]")
+
+    samples = _sample(factors, method, campaign_seed, n_runs)
+    runs = []
+    for index, inputs in enumerate(samples):
+        run_seed = int(np.random.SeedSequence([campaign_seed, index]).generate_state(1)[0]) % 2147483647
+        values = {**fixed, **inputs}
+        plant, controller = {}, {}
+        for name, value in values.items():
+            if name in DERIVED:
+                continue
+            side, _, variable = name.partition(".")
+            (plant if side == "plant" else controller)[variable] = value
+        for name in seed_to:
+            side, _, variable = name.partition(".")
+            (plant if side == "plant" else controller)[variable] = run_seed
+        if "wind.speed" in values:
+            wn, we = wind_vector(float(values["wind.speed"]), float(values["wind.from"]))
+            plant["environment.windNorth"], plant["environment.windEast"] = wn + 0.0, we + 0.0  # no -0.0
+        for derived, variable in _MISMATCH.items():
+            if derived in values:
+                design = controller.get(variable, start_value(cvars[variable]))
+                plant[variable] = float(values[derived]) * float(design)
+        # Sampled and derived values must be acceptable too: checked here, before any run.
+        for side, chosen in (("plant", plant), ("controller", controller)):
+            for variable, value in chosen.items():
+                source = next((f for f in factors if f.name in (f"{side}.{variable}",)), None)
+                derived_from = [f for f in factors if f.name in DERIVED]
+                line = source.line if source else (derived_from[0].line if derived_from else 0)
+                where = f"{path}:{line}" if line else path
+                chosen[variable] = typed(value, sides[side][variable], f"{where}: run {index}")
+        runs.append(Run(index, run_seed, dict(inputs), plant, controller))
+    return Campaign(path, plant_fmu, controller_fmu, dict(name_map), scenario, method, campaign_seed,
+                    factors, fixed, runs, pvars, cvars)
+
+
+def _derived_value(name: str, value: Any, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise SpecError(f"{where}: {name} must be a finite number, got {value!r}")
+    if name == "wind.speed" and value < 0:
+        raise SpecError(f"{where}: wind.speed must be >= 0, got {value!r}")
+    if name.startswith("mismatch.") and value <= 0:
+        raise SpecError(f"{where}: {name} is a ratio and must be > 0, got {value!r}")
+    return float(value)
+
+
+def _factor(name: str, spec: Any, variable, method: str, where: str, line: int) -> Factor:
+    kind = variable.type if variable is not None else "Real"
+    check = (lambda x: typed(x, variable, where)) if variable is not None else (lambda x: _derived_value(name, x, where))
+    if isinstance(spec, list):
+        spec = {"values": spec}
+    if not isinstance(spec, dict):
+        raise SpecError(f"{where}: factor {name} needs values = [...], range = [low, high] or distribution = \"...\"")
+    unknown = sorted(set(spec) - FACTOR_KEYS)
+    if unknown:
+        raise SpecError(f"{where}: unknown key {unknown[0]!r} in factor {name} ({', '.join(sorted(FACTOR_KEYS))})")
+    forms = [k for k in ("values", "range", "distribution") if k in spec]
+    if len(forms) != 1:
+        raise SpecError(f"{where}: factor {name} needs exactly one of values, range, distribution")
+    f = Factor(name, line, type=kind)
+    if "values" in spec:
+        values = spec["values"]
+        if not isinstance(values, list) or not values:
+            raise SpecError(f"{where}: {name}: values must be a non-empty list")
+        f.levels = [check(x) for x in values]
+        return f
+    if "range" in spec:
+        r = spec["range"]
+        if not (isinstance(r, list) and len(r) == 2 and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in r)):
+            raise SpecError(f"{where}: {name}: range must be [low, high], got {r!r}")
+        if kind not in ("Real", "Integer"):
+            raise SpecError(f"{where}: {name} is {kind}: give values = [...], not a range")
+        lo, hi = float(r[0]), float(r[1])
+        if not (math.isfinite(lo) and math.isfinite(hi)) or lo > hi:
+            raise SpecError(f"{where}: {name}: bad range [{r[0]}, {r[1]}]: low must be <= high")
+        check(lo), check(hi)
+        f.low, f.high = lo, hi
+        if "count" in spec and "step" in spec:
+            raise SpecError(f"{where}: {name}: give count or step, not both")
+        if "count" in spec:
+            n = spec["count"]
+            if isinstance(n, bool) or not isinstance(n, int) or n < 1 or (n > 1 and lo == hi):
+                raise SpecError(f"{where}: {name}: count must be an integer >= 1 (1 for an empty range), got {n!r}")
+            f.levels = [check(x) for x in np.linspace(lo, hi, n)] if n > 1 else [check(lo)]
+        elif "step" in spec:
+            s = spec["step"]
+            if isinstance(s, bool) or not isinstance(s, (int, float)) or not s > 0:
+                raise SpecError(f"{where}: {name}: step must be > 0, got {s!r}")
+            n = int(math.floor((hi - lo) / s + 1e-9)) + 1
+            f.levels = [check(lo + k * s) for k in range(n)]
+        elif kind == "Integer":
+            if lo != int(lo) or hi != int(hi):
+                raise SpecError(f"{where}: {name} is Integer: its range needs integer ends")
+            f.levels = list(range(int(lo), int(hi) + 1))
+        elif method == "grid":
+            raise SpecError(f"{where}: {name}: a grid needs count = n or step = s for the range of a Real")
+        return f
+    dist = spec["distribution"]
+    if dist not in DISTRIBUTIONS:
+        raise SpecError(f"{where}: {name}: distribution must be one of {', '.join(DISTRIBUTIONS)}, got {dist!r}")
+    if method == "grid":
+        raise SpecError(f"{where}: {name}: a distribution needs sampling.method = \"random\" or \"lhs\"")
+    if kind != "Real":
+        raise SpecError(f"{where}: {name} is {kind}: distributions are for Real parameters (use a range or values)")
+    params = {}
+    for key in DISTRIBUTIONS[dist]:
+        value = spec.get(key)
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise SpecError(f"{where}: {name}: a {dist} distribution needs {' and '.join(DISTRIBUTIONS[dist])} (numbers)")
+        params[key] = float(value)
+    extra = sorted(set(spec) - {"distribution", *DISTRIBUTIONS[dist]})
+    if extra:
+        raise SpecError(f"{where}: {name}: {extra[0]} is not a parameter of a {dist} distribution")
+    if dist in ("uniform", "loguniform") and not params["low"] < params["high"]:
+        raise SpecError(f"{where}: {name}: bad range: low {params['low']:g} must be < high {params['high']:g}")
+    if dist == "loguniform" and params["low"] <= 0:
+        raise SpecError(f"{where}: {name}: loguniform needs low > 0")
+    if dist == "normal" and not params["std"] > 0:
+        raise SpecError(f"{where}: {name}: std must be > 0")
+    if dist != "normal":
+        check(params["low"]), check(params["high"])
+    f.distribution, f.params = dist, params
+    return f
+
+
+def _sample(factors: list[Factor], method: str, seed: int, n_runs: int | None) -> list[dict[str, Any]]:
+    if method == "grid":
+        combos = itertools.product(*[f.levels for f in factors])
+        return [dict(zip([f.name for f in factors], combo)) for combo in combos]
+    rng = np.random.default_rng(seed)
+    columns = {}
+    for f in factors:
+        if method == "lhs":  # one sample in each of n equal-probability strata, strata shuffled
+            u = (rng.permutation(n_runs) + rng.random(n_runs)) / n_runs
+        else:
+            u = rng.random(n_runs)
+        columns[f.name] = [_quantile(f, x) for x in u]
+    return [{name: columns[name][k] for name in columns} for k in range(n_runs)]
+
+
+def _quantile(f: Factor, u: float) -> Any:
+    """The factor's value at probability u in [0, 1): inverse CDF sampling (random and LHS alike)."""
+    if f.distribution == "normal":
+        return NormalDist(f.params["mean"], f.params["std"]).inv_cdf(min(max(u, 1e-12), 1 - 1e-12))
+    if f.distribution == "loguniform":
+        lo, hi = math.log(f.params["low"]), math.log(f.params["high"])
+        return math.exp(lo + u * (hi - lo))
+    if f.distribution == "uniform":
+        return f.params["low"] + u * (f.params["high"] - f.params["low"])
+    if f.levels is not None:  # a list, an Integer range, or a range with count / step: its levels
+        return f.levels[min(int(u * len(f.levels)), len(f.levels) - 1)]
+    return f.low + u * (f.high - f.low)
