@@ -118,6 +118,7 @@ def run_campaign(
     the per-worker-process counters)."""
     from dask import config as dask_config
     from distributed import Client, KilledWorker, LocalCluster, as_completed
+    from distributed.diagnostics.plugin import UploadFile
 
     blobs = FmuBlob.of(campaign.plant_fmu), FmuBlob.of(campaign.controller_fmu)
     fingerprint = campaign.fingerprint((blobs[0].sha256, blobs[1].sha256))
@@ -164,8 +165,10 @@ def run_campaign(
                                    silence_logs=50)
             client = Client(cluster)
     try:
-        for module in ("cosim.py", "campaign_run.py"):  # the worker code, for clusters without our files
-            client.upload_file(os.path.join(HERE, module))
+        # The worker code, for clusters without our files; to the workers only (Client.upload_file
+        # would also reload the modules in the scheduler's process, which may be this one).
+        for module in ("cosim.py", "campaign_run.py"):
+            client.register_plugin(UploadFile(os.path.join(HERE, module), load=True), name=f"uav-campaign-{module}")
         summary["workers"] = len(client.scheduler_info()["workers"])
         flying = time.perf_counter()
         futures_blobs = [client.submit(campaign_run.hold, b, key=f"fmu-{b.sha256}", pure=False) for b in blobs]
@@ -302,6 +305,7 @@ def main(argv=None) -> int:
         except campaign_report.ReportError as e:
             print(f"campaign: {e}", file=sys.stderr)
             return 2
+        print("\n".join(campaign_report.summary_lines(args.results)))
         print(f"wrote {html}\nwrote {os.path.join(os.path.dirname(html), 'report.png')}")
         return 0
 

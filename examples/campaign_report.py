@@ -142,6 +142,43 @@ def _figure(rows, meta, path: str) -> None:
     plt.close(fig)
 
 
+def by_factor(rows, meta) -> dict[str, list[tuple[str, int, int, float, float]]]:
+    """For each factor with at most 12 levels: (level, runs, passed, median and largest max
+    distance of the runs that flew) per level."""
+    tables = {}
+    for name in meta["factors"]:
+        levels = sorted({_value(r.get(name, "")) for r in rows}, key=lambda v: (isinstance(v, str), v))
+        if len(levels) > 12:
+            continue
+        table = []
+        for level in levels:
+            group = [r for r in rows if _value(r.get(name, "")) == level]
+            d = [_number(r["max_distance"]) for r in group if r["status"] == "ok"]
+            text = f"{level:g}" if isinstance(level, float) else str(level)
+            table.append((text, len(group), sum(r["pass"] == "true" for r in group),
+                          float(np.median(d)) if d else math.nan, max(d) if d else math.nan))
+        tables[name] = table
+    return tables
+
+
+def summary_lines(results: str) -> list[str]:
+    """The report's figures as text (what ``campaign.py report`` prints)."""
+    rows, meta = _load(results)
+    ok = [r for r in rows if r["status"] == "ok"]
+    passed = sum(r["pass"] == "true" for r in rows)
+    s = meta["scenario"]
+    lines = [f"{len(rows)} runs, {len(rows) - len(ok)} failed, {passed} passed: pass rate {100.0 * passed / len(rows):.1f} % "
+             f"(max distance after {s['settle']:g} s <= {s['bound']:g} m)"]
+    d = np.array([_number(r["max_distance"]) for r in ok])
+    if len(d):
+        q = np.percentile(d, [50, 90, 99, 100])
+        lines.append(f"max distance: median {q[0]:.2f} m, 90 % {q[1]:.2f} m, 99 % {q[2]:.2f} m, largest {q[3]:.2f} m")
+    for name, table in by_factor(rows, meta).items():
+        lines.append(f"{name:>12s}: " + "; ".join(f"{lv}: {p}/{n} pass, median {med:.1f} m, max {mx:.1f} m"
+                                                 for lv, n, p, med, mx in table))
+    return lines
+
+
 def write_report(results: str, out: str | None = None) -> str:
     """Writes ``report.html``, ``report.png`` and ``replay/*.json`` into ``out``; returns the HTML path."""
     rows, meta = _load(results)
@@ -170,6 +207,12 @@ def write_report(results: str, out: str | None = None) -> str:
         q = np.percentile(d, [50, 90, 99, 100])
         parts.append(f"<p>max distance over the runs that flew: median {q[0]:.2f} m, 90 % {q[1]:.2f} m, "
                      f"99 % {q[2]:.2f} m, largest {q[3]:.2f} m.</p>")
+    for name, table in by_factor(rows, meta).items():
+        parts.append(f"<h3>by {e(name)}</h3><table><tr><th>{e(name)}</th><th>runs</th><th>passed</th>"
+                     "<th>median max distance (m)</th><th>largest (m)</th></tr>")
+        for level, n, p, med, mx in table:
+            parts.append(f"<tr><td>{e(level)}</td><td>{n}</td><td>{p} ({100.0 * p / n:.0f} %)</td><td>{med:.2f}</td><td>{mx:.2f}</td></tr>")
+        parts.append("</table>")
     with open(png, "rb") as f:
         parts.append(f"<img alt='report' style='max-width:100%' src='data:image/png;base64,{base64.b64encode(f.read()).decode()}'>")
     parts.append("<h2>The ten worst runs that flew</h2><table><tr><th>run</th><th>status</th><th>max distance (m)</th>"
@@ -180,7 +223,7 @@ def write_report(results: str, out: str | None = None) -> str:
         commands.append((r["run"], command))
         parts.append(f"<tr><td>{r['run']}</td><td>{e(r['status'])}</td><td>{e(r['max_distance'])}</td><td>{e(r['rms_distance'])}</td>"
                      + "".join(f"<td>{e(r.get(c, ''))}</td>" for c in shown) + f"<td style='text-align:left'>{e(r['message'])}</td></tr>")
-    parts.append("</table><h2>Replaying one run alone (the main job: its Fig. 3 panels and CSV)</h2><ul>")
+    parts.append("</table><h2>Replaying one run alone (the main job: its Fig. 3 panels and CSV; from the repository root)</h2><ul>")
     for run, command in commands:
         parts.append(f"<li>run {run}: <code>{e(command)}</code></li>")
     parts.append("</ul><p>The main job flies <code>UavPlant.fmu</code> and <code>TrackingController.fmu</code> from "
