@@ -348,3 +348,24 @@ def test_the_report_and_its_replay_command_reproduce_a_worst_run(fresh, tmp_path
 def test_the_example_campaign_spec_is_valid(plant_fmu):
     c = campaign_spec.load(str(ROOT / "examples" / "campaign_winds.toml"))
     assert len(c.runs) == 7 * 8 * 5 and c.scenario == {"step": 0.2, "duration": 300.0, "settle": 170.0, "bound": 10.0}
+
+
+def test_string_parameters_are_set_and_an_unknown_kind_is_a_recorded_failure(tmp_path, plant_fmu, controller_fmu):
+    """``controller.trajectory.kind`` (a String parameter) typed from the model description; the
+    FMU's refusal of a kind it does not know is the run's failure message."""
+    spec = write_spec(tmp_path, plant_fmu, controller_fmu, SMALL.replace(
+        '"plant.airframe.maxThrust" = {{ values = [10.0, 0.1] }}', '"controller.trajectory.kind" = ["inclinedOrbit", "noSuchKind"]'))
+    c = campaign_spec.load(str(spec))
+    assert c.runs[0].controller["trajectory.kind"] == "inclinedOrbit"
+    with pytest.raises(SpecError, match="trajectory.kind is a String"):
+        campaign_spec.load(str(write_spec(tmp_path, plant_fmu, controller_fmu, SMALL.replace(
+            '"plant.airframe.maxThrust" = {{ values = [10.0, 0.1] }}', '"controller.trajectory.kind" = [3]'))))
+    blobs = campaign_run.FmuBlob.of(plant_fmu), campaign_run.FmuBlob.of(controller_fmu)
+    base = {"name_map": {}, "scenario": {"step": 0.2, "duration": 10.0, "settle": 5.0, "bound": 10.0}}
+    try:
+        known = campaign_run.fly(*blobs, {**base, "run": 0, "plant": {}, "controller": {"trajectory.kind": "inclinedOrbit"}})
+        assert known["status"] == "ok" and known["reference"] == "eq16"
+        unknown = campaign_run.fly(*blobs, {**base, "run": 1, "plant": {}, "controller": {"trajectory.kind": "noSuchKind"}})
+        assert unknown["status"] == "failed" and "noSuchKind" in unknown["message"]
+    finally:
+        campaign_run.forget()
