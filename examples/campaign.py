@@ -15,6 +15,7 @@ status, pass, the inputs, the FMU parameters set, the metrics (``examples/campai
 failure message, the FMU GUIDs and the campaign's fingerprint. When every run is done the file
 is rewritten in run order, so the same spec and seed give the same file. ``--resume`` continues a
 campaign that was killed: the runs already in the file are kept, the others flown.
+Beside it, ``<results>.json`` records the spec, factors, scenario and FMU paths for the report.
 
 ``check`` validates a spec and prints how many runs it has. ``report`` turns a results file into
 ``report.html`` and ``report.png`` (``examples/campaign_report.py``).
