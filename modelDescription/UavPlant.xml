@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="UavPlant" guid="{eccd27cb-d69c-9c5a-395c-c66783e3383a}" description="Fixed-wing UAV (Zagi-class point mass, coordinated flight, eqs. 17-23 of Sun, Beard and Pack) with an airspeed, course and altitude hold autopilot" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="UavPlant" guid="{1b3f024b-3158-c821-8221-cb9f94e65590}" description="Fixed-wing UAV (Zagi-class point mass, coordinated flight, eqs. 17-23 of Sun, Beard and Pack) with an airspeed, course and altitude hold autopilot" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="UavPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m/s">
@@ -19,6 +19,9 @@
     </Unit>
     <Unit name="s">
       <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
     </Unit>
     <Unit name="kg">
       <BaseUnit kg="1"/>
@@ -134,28 +137,46 @@
     <ScalarVariable name="link.latency" valueReference="31" description="Transport delay of the three commands on their way to the autopilot (0 = none), rounded to the 0.01 s internal step; with a delay the communication step must be a multiple of 0.01 s" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" max="5.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.mass" valueReference="32" description="Airframe mass m" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="autopilot.kind" valueReference="32" description="Which autopilot flies: 0 = successive loop closure (PI loops, type-2 course hold, no steady lag on a course ramp; the default), 1 = general aviation (bank = autopilot.generalAviation.bankPerCourseError x course error, no integral, no feed-forward; rate-limited climb command; airspeed by throttle)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="autopilot.generalAviation.bankPerCourseError" valueReference="33" description="General-aviation autopilot: bank command K per rad of wrapped course error; course time constant T = V/(g K), 5 s at 15 m/s" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.001" max="100.0" start="0.3059148638933785"/>
+    </ScalarVariable>
+    <ScalarVariable name="autopilot.generalAviation.maxBank" valueReference="34" description="General-aviation autopilot: bank limit (30 deg)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" min="0.001" max="1.0471975511965976" start="0.5235987755982988"/>
+    </ScalarVariable>
+    <ScalarVariable name="autopilot.generalAviation.climbRatePerAltitudeError" valueReference="35" description="General-aviation autopilot: climb-rate command K_h per m of altitude error (time constant 1/K_h)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0.001" max="100.0" start="0.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="autopilot.generalAviation.maxClimbRate" valueReference="36" description="General-aviation autopilot: limit of the climb- and descent-rate command" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0.001" max="50.0" start="2.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="autopilot.generalAviation.airspeedGain" valueReference="37" description="General-aviation autopilot: throttle gain k_V, V_a&apos; = k_V (V_c - V_a) (time constant 1/k_V)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0.001" max="100.0" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="airframe.mass" valueReference="38" description="Airframe mass m" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0.001" max="100000.0" start="1.56"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.wingArea" valueReference="33" description="Airframe wing area S" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.wingArea" valueReference="39" description="Airframe wing area S" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m2" min="0.0001" max="1000.0" start="0.2589"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.wingSpan" valueReference="34" description="Airframe wing span b" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.wingSpan" valueReference="40" description="Airframe wing span b" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.01" max="100.0" start="1.4224"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.airDensity" valueReference="35" description="Airframe air density rho" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.airDensity" valueReference="41" description="Airframe air density rho" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg/m3" min="0.001" max="10.0" start="1.2682"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.parasiticDrag" valueReference="36" description="Airframe parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.parasiticDrag" valueReference="42" description="Airframe parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.0" max="10.0" start="0.025"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.oswaldEfficiency" valueReference="37" description="Airframe Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.oswaldEfficiency" valueReference="43" description="Airframe Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.01" max="1.0" start="0.9"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.maxLiftCoefficient" valueReference="38" description="Airframe maximum lift coefficient (stall)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.maxLiftCoefficient" valueReference="44" description="Airframe maximum lift coefficient (stall)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.01" max="10.0" start="1.2"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.maxThrust" valueReference="39" description="Airframe thrust limit" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.maxThrust" valueReference="45" description="Airframe thrust limit" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" min="0.0" max="1000000.0" start="10.0"/>
     </ScalarVariable>
   </ModelVariables>

@@ -5,7 +5,12 @@ use serde::{Deserialize, Serialize};
 
 use super::{airframe_from, airframe_range, check_substeps};
 use crate::fmi2::{Model, Values, Variable};
+use crate::plant::autopilot::{
+    AutopilotKind, ClimbRateAltitudeHold, GeneralAviation, ProportionalAirspeedHold,
+    ProportionalCourseHold,
+};
 use crate::plant::turbulence::{TurbulenceConfig, KNOT};
+use crate::plant::AutopilotConfig;
 use crate::plant::{
     Commands, InitialState, PlantConfig, UavPlant, INITIAL_AIRSPEED_RANGE, MAX_LINK_LATENCY,
     MAX_POSITION, MAX_WIND,
@@ -72,8 +77,40 @@ variables_with_airframe! {
              rounded to the 0.01 s internal step; with a delay the communication step must be \
              a multiple of 0.01 s")
             .range(0.0, MAX_LINK_LATENCY),
+        AutopilotKindVar = Variable::parameter("autopilot.kind", "", 0.0,
+            "Which autopilot flies: 0 = successive loop closure (PI loops, type-2 course hold, \
+             no steady lag on a course ramp; the default), 1 = general aviation (bank = \
+             autopilot.generalAviation.bankPerCourseError x course error, no integral, no \
+             feed-forward; rate-limited climb command; airspeed by throttle)")
+            .integer().range(0.0, 1.0),
+        GaBankPerCourseError = Variable::parameter("autopilot.generalAviation.bankPerCourseError",
+            "1", GA.course.bank_per_course_error,
+            "General-aviation autopilot: bank command K per rad of wrapped course error; course \
+             time constant T = V/(g K), 5 s at 15 m/s")
+            .range(1e-3, 100.0),
+        GaMaxBank = Variable::parameter("autopilot.generalAviation.maxBank", "rad",
+            GA.course.max_bank, "General-aviation autopilot: bank limit (30 deg)")
+            .range(1e-3, 1.0471975511965976),
+        GaClimbRatePerAltitudeError = Variable::parameter(
+            "autopilot.generalAviation.climbRatePerAltitudeError", "1/s",
+            GA.altitude.climb_rate_per_altitude_error,
+            "General-aviation autopilot: climb-rate command K_h per m of altitude error (time \
+             constant 1/K_h)")
+            .range(1e-3, 100.0),
+        GaMaxClimbRate = Variable::parameter("autopilot.generalAviation.maxClimbRate", "m/s",
+            GA.altitude.max_climb_rate,
+            "General-aviation autopilot: limit of the climb- and descent-rate command")
+            .range(1e-3, 50.0),
+        GaAirspeedGain = Variable::parameter("autopilot.generalAviation.airspeedGain", "1/s",
+            GA.airspeed.airspeed_gain,
+            "General-aviation autopilot: throttle gain k_V, V_a' = k_V (V_c - V_a) (time \
+             constant 1/k_V)")
+            .range(1e-3, 100.0),
     }
 }
+
+/// The default general-aviation autopilot, for the start values.
+const GA: GeneralAviation = GeneralAviation::DEFAULT;
 
 /// The plant model as the FMI layer sees it.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -100,6 +137,25 @@ pub fn plant_config(values: &Values) -> PlantConfig {
             heading: values.get(InitialHeading),
         },
         link_latency: values.get(LinkLatency),
+        autopilot: AutopilotConfig {
+            // An invalid value is refused at fmi2ExitInitializationMode by its declared range.
+            kind: AutopilotKind::from_value(values.get(AutopilotKindVar))
+                .unwrap_or(AutopilotKind::SuccessiveLoopClosure),
+            general_aviation: GeneralAviation {
+                course: ProportionalCourseHold {
+                    bank_per_course_error: values.get(GaBankPerCourseError),
+                    max_bank: values.get(GaMaxBank),
+                },
+                altitude: ClimbRateAltitudeHold {
+                    climb_rate_per_altitude_error: values.get(GaClimbRatePerAltitudeError),
+                    max_climb_rate: values.get(GaMaxClimbRate),
+                },
+                airspeed: ProportionalAirspeedHold {
+                    airspeed_gain: values.get(GaAirspeedGain),
+                },
+            },
+            ..defaults.autopilot
+        },
         ..defaults
     }
 }

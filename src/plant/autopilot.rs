@@ -18,6 +18,12 @@
 //! χ' ≈ (g/V) φ is an integrator, so PI makes the loop type 2 and a course ramp (an orbit) is
 //! followed with zero steady lag.
 //!
+//! A second autopilot, [`AutopilotKind::GeneralAviation`] ([`GeneralAviation`]), flies the way a
+//! light aircraft's autopilot does: bank in proportion to the course error with a bank limit,
+//! no integral and no feed-forward, so in a steady turn it lags its command by T·ω; altitude
+//! through a proportional, rate-limited climb command; airspeed by throttle. It is selected by
+//! [`AutopilotConfig::kind`] (FMU `autopilot.kind` = 1); the default stays the loops above.
+//!
 //! The default gains follow the book's recipe (ch. 6, lateral and longitudinal autopilots): pick a natural frequency ω and a
 //! damping ζ for each loop's dominant second-order model and solve for k_p, k_i; the inner loops
 //! are kept 3–5× faster than the loops they serve.
@@ -339,9 +345,206 @@ impl RollHold {
     }
 }
 
+/// Which autopilot flies the aircraft (FMU `autopilot.kind`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum AutopilotKind {
+    /// 0: the successive-loop-closure autopilot of the table above (PI loops, type-2 course
+    /// hold that follows a course ramp without steady lag). The default.
+    SuccessiveLoopClosure,
+    /// 1: the general-aviation autopilot ([`GeneralAviation`]).
+    GeneralAviation,
+}
+
+impl AutopilotKind {
+    /// The kind of FMU value `value` (0 or 1); `Err` names `autopilot.kind`.
+    pub fn from_value(value: f64) -> Result<Self, String> {
+        if value == 0.0 {
+            Ok(Self::SuccessiveLoopClosure)
+        } else if value == 1.0 {
+            Ok(Self::GeneralAviation)
+        } else {
+            Err(format!(
+                "autopilot.kind must be 0 (successive loop closure) or 1 (general aviation), \
+                 got {value}"
+            ))
+        }
+    }
+}
+
+/// Course hold of a general-aviation autopilot: bank in proportion to the wrapped course error,
+/// φ_c = clamp(K · wrap(χ_c − χ), ±φ_max). No integral, no turn-rate feed-forward.
+///
+/// With χ' ≈ (g/V) φ (coordinated turn, small bank) the loop is first order,
+/// χ' = (g K / V)(χ_c − χ): time constant **T = V/(g K)**. In a steady turn at rate ω it lags
+/// its command by the constant angle e = atan(V ω/g)/K ≈ T ω (the bank the turn needs, over K).
+/// The course is the GPS ground track, but what the bank turns is the *heading*
+/// (ψ' = g tanφ/V_a, eq. 21): in a steady wind χ' = (g/V_g) cos(χ − ψ) tanφ, so the gain from
+/// course error to course rate, and T = V_g/(g K cos(χ − ψ)), vary with the ground speed V_g
+/// around an orbit; T = V_a/(g K) holds in calm air.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ProportionalCourseHold {
+    /// K, rad of bank per rad of course error (FMU `autopilot.generalAviation.bankPerCourseError`).
+    pub bank_per_course_error: f64,
+    /// Bank limit |φ_c|, rad (FMU `autopilot.generalAviation.maxBank`).
+    pub max_bank: f64,
+}
+
+impl ProportionalCourseHold {
+    /// The gain K = V/(g T) that gives course time constant `time_constant` (s) at `airspeed`.
+    pub const fn with_time_constant(time_constant: f64, airspeed: f64, max_bank: f64) -> Self {
+        Self {
+            bank_per_course_error: airspeed / (GRAVITY * time_constant),
+            max_bank,
+        }
+    }
+
+    /// Course time constant T = V/(g K) at `airspeed`, s.
+    pub fn time_constant(&self, airspeed: f64) -> f64 {
+        airspeed / (GRAVITY * self.bank_per_course_error)
+    }
+
+    /// Bank command φ_c, rad. `command` may be any real; the error is wrapped to (−π, π].
+    pub fn update(&self, command: f64, course: f64) -> f64 {
+        (self.bank_per_course_error * wrap_angle(command - course))
+            .clamp(-self.max_bank, self.max_bank)
+    }
+}
+
+/// Altitude hold of a general-aviation autopilot through a climb-rate command:
+/// ḣ_c = clamp(K_h (h_c − h), ±ḣ_max), flown as the flight-path angle γ_c = asin(ḣ_c/V_a).
+///
+/// Time constant 1/K_h for small errors; a large step is flown at the rate limit first (the
+/// "vertical speed" of a light aircraft's altitude preselect). No integral.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ClimbRateAltitudeHold {
+    /// K_h, 1/s: m/s of climb per m of altitude error
+    /// (FMU `autopilot.generalAviation.climbRatePerAltitudeError`).
+    pub climb_rate_per_altitude_error: f64,
+    /// ḣ_max, m/s (FMU `autopilot.generalAviation.maxClimbRate`), for climbs and descents.
+    pub max_climb_rate: f64,
+}
+
+impl ClimbRateAltitudeHold {
+    /// Climb-rate command ḣ_c, m/s, for an altitude `command` already clamped to the envelope.
+    pub fn climb_rate(&self, command: f64, altitude: f64) -> f64 {
+        (self.climb_rate_per_altitude_error * (command - altitude))
+            .clamp(-self.max_climb_rate, self.max_climb_rate)
+    }
+}
+
+/// Airspeed by throttle of a general-aviation autopilot: u_τ = D + m g sinγ + m k_V (V_c − V_a),
+/// in [0, T_max]. With the drag and gravity terms cancelled, V_a' = k_V (V_c − V_a): first order
+/// with time constant 1/k_V (plus the motor lag). No integral.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ProportionalAirspeedHold {
+    /// k_V, 1/s (FMU `autopilot.generalAviation.airspeedGain`).
+    pub airspeed_gain: f64,
+}
+
+impl ProportionalAirspeedHold {
+    /// Thrust command, N, for an airspeed `command` already clamped to the envelope.
+    pub fn update(
+        &self,
+        airframe: &Airframe,
+        command: f64,
+        airspeed: f64,
+        load_factor: f64,
+        flight_path_angle: f64,
+    ) -> f64 {
+        let feed_forward = airframe.drag(airspeed, load_factor)
+            + airframe.mass * GRAVITY * flight_path_angle.sin();
+        (feed_forward + airframe.mass * self.airspeed_gain * (command - airspeed))
+            .clamp(0.0, airframe.max_thrust)
+    }
+}
+
+/// The general-aviation autopilot's outer loops. The inner loops (roll rate, flight path and
+/// load factor), the command envelope, the 15° flight-path limit and the speed protection are
+/// those of [`AutopilotConfig`], shared with the default autopilot.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct GeneralAviation {
+    pub course: ProportionalCourseHold,
+    pub altitude: ClimbRateAltitudeHold,
+    pub airspeed: ProportionalAirspeedHold,
+}
+
+/// Course time constant of the default general-aviation autopilot at [`DESIGN_AIRSPEED`], s.
+pub const GENERAL_AVIATION_COURSE_TIME_CONSTANT: f64 = 5.0;
+
+impl Default for GeneralAviation {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+impl GeneralAviation {
+    /// T = V/(g K) = 5 s at 15 m/s (K = 0.306), bank limit 30°; altitude K_h = 0.2 1/s (5 s)
+    /// limited to ±2 m/s; airspeed k_V = 0.5 1/s (2 s).
+    pub const DEFAULT: Self = Self {
+        course: ProportionalCourseHold::with_time_constant(
+            GENERAL_AVIATION_COURSE_TIME_CONSTANT,
+            DESIGN_AIRSPEED,
+            30f64.to_radians(),
+        ),
+        altitude: ClimbRateAltitudeHold {
+            climb_rate_per_altitude_error: 0.2,
+            max_climb_rate: 2.0,
+        },
+        airspeed: ProportionalAirspeedHold { airspeed_gain: 0.5 },
+    };
+
+    /// Names the first parameter that is not meaningful.
+    pub fn validate(&self) -> Result<(), String> {
+        let checks = [
+            (
+                "autopilot.generalAviation.bankPerCourseError",
+                self.course.bank_per_course_error,
+                100.0,
+                "",
+            ),
+            (
+                "autopilot.generalAviation.maxBank",
+                self.course.max_bank,
+                60f64.to_radians(),
+                " rad",
+            ),
+            (
+                "autopilot.generalAviation.climbRatePerAltitudeError",
+                self.altitude.climb_rate_per_altitude_error,
+                100.0,
+                " 1/s",
+            ),
+            (
+                "autopilot.generalAviation.maxClimbRate",
+                self.altitude.max_climb_rate,
+                50.0,
+                " m/s",
+            ),
+            (
+                "autopilot.generalAviation.airspeedGain",
+                self.airspeed.airspeed_gain,
+                100.0,
+                " 1/s",
+            ),
+        ];
+        for (name, value, max, unit) in checks {
+            if !(value.is_finite() && value > 0.0 && value <= max) {
+                return Err(format!(
+                    "{name} must be in (0, {max:.4}]{unit}, got {value}"
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// All autopilot parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct AutopilotConfig {
+    /// Which autopilot flies: the loops below, or [`Self::general_aviation`]'s outer loops.
+    pub kind: AutopilotKind,
+    /// Outer loops of [`AutopilotKind::GeneralAviation`] (unused by the default kind).
+    pub general_aviation: GeneralAviation,
     pub airspeed: AirspeedHold,
     pub altitude: AltitudeHold,
     pub flight_path: FlightPathHold,
@@ -359,6 +562,8 @@ impl Default for AutopilotConfig {
     fn default() -> Self {
         let mass = Airframe::ZAGI.mass;
         Self {
+            kind: AutopilotKind::SuccessiveLoopClosure,
+            general_aviation: GeneralAviation::default(),
             airspeed: AirspeedHold::tuned(mass, 1.0, 1.2),
             altitude: AltitudeHold::tuned(DESIGN_AIRSPEED, 0.5, 1.0),
             flight_path: FlightPathHold {
@@ -379,6 +584,7 @@ impl Default for AutopilotConfig {
 impl AutopilotConfig {
     /// Names the first parameter that is not meaningful.
     pub fn validate(&self) -> Result<(), String> {
+        self.general_aviation.validate()?;
         let non_negative = [
             ("autopilot.airspeed.kp", self.airspeed.kp),
             ("autopilot.airspeed.ki", self.airspeed.ki),
@@ -529,6 +735,9 @@ impl Autopilot {
         m: &Measurements,
         h: f64,
     ) -> ActuatorCommands {
+        if self.config.kind == AutopilotKind::GeneralAviation {
+            return self.update_general_aviation(airframe, commands, m);
+        }
         let c = &self.config;
         let thrust = c.airspeed.update(
             airframe,
@@ -558,6 +767,59 @@ impl Autopilot {
         let roll_c = c
             .course
             .update(commands.course, m.course, &mut self.course_integrator, h);
+        let roll_rate = c.roll.update(roll_c, m.roll);
+        let load_factor = c.flight_path.update(
+            airframe,
+            gamma_c,
+            m.airspeed,
+            m.flight_path_angle,
+            m.roll,
+            roll_rate,
+        );
+        ActuatorCommands {
+            thrust,
+            load_factor,
+            roll_rate,
+        }
+    }
+
+    /// [`Self::update`] of [`AutopilotKind::GeneralAviation`]: its three outer loops, then the
+    /// shared inner loops. Stateless (no integrators).
+    fn update_general_aviation(
+        &self,
+        airframe: &Airframe,
+        commands: &super::Commands,
+        m: &Measurements,
+    ) -> ActuatorCommands {
+        let c = &self.config;
+        let ga = &c.general_aviation;
+        let airspeed_command = commands.airspeed.clamp(
+            c.airspeed.min_airspeed_command,
+            c.airspeed.max_airspeed_command,
+        );
+        let thrust = ga.airspeed.update(
+            airframe,
+            airspeed_command,
+            m.airspeed,
+            m.load_factor,
+            m.flight_path_angle,
+        );
+        let altitude_command = commands.altitude.clamp(
+            c.altitude.min_altitude_command,
+            c.altitude.max_altitude_command,
+        );
+        let climb_rate = ga.altitude.climb_rate(altitude_command, m.altitude);
+        let speed =
+            c.altitude
+                .speed_protection(airframe, airspeed_command, m.airspeed, m.load_factor);
+        let limit = c.altitude.max_flight_path_angle;
+        let lower = speed.lower.clamp(-limit, limit);
+        let upper = speed.upper.clamp(lower, limit);
+        let gamma_c = (climb_rate / m.airspeed.max(1.0))
+            .clamp(-1.0, 1.0)
+            .asin()
+            .clamp(lower, upper);
+        let roll_c = ga.course.update(commands.course, m.course);
         let roll_rate = c.roll.update(roll_c, m.roll);
         let load_factor = c.flight_path.update(
             airframe,

@@ -17,6 +17,7 @@
 
 pub mod autopilot;
 pub mod dynamics;
+pub mod responses;
 pub mod turbulence;
 
 use crate::airframe::Airframe;
@@ -466,6 +467,8 @@ impl UavPlant {
     }
 }
 
+#[cfg(test)]
+mod general_aviation_tests;
 #[cfg(test)]
 mod link_tests;
 #[cfg(test)]
