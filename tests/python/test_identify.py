@@ -1,0 +1,120 @@
+"""The identify command (examples/identify_autopilot.py) on the packaged UavPlant through fmpy:
+it recovers the plant's link latency and the general-aviation autopilot's course time constant,
+tells the heading-rate form from the course form in wind, writes a parameter set the controller
+accepts, and refuses bad input with one line. Flights are shortened to keep CI cheap."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from cosim import Slave, read_parameter_set
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+sys.path.insert(0, str(EXAMPLES))
+import identify_autopilot as ident  # noqa: E402
+
+SHORT = {"turn_rates": (0.1,), "step_duration": 20.0, "ramp_duration": 20.0}
+
+
+@pytest.mark.parametrize("latency", [0.0, 0.8, 1.6])
+def test_recovers_the_plant_latency(plant_fmu, latency):
+    r = ident.identify(plant_fmu, {}, {"link.latency": latency}, **SHORT)
+    print(f"plant link.latency {latency} s: identified {r.latency:.3f} s")
+    assert abs(r.latency - latency) <= 0.1
+    # Each channel's own dead time contains the latency.
+    assert all(fit.delay >= r.latency - 1e-9 for fit in r.steps.values())
+    # Today's autopilot has integral action: no steady lag to lead on any channel.
+    p = r.controller_parameters()
+    assert p["autopilot.courseTimeConstant"] < 0.1
+    assert p["autopilot.airspeedTimeConstant"] < 0.1 and p["autopilot.altitudeTimeConstant"] < 0.1
+
+
+def test_recovers_the_general_aviation_course_time_constant_and_form_in_wind(plant_fmu):
+    plant = {"autopilot.kind": 1, "environment.windEast": 3.0, "link.latency": 0.8}
+    r = ident.identify(plant_fmu, {}, plant, **SHORT)
+    p = r.controller_parameters()
+    print("identified:", p, {k: (f.time_constant, f.residual) for k, f in r.course_forms.items()})
+    assert abs(p["link.latency"] - 0.8) <= 0.1
+    # T = V/(g K) = 5 s by the plant's defaults.
+    assert p["autopilot.courseTimeConstant"] == pytest.approx(5.0, rel=0.2)
+    # The bank turns the heading: the heading-rate form fits the turns in wind far better.
+    assert p["autopilot.headingRateForm"] is True
+    assert r.course_forms["heading-rate"].residual < 0.2 * r.course_forms["course"].residual
+    # Climb command 0.2 1/s -> 5 s; throttle 0.5 1/s -> 2 s (+ the motor's 0.2 s at most).
+    assert p["autopilot.altitudeTimeConstant"] == pytest.approx(5.0, rel=0.1)
+    assert 1.8 <= p["autopilot.airspeedTimeConstant"] <= 2.3
+    # The step fits are first order: gain 1, residual small against the step.
+    assert r.steps["course"].gain == pytest.approx(1.0, abs=0.02)
+    assert r.steps["course"].residual < 0.01 * r.step_sizes["course"]
+
+
+def run(*args) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, str(EXAMPLES / "identify_autopilot.py"), *args],
+                          capture_output=True, text=True, timeout=300)
+
+
+def test_the_command_writes_a_parameter_set_the_controller_accepts_and_a_plot(plant_fmu, controller_fmu, tmp_path):
+    out, png = tmp_path / "p.json", tmp_path / "p.png"
+    done = run("--fmu", plant_fmu, "--plant", "autopilot.kind=1", "--plant", "link.latency=0.4",
+               "--turn-rates", "0.1", "--step-duration", "20", "--ramp-duration", "20",
+               "--out", str(out), "--plot", str(png))
+    assert done.returncode == 0, done.stderr
+    assert "autopilot.courseTimeConstant" in done.stdout
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    params = read_parameter_set(str(out))
+    assert set(params.controller) == {"link.latency", "autopilot.airspeedTimeConstant",
+                                      "autopilot.courseTimeConstant", "autopilot.altitudeTimeConstant",
+                                      "autopilot.headingRateForm"}
+    assert params.plant == {"autopilot.kind": 1, "link.latency": 0.4}
+    assert abs(params.controller["link.latency"] - 0.4) <= 0.1
+    with Slave(controller_fmu) as c:
+        c.initialize(params.controller)  # every name exists and every value is accepted
+        assert c.errors() == []
+
+
+@pytest.mark.parametrize("args,match", [
+    (["--step", "-1"], "--step"),
+    (["--plant", "link.latency"], "NAME=VALUE"),
+    (["--plant", "no.such=1"], "no parameter 'no.such'"),
+    (["--plant", "autopilot.kind=1.5"], "Integer"),
+    (["--turn-rates", "0.1,x"], "turn-rates"),
+    (["--fmu", "/nonexistent.fmu"], "not found"),
+])
+def test_bad_arguments_get_one_line_and_exit_2(plant_fmu, args, match):
+    done = run("--fmu", plant_fmu, *args)
+    assert done.returncode == 2
+    assert match in done.stderr and len(done.stderr.strip().splitlines()) == 1, done.stderr
+
+
+def test_a_missing_variable_gets_one_line_and_exit_1(plant_fmu, tmp_path):
+    done = run("--fmu", plant_fmu, "--map", "course=chi", "--out", str(tmp_path / "x.json"))
+    assert done.returncode == 1
+    assert "has no variable 'chi' (for course" in done.stderr
+    assert len(done.stderr.strip().splitlines()) == 1, done.stderr
+
+
+def test_a_plant_that_does_not_trim_is_refused(plant_fmu):
+    # Severe turbulence: the hold commands cannot hold the course within 2 deg.
+    plant = {"environment.turbulence": True, "environment.turbulenceW20": 40.0}
+    with pytest.raises(ident.IdentificationError, match="does not trim: its (course|altitude|airspeed)"):
+        ident.identify(plant_fmu, {}, plant, **SHORT)
+
+
+def test_a_plant_that_refuses_its_parameters_or_diverges_is_reported():
+    with pytest.raises(ident.IdentificationError, match=r"diverged at t = 3 s \(course is nan\)"):
+        ident.Plant._check("x", 3.0, {"airspeed": 15.0, "course": math.nan, "altitude": 100.0},
+                           {"airspeed": 15.0, "course": 0.0, "altitude": 100.0})
+    with pytest.raises(ident.IdentificationError, match="diverged at t = 4 s \\(airspeed 80"):
+        ident.Plant._check("x", 4.0, {"airspeed": 80.0, "course": 0.0, "altitude": 100.0},
+                           {"airspeed": 15.0, "course": 0.0, "altitude": 100.0})
+
+
+def test_refused_parameters_are_one_line(plant_fmu, tmp_path):
+    done = run("--fmu", plant_fmu, "--plant", "link.latency=7", "--out", str(tmp_path / "x.json"))
+    assert done.returncode == 1
+    assert "refused its parameters" in done.stderr and "link.latency" in done.stderr
