@@ -60,8 +60,8 @@ def _cell(value: Any) -> str:
         return ""
     if isinstance(value, bool):
         return "true" if value else "false"
-    if isinstance(value, float):
-        return repr(value)
+    if isinstance(value, float):  # also numpy floats, whose repr is not a number
+        return repr(float(value))
     return str(value)
 
 

@@ -137,7 +137,7 @@ def _figure(rows, meta, path: str) -> None:
         a.set(xlabel=name, ylabel="max distance (m)", title=f"max distance vs {name}")
     for k in range(n_panels, n_rows * cols):
         axes[k // cols, k % cols].axis("off")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.35 / (4.2 * n_rows)))
     fig.savefig(path, dpi=90)
     plt.close(fig)
 

@@ -538,7 +538,7 @@ def _sample(factors: list[Factor], method: str, seed: int, n_runs: int | None) -
             u = (rng.permutation(n_runs) + rng.random(n_runs)) / n_runs
         else:
             u = rng.random(n_runs)
-        columns[f.name] = [_quantile(f, x) for x in u]
+        columns[f.name] = [_quantile(f, float(x)) for x in u]
     return [{name: columns[name][k] for name in columns} for k in range(n_runs)]
 
 

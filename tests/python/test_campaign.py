@@ -163,6 +163,9 @@ def test_latin_hypercube_is_stratified_seeded_and_sets_derived_mismatch(tmp_path
     spec = write_spec(tmp_path, plant_fmu, controller_fmu, LHS)
     c = campaign_spec.load(str(spec))
     assert len(c.runs) == 40
+    # Plain Python values: the table writes them as numbers (a numpy float's repr is not one).
+    assert {type(v) for r in c.runs for v in [*r.inputs.values(), *r.plant.values(), *r.controller.values()]} <= {float, int}
+    assert campaign._cell(np.float64(0.25)) == "0.25"
     ell = np.array([r.controller["ell"] for r in c.runs])
     # One sample in each of the 40 equal-probability strata of [0.05, 0.25].
     assert sorted(np.floor((ell - 0.05) / 0.2 * 40).astype(int)) == list(range(40))
