@@ -39,6 +39,7 @@ import campaign_run  # noqa: E402
 import campaign_spec  # noqa: E402
 from campaign_run import METRICS, FmuBlob  # noqa: E402
 from campaign_spec import Campaign, SpecError  # noqa: E402
+from fly_paper_scenario import _OneLineParser  # noqa: E402  (bad arguments: one line, exit 2)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -249,31 +250,20 @@ def _sort(out: str) -> None:
 # ---- command line -------------------------------------------------------------------------------
 
 
-class _OneLineParser(argparse.ArgumentParser):
-    """Bad arguments get one line on stderr and exit status 2, without the usage block."""
+def _integer(minimum: int):
+    """An argparse type: an integer >= minimum (a bad one is one line from argparse)."""
 
-    def error(self, message):
-        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"{text!r} must be >= {minimum}")
+        return value
 
-
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"{text!r} must be >= 1")
-    return value
-
-
-def _seed(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"{text!r} must be >= 0")
-    return value
+    parse.__name__ = f"integer >= {minimum}"
+    return parse
 
 
 def main(argv=None) -> int:
@@ -283,16 +273,16 @@ def main(argv=None) -> int:
     run.add_argument("spec", help="campaign spec (TOML)")
     run.add_argument("--out", help="results CSV (default out/campaign/<spec name>.csv)")
     group = run.add_mutually_exclusive_group()
-    group.add_argument("--workers", type=_positive_int, help="LocalCluster worker processes (default: one per core)")
+    group.add_argument("--workers", type=_integer(1), help="LocalCluster worker processes (default: one per core)")
     group.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler, e.g. tcp://host:8786")
     again = run.add_mutually_exclusive_group()
     again.add_argument("--resume", action="store_true", help="continue the campaign in --out")
     again.add_argument("--overwrite", action="store_true", help="start again even if --out exists")
-    run.add_argument("--seed", type=_seed, help="override sampling.seed")
+    run.add_argument("--seed", type=_integer(0), help="override sampling.seed")
     run.add_argument("--quiet", action="store_true", help="no progress line")
     check = sub.add_parser("check", help="validate a spec and count its runs")
     check.add_argument("spec")
-    check.add_argument("--seed", type=_seed)
+    check.add_argument("--seed", type=_integer(0))
     report = sub.add_parser("report", help="HTML and PNG report of a results file")
     report.add_argument("results", help="results CSV of `campaign run`")
     report.add_argument("--out", help="report folder (default: <results without .csv>-report/)")
