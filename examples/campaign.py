@@ -157,13 +157,13 @@ def run_campaign(
     started = time.perf_counter()
     show = _progress_printer(len(campaign.runs)) if progress else (lambda *a, **k: None)
     cluster = None
-    # A run that kills its worker this many times is recorded as failed, not retried forever.
+    # A run is retried after up to two worker deaths; the third records it as failed.
     with dask_config.set({"distributed.scheduler.allowed-failures": 2}):
         if scheduler:
             client = Client(scheduler, timeout="20s")
         else:
             n = workers or len(os.sched_getaffinity(0))
-            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                                    silence_logs=50)
             client = Client(cluster)
     try:
@@ -172,6 +172,8 @@ def run_campaign(
         for module in ("cosim.py", "campaign_run.py"):
             client.register_plugin(UploadFile(os.path.join(HERE, module), load=True), name=f"uav-campaign-{module}")
         summary["workers"] = len(client.scheduler_info()["workers"])
+        if progress:
+            log(f"{summary['workers']} Dask workers; dashboard {client.dashboard_link} (if bokeh is installed)")
         flying = time.perf_counter()
         futures_blobs = [client.submit(campaign_run.hold, b, key=f"fmu-{b.sha256}", pure=False) for b in blobs]
         base = {"scenario": campaign.scenario, "name_map": campaign.name_map}

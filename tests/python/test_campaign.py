@@ -271,7 +271,7 @@ def test_a_worker_killed_mid_run_has_its_run_retried_and_the_campaign_finishes(f
 
     spec, reference, _ = fresh
     out = tmp_path / "scheduler.csv"
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0") as cluster, \
             Client(cluster) as client:
         pids = list(client.run(os.getpid).values())
         process = subprocess.Popen(CLI + ["run", str(spec), "--out", str(out), "--scheduler", cluster.scheduler_address,
