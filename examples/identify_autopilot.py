@@ -15,8 +15,9 @@ like ``connect_by_name``'s ``name_map``, ``--map OURS=THEIRS``) and flies it thr
   command, and that steady lag is what the controller leads (``autopilot.*TimeConstant``). For
   the course, two forms are fitted to the turns: the course form (lag = T chi') and the
   heading-rate form of a general-aviation autopilot that banks on the course error and so turns
-  the *heading* at a rate set by it (lag = T psi'; its course-rate gain varies with V_g/V_a around
-  an orbit in wind). The better one is used (``autopilot.headingRateForm``).
+  the *heading* at a rate set by it (lag = bank/K = T (g/V0) atan(V_a psi'/g) ~ T psi', T = V0/(g K)
+  at the trim airspeed V0; its course-rate gain varies with V_g/V_a around an orbit in wind). The
+  better one is used (``autopilot.headingRateForm``).
 
 Prints the fits and the controller parameters, writes them as a parameter set (examples/cosim.py,
 ``ParameterSet``: the controller section, and the plant parameters flown) that
@@ -50,6 +51,7 @@ UNITS = {"airspeed": "m/s", "course": "deg", "altitude": "m"}
 TRIM_TIME = 10.0  # s flown on the hold commands before every experiment
 TRIM_TOLERANCE = {"airspeed": 0.5, "course": math.radians(2.0), "altitude": 2.0}
 ONSET = 1e-4  # a channel has answered when it has moved by this fraction of its step
+G = 9.80665  # m/s^2
 
 
 class IdentificationError(RuntimeError):
@@ -68,6 +70,7 @@ class Flight:
     command: dict[str, np.ndarray]
     output: dict[str, np.ndarray]
     t0: float  # when the experiment's commands started (the trim flight ends)
+    trim: dict[str, float] = field(default_factory=dict)  # the held initial flight condition
 
 
 @dataclass
@@ -181,7 +184,7 @@ class Plant:
             for o in self.reads:
                 outputs[o][k] = y[o]
             self._check(label, s.time, y, trim)
-        flight = Flight(t=t, command=commands, output=outputs, t0=n_trim * self.step)
+        flight = Flight(t=t, command=commands, output=outputs, t0=n_trim * self.step, trim=trim)
         flight.output["course"] = trim["course"] + np.unwrap(flight.output["course"] - trim["course"])
         self._check_trim(label, flight, trim)
         return flight
@@ -326,9 +329,13 @@ def identify(path: str, name_map: dict[str, str], parameters: dict, step: float 
             if psi is None:
                 heading_known = False
             else:
-                psi_rate.append(np.gradient(psi, f.t)[orbit])
+                # A bank-proportional autopilot banks phi = K e and so turns the heading at
+                # psi' = g tan(phi)/V_a: e = atan(V_a psi'/g)/K = T (g/V0) atan(V_a psi'/g) with
+                # T = V0/(g K) at the trim airspeed V0 (= T psi' for small bank at V0).
+                bank_rate = G / f.trim["airspeed"] * np.arctan(f.output["airspeed"] * np.gradient(psi, f.t) / G)
+                psi_rate.append(bank_rate[orbit])
             turns[f"turn {w:g}"] = (f.t - f.t0, e, np.gradient(chi, f.t),
-                                    None if psi is None else np.gradient(psi, f.t))
+                                    None if psi is None else bank_rate)
         lag = np.concatenate(lag)
         forms = {}
         regressors = {"course": np.concatenate(chi_rate)}
@@ -361,7 +368,7 @@ def report(result: Identification) -> str:
     lines.append("steady lag behind ramps, over the rate, behind the delayed command:")
     for c, tau in result.ramp_time_constants.items():
         lines.append(f"  {c:9} T = {tau:.3f} s")
-    lines.append("steady turns, course lag = T x rate:")
+    lines.append("steady turns, course lag = T x course rate (course form) or T x (g/V0) atan(V_a psi'/g) (heading-rate form):")
     for form in result.course_forms.values():
         lines.append(f"  {form.name + ' form':18} T = {form.time_constant:.3f} s   residual {form.residual:.3f} deg")
     if result.calm:
