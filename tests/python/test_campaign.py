@@ -372,3 +372,30 @@ def test_string_parameters_are_set_and_an_unknown_kind_is_a_recorded_failure(tmp
         assert unknown["status"] == "failed" and "noSuchKind" in unknown["message"]
     finally:
         campaign_run.forget()
+
+
+def test_another_plant_through_the_name_map_flies_the_same_runs(tmp_path, plant_fmu, controller_fmu):
+    """A plant whose variables have other names (test_cosim's renamed copy of UavPlant) is
+    flown through the spec's [name_map], as connect_by_name takes it; a map to a variable the
+    plant lacks is a spec error on its line."""
+    from test_cosim import RENAMES, renamed_plant
+
+    other = renamed_plant(plant_fmu, tmp_path, RENAMES)
+    table = "[name_map]\n" + "".join(f'"{ours}" = "{theirs}"\n' for ours, theirs in RENAMES.items()) + "\n[scenario]"
+    spec = write_spec(tmp_path, other, controller_fmu, SMALL.replace("[scenario]", table))
+    c = campaign_spec.load(str(spec))
+    assert c.name_map == RENAMES
+    blobs = campaign_run.FmuBlob.of(other), campaign_run.FmuBlob.of(controller_fmu)
+    standard = campaign_run.FmuBlob.of(plant_fmu), blobs[1]
+    try:
+        for run in c.runs[:2]:
+            task = {"run": run.run, "plant": run.plant, "controller": run.controller, "name_map": c.name_map,
+                    "scenario": {**c.scenario, "duration": 30.0, "settle": 20.0}}
+            got = campaign_run.fly(*blobs, task)
+            want = campaign_run.fly(*standard, {**task, "name_map": {}})
+            assert got["status"] == "ok" and got["max_distance"] == want["max_distance"], (got, want)
+    finally:
+        campaign_run.forget()
+    bad = SMALL.replace("[scenario]", '[name_map]\n"position.north" = "noSuchOutput"\n\n[scenario]')
+    with pytest.raises(SpecError, match=r"bad.toml:6: name_map maps 'position.north' to 'noSuchOutput'"):
+        campaign_spec.load(str(write_spec(tmp_path, other, controller_fmu, bad, name="bad.toml")))
