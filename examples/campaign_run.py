@@ -31,6 +31,7 @@ failure: ``status = "failed"`` and ``message`` says what happened; it never stop
 
 from __future__ import annotations
 
+import atexit
 import hashlib
 import io
 import math
@@ -95,10 +96,29 @@ def hold(blob: FmuBlob) -> FmuBlob:
 
 # ---- per-process cache ------------------------------------------------------------------------
 
-_folders: dict[str, str] = {}
+# A new campaign sends this module again and the worker reloads it: the extracted folders stay
+# (same hash, same files); the instances of the previous cosim.Slave class are freed.
+_folders: dict[str, str] = globals().get("_folders", {})
+for _old in globals().get("_pairs", {}).values():
+    for _slave in _old:
+        try:
+            _slave.close()
+        except Exception:
+            pass
 _pairs: dict[tuple, tuple[Slave, Slave]] = {}
 #: How often this process extracted an FMU and instantiated a pair (for the tests and benches).
 counters = {"extractions": 0, "instantiations": 0, "runs": 0}
+
+
+def _scratch() -> str | None:
+    """The Dask worker's own scratch folder (removed by Dask with the worker, also after a
+    crash, at the next start), or None outside a worker."""
+    try:
+        from distributed import get_worker
+
+        return get_worker().local_directory
+    except (ImportError, ValueError):
+        return None
 
 
 def _folder(blob: FmuBlob) -> str:
@@ -106,7 +126,10 @@ def _folder(blob: FmuBlob) -> str:
     if folder is None or not os.path.isdir(folder):
         if hashlib.sha256(blob.data).hexdigest() != blob.sha256:
             raise ValueError(f"{blob.name}: the bytes received do not match their SHA-256")
-        folder = tempfile.mkdtemp(prefix=f"uav-campaign-{blob.sha256[:12]}-")
+        scratch = _scratch()
+        folder = tempfile.mkdtemp(prefix=f"uav-campaign-{blob.sha256[:12]}-", dir=scratch)
+        if scratch is None:
+            atexit.register(shutil.rmtree, folder, True)
         with zipfile.ZipFile(io.BytesIO(blob.data)) as z:
             z.extractall(folder)
         _folders[blob.sha256] = folder
@@ -215,7 +238,7 @@ def fly(plant: FmuBlob, controller: FmuBlob, run: dict[str, Any]) -> dict[str, A
 
 def _finish(row: dict[str, Any]) -> dict[str, Any]:
     row["message"] = " ".join(row["message"].split())  # one line in the table
-    row["_process"] = {"pid": os.getpid(), **counters}
+    row["_process"] = {"pid": os.getpid(), **counters, "folders": sorted(_folders.values())}
     return row
 
 

@@ -218,6 +218,9 @@ def test_the_table_one_row_per_run_with_inputs_metrics_seed_and_guids(fresh, pla
     # Each worker process extracted each FMU once and reused its instances (fmi2Reset).
     assert summary["workers"] == 2 and summary["flown"] == N_SMALL
     assert all(p["extractions"] == 2 for p in summary["processes"].values())
+    # ... into the worker's Dask scratch folder, removed with the worker when the cluster stops.
+    folders = [f for p in summary["processes"].values() for f in p["folders"]]
+    assert len(folders) == 4 and all("dask-scratch" in f and not os.path.exists(f) for f in folders), folders
     assert sum(p["runs"] for p in summary["processes"].values()) == N_SMALL // 2
 
 
