@@ -9,7 +9,7 @@ Two layers:
   fail raise fmpy's ``FMICallException`` unchanged (its ``status`` is the FMI status).
 
 * :func:`connect_by_name` runs a plant and a controller FMU together, connected by matching
-  variable names (the contract of ``shared/INTERFACE.md``): plant ``position.*``, ``velocity.*``,
+  variable names (the contract of ``docs/interface.md``): plant ``position.*``, ``velocity.*``,
   ``wind.*`` outputs feed the controller inputs of the same names, and controller ``command.*``
   outputs feed the plant inputs of the same names. Another plant with other names is connected
   through ``name_map``.
@@ -527,7 +527,7 @@ def connect_by_name(
         plant_start, controller_start: start values (name -> value) set before initialization,
                    e.g. ``{"environment.windEast": 3.0}``
         name_map:  controller-side name -> plant-side name, for plants whose variables are
-                   not named as in ``shared/INTERFACE.md`` (e.g. ``{"position.north": "x"}``);
+                   not named as in ``docs/interface.md`` (e.g. ``{"position.north": "x"}``);
                    names not in the map are matched as they are
         start_time: time of the first communication point
         progress:  called with the simulated time about once per 1 % of the run (for a

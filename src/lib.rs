@@ -3,18 +3,24 @@
 //!
 //! Layers, from the physics outwards (see `ARCHITECTURE.md`):
 //! - [`airframe`]: aircraft parameters as data, shared by the plant and the design model;
+//! - [`angle`]: the one angle-wrapping rule;
 //! - [`plant`]: the UAV with its autopilot (pure Rust, no FFI);
 //! - [`control`]: the design model, the reference trajectory and the augmented backstepping law
 //!   (pure Rust, no FFI);
 //! - [`fmi2`]: one generic FMI 2.0 Co-Simulation layer that turns any [`fmi2::Model`] into an
 //!   exported C ABI (`export_fmi2!`), writes its `modelDescription.xml` and checks every call;
+//! - [`steps`]: how a communication step is cut into internal steps, and the limit;
 //! - [`link`]: a fixed-capacity transport delay (the radio link's latency, any model's history);
+//! - [`readme`]: the README's generated variable tables;
 //! - [`models`]: the two FMUs, each a variable declaration plus a thin adapter onto the layer.
 
 pub mod airframe;
+pub mod angle;
 pub mod control;
 pub mod fmi2;
 pub mod link;
 pub mod models;
 pub mod plant;
+pub mod readme;
 pub mod scenario;
+pub mod steps;

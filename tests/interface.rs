@@ -1,15 +1,14 @@
-//! The public interface of both FMUs: the names of `shared/INTERFACE.md` are a contract, the
+//! The public interface of both FMUs: the names of `docs/interface.md` are a contract, the
 //! kept model descriptions are current, and start values are the Rust defaults.
 
 use uav_track_fmu::control::ControllerConfig;
-use uav_track_fmu::fmi2::model_description::{
-    model_description, readme_with_variable_table, variable_table_markdown,
-};
+use uav_track_fmu::fmi2::model_description::{model_description, variable_table_markdown};
 use uav_track_fmu::fmi2::{Causality, Model, Values, Variable};
 use uav_track_fmu::models::tracking_controller::controller_config;
 use uav_track_fmu::models::uav_plant::plant_config;
 use uav_track_fmu::models::{TrackingControllerFmu, UavPlantFmu};
 use uav_track_fmu::plant::PlantConfig;
+use uav_track_fmu::readme::readme_with_variable_table;
 
 fn find<'a>(vars: &'a [Variable], name: &str) -> &'a Variable {
     vars.iter()

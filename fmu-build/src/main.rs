@@ -13,10 +13,11 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 use uav_track_fmu::fmi2::model_description::{
-    documentation_html, model_description, readme_with_variable_table, variable_table_markdown,
+    documentation_html, model_description, variable_table_markdown,
 };
 use uav_track_fmu::fmi2::Model;
 use uav_track_fmu::models::{TrackingControllerFmu, UavPlantFmu};
+use uav_track_fmu::readme::readme_with_variable_table;
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipWriter};
 

@@ -16,8 +16,6 @@ use serde::{Deserialize, Serialize};
 
 /// Airspeed the design model starts at when the measured airspeed is unusable, m/s.
 pub const FALLBACK_AIRSPEED: f64 = 15.0;
-/// Most internal steps per `advance` call (beyond it the internal step grows).
-pub const MAX_SUBSTEPS: f64 = 1e7;
 /// Default internal RK4 step (`integration.step`), s: the largest step whose design model stays
 /// within 0.1 mm of a 0.5 ms reference over the paper's flight at 5 Hz, approach and envelope
 /// included (4 RK4 steps per 0.2 s link step; 0.1 s gives 0.19 mm, 0.2 s 3.7 mm, against a
@@ -325,12 +323,16 @@ impl TrackingController {
     }
 
     /// Integrates the augmented design model over [time, time + duration] with the measurement
-    /// held; starts first if not started.
+    /// held; starts first if not started. A duration that is not finite and positive, or needs
+    /// more than [`crate::steps::MAX_SUBSTEPS`] internal steps, leaves the state unchanged.
     pub fn advance(&mut self, time: f64, duration: f64, measured: &Measurement) {
         if !self.started {
             self.start(time, measured);
         }
-        if !(time.is_finite() && duration.is_finite() && duration > 0.0) {
+        // Too many internal steps: refused (crate::steps); the FMU reports it before calling.
+        if !(time.is_finite() && duration.is_finite() && duration > 0.0)
+            || crate::steps::substep_count(duration, self.config.step) > crate::steps::MAX_SUBSTEPS
+        {
             return;
         }
         let (m, mut saturation) = self.sanitize(measured);
@@ -357,10 +359,7 @@ impl TrackingController {
         }
         let model = self.model();
         let gains = self.config.gains;
-        // At most MAX_SUBSTEPS per call, so an absurd duration cannot hang the caller.
-        let n = (duration / self.config.step - 1e-9)
-            .ceil()
-            .clamp(1.0, MAX_SUBSTEPS);
+        let n = crate::steps::substep_count(duration, self.config.step);
         let h = duration / n;
         let mut x = self.state;
         let blend = self.blend;

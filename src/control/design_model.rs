@@ -375,19 +375,7 @@ impl DesignModel for FixedWingUav {
     }
 }
 
-/// Wraps an angle to (−π, π].
-pub fn wrap_angle(angle: f64) -> f64 {
-    use std::f64::consts::{PI, TAU};
-    if !angle.is_finite() {
-        return 0.0;
-    }
-    let y = angle.rem_euclid(TAU);
-    if y > PI {
-        y - TAU
-    } else {
-        y
-    }
-}
+pub use crate::angle::wrap_angle;
 
 #[cfg(test)]
 pub(crate) mod tests {

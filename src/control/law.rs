@@ -1,7 +1,7 @@
 //! The backstepping law of Lemma 1, eqs. (4)–(7), with the autopilot-in-the-loop augmentation
 //! of Theorem 1 (δ and ν, eq. (13)).
 //!
-//! Reading of Theorem 1 used here (CONTROL-LAW §3): the design model sees w_c + δ as its
+//! Reading of Theorem 1 used here (docs/control-law.md §3): the design model sees w_c + δ as its
 //! disturbance, δ = ℓ(η − η̂); ν = −(L_g f1)⁻¹ δ' is folded into α̂, i.e.
 //!
 //! ```text

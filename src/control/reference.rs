@@ -124,7 +124,7 @@ pub fn smoothstep7(x: f64) -> [f64; 4] {
     ]
 }
 
-/// Fades the initial error out of the reference (CONTROL-LAW §5, extended to the velocity):
+/// Fades the initial error out of the reference (docs/control-law.md §5, extended to the velocity):
 /// η_r(t) = η_d(t) + e0 b(t) + ė0 c(t), with b = 1 − S7((t − t0)/T_b) and c = (t − t0) b.
 ///
 /// At t0, η_r = η̂(t0) and η_r' = η̂'(t0) (b(t0) = 1, c(t0) = 0, c'(t0) = 1); for t ≥ t0 + T_b,

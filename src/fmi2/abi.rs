@@ -18,8 +18,8 @@ use super::variables::{
 use super::{Context, Model, LOG_CATEGORIES};
 
 /// Marks a live instance; cleared when it is freed so a dangling handle is caught (best effort).
-const INSTANCE_MAGIC: u64 = 0x5541_5654_524b_464d; // "UAVTRKFM"
-const SNAPSHOT_MAGIC: u64 = 0x5541_5654_534e_4150; // "UAVTSNAP"
+const INSTANCE_MAGIC: u64 = u64::from_le_bytes(*b"FMIINST\0");
+const SNAPSHOT_MAGIC: u64 = u64::from_le_bytes(*b"FMISNAP\0");
 
 /// What an FMU state (`fmi2GetFMUstate`, serialization) captures: everything but the master's
 /// callbacks and logging settings.

@@ -10,6 +10,7 @@
 pub mod abi;
 mod export;
 pub mod ffi;
+pub mod hash;
 pub mod model_description;
 mod serialize;
 pub mod state;

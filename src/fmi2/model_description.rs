@@ -1,4 +1,4 @@
-//! `modelDescription.xml`, the HTML documentation and the README variable table, all written
+//! `modelDescription.xml`, the HTML documentation and the Markdown variable table, all written
 //! from a model's variable declaration so that none of them can drift from the binary.
 
 use std::io;
@@ -250,19 +250,4 @@ pub fn variable_table_markdown<M: Model>() -> String {
         ));
     }
     out
-}
-
-/// `readme` with the text between `<!-- variables:ID -->` and `<!-- /variables:ID -->` replaced
-/// by `table` (unchanged when the markers are absent).
-pub fn readme_with_variable_table(readme: &str, identifier: &str, table: &str) -> String {
-    let (open, close) = (
-        format!("<!-- variables:{identifier} -->\n"),
-        format!("<!-- /variables:{identifier} -->"),
-    );
-    match (readme.find(&open), readme.find(&close)) {
-        (Some(a), Some(b)) if a < b => {
-            format!("{}{open}{table}{}", &readme[..a], &readme[b..])
-        }
-        _ => readme.to_string(),
-    }
 }

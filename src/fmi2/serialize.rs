@@ -7,29 +7,25 @@
 //! 8       4     format version, u32 little-endian
 //! 12      38    GUID of the FMU that wrote it ("{xxxxxxxx-...}")
 //! 50      8     payload length n, u64 little-endian
-//! 58      8     FNV-1a 64 checksum of the payload, u64 little-endian
+//! 58      8     checksum of the payload (low 64 bits of FNV-1a 128), u64 little-endian
 //! 66      n     payload: bincode of the instance core
 //! ```
 
 use bincode::Options;
 
 use super::abi::Core;
+use super::hash::checksum;
 use super::state::State;
 use super::variables::{Causality, Kind};
 use super::Model;
 
 const MAGIC: &[u8; 8] = b"UTFMUST\0";
-const VERSION: u32 = 1;
+/// 2: the checksum became the low half of the layer's one hash (1 used FNV-1a 64).
+const VERSION: u32 = 2;
 const GUID_LEN: usize = 38;
 const HEADER_LEN: usize = 8 + 4 + GUID_LEN + 8 + 8;
 /// No state of these models comes near this; a larger length field is corruption.
 const MAX_PAYLOAD: u64 = 1 << 20;
-
-fn checksum(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
-        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
-    })
-}
 
 fn options() -> impl Options {
     bincode::DefaultOptions::new()

@@ -726,9 +726,7 @@ fn string_values_are_part_of_the_fmu_state_and_its_serialization() {
         p.extend_from_slice(&payload[at + 3..]);
         let mut h = header.to_vec();
         h[50..58].copy_from_slice(&(p.len() as u64).to_le_bytes());
-        let sum = p.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
-            (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
-        });
+        let sum = super::hash::checksum(&p);
         h[58..66].copy_from_slice(&sum.to_le_bytes());
         h.extend_from_slice(&p);
         h

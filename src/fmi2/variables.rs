@@ -373,15 +373,6 @@ pub fn unit(name: &str) -> Option<&'static Unit> {
     UNITS.iter().find(|u| u.name == name)
 }
 
-/// 128-bit FNV-1a: a stable hash (unlike `DefaultHasher`) for the interface GUID.
-fn fnv1a_128(bytes: &[u8]) -> u128 {
-    const OFFSET: u128 = 0x6c62272e07bb014262b821756295c58d;
-    const PRIME: u128 = 0x0000000001000000000000000000013B;
-    bytes
-        .iter()
-        .fold(OFFSET, |h, &b| (h ^ b as u128).wrapping_mul(PRIME))
-}
-
 /// The GUID of an interface: a hash of the model identifier and every variable's name, type,
 /// causality, variability, unit, start and range, so it changes whenever the interface does.
 pub fn interface_guid(model_identifier: &str, variables: &[Variable]) -> String {
@@ -405,7 +396,7 @@ pub fn interface_guid(model_identifier: &str, variables: &[Variable]) -> String 
             v.depends_on
         );
     }
-    let h = fnv1a_128(text.as_bytes());
+    let h = super::hash::fnv1a_128(text.as_bytes());
     let hex = format!("{h:032x}");
     format!(
         "{{{}-{}-{}-{}-{}}}",

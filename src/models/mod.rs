@@ -89,20 +89,4 @@ pub(crate) mod airframe_range {
     pub const MAX_THRUST: (f64, f64) = (0.0, 1e6);
 }
 
-/// The most internal integration steps one `fmi2DoStep` may take (about 0.3 s of work for the
-/// plant, 1 s for the controller): a larger communication step is refused with a message rather
-/// than left to run for hours (a step of 1e300 s would otherwise loop ~2^64 times).
-pub(crate) const MAX_SUBSTEPS: f64 = 1e6;
-
-/// Refuses a communication step that would need more than [`MAX_SUBSTEPS`] internal steps of
-/// `internal` seconds.
-pub(crate) fn check_substeps(step: f64, internal: f64, integrator: &str) -> Result<(), String> {
-    let n = (step / internal).ceil();
-    if n > MAX_SUBSTEPS {
-        return Err(format!(
-            "communicationStepSize = {step} s needs {n:e} steps of {integrator} ({internal} s), \
-             more than {MAX_SUBSTEPS:e} per fmi2DoStep: use shorter communication steps"
-        ));
-    }
-    Ok(())
-}
+pub(crate) use crate::steps::check_substeps;

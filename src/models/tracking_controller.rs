@@ -1,5 +1,5 @@
 //! `TrackingController.fmu`: the augmented backstepping controller with its internal design
-//! model ([`crate::control`]) behind the FMI layer. Interface: `shared/INTERFACE.md`,
+//! model ([`crate::control`]) behind the FMI layer. Interface: `docs/interface.md`,
 //! TrackingController section.
 
 use serde::{Deserialize, Serialize};

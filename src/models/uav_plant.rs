@@ -1,5 +1,5 @@
 //! `UavPlant.fmu`: the fixed-wing UAV with its airspeed, course and altitude autopilot
-//! ([`crate::plant`]) behind the FMI layer. Interface: `shared/INTERFACE.md`, UavPlant section.
+//! ([`crate::plant`]) behind the FMI layer. Interface: `docs/interface.md`, UavPlant section.
 
 use serde::{Deserialize, Serialize};
 

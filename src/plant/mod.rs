@@ -45,16 +45,7 @@ pub const MAX_LINK_LATENCY: f64 = 5.0;
 /// The command link: a transport delay of the three commands, one sample per internal step.
 pub type CommandLink = TransportDelay<Commands, LINK_CAPACITY>;
 
-/// Wraps an angle to (−π, π], rad. Non-finite input is returned unchanged.
-pub fn wrap_angle(angle: f64) -> f64 {
-    use std::f64::consts::{PI, TAU};
-    let y = angle.rem_euclid(TAU);
-    if y > PI {
-        y - TAU
-    } else {
-        y
-    }
-}
+pub use crate::angle::wrap_angle;
 
 /// Where and how the aircraft starts: trimmed, level, wings level, γ = φ = 0.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -322,13 +313,16 @@ impl UavPlant {
 
     /// Advances by `duration` (s) with `commands` held: n = ⌈duration/step⌉ equal RK4 substeps,
     /// the autopilot updated at the start of each, on the commands as they leave the link
-    /// ([`PlantConfig::link_latency`]). Ignores non-positive or non-finite durations.
+    /// ([`PlantConfig::link_latency`]). Ignores non-positive or non-finite durations and those
+    /// needing more than [`crate::steps::MAX_SUBSTEPS`] substeps.
     pub fn advance(&mut self, commands: &Commands, duration: f64) {
         if !(duration.is_finite() && duration > 0.0) {
             return;
         }
-        // The tolerance keeps 0.2/0.01 = 20.000000000000004 at 20 substeps.
-        let n = (duration / self.step - 1e-9).ceil().max(1.0);
+        let n = crate::steps::substep_count(duration, self.step);
+        if n > crate::steps::MAX_SUBSTEPS {
+            return; // refused (crate::steps): the FMU reports it before calling
+        }
         let h = duration / n;
         for _ in 0..n as u64 {
             self.substep(commands, h);

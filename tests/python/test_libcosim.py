@@ -68,7 +68,7 @@ class Execution:
         return np.asarray(times) / NS, np.asarray(values)
 
     def connect_pair(self, plant: str = "plant", controller: str = "controller") -> None:
-        """Connects a plant and a controller by matching names, as INTERFACE.md promises."""
+        """Connects a plant and a controller by matching names, as docs/interface.md promises."""
         for name in CONNECTED:
             self.connect(plant, name, controller, name)
         for name in COMMANDS:

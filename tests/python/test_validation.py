@@ -1,5 +1,5 @@
 """Packaging and interface of both FMUs: fmpy's validation, the archive layout, the GUID check of
-fmi2Instantiate, the contracted names of shared/INTERFACE.md and the declared dependencies."""
+fmi2Instantiate, the contracted names of docs/interface.md and the declared dependencies."""
 
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ from support import initialized
 
 ROOT = Path(__file__).resolve().parents[2]
 
-# The contract of shared/INTERFACE.md: name -> (causality, unit).
+# The contract of docs/interface.md: name -> (causality, unit).
 PLANT_CONTRACT = {
     **{f"command.{n}": ("input", u) for n, u in [("airspeed", "m/s"), ("course", "rad"), ("altitude", "m")]},
     **{f"position.{n}": ("output", "m") for n in ("north", "east", "down")},

@@ -871,10 +871,11 @@ def deserialize_guarded(inst: Instance, blob: bytes):
 
 
 def fnv(b: bytes) -> int:
-    h = 0xCBF29CE484222325
+    """The state checksum: the low 64 bits of FNV-1a 128 (src/fmi2/hash.rs)."""
+    h = 0x6C62272E07BB014262B821756295C58D
     for x in b:
-        h = ((h ^ x) * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
-    return h
+        h = ((h ^ x) * 0x0000000001000000000000000000013B) & ((1 << 128) - 1)
+    return h & 0xFFFFFFFFFFFFFFFF
 
 
 @case(per_fmu=True)

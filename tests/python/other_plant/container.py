@@ -1,5 +1,5 @@
 """An fmpy container FMU (fmpy 0.3.32: fmpy.container_fmu.cli.create_container_fmu) holding
-UavPlant.fmu and TrackingController.fmu, connected by name as in shared/INTERFACE.md."""
+UavPlant.fmu and TrackingController.fmu, connected by name as in docs/interface.md."""
 
 from __future__ import annotations
 
