@@ -19,7 +19,7 @@ pub fn substep_count(duration: f64, internal: f64) -> f64 {
 /// `internal` seconds; `integrator` names them in the message.
 pub fn check_substeps(step: f64, internal: f64, integrator: &str) -> Result<(), String> {
     let n = substep_count(step, internal);
-    if !(n <= MAX_SUBSTEPS) {
+    if n > MAX_SUBSTEPS {
         return Err(format!(
             "communicationStepSize = {step:e} s needs {n:e} steps of {integrator} ({internal} s), \
              more than {MAX_SUBSTEPS:e} per step: use shorter communication steps"
@@ -40,7 +40,10 @@ mod tests {
         assert!(check_substeps(0.2, 0.01, "RK4").is_ok());
         assert!(check_substeps(1e4, 0.01, "RK4").is_ok());
         let e = check_substeps(1e300, 0.01, "the plant's RK4").unwrap_err();
-        assert!(e.contains("1e302 steps") && e.contains("the plant's RK4"), "{e}");
+        assert!(
+            e.contains("1e302 steps") && e.contains("the plant's RK4"),
+            "{e}"
+        );
         assert!(check_substeps(f64::INFINITY, 0.01, "RK4").is_err());
     }
 }
