@@ -42,7 +42,7 @@ from fly_paper_scenario import _number, _OneLineParser  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-#: Our names (shared/INTERFACE.md) of what the identification reads and writes.
+#: Our names (docs/interface.md) of what the identification reads and writes.
 REQUIRED = ("command.airspeed", "command.course", "command.altitude", "airspeed", "course", "altitude")
 OPTIONAL = ("heading", "velocity.north", "velocity.east", "wind.north", "wind.east")
 CHANNELS = ("airspeed", "course", "altitude")
