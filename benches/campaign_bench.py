@@ -8,7 +8,8 @@ per worker, and the speed-up over 1 worker.
 
 The runs are random winds (0..6 m/s from any direction) with light turbulence of a seed per
 run (Latin hypercube, seed 1), flown through examples/campaign.py's run_campaign exactly as the
-command does. "flying" is the time from the first task to the last result (the cluster is up);
+command does. "CPU per run" is the workers' process time per flight (what a run costs, whatever
+the load). "flying" is the time from the first task to the last result (the cluster is up);
 "total" includes starting and stopping the LocalCluster. On a machine shared with other work
 the figures drop, and the speed-up with them: measure on a quiet machine.
 """
@@ -67,8 +68,10 @@ def main(argv=None) -> int:
             summary = campaign.run_campaign(c, out, workers=n, overwrite=True, progress=False, log=lambda s: None)
             total = time.perf_counter() - begin
             results[n] = summary["flying"]
+            cpu = sum(p["cpu"] for p in summary["processes"].values()) / max(summary["flown"], 1)
             print(f"  {n} worker(s): flying {summary['flying']:7.1f} s, total {total:7.1f} s, "
-                  f"{args.runs / summary['flying'] / n:5.2f} runs/s per worker, {summary['failed']} failed")
+                  f"{args.runs / summary['flying'] / n:5.2f} runs/s per worker, CPU {cpu:.3f} s per run in the workers, "
+                  f"{summary['failed']} failed, load average {os.getloadavg()[0]:.1f}")
         if 1 in results:
             for n in counts:
                 if n != 1:

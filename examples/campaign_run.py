@@ -38,6 +38,7 @@ import math
 import os
 import shutil
 import tempfile
+import time
 import zipfile
 from dataclasses import dataclass
 from typing import Any
@@ -107,7 +108,7 @@ for _old in globals().get("_pairs", {}).values():
             pass
 _pairs: dict[tuple, tuple[Slave, Slave]] = {}
 #: How often this process extracted an FMU and instantiated a pair (for the tests and benches).
-counters = {"extractions": 0, "instantiations": 0, "runs": 0}
+counters = {"extractions": 0, "instantiations": 0, "runs": 0, "cpu": 0.0}
 
 
 def _scratch() -> str | None:
@@ -184,6 +185,7 @@ def _effective(slave: Slave, given: dict[str, Any], name: str) -> Any:
 def fly(plant: FmuBlob, controller: FmuBlob, run: dict[str, Any]) -> dict[str, Any]:
     """Flies one run; returns ``{"run", "status", "message", "reference", <METRICS>}`` (and
     ``"_process"``: this process's counters, which the campaign does not write)."""
+    cpu = time.process_time()
     scenario = run["scenario"]
     name_map = run.get("name_map") or {}
     row: dict[str, Any] = {"run": run["run"], "status": "failed", "message": "", "reference": ""}
@@ -226,17 +228,18 @@ def fly(plant: FmuBlob, controller: FmuBlob, run: dict[str, Any]) -> dict[str, A
             k = int(np.argmax(bad))
             _drop(plant, controller)
             row["message"] = f"non-finite position or command at t = {t[k]:g} s"
-            return _finish(row)
+            return _finish(row, cpu)
         row.update(measure(t, eta, eta_d, result.controller, scenario))
         row["status"] = "ok"
     except CoSimulationError as e:
         row["message"] = str(e)
     except Exception as e:  # anything else a run raises is its failure, not the campaign's
         row["message"] = f"{type(e).__name__}: {e}"
-    return _finish(row)
+    return _finish(row, cpu)
 
 
-def _finish(row: dict[str, Any]) -> dict[str, Any]:
+def _finish(row: dict[str, Any], cpu: float) -> dict[str, Any]:
+    counters["cpu"] += time.process_time() - cpu
     row["message"] = " ".join(row["message"].split())  # one line in the table
     row["_process"] = {"pid": os.getpid(), **counters, "folders": sorted(_folders.values())}
     return row
