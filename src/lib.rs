@@ -11,6 +11,7 @@
 //!   exported C ABI (`export_fmi2!`), writes its `modelDescription.xml` and checks every call;
 //! - [`steps`]: how a communication step is cut into internal steps, and the limit;
 //! - [`link`]: a fixed-capacity transport delay (the radio link's latency, any model's history);
+//! - [`ssp`]: the closed loop as an SSP archive (SystemStructure.ssd, parameter sets);
 //! - [`readme`]: the README's generated variable tables;
 //! - [`models`]: the two FMUs, each a variable declaration plus a thin adapter onto the layer.
 
@@ -23,4 +24,5 @@ pub mod models;
 pub mod plant;
 pub mod readme;
 pub mod scenario;
+pub mod ssp;
 pub mod steps;

@@ -3,7 +3,9 @@
 //! Builds the FMU `cdylib`s (same profile as this binary unless `--profile` says otherwise), then
 //! writes `target/fmu/<modelIdentifier>.fmu` for each FMU with
 //! `modelDescription.xml`, `binaries/<platform>/<modelIdentifier>.<ext>` and
-//! `documentation/index.html`. The model descriptions come from the variable declarations in
+//! `documentation/index.html`, then `target/ssp/PaperScenario.ssp` and `LightTurbulence.ssp` (the
+//! closed loop with both FMUs inside, [`uav_track_fmu::ssp`]). The model descriptions come from
+//! the variable declarations in
 //! the library, and are checked against the copies kept in `modelDescription/`
 //! (`--update-model-descriptions` rewrites those copies).
 
@@ -18,6 +20,7 @@ use uav_track_fmu::fmi2::model_description::{
 use uav_track_fmu::fmi2::Model;
 use uav_track_fmu::models::{TrackingControllerFmu, UavPlantFmu};
 use uav_track_fmu::readme::readme_with_variable_table;
+use uav_track_fmu::ssp;
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipWriter};
 
@@ -267,6 +270,46 @@ fn run() -> Result<(), String> {
         write_fmu(&path, spec, &library)?;
         println!("wrote {}", path.display());
     }
+    // The closed loop as SSP, with the FMUs just written inside (`--out DIR`: DIR/ssp).
+    let ssp_dir = options
+        .out
+        .as_ref()
+        .map(|o| o.join("ssp"))
+        .unwrap_or_else(|| target.join("ssp"));
+    for system in [ssp::paper_scenario(), ssp::light_turbulence_scenario()] {
+        let path = ssp_dir.join(format!("{}.ssp", system.name));
+        write_ssp(&path, &system, &out)?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// `system` as an SSP archive: its documents, and each component's `.fmu` from `fmu_dir`.
+fn write_ssp(path: &Path, system: &ssp::SystemStructure, fmu_dir: &Path) -> Result<(), String> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let file =
+        fs::File::create(path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
+    let mut zip = ZipWriter::new(file);
+    let deflated = SimpleFileOptions::default().compression_method(CompressionMethod::Deflated);
+    for (name, text) in system.documents()? {
+        zip.start_file(name.as_str(), deflated)
+            .map_err(|e| format!("{name}: {e}"))?;
+        zip.write_all(text.as_bytes())
+            .map_err(|e| format!("{name}: {e}"))?;
+    }
+    for c in &system.components {
+        let file_name = Path::new(&c.source).file_name().unwrap_or_default();
+        let fmu = fmu_dir.join(file_name);
+        let bytes = fs::read(&fmu).map_err(|e| format!("cannot read {}: {e}", fmu.display()))?;
+        // An FMU is already a zip: stored, not compressed again.
+        zip.start_file(c.source.as_str(), SimpleFileOptions::default())
+            .map_err(|e| format!("{}: {e}", c.source))?;
+        zip.write_all(&bytes)
+            .map_err(|e| format!("{}: {e}", c.source))?;
+    }
+    zip.finish()
+        .map_err(|e| format!("cannot finish {}: {e}", path.display()))?;
     Ok(())
 }
 
