@@ -18,6 +18,7 @@ What each master reads of the archive (found here, asserted below):
 from __future__ import annotations
 
 import math
+import os
 import subprocess
 import xml.etree.ElementTree as ET
 import zipfile
@@ -26,9 +27,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import FMU_DIR, ROOT
 from cosim import connect_by_name, inclined_orbit
 
+ROOT = Path(__file__).resolve().parents[2]
+FMU_DIR = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "fmu"
 SSP_DIR = FMU_DIR.parent / "ssp"
 PAPER = SSP_DIR / "PaperScenario.ssp"
 TURBULENCE = SSP_DIR / "LightTurbulence.ssp"
