@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TrackingController" guid="{95e98e08-0cb6-88f2-33c3-43e8b21e8ce9}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TrackingController" guid="{c7962421-c153-7007-dbdf-7252ffaebe31}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TrackingController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -218,43 +218,46 @@
     <ScalarVariable name="autopilot.altitudeTimeConstant" valueReference="57" description="First-order lag of the autopilot&apos;s altitude channel, led by h_c = h_hat + T h_hat&apos;; 0 = none" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" max="30.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="autopilot.headingRateForm" valueReference="58" description="The course lag acts on the heading (bank proportional to course error: psi&apos; = (chi_c - chi)/T), as in general-aviation autopilots" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="autopilot.headingRateForm" valueReference="58" description="The course lag acts on the heading: the autopilot banks in proportion to the course error and turns at psi&apos; = (g/V) tan(bank), as general-aviation autopilots do" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
-    <ScalarVariable name="autopilot.estimateLag" valueReference="59" description="Estimate the three channel time constants online from the commands sent and the measured velocity and altitude, and lead with the estimates" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="autopilot.courseReferenceAirspeed" valueReference="59" description="Heading-rate form: the airspeed V at which autopilot.courseTimeConstant T holds (bank per course error K = V/(g T))" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0.001" max="1000.0" start="15.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="autopilot.estimateLag" valueReference="60" description="Estimate the three channel time constants online from the commands sent and the measured velocity and altitude, and lead with the estimates" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
-    <ScalarVariable name="estimate.airspeedTimeConstant" valueReference="60" description="Airspeed time constant the commands are led with now (told, or estimated with autopilot.estimateLag)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="estimate.airspeedTimeConstant" valueReference="61" description="Airspeed time constant the commands are led with now (told, or estimated with autopilot.estimateLag)" causality="output" variability="continuous" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="estimate.courseTimeConstant" valueReference="61" description="Course time constant the commands are led with now" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="estimate.courseTimeConstant" valueReference="62" description="Course time constant the commands are led with now" causality="output" variability="continuous" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="estimate.altitudeTimeConstant" valueReference="62" description="Altitude time constant the commands are led with now" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="estimate.altitudeTimeConstant" valueReference="63" description="Altitude time constant the commands are led with now" causality="output" variability="continuous" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.mass" valueReference="63" description="Design-model mass m" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.mass" valueReference="64" description="Design-model mass m" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0.001" max="100000.0" start="1.56"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.wingArea" valueReference="64" description="Design-model wing area S" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.wingArea" valueReference="65" description="Design-model wing area S" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m2" min="0.0001" max="1000.0" start="0.2589"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.wingSpan" valueReference="65" description="Design-model wing span b" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.wingSpan" valueReference="66" description="Design-model wing span b" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.01" max="100.0" start="1.4224"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.airDensity" valueReference="66" description="Design-model air density rho" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.airDensity" valueReference="67" description="Design-model air density rho" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg/m3" min="0.001" max="10.0" start="1.2682"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.parasiticDrag" valueReference="67" description="Design-model parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.parasiticDrag" valueReference="68" description="Design-model parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.0" max="10.0" start="0.025"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.oswaldEfficiency" valueReference="68" description="Design-model Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.oswaldEfficiency" valueReference="69" description="Design-model Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.01" max="1.0" start="0.9"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.maxLiftCoefficient" valueReference="69" description="Design-model maximum lift coefficient (stall)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.maxLiftCoefficient" valueReference="70" description="Design-model maximum lift coefficient (stall)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.01" max="10.0" start="1.2"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.maxThrust" valueReference="70" description="Design-model thrust limit" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.maxThrust" valueReference="71" description="Design-model thrust limit" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" min="0.0" max="1000000.0" start="10.0"/>
     </ScalarVariable>
   </ModelVariables>
@@ -284,9 +287,9 @@
       <Unknown index="31" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
       <Unknown index="32" dependencies="" dependenciesKind=""/>
       <Unknown index="33" dependencies="" dependenciesKind=""/>
-      <Unknown index="61" dependencies="" dependenciesKind=""/>
       <Unknown index="62" dependencies="" dependenciesKind=""/>
       <Unknown index="63" dependencies="" dependenciesKind=""/>
+      <Unknown index="64" dependencies="" dependenciesKind=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="10"/>
@@ -313,9 +316,9 @@
       <Unknown index="31"/>
       <Unknown index="32"/>
       <Unknown index="33"/>
-      <Unknown index="61"/>
       <Unknown index="62"/>
       <Unknown index="63"/>
+      <Unknown index="64"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -5,11 +5,13 @@
 use std::collections::VecDeque;
 
 use nalgebra::Vector3;
-use uav_track_fmu::control::compensation::wrap;
+use uav_track_fmu::airframe::GRAVITY;
+use uav_track_fmu::control::compensation::{wrap, COURSE_REFERENCE_AIRSPEED};
 use uav_track_fmu::control::{Compensation, ControllerConfig, Measurement, TrackingController};
 
-/// A kinematic aircraft: V′ = (V_c − V)/T_V; course channel ψ′ = (χ_c − χ)/T_χ (heading-rate
-/// form) or χ′ = (χ_c − χ)/T_χ; h′ = (h_c − h)/T_h; ground velocity V(cosψ, sinψ) cosγ + w with
+/// A kinematic aircraft: V′ = (V_c − V)/T_V; course channel ψ′ = (g/V) tan(K(χ_c − χ)) with
+/// K = 15 m/s/(g T_χ) (heading-rate form: bank ∝ course error) or χ′ = (χ_c − χ)/T_χ through the
+/// heading; h′ = (h_c − h)/T_h; ground velocity V(cosψ, sinψ) cosγ + w with
 /// sinγ = h′/V. Commands reach it `delay` communication steps late.
 #[derive(Clone, Copy)]
 struct LagPlant {
@@ -72,7 +74,8 @@ impl LagPlant {
             let v = self.ground_velocity(climb);
             let error = wrap(command[1] - self.course());
             let heading_rate = if self.heading_rate_form {
-                error / tc
+                let k = COURSE_REFERENCE_AIRSPEED / (GRAVITY * tc);
+                GRAVITY / self.airspeed * (k * error).clamp(-1.0, 1.0).tan()
             } else {
                 // χ′ = error/T_χ through dχ/dψ = V (v·e_ψ)/V_g².
                 let (s, c) = self.heading.sin_cos();
@@ -148,6 +151,7 @@ fn told(latency: f64, lags: [f64; 3], heading_rate_form: bool) -> Compensation {
         altitude_time_constant: lags[2],
         heading_rate_form,
         estimate_lag: false,
+        ..Compensation::default()
     }
 }
 
@@ -166,15 +170,19 @@ fn a_led_first_order_autopilot_flies_the_design_model() {
 }
 
 #[test]
-fn the_course_form_lead_fails_on_a_heading_rate_autopilot_in_wind() {
-    // The trap of issue 8: a constant-T course lead on an autopilot that turns the heading.
-    let plant = LagPlant::new(LAGS, true);
-    let wrong = fly(plant, 0, told(0.0, LAGS, false), 300.0, 170.0).max_error;
-    let right = fly(plant, 0, told(0.0, LAGS, true), 300.0, 170.0).max_error;
-    eprintln!(
-        "heading-rate autopilot: course-form lead {wrong:.2} m, heading-rate lead {right:.2} m"
-    );
-    assert!(wrong > 3.0 * right && wrong > 3.0, "{wrong} m vs {right} m");
+fn on_an_orbit_of_constant_ground_speed_the_two_course_forms_differ_little() {
+    // The course-form gain of a bank-proportional autopilot, g K cos(χ − ψ)/V_g, is nearly
+    // constant when V_g is; its heading-form gain g K/V_a is not, which the heading-rate lead
+    // (C6) takes into account exactly. The wrong form costs a fraction of a metre here.
+    for (plant_form, lead_form) in [(true, false), (false, true)] {
+        let plant = LagPlant::new(LAGS, plant_form);
+        let crossed = fly(plant, 0, told(0.0, LAGS, lead_form), 300.0, 170.0).max_error;
+        let right = fly(plant, 0, told(0.0, LAGS, plant_form), 300.0, 170.0).max_error;
+        eprintln!(
+            "plant heading-rate {plant_form}: lead in the other form {crossed:.2} m, in its own {right:.2} m"
+        );
+        assert!(right < crossed && crossed < 2.0, "{crossed} m vs {right} m");
+    }
 }
 
 #[test]

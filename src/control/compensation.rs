@@ -15,6 +15,7 @@ use super::design_model::DesignModel;
 use super::envelope::{Envelope, Saturation};
 use super::law::{LawOutput, ModelState};
 use super::reference::{RefPoint, Reference};
+use crate::airframe::GRAVITY;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
@@ -36,9 +37,12 @@ pub const ESTIMATOR_SETTLING: f64 = 20.0;
 /// estimator's memory for an estimate to be formed: below, the data cannot tell the lag.
 pub const ESTIMATOR_MIN_EXCITATION: [f64; 3] = [0.1, 0.01, 0.1];
 
+/// Default airspeed at which a heading-rate course time constant is given, m/s.
+pub const COURSE_REFERENCE_AIRSPEED: f64 = 15.0;
+
 /// What the controller is told about the link and the autopilot (all 0/false = the law as in
 /// the paper, bit for bit).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Compensation {
     /// τ, s (`link.latency`).
     pub latency: f64,
@@ -48,15 +52,46 @@ pub struct Compensation {
     pub course_time_constant: f64,
     /// T_h, s (`autopilot.altitudeTimeConstant`).
     pub altitude_time_constant: f64,
-    /// The course lag acts on the heading, ψ′ = (χ_c − χ)/T_χ (`autopilot.headingRateForm`).
+    /// The course lag acts on the heading (`autopilot.headingRateForm`): the autopilot banks in
+    /// proportion to the course error, φ_c = K (χ_c − χ), and turns at ψ′ = (g/V_a) tan φ, with
+    /// K = V_ref/(g T_χ) (docs (C6)).
     pub heading_rate_form: bool,
+    /// V_ref, the airspeed at which T_χ holds in heading-rate form, m/s
+    /// (`autopilot.courseReferenceAirspeed`).
+    pub course_reference_airspeed: f64,
     /// Estimate T_V, T_χ, T_h online (`autopilot.estimateLag`).
     pub estimate_lag: bool,
 }
 
+impl Default for Compensation {
+    fn default() -> Self {
+        Self {
+            latency: 0.0,
+            airspeed_time_constant: 0.0,
+            course_time_constant: 0.0,
+            altitude_time_constant: 0.0,
+            heading_rate_form: false,
+            course_reference_airspeed: COURSE_REFERENCE_AIRSPEED,
+            estimate_lag: false,
+        }
+    }
+}
+
 impl Compensation {
+    /// V_ref in heading-rate form, `None` in course form.
+    pub fn heading_rate_airspeed(&self) -> Option<f64> {
+        self.heading_rate_form
+            .then_some(self.course_reference_airspeed)
+    }
+
     /// Checks every value; the message names the FMU parameter.
     pub fn validate(&self) -> Result<(), String> {
+        let v = self.course_reference_airspeed;
+        if !(v.is_finite() && v > 0.0 && v <= 1e3) {
+            return Err(format!(
+                "autopilot.courseReferenceAirspeed must be in (0, 1000] m/s, got {v}"
+            ));
+        }
         if !(self.latency.is_finite() && (0.0..=MAX_LATENCY).contains(&self.latency)) {
             return Err(format!(
                 "link.latency must be in [0, {MAX_LATENCY}] s, got {}",
@@ -347,7 +382,7 @@ pub fn lead<M: DesignModel>(
     wind: &Vector3<f64>,
     plain: &Vector3<f64>,
     lags: &Vector3<f64>,
-    heading_rate_form: bool,
+    heading_rate_airspeed: Option<f64>,
 ) -> (Vector3<f64>, Saturation) {
     let mut out = *plain;
     let mut cut = false;
@@ -357,12 +392,12 @@ pub fn lead<M: DesignModel>(
         cut |= out[0] != wanted;
     }
     if lags[1] > 0.0 {
-        let rate = if heading_rate_form {
-            law.xi_dot[2] // ψ̂′ (C6)
-        } else {
-            course_rate(model, x, law, wind)
+        let wanted = match heading_rate_airspeed {
+            // (C6): the course error whose bank K·e turns the heading at ψ̂′,
+            // e = atan(V̂_a ψ̂′/g)/K with 1/K = g T/V_ref.
+            Some(v_ref) => lags[1] * GRAVITY / v_ref * (x.xi[0] * law.xi_dot[2] / GRAVITY).atan(),
+            None => lags[1] * course_rate(model, x, law, wind),
         };
-        let wanted = lags[1] * rate;
         let limited = wanted.clamp(-MAX_COURSE_LEAD, MAX_COURSE_LEAD);
         cut |= limited != wanted;
         out[1] = wrap(plain[1] + limited);
@@ -472,7 +507,12 @@ impl LagEstimator {
 
     /// Adds the step from the previous observation to `now`, during which the aircraft was
     /// flying `command` = (V_c, χ_c, h_c).
-    pub fn update(&mut self, now: Observed, command: &Vector3<f64>, heading_rate_form: bool) {
+    pub fn update(
+        &mut self,
+        now: Observed,
+        command: &Vector3<f64>,
+        heading_rate_airspeed: Option<f64>,
+    ) {
         let Some(before) = self.previous.replace(now) else {
             return;
         };
@@ -489,11 +529,14 @@ impl LagEstimator {
         ];
         let rates = [
             (now.airspeed - before.airspeed) / dt,
-            (if heading_rate_form {
-                d_heading
-            } else {
-                d_course
-            }) / dt,
+            match heading_rate_airspeed {
+                // (g/V_ref) atan(V_a ψ′/g) = (g/V_ref) K e = e/T (docs (C6)).
+                Some(v_ref) => {
+                    let v = 0.5 * (now.airspeed + before.airspeed);
+                    GRAVITY / v_ref * (v * d_heading / dt / GRAVITY).atan()
+                }
+                None => d_course / dt,
+            },
             (now.altitude - before.altitude) / dt,
         ];
         let forget = (-dt / ESTIMATOR_MEMORY).exp();
@@ -701,7 +744,9 @@ mod tests {
                     let vel = Vector3::new(v * psi.cos(), v * psi.sin(), 0.0) + w;
                     let chi = vel[1].atan2(vel[0]);
                     let rate = if form {
-                        wrap(chi_c - chi) / t_true // ψ′ = (χ_c − χ)/T
+                        // Bank K e, ψ′ = (g/V) tan(K e), K = V_ref/(g T) at V = V_ref.
+                        let k = v / (GRAVITY * t_true);
+                        GRAVITY / v * (k * wrap(chi_c - chi)).tan()
                     } else {
                         // χ′ = (χ_c − χ)/T, mapped to ψ′ through dχ/dψ = V (v·e_ψ)/V_g².
                         let dchi_dpsi =
@@ -712,7 +757,7 @@ mod tests {
                 }
                 let now = observe(t + h, psi);
                 let cmd = Vector3::new(v, chi_c, 100.0 + 0.5 * (t + 0.5 * h) + 0.5 * 3.0);
-                est.update(now, &cmd, form);
+                est.update(now, &cmd, form.then_some(v));
             }
             let got = est.time_constants();
             assert_relative_eq!(got[1], t_true, max_relative = 0.05);

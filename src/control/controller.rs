@@ -351,7 +351,7 @@ impl TrackingController {
             let now = Observed::new(time, &m.position, &m.velocity, &horizontal(&m.wind));
             self.compensator
                 .estimator
-                .update(now, &command, comp.heading_rate_form);
+                .update(now, &command, comp.heading_rate_airspeed());
         }
         let mut held = self.hold(time, &m);
         if comp.latency > 0.0 {
@@ -453,7 +453,7 @@ impl TrackingController {
             &w,
             &plain,
             &lags,
-            self.config.compensation.heading_rate_form,
+            self.config.compensation.heading_rate_airspeed(),
         )
     }
 

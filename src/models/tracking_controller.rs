@@ -5,7 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::{airframe_from, airframe_range, check_substeps};
-use crate::control::compensation::{MAX_LATENCY, MAX_TIME_CONSTANT};
+use crate::control::compensation::{COURSE_REFERENCE_AIRSPEED, MAX_LATENCY, MAX_TIME_CONSTANT};
 use crate::control::{
     Compensation, ControllerConfig, Envelope, Gains, InclinedOrbit, Measurement,
     TrackingController, VelocitySource,
@@ -126,8 +126,12 @@ variables_with_airframe! {
             "First-order lag of the autopilot's altitude channel, led by h_c = h_hat + T h_hat'; 0 = none")
             .range(0.0, MAX_TIME_CONSTANT),
         AutopilotHeadingRateForm = Variable::parameter("autopilot.headingRateForm", "", 0.0,
-            "The course lag acts on the heading (bank proportional to course error: psi' = (chi_c - chi)/T), as in general-aviation autopilots")
+            "The course lag acts on the heading: the autopilot banks in proportion to the course error and turns at psi' = (g/V) tan(bank), as general-aviation autopilots do")
             .boolean(),
+        AutopilotCourseReferenceAirspeed = Variable::parameter("autopilot.courseReferenceAirspeed", "m/s",
+            COURSE_REFERENCE_AIRSPEED,
+            "Heading-rate form: the airspeed V at which autopilot.courseTimeConstant T holds (bank per course error K = V/(g T))")
+            .range(1e-3, 1e3),
         AutopilotEstimateLag = Variable::parameter("autopilot.estimateLag", "", 0.0,
             "Estimate the three channel time constants online from the commands sent and the measured velocity and altitude, and lead with the estimates")
             .boolean(),
@@ -191,6 +195,7 @@ pub fn controller_config(values: &Values) -> ControllerConfig {
             course_time_constant: values.get(AutopilotCourseTimeConstant),
             altitude_time_constant: values.get(AutopilotAltitudeTimeConstant),
             heading_rate_form: values.get_bool(AutopilotHeadingRateForm),
+            course_reference_airspeed: values.get(AutopilotCourseReferenceAirspeed),
             estimate_lag: values.get_bool(AutopilotEstimateLag),
         },
     }

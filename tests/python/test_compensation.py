@@ -128,3 +128,50 @@ def test_a_compensating_controller_restores_its_state_bit_for_bit(plant_fmu, con
         s.set_state(restored, time=t)
         assert [drive(s, k) for k in range(20, 40)] == expected
         s.free_state(restored)
+
+
+GENERAL_AVIATION = {"autopilot.kind": 1}
+# UavPlant's general-aviation autopilot: T_V = 1/k_V = 2 s, T_chi = V/(g K) = 5 s at 15 m/s
+# (bank proportional to course error), T_h = 1/K_h = 5 s.
+TOLD_LAGS = {"autopilot.airspeedTimeConstant": 2.0, "autopilot.courseTimeConstant": 5.0,
+             "autopilot.altitudeTimeConstant": 5.0, "autopilot.headingRateForm": True}
+
+
+def test_a_general_aviation_autopilot_told_its_lags_is_led(plant_fmu, controller_fmu, figures):
+    untold = max_after(fly(plant_fmu, controller_fmu, GENERAL_AVIATION))
+    figures("general aviation, nothing told: max |eta - eta_d| 170-300 s (m)", untold)
+    led = fly(plant_fmu, controller_fmu, GENERAL_AVIATION, TOLD_LAGS)
+    error = max_after(led)
+    figures("general aviation, T told: max |eta - eta_d| 170-300 s (m)", error)
+    assert untold > 30.0
+    assert error <= 3.0
+    c = led.controller
+    assert c["estimate.courseTimeConstant"][-1] == 5.0  # the told value, not estimated
+
+
+def test_a_general_aviation_autopilot_estimated_online(plant_fmu, controller_fmu, figures):
+    result = fly(plant_fmu, controller_fmu, GENERAL_AVIATION,
+                 {"autopilot.headingRateForm": True, "autopilot.estimateLag": True}, duration=420.0)
+    error = max_after(result, 300.0)
+    c = result.controller
+    estimates = [c[f"estimate.{n}TimeConstant"][-1] for n in ("airspeed", "course", "altitude")]
+    figures("general aviation, estimated online: max |eta - eta_d| 300-420 s (m)", error)
+    figures("general aviation, estimates T_V, T_chi, T_h at 420 s (s)", " ".join(f"{t:.2f}" for t in estimates))
+    assert error <= 5.0
+    assert estimates == pytest.approx([2.0, 5.0, 5.0], rel=0.2)
+
+
+def test_estimating_on_todays_autopilot_changes_little(plant_fmu, controller_fmu, figures):
+    # A PI course hold has no steady lag: the estimate must not invent one that hurts.
+    result = fly(plant_fmu, controller_fmu, {}, {"autopilot.estimateLag": True})
+    error = max_after(result)
+    figures("fast autopilot, estimated online: max |eta - eta_d| 170-300 s (m)", error)
+    assert error <= 1.5
+
+
+def test_a_general_aviation_autopilot_behind_a_latency_both_told(plant_fmu, controller_fmu, figures):
+    result = fly(plant_fmu, controller_fmu, {**GENERAL_AVIATION, "link.latency": 1.0},
+                 {**TOLD_LAGS, "link.latency": 1.0})
+    error = max_after(result)
+    figures("general aviation and latency 1 s, both told: max |eta - eta_d| 170-300 s (m)", error)
+    assert error <= 4.0
