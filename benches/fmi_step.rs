@@ -1,6 +1,8 @@
 //! Cost of one `fmi2DoStep` of each FMU at the paper's 0.2 s and at 0.02 s communication steps,
 //! through the generic FMI layer (the same code the exported C functions run), timed along the
-//! paper's closed loop after a 100 s transient; and the whole 300 s scenario in plain Rust.
+//! paper's closed loop after a 100 s transient — also with a 1.6 s command link (UavPlant
+//! `link.latency`) compensated by the controller (its `link.latency`); and the whole 300 s
+//! scenario in plain Rust.
 //! `cargo bench --bench fmi_step`.
 
 #[path = "../tests/support/mod.rs"]
@@ -25,13 +27,16 @@ struct ClosedLoop {
 }
 
 impl ClosedLoop {
-    fn new(h: f64) -> Self {
+    fn new(h: f64, latency: f64) -> Self {
         ClosedLoop {
-            plant: support::initialized::<UavPlantFmu, PlantVar>(&[(
-                PlantVar::EnvironmentWindEast,
-                3.0,
+            plant: support::initialized::<UavPlantFmu, PlantVar>(&[
+                (PlantVar::EnvironmentWindEast, 3.0),
+                (PlantVar::LinkLatency, latency),
+            ]),
+            controller: support::initialized::<TrackingControllerFmu, CtrlVar>(&[(
+                CtrlVar::LinkLatency,
+                latency,
             )]),
-            controller: support::initialized::<TrackingControllerFmu, CtrlVar>(&[]),
             t: 0.0,
             h,
         }
@@ -77,16 +82,21 @@ fn fmu_steps(c: &mut Criterion) {
         ("UavPlant fmi2DoStep", false),
     ] {
         let mut group = c.benchmark_group(name);
-        for h in [0.2, 0.02] {
-            group.bench_function(BenchmarkId::from_parameter(h), |b| {
+        for (h, latency) in [(0.2, 0.0), (0.02, 0.0), (0.2, 1.6)] {
+            let id = if latency == 0.0 {
+                BenchmarkId::from_parameter(h.to_string())
+            } else {
+                BenchmarkId::from_parameter(format!("{h} latency {latency} s"))
+            };
+            group.bench_function(id, |b| {
                 b.iter_custom(|iters| {
                     // A fresh flight per batch, so the benchmark flies the paper's orbit and
                     // never runs past the plant's declared input ranges.
-                    let mut run = ClosedLoop::new(h);
+                    let mut run = ClosedLoop::new(h, latency);
                     let mut total = Duration::ZERO;
                     for k in 0..iters {
                         if run.t > 600.0 || k == 0 {
-                            run = ClosedLoop::new(h);
+                            run = ClosedLoop::new(h, latency);
                             for _ in 0..(100.0 / h) as usize {
                                 run.step(time_controller);
                             }

@@ -35,6 +35,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ULTIMATE_BOUND = 10.0  # N/ell = (1 m/s) / (0.1 1/s), the paper's Section III-A
 TWO_ORBITS = 170.0  # 2 * 2 pi R / V_g = 167.6 s, rounded up
 MAX_LATENCY = 5.0  # s, the declared maximum of link.latency on both FMUs
+GRAVITY = 9.80665  # m/s^2, as src/airframe.rs
 
 
 def summary(t, position, model_position, saturated, step):
@@ -52,7 +53,7 @@ def summary(t, position, model_position, saturated, step):
         "max distance after two orbits (m)": float(distance[after].max()) if after.any() else math.nan,
         "RMS distance after two orbits (m)": float(np.sqrt(np.mean(distance[after] ** 2))) if after.any() else math.nan,
         "time to enter and stay within 10 m (s)": float(enter),
-        "max |eta - eta_hat| after two orbits (m)": float(np.linalg.norm(position - model_position, axis=1)[after].max())
+        "max |eta - eta_hat(t-tau)| after 2 orbits (m)": float(np.linalg.norm(position - model_position, axis=1)[after].max())
         if after.any()
         else math.nan,
         "design-model saturation time (s)": float(np.count_nonzero(saturated) * step),
@@ -145,6 +146,28 @@ def plot(path, t, result, distance, title):
     plt.close(fig)
 
 
+def general_aviation_lags(plant_fmu, plant_start):
+    """The controller parameters that tell it UavPlant's general-aviation autopilot
+    (docs/autopilot-compensation.md): T_V = 1/k_V, T_h = 1/K_h and, in heading-rate form,
+    T_chi = V_ref/(g K) at V_ref = 15 m/s, from the plant's gains (its start values, or the
+    values set in ``plant_start``)."""
+    from fmpy import read_model_description
+
+    defaults = {v.name: v.start for v in read_model_description(plant_fmu).modelVariables}
+
+    def gain(name):
+        return float(plant_start.get(f"autopilot.generalAviation.{name}", defaults[f"autopilot.generalAviation.{name}"]))
+
+    reference_airspeed = 15.0
+    return {
+        "autopilot.airspeedTimeConstant": 1.0 / gain("airspeedGain"),
+        "autopilot.courseTimeConstant": reference_airspeed / (GRAVITY * gain("bankPerCourseError")),
+        "autopilot.courseReferenceAirspeed": reference_airspeed,
+        "autopilot.altitudeTimeConstant": 1.0 / gain("climbRatePerAltitudeError"),
+        "autopilot.headingRateForm": True,
+    }
+
+
 def _number(kind):
     """An argparse type: a finite float that is positive (``"positive"``) or >= 0 (``"nonnegative"``)
     or any finite value (``"finite"``), so a bad value is one line from argparse, not a traceback."""
@@ -184,6 +207,11 @@ def main(argv=None):
     parser.add_argument("--latency", type=_number("nonnegative"), default=None, metavar="S",
                         help="transport delay of the commands in s, 0..5 (UavPlant link.latency); the controller "
                         "is told it and compensates (TrackingController link.latency) unless --no-compensation")
+    parser.add_argument("--autopilot", choices=["fast", "general-aviation"], default=None,
+                        help="UavPlant's autopilot: fast (successive loop closure, the default) or general-aviation "
+                        "(bank proportional to course error, autopilot.kind = 1); with general-aviation the controller "
+                        "is told its channel lags (from the plant's gains) unless the parameter file tells them or "
+                        "--no-compensation")
     parser.add_argument("--no-compensation", action="store_true",
                         help="do not tell the controller the latency or the autopilot's lags (today's controller)")
     parser.add_argument("--params", metavar="FILE", default=None,
@@ -220,8 +248,14 @@ def main(argv=None):
         plant_start["link.latency"] = args.latency
         if not args.no_compensation:
             controller_start["link.latency"] = args.latency
+    if args.autopilot is not None:
+        plant_start["autopilot.kind"] = 1 if args.autopilot == "general-aviation" else 0
     start = from_file.merged(ParameterSet(controller=controller_start, plant=plant_start))
     plant_start, controller_start = start.plant, start.controller
+    if args.autopilot == "general-aviation" and not args.no_compensation:
+        nominal = general_aviation_lags(os.path.join(args.fmu_dir, "UavPlant.fmu"), plant_start)
+        # Identified values in the parameter file win over the nominal ones.
+        controller_start = {**nominal, **controller_start}
     if args.no_compensation:
         controller_start = {k: v for k, v in controller_start.items()
                             if not (k == "link.latency" or k.startswith("autopilot."))}
@@ -265,7 +299,10 @@ def main(argv=None):
     p, c = result.plant, result.controller
     eta = np.column_stack([p["position.north"], p["position.east"], p["position.down"]])
     eta_hat = np.column_stack([c["model.north"], c["model.east"], c["model.down"]])
-    figures, distance = summary(t, eta, eta_hat, c["saturated"], args.step)
+    # Told a latency, the design model runs tau ahead: the aircraft flies eta_hat(t - tau).
+    behind = int(round(float(controller_start.get("link.latency", 0.0)) / args.step))
+    flown = np.vstack([np.repeat(eta_hat[:1], behind, axis=0), eta_hat[:len(eta_hat) - behind]])
+    figures, distance = summary(t, eta, flown, c["saturated"], args.step)
 
     csv_path = os.path.join(args.out, "paper_scenario.csv")
     png_path = os.path.join(args.out, "paper_scenario.png")
@@ -277,7 +314,7 @@ def main(argv=None):
         "max distance after two orbits (m)": "~15",
         "RMS distance after two orbits (m)": "-",
         "time to enter and stay within 10 m (s)": "never (settles ~15 m)",
-        "max |eta - eta_hat| after two orbits (m)": "-",
+        "max |eta - eta_hat(t-tau)| after 2 orbits (m)": "-",
         "design-model saturation time (s)": "-",
     }
     print()

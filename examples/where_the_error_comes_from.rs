@@ -107,7 +107,11 @@ fn main() {
         altitude_time_constant: 0.0,
         ..told
     };
-    report_from("course told only, heading-rate form", &general_aviation(0, course_only), 170.0);
+    report_from(
+        "course told only, heading-rate form",
+        &general_aviation(0, course_only),
+        170.0,
+    );
     let course = told_lags(0.0, false);
     report_from(
         "all three told, course form",

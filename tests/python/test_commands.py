@@ -24,6 +24,7 @@ MAIN_JOB = os.path.join(ROOT, "examples", "fly_paper_scenario.py")
         (["--no-such-option"], "unrecognized arguments: --no-such-option"),
         (["--latency", "-0.5"], "--latency: '-0.5' must be >= 0"),
         (["--latency", "6"], "--latency 6 is longer than the 5 s both FMUs accept"),
+        (["--autopilot", "slow"], "argument --autopilot: invalid choice: 'slow'"),
     ],
 )
 def test_main_job_refuses_bad_arguments_in_one_line(arguments, says):
