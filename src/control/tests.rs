@@ -388,6 +388,87 @@ fn observer_error_stays_within_the_ultimate_bound() {
     assert!(o.error_model < 0.05, "e = {}", o.error_model);
 }
 
+/// Theorem 1 with a link latency τ told to the controller (docs (C4)): a fake UAV that flies
+/// the design model's velocity commands τ late, η′(t) = f1(ξ̂(t − τ)) + w + N(t), |N| = 1 m/s.
+/// The observer error ẽ = η − η̂(t − τ) obeys ẽ′ = N − ℓ ẽ(t − τ), whose bound is still N̄/ℓ for
+/// ℓτ ≤ 1/e (here 0.16).
+#[test]
+fn with_a_told_latency_the_observer_error_keeps_the_ultimate_bound() {
+    let tau = 1.6;
+    let mut cfg = ControllerConfig {
+        blend_time: 0.0,
+        ..ControllerConfig::default()
+    };
+    cfg.compensation.latency = tau;
+    let ell = cfg.gains.ell;
+    let wind = Vector3::new(0.0, 3.0, 0.0);
+    let x0 = near_orbit(&cfg.orbit, tau, 1.0, 0.5, wind, &gains(0.0));
+    let mut c = TrackingController::new(&cfg).unwrap();
+    let w_n = 0.05;
+    let n_at = |t: f64| Vector3::new((w_n * t).cos(), (w_n * t).sin(), 0.0);
+    let n_int = |a: f64, b: f64| {
+        Vector3::new(
+            (w_n * b).sin() - (w_n * a).sin(),
+            (w_n * a).cos() - (w_n * b).cos(),
+            0.0,
+        ) / w_n
+    };
+    // The aircraft starts τ behind the start state of the model (which runs τ ahead).
+    let v0 = uav().f1(&x0.xi) + wind;
+    let mut m = Measurement {
+        position: x0.position - v0 * tau,
+        velocity: v0,
+        wind,
+    };
+    c.start(0.0, &m);
+    let h = 0.2;
+    let delay = (tau / h).round() as usize;
+    // Velocities the model commanded at the communication points t − τ, …, t (before the
+    // start: the start state), oldest first.
+    let mut commanded = std::collections::VecDeque::from(vec![v0; delay + 1]);
+    let (mut max_obs, mut late_obs): (f64, f64) = (0.0, 0.0);
+    let mut last = None;
+    for k in 0..2_000 {
+        let t = k as f64 * h;
+        c.advance(t, h, &m);
+        commanded.push_back(uav().f1(&c.state().xi) + wind);
+        // Over [t, t + h] the aircraft flies what the model commanded over [t − τ, t + h − τ].
+        let (v_a, v_b) = (commanded[0], commanded[1]);
+        commanded.pop_front();
+        let position = m.position + (v_a + v_b) * (0.5 * h) + n_int(t, t + h);
+        m = Measurement {
+            position,
+            velocity: v_b + n_at(t + h),
+            wind,
+        };
+        let o = c.outputs(&m);
+        assert!(!o.saturated || t < 5.0, "limit at t = {t}");
+        max_obs = max_obs.max(o.error_observer);
+        if t > 200.0 {
+            late_obs = late_obs.max(o.error_observer);
+        }
+        last = Some(o);
+    }
+    let o = last.unwrap();
+    eprintln!(
+        "theorem1 with tau = {tau} s: max ‖η−η̂(t−τ)‖ {max_obs:.2} m (bound {:.1}), late {late_obs:.2} m, \
+         final ‖η̂−η_d(t+τ)‖ {:.2e} m",
+        1.0 / ell,
+        o.error_model
+    );
+    assert!(ell * tau <= (-1.0f64).exp());
+    assert!(max_obs <= 1.0 / ell, "ẽ = {max_obs}");
+    // The steady state of (C4) for N rotating at w_n: |N| / |i w_n + ℓ e^(−i w_n τ)| = 9.24 m
+    // (8.94 m without the delay): the bound is not vacuous and the loop is the one derived.
+    let (re, im) = (ell * (w_n * tau).cos(), w_n - ell * (w_n * tau).sin());
+    let predicted = 1.0 / (re * re + im * im).sqrt();
+    assert!(
+        (late_obs - predicted).abs() < 0.02 * predicted,
+        "late ẽ = {late_obs}, (C4) predicts {predicted}"
+    );
+    assert!(o.error_model < 0.05, "e = {}", o.error_model);
+}
+
 /// Runs the controller in the loop with an ideal autopilot (the measurement is the design model
 /// itself); returns (time after which error_model < tol, min airspeed, max airspeed).
 fn ideal_autopilot(

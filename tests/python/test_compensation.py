@@ -175,3 +175,17 @@ def test_a_general_aviation_autopilot_behind_a_latency_both_told(plant_fmu, cont
     error = max_after(result)
     figures("general aviation and latency 1 s, both told: max |eta - eta_d| 170-300 s (m)", error)
     assert error <= 4.0
+
+
+def test_a_general_aviation_autopilot_led_with_the_identified_parameters(plant_fmu, controller_fmu, figures):
+    # The identify command (examples/identify_autopilot.py, shortened flights as in its own
+    # tests) on the same plant, then the paper's flight with what it found.
+    import identify_autopilot as ident
+
+    plant = {**GENERAL_AVIATION, **PAPER_WIND}
+    identified = ident.identify(plant_fmu, {}, plant, turn_rates=(0.1,), step_duration=20.0,
+                                ramp_duration=20.0).controller_parameters()
+    figures("identified controller parameters", " ".join(f"{k}={v}" for k, v in identified.items()))
+    error = max_after(fly(plant_fmu, controller_fmu, GENERAL_AVIATION, identified))
+    figures("general aviation, identified parameters: max |eta - eta_d| 170-300 s (m)", error)
+    assert error <= 3.5
