@@ -6,7 +6,8 @@ use std::collections::VecDeque;
 
 use nalgebra::Vector3;
 use uav_track_fmu::airframe::GRAVITY;
-use uav_track_fmu::control::compensation::{wrap, COURSE_REFERENCE_AIRSPEED};
+use uav_track_fmu::angle::wrap_angle as wrap;
+use uav_track_fmu::control::compensation::COURSE_REFERENCE_AIRSPEED;
 use uav_track_fmu::control::{Compensation, ControllerConfig, Measurement, TrackingController};
 
 /// A kinematic aircraft: V′ = (V_c − V)/T_V; course channel ψ′ = (g/V) tan(K(χ_c − χ)) with

@@ -16,9 +16,10 @@ use super::envelope::{Envelope, Saturation};
 use super::law::{LawOutput, ModelState};
 use super::reference::{RefPoint, Reference};
 use crate::airframe::GRAVITY;
+use crate::angle::wrap_angle as wrap;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
-use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::f64::consts::FRAC_PI_2;
 
 /// Largest latency the controller compensates, s (`link.latency`).
 pub const MAX_LATENCY: f64 = 5.0;
@@ -130,16 +131,6 @@ impl Compensation {
     /// True if the controller must keep histories (latency, or estimation).
     pub fn needs_history(&self) -> bool {
         self.latency > 0.0 || self.estimate_lag
-    }
-}
-
-/// Wraps an angle into (−π, π].
-pub fn wrap(angle: f64) -> f64 {
-    let y = angle.rem_euclid(TAU);
-    if y > PI {
-        y - TAU
-    } else {
-        y
     }
 }
 

@@ -409,8 +409,7 @@ impl TrackingController {
         let law = self.law_output();
         let (mut commands, cut) = self.commands(&law);
         if let Some(last) = self.compensator.history.newest() {
-            commands[1] =
-                last.command[1] + super::compensation::wrap(commands[1] - last.command[1]);
+            commands[1] = last.command[1] + crate::angle::wrap_angle(commands[1] - last.command[1]);
         }
         self.compensator.history.push(Sample {
             time: self.time,

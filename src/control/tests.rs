@@ -316,6 +316,24 @@ fn nu_cancels_delta_dot_in_the_lyapunov_derivative() {
     }
 }
 
+/// Angular rate of the test disturbance N(t) = (cos ω t, sin ω t, 0), |N| = 1 m/s, rad/s.
+const ROTATING_N: f64 = 0.05;
+
+/// N(t), m/s.
+fn rotating_n(t: f64) -> Vector3<f64> {
+    Vector3::new((ROTATING_N * t).cos(), (ROTATING_N * t).sin(), 0.0)
+}
+
+/// ∫ₐᵇ N, m.
+fn rotating_n_integral(a: f64, b: f64) -> Vector3<f64> {
+    let w = ROTATING_N;
+    Vector3::new(
+        (w * b).sin() - (w * a).sin(),
+        (w * a).cos() - (w * b).cos(),
+        0.0,
+    ) / w
+}
+
 /// Closed loop with a fake UAV that flies the commanded ξ̂ exactly (Assumption 1) plus a bounded
 /// velocity disturbance |N| ≤ 1 m/s: ẽ stays within N̄/ℓ = 10 m, and η̂ still converges.
 #[test]
@@ -329,15 +347,7 @@ fn observer_error_stays_within_the_ultimate_bound() {
     let wind = Vector3::new(0.0, 3.0, 0.0);
     let x0 = near_orbit(&orbit, 0.0, 1.0, 0.5, wind, &gains(0.0));
     let mut c = TrackingController::new(&cfg).unwrap();
-    let w_n = 0.05;
-    let n_at = |t: f64| Vector3::new((w_n * t).cos(), (w_n * t).sin(), 0.0);
-    let n_int = |a: f64, b: f64| {
-        Vector3::new(
-            (w_n * b).sin() - (w_n * a).sin(),
-            (w_n * a).cos() - (w_n * b).cos(),
-            0.0,
-        ) / w_n
-    };
+    let (n_at, n_int) = (rotating_n, rotating_n_integral);
     let mut m = Measurement {
         position: x0.position,
         velocity: uav().f1(&x0.xi) + wind,
@@ -404,15 +414,8 @@ fn with_a_told_latency_the_observer_error_keeps_the_ultimate_bound() {
     let wind = Vector3::new(0.0, 3.0, 0.0);
     let x0 = near_orbit(&cfg.orbit, tau, 1.0, 0.5, wind, &gains(0.0));
     let mut c = TrackingController::new(&cfg).unwrap();
-    let w_n = 0.05;
-    let n_at = |t: f64| Vector3::new((w_n * t).cos(), (w_n * t).sin(), 0.0);
-    let n_int = |a: f64, b: f64| {
-        Vector3::new(
-            (w_n * b).sin() - (w_n * a).sin(),
-            (w_n * a).cos() - (w_n * b).cos(),
-            0.0,
-        ) / w_n
-    };
+    let w_n = ROTATING_N;
+    let (n_at, n_int) = (rotating_n, rotating_n_integral);
     // The aircraft starts τ behind the start state of the model (which runs τ ahead).
     let v0 = uav().f1(&x0.xi) + wind;
     let mut m = Measurement {
