@@ -138,6 +138,25 @@ fn main() {
         170.0,
     );
 
+    println!("\ngeneral-aviation autopilot in light Dryden turbulence, 300-420 s:");
+    for seed in 1..=3 {
+        let mut row = format!("seed {seed:2}:");
+        for (label, c) in [("told", told), ("estimated online", estimating)] {
+            let mut s = general_aviation(0, c);
+            s.duration = 420.0;
+            s.plant.turbulence = Some(TurbulenceConfig {
+                seed,
+                ..TurbulenceConfig::default()
+            });
+            let r = summarize(&s, 300.0).expect("valid scenario");
+            row += &format!(
+                "   {label} max {:6.2} m rms {:5.2} m",
+                r.max_tracking_error, r.rms_tracking_error
+            );
+        }
+        println!("{row}");
+    }
+
     println!("\nlight Dryden turbulence, latency 1.6 s (seeds 1-10):");
     for seed in 1..=10 {
         let mut s = Scenario {
