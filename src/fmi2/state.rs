@@ -209,4 +209,68 @@ mod tests {
         }
         assert!(Function::FreeInstance.is_allowed_in(Fatal));
     }
+
+    #[test]
+    fn every_function_in_every_state_matches_the_standards_table() {
+        // FMI 2.0 §4.2.4, the Co-Simulation call table, transcribed column by column: one
+        // character per state in the order instantiated, initialization mode, stepComplete,
+        // stepInProgress, stepFailed, stepCanceled, terminated, error, fatal; x = allowed.
+        use Function as F;
+        let table: [(F, &str); 30] = [
+            (F::SetDebugLogging, "xxxxxxxx."),
+            (F::FreeInstance, "xxx.xxxxx"),
+            (F::SetupExperiment, "x........"),
+            (F::EnterInitializationMode, "x........"),
+            (F::ExitInitializationMode, ".x......."),
+            (F::Terminate, "..x.xx..."),
+            (F::Reset, "xxx.xxxx."),
+            (F::GetReal, ".xx.xxxx."),
+            (F::GetInteger, ".xx.xxxx."),
+            (F::GetBoolean, ".xx.xxxx."),
+            (F::GetString, ".xx.xxxx."),
+            (F::SetReal, "xxx......"),
+            (F::SetInteger, "xxx......"),
+            (F::SetBoolean, "xxx......"),
+            (F::SetString, "xxx......"),
+            (F::GetFMUstate, "xxx.xxxx."),
+            (F::SetFMUstate, "xxx.xxxx."),
+            (F::FreeFMUstate, "xxx.xxxx."),
+            (F::SerializedFMUstateSize, "xxx.xxxx."),
+            (F::SerializeFMUstate, "xxx.xxxx."),
+            (F::DeSerializeFMUstate, "xxx.xxxx."),
+            (F::GetDirectionalDerivative, ".xx.xxxx."),
+            (F::SetRealInputDerivatives, "xxx......"),
+            (F::GetRealOutputDerivatives, "..x.xxxx."),
+            (F::DoStep, "..x......"),
+            (F::CancelStep, "...x....."),
+            (F::GetStatus, "..xxx.x.."),
+            (F::GetRealStatus, "..xxx.x.."),
+            (F::GetIntegerStatus, "..xxx.x.."),
+            (F::GetBooleanStatus, "..xxx.x.."),
+        ];
+        let states = [
+            Instantiated,
+            InitializationMode,
+            StepComplete,
+            StepInProgress,
+            StepFailed,
+            StepCanceled,
+            Terminated,
+            Error,
+            Fatal,
+        ];
+        for (function, row) in table {
+            for (state, mark) in states.iter().zip(row.chars()) {
+                assert_eq!(
+                    function.is_allowed_in(*state),
+                    mark == 'x',
+                    "{function:?} in {state:?}"
+                );
+            }
+        }
+        assert_eq!(
+            Function::GetStringStatus.allowed(),
+            Function::GetStatus.allowed()
+        );
+    }
 }

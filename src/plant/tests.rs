@@ -600,3 +600,97 @@ fn speed_protection_band() {
         SpeedProtection::NONE
     );
 }
+
+// ---- kinematics: the position is the integral of the ground velocity (eqs. 17–19) ----------
+
+/// Orbit-like commands: a course ramp at the paper's ω0 = 0.075 rad/s, a slow altitude wave and
+/// an airspeed step, so that every velocity component varies.
+fn manoeuvring(t: f64) -> Commands {
+    Commands {
+        airspeed: if t < 30.0 { 15.0 } else { 17.0 },
+        course: 0.075 * t,
+        altitude: 100.0 + 5.0 * (0.075 * t).sin(),
+    }
+}
+
+/// Flies `seconds` with [`manoeuvring`] commands, stepping at the plant's internal step h, and
+/// returns (Δp, ∫ v dt, ∫ v_air dt): v the `velocity` output, v_air = V_a (cosψ cosγ_a,
+/// sinψ cosγ_a, −sinγ_a) from the `airspeed`, `heading` and `flightPathAngle` outputs, both
+/// integrated by the trapezoidal rule.
+fn integrate_outputs(plant: &mut UavPlant, seconds: f64) -> [Vector3<f64>; 3] {
+    let h = PlantConfig::default().step;
+    let air = |o: &PlantOutputs| {
+        let (sg, cg) = o.flight_path_angle.sin_cos();
+        let (sp, cp) = o.heading.sin_cos();
+        o.airspeed * Vector3::new(cp * cg, sp * cg, -sg)
+    };
+    let start = plant.outputs();
+    let (mut ground, mut through_air) = (Vector3::zeros(), Vector3::zeros());
+    let mut last = start;
+    for k in 0..(seconds / h).round() as usize {
+        plant.advance(&manoeuvring(k as f64 * h), h);
+        let o = plant.outputs();
+        ground += 0.5 * h * (last.velocity + o.velocity);
+        through_air += 0.5 * h * (air(&last) + air(&o));
+        last = o;
+    }
+    [last.position - start.position, ground, through_air]
+}
+
+#[test]
+fn the_position_moves_by_the_integrated_velocity_in_steady_wind() {
+    // w_n ≠ w_e, so a north/east swap anywhere between the wind and η' shows. The trapezoidal
+    // rule's error over 120 s at h = 0.01 s is below h²/12 ∫|v''| dt ≈ 1e-5 · 120 · 1 m/s³ ≈ 1 mm
+    // (measured 9e-6 m over 266 m); a swap moves Δp by 5 m/s · 120 s.
+    let wind = Vector3::new(2.0, -3.0, 0.0);
+    let mut p = UavPlant::new(&config(wind)).unwrap();
+    let [moved, integrated, _] = integrate_outputs(&mut p, 120.0);
+    let error = (moved - integrated).norm();
+    eprintln!(
+        "steady wind: |Δp − ∫v dt| = {error:.2e} m over |Δp| = {:.0} m",
+        moved.norm()
+    );
+    assert!(error < 1e-3, "Δp {moved:?}, ∫v dt {integrated:?}");
+}
+
+#[test]
+fn the_position_moves_by_the_integrated_velocity_in_turbulence() {
+    // The gust is held over each internal step and the velocity output uses the gust after the
+    // step, so the trapezoid differs from the exact Δp by h (w_end − w_start)/2 — telescoping,
+    // a few cm at most (measured 9e-3 and 1e-2 m) — besides the 1 mm of the rule itself.
+    for seed in [3, 7] {
+        let mut p = turbulent(seed);
+        let [moved, integrated, _] = integrate_outputs(&mut p, 120.0);
+        let error = (moved - integrated).norm();
+        eprintln!("turbulence seed {seed}: |Δp − ∫v dt| = {error:.2e} m");
+        assert!(
+            error < 0.05,
+            "seed {seed}: Δp {moved:?}, ∫v dt {integrated:?}"
+        );
+    }
+}
+
+#[test]
+fn a_plant_in_steady_wind_drifts_with_it() {
+    // Relative to the air mass the aircraft flies V_a (cosψ cosγ_a, sinψ cosγ_a, −sinγ_a); over
+    // T seconds the air mass itself carries it by w T (eqs. 17–19). Also with a vertical wind.
+    let seconds = 120.0;
+    for wind in [
+        Vector3::new(2.0, -3.0, 0.0),
+        Vector3::new(-4.0, 1.0, 0.5),
+        Vector3::zeros(),
+    ] {
+        let mut p = UavPlant::new(&config(wind)).unwrap();
+        let [moved, _, through_air] = integrate_outputs(&mut p, seconds);
+        let drift = moved - through_air;
+        eprintln!(
+            "wind {wind:?}: drift {drift:?} m, w T = {:?} m",
+            wind * seconds
+        );
+        assert!(
+            (drift - wind * seconds).norm() < 1e-3,
+            "wind {wind:?}: drift {drift:?}, expected {:?}",
+            wind * seconds
+        );
+    }
+}

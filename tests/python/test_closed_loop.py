@@ -49,17 +49,30 @@ def fly(plant_fmu, controller_fmu, step, plant_start=PAPER_WIND, duration=300.0,
                            plant_start=plant_start, **kw)
 
 
-@pytest.mark.parametrize("step, bound", [(0.2, ULTIMATE_BOUND), (0.02, 2.0)], ids=["5Hz", "50Hz"])
-def test_fmpy_master_meets_the_paper_targets(plant_fmu, controller_fmu, figures, step, bound):
+def model_distance(result):
+    """|eta_hat - eta_d| from the controller's model.* outputs and eq. (16) computed here."""
+    c = result.controller
+    return distance(result.time, c["model.north"], c["model.east"], c["model.down"])
+
+
+# Bounds at what the law does (docs/closed-loop-bounds.md), besides the paper's 10 m: measured
+# 1.01 m / 0.97 m RMS at 5 Hz, 0.225 m / 0.19 m at 50 Hz, design model 8 mm / 4 mm; ~30 % margin
+# on the tracking error (set by the link's sampling), 0.05 m on the design model.
+@pytest.mark.parametrize("step, bound, tight, rms", [(0.2, ULTIMATE_BOUND, 1.3, 1.25), (0.02, 2.0, 0.35, 0.3)],
+                         ids=["5Hz", "50Hz"])
+def test_fmpy_master_meets_the_paper_targets(plant_fmu, controller_fmu, figures, step, bound, tight, rms):
     result = fly(plant_fmu, controller_fmu, step)
     t = result.time
     d = plant_distance(result)
     after = t >= TWO_ORBITS
     figures("max |eta - eta_d| 170-300 s (m)", d[after].max())
     figures("rms |eta - eta_d| 170-300 s (m)", math.sqrt(np.mean(d[after] ** 2)))
-    figures("max error.model 170-300 s (m)", result.controller["error.model"][after].max())
+    figures("max |eta_hat - eta_d| 170-300 s (m)", model_distance(result)[after].max())
     assert d[after].max() <= bound
-    assert result.controller["error.model"][after].max() <= 0.5
+    assert d[after].max() <= tight
+    assert math.sqrt(np.mean(d[after] ** 2)) <= rms
+    assert model_distance(result)[after].max() <= 0.05
+    assert np.allclose(result.controller["error.model"], model_distance(result), atol=1e-9)
     # The controller's own diagnostic agrees with the independent computation.
     assert np.allclose(result.controller["error.tracking"], d, atol=1e-9)
     assert_flyable_everywhere(result)
@@ -86,7 +99,8 @@ def test_libcosim_by_name_meets_the_5hz_targets(plant_fmu, controller_fmu, figur
     figures("libcosim max |eta - eta_d| 170-300 s (m)", d[after].max())
     assert np.all(np.isfinite(d))
     assert d[after].max() <= ULTIMATE_BOUND
-    assert model_error[after].max() <= 0.5
+    assert d[after].max() <= 1.3  # measured 0.94 m (libcosim exchanges in its own order)
+    assert model_error[after].max() <= 0.05
     assert airspeed.min() >= 10.0 and airspeed.max() <= 25.0
 
 
@@ -104,6 +118,9 @@ def test_wind_sweep_stays_bounded(plant_fmu, controller_fmu, figures, speed, frm
     # At 6 m/s the downwind leg needs ~9 m/s of airspeed, below the design model's 10 m/s
     # floor: the envelope saturates and the error grows, but stays inside the 10 m bound.
     assert d[after].max() <= ULTIMATE_BOUND
+    # What the law does: <= 1.02 m at 0 and 3 m/s, 8.1-8.3 m at 6 m/s (~10-30 % margin).
+    assert d[after].max() <= (1.3 if speed < 5.0 else 9.0)
+    assert model_distance(result)[after].max() <= (0.05 if speed < 5.0 else 8.7)
     assert_flyable_everywhere(result)
 
 
@@ -121,5 +138,6 @@ def test_dryden_turbulence_stays_bounded(plant_fmu, controller_fmu, figures, see
     figures("max error.model 170-300 s (m)", result.controller["error.model"][after].max())
     assert d[after].max() <= 20.0
     assert math.sqrt(np.mean(d[after] ** 2)) <= ULTIMATE_BOUND
-    assert result.controller["error.model"][after].max() <= 5.0
+    assert math.sqrt(np.mean(d[after] ** 2)) <= 6.0  # seeds 1-10: RMS 2.2-5.3 m
+    assert model_distance(result)[after].max() <= 3.5  # seeds 1-10: <= 2.9 m
     assert_flyable_everywhere(result)
