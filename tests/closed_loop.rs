@@ -98,10 +98,11 @@ fn at_5_hz_the_uav_stays_inside_the_papers_ultimate_bound_and_at_what_the_law_do
     assert!(f.max_tracking_error <= ULTIMATE_BOUND, "{f:?}");
     assert!(f.time_within_10m < TWO_ORBITS, "{f:?}");
     // What the law does (1.01 m, 0.97 m RMS, 8 mm, 44.2 s): ~30 % margin on the tracking error,
-    // which the link's sampling sets, and 0.05 m on the design model, six times its 8 mm.
+    // which the link's sampling sets, and 0.02 m on the design model,
+    // 2.5 times its 8 mm (numerical effects are 0.1 mm, see the integration-step test).
     assert!(f.max_tracking_error <= 1.3, "{f:?}");
     assert!(f.rms_tracking_error <= 1.25, "{f:?}");
-    assert!(f.max_model_error <= 0.05, "{f:?}");
+    assert!(f.max_model_error <= 0.02, "{f:?}");
     assert!(f.time_within_10m <= 50.0, "{f:?}");
 }
 
@@ -117,7 +118,7 @@ fn at_50_hz_the_error_is_within_0_35_m() {
     // Measured 0.225 m, RMS 0.190 m, design model 4 mm.
     assert!(f.max_tracking_error <= 0.35, "{f:?}");
     assert!(f.rms_tracking_error <= 0.3, "{f:?}");
-    assert!(f.max_model_error <= 0.05, "{f:?}");
+    assert!(f.max_model_error <= 0.02, "{f:?}");
 }
 
 #[test]
@@ -160,7 +161,7 @@ fn steady_winds_from_four_directions_are_tracked_as_the_readme_says() {
             assert!(f.max_tracking_error <= ULTIMATE_BOUND, "{f:?}");
             // At 6 m/s the design model itself is held off the orbit by its airspeed floor
             // (measured ‖η̂ − η_d‖ 7.9 m), so both bounds are the measured maxima + ~10 %.
-            let (bound, model_bound) = if speed < 5.0 { (1.3, 0.05) } else { (9.0, 8.7) };
+            let (bound, model_bound) = if speed < 5.0 { (1.3, 0.02) } else { (9.0, 8.7) };
             assert!(
                 f.max_tracking_error <= bound,
                 "{speed} m/s from {from_deg}°: {f:?}"

@@ -57,7 +57,8 @@ def model_distance(result):
 
 # Bounds at what the law does (docs/closed-loop-bounds.md), besides the paper's 10 m: measured
 # 1.01 m / 0.97 m RMS at 5 Hz, 0.225 m / 0.19 m at 50 Hz, design model 8 mm / 4 mm; ~30 % margin
-# on the tracking error (set by the link's sampling), 0.05 m on the design model.
+# on the tracking error (set by the link's sampling), 0.02 m on the design model
+# (2.5 times its 8 mm).
 @pytest.mark.parametrize("step, bound, tight, rms", [(0.2, ULTIMATE_BOUND, 1.3, 1.25), (0.02, 2.0, 0.35, 0.3)],
                          ids=["5Hz", "50Hz"])
 def test_fmpy_master_meets_the_paper_targets(plant_fmu, controller_fmu, figures, step, bound, tight, rms):
@@ -71,7 +72,7 @@ def test_fmpy_master_meets_the_paper_targets(plant_fmu, controller_fmu, figures,
     assert d[after].max() <= bound
     assert d[after].max() <= tight
     assert math.sqrt(np.mean(d[after] ** 2)) <= rms
-    assert model_distance(result)[after].max() <= 0.05
+    assert model_distance(result)[after].max() <= 0.02
     assert np.allclose(result.controller["error.model"], model_distance(result), atol=1e-9)
     # The controller's own diagnostic agrees with the independent computation.
     assert np.allclose(result.controller["error.tracking"], d, atol=1e-9)
@@ -100,7 +101,7 @@ def test_libcosim_by_name_meets_the_5hz_targets(plant_fmu, controller_fmu, figur
     assert np.all(np.isfinite(d))
     assert d[after].max() <= ULTIMATE_BOUND
     assert d[after].max() <= 1.3  # measured 0.94 m (libcosim exchanges in its own order)
-    assert model_error[after].max() <= 0.05
+    assert model_error[after].max() <= 0.02
     assert airspeed.min() >= 10.0 and airspeed.max() <= 25.0
 
 
@@ -120,7 +121,7 @@ def test_wind_sweep_stays_bounded(plant_fmu, controller_fmu, figures, speed, frm
     assert d[after].max() <= ULTIMATE_BOUND
     # What the law does: <= 1.02 m at 0 and 3 m/s, 8.1-8.3 m at 6 m/s (~10-30 % margin).
     assert d[after].max() <= (1.3 if speed < 5.0 else 9.0)
-    assert model_distance(result)[after].max() <= (0.05 if speed < 5.0 else 8.7)
+    assert model_distance(result)[after].max() <= (0.02 if speed < 5.0 else 8.7)
     assert_flyable_everywhere(result)
 
 

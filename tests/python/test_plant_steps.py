@@ -156,3 +156,29 @@ def test_turbulence_is_seeded_and_the_autopilot_rides_it_out(plant_fmu, figures)
     assert np.max(np.abs(calm[:, 0] - 100.0)) < altitude_error  # the gusts do act
     assert altitude_error > 0.1
     assert altitude_error <= 5.0 and course_error <= 10.0
+
+
+@pytest.mark.parametrize("turbulence", [False, True], ids=["steady-wind", "turbulence"])
+def test_the_position_moves_by_the_integrated_velocity(plant_fmu, figures, turbulence):
+    """Through the FMU: Δp = ∫ velocity dt (trapezoid on the 0.01 s outputs, the plant's internal
+    step), in a wind with w_n ≠ w_e (a north/east swap anywhere between the wind and the
+    position shows as 5 m/s x 60 s), with and without turbulence; and the drift relative to the
+    air-mass path V_a (cos psi cos gamma, sin psi cos gamma, -sin gamma) equals w T in steady wind."""
+    wind = (2.0, -3.0)
+    start = {"environment.windNorth": wind[0], "environment.windEast": wind[1],
+             "command.course": 1.0, "command.airspeed": 17.0,
+             "environment.turbulence": turbulence, "environment.turbulenceSeed": 3}
+    r = simulate(plant_fmu, 60.0, start, dt=0.01)
+    t = r["time"]
+    p = np.stack([r["position.north"], r["position.east"], -r["altitude"]], axis=1)
+    v = np.stack([r["velocity.north"], r["velocity.east"], r["velocity.down"]], axis=1)
+    moved, integrated = p[-1] - p[0], np.trapezoid(v, t, axis=0)
+    error = np.linalg.norm(moved - integrated)
+    figures("|Δp - ∫v dt| over 60 s (m)", error)
+    # Trapezoid error ~1e-5 m in steady wind; the gust held per internal step adds a few mm.
+    assert error < (0.05 if turbulence else 1e-3), (moved, integrated)
+    if not turbulence:
+        g, psi, va = r["flightPathAngle"], r["heading"], r["airspeed"]
+        air = np.stack([va * np.cos(psi) * np.cos(g), va * np.sin(psi) * np.cos(g), -va * np.sin(g)], axis=1)
+        drift = moved - np.trapezoid(air, t, axis=0)
+        assert np.linalg.norm(drift - np.array([wind[0], wind[1], 0.0]) * 60.0) < 1e-2, drift
