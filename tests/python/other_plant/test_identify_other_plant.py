@@ -1,15 +1,20 @@
 """The identify command on a plant that is not ours: PointMassPlant (PythonFMU, other names, a
 course that follows its command through a first-order lag, i.e. the course form), through a
-name map. It must find the course form, its time constant and no latency."""
+name map. It must find the course form, its time constant and no latency.
 
+The plant is built and identified in processes of their own: building the PythonFMU plant a
+second time in the pytest process (test_other_plant.py builds it too) made a later garbage
+collection crash (SIGSEGV, in test_campaign's or test_closed_loop's setup)."""
+
+import json
+import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
 HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
-sys.path.insert(0, str(HERE.parents[2] / "examples"))
+EXAMPLES = HERE.parents[2] / "examples"
 
 #: our name -> PointMassPlant's (no heading output: the command derives it from velocity - wind).
 NAME_MAP = {
@@ -22,22 +27,32 @@ NAME_MAP = {
 @pytest.fixture(scope="module")
 def point_mass_plant(tmp_path_factory):
     pytest.importorskip("pythonfmu")
-    from build_plants import build
+    out = tmp_path_factory.mktemp("identify_other_plant")
+    built = subprocess.run([sys.executable, str(HERE / "build_plants.py"), str(out)],
+                           capture_output=True, text=True, timeout=300)
+    assert built.returncode == 0, built.stderr
+    return str(out / "PointMassPlant.fmu")
 
-    return str(build(tmp_path_factory.mktemp("identify_other_plant"))["point_mass_plant"])
 
-
-def test_identifies_a_course_form_plant_through_a_name_map(point_mass_plant):
-    import identify_autopilot as ident
-
-    r = ident.identify(point_mass_plant, NAME_MAP, {"wind_east": 3.0, "tau_course": 4.0, "tau_airspeed": 2.0},
-                       step=0.05, turn_rates=(0.1,), step_duration=20.0, ramp_duration=20.0)
-    p = r.controller_parameters()
-    print("identified:", p, {k: (f.time_constant, f.residual) for k, f in r.course_forms.items()})
+def test_identifies_a_course_form_plant_through_a_name_map(point_mass_plant, tmp_path):
+    out = tmp_path / "identified.json"
+    args = [sys.executable, str(EXAMPLES / "identify_autopilot.py"), "--fmu", point_mass_plant,
+            "--plant", "wind_east=3", "--plant", "tau_course=4", "--plant", "tau_airspeed=2",
+            "--step", "0.05", "--turn-rates", "0.1", "--step-duration", "20", "--ramp-duration", "20",
+            "--out", str(out), "--plot", str(tmp_path / "identified.png")]
+    for ours, theirs in NAME_MAP.items():
+        args += ["--map", f"{ours}={theirs}"]
+    done = subprocess.run(args, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    print(done.stdout)
+    p = json.loads(out.read_text())["controller"]
     assert p["link.latency"] <= 0.05
     assert p["autopilot.headingRateForm"] is False
-    assert r.course_forms["course"].residual < 0.1 * r.course_forms["heading-rate"].residual
     assert p["autopilot.courseTimeConstant"] == pytest.approx(4.0, rel=0.02)
     assert p["autopilot.airspeedTimeConstant"] == pytest.approx(2.0, rel=0.02)
     assert p["autopilot.altitudeTimeConstant"] == pytest.approx(1.0, rel=0.05)
-    assert r.steps["course"].time_constant == pytest.approx(4.0, rel=0.02)
+    # The course form fits the turns far better than the heading-rate form.
+    residual = {line.split()[0]: float(line.split("residual")[1].split()[0])
+                for line in done.stdout.splitlines() if line.startswith("  ") and " form " in line and "residual" in line}
+    course, heading = residual["course"], residual["heading-rate"]
+    assert course < 0.1 * heading, done.stdout
