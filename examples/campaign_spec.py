@@ -29,7 +29,7 @@ A spec is a TOML file (``examples/campaign_winds.toml`` is the documented exampl
     "controller.ell" = { distribution = "uniform", low = 0.05, high = 0.2 }   # random / lhs
 
 Parameter names are ``plant.<variable>`` or ``controller.<variable>`` (the variable names of the
-model descriptions, ``docs/interface.md`` "Campaigns"); values are typed by each variable's
+model descriptions, ``docs/interface.md``, "Parameter files and campaigns"); values are typed by each variable's
 declared type (Real, Integer, Boolean, String) and checked against its declared min and max.
 Derived factors name what a user thinks in and set FMU parameters from it:
 
