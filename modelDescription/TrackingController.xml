@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TrackingController" guid="{c7962421-c153-7007-dbdf-7252ffaebe31}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TrackingController" guid="{9010ea33-44e6-e82e-48ba-2707d0deaf89}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TrackingController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -25,6 +25,12 @@
     </Unit>
     <Unit name="s">
       <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="m/s3">
+      <BaseUnit m="1" s="-3"/>
     </Unit>
     <Unit name="kg">
       <BaseUnit kg="1"/>
@@ -176,88 +182,157 @@
     <ScalarVariable name="trajectory.blendTime" valueReference="43" description="The initial offset to the orbit is faded out of the reference over this time (C3 blend); 0 = off" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" max="1000000.0" start="60.0"/>
     </ScalarVariable>
-    <ScalarVariable name="trajectory.kind" valueReference="44" description="Which trajectory eta_d(t) to fly: inclinedOrbit (eq. 16)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="trajectory.kind" valueReference="44" description="Which trajectory eta_d(t) to fly: inclinedOrbit (eq. 16), line, racetrack, figureEight, file (timed waypoints), input (the trajectory.position/velocity/acceleration/jerk inputs)" causality="parameter" variability="fixed" initial="exact">
       <String start="inclinedOrbit"/>
     </ScalarVariable>
-    <ScalarVariable name="envelope.minAirspeed" valueReference="45" description="Lowest design-model airspeed" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="trajectory.clockwise" valueReference="45" description="inclinedOrbit, racetrack: fly clockwise seen from above (the paper&apos;s orbit is counter-clockwise); figureEight: mirrored" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.course" valueReference="46" description="line: course over ground; racetrack: course of the first straight; figureEight: direction of the long axis (0 = north)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.climbRate" valueReference="47" description="line: climb rate (negative: descent)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="-100.0" max="100.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.length" valueReference="48" description="racetrack: length of each straight; figureEight: extent along trajectory.course" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.0" max="1000000.0" start="400.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.width" valueReference="49" description="racetrack: distance between the straights; figureEight: extent across" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.0" max="1000000.0" start="200.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.period" valueReference="50" description="figureEight: time for the whole figure" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="10000000.0" start="75.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.file" valueReference="51" description="file: CSV with header time,north,east,altitude (s, m, m, m); a relative path is looked up in the FMU&apos;s resources/ folder, then the working directory; file:// URIs accepted" causality="parameter" variability="fixed" initial="exact">
+      <String start=""/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.loop" valueReference="52" description="file: repeat the waypoints (the last row must return to the first point); false: a straight line at the last velocity after the last row" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.allowInfeasible" valueReference="53" description="Fly a trajectory that fails the envelope check at fmi2ExitInitializationMode (a warning instead of an error)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.position.north" valueReference="54" description="input: eta_d, north" causality="input" variability="continuous">
+      <Real unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.position.east" valueReference="55" description="input: eta_d, east" causality="input" variability="continuous">
+      <Real unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.position.down" valueReference="56" description="input: eta_d, down" causality="input" variability="continuous">
+      <Real unit="m" min="-10000000.0" max="10000000.0" start="-100.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.velocity.north" valueReference="57" description="input: eta_d&apos;, north" causality="input" variability="continuous">
+      <Real unit="m/s" min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.velocity.east" valueReference="58" description="input: eta_d&apos;, east" causality="input" variability="continuous">
+      <Real unit="m/s" min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.velocity.down" valueReference="59" description="input: eta_d&apos;, down" causality="input" variability="continuous">
+      <Real unit="m/s" min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.acceleration.north" valueReference="60" description="input: eta_d&apos;&apos;, north" causality="input" variability="continuous">
+      <Real unit="m/s2" min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.acceleration.east" valueReference="61" description="input: eta_d&apos;&apos;, east" causality="input" variability="continuous">
+      <Real unit="m/s2" min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.acceleration.down" valueReference="62" description="input: eta_d&apos;&apos;, down" causality="input" variability="continuous">
+      <Real unit="m/s2" min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.jerk.north" valueReference="63" description="input: eta_d&apos;&apos;&apos;, north" causality="input" variability="continuous">
+      <Real unit="m/s3" min="-10000.0" max="10000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.jerk.east" valueReference="64" description="input: eta_d&apos;&apos;&apos;, east" causality="input" variability="continuous">
+      <Real unit="m/s3" min="-10000.0" max="10000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.jerk.down" valueReference="65" description="input: eta_d&apos;&apos;&apos;, down" causality="input" variability="continuous">
+      <Real unit="m/s3" min="-10000.0" max="10000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.feasibilityMargin" valueReference="66" description="Smallest relative margin (limit - need)/limit of the trajectory to the envelope (airspeed, flight-path angle, bank, load factor, stall, thrust) in the declared wind, sampled at fmi2ExitInitializationMode; negative: infeasible. input: the running minimum over the samples received" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="trajectory.feasibilityMarginTime" valueReference="67" description="When the smallest margin occurs" causality="output" variability="continuous" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="envelope.minAirspeed" valueReference="68" description="Lowest design-model airspeed" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="0.0" max="1000.0" start="10.0"/>
     </ScalarVariable>
-    <ScalarVariable name="envelope.maxAirspeed" valueReference="46" description="Highest design-model airspeed" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="envelope.maxAirspeed" valueReference="69" description="Highest design-model airspeed" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="0.0" max="1000.0" start="25.0"/>
     </ScalarVariable>
-    <ScalarVariable name="envelope.maxRoll" valueReference="47" description="Largest design-model |roll| (45 deg)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="envelope.maxRoll" valueReference="70" description="Largest design-model |roll| (45 deg)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" min="0.0" max="1.5707963267948966" start="0.7853981633974483"/>
     </ScalarVariable>
-    <ScalarVariable name="envelope.maxFlightPathAngle" valueReference="48" description="Largest design-model |flight-path angle| (15 deg)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="envelope.maxFlightPathAngle" valueReference="71" description="Largest design-model |flight-path angle| (15 deg)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" min="0.0" max="1.5707963267948966" start="0.2617993877991494"/>
     </ScalarVariable>
-    <ScalarVariable name="envelope.minLoadFactor" valueReference="49" description="Lowest design-model load factor" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="envelope.minLoadFactor" valueReference="72" description="Lowest design-model load factor" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.0" max="100.0" start="0.5"/>
     </ScalarVariable>
-    <ScalarVariable name="envelope.maxLoadFactor" valueReference="50" description="Highest design-model load factor (also limited by stall)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="envelope.maxLoadFactor" valueReference="73" description="Highest design-model load factor (also limited by stall)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.0" max="100.0" start="3.0"/>
     </ScalarVariable>
-    <ScalarVariable name="envelope.maxRollRate" valueReference="51" description="Largest design-model |roll rate|" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="envelope.maxRollRate" valueReference="74" description="Largest design-model |roll rate|" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" min="0.0" max="100.0" start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="useVelocityInput" valueReference="52" description="delta&apos; from the velocity.* inputs (true) or from successive position samples (false, for plants without velocity)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="useVelocityInput" valueReference="75" description="delta&apos; from the velocity.* inputs (true) or from successive position samples (false, for plants without velocity)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="integration.step" valueReference="53" description="Fixed RK4 step of the design model inside each communication step" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="integration.step" valueReference="76" description="Fixed RK4 step of the design model inside each communication step" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0001" max="1.0" start="0.05"/>
     </ScalarVariable>
-    <ScalarVariable name="link.latency" valueReference="54" description="Transport delay of the commands to compensate: the design model runs this far ahead and the observer compares with it as it was this long ago; 0 = none" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="link.latency" valueReference="77" description="Transport delay of the commands to compensate: the design model runs this far ahead and the observer compares with it as it was this long ago; 0 = none" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" max="5.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="autopilot.airspeedTimeConstant" valueReference="55" description="First-order lag of the autopilot&apos;s airspeed channel, led by V_c = V_hat + T V_hat&apos;; 0 = none" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="autopilot.airspeedTimeConstant" valueReference="78" description="First-order lag of the autopilot&apos;s airspeed channel, led by V_c = V_hat + T V_hat&apos;; 0 = none" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" max="30.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="autopilot.courseTimeConstant" valueReference="56" description="First-order lag of the autopilot&apos;s course channel, led by chi_c = chi_hat + T chi_hat&apos; (or T psi_hat&apos; in heading-rate form); 0 = none" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="autopilot.courseTimeConstant" valueReference="79" description="First-order lag of the autopilot&apos;s course channel, led by chi_c = chi_hat + T chi_hat&apos; (or T psi_hat&apos; in heading-rate form); 0 = none" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" max="30.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="autopilot.altitudeTimeConstant" valueReference="57" description="First-order lag of the autopilot&apos;s altitude channel, led by h_c = h_hat + T h_hat&apos;; 0 = none" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="autopilot.altitudeTimeConstant" valueReference="80" description="First-order lag of the autopilot&apos;s altitude channel, led by h_c = h_hat + T h_hat&apos;; 0 = none" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" max="30.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="autopilot.headingRateForm" valueReference="58" description="The course lag acts on the heading: the autopilot banks in proportion to the course error and turns at psi&apos; = (g/V) tan(bank), as general-aviation autopilots do" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="autopilot.headingRateForm" valueReference="81" description="The course lag acts on the heading: the autopilot banks in proportion to the course error and turns at psi&apos; = (g/V) tan(bank), as general-aviation autopilots do" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
-    <ScalarVariable name="autopilot.courseReferenceAirspeed" valueReference="59" description="Heading-rate form: the airspeed V at which autopilot.courseTimeConstant T holds (bank per course error K = V/(g T))" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="autopilot.courseReferenceAirspeed" valueReference="82" description="Heading-rate form: the airspeed V at which autopilot.courseTimeConstant T holds (bank per course error K = V/(g T))" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="0.001" max="1000.0" start="15.0"/>
     </ScalarVariable>
-    <ScalarVariable name="autopilot.estimateLag" valueReference="60" description="Estimate the three channel time constants online from the commands sent and the measured velocity and altitude, and lead with the estimates" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="autopilot.estimateLag" valueReference="83" description="Estimate the three channel time constants online from the commands sent and the measured velocity and altitude, and lead with the estimates" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
-    <ScalarVariable name="estimate.airspeedTimeConstant" valueReference="61" description="Airspeed time constant the commands are led with now (told, or estimated with autopilot.estimateLag)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="estimate.airspeedTimeConstant" valueReference="84" description="Airspeed time constant the commands are led with now (told, or estimated with autopilot.estimateLag)" causality="output" variability="continuous" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="estimate.courseTimeConstant" valueReference="62" description="Course time constant the commands are led with now" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="estimate.courseTimeConstant" valueReference="85" description="Course time constant the commands are led with now" causality="output" variability="continuous" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="estimate.altitudeTimeConstant" valueReference="63" description="Altitude time constant the commands are led with now" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="estimate.altitudeTimeConstant" valueReference="86" description="Altitude time constant the commands are led with now" causality="output" variability="continuous" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.mass" valueReference="64" description="Design-model mass m" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.mass" valueReference="87" description="Design-model mass m" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0.001" max="100000.0" start="1.56"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.wingArea" valueReference="65" description="Design-model wing area S" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.wingArea" valueReference="88" description="Design-model wing area S" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m2" min="0.0001" max="1000.0" start="0.2589"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.wingSpan" valueReference="66" description="Design-model wing span b" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.wingSpan" valueReference="89" description="Design-model wing span b" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.01" max="100.0" start="1.4224"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.airDensity" valueReference="67" description="Design-model air density rho" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.airDensity" valueReference="90" description="Design-model air density rho" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg/m3" min="0.001" max="10.0" start="1.2682"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.parasiticDrag" valueReference="68" description="Design-model parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.parasiticDrag" valueReference="91" description="Design-model parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.0" max="10.0" start="0.025"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.oswaldEfficiency" valueReference="69" description="Design-model Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.oswaldEfficiency" valueReference="92" description="Design-model Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.01" max="1.0" start="0.9"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.maxLiftCoefficient" valueReference="70" description="Design-model maximum lift coefficient (stall)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.maxLiftCoefficient" valueReference="93" description="Design-model maximum lift coefficient (stall)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.01" max="10.0" start="1.2"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.maxThrust" valueReference="71" description="Design-model thrust limit" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.maxThrust" valueReference="94" description="Design-model thrust limit" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" min="0.0" max="1000000.0" start="10.0"/>
     </ScalarVariable>
   </ModelVariables>
@@ -287,9 +362,11 @@
       <Unknown index="31" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
       <Unknown index="32" dependencies="" dependenciesKind=""/>
       <Unknown index="33" dependencies="" dependenciesKind=""/>
-      <Unknown index="62" dependencies="" dependenciesKind=""/>
-      <Unknown index="63" dependencies="" dependenciesKind=""/>
-      <Unknown index="64" dependencies="" dependenciesKind=""/>
+      <Unknown index="67" dependencies="" dependenciesKind=""/>
+      <Unknown index="68" dependencies="" dependenciesKind=""/>
+      <Unknown index="85" dependencies="" dependenciesKind=""/>
+      <Unknown index="86" dependencies="" dependenciesKind=""/>
+      <Unknown index="87" dependencies="" dependenciesKind=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="10"/>
@@ -316,9 +393,11 @@
       <Unknown index="31"/>
       <Unknown index="32"/>
       <Unknown index="33"/>
-      <Unknown index="62"/>
-      <Unknown index="63"/>
-      <Unknown index="64"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
+      <Unknown index="87"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

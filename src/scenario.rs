@@ -205,7 +205,7 @@ pub fn integration_step_study(
     let fine = Scenario {
         controller: ControllerConfig {
             step: reference_step,
-            ..scenario.controller
+            ..scenario.controller.clone()
         },
         ..scenario.clone()
     };
@@ -246,7 +246,7 @@ pub fn integration_step_study(
     let replay = |step: f64| -> Result<Replayed, String> {
         let mut controller = TrackingController::new(&ControllerConfig {
             step,
-            ..scenario.controller
+            ..scenario.controller.clone()
         })?;
         let mut out = Vec::with_capacity(measurements.len());
         for (k, m) in measurements.iter().enumerate() {

@@ -214,7 +214,11 @@ fn the_two_fmus_connect_by_name() {
     let controller = TrackingControllerFmu::VARIABLES;
     let mut connections = 0;
     for (from, to) in [(plant, controller), (controller, plant)] {
-        for input in to.iter().filter(|v| v.causality == Causality::Input) {
+        // The trajectory.* inputs come from a trajectory generator, not from the plant.
+        for input in to
+            .iter()
+            .filter(|v| v.causality == Causality::Input && !v.name.starts_with("trajectory."))
+        {
             let output = find(from, input.name);
             assert_eq!(output.causality, Causality::Output, "{}", input.name);
             assert_eq!(output.unit, input.unit, "{}", input.name);

@@ -3,13 +3,15 @@
 //!
 //! Per communication step the measurement is held (η extrapolated linearly with the measured
 //! velocity, see [`super::law`]); the internal step is at most [`ControllerConfig::step`]. The
-//! controller is plain data (`Copy` fields only): cloning is the FMU state, nothing allocates.
+//! controller is plain data (a waypoint spline is shared, not copied): cloning is the FMU state,
+//! nothing allocates.
 
 use super::compensation::{lead, Ahead, Compensation, History, LagEstimator, Observed, Sample};
 use super::design_model::{DesignModel, FixedWingUav};
 use super::envelope::{Envelope, Saturation};
 use super::law::{evaluate, integrate_step, DelayedModel, Gains, Held, LawOutput, ModelState};
-use super::reference::{Blend, Blended, InclinedOrbit, RefPoint, Reference};
+use super::reference::{Blend, Blended, RefPoint, Reference};
+use super::trajectory::{InputHold, Trajectory};
 use crate::airframe::Airframe;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -59,7 +61,7 @@ pub enum VelocitySource {
 }
 
 /// Every parameter of the controller.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ControllerConfig {
     /// k1, k2, k3, ℓ.
     pub gains: Gains,
@@ -67,8 +69,8 @@ pub struct ControllerConfig {
     pub airframe: Airframe,
     /// Flight envelope of the design model.
     pub envelope: Envelope,
-    /// η_d, eq. (16).
-    pub orbit: InclinedOrbit,
+    /// η_d: the paper's orbit of eq. (16) by default, or any other kind.
+    pub trajectory: Trajectory,
     /// T_b of the initial-offset fade, s (0 = track η_d from the start).
     pub blend_time: f64,
     /// Internal RK4 step, s.
@@ -85,7 +87,7 @@ impl Default for ControllerConfig {
             gains: Gains::default(),
             airframe: Airframe::ZAGI,
             envelope: Envelope::default(),
-            orbit: InclinedOrbit::default(),
+            trajectory: Trajectory::default(),
             blend_time: 60.0,
             step: DEFAULT_STEP,
             velocity_source: VelocitySource::Input,
@@ -98,7 +100,7 @@ impl ControllerConfig {
     /// Checks every parameter; the message names the FMU parameter.
     pub fn validate(&self) -> Result<(), String> {
         self.gains.validate()?;
-        self.orbit.validate()?;
+        self.trajectory.validate()?;
         self.airframe.validate()?;
         self.envelope.validate()?;
         self.compensation.validate()?;
@@ -233,7 +235,7 @@ impl TrackingController {
     pub fn new(config: &ControllerConfig) -> Result<Self, String> {
         config.validate()?;
         Ok(Self {
-            config: *config,
+            config: config.clone(),
             started: false,
             time: 0.0,
             state: ModelState::default(),
@@ -281,7 +283,7 @@ impl TrackingController {
             // command arrives, flying straight on its hold commands until then.
             state.position += velocity * tau;
         }
-        let base = self.config.orbit.at(time + tau);
+        let base = self.config.trajectory.at(time + tau);
         self.state = state;
         self.time = time;
         self.started = true;
@@ -364,7 +366,7 @@ impl TrackingController {
         let mut x = self.state;
         let blend = self.blend;
         let blended = Blended {
-            base: &self.config.orbit,
+            base: &self.config.trajectory,
             blend: &blend,
         };
         let reference = Ahead {
@@ -486,13 +488,13 @@ impl TrackingController {
         let (v, gam, psi) = (x.xi[0], x.xi[1], x.xi[2]);
         let (commands, cut) = self.commands(&law);
         let tau = self.config.compensation.latency;
-        let eta_d = self.config.orbit.at(self.time).position;
+        let eta_d = self.config.trajectory.at(self.time).position;
         // With a latency the model tracks η_d(t + τ) and the aircraft flies η̂(t − τ).
         let (model_target, compared) = if tau > 0.0 {
             let delayed = self
                 .delayed_model(self.time)
                 .map_or(x.position, |d| d.position);
-            (self.config.orbit.at(self.time + tau).position, delayed)
+            (self.config.trajectory.at(self.time + tau).position, delayed)
         } else {
             (eta_d, x.position)
         };
@@ -586,6 +588,14 @@ impl TrackingController {
         Ok(())
     }
 
+    /// With `trajectory.kind = "input"`: the reference sample (η_d and its derivatives) taken
+    /// at `time`, held as its Taylor polynomial until the next one. Ignored for other kinds.
+    pub fn hold_trajectory_input(&mut self, time: f64, sample: &RefPoint) {
+        if let Trajectory::Input(hold) = &mut self.config.trajectory {
+            *hold = InputHold::new(time, sample);
+        }
+    }
+
     /// The configuration.
     pub fn config(&self) -> &ControllerConfig {
         &self.config
@@ -600,7 +610,7 @@ impl TrackingController {
     pub fn tracked_reference(&self, t: f64) -> RefPoint {
         let model_time = t + self.config.compensation.latency;
         self.blend
-            .apply(model_time, self.config.orbit.at(model_time))
+            .apply(model_time, self.config.trajectory.at(model_time))
     }
 
     /// The velocity estimate in use with [`VelocitySource::FiniteDifference`], m/s.

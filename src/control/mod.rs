@@ -6,6 +6,8 @@
 //! - [`dual`]: forward-mode dual numbers (exact α̂₃');
 //! - [`design_model`]: the Lemma 1 model as a trait, and the UAV of eqs. (17)–(23);
 //! - [`reference`](mod@reference): reference trajectories (the inclined orbit of eq. (16), the initial-offset fade);
+//! - [`trajectory`]: the trajectory kinds (orbit, line, racetrack, figure-eight, waypoint file,
+//!   input port) and the feasibility check before flight;
 //! - [`law`]: eqs. (4)–(7) with δ and ν of Theorem 1, and one RK4 step of the augmented model;
 //! - [`envelope`]: flight-envelope parameters and the saturation report;
 //! - [`compensation`]: link latency and autopilot lag compensated inside the controller
@@ -19,6 +21,7 @@ pub mod dual;
 pub mod envelope;
 pub mod law;
 pub mod reference;
+pub mod trajectory;
 
 #[cfg(test)]
 mod tests;
@@ -32,3 +35,4 @@ pub use design_model::{DesignModel, FixedWingUav};
 pub use envelope::{Envelope, Saturation};
 pub use law::{DelayedModel, Gains, Held, LawOutput, ModelState};
 pub use reference::{Blend, InclinedOrbit, RefPoint, Reference};
+pub use trajectory::{Trajectory, KINDS as TRAJECTORY_KINDS};

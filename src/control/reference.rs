@@ -24,7 +24,9 @@ pub trait Reference {
 }
 
 /// The paper's inclined circular orbit, eq. (16), about a centre (north, east):
-/// η_d = (c_n + R sin ω0 t, c_e + R cos ω0 t, −h0 + h_c sin ω0 t), ω0 = V_g/R.
+/// η_d = (c_n + R sin ω0 t, c_e + R cos ω0 t, −h0 + h_c sin ω0 t), ω0 = V_g/R for the paper's
+/// counter-clockwise flight (seen from above), ω0 = −V_g/R clockwise: the same inclined plane
+/// (down + h0 = (h_c/R)(north − c_n)), flown the other way round.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct InclinedOrbit {
     /// R, m.
@@ -39,6 +41,9 @@ pub struct InclinedOrbit {
     pub center_north: f64,
     /// Centre east, m.
     pub center_east: f64,
+    /// Fly clockwise seen from above (ω0 < 0).
+    #[serde(default)]
+    pub clockwise: bool,
 }
 
 impl Default for InclinedOrbit {
@@ -50,14 +55,20 @@ impl Default for InclinedOrbit {
             altitude_amplitude: 5.0,
             center_north: 0.0,
             center_east: 0.0,
+            clockwise: false,
         }
     }
 }
 
 impl InclinedOrbit {
-    /// ω0 = V_g/R, rad/s.
+    /// ω0 = ±V_g/R, rad/s (negative clockwise).
     pub fn angular_rate(&self) -> f64 {
-        self.ground_speed / self.radius
+        let w = self.ground_speed / self.radius;
+        if self.clockwise {
+            -w
+        } else {
+            w
+        }
     }
 
     /// Names the first parameter that is not usable (FMU names).

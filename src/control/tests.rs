@@ -343,7 +343,8 @@ fn observer_error_stays_within_the_ultimate_bound() {
         ..ControllerConfig::default()
     };
     let ell = cfg.gains.ell;
-    let orbit = cfg.orbit;
+    let orbit = InclinedOrbit::default();
+    assert_eq!(cfg.trajectory, Trajectory::InclinedOrbit(orbit));
     let wind = Vector3::new(0.0, 3.0, 0.0);
     let x0 = near_orbit(&orbit, 0.0, 1.0, 0.5, wind, &gains(0.0));
     let mut c = TrackingController::new(&cfg).unwrap();
@@ -744,7 +745,7 @@ fn validate_refuses_bad_parameters() {
     let ok = ControllerConfig::default();
     assert_eq!(ok.validate(), Ok(()));
     let with = |f: &dyn Fn(&mut ControllerConfig)| {
-        let mut c = ok;
+        let mut c = ok.clone();
         f(&mut c);
         c.validate().unwrap_err()
     };
@@ -753,19 +754,20 @@ fn validate_refuses_bad_parameters() {
     assert!(with(&|c| c.gains.k3 = f64::NAN).starts_with("k3 must be > 0"));
     assert!(with(&|c| c.gains.ell = -0.1).starts_with("ell must be >= 0"));
     assert!(with(&|c| c.gains.ell = f64::INFINITY).starts_with("ell must be >= 0"));
-    assert!(with(&|c| c.orbit.radius = 0.0).starts_with("trajectory.radius must be > 0"));
-    assert!(
-        with(&|c| c.orbit.ground_speed = -15.0).starts_with("trajectory.groundSpeed must be > 0")
-    );
-    assert!(
-        with(&|c| c.orbit.altitude = f64::NAN).starts_with("trajectory.altitude must be finite")
-    );
+    let orbit = |f: &dyn Fn(&mut InclinedOrbit)| {
+        let mut o = InclinedOrbit::default();
+        f(&mut o);
+        with(&|c| c.trajectory = Trajectory::InclinedOrbit(o))
+    };
+    assert!(orbit(&|o| o.radius = 0.0).starts_with("trajectory.radius must be > 0"));
+    assert!(orbit(&|o| o.ground_speed = -15.0).starts_with("trajectory.groundSpeed must be > 0"));
+    assert!(orbit(&|o| o.altitude = f64::NAN).starts_with("trajectory.altitude must be finite"));
     assert!(with(&|c| c.airframe.mass = 0.0).starts_with("airframe.mass must be"));
     assert!(with(&|c| c.blend_time = -1.0).starts_with("trajectory.blendTime"));
     assert!(with(&|c| c.step = 0.0).starts_with("integration.step"));
     assert!(TrackingController::new(&ControllerConfig {
         gains: gains(-1.0),
-        ..ok
+        ..ok.clone()
     })
     .is_err());
     // ell = 0 is allowed (Lemma 1 exactly).

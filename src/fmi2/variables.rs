@@ -305,6 +305,13 @@ pub const UNITS: &[Unit] = &[
         rad: 0,
     },
     Unit {
+        name: "m/s3",
+        kg: 0,
+        m: 1,
+        s: -3,
+        rad: 0,
+    },
+    Unit {
         name: "rad",
         kg: 0,
         m: 0,

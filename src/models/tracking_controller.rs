@@ -6,11 +6,15 @@ use serde::{Deserialize, Serialize};
 
 use super::{airframe_from, airframe_range, check_substeps};
 use crate::control::compensation::{COURSE_REFERENCE_AIRSPEED, MAX_LATENCY, MAX_TIME_CONSTANT};
-use crate::control::{
-    Compensation, ControllerConfig, Envelope, Gains, InclinedOrbit, Measurement,
-    TrackingController, VelocitySource,
+use crate::control::controller::horizontal;
+use crate::control::trajectory::{
+    check_feasibility, feasibility, FigureEight, InputHold, Line, Racetrack, Waypoints, KINDS,
 };
-use crate::fmi2::{Model, Values, Variable};
+use crate::control::{
+    Compensation, ControllerConfig, Envelope, Gains, InclinedOrbit, Measurement, RefPoint,
+    TrackingController, Trajectory, VelocitySource,
+};
+use crate::fmi2::{Context, Model, Values, Variable};
 
 /// Inputs a master may leave unconnected start as a UAV in level flight at 15 m/s.
 const POSITION: [u32; 3] = [
@@ -89,8 +93,49 @@ variables_with_airframe! {
             "The initial offset to the orbit is faded out of the reference over this time (C3 blend); 0 = off")
             .range(0.0, 1e6),
         TrajectoryKind = Variable::parameter("trajectory.kind", "", 0.0,
-            "Which trajectory eta_d(t) to fly: inclinedOrbit (eq. 16)")
+            "Which trajectory eta_d(t) to fly: inclinedOrbit (eq. 16), line, racetrack, figureEight, file (timed waypoints), input (the trajectory.position/velocity/acceleration/jerk inputs)")
             .string("inclinedOrbit"),
+        TrajectoryClockwise = Variable::parameter("trajectory.clockwise", "", 0.0,
+            "inclinedOrbit, racetrack: fly clockwise seen from above (the paper's orbit is counter-clockwise); figureEight: mirrored")
+            .boolean(),
+        TrajectoryCourse = Variable::parameter("trajectory.course", "rad", 0.0,
+            "line: course over ground; racetrack: course of the first straight; figureEight: direction of the long axis (0 = north)")
+            .range(-std::f64::consts::TAU, std::f64::consts::TAU),
+        TrajectoryClimbRate = Variable::parameter("trajectory.climbRate", "m/s", 0.0, "line: climb rate (negative: descent)")
+            .range(-100.0, 100.0),
+        TrajectoryLength = Variable::parameter("trajectory.length", "m", 400.0,
+            "racetrack: length of each straight; figureEight: extent along trajectory.course")
+            .range(0.0, 1e6),
+        TrajectoryWidth = Variable::parameter("trajectory.width", "m", 200.0,
+            "racetrack: distance between the straights; figureEight: extent across")
+            .range(0.0, 1e6),
+        TrajectoryPeriod = Variable::parameter("trajectory.period", "s", 75.0, "figureEight: time for the whole figure")
+            .range(0.0, 1e7),
+        TrajectoryFile = Variable::parameter("trajectory.file", "", 0.0,
+            "file: CSV with header time,north,east,altitude (s, m, m, m); a relative path is looked up in the FMU's resources/ folder, then the working directory; file:// URIs accepted")
+            .string(""),
+        TrajectoryLoop = Variable::parameter("trajectory.loop", "", 0.0,
+            "file: repeat the waypoints (the last row must return to the first point); false: a straight line at the last velocity after the last row")
+            .boolean(),
+        TrajectoryAllowInfeasible = Variable::parameter("trajectory.allowInfeasible", "", 0.0,
+            "Fly a trajectory that fails the envelope check at fmi2ExitInitializationMode (a warning instead of an error)")
+            .boolean(),
+        TrajectoryPositionNorth = Variable::input("trajectory.position.north", "m", 0.0, "input: eta_d, north").range(-1e7, 1e7),
+        TrajectoryPositionEast = Variable::input("trajectory.position.east", "m", 0.0, "input: eta_d, east").range(-1e7, 1e7),
+        TrajectoryPositionDown = Variable::input("trajectory.position.down", "m", -100.0, "input: eta_d, down").range(-1e7, 1e7),
+        TrajectoryVelocityNorth = Variable::input("trajectory.velocity.north", "m/s", 0.0, "input: eta_d', north").range(-1e3, 1e3),
+        TrajectoryVelocityEast = Variable::input("trajectory.velocity.east", "m/s", 0.0, "input: eta_d', east").range(-1e3, 1e3),
+        TrajectoryVelocityDown = Variable::input("trajectory.velocity.down", "m/s", 0.0, "input: eta_d', down").range(-1e3, 1e3),
+        TrajectoryAccelerationNorth = Variable::input("trajectory.acceleration.north", "m/s2", 0.0, "input: eta_d'', north").range(-1e3, 1e3),
+        TrajectoryAccelerationEast = Variable::input("trajectory.acceleration.east", "m/s2", 0.0, "input: eta_d'', east").range(-1e3, 1e3),
+        TrajectoryAccelerationDown = Variable::input("trajectory.acceleration.down", "m/s2", 0.0, "input: eta_d'', down").range(-1e3, 1e3),
+        TrajectoryJerkNorth = Variable::input("trajectory.jerk.north", "m/s3", 0.0, "input: eta_d''', north").range(-1e4, 1e4),
+        TrajectoryJerkEast = Variable::input("trajectory.jerk.east", "m/s3", 0.0, "input: eta_d''', east").range(-1e4, 1e4),
+        TrajectoryJerkDown = Variable::input("trajectory.jerk.down", "m/s3", 0.0, "input: eta_d''', down").range(-1e4, 1e4),
+        TrajectoryFeasibilityMargin = Variable::output("trajectory.feasibilityMargin", "1",
+            "Smallest relative margin (limit - need)/limit of the trajectory to the envelope (airspeed, flight-path angle, bank, load factor, stall, thrust) in the declared wind, sampled at fmi2ExitInitializationMode; negative: infeasible. input: the running minimum over the samples received"),
+        TrajectoryFeasibilityMarginTime = Variable::output("trajectory.feasibilityMarginTime", "s",
+            "When the smallest margin occurs"),
         EnvelopeMinAirspeed = Variable::parameter("envelope.minAirspeed", "m/s", 10.0, "Lowest design-model airspeed")
             .range(0.0, 1e3),
         EnvelopeMaxAirspeed = Variable::parameter("envelope.maxAirspeed", "m/s", 25.0, "Highest design-model airspeed")
@@ -148,6 +193,8 @@ variables_with_airframe! {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct TrackingControllerFmu {
     controller: TrackingController,
+    /// Smallest envelope margin of the trajectory and when (see `trajectory.feasibilityMargin`).
+    margin: (f64, f64),
     /// The design model is started again from the measurement at the first step, so that
     /// masters that set inputs only after initialization (libcosim) start it in the same place.
     has_stepped: bool,
@@ -174,14 +221,8 @@ pub fn controller_config(values: &Values) -> ControllerConfig {
             roll_rate_max: values.get(EnvelopeMaxRollRate),
             ..Envelope::default()
         },
-        orbit: InclinedOrbit {
-            radius: values.get(TrajectoryRadius),
-            ground_speed: values.get(TrajectoryGroundSpeed),
-            altitude: values.get(TrajectoryAltitude),
-            altitude_amplitude: values.get(TrajectoryAltitudeAmplitude),
-            center_north: values.get(TrajectoryCenterNorth),
-            center_east: values.get(TrajectoryCenterEast),
-        },
+        // Built-in kinds are built here; `file` needs the resources folder (trajectory_from).
+        trajectory: trajectory_from(values, None).unwrap_or_default(),
         blend_time: values.get(TrajectoryBlendTime),
         step: values.get(IntegrationStep),
         velocity_source: if values.get_bool(UseVelocityInput) {
@@ -201,17 +242,86 @@ pub fn controller_config(values: &Values) -> ControllerConfig {
     }
 }
 
-/// The values `trajectory.kind` accepts.
-pub const TRAJECTORY_KINDS: &[&str] = &["inclinedOrbit"];
+/// The trajectory the `trajectory.*` parameters describe; `file` is read here (relative paths
+/// looked up in `resources` first). An unknown kind is refused naming the kinds that exist.
+pub fn trajectory_from(
+    values: &Values,
+    resources: Option<&std::path::Path>,
+) -> Result<Trajectory, String> {
+    use CtrlVar::*;
+    let (altitude, north, east) = (
+        values.get(TrajectoryAltitude),
+        values.get(TrajectoryCenterNorth),
+        values.get(TrajectoryCenterEast),
+    );
+    let clockwise = values.get_bool(TrajectoryClockwise);
+    let (speed, course) = (
+        values.get(TrajectoryGroundSpeed),
+        values.get(TrajectoryCourse),
+    );
+    Ok(match values.string(TrajectoryKind) {
+        "inclinedOrbit" => Trajectory::InclinedOrbit(InclinedOrbit {
+            radius: values.get(TrajectoryRadius),
+            ground_speed: speed,
+            altitude,
+            altitude_amplitude: values.get(TrajectoryAltitudeAmplitude),
+            center_north: north,
+            center_east: east,
+            clockwise,
+        }),
+        "line" => Trajectory::Line(Line {
+            center_north: north,
+            center_east: east,
+            altitude,
+            course,
+            ground_speed: speed,
+            climb_rate: values.get(TrajectoryClimbRate),
+        }),
+        "racetrack" => Trajectory::Racetrack(Racetrack::new(
+            values.get(TrajectoryLength),
+            values.get(TrajectoryWidth),
+            speed,
+            altitude,
+            north,
+            east,
+            course,
+            clockwise,
+        )?),
+        "figureEight" => Trajectory::FigureEight(FigureEight {
+            length: values.get(TrajectoryLength),
+            width: values.get(TrajectoryWidth),
+            period: values.get(TrajectoryPeriod),
+            altitude,
+            altitude_amplitude: values.get(TrajectoryAltitudeAmplitude),
+            center_north: north,
+            center_east: east,
+            course,
+            clockwise,
+        }),
+        "file" => Trajectory::File(Waypoints::load(
+            values.string(TrajectoryFile),
+            resources,
+            values.get_bool(TrajectoryLoop),
+        )?),
+        "input" => Trajectory::Input(InputHold::default()),
+        other => {
+            return Err(format!(
+                "trajectory.kind = {other:?} is not a trajectory kind; the kinds are {}",
+                KINDS.join(", ")
+            ))
+        }
+    })
+}
 
-fn check_kind(kind: &str) -> Result<(), String> {
-    if TRAJECTORY_KINDS.contains(&kind) {
-        return Ok(());
+/// The `trajectory.position/velocity/acceleration/jerk.*` inputs as one sample.
+fn trajectory_input(values: &Values) -> RefPoint {
+    use CtrlVar::*;
+    RefPoint {
+        position: values.vector3(TrajectoryPositionNorth),
+        velocity: values.vector3(TrajectoryVelocityNorth),
+        acceleration: values.vector3(TrajectoryAccelerationNorth),
+        jerk: values.vector3(TrajectoryJerkNorth),
     }
-    Err(format!(
-        "trajectory.kind = {kind:?} is not a trajectory kind; the kinds are {}",
-        TRAJECTORY_KINDS.join(", ")
-    ))
 }
 
 fn measurement(values: &Values) -> Measurement {
@@ -233,11 +343,62 @@ impl Model for TrackingControllerFmu {
     const DEFAULT_EXPERIMENT: (f64, f64, f64) = (0.0, 300.0, 0.2);
 
     fn new(values: &Values, start_time: f64) -> Result<Self, String> {
-        check_kind(values.string(CtrlVar::TrajectoryKind))?;
-        let mut controller = TrackingController::new(&controller_config(values))?;
-        controller.start(start_time, &measurement(values));
+        Self::new_in(
+            values,
+            &mut Context {
+                start_time,
+                ..Context::default()
+            },
+        )
+    }
+
+    /// Builds the trajectory (reading a waypoint file), then checks it against the envelope in
+    /// the declared wind over [startTime, stopTime] (one period, or the file, without a stop
+    /// time): an infeasible one is refused naming when, which limit and by how much, unless
+    /// `trajectory.allowInfeasible` (then it is a warning).
+    fn new_in(values: &Values, context: &mut Context) -> Result<Self, String> {
+        let start_time = context.start_time;
+        let mut config = controller_config(values);
+        config.trajectory = trajectory_from(values, context.resources)?;
+        let mut controller = TrackingController::new(&config)?;
+        let measured = measurement(values);
+        controller.hold_trajectory_input(start_time, &trajectory_input(values));
+        controller.start(start_time, &measured);
+        let wind = horizontal(&measured.wind);
+        let (env, airframe) = (&config.envelope, &config.airframe);
+        let trajectory = &controller.config().trajectory;
+        let result = match (trajectory, trajectory.check_span(start_time)) {
+            (Trajectory::Input(hold), _) => {
+                let (m, _) = feasibility::instant(hold, env, airframe, &wind, start_time);
+                (m, start_time, None)
+            }
+            (t, span) => {
+                let span = span.unwrap_or(1.0);
+                let end = match context.stop_time {
+                    Some(stop) => stop.min(start_time + span),
+                    None => start_time + span,
+                };
+                let f = check_feasibility(t, env, airframe, &wind, start_time, end);
+                (f.margin, f.margin_time, f.violation)
+            }
+        };
+        if let Some(violation) = result.2 {
+            if values.get_bool(CtrlVar::TrajectoryAllowInfeasible) {
+                context.warnings.push(format!(
+                    "{violation}; flying it because trajectory.allowInfeasible = true: the \
+                     envelope limits the design model and the tracking error grows there"
+                ));
+            } else {
+                return Err(format!(
+                    "trajectory.kind = {:?} is not flyable: {violation} (set \
+                     trajectory.allowInfeasible = true to fly it anyway)",
+                    trajectory.kind()
+                ));
+            }
+        }
         Ok(TrackingControllerFmu {
             controller,
+            margin: (result.0, result.1),
             has_stepped: false,
         })
     }
@@ -249,6 +410,21 @@ impl Model for TrackingControllerFmu {
             "the design model's RK4 (integration.step)",
         )?;
         let measured = measurement(values);
+        if let Trajectory::Input(_) = self.controller.config().trajectory {
+            let sample = trajectory_input(values);
+            self.controller.hold_trajectory_input(time, &sample);
+            let config = self.controller.config();
+            let (m, _) = feasibility::instant(
+                &InputHold::new(time, &sample),
+                &config.envelope,
+                &config.airframe,
+                &horizontal(&measured.wind),
+                time,
+            );
+            if m < self.margin.0 {
+                self.margin = (m, time);
+            }
+        }
         if !self.has_stepped {
             self.controller.start(time, &measured);
             self.has_stepped = true;
@@ -291,6 +467,14 @@ impl Model for TrackingControllerFmu {
             values.set(var, value);
         }
         values.set_bool(Saturated, o.saturated);
+        // The margin is finite unless the trajectory has no flight condition at all.
+        let margin = if self.margin.0.is_finite() {
+            self.margin.0.clamp(-1e9, 1e9)
+        } else {
+            -1e9
+        };
+        values.set(TrajectoryFeasibilityMargin, margin);
+        values.set(TrajectoryFeasibilityMarginTime, self.margin.1);
     }
 }
 

@@ -16,7 +16,7 @@ import math
 import numpy as np
 import pytest
 
-from cosim import connect_by_name, inclined_orbit, wind_vector
+from cosim import CoSimulationError, connect_by_name, inclined_orbit, wind_vector
 
 TWO_ORBITS = 170.0
 ULTIMATE_BOUND = 10.0  # N/ell with N = 1 m/s, ell = 0.1 1/s (paper, Section III-A)
@@ -112,7 +112,9 @@ WINDS = [(speed, frm) for speed in (0.0, 3.0, 6.0) for frm in (0.0, 90.0, 180.0,
 def test_wind_sweep_stays_bounded(plant_fmu, controller_fmu, figures, speed, frm):
     north, east = wind_vector(speed, frm)
     start = {"environment.windNorth": north, "environment.windEast": east}
-    result = fly(plant_fmu, controller_fmu, 0.2, plant_start=start)
+    # At 6 m/s the feasibility check refuses the orbit (see below): flown on purpose here.
+    allow = {"trajectory.allowInfeasible": True} if speed > 5.0 else None
+    result = fly(plant_fmu, controller_fmu, 0.2, plant_start=start, controller_start=allow)
     d = plant_distance(result)
     after = result.time >= TWO_ORBITS
     figures("max |eta - eta_d| 170-300 s (m)", d[after].max())
@@ -123,6 +125,19 @@ def test_wind_sweep_stays_bounded(plant_fmu, controller_fmu, figures, speed, frm
     assert d[after].max() <= (1.3 if speed < 5.0 else 9.0)
     assert model_distance(result)[after].max() <= (0.02 if speed < 5.0 else 8.7)
     assert_flyable_everywhere(result)
+    margin = result.controller["trajectory.feasibilityMargin"][0]
+    assert (margin < 0) == (speed > 5.0), margin
+
+
+def test_the_orbit_in_6_m_per_s_of_wind_is_refused_before_flight(plant_fmu, controller_fmu):
+    """15 m/s over ground with a 6 m/s tailwind is 9 m/s of airspeed: below
+    envelope.minAirspeed = 10, so fmi2ExitInitializationMode refuses it, naming the limit."""
+    north, east = wind_vector(6.0, 0.0)
+    with pytest.raises(CoSimulationError, match=r"trajectory needs 9\.9\d m/s airspeed at t = [\d.]+ s; "
+                       r"envelope.minAirspeed = 10 \(0\.0\d m/s under\); worst at t = [\d.]+ s: "
+                       r"trajectory needs 9\.\d\d m/s airspeed"):
+        fly(plant_fmu, controller_fmu, 0.2,
+            plant_start={"environment.windNorth": north, "environment.windEast": east})
 
 
 @pytest.mark.parametrize("seed", [1, 2, 4])

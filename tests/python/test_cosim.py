@@ -85,6 +85,8 @@ def test_the_run_is_deterministic(plant_fmu, controller_fmu, paper_run):
     for name, values in again.plant.items():
         assert np.array_equal(values, paper_run.plant[name][:n]), name
     for name, values in again.controller.items():
+        if name.startswith("trajectory.feasibilityMargin"):
+            continue  # checked over [startTime, stopTime]: depends on the run's length
         assert np.array_equal(values, paper_run.controller[name][:n]), name
 
 

@@ -476,9 +476,9 @@ def do_step_huge(name):
 # Bad values
 
 BAD = [float("nan"), float("inf"), float("-inf"), 1e300, -1e300]
-# Strings no String parameter of these FMUs accepts: empty, unknown, over the 4096-byte limit,
-# not UTF-8, a format directive.
-BAD_STRINGS = [b"", b"no such thing", b"x" * 5000, b"\xff\xfe", b"%s%s%n"]
+# Strings no String parameter accepts (the layer refuses them): over the 4096-byte limit, not
+# UTF-8. Values a model refuses (an unknown trajectory.kind) are in string_parameters.
+BAD_STRINGS = [b"x" * 5000, b"\xff\xfe"]
 
 
 @case(per_fmu=True)

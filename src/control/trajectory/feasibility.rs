@@ -1,0 +1,305 @@
+//! Feasibility before flight: the trajectory sampled against the flight envelope and the
+//! airframe in the declared wind.
+
+use nalgebra::Vector3;
+
+use crate::airframe::{Airframe, GRAVITY};
+use crate::control::envelope::Envelope;
+use crate::control::reference::Reference;
+
+/// Spacing of the samples, s (at most [`MAX_SAMPLES`] samples; longer spans are sampled
+/// more coarsely).
+pub const SAMPLE_STEP: f64 = 0.1;
+pub const MAX_SAMPLES: f64 = 200_000.0;
+
+/// What flying η_d takes at one instant, for a point mass in coordinated flight in a steady
+/// wind w: air velocity v_a = η_d' − w (airspeed V_a = |v_a|, û = v_a/V_a), flight-path angle
+/// γ = asin(−û_d), the specific force the lift must give, f⊥ = (η_d'' − g ê_d) minus its
+/// component along û, load factor n = |f⊥|/g, bank angle φ = atan2(f⊥·ê_r, f⊥·ê_u) with
+/// ê_r = ê_d × û/|ê_d × û| (right wing) and ê_u = ê_r × û, and thrust
+/// T = m (η_d''·û − g û_d) + D(V_a, n) (eqs. 17–23 solved for the inputs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Demand {
+    pub airspeed: f64,
+    pub flight_path_angle: f64,
+    pub load_factor: f64,
+    pub bank: f64,
+    pub thrust: f64,
+}
+
+impl Demand {
+    pub fn of(
+        velocity: &Vector3<f64>,
+        acceleration: &Vector3<f64>,
+        wind: &Vector3<f64>,
+        airframe: &Airframe,
+    ) -> Self {
+        let air = velocity - wind;
+        let airspeed = air.norm();
+        let down = Vector3::z();
+        if airspeed.is_nan() || airspeed <= 1e-9 {
+            return Demand {
+                airspeed,
+                flight_path_angle: 0.0,
+                load_factor: 1.0,
+                bank: 0.0,
+                thrust: airframe.drag(airspeed.max(1e-9), 1.0),
+            };
+        }
+        let u = air / airspeed;
+        let f = acceleration - GRAVITY * down;
+        let f_perp = f - u * f.dot(&u);
+        let load_factor = f_perp.norm() / GRAVITY;
+        let right = down.cross(&u);
+        let bank = if right.norm() > 1e-9 {
+            let right = right.normalize();
+            let up = right.cross(&u);
+            f_perp.dot(&right).atan2(f_perp.dot(&up))
+        } else {
+            0.0
+        };
+        let thrust = airframe.mass * (acceleration.dot(&u) - GRAVITY * u.z)
+            + airframe.drag(airspeed, load_factor);
+        Demand {
+            airspeed,
+            flight_path_angle: (-u.z).clamp(-1.0, 1.0).asin(),
+            load_factor,
+            bank,
+            thrust,
+        }
+    }
+}
+
+/// The result of [`check`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Feasibility {
+    /// Smallest relative margin to any limit over the samples, (limit − need)/limit, 1
+    /// (negative: infeasible).
+    pub margin: f64,
+    /// When it occurred, s.
+    pub margin_time: f64,
+    /// The first violation in time, as a sentence naming the time, the limit and by how much.
+    pub violation: Option<String>,
+}
+
+/// The relative margins (limit − need)/limit of [`limits`], without the sentences.
+fn margins(d: &Demand, env: &Envelope, airframe: &Airframe) -> [f64; 7] {
+    let n_max = airframe
+        .max_load_factor(d.airspeed)
+        .min(env.load_factor_max);
+    let rel = |limit: f64, slack: f64| slack / limit.abs().max(1e-12);
+    [
+        rel(env.airspeed_max, env.airspeed_max - d.airspeed),
+        rel(env.airspeed_min, d.airspeed - env.airspeed_min),
+        rel(
+            env.flight_path_max,
+            env.flight_path_max - d.flight_path_angle.abs(),
+        ),
+        rel(env.roll_max, env.roll_max - d.bank.abs()),
+        rel(n_max, n_max - d.load_factor),
+        rel(env.load_factor_min, d.load_factor - env.load_factor_min),
+        rel(airframe.max_thrust, airframe.max_thrust - d.thrust),
+    ]
+}
+
+/// One limit at one instant: relative margin and, when violated, the sentence.
+fn limits(d: &Demand, env: &Envelope, airframe: &Airframe, t: f64) -> [(f64, Option<String>); 7] {
+    // Called for violations only (see `instant`): formatting costs more than the check.
+    let deg = f64::to_degrees;
+    let stall = airframe.max_load_factor(d.airspeed);
+    let (n_max, n_max_name) = if stall < env.load_factor_max {
+        (
+            stall,
+            format!(
+                "the stall limit at {:.1} m/s airspeed (airframe.maxLiftCoefficient) = {stall:.2}",
+                d.airspeed
+            ),
+        )
+    } else {
+        (
+            env.load_factor_max,
+            format!("envelope.maxLoadFactor = {}", env.load_factor_max),
+        )
+    };
+    let gamma = d.flight_path_angle.abs();
+    let bank = d.bank.abs();
+    let rel = |limit: f64, slack: f64| slack / limit.abs().max(1e-12);
+    let over = |slack: f64, text: String| (slack < 0.0).then_some(text);
+    [
+        (
+            rel(env.airspeed_max, env.airspeed_max - d.airspeed),
+            over(
+                env.airspeed_max - d.airspeed,
+                format!(
+                    "trajectory needs {:.2} m/s airspeed at t = {t:.1} s; envelope.maxAirspeed = {} ({:.2} m/s over)",
+                    d.airspeed,
+                    env.airspeed_max,
+                    d.airspeed - env.airspeed_max
+                ),
+            ),
+        ),
+        (
+            rel(env.airspeed_min, d.airspeed - env.airspeed_min),
+            over(
+                d.airspeed - env.airspeed_min,
+                format!(
+                    "trajectory needs {:.2} m/s airspeed at t = {t:.1} s; envelope.minAirspeed = {} ({:.2} m/s under)",
+                    d.airspeed,
+                    env.airspeed_min,
+                    env.airspeed_min - d.airspeed
+                ),
+            ),
+        ),
+        (
+            rel(env.flight_path_max, env.flight_path_max - gamma),
+            over(
+                env.flight_path_max - gamma,
+                format!(
+                    "trajectory needs a flight-path angle of {:.1} deg at t = {t:.1} s; envelope.maxFlightPathAngle = {:.1} deg ({:.1} deg over)",
+                    deg(d.flight_path_angle),
+                    deg(env.flight_path_max),
+                    deg(gamma - env.flight_path_max)
+                ),
+            ),
+        ),
+        (
+            rel(env.roll_max, env.roll_max - bank),
+            over(
+                env.roll_max - bank,
+                format!(
+                    "trajectory needs a {:.1} deg bank at t = {t:.1} s; envelope.maxRoll = {:.1} deg ({:.1} deg over)",
+                    deg(bank),
+                    deg(env.roll_max),
+                    deg(bank - env.roll_max)
+                ),
+            ),
+        ),
+        (
+            rel(n_max, n_max - d.load_factor),
+            over(
+                n_max - d.load_factor,
+                format!(
+                    "trajectory needs a load factor of {:.2} at t = {t:.1} s; {n_max_name} ({:.2} over)",
+                    d.load_factor,
+                    d.load_factor - n_max
+                ),
+            ),
+        ),
+        (
+            rel(env.load_factor_min, d.load_factor - env.load_factor_min),
+            over(
+                d.load_factor - env.load_factor_min,
+                format!(
+                    "trajectory needs a load factor of {:.2} at t = {t:.1} s; envelope.minLoadFactor = {} ({:.2} under)",
+                    d.load_factor,
+                    env.load_factor_min,
+                    env.load_factor_min - d.load_factor
+                ),
+            ),
+        ),
+        (
+            rel(airframe.max_thrust, airframe.max_thrust - d.thrust),
+            over(
+                airframe.max_thrust - d.thrust,
+                format!(
+                    "trajectory needs {:.2} N of thrust at t = {t:.1} s; airframe.maxThrust = {} ({:.2} N over)",
+                    d.thrust,
+                    airframe.max_thrust,
+                    d.thrust - airframe.max_thrust
+                ),
+            ),
+        ),
+    ]
+}
+
+/// The smallest relative margin at one instant of `reference`, and the first violated limit's
+/// sentence when `explain` (for `input` trajectories, checked as their samples arrive).
+pub fn instant(
+    reference: &impl Reference,
+    envelope: &Envelope,
+    airframe: &Airframe,
+    wind: &Vector3<f64>,
+    t: f64,
+) -> (f64, Option<String>) {
+    margin_at(reference, envelope, airframe, wind, t, true)
+}
+
+fn margin_at(
+    reference: &impl Reference,
+    envelope: &Envelope,
+    airframe: &Airframe,
+    wind: &Vector3<f64>,
+    t: f64,
+    explain: bool,
+) -> (f64, Option<String>) {
+    let r = reference.at(t);
+    let d = Demand::of(&r.velocity, &r.acceleration, wind, airframe);
+    let margin = margins(&d, envelope, airframe)
+        .into_iter()
+        .map(|m| if m.is_nan() { f64::NEG_INFINITY } else { m })
+        .fold(f64::INFINITY, f64::min);
+    let violation = (explain && margin < 0.0)
+        .then(|| {
+            limits(&d, envelope, airframe, t)
+                .into_iter()
+                .find_map(|(_, violation)| violation)
+        })
+        .flatten()
+        .or_else(|| {
+            (explain && margin < 0.0).then(|| {
+                format!("trajectory has no defined flight condition at t = {t:.1} s: {d:?}")
+            })
+        });
+    (margin, violation)
+}
+
+/// Samples `reference` over [t0, t1] every [`SAMPLE_STEP`] and checks each instant's
+/// [`Demand`] in the (horizontal) wind `wind` against the envelope and the airframe: airspeed,
+/// flight-path angle, bank, load factor (envelope and stall), thrust.
+pub fn check(
+    reference: &impl Reference,
+    envelope: &Envelope,
+    airframe: &Airframe,
+    wind: &Vector3<f64>,
+    t0: f64,
+    t1: f64,
+) -> Feasibility {
+    let span = (t1 - t0).max(0.0);
+    let n = (span / SAMPLE_STEP).ceil().clamp(1.0, MAX_SAMPLES) as u64;
+    let mut out = Feasibility {
+        margin: f64::INFINITY,
+        margin_time: t0,
+        violation: None,
+    };
+    for i in 0..=n {
+        let t = t0 + span * i as f64 / n as f64;
+        let explain = out.violation.is_none();
+        let (margin, violation) = margin_at(reference, envelope, airframe, wind, t, explain);
+        if margin < out.margin {
+            out.margin = margin;
+            out.margin_time = t;
+        }
+        if explain {
+            out.violation = violation;
+        }
+    }
+    // The first violation may be a graze; say where the trajectory is worst, too.
+    if let Some(first) = &out.violation {
+        let r = reference.at(out.margin_time);
+        let d = Demand::of(&r.velocity, &r.acceleration, wind, airframe);
+        let worst = margins(&d, envelope, airframe)
+            .into_iter()
+            .zip(limits(&d, envelope, airframe, out.margin_time))
+            .filter_map(|(m, (_, text))| text.map(|t| (m, t)))
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        if let Some((_, text)) = worst {
+            if &text != first {
+                out.violation = Some(format!(
+                    "{first}; worst at t = {:.1} s: {text}",
+                    out.margin_time
+                ));
+            }
+        }
+    }
+    out
+}
