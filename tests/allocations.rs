@@ -161,11 +161,14 @@ fn an_instance_is_small_and_its_serialized_state_too() {
     // The models hold no heap data (nalgebra fixed-size types), which is what lets a failed
     // step be rolled back by a stack copy; both fit in a kilobyte, besides the plant's command
     // link (a fixed ring of 512 commands, 12 KiB, that `link.latency` fills) and the
-    // controller's 16-sample history of the latency compensation.
+    // controller's 16-sample history of the latency compensation and its trajectory (at most
+    // the racetrack's laid-out lap, ~0.4 KiB; a waypoint spline is shared, not held).
     let link = std::mem::size_of::<uav_track_fmu::plant::CommandLink>();
     let history = std::mem::size_of::<uav_track_fmu::control::compensation::History>();
+    let trajectory = std::mem::size_of::<uav_track_fmu::control::Trajectory>();
+    assert!(trajectory <= 512, "{trajectory}");
     assert!(std::mem::size_of::<UavPlantFmu>() <= 1024 + link);
-    assert!(std::mem::size_of::<TrackingControllerFmu>() <= 1024 + history);
+    assert!(std::mem::size_of::<TrackingControllerFmu>() <= 1024 + history + trajectory);
     let plant = support::initialized::<UavPlantFmu, PlantVar>(&[]);
     let controller = support::initialized::<TrackingControllerFmu, CtrlVar>(&[]);
     let sizes = [
