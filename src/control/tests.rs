@@ -413,7 +413,7 @@ fn with_a_told_latency_the_observer_error_keeps_the_ultimate_bound() {
     cfg.compensation.latency = tau;
     let ell = cfg.gains.ell;
     let wind = Vector3::new(0.0, 3.0, 0.0);
-    let x0 = near_orbit(&cfg.orbit, tau, 1.0, 0.5, wind, &gains(0.0));
+    let x0 = near_orbit(&InclinedOrbit::default(), tau, 1.0, 0.5, wind, &gains(0.0));
     let mut c = TrackingController::new(&cfg).unwrap();
     let w_n = ROTATING_N;
     let (n_at, n_int) = (rotating_n, rotating_n_integral);
