@@ -17,7 +17,8 @@ like ``connect_by_name``'s ``name_map``, ``--map OURS=THEIRS``) and flies it thr
   heading-rate form of a general-aviation autopilot that banks on the course error and so turns
   the *heading* at a rate set by it (lag = bank/K = T (g/V0) atan(V_a psi'/g) ~ T psi', T = V0/(g K)
   at the trim airspeed V0; its course-rate gain varies with V_g/V_a around an orbit in wind). The
-  better one is used (``autopilot.headingRateForm``).
+  better one is used (``autopilot.headingRateForm``; with the heading-rate form also
+  ``autopilot.courseReferenceAirspeed`` = V0, the airspeed its T holds at).
 
 Prints the fits and the controller parameters, writes them as a parameter set (examples/cosim.py,
 ``ParameterSet``: the controller section, and the plant parameters flown) that
@@ -103,6 +104,7 @@ class Identification:
     course_forms: dict[str, CourseForm]
     heading_rate_form: bool
     calm: bool
+    trim_airspeed: float  # V0, m/s: the airspeed the heading-rate form's T holds at
     flights: dict[str, Flight] = field(default_factory=dict)
     step_sizes: dict[str, float] = field(default_factory=dict)
     #: per turn: (time since the turn began, course lag, course rate, heading rate or None)
@@ -110,13 +112,17 @@ class Identification:
 
     def controller_parameters(self) -> dict:
         form = self.course_forms["heading-rate" if self.heading_rate_form else "course"]
-        return {
+        parameters = {
             "link.latency": round(self.latency, 3),
             "autopilot.airspeedTimeConstant": round(max(self.ramp_time_constants["airspeed"], 0.0), 3),
             "autopilot.courseTimeConstant": round(max(form.time_constant, 0.0), 3),
             "autopilot.altitudeTimeConstant": round(max(self.ramp_time_constants["altitude"], 0.0), 3),
             "autopilot.headingRateForm": bool(self.heading_rate_form),
         }
+        if self.heading_rate_form:
+            # The heading-rate form's T = V/(g K) holds at the airspeed it was identified at.
+            parameters["autopilot.courseReferenceAirspeed"] = round(self.trim_airspeed, 3)
+        return parameters
 
 
 class Plant:
@@ -352,6 +358,7 @@ def identify(path: str, name_map: dict[str, str], parameters: dict, step: float 
                         and forms["heading-rate"].residual < 0.9 * forms["course"].residual)
         return Identification(latency=latency, steps=fits, onsets=onsets, ramp_time_constants=ramp_t,
                               course_forms=forms, heading_rate_form=heading_rate, calm=calm,
+                              trim_airspeed=flights["course step"].trim["airspeed"],
                               flights=flights, step_sizes=sizes, turns=turns)
     finally:
         plant.close()

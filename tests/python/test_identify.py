@@ -44,6 +44,7 @@ def test_recovers_the_general_aviation_course_time_constant_and_form_in_wind(pla
     assert p["autopilot.courseTimeConstant"] == pytest.approx(5.0, rel=0.2)
     # The bank turns the heading: the heading-rate form fits the turns in wind far better.
     assert p["autopilot.headingRateForm"] is True
+    assert p["autopilot.courseReferenceAirspeed"] == pytest.approx(15.0)  # T holds at the trim airspeed
     assert r.course_forms["heading-rate"].residual < 0.2 * r.course_forms["course"].residual
     # Climb command 0.2 1/s -> 5 s; throttle 0.5 1/s -> 2 s (+ the motor's 0.2 s at most).
     assert p["autopilot.altitudeTimeConstant"] == pytest.approx(5.0, rel=0.1)
