@@ -7,7 +7,8 @@
 //! - [`plant`]: the UAV with its autopilot (pure Rust, no FFI);
 //! - [`control`]: the design model, the reference trajectory and the augmented backstepping law
 //!   (pure Rust, no FFI);
-//! - [`fmi2`]: one generic FMI 2.0 Co-Simulation layer that turns any [`fmi2::Model`] into an
+//! - [`fmu`]: the version-independent FMI core (model trait, declaration, instance, states);
+//! - [`fmi2`]: the FMI 2.0 Co-Simulation shell on it that turns any [`fmu::Model`] into an
 //!   exported C ABI (`export_fmi2!`), writes its `modelDescription.xml` and checks every call;
 //! - [`steps`]: how a communication step is cut into internal steps, and the limit;
 //! - [`link`]: a fixed-capacity transport delay (the radio link's latency, any model's history);
@@ -19,6 +20,7 @@ pub mod airframe;
 pub mod angle;
 pub mod control;
 pub mod fmi2;
+pub mod fmu;
 pub mod link;
 pub mod models;
 pub mod plant;

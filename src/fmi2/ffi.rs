@@ -20,17 +20,8 @@ pub type fmi2Byte = c_char;
 pub const FMI2_TRUE: fmi2Boolean = 1;
 pub const FMI2_FALSE: fmi2Boolean = 0;
 
-/// `fmi2Status`, a C enum (an `int`).
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum fmi2Status {
-    OK = 0,
-    Warning = 1,
-    Discard = 2,
-    Error = 3,
-    Fatal = 4,
-    Pending = 5,
-}
+/// `fmi2Status`, a C enum (an `int`): the core's [`Status`](crate::fmu::Status).
+pub use crate::fmu::Status as fmi2Status;
 
 /// `fmi2Type`.
 pub type fmi2Type = c_int;

@@ -1,29 +1,7 @@
 //! The FMI 2.0 Co-Simulation state machine (standard §4.2.4) as a table of allowed states per
 //! function, in the manner of the Reference FMUs' call-sequence masks.
 
-/// The states of a co-simulation slave. `StepInProgress`/`StepCanceled` never occur here
-/// (`fmi2DoStep` always completes synchronously) but are kept so the table reads like the
-/// standard's.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub enum State {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepInProgress,
-    StepFailed,
-    StepCanceled,
-    Terminated,
-    /// Entered after a function returned `fmi2Error`; left by `fmi2Reset` or `fmi2SetFMUstate`.
-    Error,
-    /// Entered after `fmi2Fatal`; only `fmi2FreeInstance` remains.
-    Fatal,
-}
-
-impl State {
-    const fn bit(self) -> u16 {
-        1 << self as u16
-    }
-}
+pub use crate::fmu::state::State;
 
 /// Every exported function that takes an instance.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -154,22 +132,22 @@ impl Function {
     }
 
     /// `fmi2Get<kind>` for a base type.
-    pub const fn getter(kind: super::Kind) -> Self {
+    pub const fn getter(kind: crate::fmu::Kind) -> Self {
         match kind {
-            super::Kind::Real => Function::GetReal,
-            super::Kind::Integer => Function::GetInteger,
-            super::Kind::Boolean => Function::GetBoolean,
-            super::Kind::String => Function::GetString,
+            crate::fmu::Kind::Real => Function::GetReal,
+            crate::fmu::Kind::Integer => Function::GetInteger,
+            crate::fmu::Kind::Boolean => Function::GetBoolean,
+            crate::fmu::Kind::String => Function::GetString,
         }
     }
 
     /// `fmi2Set<kind>` for a base type.
-    pub const fn setter(kind: super::Kind) -> Self {
+    pub const fn setter(kind: crate::fmu::Kind) -> Self {
         match kind {
-            super::Kind::Real => Function::SetReal,
-            super::Kind::Integer => Function::SetInteger,
-            super::Kind::Boolean => Function::SetBoolean,
-            super::Kind::String => Function::SetString,
+            crate::fmu::Kind::Real => Function::SetReal,
+            crate::fmu::Kind::Integer => Function::SetInteger,
+            crate::fmu::Kind::Boolean => Function::SetBoolean,
+            crate::fmu::Kind::String => Function::SetString,
         }
     }
 

@@ -14,7 +14,7 @@ use crate::control::{
     Compensation, ControllerConfig, Envelope, Gains, InclinedOrbit, Measurement, RefPoint,
     TrackingController, Trajectory, VelocitySource,
 };
-use crate::fmi2::{Context, Model, Values, Variable};
+use crate::fmu::{Context, Model, Values, Variable, Vector3Vars};
 
 /// Inputs a master may leave unconnected start as a UAV in level flight at 15 m/s.
 const POSITION: [u32; 3] = [
@@ -210,7 +210,7 @@ pub fn controller_config(values: &Values) -> ControllerConfig {
             k3: values.get(K3),
             ell: values.get(Ell),
         },
-        airframe: airframe_from(values, AirframeMass),
+        airframe: airframe_from(values, &CtrlVar::AIRFRAME),
         envelope: Envelope {
             airspeed_min: values.get(EnvelopeMinAirspeed),
             airspeed_max: values.get(EnvelopeMaxAirspeed),
@@ -315,21 +315,19 @@ pub fn trajectory_from(
 
 /// The `trajectory.position/velocity/acceleration/jerk.*` inputs as one sample.
 fn trajectory_input(values: &Values) -> RefPoint {
-    use CtrlVar::*;
     RefPoint {
-        position: values.vector3(TrajectoryPositionNorth),
-        velocity: values.vector3(TrajectoryVelocityNorth),
-        acceleration: values.vector3(TrajectoryAccelerationNorth),
-        jerk: values.vector3(TrajectoryJerkNorth),
+        position: values.get3(&CtrlVar::TRAJECTORY_POSITION),
+        velocity: values.get3(&CtrlVar::TRAJECTORY_VELOCITY),
+        acceleration: values.get3(&CtrlVar::TRAJECTORY_ACCELERATION),
+        jerk: values.get3(&CtrlVar::TRAJECTORY_JERK),
     }
 }
 
 fn measurement(values: &Values) -> Measurement {
-    use CtrlVar::*;
     Measurement {
-        position: values.vector3(PositionNorth),
-        velocity: values.vector3(VelocityNorth),
-        wind: values.vector3(WindNorth),
+        position: values.get3(&CtrlVar::POSITION),
+        velocity: values.get3(&CtrlVar::VELOCITY),
+        wind: values.get3(&CtrlVar::WIND),
     }
 }
 
@@ -444,10 +442,10 @@ impl Model for TrackingControllerFmu {
     fn calculate_outputs(&self, values: &mut Values) {
         use CtrlVar::*;
         let o = self.controller.outputs(&measurement(values));
-        values.set_vector3(ReferenceNorth, &o.reference);
-        values.set_vector3(ModelNorth, &o.model_position);
-        values.set_vector3(ModelVelocityNorth, &o.model_velocity);
-        values.set_vector3(EstimateAirspeedTimeConstant, &o.time_constants);
+        values.set3(&CtrlVar::REFERENCE, &o.reference);
+        values.set3(&CtrlVar::MODEL_POSITION, &o.model_position);
+        values.set3(&CtrlVar::MODEL_VELOCITY, &o.model_velocity);
+        values.set3(&CtrlVar::ESTIMATED_TIME_CONSTANTS, &o.time_constants);
         for (var, value) in [
             (CommandAirspeed, o.command_airspeed),
             (CommandCourse, o.command_course),
@@ -482,5 +480,94 @@ impl TrackingControllerFmu {
     /// The wrapped controller, for tests.
     pub fn controller(&self) -> &TrackingController {
         &self.controller
+    }
+}
+
+/// The 3-vector groups of the controller's variables, each component by name.
+impl CtrlVar {
+    const POSITION: Vector3Vars<CtrlVar> = Vector3Vars([
+        CtrlVar::PositionNorth,
+        CtrlVar::PositionEast,
+        CtrlVar::PositionDown,
+    ]);
+    const VELOCITY: Vector3Vars<CtrlVar> = Vector3Vars([
+        CtrlVar::VelocityNorth,
+        CtrlVar::VelocityEast,
+        CtrlVar::VelocityDown,
+    ]);
+    const WIND: Vector3Vars<CtrlVar> =
+        Vector3Vars([CtrlVar::WindNorth, CtrlVar::WindEast, CtrlVar::WindDown]);
+    const REFERENCE: Vector3Vars<CtrlVar> = Vector3Vars([
+        CtrlVar::ReferenceNorth,
+        CtrlVar::ReferenceEast,
+        CtrlVar::ReferenceDown,
+    ]);
+    const MODEL_POSITION: Vector3Vars<CtrlVar> =
+        Vector3Vars([CtrlVar::ModelNorth, CtrlVar::ModelEast, CtrlVar::ModelDown]);
+    const MODEL_VELOCITY: Vector3Vars<CtrlVar> = Vector3Vars([
+        CtrlVar::ModelVelocityNorth,
+        CtrlVar::ModelVelocityEast,
+        CtrlVar::ModelVelocityDown,
+    ]);
+    const TRAJECTORY_POSITION: Vector3Vars<CtrlVar> = Vector3Vars([
+        CtrlVar::TrajectoryPositionNorth,
+        CtrlVar::TrajectoryPositionEast,
+        CtrlVar::TrajectoryPositionDown,
+    ]);
+    const TRAJECTORY_VELOCITY: Vector3Vars<CtrlVar> = Vector3Vars([
+        CtrlVar::TrajectoryVelocityNorth,
+        CtrlVar::TrajectoryVelocityEast,
+        CtrlVar::TrajectoryVelocityDown,
+    ]);
+    const TRAJECTORY_ACCELERATION: Vector3Vars<CtrlVar> = Vector3Vars([
+        CtrlVar::TrajectoryAccelerationNorth,
+        CtrlVar::TrajectoryAccelerationEast,
+        CtrlVar::TrajectoryAccelerationDown,
+    ]);
+    const TRAJECTORY_JERK: Vector3Vars<CtrlVar> = Vector3Vars([
+        CtrlVar::TrajectoryJerkNorth,
+        CtrlVar::TrajectoryJerkEast,
+        CtrlVar::TrajectoryJerkDown,
+    ]);
+    /// Time constants (airspeed, course, altitude) of the lag estimate.
+    const ESTIMATED_TIME_CONSTANTS: Vector3Vars<CtrlVar> = Vector3Vars([
+        CtrlVar::EstimateAirspeedTimeConstant,
+        CtrlVar::EstimateCourseTimeConstant,
+        CtrlVar::EstimateAltitudeTimeConstant,
+    ]);
+}
+
+#[cfg(test)]
+mod group_tests {
+    use super::*;
+
+    #[test]
+    fn vector_groups_name_their_components() {
+        use crate::models::assert_group;
+        let t = CONTROLLER_VARIABLES;
+        for (g, prefix) in [
+            (CtrlVar::POSITION, "position"),
+            (CtrlVar::VELOCITY, "velocity"),
+            (CtrlVar::WIND, "wind"),
+            (CtrlVar::REFERENCE, "reference"),
+            (CtrlVar::MODEL_POSITION, "model"),
+            (CtrlVar::MODEL_VELOCITY, "model.velocity"),
+            (CtrlVar::TRAJECTORY_POSITION, "trajectory.position"),
+            (CtrlVar::TRAJECTORY_VELOCITY, "trajectory.velocity"),
+            (CtrlVar::TRAJECTORY_ACCELERATION, "trajectory.acceleration"),
+            (CtrlVar::TRAJECTORY_JERK, "trajectory.jerk"),
+        ] {
+            let n = ["north", "east", "down"].map(|a| format!("{prefix}.{a}"));
+            assert_group(t, &g, [&n[0], &n[1], &n[2]]);
+        }
+        assert_group(
+            t,
+            &CtrlVar::ESTIMATED_TIME_CONSTANTS,
+            [
+                "estimate.airspeedTimeConstant",
+                "estimate.courseTimeConstant",
+                "estimate.altitudeTimeConstant",
+            ],
+        );
     }
 }

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::{airframe_from, airframe_range, check_substeps};
-use crate::fmi2::{Model, Values, Variable};
+use crate::fmu::{Model, Values, Variable, Vector3Vars};
 use crate::plant::autopilot::{
     AutopilotKind, ClimbRateAltitudeHold, GeneralAviation, ProportionalAirspeedHold,
     ProportionalCourseHold,
@@ -123,8 +123,8 @@ pub fn plant_config(values: &Values) -> PlantConfig {
     use PlantVar::*;
     let defaults = PlantConfig::default();
     PlantConfig {
-        airframe: airframe_from(values, AirframeMass),
-        steady_wind: values.vector3(EnvironmentWindNorth),
+        airframe: airframe_from(values, &PlantVar::AIRFRAME),
+        steady_wind: values.get3(&PlantVar::STEADY_WIND),
         turbulence: values.get_bool(Turbulence).then(|| TurbulenceConfig {
             seed: values.get(TurbulenceSeed) as u64,
             w20: values.get(TurbulenceW20),
@@ -193,9 +193,9 @@ impl Model for UavPlantFmu {
     fn calculate_outputs(&self, values: &mut Values) {
         use PlantVar::*;
         let o = self.plant.outputs();
-        values.set_vector3(PositionNorth, &o.position);
-        values.set_vector3(VelocityNorth, &o.velocity);
-        values.set_vector3(WindNorth, &o.wind_estimate);
+        values.set3(&PlantVar::POSITION, &o.position);
+        values.set3(&PlantVar::VELOCITY, &o.velocity);
+        values.set3(&PlantVar::WIND_ESTIMATE, &o.wind_estimate);
         for (var, value) in [
             (Airspeed, o.airspeed),
             (Course, o.course),
@@ -215,5 +215,54 @@ impl UavPlantFmu {
     /// The wrapped plant, for tests.
     pub fn plant(&self) -> &UavPlant {
         &self.plant
+    }
+}
+
+/// The 3-vector groups of the plant's variables, each component by name.
+impl PlantVar {
+    const POSITION: Vector3Vars<PlantVar> = Vector3Vars([
+        PlantVar::PositionNorth,
+        PlantVar::PositionEast,
+        PlantVar::PositionDown,
+    ]);
+    const VELOCITY: Vector3Vars<PlantVar> = Vector3Vars([
+        PlantVar::VelocityNorth,
+        PlantVar::VelocityEast,
+        PlantVar::VelocityDown,
+    ]);
+    const WIND_ESTIMATE: Vector3Vars<PlantVar> =
+        Vector3Vars([PlantVar::WindNorth, PlantVar::WindEast, PlantVar::WindDown]);
+    const STEADY_WIND: Vector3Vars<PlantVar> = Vector3Vars([
+        PlantVar::EnvironmentWindNorth,
+        PlantVar::EnvironmentWindEast,
+        PlantVar::EnvironmentWindDown,
+    ]);
+}
+
+#[cfg(test)]
+mod group_tests {
+    use super::*;
+
+    #[test]
+    fn vector_groups_name_their_components() {
+        use crate::models::assert_group;
+        let t = PLANT_VARIABLES;
+        for (g, prefix) in [
+            (PlantVar::POSITION, "position"),
+            (PlantVar::VELOCITY, "velocity"),
+            (PlantVar::WIND_ESTIMATE, "wind"),
+        ] {
+            let n = ["north", "east", "down"].map(|a| format!("{prefix}.{a}"));
+            assert_group(t, &g, [&n[0], &n[1], &n[2]]);
+        }
+        assert_group(
+            t,
+            &PlantVar::STEADY_WIND,
+            [
+                "environment.windNorth",
+                "environment.windEast",
+                "environment.windDown",
+            ],
+        );
     }
 }

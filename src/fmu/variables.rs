@@ -490,7 +490,24 @@ impl Values {
         self.set(id, if value { 1.0 } else { 0.0 });
     }
 
-    /// Three consecutive variables as a vector (e.g. `position.north/east/down`).
+    /// The three variables of a group, as a vector.
+    pub fn get3<I: VariableId>(&self, group: &Vector3Vars<I>) -> nalgebra::Vector3<f64> {
+        nalgebra::Vector3::new(
+            self.get(group.0[0]),
+            self.get(group.0[1]),
+            self.get(group.0[2]),
+        )
+    }
+
+    /// Writes a vector into the three variables of a group.
+    pub fn set3<I: VariableId>(&mut self, group: &Vector3Vars<I>, v: &nalgebra::Vector3<f64>) {
+        for (&id, &x) in group.0.iter().zip(v.iter()) {
+            self.set(id, x);
+        }
+    }
+
+    /// Three consecutive variables as a vector (e.g. `position.north/east/down`). Prefer a
+    /// [`Vector3Vars`] group, which names each variable.
     pub fn vector3<I: VariableId>(&self, first: I) -> nalgebra::Vector3<f64> {
         let i = first.vr() as usize;
         nalgebra::Vector3::new(self.0[i], self.0[i + 1], self.0[i + 2])
@@ -502,8 +519,21 @@ impl Values {
     }
 }
 
-/// Implemented by the enum that [`fmi2_variables!`](crate::fmi2_variables) generates.
+/// A 3-vector of variables (north, east, down; or x, y, z), each found by its own identifier,
+/// never by its position after the first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Vector3Vars<I>(pub [I; 3]);
+
+impl<I: VariableId> Vector3Vars<I> {
+    /// The value references of the group, in component order.
+    pub fn vrs(&self) -> [u32; 3] {
+        self.0.map(|id| id.vr())
+    }
+}
+
+/// Implemented by the enum that [`fmu_variables!`](crate::fmu_variables) generates.
 pub trait VariableId: Copy {
+    /// The value reference.
     fn vr(self) -> u32;
 }
 
@@ -519,7 +549,7 @@ pub trait VariableId: Copy {
 /// }
 /// ```
 #[macro_export]
-macro_rules! fmi2_variables {
+macro_rules! fmu_variables {
     (
         $(#[$meta:meta])*
         $vis:vis enum $name:ident in $table:ident {
@@ -531,7 +561,7 @@ macro_rules! fmi2_variables {
         #[repr(u32)]
         $vis enum $name { $( $(#[$vmeta])* $var ),+ }
 
-        impl $crate::fmi2::VariableId for $name {
+        impl $crate::fmu::VariableId for $name {
             fn vr(self) -> u32 {
                 self as u32
             }
@@ -545,7 +575,15 @@ macro_rules! fmi2_variables {
         }
 
         /// The variable table, in value-reference order.
-        $vis const $table: &[$crate::fmi2::Variable] = &[ $( $decl ),+ ];
+        $vis const $table: &[$crate::fmu::Variable] = &[ $( $decl ),+ ];
+    };
+}
+
+/// The former name of [`fmu_variables!`](crate::fmu_variables), same syntax.
+#[macro_export]
+macro_rules! fmi2_variables {
+    ($($t:tt)*) => {
+        $crate::fmu_variables! { $($t)* }
     };
 }
 

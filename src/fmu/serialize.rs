@@ -1,4 +1,4 @@
-//! The byte format of `fmi2SerializeFMUstate`: a header that lets a blob be refused before it is
+//! The byte format of `fmi2SerializeFMUstate` / `fmi3SerializeFMUState`: a header that lets a blob be refused before it is
 //! read — wrong FMU, wrong version, truncated, corrupted — then the state in bincode.
 //!
 //! ```text
@@ -13,11 +13,11 @@
 
 use bincode::Options;
 
-use super::abi::Core;
+use super::core::Core;
 use super::hash::checksum;
+use super::model::Model;
 use super::state::State;
 use super::variables::{Causality, Kind};
-use super::Model;
 
 const MAGIC: &[u8; 8] = b"UTFMUST\0";
 /// 2: the checksum became the low half of the layer's one hash (1 used FNV-1a 64).

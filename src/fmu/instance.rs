@@ -1,0 +1,460 @@
+//! One FMU instance, version-independent: the operations of the standard (setup, initialization,
+//! get/set with their checks, the step with rollback, FMU state serialization) on the instance
+//! core, free of raw pointers and of any FMI version's C types. The version shells
+//! (`fmi2::abi`, `fmi3::abi`) resolve handles, check the call sequence and convert arguments.
+
+use std::ffi::{c_void, CStr, CString};
+use std::path::PathBuf;
+
+use super::core::{check_settable, Core};
+use super::model::{Model, LOG_CATEGORIES};
+use super::serialize;
+use super::state::State;
+use super::status::Status;
+use super::variables::{Causality, Kind, Values};
+
+/// Marks a live instance; cleared when it is freed so a dangling handle is caught (best effort).
+pub(crate) const INSTANCE_MAGIC: u64 = u64::from_le_bytes(*b"FMIINST\0");
+
+/// A shell's function that calls the master's callback with its version's signature:
+/// (logger, instance name, status, category, message).
+pub type Emit = unsafe fn(&Logger, &CStr, Status, &str, &str);
+
+/// The master's logger as the shell found it: the callback and environment pointers, and the
+/// shell's function that calls the callback with its version's signature.
+#[derive(Clone, Copy)]
+pub struct Logger {
+    pub callback: *const c_void,
+    pub environment: *mut c_void,
+    /// Calls `callback`; `None`: nothing is logged.
+    pub emit: Option<Emit>,
+}
+
+impl Logger {
+    pub const NONE: Logger = Logger {
+        callback: std::ptr::null(),
+        environment: std::ptr::null_mut(),
+        emit: None,
+    };
+
+    pub fn log(&self, instance_name: &CStr, status: Status, category: &str, message: &str) {
+        if let (Some(emit), false) = (self.emit, self.callback.is_null()) {
+            // SAFETY: `emit` was paired with `callback` by the shell that built this logger.
+            unsafe { emit(self, instance_name, status, category, message) }
+        }
+    }
+}
+
+/// One FMU instance: everything is per instance, nothing global, so any number of instances of
+/// any number of FMUs can run in one process and on several threads.
+#[repr(C)]
+pub struct Instance<M: Model> {
+    pub(crate) magic: u64,
+    name: CString,
+    logger: Logger,
+    /// `fmi2` or `fmi3`: the prefix of the function names in messages.
+    api: &'static str,
+    pub(crate) logging_on: bool,
+    pub(crate) categories: [bool; LOG_CATEGORIES.len()],
+    pub(crate) guid: String,
+    /// The FMU's `resources/` folder, from `fmuResourceLocation` (None when the master gave
+    /// none or not a `file:` URI).
+    resources: Option<PathBuf>,
+    pub(crate) core: Core<M>,
+    /// Scratch copy of the values, so that a failed step can be undone without allocating.
+    pub(crate) rollback_values: Values,
+}
+
+/// What an operation gives the shell: a status, or the message of an error.
+pub type Outcome = Result<Status, String>;
+
+impl<M: Model> Instance<M> {
+    /// A new instance; `api` (`fmi2`, `fmi3`) prefixes function names in its messages.
+    pub fn new(
+        name: &CStr,
+        logger: Logger,
+        api: &'static str,
+        logging_on: bool,
+        guid: String,
+        resources: Option<PathBuf>,
+    ) -> Self {
+        let core = Core::<M>::new();
+        Instance {
+            magic: INSTANCE_MAGIC,
+            name: name.to_owned(),
+            logger,
+            api,
+            logging_on,
+            categories: [logging_on; LOG_CATEGORIES.len()],
+            guid,
+            resources,
+            rollback_values: core.values.clone(),
+            core,
+        }
+    }
+
+    /// The instance in the state it was created, for tests and benchmarks that drive the layer
+    /// from Rust rather than through the C ABI.
+    pub fn standalone(name: &str) -> Self {
+        let name = CString::new(name).unwrap_or_default();
+        Self::new(&name, Logger::NONE, "fmi2", false, M::guid(), None)
+    }
+
+    /// [`Instance::standalone`] with a `resources/` folder, as `fmuResourceLocation` gives it.
+    pub fn standalone_with_resources(name: &str, resources: Option<PathBuf>) -> Self {
+        let mut instance = Self::standalone(name);
+        instance.resources = resources;
+        instance
+    }
+
+    fn category_enabled(&self, category: &str) -> bool {
+        self.logging_on
+            && LOG_CATEGORIES
+                .iter()
+                .position(|(c, _)| *c == category)
+                .is_some_and(|i| self.categories[i])
+    }
+
+    /// Logs through the master's callback: errors and fatal errors always, the rest when their
+    /// category is enabled.
+    pub fn log(&self, status: Status, category: &str, message: &str) {
+        let always = matches!(status, Status::Error | Status::Fatal);
+        if !(always || self.category_enabled(category)) {
+            return;
+        }
+        self.logger.log(&self.name, status, category, message);
+    }
+
+    /// The prefix of function names in messages (`fmi2`, `fmi3`).
+    pub fn api(&self) -> &'static str {
+        self.api
+    }
+
+    pub fn log_call(&self, message: impl FnOnce() -> String) {
+        if self.category_enabled("logCalls") {
+            self.log(Status::OK, "logCalls", &message());
+        }
+    }
+
+    pub fn state(&self) -> State {
+        self.core.state
+    }
+
+    pub fn time(&self) -> f64 {
+        self.core.time
+    }
+
+    pub fn values(&mut self) -> &Values {
+        self.core.refresh_outputs(self.resources.as_deref());
+        &self.core.values
+    }
+
+    pub fn model(&self) -> Option<&M> {
+        self.core.model.as_ref()
+    }
+
+    // ---- the operations, free of raw pointers, usable from Rust directly ----
+
+    pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Outcome {
+        if !start_time.is_finite() {
+            return Err(format!("startTime must be finite, got {start_time}"));
+        }
+        if let Some(stop) = stop_time {
+            if !(stop.is_finite() && stop >= start_time) {
+                return Err(format!(
+                    "stopTime must be finite and >= startTime, got {stop}"
+                ));
+            }
+        }
+        self.core.start_time = start_time;
+        self.core.stop_time = stop_time;
+        self.core.time = start_time;
+        self.core.outputs_current = false;
+        Ok(Status::OK)
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Outcome {
+        self.core.state = State::InitializationMode;
+        self.core.outputs_current = false;
+        Ok(Status::OK)
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Outcome {
+        for (v, &x) in M::VARIABLES.iter().zip(&self.core.values.0) {
+            if v.causality == Causality::Parameter {
+                v.check_value(x)
+                    .map_err(|e| format!("invalid parameter: {e}"))?;
+            }
+        }
+        let mut context = self.core.context(self.resources.as_deref());
+        let model = M::new_in(&self.core.values, &mut context)
+            .map_err(|e| format!("invalid parameter: {e}"))?;
+        let warnings = context.warnings;
+        let before = self.core.values.clone();
+        self.core.model = Some(model);
+        self.core.outputs_current = false;
+        self.core.refresh_outputs(self.resources.as_deref());
+        if let Some(name) = self.core.first_non_finite_output() {
+            // Refused: the outputs a master may still read stay finite.
+            self.core.model = None;
+            self.core.values = before;
+            return Err(format!("initial output {name} is not finite"));
+        }
+        self.core.state = State::StepComplete;
+        for w in &warnings {
+            self.log(
+                Status::Warning,
+                "logStatusWarning",
+                &format!("{}ExitInitializationMode: {w}", self.api),
+            );
+        }
+        let reported = self.report_warning();
+        Ok(if warnings.is_empty() && !reported {
+            Status::OK
+        } else {
+            Status::Warning
+        })
+    }
+
+    /// Logs the model's pending warning, if any (each is reported once by the model); true if
+    /// one was logged.
+    fn report_warning(&mut self) -> bool {
+        match self.core.model.as_mut().and_then(|m| m.take_warning()) {
+            Some(message) => {
+                self.log(Status::Warning, "logStatusWarning", message);
+                true
+            }
+            None => false,
+        }
+    }
+
+    pub fn terminate(&mut self) -> Outcome {
+        self.core.state = State::Terminated;
+        Ok(Status::OK)
+    }
+
+    pub fn reset(&mut self) -> Outcome {
+        self.core = Core::new();
+        Ok(Status::OK)
+    }
+
+    /// Reads values of one base type into `sink(position, value)`, outputs brought up to date
+    /// first. Errors name the offending value reference.
+    pub fn read(&mut self, kind: Kind, vrs: &[u32], mut sink: impl FnMut(usize, f64)) -> Outcome {
+        self.check_references(kind, vrs)?;
+        self.core.refresh_outputs(self.resources.as_deref());
+        for (k, &vr) in vrs.iter().enumerate() {
+            sink(k, self.core.values.0[vr as usize]);
+        }
+        Ok(Status::OK)
+    }
+
+    /// Writes values of one base type, all or nothing: one refused value leaves every variable
+    /// as it was.
+    pub fn set(&mut self, kind: Kind, vrs: &[u32], new: &[f64]) -> Outcome {
+        self.check_references(kind, vrs)?;
+        let state = self.core.state;
+        for (&vr, &value) in vrs.iter().zip(new) {
+            let var = &M::VARIABLES[vr as usize];
+            check_settable(var, vr, state)?;
+            // A parameter's range is checked with all the others at
+            // fmi2ExitInitializationMode, where the model names what is wrong; a non-finite
+            // value is never valid and is refused here.
+            match var.causality {
+                Causality::Parameter if value.is_finite() => {}
+                _ => var.check_value(value)?,
+            }
+        }
+        for (&vr, &value) in vrs.iter().zip(new) {
+            self.core.values.0[vr as usize] = value;
+        }
+        self.core.outputs_current = false;
+        Ok(Status::OK)
+    }
+
+    /// Reads `String` values as pointers to the instance's own NUL-terminated copies, valid until
+    /// the variable is set again, the instance is reset or restored, or it is freed.
+    pub fn read_strings(&mut self, vrs: &[u32], mut sink: impl FnMut(usize, &CStr)) -> Outcome {
+        self.check_references(Kind::String, vrs)?;
+        for (k, &vr) in vrs.iter().enumerate() {
+            sink(k, &self.core.values.1[vr as usize]);
+        }
+        Ok(Status::OK)
+    }
+
+    /// Writes `String` values, all or nothing, with the checks of [`Instance::set`] plus the
+    /// length limit and UTF-8. `None` stands for a NULL pointer from the master.
+    pub fn set_strings(&mut self, vrs: &[u32], new: &[Option<&CStr>]) -> Outcome {
+        self.check_references(Kind::String, vrs)?;
+        let state = self.core.state;
+        for (&vr, value) in vrs.iter().zip(new) {
+            let var = &M::VARIABLES[vr as usize];
+            check_settable(var, vr, state)?;
+            let value = value.ok_or_else(|| {
+                format!(
+                    "{} (valueReference {vr}) refused: the string pointer is NULL",
+                    var.name
+                )
+            })?;
+            var.check_string(value.to_bytes())?;
+        }
+        for (&vr, value) in vrs.iter().zip(new) {
+            if let Some(value) = value {
+                self.core.values.1[vr as usize] = (*value).to_owned();
+            }
+        }
+        self.core.outputs_current = false;
+        Ok(Status::OK)
+    }
+
+    pub fn check_references(&self, kind: Kind, vrs: &[u32]) -> Result<(), String> {
+        for &vr in vrs {
+            match M::VARIABLES.get(vr as usize) {
+                None => {
+                    return Err(format!(
+                        "unknown valueReference {vr} ({} has {} variables)",
+                        M::MODEL_IDENTIFIER,
+                        M::VARIABLES.len()
+                    ))
+                }
+                Some(v) if v.kind != kind => {
+                    let wanted = match kind {
+                        Kind::String => "a String".to_string(),
+                        k => format!("{k:?}"),
+                    };
+                    return Err(format!(
+                        "valueReference {vr} ({}) is of type {}, not {wanted}",
+                        v.name,
+                        v.type_name()
+                    ));
+                }
+                Some(_) => {}
+            }
+        }
+        Ok(())
+    }
+
+    /// Advances one communication step. A refused or failed step leaves the instance as it was.
+    pub fn do_step(&mut self, current: f64, step: f64) -> Outcome {
+        if !(step.is_finite() && step > 0.0) {
+            return Err(format!(
+                "communicationStepSize must be finite and > 0, got {step}"
+            ));
+        }
+        let tolerance = 1e-9 * (1.0 + self.core.time.abs());
+        if !current.is_finite() || (current - self.core.time).abs() > tolerance {
+            return Err(format!(
+                "currentCommunicationPoint = {current} does not match the FMU's time {}: \
+                 communication points must follow each other without gaps or going back \
+                 (roll back with {}SetFMUstate)",
+                self.core.time, self.api
+            ));
+        }
+        if let Some(stop) = self.core.stop_time {
+            if current + step > stop + tolerance {
+                return Err(format!(
+                    "step to {} goes beyond stopTime = {stop}",
+                    current + step
+                ));
+            }
+        }
+        let Some(model) = self.core.model.as_mut() else {
+            return Err(format!(
+                "no model: {}ExitInitializationMode did not succeed",
+                self.api
+            ));
+        };
+        let saved_model = model.clone();
+        self.rollback_values.0.copy_from_slice(&self.core.values.0);
+        let failure = match model.do_step(&self.core.values, current, step) {
+            Err(e) => Some(format!("step from t = {current} s failed: {e}")),
+            Ok(()) => {
+                model.calculate_outputs(&mut self.core.values);
+                self.core
+                    .first_non_finite_output()
+                    .map(|name| format!("step from t = {current} s produced a non-finite {name}"))
+            }
+        };
+        if let Some(message) = failure {
+            self.core.model = Some(saved_model);
+            self.core.values.0.copy_from_slice(&self.rollback_values.0);
+            return Err(format!(
+                "{message}; the instance is left as it was before the step"
+            ));
+        }
+        self.core.time = current + step;
+        self.core.outputs_current = true;
+        self.report_warning();
+        Ok(Status::OK)
+    }
+
+    /// Serialized FMU state (the format is described in `src/fmu/serialize.rs`).
+    pub fn serialize_state(&self) -> Result<Vec<u8>, String> {
+        serialize::encode(&self.guid, &self.core)
+    }
+
+    /// Restores a state produced by [`Instance::serialize_state`] of an instance of the same FMU.
+    pub fn deserialize_state(&mut self, bytes: &[u8]) -> Outcome {
+        self.core = serialize::decode::<M>(&self.guid, bytes)?;
+        Ok(Status::OK)
+    }
+}
+
+/// The folder a `fmuResourceLocation` URI names: `file:///abs/path`, `file://localhost/abs`,
+/// `file:/abs` (percent-escapes decoded; a Windows drive keeps its letter), or a plain absolute
+/// path as some masters pass. Anything else (another scheme, a relative path, escapes that do
+/// not decode to UTF-8) gives None.
+pub fn resource_folder(location: &str) -> Option<PathBuf> {
+    let rest = if let Some(r) = location.strip_prefix("file://") {
+        // An authority: empty or "localhost"; any other host is not a local file.
+        let slash = r.find('/')?;
+        match &r[..slash] {
+            "" | "localhost" => &r[slash..],
+            _ => return None,
+        }
+    } else if let Some(r) = location.strip_prefix("file:") {
+        r
+    } else if location.starts_with('/') {
+        return Some(PathBuf::from(location));
+    } else {
+        return None;
+    };
+    let decoded = percent_decode(rest)?;
+    // "/C:/x" is the path "C:/x" on Windows.
+    let b = decoded.as_bytes();
+    let path = if cfg!(windows) && b.len() >= 3 && b[0] == b'/' && b[2] == b':' {
+        decoded[1..].to_string()
+    } else {
+        decoded
+    };
+    path.starts_with('/')
+        .then(|| PathBuf::from(&path))
+        .or_else(|| cfg!(windows).then(|| PathBuf::from(&path)))
+}
+
+/// `%XX` escapes decoded (RFC 3986); None for a malformed escape or a result that is not UTF-8.
+pub fn percent_decode(text: &str) -> Option<String> {
+    let bytes = text.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' {
+            let hex = text.get(i + 1..i + 3)?;
+            out.push(u8::from_str_radix(hex, 16).ok()?);
+            i += 3;
+        } else {
+            out.push(bytes[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8(out).ok()
+}
+
+/// The text of a caught panic.
+pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into())
+}

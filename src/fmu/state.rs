@@ -1,0 +1,27 @@
+//! The states of a co-simulation instance. The names are FMI 2.0's; FMI 3.0's Co-Simulation
+//! states without events map onto them (`StepMode` = `StepComplete`). Which function is allowed
+//! in which state is each version shell's table.
+
+/// The states of a co-simulation slave. `StepInProgress`/`StepCanceled` never occur here
+/// (`fmi2DoStep` always completes synchronously) but are kept so the table reads like the
+/// standard's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum State {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepInProgress,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    /// Entered after a function returned `fmi2Error`; left by `fmi2Reset` or `fmi2SetFMUstate`.
+    Error,
+    /// Entered after `fmi2Fatal`; only `fmi2FreeInstance` remains.
+    Fatal,
+}
+
+impl State {
+    pub const fn bit(self) -> u16 {
+        1 << self as u16
+    }
+}
