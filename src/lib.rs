@@ -24,6 +24,7 @@ pub mod fmu;
 pub mod link;
 pub mod models;
 pub mod plant;
+pub mod plant6dof;
 pub mod readme;
 pub mod scenario;
 pub mod ssp;

@@ -46,7 +46,7 @@ const MIN_COS_ROLL: f64 = 0.5;
 ///
 /// `u = clamp(ff + k_p e + k_i I, lower, upper)`; `I` integrates `e` over `h` unless the output
 /// is saturated and `e` would drive it further into saturation.
-fn pi_step(
+pub(crate) fn pi_step(
     kp: f64,
     ki: f64,
     (lower, upper): (f64, f64),

@@ -1,0 +1,443 @@
+//! The Aerosonde UAV as a rigid-body 6-DOF aircraft flown by a successive-loop-closure
+//! autopilot (Beard & McLain, *Small Unmanned Aircraft*, ch. 3–6), in pure Rust: the third
+//! plant, one with attitude dynamics, sideslip and coupling the point-mass plant
+//! ([`crate::plant`]) does not have.
+//!
+//! - [`aerosonde`]: the airframe as data;
+//! - [`dynamics`]: quaternion rigid-body equations, forces and moments, stall, propeller;
+//! - [`trim`]: level-flight trim, the book's transfer-function coefficients, the fastest mode;
+//! - [`autopilot`]: the six loops, each a small type, designed by bandwidth separation.
+//!
+//! **Internal step.** [`Plant6Dof::new`] trims, then takes the largest |λ| of the open-loop
+//! 13-state Jacobian at the trim (on the Aerosonde at 25 m/s: the roll subsidence,
+//! λ ≈ −23 1/s) and sets h = min(0.01 s, 0.25/|λ|): |hλ| ≤ 0.25 keeps classical RK4 (stable to
+//! |hλ| ≈ 2.8 on the real axis) accurate to ~1e-6 per step on that mode, and the closed roll
+//! loop (ω_φ = 15 rad/s) alike; 0.01 s (100 Hz, the autopilot's rate as in the point-mass
+//! plant) is the ceiling. The autopilot runs once per internal step and holds its outputs.
+//!
+//! The state is fixed-size (no heap): cloning is a copy and stepping never allocates.
+
+pub mod aerosonde;
+pub mod autopilot;
+pub mod dynamics;
+pub mod trim;
+
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+use crate::airframe::GRAVITY;
+use crate::plant::turbulence::{DrydenTurbulence, TurbulenceConfig};
+use crate::plant::{wrap_angle, Commands, InitialState, MAX_POSITION, MAX_WIND};
+
+pub use aerosonde::RigidAirframe;
+pub use autopilot::{Autopilot6Dof, AutopilotDesign, AutopilotGains, Measured};
+pub use dynamics::{RigidBodyState, Surfaces};
+pub use trim::{TransferFunctions, Trim};
+
+/// Accepted range of the initial airspeed, m/s (the trim decides within it).
+pub const INITIAL_AIRSPEED_RANGE: (f64, f64) = (5.0, 60.0);
+/// Ceiling of the internal step, s.
+pub const MAX_STEP: f64 = 0.01;
+/// |h λ_max| the internal step keeps on the fastest mode.
+pub const STEP_TIMES_FASTEST_MODE: f64 = 0.25;
+
+/// Everything that defines a 6-DOF plant run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Plant6DofConfig {
+    pub airframe: RigidAirframe,
+    pub autopilot: AutopilotGains,
+    /// Steady wind (w_n, w_e, w_d), NED, m/s (FMU `environment.wind*`).
+    pub steady_wind: Vector3<f64>,
+    /// Dryden turbulence on top of the steady wind; `None` (default) for none.
+    pub turbulence: Option<TurbulenceConfig>,
+    pub initial: InitialState,
+    /// Time constant of the reported wind estimate (first-order low-pass of the wind at the
+    /// aircraft), s.
+    pub wind_estimate_time_constant: f64,
+}
+
+impl Plant6DofConfig {
+    /// The Aerosonde with the default gains ([`DEFAULT_GAINS`]) at 25 m/s, 100 m, heading north,
+    /// from the point-mass plant's start position, still air.
+    pub fn aerosonde() -> Self {
+        Self {
+            airframe: RigidAirframe::AEROSONDE,
+            autopilot: DEFAULT_GAINS,
+            steady_wind: Vector3::zeros(),
+            turbulence: None,
+            initial: InitialState {
+                airspeed: 25.0,
+                ..InitialState::default()
+            },
+            wind_estimate_time_constant: 2.0,
+        }
+    }
+
+    /// Checks every parameter; the message names the offending one by its FMU name. The trim
+    /// is checked by [`Plant6Dof::new`].
+    pub fn validate(&self) -> Result<(), String> {
+        self.airframe.validate()?;
+        self.autopilot.validate()?;
+        let wind = [
+            ("environment.windNorth", self.steady_wind.x),
+            ("environment.windEast", self.steady_wind.y),
+            ("environment.windDown", self.steady_wind.z),
+        ];
+        for (name, value) in wind {
+            if !(value.is_finite() && value.abs() <= MAX_WIND) {
+                return Err(format!(
+                    "{name} must be in [-{MAX_WIND}, {MAX_WIND}] m/s, got {value}"
+                ));
+            }
+        }
+        if let Some(t) = &self.turbulence {
+            t.validate()?;
+        }
+        let i = &self.initial;
+        for (name, value) in [
+            ("initial.north", i.north),
+            ("initial.east", i.east),
+            ("initial.altitude", i.altitude),
+        ] {
+            if !(value.is_finite() && value.abs() <= MAX_POSITION) {
+                return Err(format!(
+                    "{name} must be in [-{MAX_POSITION:e}, {MAX_POSITION:e}] m, got {value}"
+                ));
+            }
+        }
+        let (vmin, vmax) = INITIAL_AIRSPEED_RANGE;
+        if !(i.airspeed.is_finite() && (vmin..=vmax).contains(&i.airspeed)) {
+            return Err(format!(
+                "initial.airspeed must be in [{vmin}, {vmax}] m/s, got {}",
+                i.airspeed
+            ));
+        }
+        if !(i.heading.is_finite() && i.heading.abs() <= 1e3) {
+            return Err(format!(
+                "initial.heading must be in [-1000, 1000] rad, got {}",
+                i.heading
+            ));
+        }
+        let tau = self.wind_estimate_time_constant;
+        if !(tau.is_finite() && tau > 0.0) {
+            return Err(format!(
+                "windEstimateTimeConstant must be finite and > 0, got {tau}"
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The default gains: [`AutopilotDesign::AEROSONDE`] applied to the transfer functions of the
+/// Aerosonde's trim at 25 m/s (a test checks these figures against the design).
+pub const DEFAULT_GAINS: AutopilotGains = AutopilotGains {
+    roll_from_aileron: autopilot::RollFromAileron {
+        kp: 1.719084,
+        kd: 0.03339721,
+    },
+    course_from_roll: autopilot::CourseFromRoll {
+        kp: 5.098581,
+        ki: 2.549291,
+        max_roll: std::f64::consts::FRAC_PI_4,
+    },
+    yaw_damper: autopilot::YawDamper {
+        kr: 0.1015472,
+        washout: 0.45,
+    },
+    pitch_from_elevator: autopilot::PitchFromElevator {
+        kp: -3.462872,
+        kd: -0.5179735,
+    },
+    altitude_from_pitch: autopilot::AltitudeFromPitch {
+        kp: 0.1079546,
+        ki: 0.04048297,
+        max_pitch: std::f64::consts::PI / 12.0,
+    },
+    airspeed_from_throttle: autopilot::AirspeedFromThrottle {
+        kp: 0.1375162,
+        ki: 0.06750157,
+        min_airspeed_command: 15.0,
+        max_airspeed_command: 32.0,
+    },
+};
+
+/// What the 6-DOF plant reports (FMU outputs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Outputs6Dof {
+    pub position: Vector3<f64>,
+    /// Ground velocity, NED, m/s.
+    pub velocity: Vector3<f64>,
+    pub wind_estimate: Vector3<f64>,
+    pub airspeed: f64,
+    /// χ = atan2(v_e, v_n) of the ground velocity, rad.
+    pub course: f64,
+    /// Yaw ψ, rad.
+    pub heading: f64,
+    /// Air-mass flight-path angle γ_a = asin(−v_air,down/V_a), rad.
+    pub flight_path_angle: f64,
+    pub roll: f64,
+    pub pitch: f64,
+    pub altitude: f64,
+    /// Body rates (p, q, r), rad/s.
+    pub rates: Vector3<f64>,
+    pub alpha: f64,
+    pub beta: f64,
+    pub surfaces: Surfaces,
+    /// Propeller thrust, N.
+    pub thrust: f64,
+    /// Lift/(m g), 1.
+    pub load_factor: f64,
+}
+
+/// The Aerosonde with its autopilot.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Plant6Dof {
+    airframe: RigidAirframe,
+    autopilot: Autopilot6Dof,
+    steady_wind: Vector3<f64>,
+    turbulence: Option<DrydenTurbulence>,
+    state: RigidBodyState,
+    /// Surfaces applied over the last internal step (after saturation).
+    surfaces: Surfaces,
+    wind_estimate: Vector3<f64>,
+    wind_estimate_time_constant: f64,
+    step: f64,
+    time: f64,
+    trim: Trim,
+    transfer_functions: TransferFunctions,
+}
+
+impl Plant6Dof {
+    /// Validates `config`, trims for level flight at the initial airspeed (an `Err` names the
+    /// condition that prevents it), chooses the internal step and starts trimmed at time 0.
+    pub fn new(config: &Plant6DofConfig) -> Result<Self, String> {
+        config.validate()?;
+        let i = &config.initial;
+        let trim = trim::trim_level(&config.airframe, i.airspeed)?;
+        let fastest = trim::fastest_mode(&config.airframe, &trim);
+        let step = if fastest > 0.0 {
+            (STEP_TIMES_FASTEST_MODE / fastest).min(MAX_STEP)
+        } else {
+            MAX_STEP
+        };
+        let state = trim.state(
+            Vector3::new(i.north, i.east, -i.altitude),
+            wrap_angle(i.heading),
+            &config.steady_wind,
+        );
+        Ok(Self {
+            airframe: config.airframe,
+            autopilot: Autopilot6Dof::new(&config.autopilot, &trim),
+            steady_wind: config.steady_wind,
+            turbulence: config.turbulence.as_ref().map(DrydenTurbulence::new),
+            state,
+            surfaces: trim.surfaces,
+            wind_estimate: config.steady_wind,
+            wind_estimate_time_constant: config.wind_estimate_time_constant,
+            step,
+            time: 0.0,
+            trim,
+            transfer_functions: TransferFunctions::at(&config.airframe, &trim),
+        })
+    }
+
+    /// The trim solved at initialization.
+    pub fn trim(&self) -> &Trim {
+        &self.trim
+    }
+
+    /// The transfer-function coefficients at that trim.
+    pub fn transfer_functions(&self) -> &TransferFunctions {
+        &self.transfer_functions
+    }
+
+    /// The internal RK4 step, s.
+    pub fn step(&self) -> f64 {
+        self.step
+    }
+
+    /// Advances by `duration` (s) with `commands` held: n = ⌈duration/step⌉ equal RK4 substeps,
+    /// the autopilot updated at the start of each. Ignores non-positive or non-finite durations.
+    pub fn advance(&mut self, commands: &Commands, duration: f64) {
+        if !(duration.is_finite() && duration > 0.0) {
+            return;
+        }
+        let n = (duration / self.step - 1e-9).ceil().max(1.0);
+        let h = duration / n;
+        for _ in 0..n as u64 {
+            self.substep(commands, h);
+        }
+        self.time += duration;
+    }
+
+    /// Advances with the surfaces and throttle held at `surfaces` (no autopilot), for tests
+    /// of the bare airframe.
+    pub fn advance_open_loop(&mut self, surfaces: &Surfaces, duration: f64) {
+        let n = (duration / self.step - 1e-9).ceil().max(1.0);
+        let h = duration / n;
+        self.surfaces = surfaces.saturated(&self.airframe);
+        let inertia = dynamics::Inertia::of(&self.airframe);
+        for _ in 0..n as u64 {
+            let wind = self.wind_at_aircraft();
+            self.state = dynamics::rk4_step(
+                &self.airframe,
+                &inertia,
+                &self.state,
+                &self.surfaces,
+                &wind,
+                h,
+            );
+            self.after_substep(h);
+        }
+        self.time += duration;
+    }
+
+    fn substep(&mut self, commands: &Commands, h: f64) {
+        let wind = self.wind_at_aircraft();
+        let measured = self.measured(&wind);
+        self.surfaces = self
+            .autopilot
+            .update(&self.airframe, commands, &measured, h)
+            .saturated(&self.airframe);
+        let inertia = dynamics::Inertia::of(&self.airframe);
+        self.state = dynamics::rk4_step(
+            &self.airframe,
+            &inertia,
+            &self.state,
+            &self.surfaces,
+            &wind,
+            h,
+        );
+        self.after_substep(h);
+    }
+
+    fn after_substep(&mut self, h: f64) {
+        if let Some(t) = &mut self.turbulence {
+            let air = dynamics::air_velocity(&self.state, &self.steady_wind);
+            t.step(air.norm(), -self.state.position.z, h);
+        }
+        let wind = self.wind_at_aircraft();
+        let alpha = 1.0 - (-h / self.wind_estimate_time_constant).exp();
+        self.wind_estimate += (wind - self.wind_estimate) * alpha;
+    }
+
+    /// Total wind at the aircraft (steady + gust), NED, m/s. The Dryden gusts are generated in
+    /// heading axes (u along the horizontal projection of the body x axis).
+    pub fn wind_at_aircraft(&self) -> Vector3<f64> {
+        match &self.turbulence {
+            Some(t) => self.steady_wind + t.gust_ned(self.euler().2),
+            None => self.steady_wind,
+        }
+    }
+
+    /// (roll φ, pitch θ, yaw ψ), rad.
+    pub fn euler(&self) -> (f64, f64, f64) {
+        dynamics::rotation(&self.state.attitude).euler_angles()
+    }
+
+    fn measured(&self, wind: &Vector3<f64>) -> Measured {
+        let air = dynamics::air_velocity(&self.state, wind);
+        let ground = dynamics::rotation(&self.state.attitude).transform_vector(&self.state.velocity);
+        let (roll, pitch, _) = self.euler();
+        Measured {
+            airspeed: air.norm(),
+            course: ground.y.atan2(ground.x),
+            altitude: -self.state.position.z,
+            roll,
+            pitch,
+            p: self.state.rates.x,
+            q: self.state.rates.y,
+            r: self.state.rates.z,
+        }
+    }
+
+    /// Current outputs.
+    pub fn outputs(&self) -> Outputs6Dof {
+        let s = &self.state;
+        let wind = self.wind_at_aircraft();
+        let rot = dynamics::rotation(&s.attitude);
+        let velocity = rot.transform_vector(&s.velocity);
+        let air_body = s.velocity - rot.inverse_transform_vector(&wind);
+        let air = dynamics::AirData::from_air_velocity(&air_body);
+        let air_ned = velocity - wind;
+        let (roll, pitch, yaw) = rot.euler_angles();
+        let loads = dynamics::aero_loads(&self.airframe, &air_body, &s.rates, &self.surfaces);
+        Outputs6Dof {
+            position: s.position,
+            velocity,
+            wind_estimate: self.wind_estimate,
+            airspeed: air.airspeed,
+            course: wrap_angle(velocity.y.atan2(velocity.x)),
+            heading: wrap_angle(yaw),
+            flight_path_angle: if air.airspeed > 0.0 {
+                (-air_ned.z / air.airspeed).clamp(-1.0, 1.0).asin()
+            } else {
+                0.0
+            },
+            roll,
+            pitch,
+            altitude: -s.position.z,
+            rates: s.rates,
+            alpha: air.alpha,
+            beta: air.beta,
+            surfaces: self.surfaces,
+            thrust: loads.thrust,
+            load_factor: loads.lift / (self.airframe.mass * GRAVITY),
+        }
+    }
+
+    /// Commands that hold the current flight condition.
+    pub fn hold_commands(&self) -> Commands {
+        let o = self.outputs();
+        Commands {
+            airspeed: o.airspeed,
+            course: o.course,
+            altitude: o.altitude,
+        }
+    }
+
+    /// The rigid-body state.
+    pub fn state(&self) -> &RigidBodyState {
+        &self.state
+    }
+
+    /// Simulated time since [`Plant6Dof::new`], s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Checks a plant restored from a serialized state: valid configuration, finite states, a
+    /// unit quaternion, a usable step.
+    pub fn check_consistency(&self) -> Result<(), String> {
+        self.airframe.validate()?;
+        self.autopilot.check_consistency()?;
+        if let Some(t) = &self.turbulence {
+            t.check_consistency()?;
+        }
+        let s = &self.state;
+        let q = s.attitude;
+        let finite = s
+            .position
+            .iter()
+            .chain(s.velocity.iter())
+            .chain(s.rates.iter())
+            .chain(self.wind_estimate.iter())
+            .chain(&[q.w, q.i, q.j, q.k, self.step, self.time, self.wind_estimate_time_constant])
+            .all(|x| x.is_finite());
+        if !(finite
+            && (q.norm() - 1.0).abs() < 1e-6
+            && self.step > 0.0
+            && self.step <= MAX_STEP
+            && self.wind_estimate_time_constant > 0.0)
+        {
+            return Err(format!(
+                "6-DOF plant state is not finite or not physical: {s:?}, step {}",
+                self.step
+            ));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests;
