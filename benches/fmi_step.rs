@@ -1,4 +1,4 @@
-//! Cost of one `fmi2DoStep` of each FMU at the paper's 0.2 s and at 0.02 s communication steps,
+//! Cost of one `fmi2DoStep` of each FMU (the 6-DOF plant on an orbit of its own) at the paper's 0.2 s and at 0.02 s communication steps,
 //! through the generic FMI layer (the same code the exported C functions run), timed along the
 //! paper's closed loop after a 100 s transient — also with a 1.6 s command link (UavPlant
 //! `link.latency`) compensated by the controller (its `link.latency`); and the whole 300 s
@@ -14,7 +14,7 @@ use std::time::{Duration, Instant};
 use uav_track_fmu::fmi2::{Instance, Kind};
 use uav_track_fmu::models::tracking_controller::CtrlVar;
 use uav_track_fmu::models::uav_plant::PlantVar;
-use uav_track_fmu::models::{TrackingControllerFmu, UavPlantFmu};
+use uav_track_fmu::models::{TrackingControllerFmu, UavPlant6DofFmu, UavPlantFmu};
 use uav_track_fmu::scenario::{summarize, Scenario};
 
 /// The two FMUs exchanging values along the paper's scenario, as a master drives them; the
@@ -111,6 +111,40 @@ fn fmu_steps(c: &mut Criterion) {
     }
 }
 
+/// `UavPlant6Dof`'s `fmi2DoStep` flying the orbit of the Aerosonde parameter set (R = 400 m at
+/// 25 m/s: a course ramp of 1/16 rad/s) in 3 m/s of wind, after a 20 s transient.
+fn plant_6dof_steps(c: &mut Criterion) {
+    use uav_track_fmu::models::uav_plant_6dof::Plant6DofVar as P;
+    let mut group = c.benchmark_group("UavPlant6Dof fmi2DoStep");
+    for h in [0.2, 0.02] {
+        group.bench_function(BenchmarkId::from_parameter(h), |b| {
+            b.iter_custom(|iters| {
+                let fresh =
+                    || support::initialized::<UavPlant6DofFmu, P>(&[(P::EnvironmentWindEast, 3.0)]);
+                let mut plant = fresh();
+                let mut t = 0.0;
+                let mut total = Duration::ZERO;
+                for k in 0..iters {
+                    if k == 0 || t > 600.0 {
+                        plant = fresh();
+                        t = 0.0;
+                    }
+                    let course = t / 16.0;
+                    plant
+                        .set(Kind::Real, &[P::CommandCourse.vr()], &[course])
+                        .unwrap();
+                    let started = Instant::now();
+                    plant.do_step(t, h).unwrap();
+                    total += started.elapsed();
+                    t += h;
+                }
+                total
+            })
+        });
+    }
+    group.finish();
+}
+
 fn paper_scenario(c: &mut Criterion) {
     let mut group = c.benchmark_group("paper scenario, 300 s, plain Rust loop");
     group.sample_size(10);
@@ -126,5 +160,5 @@ fn paper_scenario(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, fmu_steps, paper_scenario);
+criterion_group!(benches, fmu_steps, plant_6dof_steps, paper_scenario);
 criterion_main!(benches);

@@ -6,10 +6,11 @@ mod support;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use uav_track_fmu::fmi2::{Instance, Kind};
+use uav_track_fmu::fmi2::{Instance, Kind, Model, VariableId};
 use uav_track_fmu::models::tracking_controller::CtrlVar;
 use uav_track_fmu::models::uav_plant::PlantVar;
-use uav_track_fmu::models::{TrackingControllerFmu, UavPlantFmu};
+use uav_track_fmu::models::uav_plant_6dof::Plant6DofVar;
+use uav_track_fmu::models::{TrackingControllerFmu, UavPlant6DofFmu, UavPlantFmu};
 
 struct Counting;
 
@@ -80,25 +81,60 @@ fn compensated_closed_loop_steps_allocate_nothing() {
     );
 }
 
+#[test]
+fn closed_loop_steps_with_the_6dof_plant_allocate_nothing() {
+    use Plant6DofVar as P;
+    closed_loop_with::<UavPlant6DofFmu, P>(
+        &[(P::EnvironmentWindEast, 3.0), (P::LinkLatency, 0.4)],
+        [
+            P::PositionNorth,
+            P::PositionEast,
+            P::PositionDown,
+            P::VelocityNorth,
+            P::VelocityEast,
+            P::VelocityDown,
+            P::WindNorth,
+            P::WindEast,
+            P::WindDown,
+        ],
+        [P::CommandAirspeed, P::CommandCourse, P::CommandAltitude],
+        support::initialized::<TrackingControllerFmu, CtrlVar>(&[]),
+    );
+}
+
 fn closed_loop_allocates_nothing(
     plant_start: &[(PlantVar, f64)],
+    controller: Instance<TrackingControllerFmu>,
+) {
+    use PlantVar as P;
+    closed_loop_with::<UavPlantFmu, P>(
+        plant_start,
+        [
+            P::PositionNorth,
+            P::PositionEast,
+            P::PositionDown,
+            P::VelocityNorth,
+            P::VelocityEast,
+            P::VelocityDown,
+            P::WindNorth,
+            P::WindEast,
+            P::WindDown,
+        ],
+        [P::CommandAirspeed, P::CommandCourse, P::CommandAltitude],
+        controller,
+    );
+}
+
+/// `M`'s plant (outputs `from_plant`, inputs `plant_inputs`) in the closed loop with
+/// `controller`: no allocation in 500 communication steps at each step size.
+fn closed_loop_with<M: Model, V: VariableId>(
+    plant_start: &[(V, f64)],
+    from_plant: [V; 9],
+    plant_inputs: [V; 3],
     mut controller: Instance<TrackingControllerFmu>,
 ) {
-    let mut plant = support::initialized::<UavPlantFmu, PlantVar>(plant_start);
-    let from_plant: Vec<u32> = [
-        PlantVar::PositionNorth,
-        PlantVar::PositionEast,
-        PlantVar::PositionDown,
-        PlantVar::VelocityNorth,
-        PlantVar::VelocityEast,
-        PlantVar::VelocityDown,
-        PlantVar::WindNorth,
-        PlantVar::WindEast,
-        PlantVar::WindDown,
-    ]
-    .iter()
-    .map(|v| v.vr())
-    .collect();
+    let mut plant = support::initialized::<M, V>(plant_start);
+    let from_plant: Vec<u32> = from_plant.iter().map(|v| v.vr()).collect();
     let to_controller: Vec<u32> = (CtrlVar::PositionNorth.vr()..=CtrlVar::WindDown.vr()).collect();
     let commands: Vec<u32> = [
         CtrlVar::CommandAirspeed,
@@ -108,14 +144,7 @@ fn closed_loop_allocates_nothing(
     .iter()
     .map(|v| v.vr())
     .collect();
-    let plant_inputs: Vec<u32> = [
-        PlantVar::CommandAirspeed,
-        PlantVar::CommandCourse,
-        PlantVar::CommandAltitude,
-    ]
-    .iter()
-    .map(|v| v.vr())
-    .collect();
+    let plant_inputs: Vec<u32> = plant_inputs.iter().map(|v| v.vr()).collect();
     let mut measured = [0.0; 9];
     let mut command = [0.0; 3];
     let mut exchange = |t: f64, h: f64| {
@@ -169,15 +198,21 @@ fn an_instance_is_small_and_its_serialized_state_too() {
     assert!(trajectory <= 512, "{trajectory}");
     assert!(std::mem::size_of::<UavPlantFmu>() <= 1024 + link);
     assert!(std::mem::size_of::<TrackingControllerFmu>() <= 1024 + history + trajectory);
+    // The 6-DOF plant: two kilobytes besides the same link (it keeps its trim and transfer
+    // functions for its outputs).
+    assert!(std::mem::size_of::<UavPlant6DofFmu>() <= 2048 + link);
     let plant = support::initialized::<UavPlantFmu, PlantVar>(&[]);
     let controller = support::initialized::<TrackingControllerFmu, CtrlVar>(&[]);
+    let plant_6dof = support::initialized::<UavPlant6DofFmu, Plant6DofVar>(&[]);
     let sizes = [
         plant.serialize_state().unwrap().len(),
         controller.serialize_state().unwrap().len(),
+        plant_6dof.serialize_state().unwrap().len(),
     ];
     println!(
-        "serialized FMU state: UavPlant {} bytes, TrackingController {} bytes",
-        sizes[0], sizes[1]
+        "serialized FMU state: UavPlant {} bytes, TrackingController {} bytes, UavPlant6Dof {} \
+         bytes",
+        sizes[0], sizes[1], sizes[2]
     );
     assert!(sizes.iter().all(|&n| n < 2048), "{sizes:?}");
 }

@@ -1,4 +1,4 @@
-//! The public interface of both FMUs: the names of `docs/interface.md` are a contract, the
+//! The public interface of the FMUs: the names of `docs/interface.md` are a contract, the
 //! kept model descriptions are current, and start values are the Rust defaults.
 
 use uav_track_fmu::control::ControllerConfig;
@@ -6,8 +6,10 @@ use uav_track_fmu::fmi2::model_description::{model_description, variable_table_m
 use uav_track_fmu::fmi2::{Causality, Model, Values, Variable};
 use uav_track_fmu::models::tracking_controller::controller_config;
 use uav_track_fmu::models::uav_plant::plant_config;
-use uav_track_fmu::models::{TrackingControllerFmu, UavPlantFmu};
+use uav_track_fmu::models::uav_plant_6dof::plant_6dof_config;
+use uav_track_fmu::models::{TrackingControllerFmu, UavPlant6DofFmu, UavPlantFmu};
 use uav_track_fmu::plant::PlantConfig;
+use uav_track_fmu::plant6dof::Plant6DofConfig;
 use uav_track_fmu::readme::readme_with_variable_table;
 
 fn find<'a>(vars: &'a [Variable], name: &str) -> &'a Variable {
@@ -101,7 +103,38 @@ fn controller_has_the_contracted_names_and_units() {
 
 #[test]
 fn plant_has_the_contracted_names_and_units() {
-    let v = UavPlantFmu::VARIABLES;
+    assert_plant_contract(UavPlantFmu::VARIABLES, 15.0);
+}
+
+#[test]
+fn plant_6dof_has_the_plant_contract_and_its_own_outputs() {
+    // shared/INTERFACE.md, UavPlant6Dof: the same names as UavPlant (Aerosonde cruise 25 m/s
+    // as the initial airspeed), plus attitude, rates, angles, surfaces and throttle.
+    let v = UavPlant6DofFmu::VARIABLES;
+    assert_plant_contract(v, 25.0);
+    use Causality::*;
+    assert_contract(
+        v,
+        Output,
+        "rad",
+        &[
+            "roll",
+            "pitch",
+            "yaw",
+            "angleOfAttack",
+            "sideslip",
+            "surface.elevator",
+            "surface.aileron",
+            "surface.rudder",
+        ],
+    );
+    assert_contract(v, Output, "rad/s", &["rollRate", "pitchRate", "yawRate"]);
+    assert_contract(v, Output, "1", &["throttle"]);
+    assert_contract(v, Parameter, "s", &["link.latency"]);
+    assert_eq!(find(v, "link.latency").start, 0.0);
+}
+
+fn assert_plant_contract(v: &[Variable], initial_airspeed: f64) {
     use Causality::*;
     assert_contract(v, Input, "m/s", &["command.airspeed"]);
     assert_contract(v, Input, "rad", &["command.course"]);
@@ -159,7 +192,7 @@ fn plant_has_the_contracted_names_and_units() {
         ("initial.north", -60.0),
         ("initial.east", -40.0),
         ("initial.altitude", 100.0),
-        ("initial.airspeed", 15.0),
+        ("initial.airspeed", initial_airspeed),
         ("initial.heading", 0.0),
     ] {
         assert_eq!(find(v, name).start, start, "{name}");
@@ -175,6 +208,10 @@ fn start_values_are_the_rust_defaults() {
     assert_eq!(
         controller_config(&Values::from_start(TrackingControllerFmu::VARIABLES)),
         ControllerConfig::default()
+    );
+    assert_eq!(
+        plant_6dof_config(&Values::from_start(UavPlant6DofFmu::VARIABLES)),
+        Plant6DofConfig::aerosonde()
     );
 }
 
@@ -203,6 +240,7 @@ fn assert_kept_description_is_current<M: Model>() {
 #[test]
 fn kept_model_descriptions_are_current() {
     assert_kept_description_is_current::<UavPlantFmu>();
+    assert_kept_description_is_current::<UavPlant6DofFmu>();
     assert_kept_description_is_current::<TrackingControllerFmu>();
 }
 
@@ -210,20 +248,21 @@ fn kept_model_descriptions_are_current() {
 fn the_two_fmus_connect_by_name() {
     // Every plant output the controller takes, and every controller command the plant takes,
     // exists on the other side with the same unit.
-    let plant = UavPlantFmu::VARIABLES;
     let controller = TrackingControllerFmu::VARIABLES;
-    let mut connections = 0;
-    for (from, to) in [(plant, controller), (controller, plant)] {
-        // The trajectory.* inputs come from a trajectory generator, not from the plant.
-        for input in to
-            .iter()
-            .filter(|v| v.causality == Causality::Input && !v.name.starts_with("trajectory."))
-        {
-            let output = find(from, input.name);
-            assert_eq!(output.causality, Causality::Output, "{}", input.name);
-            assert_eq!(output.unit, input.unit, "{}", input.name);
-            connections += 1;
+    for plant in [UavPlantFmu::VARIABLES, UavPlant6DofFmu::VARIABLES] {
+        let mut connections = 0;
+        for (from, to) in [(plant, controller), (controller, plant)] {
+            // The trajectory.* inputs come from a trajectory generator, not from the plant.
+            for input in to
+                .iter()
+                .filter(|v| v.causality == Causality::Input && !v.name.starts_with("trajectory."))
+            {
+                let output = find(from, input.name);
+                assert_eq!(output.causality, Causality::Output, "{}", input.name);
+                assert_eq!(output.unit, input.unit, "{}", input.name);
+                connections += 1;
+            }
         }
+        assert_eq!(connections, 12);
     }
-    assert_eq!(connections, 12);
 }

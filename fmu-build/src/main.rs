@@ -18,7 +18,7 @@ use uav_track_fmu::fmi2::model_description::{
     documentation_html, model_description, variable_table_markdown,
 };
 use uav_track_fmu::fmi2::Model;
-use uav_track_fmu::models::{TrackingControllerFmu, UavPlantFmu};
+use uav_track_fmu::models::{TrackingControllerFmu, UavPlant6DofFmu, UavPlantFmu};
 use uav_track_fmu::readme::readme_with_variable_table;
 use uav_track_fmu::ssp;
 use zip::write::SimpleFileOptions;
@@ -48,6 +48,7 @@ fn spec<M: Model>(package: &'static str, library: &'static str) -> FmuSpec {
 fn fmus() -> Vec<FmuSpec> {
     vec![
         spec::<UavPlantFmu>("uav-plant-fmu", "uav_plant"),
+        spec::<UavPlant6DofFmu>("uav-plant-6dof-fmu", "uav_plant_6dof"),
         spec::<TrackingControllerFmu>("tracking-controller-fmu", "tracking_controller"),
     ]
 }

@@ -374,6 +374,42 @@ pub const UNITS: &[Unit] = &[
         s: 0,
         rad: 0,
     },
+    // Gains and transfer-function coefficients of the 6-DOF autopilot.
+    Unit {
+        name: "1/s2",
+        kg: 0,
+        m: 0,
+        s: -2,
+        rad: 0,
+    },
+    Unit {
+        name: "rad/m",
+        kg: 0,
+        m: -1,
+        s: 0,
+        rad: 1,
+    },
+    Unit {
+        name: "rad/(m.s)",
+        kg: 0,
+        m: -1,
+        s: -1,
+        rad: 1,
+    },
+    Unit {
+        name: "s/m",
+        kg: 0,
+        m: -1,
+        s: 1,
+        rad: 0,
+    },
+    Unit {
+        name: "1/m",
+        kg: 0,
+        m: -1,
+        s: 0,
+        rad: 0,
+    },
 ];
 
 pub fn unit(name: &str) -> Option<&'static Unit> {

@@ -1,4 +1,4 @@
-//! The two FMUs: each is a variable declaration plus a thin adapter from [`crate::fmu::Model`]
+//! The FMUs: each is a variable declaration plus a thin adapter from [`crate::fmu::Model`]
 //! onto the pure-Rust plant or controller.
 
 /// Declares an FMU's variables as [`fmu_variables!`](crate::fmu_variables) does, followed by
@@ -65,9 +65,11 @@ macro_rules! variables_with_airframe {
 
 pub mod tracking_controller;
 pub mod uav_plant;
+pub mod uav_plant_6dof;
 
 pub use tracking_controller::TrackingControllerFmu;
 pub use uav_plant::UavPlantFmu;
+pub use uav_plant_6dof::UavPlant6DofFmu;
 
 use crate::airframe::Airframe;
 use crate::fmu::{Values, VariableId};

@@ -55,7 +55,13 @@ impl Surfaces {
     /// The same deflections clamped to the airframe's limits and the throttle to [0, 1]; a NaN
     /// becomes the neutral position.
     pub fn saturated(&self, airframe: &RigidAirframe) -> Surfaces {
-        let clamp = |x: f64, limit: f64| if x.is_nan() { 0.0 } else { x.clamp(-limit, limit) };
+        let clamp = |x: f64, limit: f64| {
+            if x.is_nan() {
+                0.0
+            } else {
+                x.clamp(-limit, limit)
+            }
+        };
         let l = &airframe.limits;
         Surfaces {
             elevator: clamp(self.elevator, l.elevator),
@@ -139,7 +145,8 @@ pub fn lift_coefficient(airframe: &RigidAirframe, alpha: f64) -> f64 {
 pub fn drag_coefficient(airframe: &RigidAirframe, alpha: f64) -> f64 {
     let l = &airframe.longitudinal;
     let cl = l.c_l_0 + l.c_l_alpha * alpha;
-    l.c_d_p + cl * cl / (std::f64::consts::PI * airframe.oswald_efficiency * airframe.aspect_ratio())
+    l.c_d_p
+        + cl * cl / (std::f64::consts::PI * airframe.oswald_efficiency * airframe.aspect_ratio())
 }
 
 /// Thrust T_p (N), torque Q_p (N m) and speed Ω (rad/s) of the motor and propeller at airspeed
@@ -215,9 +222,17 @@ pub fn aero_loads(
             + la.c_y_r * hb * r
             + la.c_y_delta_a * s.aileron
             + la.c_y_delta_r * s.rudder);
-    let (thrust, torque, _) =
-        propeller(&airframe.propeller, airframe.air_density, ad.airspeed, s.throttle);
-    let force = Vector3::new(-ca * drag + sa * lift + thrust, side, -sa * drag - ca * lift);
+    let (thrust, torque, _) = propeller(
+        &airframe.propeller,
+        airframe.air_density,
+        ad.airspeed,
+        s.throttle,
+    );
+    let force = Vector3::new(
+        -ca * drag + sa * lift + thrust,
+        side,
+        -sa * drag - ca * lift,
+    );
 
     let roll = qbar_s
         * b

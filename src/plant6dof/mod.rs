@@ -10,10 +10,15 @@
 //!
 //! **Internal step.** [`Plant6Dof::new`] trims, then takes the largest |λ| of the open-loop
 //! 13-state Jacobian at the trim (on the Aerosonde at 25 m/s: the roll subsidence,
-//! λ ≈ −23 1/s) and sets h = min(0.01 s, 0.25/|λ|): |hλ| ≤ 0.25 keeps classical RK4 (stable to
-//! |hλ| ≈ 2.8 on the real axis) accurate to ~1e-6 per step on that mode, and the closed roll
-//! loop (ω_φ = 15 rad/s) alike; 0.01 s (100 Hz, the autopilot's rate as in the point-mass
-//! plant) is the ceiling. The autopilot runs once per internal step and holds its outputs.
+//! λ ≈ −22.4 1/s) and sets h = 1/max(100, ⌈4|λ|⌉) s: |hλ| ≤ 0.25 keeps classical RK4 (stable
+//! to |hλ| ≈ 2.8 on the real axis) accurate to ~1e-6 per step on that mode, and the closed roll
+//! loop (ω_φ = 15 rad/s) alike; 100 Hz (the autopilot's rate, as in the point-mass plant) is
+//! the slowest rate, and a whole number of steps per second keeps the usual communication
+//! steps whole multiples of h (the command link needs that). The Aerosonde at 25 m/s gets
+//! 100 Hz. The autopilot runs once per internal step and holds its outputs over it.
+//!
+//! **Link.** `link.latency` delays the three commands by d = round(τ/h) internal steps through
+//! the same [`crate::link::TransportDelay`] as the point-mass plant ([`crate::plant::PlantConfig::link_latency`]).
 //!
 //! The state is fixed-size (no heap): cloning is a copy and stepping never allocates.
 
@@ -27,7 +32,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::airframe::GRAVITY;
 use crate::plant::turbulence::{DrydenTurbulence, TurbulenceConfig};
-use crate::plant::{wrap_angle, Commands, InitialState, MAX_POSITION, MAX_WIND};
+use crate::plant::{
+    wrap_angle, CommandLink, Commands, InitialState, MAX_LINK_LATENCY, MAX_POSITION, MAX_WIND,
+};
 
 pub use aerosonde::RigidAirframe;
 pub use autopilot::{Autopilot6Dof, AutopilotDesign, AutopilotGains, Measured};
@@ -40,6 +47,16 @@ pub const INITIAL_AIRSPEED_RANGE: (f64, f64) = (5.0, 60.0);
 pub const MAX_STEP: f64 = 0.01;
 /// |h λ_max| the internal step keeps on the fastest mode.
 pub const STEP_TIMES_FASTEST_MODE: f64 = 0.25;
+
+/// The internal step for a fastest mode |λ| (1/s): 1/max(100, ⌈|λ|/0.25⌉) s.
+pub fn internal_step(fastest_mode: f64) -> f64 {
+    let rate = (fastest_mode / STEP_TIMES_FASTEST_MODE).ceil();
+    1.0 / if rate.is_finite() {
+        rate.max(1.0 / MAX_STEP)
+    } else {
+        1.0 / MAX_STEP
+    }
+}
 
 /// Everything that defines a 6-DOF plant run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -54,6 +71,8 @@ pub struct Plant6DofConfig {
     /// Time constant of the reported wind estimate (first-order low-pass of the wind at the
     /// aircraft), s.
     pub wind_estimate_time_constant: f64,
+    /// Transport delay τ of the commands, s (FMU `link.latency`; 0 = none).
+    pub link_latency: f64,
 }
 
 impl Plant6DofConfig {
@@ -70,6 +89,7 @@ impl Plant6DofConfig {
                 ..InitialState::default()
             },
             wind_estimate_time_constant: 2.0,
+            link_latency: 0.0,
         }
     }
 
@@ -122,6 +142,12 @@ impl Plant6DofConfig {
         if !(tau.is_finite() && tau > 0.0) {
             return Err(format!(
                 "windEstimateTimeConstant must be finite and > 0, got {tau}"
+            ));
+        }
+        let tau = self.link_latency;
+        if !(tau.is_finite() && (0.0..=MAX_LINK_LATENCY).contains(&tau)) {
+            return Err(format!(
+                "link.latency must be in [0, {MAX_LINK_LATENCY}] s, got {tau}"
             ));
         }
         Ok(())
@@ -205,6 +231,8 @@ pub struct Plant6Dof {
     time: f64,
     trim: Trim,
     transfer_functions: TransferFunctions,
+    /// The command link (0 samples when `link.latency` = 0, then bypassed).
+    link: CommandLink,
 }
 
 impl Plant6Dof {
@@ -214,12 +242,8 @@ impl Plant6Dof {
         config.validate()?;
         let i = &config.initial;
         let trim = trim::trim_level(&config.airframe, i.airspeed)?;
-        let fastest = trim::fastest_mode(&config.airframe, &trim);
-        let step = if fastest > 0.0 {
-            (STEP_TIMES_FASTEST_MODE / fastest).min(MAX_STEP)
-        } else {
-            MAX_STEP
-        };
+        let step = internal_step(trim::fastest_mode(&config.airframe, &trim));
+        let delay = CommandLink::samples_for("link.latency", config.link_latency, step)?;
         let state = trim.state(
             Vector3::new(i.north, i.east, -i.altitude),
             wrap_angle(i.heading),
@@ -238,7 +262,44 @@ impl Plant6Dof {
             time: 0.0,
             trim,
             transfer_functions: TransferFunctions::at(&config.airframe, &trim),
+            link: CommandLink::new(
+                delay,
+                Commands {
+                    airspeed: i.airspeed,
+                    course: wrap_angle(i.heading),
+                    altitude: i.altitude,
+                },
+            )?,
         })
+        .map(|mut plant: Self| {
+            // Before the first command crosses the link, the autopilot holds the trim.
+            if let Ok(link) = CommandLink::new(delay, plant.hold_commands()) {
+                plant.link = link;
+            }
+            plant
+        })
+    }
+
+    /// The transport delay of the commands in internal steps, d = round(τ/h).
+    pub fn link_delay_steps(&self) -> usize {
+        self.link.delay()
+    }
+
+    /// Whether [`Self::advance`] may take `duration`: with a link latency it must be a whole
+    /// number of internal steps (so that d steps are d·h seconds).
+    pub fn check_step(&self, duration: f64) -> Result<(), String> {
+        if self.link.delay() == 0 {
+            return Ok(());
+        }
+        let n = duration / self.step;
+        if (n - n.round()).abs() > 1e-9 * n.max(1.0) || n.round() < 1.0 {
+            return Err(format!(
+                "with link.latency > 0 the communication step must be a whole multiple of the \
+                 6-DOF plant's internal step {} s (the link is sampled at it), got {duration} s",
+                self.step
+            ));
+        }
+        Ok(())
     }
 
     /// The trim solved at initialization.
@@ -293,6 +354,13 @@ impl Plant6Dof {
     }
 
     fn substep(&mut self, commands: &Commands, h: f64) {
+        let delayed;
+        let commands = if self.link.delay() == 0 {
+            commands
+        } else {
+            delayed = self.link.push(*commands);
+            &delayed
+        };
         let wind = self.wind_at_aircraft();
         let measured = self.measured(&wind);
         self.surfaces = self
@@ -337,7 +405,8 @@ impl Plant6Dof {
 
     fn measured(&self, wind: &Vector3<f64>) -> Measured {
         let air = dynamics::air_velocity(&self.state, wind);
-        let ground = dynamics::rotation(&self.state.attitude).transform_vector(&self.state.velocity);
+        let ground =
+            dynamics::rotation(&self.state.attitude).transform_vector(&self.state.velocity);
         let (roll, pitch, _) = self.euler();
         Measured {
             airspeed: air.norm(),
@@ -422,7 +491,15 @@ impl Plant6Dof {
             .chain(s.velocity.iter())
             .chain(s.rates.iter())
             .chain(self.wind_estimate.iter())
-            .chain(&[q.w, q.i, q.j, q.k, self.step, self.time, self.wind_estimate_time_constant])
+            .chain(&[
+                q.w,
+                q.i,
+                q.j,
+                q.k,
+                self.step,
+                self.time,
+                self.wind_estimate_time_constant,
+            ])
             .all(|x| x.is_finite());
         if !(finite
             && (q.norm() - 1.0).abs() < 1e-6

@@ -44,7 +44,12 @@ pub struct Trim {
 impl Trim {
     /// The rigid-body state of this trim at `position`, heading ψ = `heading`, in a steady
     /// `wind` (NED): the air velocity is the trim's, the ground velocity adds the wind.
-    pub fn state(&self, position: Vector3<f64>, heading: f64, wind: &Vector3<f64>) -> RigidBodyState {
+    pub fn state(
+        &self,
+        position: Vector3<f64>,
+        heading: f64,
+        wind: &Vector3<f64>,
+    ) -> RigidBodyState {
         let attitude = UnitQuaternion::from_euler_angles(0.0, self.alpha, heading);
         let v = self.airspeed;
         let (sa, ca) = self.alpha.sin_cos();
@@ -75,10 +80,18 @@ fn unpack(x: &Vector6<f64>, airspeed: f64) -> (RigidBodyState, Surfaces) {
         aileron: x[4],
         rudder: x[5],
     };
-    (trim.state(Vector3::zeros(), 0.0, &Vector3::zeros()), surfaces)
+    (
+        trim.state(Vector3::zeros(), 0.0, &Vector3::zeros()),
+        surfaces,
+    )
 }
 
-fn accelerations(airframe: &RigidAirframe, inertia: &Inertia, x: &Vector6<f64>, v: f64) -> Vector6<f64> {
+fn accelerations(
+    airframe: &RigidAirframe,
+    inertia: &Inertia,
+    x: &Vector6<f64>,
+    v: f64,
+) -> Vector6<f64> {
     let (state, surfaces) = unpack(x, v);
     let d = derivative(airframe, inertia, &state, &surfaces, &Vector3::zeros());
     Vector6::new(
@@ -135,7 +148,13 @@ pub fn trim_level(airframe: &RigidAirframe, airspeed: f64) -> Result<Trim, Strin
     let alpha0 = ((airframe.mass * GRAVITY / qs - lo.c_l_0) / lo.c_l_alpha).clamp(-0.2, alpha_max);
     let drag = qs * drag_coefficient(airframe, alpha0);
     let thrust = |throttle: f64| {
-        propeller(&airframe.propeller, airframe.air_density, airspeed, throttle).0
+        propeller(
+            &airframe.propeller,
+            airframe.air_density,
+            airspeed,
+            throttle,
+        )
+        .0
     };
     let (mut low, mut high) = (0.0, 2.0);
     for _ in 0..60 {
@@ -190,7 +209,7 @@ pub fn trim_level(airframe: &RigidAirframe, airspeed: f64) -> Result<Trim, Strin
     }
     let residual = r.norm();
     let (_, surfaces) = unpack(&x, airspeed);
-    if !(residual <= TRIM_TOLERANCE) {
+    if residual.is_nan() || residual > TRIM_TOLERANCE {
         return Err(format!(
             "no trim found at initial.airspeed = {airspeed} m/s: the body accelerations stay at \
              {residual:.3e} after {iterations} Newton iterations"

@@ -24,6 +24,7 @@ from fmi import (  # noqa: E402
     ERROR,
     NAMES,
     OK,
+    other_fmu,
     PLANT_TO_CTRL,
     Instance,
     Library,
@@ -111,7 +112,7 @@ def instantiate_refusals(name):
     wrong = "{00000000-0000-0000-0000-000000000000}"
     for label, kwargs, needle in [
         ("wrong GUID", dict(guid=wrong.encode()), "GUID"),
-        ("GUID of the other FMU", dict(guid=description(NAMES[1 - NAMES.index(name)]).guid.encode()), "GUID"),
+        ("GUID of the other FMU", dict(guid=description(other_fmu(name)).guid.encode()), "GUID"),
         ("GUID without braces", dict(guid=guid.strip("{}").encode()), "GUID"),
         ("NULL GUID", dict(guid=C.c_char_p(None)), "GUID"),
         ("NULL instance name", dict(name=None), "instanceName"),
@@ -459,7 +460,7 @@ def do_step_huge(name):
 
     l = lib(name)
     inst = Instance(l, "huge")
-    if name == "UavPlant":
+    if name.startswith("UavPlant"):
         inst.init(paper_plant_params())
     else:
         inst.init()
@@ -786,7 +787,7 @@ def load_unload_cycles():
     assert late - early < 4096, f"RSS grew {late - early} KiB over 160 cycles: {rss[::20]}"
     assert growth2 <= max(1024, 2 * growth1 + 512), f"RSS growth not levelling off: {rss[::20]}"
     with open("/proc/self/maps") as f:
-        still = [line for line in f if "UavPlant.so" in line or "TrackingController.so" in line]
+        still = [line for line in f if any(f"{n}.so" in line for n in NAMES)]
     print("libraries still mapped after the last unload:", len(still))
 
 
@@ -881,7 +882,7 @@ def fnv(b: bytes) -> int:
 @case(per_fmu=True)
 def corrupted_state_blobs(name):
     l = lib(name)
-    other = lib(NAMES[1 - NAMES.index(name)])
+    other = lib(other_fmu(name))
     src = Instance(l, "src")
     src.init()
     for _ in range(10):

@@ -21,7 +21,14 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[3]
 FMU_DIR = Path(os.environ.get("HOSTILE_FMU_SOURCE", ROOT / "target" / "fmu"))
-NAMES = ("UavPlant", "TrackingController")
+NAMES = ("UavPlant", "TrackingController", "UavPlant6Dof")
+# For each FMU, another one whose GUIDs and states it must refuse (the 6-DOF plant: the other
+# plant, whose variables it shares by name).
+OTHER = {"UavPlant": "TrackingController", "TrackingController": "UavPlant", "UavPlant6Dof": "UavPlant"}
+
+
+def other_fmu(name: str) -> str:
+    return OTHER[name]
 
 OK, WARNING, DISCARD, ERROR, FATAL, PENDING = range(6)
 STATUS_NAMES = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")

@@ -30,7 +30,7 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from fmi import CO_SIMULATION, ERROR, FATAL, NAMES, OK, Library, Log, description, make_callbacks  # noqa: E402
+from fmi import CO_SIMULATION, ERROR, FATAL, NAMES, OK, Library, Log, description, make_callbacks, other_fmu  # noqa: E402
 
 HEADER = 66
 
@@ -131,7 +131,7 @@ class Fuzzer:
         ftype = CO_SIMULATION
         expect_null = False
         if r < 0.04:
-            guid, expect_null = self.rng.choice([b"{bad}", b"", None, description(NAMES[1 - NAMES.index(name)]).guid.encode()]), True
+            guid, expect_null = self.rng.choice([b"{bad}", b"", None, description(other_fmu(name)).guid.encode()]), True
         elif r < 0.06:
             iname, expect_null = self.rng.choice([None, b""]), True
         elif r < 0.07:

@@ -1,0 +1,3 @@
+//! The exported FMI 2.0 Co-Simulation functions of `UavPlant6DofFmu`; everything else is in the library.
+
+uav_track_fmu::export_fmi2!(uav_track_fmu::models::UavPlant6DofFmu);

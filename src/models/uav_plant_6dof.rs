@@ -1,0 +1,291 @@
+//! `UavPlant6Dof.fmu`: the Aerosonde as a rigid-body 6-DOF aircraft with its successive-loop-
+//! closure autopilot ([`crate::plant6dof`]) behind the FMI layer. Interface:
+//! `shared/INTERFACE.md`, sections UavPlant and UavPlant6Dof: the same inputs, outputs and
+//! `environment.*` / `initial.*` / `link.latency` parameters as `UavPlant.fmu`, plus attitude,
+//! rates, aerodynamic angles, surfaces, the trim and the autopilot gains.
+
+use serde::{Deserialize, Serialize};
+
+use super::check_substeps;
+use crate::fmi2::{Model, Values, Variable};
+use crate::plant::turbulence::{TurbulenceConfig, KNOT};
+use crate::plant::{Commands, InitialState, MAX_LINK_LATENCY, MAX_POSITION, MAX_WIND};
+use crate::plant6dof::autopilot::{
+    AirspeedFromThrottle, AltitudeFromPitch, CourseFromRoll, PitchFromElevator, RollFromAileron,
+    YawDamper,
+};
+use crate::plant6dof::{
+    AutopilotGains, Plant6Dof, Plant6DofConfig, RigidAirframe, DEFAULT_GAINS,
+    INITIAL_AIRSPEED_RANGE,
+};
+
+const G: AutopilotGains = DEFAULT_GAINS;
+
+crate::fmi2_variables! {
+    /// The variables of `UavPlant6Dof.fmu`, in value-reference order.
+    pub enum Plant6DofVar in PLANT_6DOF_VARIABLES {
+        CommandAirspeed = Variable::input("command.airspeed", "m/s", 25.0,
+            "Airspeed command V_a^c (clamped to autopilot.minAirspeedCommand..maxAirspeedCommand)")
+            .range(-1e3, 1e3),
+        CommandCourse = Variable::input("command.course", "rad", 0.0,
+            "Ground-track course command chi^c; any angle, the error is wrapped to +-pi")
+            .range(-1e4, 1e4),
+        CommandAltitude = Variable::input("command.altitude", "m", 100.0,
+            "Altitude command h^c = -p_d^c").range(-1e5, 1e5),
+        PositionNorth = Variable::output("position.north", "m", "North position p_n"),
+        PositionEast = Variable::output("position.east", "m", "East position p_e"),
+        PositionDown = Variable::output("position.down", "m", "Down position p_d"),
+        VelocityNorth = Variable::output("velocity.north", "m/s", "Ground velocity, north"),
+        VelocityEast = Variable::output("velocity.east", "m/s", "Ground velocity, east"),
+        VelocityDown = Variable::output("velocity.down", "m/s", "Ground velocity, down"),
+        WindNorth = Variable::output("wind.north", "m/s", "Wind estimate (2 s low-pass of the wind at the aircraft), north"),
+        WindEast = Variable::output("wind.east", "m/s", "Wind estimate, east"),
+        WindDown = Variable::output("wind.down", "m/s", "Wind estimate, down"),
+        Airspeed = Variable::output("airspeed", "m/s", "Airspeed V_a"),
+        Course = Variable::output("course", "rad", "Ground-track course chi in (-pi, pi]"),
+        Heading = Variable::output("heading", "rad", "Heading = yaw psi in (-pi, pi]"),
+        FlightPathAngle = Variable::output("flightPathAngle", "rad", "Air-mass flight-path angle gamma_a"),
+        Roll = Variable::output("roll", "rad", "Roll angle phi"),
+        Altitude = Variable::output("altitude", "m", "Altitude h = -p_d"),
+        Thrust = Variable::output("thrust", "N", "Propeller thrust T_p"),
+        LoadFactor = Variable::output("loadFactor", "1", "Lift / (m g)"),
+        Pitch = Variable::output("pitch", "rad", "Pitch angle theta"),
+        Yaw = Variable::output("yaw", "rad", "Yaw angle psi in (-pi, pi]"),
+        RollRate = Variable::output("rollRate", "rad/s", "Body roll rate p"),
+        PitchRate = Variable::output("pitchRate", "rad/s", "Body pitch rate q"),
+        YawRate = Variable::output("yawRate", "rad/s", "Body yaw rate r"),
+        AngleOfAttack = Variable::output("angleOfAttack", "rad", "Angle of attack alpha"),
+        Sideslip = Variable::output("sideslip", "rad", "Sideslip angle beta"),
+        SurfaceElevator = Variable::output("surface.elevator", "rad",
+            "Elevator delta_e after saturation (positive trailing edge down)"),
+        SurfaceAileron = Variable::output("surface.aileron", "rad", "Aileron delta_a after saturation"),
+        SurfaceRudder = Variable::output("surface.rudder", "rad", "Rudder delta_r after saturation"),
+        Throttle = Variable::output("throttle", "1", "Throttle delta_t in [0, 1]"),
+        TrimAlpha = Variable::output("trim.alpha", "rad", "Trim angle of attack (= pitch) at the initial airspeed"),
+        TrimElevator = Variable::output("trim.elevator", "rad", "Trim elevator"),
+        TrimThrottle = Variable::output("trim.throttle", "1", "Trim throttle"),
+        TrimResidual = Variable::output("trim.residual", "1",
+            "Norm of the six body accelerations at the trim solution (m/s2 and rad/s2)"),
+        TrimAPhi1 = Variable::output("trim.aPhi1", "1/s", "a_phi1 of phi/delta_a = a_phi2/(s(s + a_phi1)) at the trim"),
+        TrimAPhi2 = Variable::output("trim.aPhi2", "1/s2", "a_phi2 at the trim"),
+        TrimATheta1 = Variable::output("trim.aTheta1", "1/s", "a_theta1 of theta/delta_e = a_theta3/(s2 + a_theta1 s + a_theta2)"),
+        TrimATheta2 = Variable::output("trim.aTheta2", "1/s2", "a_theta2 at the trim"),
+        TrimATheta3 = Variable::output("trim.aTheta3", "1/s2", "a_theta3 at the trim"),
+        TrimAV1 = Variable::output("trim.aV1", "1/s", "a_V1 of V_a/delta_t = a_V2/(s + a_V1) at the trim"),
+        TrimAV2 = Variable::output("trim.aV2", "m/s2", "a_V2 at the trim"),
+        EnvironmentWindNorth = Variable::parameter("environment.windNorth", "m/s", 0.0,
+            "Steady wind w_n, north").range(-MAX_WIND, MAX_WIND),
+        EnvironmentWindEast = Variable::parameter("environment.windEast", "m/s", 0.0,
+            "Steady wind w_e, east (the paper: 3, i.e. from the west)").range(-MAX_WIND, MAX_WIND),
+        EnvironmentWindDown = Variable::parameter("environment.windDown", "m/s", 0.0,
+            "Steady wind w_d, down").range(-MAX_WIND, MAX_WIND),
+        Turbulence = Variable::parameter("environment.turbulence", "", 0.0,
+            "Dryden turbulence (MIL-F-8785C, low altitude) on top of the steady wind").boolean(),
+        TurbulenceSeed = Variable::parameter("environment.turbulenceSeed", "", 1.0,
+            "Seed of the turbulence noise; equal seeds give identical gusts")
+            .integer().range(0.0, 2147483647.0),
+        TurbulenceW20 = Variable::parameter("environment.turbulenceW20", "m/s", 7.716,
+            "Wind speed at 20 ft, W20 (turbulence intensity; 15 kt = light)")
+            .range(0.0, 100.0 * KNOT),
+        InitialNorth = Variable::parameter("initial.north", "m", -60.0, "Initial north position")
+            .range(-MAX_POSITION, MAX_POSITION),
+        InitialEast = Variable::parameter("initial.east", "m", -40.0, "Initial east position")
+            .range(-MAX_POSITION, MAX_POSITION),
+        InitialAltitude = Variable::parameter("initial.altitude", "m", 100.0, "Initial altitude")
+            .range(-MAX_POSITION, MAX_POSITION),
+        InitialAirspeed = Variable::parameter("initial.airspeed", "m/s", 25.0,
+            "Initial airspeed; the aircraft is trimmed for level flight at it (fmi2Error names \
+             the condition when no trim exists: stall, a saturated surface or throttle)")
+            .range(INITIAL_AIRSPEED_RANGE.0, INITIAL_AIRSPEED_RANGE.1),
+        InitialHeading = Variable::parameter("initial.heading", "rad", 0.0, "Initial heading (0 = north)")
+            .range(-1e3, 1e3),
+        LinkLatency = Variable::parameter("link.latency", "s", 0.0,
+            "Transport delay of the three commands on their way to the autopilot (0 = none), \
+             rounded to the internal step (0.01 s for the Aerosonde); with a delay the \
+             communication step must be a multiple of it")
+            .range(0.0, MAX_LINK_LATENCY),
+        RollKp = Variable::parameter("autopilot.roll.kp", "1", G.roll_from_aileron.kp,
+            "Aileron from roll: proportional gain (designed: omega_phi^2/a_phi2, omega_phi = 15 rad/s)")
+            .range(-1e3, 1e3),
+        RollKd = Variable::parameter("autopilot.roll.kd", "s", G.roll_from_aileron.kd,
+            "Aileron from roll: roll-rate gain ((2 zeta omega_phi - a_phi1)/a_phi2, zeta = 0.9)")
+            .range(-1e3, 1e3),
+        CourseKp = Variable::parameter("autopilot.course.kp", "1", G.course_from_roll.kp,
+            "Roll from course: proportional gain (2 zeta omega_chi V/g, omega_chi = omega_phi/15)")
+            .range(-1e3, 1e3),
+        CourseKi = Variable::parameter("autopilot.course.ki", "1/s", G.course_from_roll.ki,
+            "Roll from course: integral gain (omega_chi^2 V/g)").range(-1e3, 1e3),
+        MaxRoll = Variable::parameter("autopilot.maxRoll", "rad", G.course_from_roll.max_roll,
+            "Largest roll command (45 deg)").range(0.0, 1.5),
+        YawDamperKr = Variable::parameter("autopilot.yawDamper.kr", "s", G.yaw_damper.kr,
+            "Yaw damper: rudder per washed-out yaw rate (Dutch roll to zeta 0.5)").range(-1e3, 1e3),
+        YawDamperWashout = Variable::parameter("autopilot.yawDamper.washout", "rad/s", G.yaw_damper.washout,
+            "Yaw damper: washout corner frequency p_wo").range(0.0, 1e3),
+        PitchKp = Variable::parameter("autopilot.pitch.kp", "1", G.pitch_from_elevator.kp,
+            "Elevator from pitch: proportional gain ((omega_theta^2 - a_theta2)/a_theta3, omega_theta = 15 rad/s)")
+            .range(-1e3, 1e3),
+        PitchKd = Variable::parameter("autopilot.pitch.kd", "s", G.pitch_from_elevator.kd,
+            "Elevator from pitch: pitch-rate gain ((2 zeta omega_theta - a_theta1)/a_theta3, zeta = 0.8)")
+            .range(-1e3, 1e3),
+        AltitudeKp = Variable::parameter("autopilot.altitude.kp", "rad/m", G.altitude_from_pitch.kp,
+            "Pitch from altitude: proportional gain (2 zeta omega_h/(K_theta_DC V), omega_h = omega_theta/20)")
+            .range(-1e3, 1e3),
+        AltitudeKi = Variable::parameter("autopilot.altitude.ki", "rad/(m.s)", G.altitude_from_pitch.ki,
+            "Pitch from altitude: integral gain (omega_h^2/(K_theta_DC V))").range(-1e3, 1e3),
+        MaxPitch = Variable::parameter("autopilot.maxPitch", "rad", G.altitude_from_pitch.max_pitch,
+            "Largest |pitch command| (15 deg)").range(0.0, 1.5),
+        AirspeedKp = Variable::parameter("autopilot.airspeed.kp", "s/m", G.airspeed_from_throttle.kp,
+            "Throttle from airspeed: proportional gain ((2 zeta omega_V - a_V1)/a_V2, omega_V = 0.8 rad/s)")
+            .range(-1e3, 1e3),
+        AirspeedKi = Variable::parameter("autopilot.airspeed.ki", "1/m", G.airspeed_from_throttle.ki,
+            "Throttle from airspeed: integral gain (omega_V^2/a_V2)").range(-1e3, 1e3),
+        MinAirspeedCommand = Variable::parameter("autopilot.minAirspeedCommand", "m/s",
+            G.airspeed_from_throttle.min_airspeed_command,
+            "Airspeed commands below this are raised to it (stall 11.3 m/s)").range(0.0, 100.0),
+        MaxAirspeedCommand = Variable::parameter("autopilot.maxAirspeedCommand", "m/s",
+            G.airspeed_from_throttle.max_airspeed_command,
+            "Airspeed commands above this are lowered to it (top speed about 33 m/s)").range(0.0, 100.0),
+    }
+}
+
+/// The 6-DOF plant as the FMI layer sees it.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct UavPlant6DofFmu {
+    plant: Plant6Dof,
+}
+
+/// The plant configuration the parameters describe.
+pub fn plant_6dof_config(values: &Values) -> Plant6DofConfig {
+    use Plant6DofVar::*;
+    let v = |id| values.get(id);
+    Plant6DofConfig {
+        airframe: RigidAirframe::AEROSONDE,
+        autopilot: AutopilotGains {
+            roll_from_aileron: RollFromAileron {
+                kp: v(RollKp),
+                kd: v(RollKd),
+            },
+            course_from_roll: CourseFromRoll {
+                kp: v(CourseKp),
+                ki: v(CourseKi),
+                max_roll: v(MaxRoll),
+            },
+            yaw_damper: YawDamper {
+                kr: v(YawDamperKr),
+                washout: v(YawDamperWashout),
+            },
+            pitch_from_elevator: PitchFromElevator {
+                kp: v(PitchKp),
+                kd: v(PitchKd),
+            },
+            altitude_from_pitch: AltitudeFromPitch {
+                kp: v(AltitudeKp),
+                ki: v(AltitudeKi),
+                max_pitch: v(MaxPitch),
+            },
+            airspeed_from_throttle: AirspeedFromThrottle {
+                kp: v(AirspeedKp),
+                ki: v(AirspeedKi),
+                min_airspeed_command: v(MinAirspeedCommand),
+                max_airspeed_command: v(MaxAirspeedCommand),
+            },
+        },
+        steady_wind: values.vector3(EnvironmentWindNorth),
+        turbulence: values.get_bool(Turbulence).then(|| TurbulenceConfig {
+            seed: v(TurbulenceSeed) as u64,
+            w20: v(TurbulenceW20),
+        }),
+        initial: InitialState {
+            north: v(InitialNorth),
+            east: v(InitialEast),
+            altitude: v(InitialAltitude),
+            airspeed: v(InitialAirspeed),
+            heading: v(InitialHeading),
+        },
+        link_latency: v(LinkLatency),
+        ..Plant6DofConfig::aerosonde()
+    }
+}
+
+impl Model for UavPlant6DofFmu {
+    const MODEL_IDENTIFIER: &'static str = "UavPlant6Dof";
+    const DESCRIPTION: &'static str = "Aerosonde UAV as a rigid-body 6-DOF aircraft (quaternion \
+        attitude, stall, propeller; Beard and McLain) with a successive-loop-closure airspeed, \
+        course and altitude autopilot";
+    const VARIABLES: &'static [Variable] = PLANT_6DOF_VARIABLES;
+    const DEFAULT_EXPERIMENT: (f64, f64, f64) = (0.0, 300.0, 0.2);
+
+    fn new(values: &Values, _start_time: f64) -> Result<Self, String> {
+        Ok(UavPlant6DofFmu {
+            plant: Plant6Dof::new(&plant_6dof_config(values))?,
+        })
+    }
+
+    fn do_step(&mut self, values: &Values, _time: f64, step: f64) -> Result<(), String> {
+        use Plant6DofVar::*;
+        check_substeps(step, self.plant.step(), "the 6-DOF plant's RK4")?;
+        self.plant.check_step(step)?;
+        let commands = Commands {
+            airspeed: values.get(CommandAirspeed),
+            course: values.get(CommandCourse),
+            altitude: values.get(CommandAltitude),
+        };
+        self.plant.advance(&commands, step);
+        Ok(())
+    }
+
+    fn check_restored(&self) -> Result<(), String> {
+        self.plant.check_consistency()
+    }
+
+    fn calculate_outputs(&self, values: &mut Values) {
+        use Plant6DofVar::*;
+        let o = self.plant.outputs();
+        let t = self.plant.trim();
+        let tf = self.plant.transfer_functions();
+        values.set_vector3(PositionNorth, &o.position);
+        values.set_vector3(VelocityNorth, &o.velocity);
+        values.set_vector3(WindNorth, &o.wind_estimate);
+        for (var, value) in [
+            (Airspeed, o.airspeed),
+            (Course, o.course),
+            (Heading, o.heading),
+            (FlightPathAngle, o.flight_path_angle),
+            (Roll, o.roll),
+            (Altitude, o.altitude),
+            (Thrust, o.thrust),
+            (LoadFactor, o.load_factor),
+            (Pitch, o.pitch),
+            (Yaw, o.heading),
+            (RollRate, o.rates.x),
+            (PitchRate, o.rates.y),
+            (YawRate, o.rates.z),
+            (AngleOfAttack, o.alpha),
+            (Sideslip, o.beta),
+            (SurfaceElevator, o.surfaces.elevator),
+            (SurfaceAileron, o.surfaces.aileron),
+            (SurfaceRudder, o.surfaces.rudder),
+            (Throttle, o.surfaces.throttle),
+            (TrimAlpha, t.alpha),
+            (TrimElevator, t.surfaces.elevator),
+            (TrimThrottle, t.surfaces.throttle),
+            (TrimResidual, t.residual),
+            (TrimAPhi1, tf.a_phi1),
+            (TrimAPhi2, tf.a_phi2),
+            (TrimATheta1, tf.a_theta1),
+            (TrimATheta2, tf.a_theta2),
+            (TrimATheta3, tf.a_theta3),
+            (TrimAV1, tf.a_v1),
+            (TrimAV2, tf.a_v2),
+        ] {
+            values.set(var, value);
+        }
+    }
+}
+
+impl UavPlant6DofFmu {
+    /// The wrapped plant, for tests.
+    pub fn plant(&self) -> &Plant6Dof {
+        &self.plant
+    }
+}
