@@ -36,12 +36,24 @@ ULTIMATE_BOUND = 10.0  # N/ell = (1 m/s) / (0.1 1/s), the paper's Section III-A
 TWO_ORBITS = 170.0  # 2 * 2 pi R / V_g = 167.6 s, rounded up
 MAX_LATENCY = 5.0  # s, the declared maximum of link.latency on both FMUs
 GRAVITY = 9.80665  # m/s^2, as src/airframe.rs
+PLANTS = {"point-mass": "UavPlant.fmu", "6dof": "UavPlant6Dof.fmu"}
 
 
-def summary(t, position, model_position, saturated, step):
+def orbit_of(controller_start):
+    """The inclined orbit the controller flies (its trajectory.* parameters, eq. 16 defaults
+    otherwise) and the time of two orbits, s (the paper's 170 s for its orbit)."""
+    names = {"radius": 200.0, "groundSpeed": 15.0, "altitude": 100.0, "altitudeAmplitude": 5.0}
+    v = {k: float(controller_start.get(f"trajectory.{k}", d)) for k, d in names.items()}
+    orbit = dict(radius=v["radius"], ground_speed=v["groundSpeed"], altitude=v["altitude"],
+                 amplitude=v["altitudeAmplitude"])
+    two = 4 * math.pi * v["radius"] / v["groundSpeed"]
+    return orbit, (TWO_ORBITS if v["radius"] == 200.0 and v["groundSpeed"] == 15.0 else two)
+
+
+def summary(t, position, model_position, saturated, step, orbit=None, two_orbits=TWO_ORBITS):
     """The figures of the paper's Fig. 3 (d) and what we add, as a dict."""
-    distance = np.linalg.norm(position - reference(t), axis=1)
-    after = t >= TWO_ORBITS
+    distance = np.linalg.norm(position - reference(t, **(orbit or {})), axis=1)
+    after = t >= two_orbits
     outside = np.nonzero(distance > ULTIMATE_BOUND)[0]
     if len(outside) == 0:
         enter = 0.0
@@ -70,7 +82,7 @@ def write_csv(path, result):
             w.writerow([repr(float(t))] + [repr(float(c[k])) for c in columns])
 
 
-def plot(path, t, result, distance, title):
+def plot(path, t, result, distance, title, orbit=None, two_orbits=TWO_ORBITS):
     import matplotlib
 
     matplotlib.use("Agg")
@@ -79,7 +91,7 @@ def plot(path, t, result, distance, title):
     p, c = result.plant, result.controller
     eta = np.column_stack([p["position.north"], p["position.east"], p["position.down"]])
     eta_hat = np.column_stack([c["model.north"], c["model.east"], c["model.down"]])
-    eta_d = reference(t)
+    eta_d = reference(t, **(orbit or {}))
     fig, ax = plt.subplots(3, 3, figsize=(16, 13))
     fig.suptitle(title)
 
@@ -111,7 +123,7 @@ def plot(path, t, result, distance, title):
     a.plot(t, distance, "r-", lw=1, label="$\\|\\eta - \\eta^d\\|$")
     a.plot(t, np.linalg.norm(eta_hat - eta_d, axis=1), "b-", lw=1, label="$\\|\\hat\\eta - \\eta^d\\|$")
     a.axhline(ULTIMATE_BOUND, color="k", ls="--", label="ultimate bound $\\bar N/\\ell$ = 10 m")
-    a.axvline(TWO_ORBITS, color="gray", ls=":")
+    a.axvline(two_orbits, color="gray", ls=":")
     a.set(xlabel="time (s)", ylabel="distance (m)", title="(d) distance to the reference", yscale="log", ylim=(1e-3, 500))
     a.legend(fontsize=8)
 
@@ -217,6 +229,9 @@ def main(argv=None):
     parser.add_argument("--params", metavar="FILE", default=None,
                         help="JSON parameter set for the two FMUs (examples/cosim.py, ParameterSet); "
                         "the options above win over it")
+    parser.add_argument("--plant", choices=sorted(PLANTS), default="point-mass",
+                        help="the plant FMU: point-mass (UavPlant.fmu, the paper's) or 6dof (UavPlant6Dof.fmu, "
+                        "the Aerosonde; fly it with --params examples/aerosonde_6dof.json)")
     parser.add_argument("--out", default=os.path.join(ROOT, "out"), help="output folder (default out/)")
     parser.add_argument("--fmu-dir", default=os.path.join(ROOT, "target", "fmu"), help="folder of the .fmu files")
     args = parser.parse_args(argv)
@@ -224,7 +239,7 @@ def main(argv=None):
         parser.error(f"--step {args.step:g} is longer than --duration {args.duration:g}")
     if args.latency is not None and args.latency > MAX_LATENCY:
         parser.error(f"--latency {args.latency:g} is longer than the {MAX_LATENCY:g} s both FMUs accept")
-    for name in ("UavPlant.fmu", "TrackingController.fmu"):
+    for name in (PLANTS[args.plant], "TrackingController.fmu"):
         if not os.path.isfile(os.path.join(args.fmu_dir, name)):
             parser.error(f"{os.path.join(args.fmu_dir, name)} not found (build it: cargo run --release -p fmu-build)")
 
@@ -281,7 +296,7 @@ def main(argv=None):
 
     try:
         result = connect_by_name(
-            os.path.join(args.fmu_dir, "UavPlant.fmu"),
+            os.path.join(args.fmu_dir, PLANTS[args.plant]),
             os.path.join(args.fmu_dir, "TrackingController.fmu"),
             step=args.step,
             duration=args.duration,
@@ -302,13 +317,15 @@ def main(argv=None):
     # Told a latency, the design model runs tau ahead: the aircraft flies eta_hat(t - tau).
     behind = int(round(float(controller_start.get("link.latency", 0.0)) / args.step))
     flown = np.vstack([np.repeat(eta_hat[:1], behind, axis=0), eta_hat[:len(eta_hat) - behind]])
-    figures, distance = summary(t, eta, flown, c["saturated"], args.step)
+    orbit, two_orbits = orbit_of(controller_start)
+    figures, distance = summary(t, eta, flown, c["saturated"], args.step, orbit, two_orbits)
 
     csv_path = os.path.join(args.out, "paper_scenario.csv")
     png_path = os.path.join(args.out, "paper_scenario.png")
     write_csv(csv_path, result)
     plot(png_path, t, result, distance,
-         f"Sun, Beard & Pack, Fig. 3 reproduced: {args.step:g} s link, wind {args.wind:g} m/s from {args.wind_from:g} deg")
+         f"Sun, Beard & Pack, Fig. 3 reproduced: {args.step:g} s link, wind {args.wind:g} m/s from {args.wind_from:g} deg",
+         orbit, two_orbits)
 
     paper = {
         "max distance after two orbits (m)": "~15",
@@ -321,10 +338,12 @@ def main(argv=None):
     print(f"{'figure':45s} {'this run':>12s}   paper (SIL, Fig. 3)")
     for name, value in figures.items():
         print(f"{name:45s} {value:12.3f}   {paper[name]}")
-    commands_ok = (c["command.airspeed"].min() >= 10.0) and (c["command.airspeed"].max() <= 25.0)
+    v_min = float(controller_start.get("envelope.minAirspeed", 10.0))
+    v_max = float(controller_start.get("envelope.maxAirspeed", 25.0))
+    commands_ok = (c["command.airspeed"].min() >= v_min - 1e-9) and (c["command.airspeed"].max() <= v_max + 1e-9)
     finite = all(np.isfinite(v.astype(float)).all() for v in list(p.values()) + list(c.values()))
     print(f"{'commanded airspeed range (m/s)':45s} {c['command.airspeed'].min():6.2f}..{c['command.airspeed'].max():5.2f}"
-          f"   envelope [10, 25]: {'inside' if commands_ok else 'OUTSIDE'}; all signals finite: {finite}")
+          f"   envelope [{v_min:g}, {v_max:g}]: {'inside' if commands_ok else 'OUTSIDE'}; all signals finite: {finite}")
     print(f"\nwrote {csv_path}\nwrote {png_path}")
     return 0 if finite else 1
 

@@ -18,6 +18,7 @@ ROOT = Path(__file__).resolve().parents[2]
 FMU_DIR = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "fmu"
 PLANT_FMU = FMU_DIR / "UavPlant.fmu"
 CONTROLLER_FMU = FMU_DIR / "TrackingController.fmu"
+PLANT_6DOF_FMU = FMU_DIR / "UavPlant6Dof.fmu"
 
 sys.path.insert(0, str(ROOT / "examples"))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -39,9 +40,10 @@ def _inputs_of_the_build() -> list[Path]:
 
 
 def _fmus_are_stale() -> bool:
-    if not (PLANT_FMU.exists() and CONTROLLER_FMU.exists()):
+    fmus = (PLANT_FMU, CONTROLLER_FMU, PLANT_6DOF_FMU)
+    if not all(f.exists() for f in fmus):
         return True
-    built = min(PLANT_FMU.stat().st_mtime, CONTROLLER_FMU.stat().st_mtime)
+    built = min(f.stat().st_mtime for f in fmus)
     return any(f.stat().st_mtime > built for f in _inputs_of_the_build())
 
 
@@ -59,7 +61,7 @@ def built_fmus() -> tuple[str, str]:
             pytest.exit(
                 f"fmu-build failed ({run.returncode}):\n{run.stdout}\n{run.stderr}", returncode=2
             )
-    for fmu in (PLANT_FMU, CONTROLLER_FMU):
+    for fmu in (PLANT_FMU, CONTROLLER_FMU, PLANT_6DOF_FMU):
         assert fmu.is_file(), f"fmu-build did not write {fmu}"
     return str(PLANT_FMU), str(CONTROLLER_FMU)
 
@@ -68,6 +70,12 @@ def built_fmus() -> tuple[str, str]:
 def plant_fmu(built_fmus) -> str:
     """Path of target/fmu/UavPlant.fmu."""
     return built_fmus[0]
+
+
+@pytest.fixture(scope="session")
+def plant_6dof_fmu(built_fmus) -> str:
+    """Path of target/fmu/UavPlant6Dof.fmu."""
+    return str(PLANT_6DOF_FMU)
 
 
 @pytest.fixture(scope="session")

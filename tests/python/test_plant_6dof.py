@@ -1,0 +1,158 @@
+"""UavPlant6Dof.fmu through fmpy: validation, the 60 s trim hold, the three step responses of
+issue 12 (course 90 deg, altitude +20 m, airspeed +5 m/s: rise time, overshoot, limits), the
+trim failures at initialization, and the controller configured for the Aerosonde
+(examples/aerosonde_6dof.json) flying its orbit through examples/cosim.py.
+
+The aircraft starts trimmed, level, heading north at 25 m/s and 100 m; commands are start
+values, so each response is a step at t = 0. Figures are printed in the pytest summary
+("measured figures") and quoted in the README."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from fmpy import simulate_fmu
+from fmpy.validation import validate_fmu
+
+from cosim import connect_by_name, inclined_orbit, read_parameter_set
+from cosim import Slave
+from support import expect_parameter_refused, wrap
+
+ROOT = Path(__file__).resolve().parents[2]
+SIGNALS = ["altitude", "airspeed", "course", "roll", "pitch", "sideslip", "surface.elevator",
+           "surface.aileron", "surface.rudder", "throttle", "trim.residual", "velocity.north",
+           "velocity.east", "velocity.down"]
+DT = 0.05
+SURFACE_LIMIT = math.pi / 4
+MAX_ROLL = math.pi / 4
+MAX_PITCH = math.pi / 12
+
+
+def simulate(path: str, stop: float, start_values=None):
+    messages = []
+    r = simulate_fmu(path, stop_time=stop, output_interval=DT, start_values=dict(start_values or {}),
+                     output=SIGNALS,
+                     logger=lambda env, name, status, category, message: messages.append((status, message)))
+    assert [m for s, m in messages if s >= 3] == []
+    for name in SIGNALS:
+        assert np.all(np.isfinite(r[name])), name
+    return r
+
+
+def step_figures(t, y, y0, y1):
+    """Rise time 10 -> 90 % (s), overshoot (% of the step) and 2 % settling time (s)."""
+    frac = (y - y0) / (y1 - y0)
+    rise = t[np.argmax(frac >= 0.9)] - t[np.argmax(frac >= 0.1)]
+    overshoot = max(0.0, 100.0 * (frac.max() - 1.0))
+    outside = np.nonzero(np.abs(frac - 1.0) > 0.02)[0]
+    settle = t[outside[-1] + 1] if len(outside) and outside[-1] + 1 < len(t) else (0.0 if not len(outside) else math.inf)
+    return float(rise), float(overshoot), float(settle)
+
+
+def assert_limits(r):
+    assert np.max(np.abs(r["roll"])) <= MAX_ROLL + 0.02
+    assert np.max(np.abs(r["pitch"])) <= MAX_PITCH + 0.02
+    for s in ("surface.elevator", "surface.aileron", "surface.rudder"):
+        assert np.max(np.abs(r[s])) <= SURFACE_LIMIT + 1e-12, s
+    assert r["throttle"].min() >= 0.0 and r["throttle"].max() <= 1.0
+
+
+def test_validates(plant_6dof_fmu):
+    assert validate_fmu(plant_6dof_fmu) == []
+
+
+def test_trimmed_level_flight_holds_60_s(plant_6dof_fmu, figures):
+    r = simulate(plant_6dof_fmu, 60.0)
+    dh = np.max(np.abs(r["altitude"] - 100.0))
+    dv = np.max(np.abs(r["airspeed"] - 25.0))
+    figures("max |altitude - 100| (m)", dh, "{:.2e}")
+    figures("max |airspeed - 25| (m/s)", dv, "{:.2e}")
+    figures("trim residual", r["trim.residual"][-1], "{:.1e}")
+    assert dh <= 0.5 and dv <= 0.2
+    assert r["trim.residual"][-1] < 1e-9
+    # No wind: the ground speed is the airspeed.
+    ground = np.sqrt(r["velocity.north"] ** 2 + r["velocity.east"] ** 2 + r["velocity.down"] ** 2)
+    assert np.max(np.abs(ground - r["airspeed"])) < 1e-9
+
+
+def test_course_step_of_90_degrees(plant_6dof_fmu, figures):
+    r = simulate(plant_6dof_fmu, 40.0, {"command.course": math.pi / 2})
+    course = np.unwrap(r["course"])
+    rise, overshoot, settle = step_figures(r["time"], course, 0.0, math.pi / 2)
+    for name, value in [("rise time 10-90 % (s)", rise), ("overshoot (%)", overshoot),
+                        ("settling time 2 % (s)", settle),
+                        ("max |roll| (deg)", np.degrees(np.max(np.abs(r["roll"])))),
+                        ("max |sideslip| (deg)", np.degrees(np.max(np.abs(r["sideslip"]))))]:
+        figures(name, value, "{:.2f}")
+    assert rise <= 6.0 and overshoot <= 5.0 and settle <= 15.0
+    assert_limits(r)
+    # Banks into the turn (right, positive roll) up to the bank limit, then levels the wings.
+    assert np.max(r["roll"]) > 0.9 * MAX_ROLL and abs(r["roll"][-1]) < 0.01
+    assert np.max(np.abs(wrap(r["course"][-40:] - math.pi / 2))) < math.radians(0.5)
+
+
+def test_altitude_step_of_20_m(plant_6dof_fmu, figures):
+    r = simulate(plant_6dof_fmu, 40.0, {"command.altitude": 120.0})
+    rise, overshoot, settle = step_figures(r["time"], r["altitude"], 100.0, 120.0)
+    for name, value in [("rise time 10-90 % (s)", rise), ("overshoot (%)", overshoot),
+                        ("settling time 2 % (s)", settle),
+                        ("max pitch (deg)", np.degrees(np.max(r["pitch"]))),
+                        ("min airspeed (m/s)", r["airspeed"].min())]:
+        figures(name, value, "{:.2f}")
+    assert rise <= 8.0 and overshoot <= 10.0 and settle <= 20.0
+    assert_limits(r)
+    # The climb is pitch-limited, and the airspeed loop keeps the speed within 1.5 m/s.
+    assert np.max(r["pitch"]) > 0.95 * MAX_PITCH
+    assert np.max(np.abs(r["airspeed"] - 25.0)) < 1.5
+
+
+def test_airspeed_step_of_5_m_s(plant_6dof_fmu, figures):
+    r = simulate(plant_6dof_fmu, 40.0, {"command.airspeed": 30.0})
+    rise, overshoot, settle = step_figures(r["time"], r["airspeed"], 25.0, 30.0)
+    for name, value in [("rise time 10-90 % (s)", rise), ("overshoot (%)", overshoot),
+                        ("settling time 2 % (s)", settle),
+                        ("max |altitude - 100| (m)", np.max(np.abs(r["altitude"] - 100.0)))]:
+        figures(name, value, "{:.2f}")
+    assert rise <= 5.0 and overshoot <= 5.0 and settle <= 10.0
+    assert_limits(r)
+    # Full throttle at first (saturated, no wind-up), the 30 m/s trim throttle at the end.
+    assert r["throttle"].max() == 1.0 and 0.85 < r["throttle"][-1] < 0.98
+    assert np.max(np.abs(r["altitude"] - 100.0)) < 1.0
+
+
+@pytest.mark.parametrize("airspeed, condition", [
+    (10.0, "below the stall speed"),
+    (12.0, "elevator saturated"),
+    (40.0, "throttle saturated"),
+])
+def test_no_trim_is_an_error_naming_the_condition(plant_6dof_fmu, airspeed, condition):
+    with Slave(plant_6dof_fmu) as slave:
+        slave.instantiate()
+        message = expect_parameter_refused(slave, "initial.airspeed", airspeed)
+        assert condition in message, message
+
+
+def test_the_controller_configured_for_the_aerosonde_flies_its_orbit(plant_6dof_fmu, controller_fmu,
+                                                                       figures):
+    # examples/aerosonde_6dof.json: R = 400 m at 25 m/s, a start 320 m outside the orbit, 3 m/s
+    # of wind from the west, the paper's 5 Hz link; uncompensated (the controller's defaults).
+    params = read_parameter_set(str(ROOT / "examples" / "aerosonde_6dof.json"))
+    plant_start = {**params.plant, "environment.windEast": 3.0}
+    r = connect_by_name(plant_6dof_fmu, controller_fmu, step=0.2, duration=400.0,
+                        plant_start=plant_start, controller_start=params.controller)
+    c = params.controller
+    eta_d = inclined_orbit(r.time, radius=c["trajectory.radius"], ground_speed=c["trajectory.groundSpeed"],
+                           altitude=c["trajectory.altitude"], amplitude=c["trajectory.altitudeAmplitude"])
+    eta = np.column_stack([r.plant["position.north"], r.plant["position.east"], r.plant["position.down"]])
+    distance = np.linalg.norm(eta - eta_d, axis=1)
+    two_orbits = 4 * math.pi * c["trajectory.radius"] / c["trajectory.groundSpeed"]
+    after = r.time >= two_orbits
+    figures("max distance after two orbits (m)", distance[after].max(), "{:.2f}")
+    figures("RMS distance after two orbits (m)", np.sqrt(np.mean(distance[after] ** 2)), "{:.2f}")
+    figures("max |roll| after two orbits (deg)", np.degrees(np.max(np.abs(r.plant["roll"][after]))), "{:.1f}")
+    assert distance[0] > 300.0, "a far start"
+    assert distance[after].max() <= 3.0
+    assert np.max(np.abs(r.plant["roll"])) <= MAX_ROLL + 0.02
