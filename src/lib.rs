@@ -5,6 +5,7 @@
 //! - [`airframe`]: aircraft parameters as data, shared by the plant and the design model;
 //! - [`angle`]: the one angle-wrapping rule;
 //! - [`plant`]: the UAV with its autopilot (pure Rust, no FFI);
+//! - [`plant6dof`]: the Aerosonde as a rigid-body 6-DOF aircraft with its autopilot (pure Rust);
 //! - [`control`]: the design model, the reference trajectory and the augmented backstepping law
 //!   (pure Rust, no FFI);
 //! - [`fmu`]: the version-independent FMI core (model trait, declaration, instance, states);
@@ -14,7 +15,7 @@
 //! - [`link`]: a fixed-capacity transport delay (the radio link's latency, any model's history);
 //! - [`ssp`]: the closed loop as an SSP archive (SystemStructure.ssd, parameter sets);
 //! - [`readme`]: the README's generated variable tables;
-//! - [`models`]: the two FMUs, each a variable declaration plus a thin adapter onto the layer.
+//! - [`models`]: the FMUs, each a variable declaration plus a thin adapter onto the layer.
 
 pub mod airframe;
 pub mod angle;

@@ -220,6 +220,11 @@ fn engine_off_glide_sinks_at_the_polar_rate() {
     let gamma = (cd / cl).atan();
     let v = (2.0 * a.mass * GRAVITY * gamma.cos() / (a.air_density * a.wing_area * cl)).sqrt();
     let expected = v * gamma.sin();
+    println!(
+        "engine-off glide: sink {sink:.4} m/s, polar {expected:.4} m/s, V {:.3} m/s, L/D {:.2}",
+        o.airspeed,
+        cl / cd
+    );
     assert_eq!(o.thrust, 0.0);
     assert!(o.roll.abs() < 1e-9 && o.beta.abs() < 1e-9, "{o:?}");
     assert!(
