@@ -231,7 +231,7 @@ def main(argv=None):
                         "the options above win over it")
     parser.add_argument("--plant", choices=sorted(PLANTS), default="point-mass",
                         help="the plant FMU: point-mass (UavPlant.fmu, the paper's) or 6dof (UavPlant6Dof.fmu, "
-                        "the Aerosonde; fly it with --params examples/aerosonde_6dof.json)")
+                        "the Aerosonde; --params defaults to examples/aerosonde_6dof.json then)")
     parser.add_argument("--out", default=os.path.join(ROOT, "out"), help="output folder (default out/)")
     parser.add_argument("--fmu-dir", default=os.path.join(ROOT, "target", "fmu"), help="folder of the .fmu files")
     args = parser.parse_args(argv)
@@ -243,6 +243,10 @@ def main(argv=None):
         if not os.path.isfile(os.path.join(args.fmu_dir, name)):
             parser.error(f"{os.path.join(args.fmu_dir, name)} not found (build it: cargo run --release -p fmu-build)")
 
+    if args.plant == "6dof" and args.params is None:
+        # The controller configured for the Aerosonde and its orbit, unless a file is given.
+        args.params = os.path.join(ROOT, "examples", "aerosonde_6dof.json")
+        print(f"--plant 6dof: parameters from {os.path.relpath(args.params)}")
     try:
         from_file = read_parameter_set(args.params) if args.params else ParameterSet()
     except ParameterSetError as error:

@@ -8,8 +8,9 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const LIBRARIES: [(&str, &str); 2] = [
+const LIBRARIES: [(&str, &str); 3] = [
     ("UavPlant", "uav_plant"),
+    ("UavPlant6Dof", "uav_plant_6dof"),
     ("TrackingController", "tracking_controller"),
 ];
 

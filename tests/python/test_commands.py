@@ -25,6 +25,8 @@ MAIN_JOB = os.path.join(ROOT, "examples", "fly_paper_scenario.py")
         (["--latency", "-0.5"], "--latency: '-0.5' must be >= 0"),
         (["--latency", "6"], "--latency 6 is longer than the 5 s both FMUs accept"),
         (["--autopilot", "slow"], "argument --autopilot: invalid choice: 'slow'"),
+        (["--plant", "7dof"], "--plant: invalid choice: '7dof'"),
+        (["--plant", "6dof", "--fmu-dir", "/nonexistent"], "/nonexistent/UavPlant6Dof.fmu not found"),
     ],
 )
 def test_main_job_refuses_bad_arguments_in_one_line(arguments, says):
@@ -85,3 +87,15 @@ def test_main_job_flies_a_parameter_file(tmp_path, built_fmus):
     # The file's wind (2 m/s towards the north = from 180 deg) replaced the paper's default.
     assert "wind 2 m/s from 180 deg" in run.stdout
     assert (tmp_path / "paper_scenario.csv").exists()
+
+
+def test_main_job_flies_the_6dof_plant_with_its_parameter_set(tmp_path, built_fmus):
+    run = subprocess.run(
+        [sys.executable, MAIN_JOB, "--plant", "6dof", "--duration", "4", "--out", str(tmp_path)],
+        capture_output=True, text=True, timeout=120,
+    )
+    assert run.returncode == 0, run.stderr
+    assert "parameters from examples/aerosonde_6dof.json" in run.stdout
+    header = (tmp_path / "paper_scenario.csv").read_text().splitlines()[0]
+    # The 6-DOF plant's own outputs were recorded.
+    assert "angleOfAttack" in header and "surface.elevator" in header, header

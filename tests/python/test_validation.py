@@ -70,9 +70,9 @@ CONTROLLER_DEFAULTS = {"k1": 0.2, "k2": 1, "k3": 10, "ell": 0.1, "trajectory.rad
                        "trajectory.centerEast": 0}
 
 
-@pytest.fixture(params=["plant", "controller"])
-def fmu(request, plant_fmu, controller_fmu) -> str:
-    return {"plant": plant_fmu, "controller": controller_fmu}[request.param]
+@pytest.fixture(params=["plant", "controller", "plant6dof"])
+def fmu(request, plant_fmu, controller_fmu, plant_6dof_fmu) -> str:
+    return {"plant": plant_fmu, "controller": controller_fmu, "plant6dof": plant_6dof_fmu}[request.param]
 
 
 def test_fmpy_validation_finds_no_problem(fmu):
@@ -104,11 +104,13 @@ def test_capabilities_used_by_the_tests_are_declared(fmu):
     assert not cs.needsExecutionTool
 
 
-@pytest.mark.parametrize("which", ["plant", "controller"])
-def test_interface_contract(which, plant_fmu, controller_fmu):
+@pytest.mark.parametrize("which", ["plant", "controller", "plant6dof"])
+def test_interface_contract(which, plant_fmu, controller_fmu, plant_6dof_fmu):
     path, contract, defaults = {
         "plant": (plant_fmu, PLANT_CONTRACT, PLANT_DEFAULTS),
         "controller": (controller_fmu, CONTROLLER_CONTRACT, CONTROLLER_DEFAULTS),
+        # The 6-DOF plant: UavPlant's contract; the Aerosonde starts at its 25 m/s cruise.
+        "plant6dof": (plant_6dof_fmu, PLANT_CONTRACT, {**PLANT_DEFAULTS, "initial.airspeed": 25}),
     }[which]
     md = read_model_description(path)
     assert md.variableNamingConvention == "structured"
@@ -122,10 +124,12 @@ def test_interface_contract(which, plant_fmu, controller_fmu):
         assert float(variables[name].start) == value, name
 
 
-def test_plant_and_controller_names_match(plant_fmu, controller_fmu):
+@pytest.mark.parametrize("which", ["plant", "plant6dof"])
+def test_plant_and_controller_names_match(which, plant_fmu, plant_6dof_fmu, controller_fmu):
     """What connect_by_name relies on: every plant output the controller needs and every
     command has a counterpart of the same name and opposite causality."""
-    plant = {v.name: v.causality for v in read_model_description(plant_fmu).modelVariables}
+    path = {"plant": plant_fmu, "plant6dof": plant_6dof_fmu}[which]
+    plant = {v.name: v.causality for v in read_model_description(path).modelVariables}
     controller = {v.name: v.causality for v in read_model_description(controller_fmu).modelVariables}
     for group in ("position", "velocity", "wind"):
         for axis in ("north", "east", "down"):
@@ -135,10 +139,11 @@ def test_plant_and_controller_names_match(plant_fmu, controller_fmu):
         assert (controller[name], plant[name]) == ("output", "input"), name
 
 
-def test_the_two_fmus_have_different_guids(plant_fmu, controller_fmu):
-    g1, g2 = (read_model_description(p).guid for p in (plant_fmu, controller_fmu))
-    assert re.fullmatch(r"\{[0-9a-f]{8}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{12}\}", g1)
-    assert g1 != g2
+def test_the_fmus_have_different_guids(plant_fmu, controller_fmu, plant_6dof_fmu):
+    guids = [read_model_description(p).guid for p in (plant_fmu, controller_fmu, plant_6dof_fmu)]
+    for g in guids:
+        assert re.fullmatch(r"\{[0-9a-f]{8}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{12}\}", g)
+    assert len(set(guids)) == 3
 
 
 def test_the_binary_accepts_the_guid_of_its_model_description(fmu):
