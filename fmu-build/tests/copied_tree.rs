@@ -139,17 +139,14 @@ fn a_copied_tree_packages_its_own_libraries_into_its_own_target() {
     plant_libraries(&copy.join("target"), "copy");
     run_fmu_build(&copy.join("src"), None);
     let packaged = packaged_binaries(&copy.join("target/fmu"));
-    assert_eq!(packaged, ["copy uav_plant", "copy tracking_controller"]);
+    assert_eq!(packaged, LIBRARIES.map(|(_, l)| format!("copy {l}")));
 
     // CARGO_TARGET_DIR elsewhere: the libraries are read from there and the FMUs written there.
     let elsewhere = scratch.join("elsewhere");
     plant_libraries(&elsewhere, "elsewhere");
     run_fmu_build(&copy, Some(&elsewhere));
     let packaged = packaged_binaries(&elsewhere.join("fmu"));
-    assert_eq!(
-        packaged,
-        ["elsewhere uav_plant", "elsewhere tracking_controller"]
-    );
+    assert_eq!(packaged, LIBRARIES.map(|(_, l)| format!("elsewhere {l}")));
 
     assert_eq!(
         fingerprint(&original_fmus),
