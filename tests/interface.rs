@@ -108,7 +108,7 @@ fn plant_has_the_contracted_names_and_units() {
 
 #[test]
 fn plant_6dof_has_the_plant_contract_and_its_own_outputs() {
-    // shared/INTERFACE.md, UavPlant6Dof: the same names as UavPlant (Aerosonde cruise 25 m/s
+    // docs/interface.md, UavPlant6Dof: the same names as UavPlant (Aerosonde cruise 25 m/s
     // as the initial airspeed), plus attitude, rates, angles, surfaces and throttle.
     let v = UavPlant6DofFmu::VARIABLES;
     assert_plant_contract(v, 25.0);

@@ -1,6 +1,6 @@
 //! `UavPlant6Dof.fmu`: the Aerosonde as a rigid-body 6-DOF aircraft with its successive-loop-
 //! closure autopilot ([`crate::plant6dof`]) behind the FMI layer. Interface:
-//! `shared/INTERFACE.md`, sections UavPlant and UavPlant6Dof: the same inputs, outputs and
+//! `docs/interface.md`, sections UavPlant and UavPlant6Dof: the same inputs, outputs and
 //! `environment.*` / `initial.*` / `link.latency` parameters as `UavPlant.fmu`, plus attitude,
 //! rates, aerodynamic angles, surfaces, the trim and the autopilot gains.
 

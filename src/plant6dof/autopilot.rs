@@ -16,8 +16,8 @@
 //! autopilot ([`crate::plant::autopilot`]). Surfaces saturate at the airframe's limits.
 
 use crate::airframe::GRAVITY;
+use crate::angle::wrap_angle;
 use crate::plant::autopilot::pi_step;
-use crate::plant::wrap_angle;
 use serde::{Deserialize, Serialize};
 
 use super::aerosonde::RigidAirframe;

@@ -31,10 +31,9 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::airframe::GRAVITY;
+use crate::angle::wrap_angle;
 use crate::plant::turbulence::{DrydenTurbulence, TurbulenceConfig};
-use crate::plant::{
-    wrap_angle, CommandLink, Commands, InitialState, MAX_LINK_LATENCY, MAX_POSITION, MAX_WIND,
-};
+use crate::plant::{CommandLink, Commands, InitialState, MAX_LINK_LATENCY, MAX_POSITION, MAX_WIND};
 
 pub use aerosonde::RigidAirframe;
 pub use autopilot::{Autopilot6Dof, AutopilotDesign, AutopilotGains, Measured};
@@ -318,12 +317,12 @@ impl Plant6Dof {
     }
 
     /// Advances by `duration` (s) with `commands` held: n = ⌈duration/step⌉ equal RK4 substeps,
-    /// the autopilot updated at the start of each. Ignores non-positive or non-finite durations.
+    /// the autopilot updated at the start of each. Ignores non-positive or non-finite durations
+    /// and those needing more than [`crate::steps::MAX_SUBSTEPS`] substeps.
     pub fn advance(&mut self, commands: &Commands, duration: f64) {
-        if !(duration.is_finite() && duration > 0.0) {
+        let Some(n) = self.substeps(duration) else {
             return;
-        }
-        let n = (duration / self.step - 1e-9).ceil().max(1.0);
+        };
         let h = duration / n;
         for _ in 0..n as u64 {
             self.substep(commands, h);
@@ -334,7 +333,9 @@ impl Plant6Dof {
     /// Advances with the surfaces and throttle held at `surfaces` (no autopilot), for tests
     /// of the bare airframe.
     pub fn advance_open_loop(&mut self, surfaces: &Surfaces, duration: f64) {
-        let n = (duration / self.step - 1e-9).ceil().max(1.0);
+        let Some(n) = self.substeps(duration) else {
+            return;
+        };
         let h = duration / n;
         self.surfaces = surfaces.saturated(&self.airframe);
         let inertia = dynamics::Inertia::of(&self.airframe);
@@ -351,6 +352,15 @@ impl Plant6Dof {
             self.after_substep(h);
         }
         self.time += duration;
+    }
+
+    /// The substep count of `duration` (crate::steps), `None` for a duration not to take.
+    fn substeps(&self, duration: f64) -> Option<f64> {
+        if !(duration.is_finite() && duration > 0.0) {
+            return None;
+        }
+        let n = crate::steps::substep_count(duration, self.step);
+        (n <= crate::steps::MAX_SUBSTEPS).then_some(n)
     }
 
     fn substep(&mut self, commands: &Commands, h: f64) {

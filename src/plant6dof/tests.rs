@@ -262,7 +262,7 @@ fn steps_respect_the_limits_and_settle() {
         let o = p.outputs();
         assert!((o.airspeed - c.airspeed).abs() < 0.1, "{o:?}");
         assert!(
-            crate::plant::wrap_angle(o.course - c.course).abs() < 2f64.to_radians(),
+            crate::angle::wrap_angle(o.course - c.course).abs() < 2f64.to_radians(),
             "{o:?}"
         );
         assert!((o.altitude - c.altitude).abs() < 0.4, "{o:?}");
