@@ -75,6 +75,61 @@ impl Default for InitialState {
     }
 }
 
+impl InitialState {
+    /// Checks the position (|coordinate| ≤ [`MAX_POSITION`]) and the heading (|ψ| ≤ 1000 rad);
+    /// each plant checks the airspeed against its own airframe. The message names the
+    /// `initial.*` parameter.
+    pub fn validate_position_and_heading(&self) -> Result<(), String> {
+        let position = [
+            ("initial.north", self.north),
+            ("initial.east", self.east),
+            ("initial.altitude", self.altitude),
+        ];
+        for (name, value) in position {
+            if !(value.is_finite() && value.abs() <= MAX_POSITION) {
+                return Err(format!(
+                    "{name} must be in [-{MAX_POSITION:e}, {MAX_POSITION:e}] m, got {value}"
+                ));
+            }
+        }
+        if !(self.heading.is_finite() && self.heading.abs() <= 1e3) {
+            return Err(format!(
+                "initial.heading must be in [-1000, 1000] rad, got {}",
+                self.heading
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Checks a steady wind (w_n, w_e, w_d), NED, m/s: each component finite and within
+/// ±[`MAX_WIND`]; the message names the `environment.wind*` parameter.
+pub fn validate_steady_wind(wind: &Vector3<f64>) -> Result<(), String> {
+    let components = [
+        ("environment.windNorth", wind.x),
+        ("environment.windEast", wind.y),
+        ("environment.windDown", wind.z),
+    ];
+    for (name, value) in components {
+        if !(value.is_finite() && value.abs() <= MAX_WIND) {
+            return Err(format!(
+                "{name} must be in [-{MAX_WIND}, {MAX_WIND}] m/s, got {value}"
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Checks a command-link latency τ (s): finite, in [0, [`MAX_LINK_LATENCY`]].
+pub fn validate_link_latency(latency: f64) -> Result<(), String> {
+    if !(latency.is_finite() && (0.0..=MAX_LINK_LATENCY).contains(&latency)) {
+        return Err(format!(
+            "link.latency must be in [0, {MAX_LINK_LATENCY}] s, got {latency}"
+        ));
+    }
+    Ok(())
+}
+
 /// Everything that defines a plant run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PlantConfig {
@@ -130,34 +185,12 @@ impl PlantConfig {
         self.airframe.validate()?;
         self.dynamics.validate()?;
         self.autopilot.validate()?;
-        let wind = [
-            ("environment.windNorth", self.steady_wind.x),
-            ("environment.windEast", self.steady_wind.y),
-            ("environment.windDown", self.steady_wind.z),
-        ];
-        for (name, value) in wind {
-            if !(value.is_finite() && value.abs() <= MAX_WIND) {
-                return Err(format!(
-                    "{name} must be in [-{MAX_WIND}, {MAX_WIND}] m/s, got {value}"
-                ));
-            }
-        }
+        validate_steady_wind(&self.steady_wind)?;
         if let Some(t) = &self.turbulence {
             t.validate()?;
         }
         let i = &self.initial;
-        let position = [
-            ("initial.north", i.north),
-            ("initial.east", i.east),
-            ("initial.altitude", i.altitude),
-        ];
-        for (name, value) in position {
-            if !(value.is_finite() && value.abs() <= MAX_POSITION) {
-                return Err(format!(
-                    "{name} must be in [-{MAX_POSITION:e}, {MAX_POSITION:e}] m, got {value}"
-                ));
-            }
-        }
+        i.validate_position_and_heading()?;
         let (vmin, vmax) = INITIAL_AIRSPEED_RANGE;
         if !(i.airspeed.is_finite() && (vmin..=vmax).contains(&i.airspeed)) {
             return Err(format!(
@@ -179,25 +212,13 @@ impl PlantConfig {
                 i.airspeed, self.airframe.max_thrust
             ));
         }
-        if !(i.heading.is_finite() && i.heading.abs() <= 1e3) {
-            return Err(format!(
-                "initial.heading must be in [-1000, 1000] rad, got {}",
-                i.heading
-            ));
-        }
         if !(self.step.is_finite() && self.step > 0.0 && self.step <= MAX_STEP) {
             return Err(format!(
                 "step must be in (0, {MAX_STEP}] s, got {}",
                 self.step
             ));
         }
-        if !(self.link_latency.is_finite() && (0.0..=MAX_LINK_LATENCY).contains(&self.link_latency))
-        {
-            return Err(format!(
-                "link.latency must be in [0, {MAX_LINK_LATENCY}] s, got {}",
-                self.link_latency
-            ));
-        }
+        validate_link_latency(self.link_latency)?;
         CommandLink::samples_for("link.latency", self.link_latency, self.step)?;
         Ok(())
     }

@@ -33,7 +33,9 @@ use serde::{Deserialize, Serialize};
 use crate::airframe::GRAVITY;
 use crate::angle::wrap_angle;
 use crate::plant::turbulence::{DrydenTurbulence, TurbulenceConfig};
-use crate::plant::{CommandLink, Commands, InitialState, MAX_LINK_LATENCY, MAX_POSITION, MAX_WIND};
+use crate::plant::{
+    validate_link_latency, validate_steady_wind, CommandLink, Commands, InitialState,
+};
 
 pub use aerosonde::RigidAirframe;
 pub use autopilot::{Autopilot6Dof, AutopilotDesign, AutopilotGains, Measured};
@@ -97,44 +99,17 @@ impl Plant6DofConfig {
     pub fn validate(&self) -> Result<(), String> {
         self.airframe.validate()?;
         self.autopilot.validate()?;
-        let wind = [
-            ("environment.windNorth", self.steady_wind.x),
-            ("environment.windEast", self.steady_wind.y),
-            ("environment.windDown", self.steady_wind.z),
-        ];
-        for (name, value) in wind {
-            if !(value.is_finite() && value.abs() <= MAX_WIND) {
-                return Err(format!(
-                    "{name} must be in [-{MAX_WIND}, {MAX_WIND}] m/s, got {value}"
-                ));
-            }
-        }
+        validate_steady_wind(&self.steady_wind)?;
         if let Some(t) = &self.turbulence {
             t.validate()?;
         }
         let i = &self.initial;
-        for (name, value) in [
-            ("initial.north", i.north),
-            ("initial.east", i.east),
-            ("initial.altitude", i.altitude),
-        ] {
-            if !(value.is_finite() && value.abs() <= MAX_POSITION) {
-                return Err(format!(
-                    "{name} must be in [-{MAX_POSITION:e}, {MAX_POSITION:e}] m, got {value}"
-                ));
-            }
-        }
+        i.validate_position_and_heading()?;
         let (vmin, vmax) = INITIAL_AIRSPEED_RANGE;
         if !(i.airspeed.is_finite() && (vmin..=vmax).contains(&i.airspeed)) {
             return Err(format!(
                 "initial.airspeed must be in [{vmin}, {vmax}] m/s, got {}",
                 i.airspeed
-            ));
-        }
-        if !(i.heading.is_finite() && i.heading.abs() <= 1e3) {
-            return Err(format!(
-                "initial.heading must be in [-1000, 1000] rad, got {}",
-                i.heading
             ));
         }
         let tau = self.wind_estimate_time_constant;
@@ -143,12 +118,7 @@ impl Plant6DofConfig {
                 "windEstimateTimeConstant must be finite and > 0, got {tau}"
             ));
         }
-        let tau = self.link_latency;
-        if !(tau.is_finite() && (0.0..=MAX_LINK_LATENCY).contains(&tau)) {
-            return Err(format!(
-                "link.latency must be in [0, {MAX_LINK_LATENCY}] s, got {tau}"
-            ));
-        }
+        validate_link_latency(self.link_latency)?;
         Ok(())
     }
 }

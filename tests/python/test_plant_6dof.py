@@ -156,3 +156,46 @@ def test_the_controller_configured_for_the_aerosonde_flies_its_orbit(plant_6dof_
     assert distance[0] > 300.0, "a far start"
     assert distance[after].max() <= 3.0
     assert np.max(np.abs(r.plant["roll"])) <= MAX_ROLL + 0.02
+
+
+def orbit_distance(plant_6dof_fmu, controller_fmu, plant_extra, controller_extra):
+    """Max and RMS distance after two orbits on the Aerosonde parameter set's orbit."""
+    params = read_parameter_set(str(ROOT / "examples" / "aerosonde_6dof.json"))
+    c = {**params.controller, **controller_extra}
+    r = connect_by_name(plant_6dof_fmu, controller_fmu, step=0.2, duration=400.0,
+                        plant_start={**params.plant, "environment.windEast": 3.0, **plant_extra},
+                        controller_start=c)
+    eta_d = inclined_orbit(r.time, radius=c["trajectory.radius"], ground_speed=c["trajectory.groundSpeed"],
+                           altitude=c["trajectory.altitude"], amplitude=c["trajectory.altitudeAmplitude"])
+    eta = np.column_stack([r.plant["position.north"], r.plant["position.east"], r.plant["position.down"]])
+    distance = np.linalg.norm(eta - eta_d, axis=1)[r.time >= 4 * math.pi * c["trajectory.radius"] / c["trajectory.groundSpeed"]]
+    return float(distance.max()), float(np.sqrt(np.mean(distance ** 2)))
+
+
+def test_the_identified_compensation_recovers_the_orbit_behind_a_latency(plant_6dof_fmu, controller_fmu, figures):
+    # Issue 8's chain on the 6-DOF plant behind a 0.8 s link: identify (shortened flights), tell
+    # the controller what was identified, fly the orbit.
+    import identify_autopilot as ident
+
+    plant = {"environment.windEast": 3.0, "link.latency": 0.8}
+    identified = ident.identify(plant_6dof_fmu, {}, plant, turn_rates=(0.0625,), step_duration=20.0,
+                                ramp_duration=20.0).controller_parameters()
+    for name, value in identified.items():
+        figures(f"identified {name}", str(value))
+    assert abs(identified["link.latency"] - 0.8) <= 0.1
+    # The course and altitude loops have integral action (type 2 on a ramp): nothing to lead.
+    assert identified["autopilot.courseTimeConstant"] < 0.1 and identified["autopilot.altitudeTimeConstant"] < 0.1
+    worst, rms = orbit_distance(plant_6dof_fmu, controller_fmu, {"link.latency": 0.8}, {})
+    worst_c, rms_c = orbit_distance(plant_6dof_fmu, controller_fmu, {"link.latency": 0.8}, identified)
+    figures("0.8 s latency, uncompensated: max / RMS distance after two orbits (m)", f"{worst:.2f} / {rms:.2f}")
+    figures("0.8 s latency, identified compensation: max / RMS distance after two orbits (m)",
+            f"{worst_c:.2f} / {rms_c:.2f}")
+    assert worst > 5.0, "the latency costs metres uncompensated"
+    assert worst_c <= 3.0
+    # Without the latency, the identified airspeed lag alone: the orbit of the uncompensated test
+    # (1.65 m), a little tighter.
+    worst_0, rms_0 = orbit_distance(plant_6dof_fmu, controller_fmu, {},
+                                    {**identified, "link.latency": 0.0})
+    figures("no latency, identified airspeed lag led: max / RMS distance after two orbits (m)",
+            f"{worst_0:.2f} / {rms_0:.2f}")
+    assert worst_0 <= 3.0
