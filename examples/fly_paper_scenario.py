@@ -239,6 +239,8 @@ def main(argv=None):
         parser.error(f"--step {args.step:g} is longer than --duration {args.duration:g}")
     if args.latency is not None and args.latency > MAX_LATENCY:
         parser.error(f"--latency {args.latency:g} is longer than the {MAX_LATENCY:g} s both FMUs accept")
+    if args.plant == "6dof" and args.autopilot is not None:
+        parser.error("--autopilot chooses UavPlant's autopilot (autopilot.kind); the 6dof plant has its own")
     for name in (PLANTS[args.plant], "TrackingController.fmu"):
         if not os.path.isfile(os.path.join(args.fmu_dir, name)):
             parser.error(f"{os.path.join(args.fmu_dir, name)} not found (build it: cargo run --release -p fmu-build)")

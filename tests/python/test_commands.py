@@ -26,6 +26,7 @@ MAIN_JOB = os.path.join(ROOT, "examples", "fly_paper_scenario.py")
         (["--latency", "6"], "--latency 6 is longer than the 5 s both FMUs accept"),
         (["--autopilot", "slow"], "argument --autopilot: invalid choice: 'slow'"),
         (["--plant", "7dof"], "--plant: invalid choice: '7dof'"),
+        (["--plant", "6dof", "--autopilot", "fast"], "the 6dof plant has its own"),
         (["--plant", "6dof", "--fmu-dir", "/nonexistent"], "/nonexistent/UavPlant6Dof.fmu not found"),
     ],
 )
