@@ -7,7 +7,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::check_substeps;
-use crate::fmi2::{Model, Values, Variable};
+use crate::fmu::{Model, Values, Variable, Vector3Vars};
 use crate::plant::turbulence::{TurbulenceConfig, KNOT};
 use crate::plant::{Commands, InitialState, MAX_LINK_LATENCY, MAX_POSITION, MAX_WIND};
 use crate::plant6dof::autopilot::{
@@ -21,7 +21,7 @@ use crate::plant6dof::{
 
 const G: AutopilotGains = DEFAULT_GAINS;
 
-crate::fmi2_variables! {
+crate::fmu_variables! {
     /// The variables of `UavPlant6Dof.fmu`, in value-reference order.
     pub enum Plant6DofVar in PLANT_6DOF_VARIABLES {
         CommandAirspeed = Variable::input("command.airspeed", "m/s", 25.0,
@@ -190,7 +190,7 @@ pub fn plant_6dof_config(values: &Values) -> Plant6DofConfig {
                 max_airspeed_command: v(MaxAirspeedCommand),
             },
         },
-        steady_wind: values.vector3(EnvironmentWindNorth),
+        steady_wind: values.get3(&Plant6DofVar::STEADY_WIND),
         turbulence: values.get_bool(Turbulence).then(|| TurbulenceConfig {
             seed: v(TurbulenceSeed) as u64,
             w20: v(TurbulenceW20),
@@ -243,9 +243,9 @@ impl Model for UavPlant6DofFmu {
         let o = self.plant.outputs();
         let t = self.plant.trim();
         let tf = self.plant.transfer_functions();
-        values.set_vector3(PositionNorth, &o.position);
-        values.set_vector3(VelocityNorth, &o.velocity);
-        values.set_vector3(WindNorth, &o.wind_estimate);
+        values.set3(&Plant6DofVar::POSITION, &o.position);
+        values.set3(&Plant6DofVar::VELOCITY, &o.velocity);
+        values.set3(&Plant6DofVar::WIND_ESTIMATE, &o.wind_estimate);
         for (var, value) in [
             (Airspeed, o.airspeed),
             (Course, o.course),
@@ -287,5 +287,57 @@ impl UavPlant6DofFmu {
     /// The wrapped plant, for tests.
     pub fn plant(&self) -> &Plant6Dof {
         &self.plant
+    }
+}
+
+/// The 3-vector groups of the 6-DOF plant's variables, each component by name.
+impl Plant6DofVar {
+    const POSITION: Vector3Vars<Plant6DofVar> = Vector3Vars([
+        Plant6DofVar::PositionNorth,
+        Plant6DofVar::PositionEast,
+        Plant6DofVar::PositionDown,
+    ]);
+    const VELOCITY: Vector3Vars<Plant6DofVar> = Vector3Vars([
+        Plant6DofVar::VelocityNorth,
+        Plant6DofVar::VelocityEast,
+        Plant6DofVar::VelocityDown,
+    ]);
+    const WIND_ESTIMATE: Vector3Vars<Plant6DofVar> = Vector3Vars([
+        Plant6DofVar::WindNorth,
+        Plant6DofVar::WindEast,
+        Plant6DofVar::WindDown,
+    ]);
+    const STEADY_WIND: Vector3Vars<Plant6DofVar> = Vector3Vars([
+        Plant6DofVar::EnvironmentWindNorth,
+        Plant6DofVar::EnvironmentWindEast,
+        Plant6DofVar::EnvironmentWindDown,
+    ]);
+}
+
+#[cfg(test)]
+mod group_tests {
+    use super::*;
+
+    #[test]
+    fn vector_groups_name_their_components() {
+        use crate::models::assert_group;
+        let t = PLANT_6DOF_VARIABLES;
+        for (g, prefix) in [
+            (Plant6DofVar::POSITION, "position"),
+            (Plant6DofVar::VELOCITY, "velocity"),
+            (Plant6DofVar::WIND_ESTIMATE, "wind"),
+        ] {
+            let n = ["north", "east", "down"].map(|a| format!("{prefix}.{a}"));
+            assert_group(t, &g, [&n[0], &n[1], &n[2]]);
+        }
+        assert_group(
+            t,
+            &Plant6DofVar::STEADY_WIND,
+            [
+                "environment.windNorth",
+                "environment.windEast",
+                "environment.windDown",
+            ],
+        );
     }
 }
