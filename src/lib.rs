@@ -12,6 +12,7 @@
 //! - [`fmi2`]: the FMI 2.0 Co-Simulation shell on it that turns any [`fmu::Model`] into an
 //!   exported C ABI (`export_fmi2!`), writes its `modelDescription.xml` and checks every call;
 //! - [`steps`]: how a communication step is cut into internal steps, and the limit;
+//! - [`fmi3`]: the FMI 3.0 Co-Simulation shell on the same core (`export_fmi3!`);
 //! - [`link`]: a fixed-capacity transport delay (the radio link's latency, any model's history);
 //! - [`ssp`]: the closed loop as an SSP archive (SystemStructure.ssd, parameter sets);
 //! - [`readme`]: the README's generated variable tables;
@@ -21,6 +22,7 @@ pub mod airframe;
 pub mod angle;
 pub mod control;
 pub mod fmi2;
+pub mod fmi3;
 pub mod fmu;
 pub mod link;
 pub mod models;

@@ -18,6 +18,7 @@ use uav_track_fmu::fmi2::model_description::{
     documentation_html, model_description, variable_table_markdown,
 };
 use uav_track_fmu::fmi2::Model;
+use uav_track_fmu::fmi3;
 use uav_track_fmu::models::{TrackingControllerFmu, UavPlant6DofFmu, UavPlantFmu};
 use uav_track_fmu::readme::readme_with_variable_table;
 use uav_track_fmu::ssp;
@@ -25,6 +26,7 @@ use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipWriter};
 
 /// One FMU: its model type's artifacts and the cargo package that builds its library.
+#[derive(Clone)]
 struct FmuSpec {
     identifier: &'static str,
     package: &'static str,
@@ -32,6 +34,8 @@ struct FmuSpec {
     model_description: String,
     documentation: String,
     variable_table: String,
+    fmi3_description: fn() -> String,
+    fmi3_documentation: fn() -> String,
 }
 
 fn spec<M: Model>(package: &'static str, library: &'static str) -> FmuSpec {
@@ -42,6 +46,8 @@ fn spec<M: Model>(package: &'static str, library: &'static str) -> FmuSpec {
         model_description: model_description::<M>(),
         documentation: documentation_html::<M>(),
         variable_table: variable_table_markdown::<M>(),
+        fmi3_description: fmi3::model_description::model_description::<M>,
+        fmi3_documentation: fmi3::model_description::documentation_html::<M>,
     }
 }
 
@@ -172,8 +178,25 @@ fn build_libraries(root: &Path, profile: &str, specs: &[FmuSpec]) -> Result<(), 
         .ok_or_else(|| format!("cargo build failed ({status})"))
 }
 
+/// FMI 3.0 platform folder (architecture-os) of the machine we build on.
+fn fmi3_platform() -> &'static str {
+    match (std::env::consts::OS, std::env::consts::ARCH) {
+        ("linux", "x86_64") => "x86_64-linux",
+        ("linux", "aarch64") => "aarch64-linux",
+        ("linux", _) => "x86-linux",
+        ("macos", "aarch64") => "aarch64-darwin",
+        ("macos", _) => "x86_64-darwin",
+        ("windows", "x86_64") => "x86_64-windows",
+        _ => "x86-windows",
+    }
+}
+
 fn write_fmu(path: &Path, spec: &FmuSpec, library: &Path) -> Result<(), String> {
-    let (platform, _, extension) = platform();
+    write_fmu_for(path, spec, library, platform().0)
+}
+
+fn write_fmu_for(path: &Path, spec: &FmuSpec, library: &Path, folder: &str) -> Result<(), String> {
+    let (_, _, extension) = platform();
     let binary =
         fs::read(library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
     let file =
@@ -187,7 +210,7 @@ fn write_fmu(path: &Path, spec: &FmuSpec, library: &Path) -> Result<(), String> 
             text,
         ),
         (
-            format!("binaries/{platform}/{}.{extension}", spec.identifier),
+            format!("binaries/{folder}/{}.{extension}", spec.identifier),
             &binary,
             text.unix_permissions(0o755),
         ),
@@ -269,6 +292,24 @@ fn run() -> Result<(), String> {
             .join(format!("{prefix}{}.{extension}", spec.library));
         let path = out.join(format!("{}.fmu", spec.identifier));
         write_fmu(&path, spec, &library)?;
+        println!("wrote {}", path.display());
+    }
+    // FMI 3.0 Co-Simulation: the same libraries (they export both symbol sets), the FMI 3.0
+    // model description, `binaries/x86_64-linux/` as FMI 3.0 names the platform.
+    let fmi3_dir = out.join("fmi3");
+    fs::create_dir_all(&fmi3_dir)
+        .map_err(|e| format!("cannot create {}: {e}", fmi3_dir.display()))?;
+    for spec in &specs {
+        let library = target
+            .join(profile_dir)
+            .join(format!("{prefix}{}.{extension}", spec.library));
+        let path = fmi3_dir.join(format!("{}.fmu", spec.identifier));
+        let fmi3 = FmuSpec {
+            model_description: (spec.fmi3_description)(),
+            documentation: (spec.fmi3_documentation)(),
+            ..spec.clone()
+        };
+        write_fmu_for(&path, &fmi3, &library, fmi3_platform())?;
         println!("wrote {}", path.display());
     }
     // The closed loop as SSP, with the FMUs just written inside (`--out DIR`: DIR/ssp).

@@ -318,14 +318,24 @@ impl<M: Model> Instance<M> {
                     ))
                 }
                 Some(v) if v.kind != kind => {
-                    let wanted = match kind {
-                        Kind::String => "a String".to_string(),
-                        k => format!("{k:?}"),
+                    // Type names as the caller's FMI version spells them.
+                    let fmi3 = self.api == "fmi3";
+                    let wanted = match (kind, fmi3) {
+                        (Kind::String, _) => "a String",
+                        (Kind::Real, true) => "Float64",
+                        (Kind::Integer, true) => "Int32",
+                        (Kind::Real, false) => "Real",
+                        (Kind::Integer, false) => "Integer",
+                        (Kind::Boolean, _) => "Boolean",
+                    };
+                    let actual = if fmi3 {
+                        v.fmi3_type_name()
+                    } else {
+                        v.type_name()
                     };
                     return Err(format!(
-                        "valueReference {vr} ({}) is of type {}, not {wanted}",
-                        v.name,
-                        v.type_name()
+                        "valueReference {vr} ({}) is of type {actual}, not {wanted}",
+                        v.name
                     ));
                 }
                 Some(_) => {}

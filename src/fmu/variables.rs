@@ -194,6 +194,16 @@ impl Variable {
         }
     }
 
+    /// The FMI 3.0 type element (`Float64`, `Int32`, `Boolean`, `String`).
+    pub fn fmi3_type_name(&self) -> &'static str {
+        match self.kind {
+            Kind::Real => "Float64",
+            Kind::Integer => "Int32",
+            Kind::Boolean => "Boolean",
+            Kind::String => "String",
+        }
+    }
+
     pub fn causality_name(&self) -> &'static str {
         match self.causality {
             Causality::Parameter => "parameter",

@@ -1,0 +1,757 @@
+//! The generic bodies of the exported FMI 3.0 functions: resolve the instance, check the call
+//! sequence ([`state`](super::state)) and the C arguments, then delegate to the
+//! version-independent [`Instance`]. Each `extern "C"` function of
+//! [`export_fmi3!`](crate::export_fmi3) is one call into this module.
+
+use std::ffi::{c_void, CStr, CString};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::PathBuf;
+use std::ptr;
+
+use super::ffi::*;
+use super::state::{Function, State};
+use crate::fmu::instance::{panic_message, Emit, Logger, Outcome, INSTANCE_MAGIC};
+use crate::fmu::variables::{check_table, Causality, Kind, MAX_STRING_BYTES};
+use crate::fmu::{serialize, snapshot, Instance, Model, LOG_CATEGORIES};
+
+/// The FMI 3.0 logger: environment, status, category, message (no format string).
+unsafe fn emit(logger: &Logger, _name: &CStr, status: fmi3Status, category: &str, message: &str) {
+    // SAFETY: `callback` was stored from a non-null `fmi3LogMessageCallback` by `logger_of`.
+    let f: unsafe extern "C" fn(fmi3InstanceEnvironment, fmi3Status, fmi3String, fmi3String) =
+        std::mem::transmute(logger.callback);
+    let message = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
+    let category = CString::new(category).unwrap_or_default();
+    f(
+        logger.environment,
+        status,
+        category.as_ptr(),
+        message.as_ptr(),
+    )
+}
+
+fn logger_of(callback: fmi3LogMessageCallback, environment: fmi3InstanceEnvironment) -> Logger {
+    match callback {
+        Some(f) => Logger {
+            callback: f as *const c_void,
+            environment,
+            emit: Some(emit as Emit),
+        },
+        None => Logger::NONE,
+    }
+}
+
+/// Resolves an instance handle, checks the call sequence, runs `body` with unwinding caught,
+/// logs a failure and updates the state: `fmi3Error` enters `Error`, a panic enters `Fatal`.
+///
+/// # Safety
+/// `c` must be null or a handle returned by `instantiate_co_simulation::<M>` and not yet freed.
+unsafe fn call<M: Model>(
+    c: fmi3Instance,
+    function: Function,
+    name: &str,
+    body: impl FnOnce(&mut Instance<M>) -> Outcome,
+) -> fmi3Status {
+    if c.is_null() {
+        return fmi3Status::Error;
+    }
+    let instance = &mut *(c as *mut Instance<M>);
+    if instance.magic != INSTANCE_MAGIC {
+        return fmi3Status::Error;
+    }
+    let state = instance.core.state;
+    if !function.is_allowed_in(state) {
+        instance.log(
+            fmi3Status::Error,
+            "logStatusError",
+            &format!("fmi3{name}: illegal call sequence: not allowed in state {state:?}"),
+        );
+        return fmi3Status::Error;
+    }
+    match catch_unwind(AssertUnwindSafe(|| body(&mut *instance))) {
+        Ok(Ok(status)) => status,
+        Ok(Err(message)) => {
+            instance.log(
+                fmi3Status::Error,
+                "logStatusError",
+                &format!("fmi3{name}: {message}"),
+            );
+            if instance.core.state != State::Fatal {
+                instance.core.state = State::Error;
+            }
+            fmi3Status::Error
+        }
+        Err(payload) => {
+            instance.core.state = State::Fatal;
+            instance.log(
+                fmi3Status::Fatal,
+                "logStatusFatal",
+                &format!(
+                    "fmi3{name}: internal error (panic: {}); the instance cannot be used any more",
+                    panic_message(&*payload)
+                ),
+            );
+            fmi3Status::Fatal
+        }
+    }
+}
+
+unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
+    match (p.is_null(), n) {
+        (_, 0) => Ok(&[]),
+        (true, _) => Err(format!("{what} is NULL but {n} elements were requested")),
+        (false, _) => Ok(std::slice::from_raw_parts(p, n)),
+    }
+}
+
+unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
+    match (p.is_null(), n) {
+        (_, 0) => Ok(&mut []),
+        (true, _) => Err(format!("{what} is NULL but {n} elements were requested")),
+        (false, _) => Ok(std::slice::from_raw_parts_mut(p, n)),
+    }
+}
+
+unsafe fn c_str<'a>(p: fmi3String) -> Option<&'a CStr> {
+    (!p.is_null()).then(|| CStr::from_ptr(p))
+}
+
+/// All variables here are scalars: one value per value reference.
+fn check_scalar_count(nvr: usize, n_values: usize) -> Result<(), String> {
+    if nvr == n_values {
+        Ok(())
+    } else {
+        Err(format!(
+            "nValues = {n_values} but nvr = {nvr}: every variable of this FMU is a scalar"
+        ))
+    }
+}
+
+/// The value reference of the independent variable `time` (FMI 3.0 requires one): the first
+/// after the declared variables. Readable with `fmi3GetFloat64`, never settable.
+pub fn time_reference<M: Model>() -> fmi3ValueReference {
+    M::VARIABLES.len() as fmi3ValueReference
+}
+
+/// The arguments of one `fmi3Get*`/`fmi3Set*` call.
+pub struct Values<P> {
+    pub vr: *const fmi3ValueReference,
+    pub nvr: usize,
+    pub values: P,
+    pub n_values: usize,
+}
+
+// ---- the generic bodies behind the exported symbols ----
+
+pub fn get_version() -> fmi3String {
+    c"3.0".as_ptr()
+}
+
+/// `fmi3InstantiateCoSimulation`: the instantiation token is checked like the FMI 2.0 GUID;
+/// event mode, early return and intermediate variables are refused (the model description
+/// declares none of them).
+///
+/// # Safety
+/// Pointers as in FMI 3.0.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn instantiate_co_simulation<M: Model>(
+    instance_name: fmi3String,
+    instantiation_token: fmi3String,
+    resource_path: fmi3String,
+    _visible: fmi3Boolean,
+    logging_on: fmi3Boolean,
+    event_mode_used: fmi3Boolean,
+    early_return_allowed: fmi3Boolean,
+    _required_intermediate: *const fmi3ValueReference,
+    n_required_intermediate: usize,
+    environment: fmi3InstanceEnvironment,
+    log_message: fmi3LogMessageCallback,
+    _intermediate_update: fmi3IntermediateUpdateCallback,
+) -> fmi3Instance {
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        let logger = logger_of(log_message, environment);
+        let refuse = |name: &CStr, message: String| {
+            logger.log(
+                name,
+                fmi3Status::Error,
+                "logStatusError",
+                &format!("fmi3InstantiateCoSimulation: {message}"),
+            );
+            ptr::null_mut()
+        };
+        let name = match c_str(instance_name) {
+            None => return refuse(c"", "instanceName must not be NULL".into()),
+            Some(n) if n.to_bytes().is_empty() => {
+                return refuse(n, "instanceName must not be empty".into())
+            }
+            Some(n) => n,
+        };
+        let expected = M::guid();
+        match c_str(instantiation_token).map(|g| g.to_string_lossy()) {
+            Some(g) if g == expected => {}
+            got => {
+                return refuse(
+                    name,
+                    format!(
+                        "instantiationToken {} does not match this binary's {expected}: \
+                         modelDescription.xml and the shared library come from different builds",
+                        got.as_deref().unwrap_or("(NULL)")
+                    ),
+                )
+            }
+        }
+        if event_mode_used {
+            return refuse(
+                name,
+                "eventModeUsed = true, but this FMU has no event mode (hasEventMode=\"false\")"
+                    .into(),
+            );
+        }
+        if early_return_allowed {
+            // Allowed by the standard and harmless: this FMU never returns early.
+        }
+        if n_required_intermediate > 0 {
+            return refuse(
+                name,
+                "requiredIntermediateVariables given, but this FMU provides no intermediate \
+                 update"
+                    .into(),
+            );
+        }
+        if let Err(e) = check_table(M::VARIABLES) {
+            return refuse(
+                name,
+                format!(
+                    "{} declares its variables wrongly: {e}",
+                    M::MODEL_IDENTIFIER
+                ),
+            );
+        }
+        // FMI 3.0 passes a plain path (with a trailing separator), not a URI.
+        let resources = c_str(resource_path)
+            .and_then(|l| l.to_str().ok())
+            .filter(|p| !p.is_empty())
+            .map(PathBuf::from);
+        let instance = Instance::<M>::new(name, logger, "fmi3", logging_on, expected, resources);
+        instance.log_call(|| format!("fmi3InstantiateCoSimulation({})", name.to_string_lossy()));
+        Box::into_raw(Box::new(instance)) as fmi3Instance
+    }));
+    result.unwrap_or(ptr::null_mut())
+}
+
+/// `fmi3InstantiateModelExchange` / `fmi3InstantiateScheduledExecution`: refused (NULL), the
+/// reason logged when the master gave a logger.
+///
+/// # Safety
+/// Pointers as in FMI 3.0.
+pub unsafe fn instantiate_other<M: Model>(
+    interface: &str,
+    instance_name: fmi3String,
+    environment: fmi3InstanceEnvironment,
+    log_message: fmi3LogMessageCallback,
+) -> fmi3Instance {
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        let name = c_str(instance_name).unwrap_or(c"");
+        logger_of(log_message, environment).log(
+            name,
+            fmi3Status::Error,
+            "logStatusError",
+            &format!(
+                "fmi3Instantiate{interface}: {} is a Co-Simulation FMU only",
+                M::MODEL_IDENTIFIER
+            ),
+        );
+    }));
+    ptr::null_mut()
+}
+
+/// # Safety
+/// `c` as returned by `instantiate_co_simulation::<M>`, or null.
+pub unsafe fn free_instance<M: Model>(c: fmi3Instance) {
+    let mut free = false;
+    call::<M>(c, Function::FreeInstance, "FreeInstance", |i| {
+        i.log_call(|| "fmi3FreeInstance".into());
+        free = true;
+        Ok(fmi3Status::OK)
+    });
+    if free {
+        let instance = c as *mut Instance<M>;
+        (*instance).magic = 0;
+        let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(instance))));
+    }
+}
+
+/// # Safety
+/// FMI 3.0 `fmi3SetDebugLogging`.
+pub unsafe fn set_debug_logging<M: Model>(
+    c: fmi3Instance,
+    logging_on: fmi3Boolean,
+    n_categories: usize,
+    categories: *const fmi3String,
+) -> fmi3Status {
+    call::<M>(c, Function::SetDebugLogging, "SetDebugLogging", |i| {
+        let names = slice(categories, n_categories, "categories")?;
+        i.logging_on = logging_on || i.logging_on;
+        if names.is_empty() {
+            i.categories = [logging_on; LOG_CATEGORIES.len()];
+            i.logging_on = logging_on;
+        }
+        for &p in names {
+            let name = c_str(p).ok_or("a category name is NULL")?.to_string_lossy();
+            let index = LOG_CATEGORIES
+                .iter()
+                .position(|(c, _)| *c == name)
+                .ok_or_else(|| format!("unknown log category {name:?}"))?;
+            i.categories[index] = logging_on;
+        }
+        Ok(fmi3Status::OK)
+    })
+}
+
+/// `fmi3EnterInitializationMode`: FMI 2.0's setup and enter in one call.
+///
+/// # Safety
+/// `c` as returned by `instantiate_co_simulation::<M>`, or null.
+pub unsafe fn enter_initialization_mode<M: Model>(
+    c: fmi3Instance,
+    _tolerance_defined: fmi3Boolean,
+    _tolerance: fmi3Float64,
+    start_time: fmi3Float64,
+    stop_time_defined: fmi3Boolean,
+    stop_time: fmi3Float64,
+) -> fmi3Status {
+    call::<M>(
+        c,
+        Function::EnterInitializationMode,
+        "EnterInitializationMode",
+        |i| {
+            i.log_call(|| format!("fmi3EnterInitializationMode(startTime = {start_time})"));
+            i.setup_experiment(start_time, stop_time_defined.then_some(stop_time))?;
+            i.enter_initialization_mode()
+        },
+    )
+}
+
+/// # Safety
+/// `c` as returned by `instantiate_co_simulation::<M>`, or null.
+pub unsafe fn exit_initialization_mode<M: Model>(c: fmi3Instance) -> fmi3Status {
+    call::<M>(
+        c,
+        Function::ExitInitializationMode,
+        "ExitInitializationMode",
+        |i| i.exit_initialization_mode(),
+    )
+}
+
+/// # Safety
+/// `c` as returned by `instantiate_co_simulation::<M>`, or null.
+pub unsafe fn terminate<M: Model>(c: fmi3Instance) -> fmi3Status {
+    call::<M>(c, Function::Terminate, "Terminate", |i| i.terminate())
+}
+
+/// # Safety
+/// `c` as returned by `instantiate_co_simulation::<M>`, or null.
+pub unsafe fn reset<M: Model>(c: fmi3Instance) -> fmi3Status {
+    call::<M>(c, Function::Reset, "Reset", |i| i.reset())
+}
+
+/// `fmi3Get<type>` for a type the declaration uses (`Float64`, `Int32`, `Boolean`).
+///
+/// # Safety
+/// Arrays of at least `nvr` / `n_values` elements, or null when empty.
+pub unsafe fn get_values<M: Model, T>(
+    c: fmi3Instance,
+    name: &str,
+    kind: Kind,
+    args: Values<*mut T>,
+    convert: impl Fn(f64) -> T,
+) -> fmi3Status {
+    let Values {
+        vr,
+        nvr,
+        values,
+        n_values,
+    } = args;
+    call::<M>(c, Function::Get, name, |i| {
+        check_scalar_count(nvr, n_values)?;
+        let vrs = slice(vr, nvr, "valueReferences")?;
+        let out = slice_mut(values, nvr, "values")?;
+        let time = time_reference::<M>();
+        if kind == Kind::Real && vrs.contains(&time) {
+            for (k, &r) in vrs.iter().enumerate() {
+                if r == time {
+                    out[k] = convert(i.time());
+                } else {
+                    i.read(kind, &[r], |_, v| out[k] = convert(v))?;
+                }
+            }
+            return Ok(fmi3Status::OK);
+        }
+        i.read(kind, vrs, |k, v| out[k] = convert(v))
+    })
+}
+
+/// `fmi3Set<type>`, all or nothing.
+///
+/// # Safety
+/// Arrays of at least `nvr` / `n_values` elements, or null when empty.
+pub unsafe fn set_values<M: Model, T: Copy>(
+    c: fmi3Instance,
+    name: &str,
+    kind: Kind,
+    args: Values<*const T>,
+    convert: impl Fn(T) -> f64,
+) -> fmi3Status {
+    let Values {
+        vr,
+        nvr,
+        values,
+        n_values,
+    } = args;
+    call::<M>(c, Function::Set, name, |i| {
+        check_scalar_count(nvr, n_values)?;
+        let vrs = slice(vr, nvr, "valueReferences")?;
+        let values = slice(values, nvr, "values")?;
+        i.log_call(|| format!("fmi3{name}(nvr = {nvr})"));
+        let mut buffer = [0.0; 32];
+        let outputs_current = i.core.outputs_current;
+        i.rollback_values.0.copy_from_slice(&i.core.values.0);
+        for (vr_chunk, value_chunk) in vrs.chunks(32).zip(values.chunks(32)) {
+            for (b, &v) in buffer.iter_mut().zip(value_chunk) {
+                *b = convert(v);
+            }
+            if let Err(e) = i.set(kind, vr_chunk, &buffer[..vr_chunk.len()]) {
+                i.core.values.0.copy_from_slice(&i.rollback_values.0);
+                i.core.outputs_current = outputs_current;
+                return Err(e);
+            }
+        }
+        Ok(fmi3Status::OK)
+    })
+}
+
+/// `fmi3Get`/`fmi3Set` of a type no variable of this FMU has (`Float32`, `Int8`, …, `Binary`,
+/// `Clock`): an empty call is OK, any value reference is refused, naming its real type.
+///
+/// # Safety
+/// `vr` an array of at least `nvr` elements, or null when `nvr` is 0.
+pub unsafe fn wrong_type<M: Model>(
+    c: fmi3Instance,
+    name: &str,
+    wanted: &str,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+) -> fmi3Status {
+    let function = if name.starts_with("Get") {
+        Function::Get
+    } else {
+        Function::Set
+    };
+    call::<M>(c, function, name, |_| {
+        let vrs = slice(vr, nvr, "valueReferences")?;
+        match vrs.first() {
+            None => Ok(fmi3Status::OK),
+            Some(&r) => Err(match M::VARIABLES.get(r as usize) {
+                None => format!(
+                    "unknown valueReference {r} ({} has {} variables)",
+                    M::MODEL_IDENTIFIER,
+                    M::VARIABLES.len()
+                ),
+                Some(v) => format!(
+                    "valueReference {r} ({}) is of type {}, not {wanted}",
+                    v.name,
+                    v.fmi3_type_name()
+                ),
+            }),
+        }
+    })
+}
+
+/// `fmi3GetString`: pointers to the instance's own copies.
+///
+/// # Safety
+/// Arrays of at least `nvr` elements, or null when `nvr` is 0.
+pub unsafe fn get_strings<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    values: *mut fmi3String,
+    n_values: usize,
+) -> fmi3Status {
+    call::<M>(c, Function::Get, "GetString", |i| {
+        check_scalar_count(nvr, n_values)?;
+        let vrs = slice(vr, nvr, "valueReferences")?;
+        let out = slice_mut(values, nvr, "values")?;
+        i.read_strings(vrs, |k, s| out[k] = s.as_ptr())
+    })
+}
+
+/// `fmi3SetString`, all or nothing, each string read at most one byte past the limit.
+///
+/// # Safety
+/// Arrays of at least `nvr` elements, or null when `nvr` is 0.
+pub unsafe fn set_strings<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    values: *const fmi3String,
+    n_values: usize,
+) -> fmi3Status {
+    call::<M>(c, Function::Set, "SetString", |i| {
+        check_scalar_count(nvr, n_values)?;
+        let vrs = slice(vr, nvr, "valueReferences")?;
+        let pointers = slice(values, nvr, "values")?;
+        i.log_call(|| format!("fmi3SetString(nvr = {nvr})"));
+        i.check_references(Kind::String, vrs)?;
+        let mut strings = Vec::with_capacity(nvr);
+        for (&r, &p) in vrs.iter().zip(pointers) {
+            let var = &M::VARIABLES[r as usize];
+            crate::fmu::core::check_settable(var, r, i.core.state)?;
+            strings.push(
+                bounded_c_str(p, MAX_STRING_BYTES)
+                    .map_err(|e| format!("{} (valueReference {r}) refused: {e}", var.name))?,
+            );
+        }
+        i.set_strings(vrs, &strings)
+    })
+}
+
+unsafe fn bounded_c_str<'a>(p: fmi3String, limit: usize) -> Result<Option<&'a CStr>, String> {
+    if p.is_null() {
+        return Ok(None);
+    }
+    for n in 0..=limit {
+        if *p.add(n) == 0 {
+            return Ok(Some(CStr::from_ptr(p)));
+        }
+    }
+    Err(format!(
+        "the string is longer than the limit of {limit} bytes"
+    ))
+}
+
+fn output_dependencies<M: Model>(vr: fmi3ValueReference) -> Result<&'static [u32], String> {
+    match M::VARIABLES.get(vr as usize) {
+        None => Err(format!(
+            "unknown valueReference {vr} ({} has {} variables)",
+            M::MODEL_IDENTIFIER,
+            M::VARIABLES.len()
+        )),
+        Some(v) if v.causality == Causality::Output => Ok(v.depends_on),
+        Some(_) => Ok(&[]),
+    }
+}
+
+/// `fmi3GetNumberOfVariableDependencies`: the declared direct dependencies of an output.
+///
+/// # Safety
+/// `n` writable.
+pub unsafe fn get_number_of_variable_dependencies<M: Model>(
+    c: fmi3Instance,
+    vr: fmi3ValueReference,
+    n: *mut usize,
+) -> fmi3Status {
+    call::<M>(
+        c,
+        Function::GetNumberOfVariableDependencies,
+        "GetNumberOfVariableDependencies",
+        |_| {
+            if n.is_null() {
+                return Err("nDependencies is NULL".into());
+            }
+            *n = output_dependencies::<M>(vr)?.len();
+            Ok(fmi3Status::OK)
+        },
+    )
+}
+
+/// `fmi3GetVariableDependencies`: each dependency is `dependent` on a scalar input.
+///
+/// # Safety
+/// Arrays of at least `n` elements.
+pub unsafe fn get_variable_dependencies<M: Model>(
+    c: fmi3Instance,
+    dependent: fmi3ValueReference,
+    element_indices_of_dependent: *mut usize,
+    independents: *mut fmi3ValueReference,
+    element_indices_of_independents: *mut usize,
+    kinds: *mut fmi3DependencyKind,
+    n: usize,
+) -> fmi3Status {
+    call::<M>(
+        c,
+        Function::GetVariableDependencies,
+        "GetVariableDependencies",
+        |_| {
+            let deps = output_dependencies::<M>(dependent)?;
+            if n != deps.len() {
+                return Err(format!(
+                    "nDependencies = {n}, but valueReference {dependent} has {}",
+                    deps.len()
+                ));
+            }
+            let a = slice_mut(element_indices_of_dependent, n, "elementIndicesOfDependent")?;
+            let b = slice_mut(independents, n, "independents")?;
+            let c = slice_mut(
+                element_indices_of_independents,
+                n,
+                "elementIndicesOfIndependents",
+            )?;
+            let d = slice_mut(kinds, n, "dependencyKinds")?;
+            for (k, &vr) in deps.iter().enumerate() {
+                a[k] = 0;
+                b[k] = vr;
+                c[k] = 0;
+                d[k] = FMI3_DEPENDENT;
+            }
+            Ok(fmi3Status::OK)
+        },
+    )
+}
+
+/// # Safety
+/// `state` points to a writable `fmi3FMUState`.
+pub unsafe fn get_fmu_state<M: Model>(c: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
+    call::<M>(c, Function::GetFMUState, "GetFMUState", |i| {
+        if state.is_null() {
+            return Err("FMUState is NULL".into());
+        }
+        snapshot::store(state, i.core.clone());
+        Ok(fmi3Status::OK)
+    })
+}
+
+/// # Safety
+/// `state` as returned by `get_fmu_state::<M>`.
+pub unsafe fn set_fmu_state<M: Model>(c: fmi3Instance, state: fmi3FMUState) -> fmi3Status {
+    call::<M>(c, Function::SetFMUState, "SetFMUState", |i| {
+        i.core = snapshot::get::<M>(state)?.core.clone();
+        Ok(fmi3Status::OK)
+    })
+}
+
+/// # Safety
+/// `state` points to an `fmi3FMUState` returned by `get_fmu_state::<M>`, or to null.
+pub unsafe fn free_fmu_state<M: Model>(c: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
+    call::<M>(c, Function::FreeFMUState, "FreeFMUState", |_| {
+        snapshot::free::<M>(state)?;
+        Ok(fmi3Status::OK)
+    })
+}
+
+/// # Safety
+/// `state` as returned by `get_fmu_state::<M>`; `size` writable.
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: fmi3Instance,
+    state: fmi3FMUState,
+    size: *mut usize,
+) -> fmi3Status {
+    call::<M>(
+        c,
+        Function::SerializedFMUStateSize,
+        "SerializedFMUStateSize",
+        |i| {
+            if size.is_null() {
+                return Err("size is NULL".into());
+            }
+            let snapshot = snapshot::get::<M>(state)?;
+            *size = serialize::encode(&i.guid, &snapshot.core)?.len();
+            Ok(fmi3Status::OK)
+        },
+    )
+}
+
+/// # Safety
+/// `state` as returned by `get_fmu_state::<M>`; `bytes` writable for `size` bytes.
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: fmi3Instance,
+    state: fmi3FMUState,
+    bytes: *mut fmi3Byte,
+    size: usize,
+) -> fmi3Status {
+    call::<M>(c, Function::SerializeFMUState, "SerializeFMUState", |i| {
+        let snapshot = snapshot::get::<M>(state)?;
+        let encoded = serialize::encode(&i.guid, &snapshot.core)?;
+        if size < encoded.len() {
+            return Err(format!(
+                "buffer of {size} bytes is too small: {} needed",
+                encoded.len()
+            ));
+        }
+        let out = slice_mut(bytes, encoded.len(), "serializedState")?;
+        out.copy_from_slice(&encoded);
+        Ok(fmi3Status::OK)
+    })
+}
+
+/// # Safety
+/// `bytes` readable for `size` bytes; `state` writable.
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: fmi3Instance,
+    bytes: *const fmi3Byte,
+    size: usize,
+    state: *mut fmi3FMUState,
+) -> fmi3Status {
+    call::<M>(
+        c,
+        Function::DeserializeFMUState,
+        "DeserializeFMUState",
+        |i| {
+            if state.is_null() {
+                return Err("FMUState is NULL".into());
+            }
+            let input = slice(bytes, size, "serializedState")?;
+            let core = serialize::decode::<M>(&i.guid, input)?;
+            snapshot::store(state, core);
+            Ok(fmi3Status::OK)
+        },
+    )
+}
+
+/// `fmi3DoStep`: the whole step or nothing (a failed step is rolled back); never returns early
+/// and never asks for event handling.
+///
+/// # Safety
+/// `c` as returned by `instantiate_co_simulation::<M>`; the four out-pointers writable.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn do_step<M: Model>(
+    c: fmi3Instance,
+    current: fmi3Float64,
+    step: fmi3Float64,
+    _no_set_prior: fmi3Boolean,
+    event_handling_needed: *mut fmi3Boolean,
+    terminate_simulation: *mut fmi3Boolean,
+    early_return: *mut fmi3Boolean,
+    last_successful_time: *mut fmi3Float64,
+) -> fmi3Status {
+    call::<M>(c, Function::DoStep, "DoStep", |i| {
+        i.log_call(|| format!("fmi3DoStep(t = {current}, h = {step})"));
+        for (p, what) in [
+            (event_handling_needed, "eventHandlingNeeded"),
+            (terminate_simulation, "terminateSimulation"),
+            (early_return, "earlyReturn"),
+        ] {
+            if p.is_null() {
+                return Err(format!("{what} is NULL"));
+            }
+        }
+        if last_successful_time.is_null() {
+            return Err("lastSuccessfulTime is NULL".into());
+        }
+        let status = i.do_step(current, step);
+        *event_handling_needed = false;
+        *terminate_simulation = false;
+        *early_return = false;
+        *last_successful_time = i.time();
+        status
+    })
+}
+
+/// A function this Co-Simulation unit without events does not provide.
+///
+/// # Safety
+/// `c` as returned by `instantiate_co_simulation::<M>`, or null.
+pub unsafe fn unsupported<M: Model>(c: fmi3Instance, name: &str, why: &str) -> fmi3Status {
+    call::<M>(c, Function::Unsupported, name, |_| {
+        Err(format!("not supported: {why}"))
+    })
+}
