@@ -23,7 +23,7 @@ from cosim import connect_by_name
 ROOT = Path(__file__).resolve().parents[2]
 FMU_DIR = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "fmu"
 FMI3_DIR = FMU_DIR / "fmi3"
-NAMES = ("UavPlant", "TrackingController")
+NAMES = ("UavPlant", "TrackingController", "UavPlant6Dof")
 MEASURED = [f"{g}.{a}" for g in ("position", "velocity", "wind") for a in ("north", "east", "down")]
 COMMANDS = ["command.airspeed", "command.course", "command.altitude"]
 PAPER_WIND = {"environment.windEast": 3.0}
@@ -150,6 +150,13 @@ def test_paper_loop_through_fmu3slave_is_the_fmi2_trajectory(fmi3_files, plant_f
     assert fmi3.shape == (1501, 3)
     assert np.abs(fmi3 - fmi2).max() <= 1e-9
     assert np.abs(fmi3 - main_positions).max() <= 1e-9
+
+
+def test_6dof_plant_in_fmi3_flies_its_fmi2_trajectory(fmi3_files, controller_fmu):
+    fmi2_6dof = FMU_DIR / "UavPlant6Dof.fmu"
+    a = fly(fmi3_files["UavPlant6Dof"], fmi3_files["TrackingController"], duration=60.0)
+    b = fly(fmi2_6dof, Path(controller_fmu), duration=60.0)
+    assert np.all(np.isfinite(a)) and np.abs(a - b).max() <= 1e-9
 
 
 def test_mixed_pair_fmi3_controller_fmi2_plant_flies(fmi3_files, plant_fmu, controller_fmu):
