@@ -289,3 +289,65 @@ def test_functions_of_event_mode_and_model_exchange_return_error_with_a_message(
     n = c_size_t()
     c.fmu.fmi3GetNumberOfVariableDependencies(c.fmu.component, c.vrs["error.tracking"], byref(n))
     assert n.value == 3
+
+
+@pytest.mark.parametrize("seed", [1])
+def test_seeded_call_sequences_never_crash_or_give_non_finite_outputs(fmi3_files, seed):
+    """A small call-sequence fuzzer on the FMI 3.0 units: random functions in random states with
+    random (often bad) arguments. Every call returns OK or an error status with a message; an
+    output read with OK is finite; the instance stays usable after reset."""
+    import random
+
+    rng = random.Random(seed)
+    calls = {"ok": 0, "error": 0}
+    for name in ("UavPlant", "TrackingController"):
+        u = Unit(fmi3_files[name], name)
+        floats = [v for v, t in u.types.items() if t == "Float64" and v != "time"]
+        outputs = [v.name for v in u.md.modelVariables if v.causality == "output" and v.type == "Float64"]
+        t = 0.0
+        try:
+            for _ in range(300):
+                action = rng.choice(["enter", "exit", "set", "get", "step", "state", "reset", "badvr",
+                                     "terminate", "event"])
+                values = [rng.choice([0.5, -1.0, 1e300, float("nan"), float("inf"), 15.0, 3.0])]
+
+                def do():
+                    nonlocal t
+                    if action == "enter":
+                        u.fmu.enterInitializationMode(startTime=0.0)
+                        t = 0.0
+                    elif action == "exit":
+                        u.fmu.exitInitializationMode()
+                    elif action == "set":
+                        u.fmu.setFloat64([u.vrs[rng.choice(floats)]], values)
+                    elif action == "get":
+                        names = rng.sample(outputs, 3)
+                        got = u.fmu.getFloat64([u.vrs[n] for n in names])
+                        assert all(np.isfinite(got)), (names, got)
+                    elif action == "step":
+                        h = rng.choice([0.2, 0.05, -0.1, 1e9, float("nan")])
+                        u.fmu.doStep(t, h)
+                        t += h
+                    elif action == "state":
+                        s = u.fmu.getFMUState()
+                        u.fmu.setFMUState(u.fmu.deserializeFMUState(u.fmu.serializeFMUState(s)))
+                        u.fmu.freeFMUState(s)
+                    elif action == "reset":
+                        u.fmu.reset()
+                        t = 0.0
+                    elif action == "badvr":
+                        u.fmu.getFloat64([rng.randrange(10**6, 10**7)])
+                    elif action == "terminate":
+                        u.fmu.terminate()
+                    else:
+                        u.fmu.enterEventMode()
+
+                calls["error" if status_of(do) else "ok"] += 1
+            u.fmu.reset()
+            u.enter(0.0, 10.0)
+            u.fmu.exitInitializationMode()
+            u.step(0.0, 0.2)
+        finally:
+            u.fmu.freeInstance()
+            shutil.rmtree(u.dir, ignore_errors=True)
+    assert calls["ok"] > 50 and calls["error"] > 50, calls
