@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TrackingController" guid="{9010ea33-44e6-e82e-48ba-2707d0deaf89}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TrackingController" guid="{77b0a7d3-4b8c-a628-8a8e-768ad3bf7003}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TrackingController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -195,13 +195,13 @@
       <Real unit="m/s" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="trajectory.length" valueReference="48" description="racetrack: length of each straight; figureEight: extent along trajectory.course" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0.0" max="1000000.0" start="400.0"/>
+      <Real unit="m" min="0.0" max="1000000.0" start="1200.0"/>
     </ScalarVariable>
     <ScalarVariable name="trajectory.width" valueReference="49" description="racetrack: distance between the straights; figureEight: extent across" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0.0" max="1000000.0" start="200.0"/>
+      <Real unit="m" min="0.0" max="1000000.0" start="600.0"/>
     </ScalarVariable>
     <ScalarVariable name="trajectory.period" valueReference="50" description="figureEight: time for the whole figure" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.0" max="10000000.0" start="75.0"/>
+      <Real unit="s" min="0.0" max="10000000.0" start="230.0"/>
     </ScalarVariable>
     <ScalarVariable name="trajectory.file" valueReference="51" description="file: CSV with header time,north,east,altitude (s, m, m, m); a relative path is looked up in the FMU&apos;s resources/ folder, then the working directory; file:// URIs accepted" causality="parameter" variability="fixed" initial="exact">
       <String start=""/>

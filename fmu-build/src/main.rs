@@ -19,7 +19,9 @@ use uav_track_fmu::fmi2::model_description::{
 };
 use uav_track_fmu::fmi2::Model;
 use uav_track_fmu::fmi3;
-use uav_track_fmu::models::{TrackingControllerFmu, UavPlant6DofFmu, UavPlantFmu};
+use uav_track_fmu::models::{
+    TrackingControllerFmu, TrajectoryGeneratorFmu, UavPlant6DofFmu, UavPlantFmu,
+};
 use uav_track_fmu::readme::readme_with_variable_table;
 use uav_track_fmu::ssp;
 use zip::write::SimpleFileOptions;
@@ -56,6 +58,7 @@ fn fmus() -> Vec<FmuSpec> {
         spec::<UavPlantFmu>("uav-plant-fmu", "uav_plant"),
         spec::<UavPlant6DofFmu>("uav-plant-6dof-fmu", "uav_plant_6dof"),
         spec::<TrackingControllerFmu>("tracking-controller-fmu", "tracking_controller"),
+        spec::<TrajectoryGeneratorFmu>("trajectory-generator-fmu", "trajectory_generator"),
     ]
 }
 

@@ -64,10 +64,12 @@ macro_rules! variables_with_airframe {
 }
 
 pub mod tracking_controller;
+pub mod trajectory_generator;
 pub mod uav_plant;
 pub mod uav_plant_6dof;
 
 pub use tracking_controller::TrackingControllerFmu;
+pub use trajectory_generator::TrajectoryGeneratorFmu;
 pub use uav_plant::UavPlantFmu;
 pub use uav_plant_6dof::UavPlant6DofFmu;
 

@@ -103,13 +103,13 @@ variables_with_airframe! {
             .range(-std::f64::consts::TAU, std::f64::consts::TAU),
         TrajectoryClimbRate = Variable::parameter("trajectory.climbRate", "m/s", 0.0, "line: climb rate (negative: descent)")
             .range(-100.0, 100.0),
-        TrajectoryLength = Variable::parameter("trajectory.length", "m", 400.0,
+        TrajectoryLength = Variable::parameter("trajectory.length", "m", 1200.0,
             "racetrack: length of each straight; figureEight: extent along trajectory.course")
             .range(0.0, 1e6),
-        TrajectoryWidth = Variable::parameter("trajectory.width", "m", 200.0,
+        TrajectoryWidth = Variable::parameter("trajectory.width", "m", 600.0,
             "racetrack: distance between the straights; figureEight: extent across")
             .range(0.0, 1e6),
-        TrajectoryPeriod = Variable::parameter("trajectory.period", "s", 75.0, "figureEight: time for the whole figure")
+        TrajectoryPeriod = Variable::parameter("trajectory.period", "s", 230.0, "figureEight: time for the whole figure")
             .range(0.0, 1e7),
         TrajectoryFile = Variable::parameter("trajectory.file", "", 0.0,
             "file: CSV with header time,north,east,altitude (s, m, m, m); a relative path is looked up in the FMU's resources/ folder, then the working directory; file:// URIs accepted")

@@ -1,0 +1,215 @@
+"""Every trajectory kind flown through the packaged FMUs (issue 9, section 5): UavPlant at 5 Hz
+in 3 m/s of wind from the west; after the approach (170 s) the aircraft stays within 3 m of
+the true curve, computed here from each curve's own formula (examples/trajectory_curves.py),
+never from the controller's outputs. Plus waypoint files and infeasible trajectories refused at
+fmi2ExitInitializationMode with messages naming what is wrong, and the `input` kind fed by
+TrajectoryGenerator.fmu in one master with the controller and the plant.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from fmpy.fmi1 import FMICallException
+
+import trajectory_curves as curves
+from cosim import CoSimulationError, Slave, connect_by_name
+
+WIND = {"environment.windEast": 3.0}
+CONVERGED = 170.0
+DURATION = 300.0
+STEP = 0.2
+BOUND = 3.0
+
+
+def flown_error(result, truth):
+    p = result.plant
+    eta = np.column_stack([p["position.north"], p["position.east"], p["position.down"]])
+    d = np.linalg.norm(eta - truth(result.time), axis=1)
+    return d[result.time >= CONVERGED].max()
+
+
+def fly(plant_fmu, controller_fmu, controller_start, duration=DURATION):
+    return connect_by_name(plant_fmu, controller_fmu, step=STEP, duration=duration,
+                           plant_start=WIND, controller_start=controller_start)
+
+
+KINDS = {
+    "inclinedOrbit": ({}, curves.inclined_orbit),
+    "inclinedOrbit-clockwise": ({"trajectory.clockwise": True}, lambda t: curves.orbit(t, clockwise=True)),
+    "line": ({"trajectory.kind": "line", "trajectory.course": 0.3, "trajectory.climbRate": 0.5},
+             lambda t: curves.line(t, course=0.3, climb_rate=0.5)),
+    "racetrack": ({"trajectory.kind": "racetrack"}, curves.racetrack),
+    "racetrack-clockwise": ({"trajectory.kind": "racetrack", "trajectory.clockwise": True, "trajectory.course": 1.0},
+                            lambda t: curves.racetrack(t, clockwise=True, course=1.0)),
+    "figureEight": ({"trajectory.kind": "figureEight"}, curves.figure_eight),
+}
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_every_kind_converges_and_stays_within_3_m(plant_fmu, controller_fmu, figures, kind):
+    start, truth = KINDS[kind]
+    result = fly(plant_fmu, controller_fmu, start)
+    error = flown_error(result, truth)
+    figures(f"{kind}: max |eta - eta_d| 170-300 s (m)", error)
+    assert error <= BOUND
+    assert result.controller["trajectory.feasibilityMargin"][0] > 0
+
+
+def test_the_paper_orbit_still_gives_its_1_01_m(plant_fmu, controller_fmu):
+    error = flown_error(fly(plant_fmu, controller_fmu, {}), curves.inclined_orbit)
+    assert error == pytest.approx(1.0102, abs=0.005)
+
+
+@pytest.mark.parametrize("loop", [False, True], ids=["open", "loop"])
+def test_a_waypoint_file_sampled_every_second_is_flown_within_3_m(plant_fmu, controller_fmu, figures, tmp_path, loop):
+    if loop:
+        # One closed figure-eight (230 s) sampled every 1 s, repeated.
+        times = np.arange(0.0, 230.0 + 0.5, 1.0)
+        truth = curves.figure_eight
+    else:
+        times = np.arange(0.0, DURATION + 0.5, 1.0)
+        truth = curves.weave
+    path = tmp_path / "waypoints file.csv"
+    curves.write_csv(path, times, truth(times))
+    start = {"trajectory.kind": "file", "trajectory.loop": loop,
+             "trajectory.file": path.as_uri() if loop else str(path)}
+    result = fly(plant_fmu, controller_fmu, start)
+    error = flown_error(result, truth)
+    figures(f"file ({'loop' if loop else 'open'}): max |eta - eta_d| 170-300 s (m)", error)
+    assert error <= BOUND
+
+
+def refusal(controller_fmu, start, stop=DURATION) -> str:
+    """The error fmi2ExitInitializationMode logs for these start values."""
+    with Slave(controller_fmu) as s:
+        s.instantiate()
+        s.setup_experiment(0.0, stop)
+        s.set_many(start)
+        s.enter_initialization_mode()
+        with pytest.raises(FMICallException):
+            s.exit_initialization_mode()
+        errors = s.errors()
+    assert errors, "refused without a message"
+    return errors[-1]
+
+
+GOOD = "time,north,east,altitude\n0,0,0,100\n1,15,0,100\n2,30,0,100\n"
+BAD_FILES = {
+    "wrong header": ("t,n,e,h\n0,0,0,100\n1,15,0,100\n", r"line 1: the header is \"t,n,e,h\", expected \"time,north,east,altitude\""),
+    "too few rows": ("time,north,east,altitude\n0,0,0,100\n", r": 1 data row; at least 2 are needed"),
+    "time not increasing": (GOOD + "2,45,0,100\n", r"line 5: time 2 s is not after 2 s \(line 4\): times must increase strictly"),
+    "NaN": ("time,north,east,altitude\n0,0,0,100\n1,NaN,0,100\n", r"line 3: north = NaN is not finite"),
+    "Inf": ("time,north,east,altitude\n0,0,0,100\n1,0,-inf,100\n", r"line 3: east = -inf is not finite"),
+    "not a number": ("time,north,east,altitude\n0,0,0,100\n1,0,0,high\n", r"line 3: altitude = \"high\" is not a number"),
+    "missing column": ("time,north,east,altitude\n0,0,0,100\n1,0,0\n", r"line 3: 3 values, expected 4"),
+    "empty": ("", r": is empty"),
+}
+
+
+@pytest.mark.parametrize("case", BAD_FILES)
+def test_every_bad_file_is_refused_naming_the_file_the_line_and_the_problem(controller_fmu, tmp_path, case):
+    text, message = BAD_FILES[case]
+    path = tmp_path / f"{case}.csv"
+    path.write_text(text)
+    error = refusal(controller_fmu, {"trajectory.kind": "file", "trajectory.file": str(path)})
+    assert f"trajectory.file {path}" in error
+    assert __import__("re").search(message, error), error
+
+
+def test_missing_and_unreadable_files_are_refused(controller_fmu, tmp_path):
+    error = refusal(controller_fmu, {"trajectory.kind": "file", "trajectory.file": "no/such/waypoints.csv"})
+    assert 'trajectory.file "no/such/waypoints.csv" not found: looked for' in error
+    assert "resources/no/such/waypoints.csv" in error, "the FMU's resources folder is looked in first"
+    latin1 = tmp_path / "latin1.csv"
+    latin1.write_bytes(b"time,north,east,altitude\n0,0,0,100\n1,15,0,\xe9\n")
+    error = refusal(controller_fmu, {"trajectory.kind": "file", "trajectory.file": str(latin1)})
+    assert f"trajectory.file {latin1}: unreadable: not UTF-8" in error
+    error = refusal(controller_fmu, {"trajectory.kind": "file", "trajectory.file": str(tmp_path)})
+    assert "is a directory" in error
+    error = refusal(controller_fmu, {"trajectory.kind": "file", "trajectory.file": ""})
+    assert "trajectory.file is empty" in error
+    error = refusal(controller_fmu, {"trajectory.kind": "spiral"})
+    assert 'trajectory.kind = "spiral" is not a trajectory kind; the kinds are inclinedOrbit, line, racetrack, figureEight, file, input' in error
+
+
+INFEASIBLE = {
+    "too fast": ({"trajectory.kind": "line", "trajectory.groundSpeed": 24.0, "trajectory.course": -math.pi / 2},
+                 r"trajectory needs 27\.00 m/s airspeed at t = 0\.0 s; envelope\.maxAirspeed = 25 \(2\.00 m/s over\)"),
+    "too slow": ({"trajectory.kind": "line", "trajectory.groundSpeed": 8.0},
+                 r"trajectory needs 8\.54 m/s airspeed at t = 0\.0 s; envelope\.minAirspeed = 10 \(1\.46 m/s under\)"),
+    "too steep": ({"trajectory.kind": "line", "trajectory.climbRate": 5.0},
+                  r"trajectory needs a flight-path angle of 18\.1 deg at t = 0\.0 s; envelope\.maxFlightPathAngle = 15\.0 deg \(3\.1 deg over\)"),
+    "too tight": ({"trajectory.radius": 20.0},
+                  r"trajectory needs a \d+\.\d deg bank at t = [\d.]+ s; envelope\.maxRoll = 45\.0 deg \(\d+\.\d deg over\)"),
+    "racetrack too fast for its turns": ({"trajectory.kind": "racetrack", "trajectory.width": 60.0, "trajectory.groundSpeed": 20.0},
+                                         r"trajectory needs a \d+\.\d deg bank"),
+    "file too fast": (None, r"trajectory needs \d+\.\d\d m/s airspeed at t = [\d.]+ s; envelope\.maxAirspeed = 25"),
+}
+
+
+@pytest.mark.parametrize("case", INFEASIBLE)
+def test_infeasible_trajectories_are_refused_naming_when_which_limit_and_by_how_much(controller_fmu, tmp_path, case):
+    start, message = INFEASIBLE[case]
+    if start is None:
+        times = np.arange(0.0, 61.0)
+        path = tmp_path / "fast.csv"
+        curves.write_csv(path, times, curves.line(times, ground_speed=30.0))
+        start = {"trajectory.kind": "file", "trajectory.file": str(path)}
+    start = {**start, "wind.east": 3.0}
+    error = refusal(controller_fmu, start)
+    assert __import__("re").search(message, error), error
+    assert "set trajectory.allowInfeasible = true to fly it anyway" in error
+    # Allowed: a warning, and the margin output says how far outside.
+    with Slave(controller_fmu) as s:
+        s.instantiate(logging_on=True)
+        s.setup_experiment(0.0, DURATION)
+        s.set_many({**start, "trajectory.allowInfeasible": True})
+        s.enter_initialization_mode()
+        s.exit_initialization_mode()
+        assert any("flying it because trajectory.allowInfeasible = true" in m for m in s.messages()), s.messages()
+        assert s.get("trajectory.feasibilityMargin") < 0
+
+
+def test_the_input_kind_flies_a_generator_fmu_in_one_master(plant_fmu, controller_fmu, figures):
+    """TrajectoryGenerator.fmu emits a figure-eight on outputs named like the controller's
+    trajectory.* inputs; the three FMUs are stepped by one master loop at 5 Hz."""
+    generator_fmu = str(Path(controller_fmu).with_name("TrajectoryGenerator.fmu"))
+    plant, controller, generator = Slave(plant_fmu, "plant"), Slave(controller_fmu, "controller"), Slave(generator_fmu, "generator")
+    try:
+        links = [n for n in generator.names("output")]
+        measured = [n for n in controller.names("input") if not n.startswith("trajectory.")]
+        commands = [n for n in plant.names("input") if n.startswith("command.")]
+        generator.initialize({}, 0.0, DURATION)
+        plant.initialize(WIND, 0.0, DURATION)
+        controller.instantiate()
+        controller.setup_experiment(0.0, DURATION)
+        controller.set_many({"trajectory.kind": "input"})
+        controller.enter_initialization_mode()
+        controller.set_many(dict(zip(measured, plant.get_many(measured))))
+        controller.set_many(dict(zip(links, generator.get_many(links))))
+        controller.exit_initialization_mode()
+        plant.set_many(dict(zip(commands, controller.get_many(commands))))
+        t, times, eta = 0.0, [0.0], [plant.get_many(["position.north", "position.east", "position.down"])]
+        n = round(DURATION / STEP)
+        for k in range(n):
+            generator.do_step(t, STEP)
+            controller.do_step(t, STEP)
+            plant.set_many(dict(zip(commands, controller.get_many(commands))))
+            plant.do_step(t, STEP)
+            t = (k + 1) * STEP
+            controller.set_many(dict(zip(measured, plant.get_many(measured))))
+            controller.set_many(dict(zip(links, generator.get_many(links))))
+            times.append(t)
+            eta.append(plant.get_many(["position.north", "position.east", "position.down"]))
+    finally:
+        for s in (plant, controller, generator):
+            s.close()
+    times, eta = np.array(times), np.array(eta)
+    truth = curves.figure_eight(times, amplitude=0.0)
+    d = np.linalg.norm(eta - truth, axis=1)[times >= CONVERGED].max()
+    figures("input (TrajectoryGenerator figure-eight): max |eta - eta_d| 170-300 s (m)", d)
+    assert d <= BOUND
