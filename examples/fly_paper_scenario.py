@@ -32,6 +32,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from cosim import ParameterSet, ParameterSetError, connect_by_name, inclined_orbit as reference, read_parameter_set, wind_vector  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+# The values of TrackingController's trajectory.kind.
+TRAJECTORY_KINDS = ["inclinedOrbit", "line", "racetrack", "figureEight", "file", "input"]
 ULTIMATE_BOUND = 10.0  # N/ell = (1 m/s) / (0.1 1/s), the paper's Section III-A
 TWO_ORBITS = 170.0  # 2 * 2 pi R / V_g = 167.6 s, rounded up
 MAX_LATENCY = 5.0  # s, the declared maximum of link.latency on both FMUs
@@ -50,9 +52,12 @@ def orbit_of(controller_start):
     return orbit, (TWO_ORBITS if v["radius"] == 200.0 and v["groundSpeed"] == 15.0 else two)
 
 
-def summary(t, position, model_position, saturated, step, orbit=None, two_orbits=TWO_ORBITS):
-    """The figures of the paper's Fig. 3 (d) and what we add, as a dict."""
-    distance = np.linalg.norm(position - reference(t, **(orbit or {})), axis=1)
+def summary(t, position, model_position, saturated, step, orbit=None, two_orbits=TWO_ORBITS, eta_d=None):
+    """The figures of the paper's Fig. 3 (d) and what we add, as a dict (`eta_d`: the flown
+    trajectory when it is not an inclined orbit flown the paper's way round)."""
+    if eta_d is None:
+        eta_d = reference(t, **(orbit or {}))
+    distance = np.linalg.norm(position - eta_d, axis=1)
     after = t >= two_orbits
     outside = np.nonzero(distance > ULTIMATE_BOUND)[0]
     if len(outside) == 0:
@@ -82,7 +87,7 @@ def write_csv(path, result):
             w.writerow([repr(float(t))] + [repr(float(c[k])) for c in columns])
 
 
-def plot(path, t, result, distance, title, orbit=None, two_orbits=TWO_ORBITS):
+def plot(path, t, result, distance, title, orbit=None, two_orbits=TWO_ORBITS, eta_d=None):
     import matplotlib
 
     matplotlib.use("Agg")
@@ -91,7 +96,7 @@ def plot(path, t, result, distance, title, orbit=None, two_orbits=TWO_ORBITS):
     p, c = result.plant, result.controller
     eta = np.column_stack([p["position.north"], p["position.east"], p["position.down"]])
     eta_hat = np.column_stack([c["model.north"], c["model.east"], c["model.down"]])
-    eta_d = reference(t, **(orbit or {}))
+    eta_d = reference(t, **(orbit or {})) if eta_d is None else eta_d
     fig, ax = plt.subplots(3, 3, figsize=(16, 13))
     fig.suptitle(title)
 
@@ -232,9 +237,26 @@ def main(argv=None):
     parser.add_argument("--plant", choices=sorted(PLANTS), default="point-mass",
                         help="the plant FMU: point-mass (UavPlant.fmu, the paper's) or 6dof (UavPlant6Dof.fmu, "
                         "the Aerosonde; --params defaults to examples/aerosonde_6dof.json then)")
+    parser.add_argument("--trajectory", choices=TRAJECTORY_KINDS, default=None,
+                        help="trajectory.kind to fly (default: the paper's inclinedOrbit); its "
+                             "trajectory.* parameters come from --params")
+    parser.add_argument("--trajectory-file", metavar="PATH", default=None,
+                        help="fly timed waypoints from a CSV (header time,north,east,altitude); "
+                             "implies --trajectory file")
     parser.add_argument("--out", default=os.path.join(ROOT, "out"), help="output folder (default out/)")
     parser.add_argument("--fmu-dir", default=os.path.join(ROOT, "target", "fmu"), help="folder of the .fmu files")
     args = parser.parse_args(argv)
+    if args.trajectory_file is not None:
+        if args.trajectory not in (None, "file"):
+            parser.error(f"--trajectory-file flies --trajectory file, not {args.trajectory}")
+        if not os.path.isfile(args.trajectory_file):
+            parser.error(f"--trajectory-file {args.trajectory_file}: no such file")
+        args.trajectory = "file"
+    if args.trajectory == "file" and args.trajectory_file is None:
+        parser.error("--trajectory file needs --trajectory-file PATH")
+    if args.trajectory == "input":
+        parser.error("--trajectory input needs a trajectory source FMU beside the controller; "
+                     "see tests/python/test_trajectories.py for a three-FMU master")
     if args.step > args.duration:
         parser.error(f"--step {args.step:g} is longer than --duration {args.duration:g}")
     if args.latency is not None and args.latency > MAX_LATENCY:
@@ -265,6 +287,10 @@ def main(argv=None):
     if args.turbulence:
         plant_start["environment.turbulence"] = True
     controller_start = {} if args.ell is None else {"ell": args.ell}
+    if args.trajectory is not None:
+        controller_start["trajectory.kind"] = args.trajectory
+    if args.trajectory_file is not None:
+        controller_start["trajectory.file"] = os.path.abspath(args.trajectory_file)
     if args.latency is not None:
         plant_start["link.latency"] = args.latency
         if not args.no_compensation:
@@ -324,14 +350,21 @@ def main(argv=None):
     behind = int(round(float(controller_start.get("link.latency", 0.0)) / args.step))
     flown = np.vstack([np.repeat(eta_hat[:1], behind, axis=0), eta_hat[:len(eta_hat) - behind]])
     orbit, two_orbits = orbit_of(controller_start)
-    figures, distance = summary(t, eta, flown, c["saturated"], args.step, orbit, two_orbits)
+    # Another trajectory: judged against the eta_d the controller flew (reference.*).
+    eta_d = None
+    if (controller_start.get("trajectory.kind", "inclinedOrbit") != "inclinedOrbit"
+            or controller_start.get("trajectory.clockwise", False)):
+        eta_d = np.column_stack([c["reference.north"], c["reference.east"], c["reference.down"]])
+    figures, distance = summary(t, eta, flown, c["saturated"], args.step, orbit, two_orbits, eta_d)
 
     csv_path = os.path.join(args.out, "paper_scenario.csv")
     png_path = os.path.join(args.out, "paper_scenario.png")
     write_csv(csv_path, result)
     plot(png_path, t, result, distance,
-         f"Sun, Beard & Pack, Fig. 3 reproduced: {args.step:g} s link, wind {args.wind:g} m/s from {args.wind_from:g} deg",
-         orbit, two_orbits)
+         f"Sun, Beard & Pack, Fig. 3 reproduced: {args.step:g} s link, wind {args.wind:g} m/s from {args.wind_from:g} deg"
+         if eta_d is None else f"trajectory.kind = {controller_start.get('trajectory.kind', 'inclinedOrbit')}: {args.step:g} s link, "
+         f"wind {args.wind:g} m/s from {args.wind_from:g} deg",
+         orbit, two_orbits, eta_d)
 
     paper = {
         "max distance after two orbits (m)": "~15",

@@ -28,6 +28,10 @@ MAIN_JOB = os.path.join(ROOT, "examples", "fly_paper_scenario.py")
         (["--plant", "7dof"], "--plant: invalid choice: '7dof'"),
         (["--plant", "6dof", "--autopilot", "fast"], "the 6dof plant has its own"),
         (["--plant", "6dof", "--fmu-dir", "/nonexistent"], "/nonexistent/UavPlant6Dof.fmu not found"),
+        (["--trajectory", "spiral"], "argument --trajectory: invalid choice: 'spiral'"),
+        (["--trajectory", "file"], "--trajectory file needs --trajectory-file PATH"),
+        (["--trajectory-file", "/no/such.csv"], "--trajectory-file /no/such.csv: no such file"),
+        (["--trajectory", "line", "--trajectory-file", MAIN_JOB], "--trajectory-file flies --trajectory file, not line"),
     ],
 )
 def test_main_job_refuses_bad_arguments_in_one_line(arguments, says):
@@ -100,3 +104,21 @@ def test_main_job_flies_the_6dof_plant_with_its_parameter_set(tmp_path, built_fm
     header = (tmp_path / "paper_scenario.csv").read_text().splitlines()[0]
     # The 6-DOF plant's own outputs were recorded.
     assert "angleOfAttack" in header and "surface.elevator" in header, header
+
+
+def test_main_job_names_a_bad_waypoint_file_in_one_line(tmp_path, built_fmus):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("time,north,east,altitude\n0,0,0,100\n1,x,0,100\n")
+    run = subprocess.run([sys.executable, MAIN_JOB, "--trajectory-file", str(bad), "--out", str(tmp_path)],
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 1 and "Traceback" not in run.stderr
+    lines = run.stderr.strip().splitlines()
+    assert len(lines) == 1, run.stderr
+    assert f'trajectory.file {bad}: line 3: north = "x" is not a number' in lines[0]
+
+
+def test_main_job_flies_another_trajectory(tmp_path, built_fmus):
+    run = subprocess.run([sys.executable, MAIN_JOB, "--trajectory", "racetrack", "--duration", "60",
+                          "--out", str(tmp_path)], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    assert (tmp_path / "paper_scenario.png").stat().st_size > 10_000
