@@ -8,10 +8,11 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const LIBRARIES: [(&str, &str); 3] = [
+const LIBRARIES: [(&str, &str); 4] = [
     ("UavPlant", "uav_plant"),
     ("UavPlant6Dof", "uav_plant_6dof"),
     ("TrackingController", "tracking_controller"),
+    ("TrajectoryGenerator", "trajectory_generator"),
 ];
 
 fn library_file(name: &str) -> String {
