@@ -2,11 +2,17 @@
 # Mutation testing of the law, the plant and the FMI layer with cargo-mutants (pinned; installed
 # into target/tools on first use). Time-boxed for a shared 2-core machine: scoped by file, one
 # job, a per-mutant timeout, and the fast test set that catches real bugs (the library's unit
-# tests and tests/closed_loop.rs, release profile). Survivors and their reasons: docs/mutants.md.
+# tests, release profile: they catch all five bugs of docs/closed-loop-bounds.md; add
+# tests/closed_loop.rs with MUTANTS_TESTS="--lib --test closed_loop"). Survivors and their
+# reasons: docs/mutants.md.
 #
-#   scripts/mutants.sh                   # the default files below
-#   scripts/mutants.sh src/plant/*.rs    # other files (globs as cargo-mutants --file takes them)
+#   scripts/mutants.sh                   # the default files below (~1000 mutants: hours)
+#   scripts/mutants.sh src/fmi2/state.rs # other files (globs as cargo-mutants --file takes them)
 #   MUTANTS_LIST=1 scripts/mutants.sh    # only list the mutants
+#   MUTANTS_ARGS='--re "in derivative"' scripts/mutants.sh src/plant/dynamics.rs
+#                                        # only the mutants whose name matches
+#   MUTANTS_ARGS=--in-place ...          # mutate this tree itself (a scratch copy: no rebuild
+#                                        # of the dependencies in a temporary copy)
 #
 # Output: mutants.out/ (caught.txt, missed.txt, timeout.txt, unviable.txt, outcomes.json).
 set -euo pipefail
@@ -25,9 +31,11 @@ if [ $# -eq 0 ]; then
 fi
 files=()
 for f in "$@"; do files+=(--file "$f"); done
+eval "extra=(${MUTANTS_ARGS:-})"
 if [ -n "${MUTANTS_LIST:-}" ]; then
-  exec cargo mutants --list "${files[@]}"
+  exec cargo mutants --list "${files[@]}" "${extra[@]}"
 fi
-exec cargo mutants "${files[@]}" --jobs 1 --timeout "${MUTANTS_TIMEOUT:-90}" \
+read -r -a tests <<< "${MUTANTS_TESTS:---lib}"
+exec cargo mutants "${files[@]}" "${extra[@]}" --no-shuffle --timeout "${MUTANTS_TIMEOUT:-60}" \
   --build-timeout "${MUTANTS_BUILD_TIMEOUT:-600}" --profile release \
-  --output "$root" -- --lib --test closed_loop
+  --output "$root" -- "${tests[@]}"
