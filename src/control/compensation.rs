@@ -34,9 +34,13 @@ pub const MAX_COURSE_LEAD: f64 = FRAC_PI_2;
 pub const ESTIMATOR_MEMORY: f64 = 60.0;
 /// Flying time before the first estimate is used, s.
 pub const ESTIMATOR_SETTLING: f64 = 20.0;
-/// Smallest RMS regressor u − y per channel (airspeed m/s, course rad, altitude m) over the
-/// estimator's memory for an estimate to be formed: below, the data cannot tell the lag.
-pub const ESTIMATOR_MIN_EXCITATION: [f64; 3] = [0.1, 0.01, 0.1];
+/// Smallest RMS channel rate y′ per channel (airspeed m/s², course rad/s, altitude m/s) over
+/// the estimator's memory for an estimate to be formed: below, the data cannot tell the lag
+/// (the lag is seen only while the channel moves).
+pub const ESTIMATOR_MIN_EXCITATION: [f64; 3] = [0.02, 0.005, 0.05];
+/// Smallest ratio of an estimate to its standard error for it to be used: a lag the fit cannot
+/// tell from 0 is not led.
+pub const ESTIMATOR_MIN_CONFIDENCE: f64 = 3.0;
 
 /// Default airspeed at which a heading-rate course time constant is given, m/s.
 pub const COURSE_REFERENCE_AIRSPEED: f64 = 15.0;
@@ -465,21 +469,32 @@ impl Observed {
 
 /// Online least-squares estimate of the three channel time constants (docs §3).
 ///
-/// Per communication step and channel, y′ ≈ (u − ȳ)/T with u the command the aircraft was
+/// Per communication step and channel, u − ȳ ≈ T y′ with u the command the aircraft was
 /// flying (read from the command history at the middle of the step minus τ), ȳ the mean of the
 /// channel over the step, and y′ its change over the step divided by the step (the heading's in
-/// heading-rate form). a = 1/T by least squares with exponential forgetting; an estimate is
-/// formed once the regressor carried enough signal and the estimator has flown
-/// [`ESTIMATOR_SETTLING`] s.
+/// heading-rate form). T is fitted directly (the lag behind the command regressed on the rate),
+/// with exponential forgetting: a loop with integral action keeps u − ȳ ≈ 0 while y′ ≠ 0 and
+/// gets T ≈ 0, bounded by Cauchy–Schwarz (|T| ≤ RMS(u − ȳ)/RMS(y′)), where 1/T fitted from
+/// y′ ≈ (u − ȳ)/T divides by a vanishing regressor and runs away. An estimate is used once the
+/// estimator has flown [`ESTIMATOR_SETTLING`] s, the rate carried enough signal and T is at least
+/// [`ESTIMATOR_MIN_CONFIDENCE`] standard errors from 0; otherwise the channel is led with 0.
+/// A fitted T above [`MAX_TIME_CONSTANT`] is clipped and reported in [`LagEstimator::clipped`].
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct LagEstimator {
     previous: Option<Observed>,
     flown: f64,
+    /// Σ (u − ȳ) y′, Σ y′², Σ (u − ȳ)², Σ 1, forgotten exponentially.
     sxy: [f64; 3],
+    syy: [f64; 3],
     sxx: [f64; 3],
     weight: [f64; 3],
     /// (T_V, T_χ, T_h) in use, s.
     pub estimate: [f64; 3],
+    /// Per channel: the last fit was refused (too little excitation or confidence) after the
+    /// settling time, so the channel is led with 0.
+    pub refused: [bool; 3],
+    /// Per channel: the last fit exceeded [`MAX_TIME_CONSTANT`] and was clipped.
+    pub clipped: [bool; 3],
 }
 
 impl LagEstimator {
@@ -513,7 +528,7 @@ impl LagEstimator {
         }
         let d_course = wrap(now.course - before.course);
         let d_heading = wrap(now.heading - before.heading);
-        let regressors = [
+        let lags = [
             command[0] - 0.5 * (now.airspeed + before.airspeed),
             wrap(command[1] - (before.course + 0.5 * d_course)),
             command[2] - 0.5 * (now.altitude + before.altitude),
@@ -533,20 +548,46 @@ impl LagEstimator {
         let forget = (-dt / ESTIMATOR_MEMORY).exp();
         self.flown += dt;
         for i in 0..3 {
-            let (x, y) = (regressors[i], rates[i]);
+            let (x, y) = (lags[i], rates[i]);
             if !(x.is_finite() && y.is_finite()) {
                 continue;
             }
             self.sxy[i] = forget * self.sxy[i] + x * y;
+            self.syy[i] = forget * self.syy[i] + y * y;
             self.sxx[i] = forget * self.sxx[i] + x * x;
             self.weight[i] = forget * self.weight[i] + 1.0;
-            let excited = self.sxx[i] / self.weight[i]
-                >= ESTIMATOR_MIN_EXCITATION[i] * ESTIMATOR_MIN_EXCITATION[i];
-            let a = self.sxy[i] / self.sxx[i];
-            if self.flown >= ESTIMATOR_SETTLING && excited && a > 0.0 {
-                self.estimate[i] = (1.0 / a).min(MAX_TIME_CONSTANT);
+            if self.flown < ESTIMATOR_SETTLING {
+                continue;
             }
+            let (fit, confidence) = self.fit(i);
+            let used = confidence >= ESTIMATOR_MIN_CONFIDENCE && fit > 0.0;
+            self.refused[i] = !used;
+            self.clipped[i] = used && fit > MAX_TIME_CONSTANT;
+            self.estimate[i] = if used {
+                fit.min(MAX_TIME_CONSTANT)
+            } else {
+                0.0
+            };
         }
+    }
+
+    /// Channel `i`'s fitted T, s, and its ratio to its standard error (0 without excitation).
+    fn fit(&self, i: usize) -> (f64, f64) {
+        let (sxy, syy, sxx, n) = (self.sxy[i], self.syy[i], self.sxx[i], self.weight[i]);
+        let e = ESTIMATOR_MIN_EXCITATION[i];
+        if !(n > 2.0 && syy / n >= e * e) {
+            return (0.0, 0.0);
+        }
+        let t = sxy / syy;
+        // Residual Σ (x − T y)² = Σx² − T Σxy ≥ 0; se(T)² = residual/(n − 1)/Σy².
+        let residual = (sxx - t * sxy).max(0.0);
+        let se = (residual / (n - 1.0) / syy).sqrt();
+        let confidence = if se > 0.0 {
+            t.abs() / se
+        } else {
+            f64::INFINITY
+        };
+        (t, confidence)
     }
 
     /// True if every number is finite and the estimates are in [0, MAX_TIME_CONSTANT].
@@ -561,6 +602,7 @@ impl LagEstimator {
             && self
                 .sxy
                 .iter()
+                .chain(&self.syy)
                 .chain(&self.sxx)
                 .chain(&self.weight)
                 .all(|x| x.is_finite())
@@ -757,5 +799,45 @@ mod tests {
             // Airspeed never excited: stays at the told 0.
             assert_eq!(got[0], 0.0);
         }
+    }
+
+    /// A type-2 course loop (PI on the course error: no steady lag behind a ramp) in a turn
+    /// whose rate varies, with the estimate fed back as a lead as the controller does: the
+    /// fitted lag stays near 0 instead of running to [`MAX_TIME_CONSTANT`].
+    #[test]
+    fn estimator_sees_no_lag_on_a_loop_with_integral_action() {
+        let mut est = LagEstimator::new(&Vector3::zeros());
+        let (v, w, h) = (20.0, Vector3::zeros(), 0.2);
+        let (kp, ki) = (0.8, 0.15);
+        let (mut chi, mut integral) = (0.0_f64, 0.0_f64);
+        let reference = |t: f64| {
+            (
+                0.05 * t + 3.0 * (0.02 * t).sin(),
+                0.05 + 0.06 * (0.02 * t).cos(),
+            )
+        };
+        let observe = |t: f64, chi: f64| {
+            let vel = Vector3::new(v * chi.cos(), v * chi.sin(), 0.0);
+            Observed::new(t, &Vector3::new(0.0, 0.0, -100.0), &vel, &w)
+        };
+        est.restart(observe(0.0, chi));
+        let mut worst = 0.0_f64;
+        for k in 0..2000 {
+            let t = k as f64 * h;
+            let (r, r_dot) = reference(t + 0.5 * h);
+            let chi_c = r + est.estimate[1] * r_dot;
+            for _ in 0..20 {
+                let e = chi_c - chi;
+                integral += e * h / 20.0;
+                chi += (kp * e + ki * integral) * h / 20.0;
+            }
+            est.update(observe(t + h, chi), &Vector3::new(v, chi_c, 100.0), None);
+            worst = worst.max(est.estimate[1]);
+        }
+        assert!(worst < 1.0, "course estimate reached {worst} s");
+        assert!(!est.clipped.iter().any(|&c| c));
+        // Airspeed and altitude never move: refused, led with 0.
+        assert_eq!([est.estimate[0], est.estimate[2]], [0.0, 0.0]);
+        assert!(est.refused[0] && est.refused[2]);
     }
 }

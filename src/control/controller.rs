@@ -179,7 +179,8 @@ pub struct ControllerOutputs {
 /// Warnings a controller reports once per instance (bit set).
 const WARN_COMPENSATION_CUT: u8 = 1 << 0;
 const WARN_DELAY_MARGIN: u8 = 1 << 1;
-const WARNINGS: [(u8, &str); 2] = [
+const WARN_ESTIMATE_CLIPPED: u8 = 1 << 2;
+const WARNINGS: [(u8, &str); 3] = [
     (
         WARN_COMPENSATION_CUT,
         "a latency/autopilot-lag compensation hit a limit (airspeed envelope, course lead of \
@@ -191,6 +192,12 @@ const WARNINGS: [(u8, &str); 2] = [
         "ell * link.latency > 1/e: the observer bound N/ell of Theorem 1 no longer holds with \
          this latency (the error loop oscillates; unstable at pi/2), see \
          docs/autopilot-compensation.md (C4)",
+    ),
+    (
+        WARN_ESTIMATE_CLIPPED,
+        "autopilot.estimateLag: a fitted channel time constant exceeds 30 s and is clipped \
+         (the commands are led with 30 s; 'saturated' is true while it lasts): the lag model \
+         does not fit this autopilot, see docs/autopilot-compensation.md section 3",
     ),
 ];
 
@@ -354,6 +361,10 @@ impl TrackingController {
             self.compensator
                 .estimator
                 .update(now, &command, comp.heading_rate_airspeed());
+            if self.compensator.estimator.clipped.iter().any(|&c| c) {
+                saturation.set_if(true, Saturation::COMPENSATION);
+                self.compensator.pending |= WARN_ESTIMATE_CLIPPED;
+            }
         }
         let mut held = self.hold(time, &m);
         if comp.latency > 0.0 {

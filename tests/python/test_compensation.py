@@ -166,6 +166,11 @@ def test_estimating_on_todays_autopilot_changes_little(plant_fmu, controller_fmu
     result = fly(plant_fmu, controller_fmu, {}, {"autopilot.estimateLag": True})
     error = max_after(result)
     figures("fast autopilot, estimated online: max |eta - eta_d| 170-300 s (m)", error)
+    c = result.controller
+    largest = [c[f"estimate.{n}TimeConstant"].max() for n in ("airspeed", "course", "altitude")]
+    figures("fast autopilot, estimated online: largest T_V, T_chi, T_h (s)", " ".join(f"{t:.2f}" for t in largest))
+    # Its course and altitude loops are type 2: the estimator must see (almost) no lag there.
+    assert max(largest[1:]) <= 1.0
     assert error <= 1.5
 
 

@@ -199,3 +199,25 @@ def test_the_identified_compensation_recovers_the_orbit_behind_a_latency(plant_6
     figures("no latency, identified airspeed lag led: max / RMS distance after two orbits (m)",
             f"{worst_0:.2f} / {rms_0:.2f}")
     assert worst_0 <= 3.0
+
+
+def test_estimating_the_lags_online_leaves_the_type_2_loops_unled(plant_6dof_fmu, controller_fmu, figures):
+    # Issue 8c: the course and altitude loops integrate their error (no steady lag behind a ramp).
+    # The estimator once ran the altitude constant to its 30 s limit (237 m max / 164 m RMS); it
+    # must find no lag there and fly close to the uncompensated orbit (1.65 m).
+    params = read_parameter_set(str(ROOT / "examples" / "aerosonde_6dof.json"))
+    c = {**params.controller, "autopilot.estimateLag": True}
+    r = connect_by_name(plant_6dof_fmu, controller_fmu, step=0.2, duration=400.0,
+                        plant_start={**params.plant, "environment.windEast": 3.0}, controller_start=c)
+    eta_d = inclined_orbit(r.time, radius=c["trajectory.radius"], ground_speed=c["trajectory.groundSpeed"],
+                           altitude=c["trajectory.altitude"], amplitude=c["trajectory.altitudeAmplitude"])
+    eta = np.column_stack([r.plant["position.north"], r.plant["position.east"], r.plant["position.down"]])
+    after = r.time >= 4 * math.pi * c["trajectory.radius"] / c["trajectory.groundSpeed"]
+    distance = np.linalg.norm(eta - eta_d, axis=1)[after]
+    worst, rms = float(distance.max()), float(np.sqrt(np.mean(distance ** 2)))
+    t = {n: r.controller[f"estimate.{n}TimeConstant"] for n in ("airspeed", "course", "altitude")}
+    figures("estimateLag: max / RMS distance after two orbits (m)", f"{worst:.2f} / {rms:.2f}")
+    figures("estimateLag: largest T_V, T_chi, T_h over the flight (s)",
+            " ".join(f"{t[n].max():.2f}" for n in t))
+    assert max(t["course"].max(), t["altitude"].max()) <= 1.0, "no lag invented on a type-2 loop"
+    assert worst <= 3.0
