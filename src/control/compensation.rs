@@ -840,4 +840,29 @@ mod tests {
         assert_eq!([est.estimate[0], est.estimate[2]], [0.0, 0.0]);
         assert!(est.refused[0] && est.refused[2]);
     }
+
+    /// A lag longer than [`MAX_TIME_CONSTANT`] (an altitude climbing 0.1 m/s, 6 m behind its
+    /// command: T = 60 s) is clipped to the limit and reported.
+    #[test]
+    fn estimator_clips_a_lag_beyond_its_limit_and_says_so() {
+        let mut est = LagEstimator::new(&Vector3::zeros());
+        let w = Vector3::zeros();
+        let observe = |t: f64| {
+            Observed::new(
+                t,
+                &Vector3::new(0.0, 0.0, -100.0 - 0.1 * t),
+                &Vector3::new(20.0, 0.0, 0.0),
+                &w,
+            )
+        };
+        est.restart(observe(0.0));
+        for k in 0..500 {
+            let t = k as f64 * 0.2;
+            let h_c = 100.0 + 0.1 * (t + 0.1) + 6.0;
+            est.update(observe(t + 0.2), &Vector3::new(20.0, 0.0, h_c), None);
+        }
+        assert_eq!(est.estimate[2], MAX_TIME_CONSTANT);
+        assert!(est.clipped[2] && !est.refused[2]);
+        assert!(est.is_consistent());
+    }
 }
