@@ -63,11 +63,7 @@ impl Default for Gains {
 impl Gains {
     /// Names the first gain that is not usable.
     pub fn validate(&self) -> Result<(), String> {
-        for (name, value) in [("k1", self.k1), ("k2", self.k2), ("k3", self.k3)] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(format!("{name} must be > 0, got {value}"));
-            }
-        }
+        super::require_positive(&[("k1", self.k1), ("k2", self.k2), ("k3", self.k3)])?;
         if !(self.ell.is_finite() && self.ell >= 0.0) {
             return Err(format!("ell must be >= 0, got {}", self.ell));
         }

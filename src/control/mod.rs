@@ -26,6 +26,22 @@ pub mod trajectory;
 #[cfg(test)]
 mod tests;
 
+/// The first of `values` (FMU name, value) that is not a finite number > 0, as a message.
+pub(crate) fn require_positive(values: &[(&str, f64)]) -> Result<(), String> {
+    match values.iter().find(|(_, v)| !(v.is_finite() && *v > 0.0)) {
+        Some((name, value)) => Err(format!("{name} must be > 0, got {value}")),
+        None => Ok(()),
+    }
+}
+
+/// The first of `values` (FMU name, value) that is not finite, as a message.
+pub(crate) fn require_finite(values: &[(&str, f64)]) -> Result<(), String> {
+    match values.iter().find(|(_, v)| !v.is_finite()) {
+        Some((name, value)) => Err(format!("{name} must be finite, got {value}")),
+        None => Ok(()),
+    }
+}
+
 pub use compensation::Compensation;
 pub use controller::{
     ControllerConfig, ControllerOutputs, Measurement, TrackingController, VelocitySource,

@@ -73,25 +73,16 @@ impl InclinedOrbit {
 
     /// Names the first parameter that is not usable (FMU names).
     pub fn validate(&self) -> Result<(), String> {
-        for (name, value) in [
+        super::require_positive(&[
             ("trajectory.radius", self.radius),
             ("trajectory.groundSpeed", self.ground_speed),
-        ] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(format!("{name} must be > 0, got {value}"));
-            }
-        }
-        for (name, value) in [
+        ])?;
+        super::require_finite(&[
             ("trajectory.altitude", self.altitude),
             ("trajectory.altitudeAmplitude", self.altitude_amplitude),
             ("trajectory.centerNorth", self.center_north),
             ("trajectory.centerEast", self.center_east),
-        ] {
-            if !value.is_finite() {
-                return Err(format!("{name} must be finite, got {value}"));
-            }
-        }
-        Ok(())
+        ])
     }
 }
 

@@ -54,27 +54,18 @@ impl FigureEight {
 
     /// Names the first parameter that is not usable (FMU names).
     pub fn validate(&self) -> Result<(), String> {
-        for (name, value) in [
+        crate::control::require_positive(&[
             ("trajectory.length", self.length),
             ("trajectory.width", self.width),
             ("trajectory.period", self.period),
-        ] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(format!("{name} must be > 0, got {value}"));
-            }
-        }
-        for (name, value) in [
+        ])?;
+        crate::control::require_finite(&[
             ("trajectory.altitude", self.altitude),
             ("trajectory.altitudeAmplitude", self.altitude_amplitude),
             ("trajectory.centerNorth", self.center_north),
             ("trajectory.centerEast", self.center_east),
             ("trajectory.course", self.course),
-        ] {
-            if !value.is_finite() {
-                return Err(format!("{name} must be finite, got {value}"));
-            }
-        }
-        Ok(())
+        ])
     }
 }
 

@@ -36,24 +36,14 @@ impl Line {
 
     /// Names the first parameter that is not usable (FMU names).
     pub fn validate(&self) -> Result<(), String> {
-        if !(self.ground_speed.is_finite() && self.ground_speed > 0.0) {
-            return Err(format!(
-                "trajectory.groundSpeed must be > 0, got {}",
-                self.ground_speed
-            ));
-        }
-        for (name, value) in [
+        crate::control::require_positive(&[("trajectory.groundSpeed", self.ground_speed)])?;
+        crate::control::require_finite(&[
             ("trajectory.centerNorth", self.center_north),
             ("trajectory.centerEast", self.center_east),
             ("trajectory.altitude", self.altitude),
             ("trajectory.course", self.course),
             ("trajectory.climbRate", self.climb_rate),
-        ] {
-            if !value.is_finite() {
-                return Err(format!("{name} must be finite, got {value}"));
-            }
-        }
-        Ok(())
+        ])
     }
 }
 

@@ -228,25 +228,17 @@ impl Racetrack {
 
     /// Names the first parameter that is not usable (FMU names).
     pub fn validate(&self) -> Result<(), String> {
-        for (name, value) in [
+        crate::control::require_positive(&[
             ("trajectory.length", self.length),
             ("trajectory.width", self.width),
             ("trajectory.groundSpeed", self.ground_speed),
-        ] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(format!("{name} must be > 0, got {value}"));
-            }
-        }
-        for (name, value) in [
+        ])?;
+        crate::control::require_finite(&[
             ("trajectory.altitude", self.altitude),
             ("trajectory.centerNorth", self.center_north),
             ("trajectory.centerEast", self.center_east),
             ("trajectory.course", self.course),
-        ] {
-            if !value.is_finite() {
-                return Err(format!("{name} must be finite, got {value}"));
-            }
-        }
+        ])?;
         let g = &self.geometry;
         if !(g.kappa_max.is_finite() && g.kappa_max > 0.0) {
             return Err(format!("racetrack geometry is not finite: {g:?}"));
