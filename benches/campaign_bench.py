@@ -41,6 +41,7 @@ runs = {runs}
 seed_to = ["plant.environment.turbulenceSeed"]
 [fixed]
 "plant.environment.turbulence" = true
+"controller.trajectory.allowInfeasible" = true   # fly winds above 5 m/s too (the orbit then needs < 10 m/s airspeed)
 [factors]
 "wind.speed" = {{ distribution = "uniform", low = 0.0, high = 6.0 }}
 "wind.from" = {{ distribution = "uniform", low = 0.0, high = 360.0 }}
