@@ -8,9 +8,9 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
 
 use super::ffi::*;
-use super::state::{Function, State};
-use crate::fmu::instance::{panic_message, Emit, Logger, Outcome, INSTANCE_MAGIC};
+use super::state::Function;
 pub use crate::fmu::instance::{percent_decode, resource_folder};
+use crate::fmu::instance::{Emit, Logger, Outcome, INSTANCE_MAGIC};
 use crate::fmu::variables::{check_table, Kind, MAX_STRING_BYTES};
 use crate::fmu::{serialize, snapshot, Instance, Model, LOG_CATEGORIES};
 
@@ -72,39 +72,11 @@ unsafe fn call<M: Model>(
     if instance.magic != INSTANCE_MAGIC {
         return fmi2Status::Error;
     }
-    let state = instance.core.state;
-    if !function.is_allowed_in(state) {
-        instance.log(
-            fmi2Status::Error,
-            "logStatusError",
-            &format!("fmi2{function:?}: illegal call sequence: not allowed in state {state:?}"),
-        );
-        // A refused call has no effect, on the state machine either.
-        return fmi2Status::Error;
-    }
-    match catch_unwind(AssertUnwindSafe(|| body(&mut *instance))) {
-        Ok(Ok(status)) => status,
-        Ok(Err(message)) => {
-            instance.log(
-                fmi2Status::Error,
-                "logStatusError",
-                &format!("fmi2{function:?}: {message}"),
-            );
-            if instance.core.state != State::Fatal {
-                instance.core.state = State::Error;
-            }
-            fmi2Status::Error
-        }
-        Err(payload) => {
-            instance.core.state = State::Fatal;
-            instance.log(
-                fmi2Status::Fatal,
-                "logStatusFatal",
-                &format!("fmi2{function:?}: internal error (panic: {}); the instance cannot be used any more", panic_message(&*payload)),
-            );
-            fmi2Status::Fatal
-        }
-    }
+    instance.run_checked(
+        format_args!("{function:?}"),
+        |state| function.is_allowed_in(state),
+        body,
+    )
 }
 
 /// A slice from a C array, refusing NULL when elements are expected.

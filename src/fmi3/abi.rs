@@ -9,8 +9,8 @@ use std::path::PathBuf;
 use std::ptr;
 
 use super::ffi::*;
-use super::state::{Function, State};
-use crate::fmu::instance::{panic_message, Emit, Logger, Outcome, INSTANCE_MAGIC};
+use super::state::Function;
+use crate::fmu::instance::{Emit, Logger, Outcome, INSTANCE_MAGIC};
 use crate::fmu::variables::{check_table, Causality, Kind, MAX_STRING_BYTES};
 use crate::fmu::{serialize, snapshot, Instance, Model, LOG_CATEGORIES};
 
@@ -58,41 +58,7 @@ unsafe fn call<M: Model>(
     if instance.magic != INSTANCE_MAGIC {
         return fmi3Status::Error;
     }
-    let state = instance.core.state;
-    if !function.is_allowed_in(state) {
-        instance.log(
-            fmi3Status::Error,
-            "logStatusError",
-            &format!("fmi3{name}: illegal call sequence: not allowed in state {state:?}"),
-        );
-        return fmi3Status::Error;
-    }
-    match catch_unwind(AssertUnwindSafe(|| body(&mut *instance))) {
-        Ok(Ok(status)) => status,
-        Ok(Err(message)) => {
-            instance.log(
-                fmi3Status::Error,
-                "logStatusError",
-                &format!("fmi3{name}: {message}"),
-            );
-            if instance.core.state != State::Fatal {
-                instance.core.state = State::Error;
-            }
-            fmi3Status::Error
-        }
-        Err(payload) => {
-            instance.core.state = State::Fatal;
-            instance.log(
-                fmi3Status::Fatal,
-                "logStatusFatal",
-                &format!(
-                    "fmi3{name}: internal error (panic: {}); the instance cannot be used any more",
-                    panic_message(&*payload)
-                ),
-            );
-            fmi3Status::Fatal
-        }
-    }
+    instance.run_checked(name, |state| function.is_allowed_in(state), body)
 }
 
 unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {

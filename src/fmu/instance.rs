@@ -125,6 +125,54 @@ impl<M: Model> Instance<M> {
         self.logger.log(&self.name, status, category, message);
     }
 
+    /// The checked body that every exported function of every FMI version shares: a call the
+    /// version's state table does not `allow` in the current state is refused with no other
+    /// effect; otherwise `body` runs with unwinding caught, a failure is logged as
+    /// `<api><function>: ...`, an error moves the instance to `Error` and a panic to `Fatal`.
+    pub fn run_checked(
+        &mut self,
+        function: impl std::fmt::Display,
+        allow: impl FnOnce(State) -> bool,
+        body: impl FnOnce(&mut Self) -> Outcome,
+    ) -> Status {
+        let (api, state) = (self.api, self.core.state);
+        if !allow(state) {
+            self.log(
+                Status::Error,
+                "logStatusError",
+                &format!("{api}{function}: illegal call sequence: not allowed in state {state:?}"),
+            );
+            // A refused call has no effect, on the state machine either.
+            return Status::Error;
+        }
+        match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| body(&mut *self))) {
+            Ok(Ok(status)) => status,
+            Ok(Err(message)) => {
+                self.log(
+                    Status::Error,
+                    "logStatusError",
+                    &format!("{api}{function}: {message}"),
+                );
+                if self.core.state != State::Fatal {
+                    self.core.state = State::Error;
+                }
+                Status::Error
+            }
+            Err(payload) => {
+                self.core.state = State::Fatal;
+                self.log(
+                    Status::Fatal,
+                    "logStatusFatal",
+                    &format!(
+                        "{api}{function}: internal error (panic: {}); the instance cannot be used any more",
+                        panic_message(&*payload)
+                    ),
+                );
+                Status::Fatal
+            }
+        }
+    }
+
     /// The prefix of function names in messages (`fmi2`, `fmi3`).
     pub fn api(&self) -> &'static str {
         self.api
