@@ -52,18 +52,20 @@ impl ClosedLoop {
             std::array::from_fn(|k| PlantVar::CommandAirspeed.vr() + k as u32);
         let (mut measured, mut command) = ([0.0; 9], [0.0; 3]);
         self.plant
-            .read(Kind::Real, &from_plant, |k, v| measured[k] = v)
+            .read(Kind::Float64, &from_plant, |k, v| measured[k] = v)
             .unwrap();
         self.controller
-            .set(Kind::Real, &to_controller, &measured)
+            .set(Kind::Float64, &to_controller, &measured)
             .unwrap();
         let started = Instant::now();
         self.controller.do_step(self.t, self.h).unwrap();
         let controller_time = started.elapsed();
         self.controller
-            .read(Kind::Real, &commands, |k, v| command[k] = v)
+            .read(Kind::Float64, &commands, |k, v| command[k] = v)
             .unwrap();
-        self.plant.set(Kind::Real, &plant_inputs, &command).unwrap();
+        self.plant
+            .set(Kind::Float64, &plant_inputs, &command)
+            .unwrap();
         let started = Instant::now();
         self.plant.do_step(self.t, self.h).unwrap();
         let plant_time = started.elapsed();
@@ -131,7 +133,7 @@ fn plant_6dof_steps(c: &mut Criterion) {
                     }
                     let course = t / 16.0;
                     plant
-                        .set(Kind::Real, &[P::CommandCourse.vr()], &[course])
+                        .set(Kind::Float64, &[P::CommandCourse.vr()], &[course])
                         .unwrap();
                     let started = Instant::now();
                     plant.do_step(t, h).unwrap();

@@ -16,7 +16,7 @@
 
 use std::fmt::Write as _;
 
-use crate::fmi2::variables::format_real;
+use crate::fmi2::variables::format_float;
 use crate::fmi2::{Causality, Kind, Model, Variable};
 
 /// One FMU inside the system.
@@ -109,15 +109,15 @@ impl ParameterSet {
             v.check_value(value)
                 .map_err(|e| format!("parameter set {}: {e}", self.name))?;
             let typed = match v.kind {
-                Kind::Real if v.unit.is_empty() => {
-                    format!("<ssv:Real value=\"{}\"/>", format_real(value))
+                Kind::Float64 if v.unit.is_empty() => {
+                    format!("<ssv:Real value=\"{}\"/>", format_float(value))
                 }
-                Kind::Real => format!(
+                Kind::Float64 => format!(
                     "<ssv:Real value=\"{}\" unit=\"{}\"/>",
-                    format_real(value),
+                    format_float(value),
                     escape(v.unit)
                 ),
-                Kind::Integer => format!("<ssv:Integer value=\"{}\"/>", value as i64),
+                Kind::Int32 => format!("<ssv:Integer value=\"{}\"/>", value as i64),
                 Kind::Boolean => format!("<ssv:Boolean value=\"{}\"/>", value != 0.0),
                 Kind::String => {
                     return Err(format!(
@@ -138,7 +138,7 @@ impl ParameterSet {
             self.values
                 .iter()
                 .filter_map(|(n, _)| component.variable(n))
-                .filter(|v| v.kind == Kind::Real),
+                .filter(|v| v.kind == Kind::Float64),
         ));
         xml.push_str("</ssv:ParameterSet>\n");
         Ok(xml)
@@ -270,7 +270,8 @@ impl SystemStructure {
             .iter()
             .flat_map(|c| c.variables.iter())
             .filter(|v| {
-                v.kind == Kind::Real && matches!(v.causality, Causality::Input | Causality::Output)
+                v.kind == Kind::Float64
+                    && matches!(v.causality, Causality::Input | Causality::Output)
             });
         xml.push_str(&units_xml("ssd", reals));
         let _ = write!(
@@ -284,9 +285,9 @@ impl SystemStructure {
              \x20     </ssc:Annotation>\n\
              \x20   </ssd:Annotations>\n\
              \x20 </ssd:DefaultExperiment>\n</ssd:SystemStructureDescription>\n",
-            format_real(start),
-            format_real(stop),
-            format_real(step)
+            format_float(start),
+            format_float(stop),
+            format_float(step)
         );
         Ok(xml)
     }
@@ -310,9 +311,9 @@ impl SystemStructure {
 /// `ssc:Real` with its unit, or the type element of another kind.
 fn connector_type(v: &Variable) -> String {
     match v.kind {
-        Kind::Real if v.unit.is_empty() => "<ssc:Real/>".into(),
-        Kind::Real => format!("<ssc:Real unit=\"{}\"/>", escape(v.unit)),
-        Kind::Integer => "<ssc:Integer/>".into(),
+        Kind::Float64 if v.unit.is_empty() => "<ssc:Real/>".into(),
+        Kind::Float64 => format!("<ssc:Real unit=\"{}\"/>", escape(v.unit)),
+        Kind::Int32 => "<ssc:Integer/>".into(),
         Kind::Boolean => "<ssc:Boolean/>".into(),
         Kind::String => "<ssc:String/>".into(),
     }

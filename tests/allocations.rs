@@ -63,7 +63,7 @@ fn compensated_closed_loop_steps_allocate_nothing() {
     controller.setup_experiment(0.0, None).unwrap();
     controller.enter_initialization_mode().unwrap();
     let reals = [CtrlVar::LinkLatency, CtrlVar::AutopilotCourseTimeConstant].map(|v| v.vr());
-    controller.set(Kind::Real, &reals, &[1.6, 5.0]).unwrap();
+    controller.set(Kind::Float64, &reals, &[1.6, 5.0]).unwrap();
     let booleans = [
         CtrlVar::AutopilotHeadingRateForm,
         CtrlVar::AutopilotEstimateLag,
@@ -149,16 +149,16 @@ fn closed_loop_with<M: Model, V: VariableId>(
     let mut command = [0.0; 3];
     let mut exchange = |t: f64, h: f64| {
         plant
-            .read(Kind::Real, &from_plant, |k, v| measured[k] = v)
+            .read(Kind::Float64, &from_plant, |k, v| measured[k] = v)
             .unwrap();
         controller
-            .set(Kind::Real, &to_controller, &measured)
+            .set(Kind::Float64, &to_controller, &measured)
             .unwrap();
         controller.do_step(t, h).unwrap();
         controller
-            .read(Kind::Real, &commands, |k, v| command[k] = v)
+            .read(Kind::Float64, &commands, |k, v| command[k] = v)
             .unwrap();
-        plant.set(Kind::Real, &plant_inputs, &command).unwrap();
+        plant.set(Kind::Float64, &plant_inputs, &command).unwrap();
         plant.do_step(t, h).unwrap();
     };
     // The counter sees this thread's allocations.

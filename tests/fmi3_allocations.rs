@@ -78,7 +78,7 @@ fn fmi3_steps_through_the_c_bodies_allocate_nothing() {
         let s = abi::set_values::<M, f64>(
             c,
             "SetFloat64",
-            Kind::Real,
+            Kind::Float64,
             Values {
                 vr: inputs.as_ptr(),
                 nvr: 3,
@@ -102,7 +102,7 @@ fn fmi3_steps_through_the_c_bodies_allocate_nothing() {
         let s = abi::get_values::<M, f64>(
             c,
             "GetFloat64",
-            Kind::Real,
+            Kind::Float64,
             Values {
                 vr: outputs.as_ptr(),
                 nvr: 3,

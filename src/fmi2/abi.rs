@@ -10,9 +10,15 @@ use std::ptr;
 use super::ffi::*;
 use super::state::Function;
 pub use crate::fmu::instance::{percent_decode, resource_folder};
-use crate::fmu::instance::{Emit, Logger, Outcome, INSTANCE_MAGIC};
+use crate::fmu::instance::{Api, Emit, Logger, Outcome, INSTANCE_MAGIC};
 use crate::fmu::variables::{check_table, Kind, MAX_STRING_BYTES};
 use crate::fmu::{serialize, snapshot, Instance, Model, LOG_CATEGORIES};
+
+/// The core's messages in FMI 2.0's words: `fmi2` functions, `Real` and `Integer` values.
+pub const API: Api = Api {
+    prefix: "fmi2",
+    type_name,
+};
 
 /// The FMI 2.0 logger (variadic, instance name first), always called with `"%s"`.
 unsafe fn emit(
@@ -182,14 +188,8 @@ pub unsafe fn instantiate<M: Model>(
         let resources = c_str(resource_location)
             .and_then(|l| l.to_str().ok())
             .and_then(resource_folder);
-        let instance = Instance::<M>::new(
-            name,
-            logger,
-            "fmi2",
-            fmi_bool(logging_on),
-            expected,
-            resources,
-        );
+        let instance =
+            Instance::<M>::new(name, logger, API, fmi_bool(logging_on), expected, resources);
         instance.log_call(|| format!("fmi2Instantiate({})", name.to_string_lossy()));
         Box::into_raw(Box::new(instance)) as fmi2Component
     }));
@@ -485,7 +485,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
             return Err("FMUstate is NULL".into());
         }
         let input = slice(bytes as *const u8, size, "serializedState")?;
-        let core = serialize::decode::<M>(&i.guid, input)?;
+        let core = serialize::decode::<M>(&i.guid, input, API.type_name)?;
         snapshot::store(state, core);
         Ok(fmi2Status::OK)
     })

@@ -97,7 +97,7 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *mut fmi2Real,
             ) -> fmi2Status {
-                abi::get_values::<M, _>(c, Kind::Real, vr, nvr, value, |x| x)
+                abi::get_values::<M, _>(c, Kind::Float64, vr, nvr, value, |x| x)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetInteger(
@@ -106,7 +106,7 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *mut fmi2Integer,
             ) -> fmi2Status {
-                abi::get_values::<M, _>(c, Kind::Integer, vr, nvr, value, |x| x as fmi2Integer)
+                abi::get_values::<M, _>(c, Kind::Int32, vr, nvr, value, |x| x as fmi2Integer)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetBoolean(
@@ -139,7 +139,7 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *const fmi2Real,
             ) -> fmi2Status {
-                abi::set_values::<M, _>(c, Kind::Real, vr, nvr, value, |x| x)
+                abi::set_values::<M, _>(c, Kind::Float64, vr, nvr, value, |x| x)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetInteger(
@@ -148,7 +148,7 @@ macro_rules! export_fmi2 {
                 nvr: usize,
                 value: *const fmi2Integer,
             ) -> fmi2Status {
-                abi::set_values::<M, _>(c, Kind::Integer, vr, nvr, value, |x| x as f64)
+                abi::set_values::<M, _>(c, Kind::Int32, vr, nvr, value, |x| x as f64)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetBoolean(

@@ -17,6 +17,18 @@ pub type fmi2Char = c_char;
 pub type fmi2String = *const fmi2Char;
 pub type fmi2Byte = c_char;
 
+/// The FMI 2.0 name of a core value type, as in `fmi2Real`, `fmi2SetInteger` and the model
+/// description's `<Real>`, `<Integer>` (the core names them as FMI 3.0 does).
+pub const fn type_name(kind: crate::fmu::Kind) -> &'static str {
+    use crate::fmu::Kind;
+    match kind {
+        Kind::Float64 => "Real",
+        Kind::Int32 => "Integer",
+        Kind::Boolean => "Boolean",
+        Kind::String => "String",
+    }
+}
+
 pub const FMI2_TRUE: fmi2Boolean = 1;
 pub const FMI2_FALSE: fmi2Boolean = 0;
 

@@ -6,7 +6,8 @@ use std::io;
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 
-use super::variables::{format_real, unit, Causality, Kind, Variable};
+use super::ffi::type_name;
+use super::variables::{format_float, unit, Causality, Kind, Variable};
 use super::{Model, LOG_CATEGORIES};
 
 const GENERATION_TOOL: &str = concat!("uav-track-fmu ", env!("CARGO_PKG_VERSION"));
@@ -91,9 +92,9 @@ fn write_model_description<M: Model>() -> io::Result<String> {
             })?;
             w.create_element("DefaultExperiment")
                 .with_attributes([
-                    ("startTime", format_real(start).as_str()),
-                    ("stopTime", format_real(stop).as_str()),
-                    ("stepSize", format_real(step).as_str()),
+                    ("startTime", format_float(start).as_str()),
+                    ("stopTime", format_float(stop).as_str()),
+                    ("stepSize", format_float(step).as_str()),
                 ])
                 .write_empty()?;
             w.create_element("ModelVariables")
@@ -160,15 +161,15 @@ fn write_variable(w: &mut Writer<Vec<u8>>, vr: usize, v: &Variable) -> io::Resul
     }
     let start = v.start_text();
     let bound = |x: f64| {
-        if v.kind == Kind::Integer {
+        if v.kind == Kind::Int32 {
             format!("{}", x as i64)
         } else {
-            format_real(x)
+            format_float(x)
         }
     };
     let (min, max) = (bound(v.min), bound(v.max));
     let mut type_attributes: Vec<(&str, &str)> = Vec::new();
-    if v.kind == Kind::Real && !v.unit.is_empty() {
+    if v.kind == Kind::Float64 && !v.unit.is_empty() {
         type_attributes.push(("unit", v.unit));
     }
     if !matches!(v.kind, Kind::Boolean | Kind::String) {
@@ -185,7 +186,7 @@ fn write_variable(w: &mut Writer<Vec<u8>>, vr: usize, v: &Variable) -> io::Resul
     w.create_element("ScalarVariable")
         .with_attributes(attributes)
         .write_inner_content(|w| {
-            w.create_element(v.type_name())
+            w.create_element(type_name(v.kind))
                 .with_attributes(type_attributes)
                 .write_empty()?;
             Ok::<_, io::Error>(())
@@ -215,7 +216,7 @@ pub fn documentation_html<M: Model>() -> String {
             "<tr><td><code>{}</code></td><td>{vr}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             escape_html(v.name),
             v.causality_name(),
-            v.type_name(),
+            type_name(v.kind),
             escape_html(v.unit),
             start_column(v),
             escape_html(v.description)
@@ -243,7 +244,7 @@ pub fn variable_table_markdown<M: Model>() -> String {
             "| `{}` | {vr} | {} | {} | {} | {} | {} |\n",
             v.name,
             v.causality_name(),
-            v.type_name(),
+            type_name(v.kind),
             v.unit,
             start_column(v),
             v.description.replace('|', "\\|")

@@ -134,8 +134,8 @@ impl Function {
     /// `fmi2Get<kind>` for a base type.
     pub const fn getter(kind: crate::fmu::Kind) -> Self {
         match kind {
-            crate::fmu::Kind::Real => Function::GetReal,
-            crate::fmu::Kind::Integer => Function::GetInteger,
+            crate::fmu::Kind::Float64 => Function::GetReal,
+            crate::fmu::Kind::Int32 => Function::GetInteger,
             crate::fmu::Kind::Boolean => Function::GetBoolean,
             crate::fmu::Kind::String => Function::GetString,
         }
@@ -144,8 +144,8 @@ impl Function {
     /// `fmi2Set<kind>` for a base type.
     pub const fn setter(kind: crate::fmu::Kind) -> Self {
         match kind {
-            crate::fmu::Kind::Real => Function::SetReal,
-            crate::fmu::Kind::Integer => Function::SetInteger,
+            crate::fmu::Kind::Float64 => Function::SetReal,
+            crate::fmu::Kind::Int32 => Function::SetInteger,
             crate::fmu::Kind::Boolean => Function::SetBoolean,
             crate::fmu::Kind::String => Function::SetString,
         }

@@ -9,16 +9,16 @@ use serde::{Deserialize, Serialize};
 use super::abi;
 use super::ffi::*;
 use super::*;
-use crate::fmi2_variables;
+use crate::fmu_variables;
 
-fmi2_variables! {
+fmu_variables! {
     enum ToyVar in TOY_VARIABLES {
         U = Variable::input("u", "1/s", 0.0, "Forcing"),
         Rate = Variable::parameter("rate", "1/s", 1.0, "Decay rate, > 0").range(0.0, 100.0),
         PanicAt = Variable::parameter("panicAt", "s", 1e9, "The model panics at this time"),
         X = Variable::output("x", "m", "State"),
         Y = Variable::output("y", "m", "State plus input").depends_on(&[ToyVar::U as u32]),
-        Count = Variable::output("count", "", "Steps taken").integer(),
+        Count = Variable::output("count", "", "Steps taken").int32(),
         Label = Variable::parameter("label", "", 0.0, "A name; \"bad\" is refused, \"warn\" warns")
             .string("toy"),
     }
@@ -178,12 +178,12 @@ impl Master {
 
 fn get_real(c: fmi2Component, vr: u32) -> (fmi2Status, f64) {
     let mut v = f64::NAN;
-    let s = unsafe { abi::get_values::<Toy, _>(c, Kind::Real, &vr, 1, &mut v, |x| x) };
+    let s = unsafe { abi::get_values::<Toy, _>(c, Kind::Float64, &vr, 1, &mut v, |x| x) };
     (s, v)
 }
 
 fn set_real(c: fmi2Component, vr: u32, value: f64) -> fmi2Status {
-    unsafe { abi::set_values::<Toy, _>(c, Kind::Real, &vr, 1, &value, |x| x) }
+    unsafe { abi::set_values::<Toy, _>(c, Kind::Float64, &vr, 1, &value, |x| x) }
 }
 
 fn step(c: fmi2Component, t: f64, h: f64) -> fmi2Status {
@@ -286,7 +286,7 @@ fn unknown_references_wrong_types_and_outputs_are_refused() {
     let m = Master::new();
     let c = m.initialized();
     let s = unsafe {
-        abi::get_values::<Toy, f64>(c, Kind::Real, ptr::null(), 2, ptr::null_mut(), |x| x)
+        abi::get_values::<Toy, f64>(c, Kind::Float64, ptr::null(), 2, ptr::null_mut(), |x| x)
     };
     assert_eq!(s, fmi2Status::Error);
     assert!(m.last_message().contains("NULL"));

@@ -10,9 +10,12 @@ use std::ptr;
 
 use super::ffi::*;
 use super::state::Function;
-use crate::fmu::instance::{Emit, Logger, Outcome, INSTANCE_MAGIC};
+use crate::fmu::instance::{Api, Emit, Logger, Outcome, INSTANCE_MAGIC};
 use crate::fmu::variables::{check_table, Causality, Kind, MAX_STRING_BYTES};
 use crate::fmu::{serialize, snapshot, Instance, Model, LOG_CATEGORIES};
+
+/// The core's messages in FMI 3.0's words, which are the core's own (`Float64`, `Int32`).
+pub const API: Api = Api::FMI3;
 
 /// The FMI 3.0 logger: environment, status, category, message (no format string).
 unsafe fn emit(logger: &Logger, _name: &CStr, status: fmi3Status, category: &str, message: &str) {
@@ -197,7 +200,7 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
             .and_then(|l| l.to_str().ok())
             .filter(|p| !p.is_empty())
             .map(PathBuf::from);
-        let instance = Instance::<M>::new(name, logger, "fmi3", logging_on, expected, resources);
+        let instance = Instance::<M>::new(name, logger, API, logging_on, expected, resources);
         instance.log_call(|| format!("fmi3InstantiateCoSimulation({})", name.to_string_lossy()));
         Box::into_raw(Box::new(instance)) as fmi3Instance
     }));
@@ -342,7 +345,7 @@ pub unsafe fn get_values<M: Model, T>(
         let vrs = slice(vr, nvr, "valueReferences")?;
         let out = slice_mut(values, nvr, "values")?;
         let time = time_reference::<M>();
-        if kind == Kind::Real && vrs.contains(&time) {
+        if kind == Kind::Float64 && vrs.contains(&time) {
             for (k, &r) in vrs.iter().enumerate() {
                 if r == time {
                     out[k] = convert(i.time());
@@ -425,7 +428,7 @@ pub unsafe fn wrong_type<M: Model>(
                 Some(v) => format!(
                     "valueReference {r} ({}) is of type {}, not {wanted}",
                     v.name,
-                    v.fmi3_type_name()
+                    v.kind.name()
                 ),
             }),
         }
@@ -666,7 +669,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
                 return Err("FMUState is NULL".into());
             }
             let input = slice(bytes, size, "serializedState")?;
-            let core = serialize::decode::<M>(&i.guid, input)?;
+            let core = serialize::decode::<M>(&i.guid, input, API.type_name)?;
             snapshot::store(state, core);
             Ok(fmi3Status::OK)
         },

@@ -169,7 +169,7 @@ macro_rules! export_fmi3 {
                 abi::get_values::<M, _>(
                     c,
                     "GetFloat64",
-                    Kind::Real,
+                    Kind::Float64,
                     abi::Values {
                         vr,
                         nvr,
@@ -190,7 +190,7 @@ macro_rules! export_fmi3 {
                 abi::set_values::<M, _>(
                     c,
                     "SetFloat64",
-                    Kind::Real,
+                    Kind::Float64,
                     abi::Values {
                         vr,
                         nvr,
@@ -291,7 +291,7 @@ macro_rules! export_fmi3 {
                 abi::get_values::<M, _>(
                     c,
                     "GetInt32",
-                    Kind::Integer,
+                    Kind::Int32,
                     abi::Values {
                         vr,
                         nvr,
@@ -312,7 +312,7 @@ macro_rules! export_fmi3 {
                 abi::set_values::<M, _>(
                     c,
                     "SetInt32",
-                    Kind::Integer,
+                    Kind::Int32,
                     abi::Values {
                         vr,
                         nvr,

@@ -5,7 +5,7 @@ use std::io;
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 
-use crate::fmu::variables::{format_real, unit, Causality, Kind, Variable};
+use crate::fmu::variables::{format_float, unit, Causality, Kind, Variable};
 use crate::fmu::{Model, LOG_CATEGORIES};
 
 const GENERATION_TOOL: &str = concat!("uav-track-fmu ", env!("CARGO_PKG_VERSION"));
@@ -18,7 +18,7 @@ pub fn model_description<M: Model>() -> String {
 fn units_used(variables: &[Variable]) -> Vec<&'static str> {
     let mut used: Vec<&'static str> = vec!["s"]; // the independent variable's
     for v in variables {
-        if v.kind == Kind::Real && !v.unit.is_empty() && !used.contains(&v.unit) {
+        if v.kind == Kind::Float64 && !v.unit.is_empty() && !used.contains(&v.unit) {
             used.push(v.unit);
         }
     }
@@ -93,9 +93,9 @@ fn write<M: Model>() -> io::Result<String> {
             })?;
             w.create_element("DefaultExperiment")
                 .with_attributes([
-                    ("startTime", format_real(start).as_str()),
-                    ("stopTime", format_real(stop).as_str()),
-                    ("stepSize", format_real(step).as_str()),
+                    ("startTime", format_float(start).as_str()),
+                    ("stopTime", format_float(stop).as_str()),
+                    ("stepSize", format_float(step).as_str()),
                 ])
                 .write_empty()?;
             w.create_element("ModelVariables")
@@ -154,7 +154,7 @@ fn write_variable(w: &mut Writer<Vec<u8>>, vr: usize, v: &Variable) -> io::Resul
     let vr_text = vr.to_string();
     // FMI 3.0: only Float variables may be continuous.
     let variability = match (v.variability_name(), v.kind) {
-        ("continuous", Kind::Real) | (_, Kind::Real) => v.variability_name(),
+        ("continuous", Kind::Float64) | (_, Kind::Float64) => v.variability_name(),
         ("continuous", _) => "discrete",
         (other, _) => other,
     };
@@ -171,16 +171,16 @@ fn write_variable(w: &mut Writer<Vec<u8>>, vr: usize, v: &Variable) -> io::Resul
         Causality::Input => {}
     }
     let bound = |x: f64| {
-        if v.kind == Kind::Integer {
+        if v.kind == Kind::Int32 {
             format!("{}", x as i64)
         } else {
-            format_real(x)
+            format_float(x)
         }
     };
-    if v.kind == Kind::Real && !v.unit.is_empty() {
+    if v.kind == Kind::Float64 && !v.unit.is_empty() {
         attributes.push(("unit", v.unit.into()));
     }
-    if matches!(v.kind, Kind::Real | Kind::Integer) {
+    if matches!(v.kind, Kind::Float64 | Kind::Int32) {
         if v.min.is_finite() {
             attributes.push(("min", bound(v.min)));
         }
@@ -192,7 +192,7 @@ fn write_variable(w: &mut Writer<Vec<u8>>, vr: usize, v: &Variable) -> io::Resul
         attributes.push(("start", v.start_text()));
     }
     let element = w
-        .create_element(v.fmi3_type_name())
+        .create_element(v.kind.name())
         .with_attributes(attributes.iter().map(|(k, x)| (*k, x.as_str())));
     if v.kind == Kind::String && v.has_start() {
         let start = v.start_text();

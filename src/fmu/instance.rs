@@ -20,6 +20,25 @@ pub(crate) const INSTANCE_MAGIC: u64 = u64::from_le_bytes(*b"FMIINST\0");
 /// (logger, instance name, status, category, message).
 pub type Emit = unsafe fn(&Logger, &CStr, Status, &str, &str);
 
+/// How one FMI version spells what the core reports: the prefix of its function names and its
+/// names of the value types. Each shell passes its own to [`Instance::new`] (`fmi2::abi::API`,
+/// `fmi3::abi::API`), so the core's messages read in the caller's version.
+#[derive(Debug, Clone, Copy)]
+pub struct Api {
+    /// `fmi2` or `fmi3`: the prefix of the function names in messages.
+    pub prefix: &'static str,
+    /// The version's name of a value type (FMI 2.0 says `Real` for [`Kind::Float64`]).
+    pub type_name: fn(Kind) -> &'static str,
+}
+
+impl Api {
+    /// The core's own spelling, FMI 3.0's: used by [`Instance::standalone`].
+    pub const FMI3: Api = Api {
+        prefix: "fmi3",
+        type_name: Kind::name,
+    };
+}
+
 /// The master's logger as the shell found it: the callback and environment pointers, and the
 /// shell's function that calls the callback with its version's signature.
 #[derive(Clone, Copy)]
@@ -52,8 +71,8 @@ pub struct Instance<M: Model> {
     pub(crate) magic: u64,
     name: CString,
     logger: Logger,
-    /// `fmi2` or `fmi3`: the prefix of the function names in messages.
-    api: &'static str,
+    /// The caller's FMI version: function prefix and type names in messages.
+    api: Api,
     pub(crate) logging_on: bool,
     pub(crate) categories: [bool; LOG_CATEGORIES.len()],
     pub(crate) guid: String,
@@ -69,11 +88,11 @@ pub struct Instance<M: Model> {
 pub type Outcome = Result<Status, String>;
 
 impl<M: Model> Instance<M> {
-    /// A new instance; `api` (`fmi2`, `fmi3`) prefixes function names in its messages.
+    /// A new instance; its messages are spelled as `api` says.
     pub fn new(
         name: &CStr,
         logger: Logger,
-        api: &'static str,
+        api: Api,
         logging_on: bool,
         guid: String,
         resources: Option<PathBuf>,
@@ -94,10 +113,10 @@ impl<M: Model> Instance<M> {
     }
 
     /// The instance in the state it was created, for tests and benchmarks that drive the layer
-    /// from Rust rather than through the C ABI.
+    /// from Rust rather than through the C ABI (messages in the core's FMI 3.0 spelling).
     pub fn standalone(name: &str) -> Self {
         let name = CString::new(name).unwrap_or_default();
-        Self::new(&name, Logger::NONE, "fmi2", false, M::guid(), None)
+        Self::new(&name, Logger::NONE, Api::FMI3, false, M::guid(), None)
     }
 
     /// [`Instance::standalone`] with a `resources/` folder, as `fmuResourceLocation` gives it.
@@ -135,7 +154,7 @@ impl<M: Model> Instance<M> {
         allow: impl FnOnce(State) -> bool,
         body: impl FnOnce(&mut Self) -> Outcome,
     ) -> Status {
-        let (api, state) = (self.api, self.core.state);
+        let (api, state) = (self.api.prefix, self.core.state);
         if !allow(state) {
             self.log(
                 Status::Error,
@@ -175,7 +194,7 @@ impl<M: Model> Instance<M> {
 
     /// The prefix of function names in messages (`fmi2`, `fmi3`).
     pub fn api(&self) -> &'static str {
-        self.api
+        self.api.prefix
     }
 
     pub fn log_call(&self, message: impl FnOnce() -> String) {
@@ -253,7 +272,7 @@ impl<M: Model> Instance<M> {
             self.log(
                 Status::Warning,
                 "logStatusWarning",
-                &format!("{}ExitInitializationMode: {w}", self.api),
+                &format!("{}ExitInitializationMode: {w}", self.api.prefix),
             );
         }
         let reported = self.report_warning();
@@ -367,23 +386,15 @@ impl<M: Model> Instance<M> {
                 }
                 Some(v) if v.kind != kind => {
                     // Type names as the caller's FMI version spells them.
-                    let fmi3 = self.api == "fmi3";
-                    let wanted = match (kind, fmi3) {
-                        (Kind::String, _) => "a String",
-                        (Kind::Real, true) => "Float64",
-                        (Kind::Integer, true) => "Int32",
-                        (Kind::Real, false) => "Real",
-                        (Kind::Integer, false) => "Integer",
-                        (Kind::Boolean, _) => "Boolean",
-                    };
-                    let actual = if fmi3 {
-                        v.fmi3_type_name()
-                    } else {
-                        v.type_name()
+                    let name = self.api.type_name;
+                    let wanted = match kind {
+                        Kind::String => "a String",
+                        other => name(other),
                     };
                     return Err(format!(
-                        "valueReference {vr} ({}) is of type {actual}, not {wanted}",
-                        v.name
+                        "valueReference {vr} ({}) is of type {}, not {wanted}",
+                        v.name,
+                        name(v.kind)
                     ));
                 }
                 Some(_) => {}
@@ -405,7 +416,7 @@ impl<M: Model> Instance<M> {
                 "currentCommunicationPoint = {current} does not match the FMU's time {}: \
                  communication points must follow each other without gaps or going back \
                  (roll back with {}SetFMUstate)",
-                self.core.time, self.api
+                self.core.time, self.api.prefix
             ));
         }
         if let Some(stop) = self.core.stop_time {
@@ -419,7 +430,7 @@ impl<M: Model> Instance<M> {
         let Some(model) = self.core.model.as_mut() else {
             return Err(format!(
                 "no model: {}ExitInitializationMode did not succeed",
-                self.api
+                self.api.prefix
             ));
         };
         let saved_model = model.clone();
@@ -453,7 +464,7 @@ impl<M: Model> Instance<M> {
 
     /// Restores a state produced by [`Instance::serialize_state`] of an instance of the same FMU.
     pub fn deserialize_state(&mut self, bytes: &[u8]) -> Outcome {
-        self.core = serialize::decode::<M>(&self.guid, bytes)?;
+        self.core = serialize::decode::<M>(&self.guid, bytes, self.api.type_name)?;
         Ok(Status::OK)
     }
 }

@@ -56,7 +56,12 @@ fn u64_at(bytes: &[u8], at: usize) -> u64 {
     u64::from_le_bytes(b)
 }
 
-pub(crate) fn decode<M: Model>(guid: &str, bytes: &[u8]) -> Result<Core<M>, String> {
+/// `type_name` spells the value types in messages as the caller's FMI version does.
+pub(crate) fn decode<M: Model>(
+    guid: &str,
+    bytes: &[u8],
+    type_name: fn(Kind) -> &'static str,
+) -> Result<Core<M>, String> {
     if bytes.len() < HEADER_LEN {
         return Err(format!(
             "serialized state is {} bytes, shorter than its {HEADER_LEN}-byte header",
@@ -92,12 +97,12 @@ pub(crate) fn decode<M: Model>(guid: &str, bytes: &[u8]) -> Result<Core<M>, Stri
     let core: Core<M> = options()
         .deserialize(payload)
         .map_err(|e| format!("serialized state is malformed: {e}"))?;
-    check(&core)?;
+    check(&core, type_name)?;
     Ok(core)
 }
 
 /// A well-formed blob must still describe a state this FMU can be in.
-fn check<M: Model>(core: &Core<M>) -> Result<(), String> {
+fn check<M: Model>(core: &Core<M>, type_name: fn(Kind) -> &'static str) -> Result<(), String> {
     if let Some(model) = &core.model {
         model
             .check_restored()
@@ -123,7 +128,7 @@ fn check<M: Model>(core: &Core<M>) -> Result<(), String> {
         let bad = match v.kind {
             Kind::String => v.check_string(s.to_bytes()).err(),
             _ => (!s.to_bytes().is_empty())
-                .then(|| format!("{} is a {}, not a String", v.name, v.type_name())),
+                .then(|| format!("{} is a {}, not a String", v.name, type_name(v.kind))),
         };
         if let Some(e) = bad {
             return Err(format!("serialized state holds an invalid string: {e}"));

@@ -4,16 +4,41 @@
 use std::ffi::CString;
 use std::fmt::Write as _;
 
-/// The FMI base type of a variable. Numbers are held as `f64` inside the layer (integers are
-/// exact up to 2^53), strings beside them ([`Values`]); the type decides which
-/// `fmi2Get*`/`fmi2Set*` may touch it.
+/// The type of a variable, named as FMI 3.0 names it. Numbers are held as `f64` inside the
+/// layer (integers are exact up to 2^53), strings beside them ([`Values`]); the type decides
+/// which get/set functions may touch it. Each shell maps these to its version's names (FMI 2.0:
+/// `Real`, `Integer`, `Boolean`, `String`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kind {
-    Real,
-    Integer,
+    Float64,
+    Int32,
     Boolean,
     /// Parameters only (a file name, a mode): set during initialization, never per step.
     String,
+}
+
+impl Kind {
+    /// The FMI 3.0 type name (`Float64`, `Int32`, `Boolean`, `String`).
+    pub const fn name(self) -> &'static str {
+        match self {
+            Kind::Float64 => "Float64",
+            Kind::Int32 => "Int32",
+            Kind::Boolean => "Boolean",
+            Kind::String => "String",
+        }
+    }
+
+    /// The type's tag in the text that [`interface_guid`] hashes. Frozen at the names the GUIDs
+    /// were first computed with (FMI 2.0's), so that naming the types after FMI 3.0 changed no
+    /// GUID: a GUID changes when the interface does, not when the code's spelling does.
+    const fn guid_tag(self) -> &'static str {
+        match self {
+            Kind::Float64 => "Real",
+            Kind::Int32 => "Integer",
+            Kind::Boolean => "Boolean",
+            Kind::String => "String",
+        }
+    }
 }
 
 /// Longest `String` value accepted, in bytes (without the terminating NUL): `PATH_MAX` on Linux,
@@ -50,7 +75,7 @@ pub struct Variable {
     pub start: f64,
     /// Start value of a `String` parameter.
     pub start_string: &'static str,
-    /// Declared range; `fmi2Set*` refuses values outside it.
+    /// Declared range; the setters (`fmi2SetReal`, `fmi3SetFloat64`, ...) refuse values outside it.
     pub min: f64,
     pub max: f64,
     pub description: &'static str,
@@ -70,7 +95,7 @@ impl Variable {
     ) -> Self {
         Variable {
             name,
-            kind: Kind::Real,
+            kind: Kind::Float64,
             causality,
             variability,
             unit,
@@ -83,7 +108,7 @@ impl Variable {
         }
     }
 
-    /// A continuous real input with a start value.
+    /// A continuous `Float64` input with a start value.
     pub const fn input(
         name: &'static str,
         unit: &'static str,
@@ -100,7 +125,7 @@ impl Variable {
         )
     }
 
-    /// A fixed real parameter: set before `fmi2ExitInitializationMode`, then constant.
+    /// A fixed `Float64` parameter: set before initialization mode is left, then constant.
     pub const fn parameter(
         name: &'static str,
         unit: &'static str,
@@ -117,7 +142,7 @@ impl Variable {
         )
     }
 
-    /// A continuous real output, calculated by the model.
+    /// A continuous `Float64` output, calculated by the model.
     pub const fn output(name: &'static str, unit: &'static str, description: &'static str) -> Self {
         Self::base(
             name,
@@ -129,10 +154,10 @@ impl Variable {
         )
     }
 
-    /// The same variable as an `Integer` (outputs become discrete).
-    pub const fn integer(self) -> Self {
+    /// The same variable as an `Int32` (outputs become discrete).
+    pub const fn int32(self) -> Self {
         Variable {
-            kind: Kind::Integer,
+            kind: Kind::Int32,
             variability: self.discrete_variability(),
             ..self
         }
@@ -168,7 +193,7 @@ impl Variable {
         }
     }
 
-    /// Declares the range `[min, max]` checked by `fmi2Set*` and written to the model description.
+    /// Declares the range `[min, max]` checked by the setters and written to the model descriptions.
     pub const fn range(self, min: f64, max: f64) -> Self {
         Variable { min, max, ..self }
     }
@@ -183,25 +208,6 @@ impl Variable {
 
     pub fn has_start(&self) -> bool {
         self.causality != Causality::Output
-    }
-
-    pub fn type_name(&self) -> &'static str {
-        match self.kind {
-            Kind::Real => "Real",
-            Kind::Integer => "Integer",
-            Kind::Boolean => "Boolean",
-            Kind::String => "String",
-        }
-    }
-
-    /// The FMI 3.0 type element (`Float64`, `Int32`, `Boolean`, `String`).
-    pub fn fmi3_type_name(&self) -> &'static str {
-        match self.kind {
-            Kind::Real => "Float64",
-            Kind::Integer => "Int32",
-            Kind::Boolean => "Boolean",
-            Kind::String => "String",
-        }
     }
 
     pub fn causality_name(&self) -> &'static str {
@@ -225,8 +231,8 @@ impl Variable {
     pub fn start_text(&self) -> String {
         match self.kind {
             Kind::Boolean => (if self.start != 0.0 { "true" } else { "false" }).to_string(),
-            Kind::Integer => format!("{}", self.start as i64),
-            Kind::Real => format_real(self.start),
+            Kind::Int32 => format!("{}", self.start as i64),
+            Kind::Float64 => format_float(self.start),
             Kind::String => self.start_string.to_string(),
         }
     }
@@ -261,9 +267,9 @@ impl Variable {
             return Err(format!(
                 "{} = {} refused: outside the declared range [{}, {}] {}",
                 self.name,
-                format_real(value),
-                format_real(self.min),
-                format_real(self.max),
+                format_float(value),
+                format_float(self.min),
+                format_float(self.max),
                 self.unit
             ));
         }
@@ -272,7 +278,7 @@ impl Variable {
 }
 
 /// Shortest text that reads back as the same `f64`.
-pub fn format_real(x: f64) -> String {
+pub fn format_float(x: f64) -> String {
     if x == x.trunc() && x.abs() < 1e15 {
         format!("{x:.1}")
     } else {
@@ -435,7 +441,7 @@ pub fn interface_guid(model_identifier: &str, variables: &[Variable]) -> String 
             text,
             "|{vr}:{}:{}:{}:{}:{}:{}:{:?}:{:?}:{:?}",
             v.name,
-            v.type_name(),
+            v.kind.guid_tag(),
             v.causality_name(),
             v.variability_name(),
             v.unit,
@@ -482,7 +488,7 @@ pub fn check_table(variables: &[Variable]) -> Result<(), String> {
 
 /// The values of all variables of one instance, indexed by value reference: numbers in `.0`,
 /// strings in `.1` (empty for every variable that is not a `String`). Strings are kept
-/// NUL-terminated so that `fmi2GetString` hands out pointers without copying.
+/// NUL-terminated so that `fmi2GetString`/`fmi3GetString` hand out pointers without copying.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Values(pub Vec<f64>, pub Vec<CString>);
 
@@ -587,7 +593,7 @@ pub trait VariableId: Copy {
 /// are the value references and a `const` table of [`Variable`]s in the same order.
 ///
 /// ```ignore
-/// fmi2_variables! {
+/// fmu_variables! {
 ///     pub enum Var in VARIABLES {
 ///         Gain = Variable::parameter("gain", "1", 2.0, "Amplification"),
 ///         Out = Variable::output("y", "m", "Output"),
@@ -625,19 +631,11 @@ macro_rules! fmu_variables {
     };
 }
 
-/// The former name of [`fmu_variables!`](crate::fmu_variables), same syntax.
-#[macro_export]
-macro_rules! fmi2_variables {
-    ($($t:tt)*) => {
-        $crate::fmu_variables! { $($t)* }
-    };
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fmi2_variables! {
+    fmu_variables! {
         enum TestVar in TEST_VARIABLES {
             U = Variable::input("u", "m", 1.5, "an input"),
             K = Variable::parameter("k", "1/s", 2.0, "a gain").range(0.0, 10.0),
@@ -682,9 +680,9 @@ mod tests {
 
     #[test]
     fn start_text_reads_back() {
-        assert_eq!(format_real(0.1), "0.1");
-        assert_eq!(format_real(200.0), "200.0");
+        assert_eq!(format_float(0.1), "0.1");
+        assert_eq!(format_float(200.0), "200.0");
         assert_eq!("-1.234e-7".parse::<f64>().unwrap(), -1.234e-7);
-        assert_eq!(format_real(-1.234e-7).parse::<f64>().unwrap(), -1.234e-7);
+        assert_eq!(format_float(-1.234e-7).parse::<f64>().unwrap(), -1.234e-7);
     }
 }

@@ -13,7 +13,7 @@ macro_rules! variables_with_airframe {
             $($body:tt)*
         }
     ) => {
-        $crate::fmi2_variables! {
+        $crate::fmu_variables! {
             $(#[$meta])*
             $vis enum $name in $table {
                 $($body)*

@@ -7,9 +7,9 @@ use serde::{Deserialize, Serialize};
 use crate::control::trajectory::FigureEight;
 use crate::control::Reference;
 use crate::fmi2::{Model, Values, Variable};
-use crate::fmi2_variables;
+use crate::fmu_variables;
 
-fmi2_variables! {
+fmu_variables! {
     /// The variables of `TrajectoryGenerator.fmu`, in value-reference order.
     pub enum GenVar in GENERATOR_VARIABLES {
         Length = Variable::parameter("figureEight.length", "m", 1200.0, "Extent along figureEight.course (2a)")

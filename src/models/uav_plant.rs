@@ -57,7 +57,7 @@ variables_with_airframe! {
             "Dryden turbulence (MIL-F-8785C, low altitude) on top of the steady wind").boolean(),
         TurbulenceSeed = Variable::parameter("environment.turbulenceSeed", "", 1.0,
             "Seed of the turbulence noise; equal seeds give identical gusts")
-            .integer().range(0.0, 2147483647.0),
+            .int32().range(0.0, 2147483647.0),
         TurbulenceW20 = Variable::parameter("environment.turbulenceW20", "m/s", 7.716,
             "Wind speed at 20 ft, W20 (turbulence intensity; 15 kt = light)")
             .range(0.0, 100.0 * KNOT),
@@ -82,7 +82,7 @@ variables_with_airframe! {
              no steady lag on a course ramp; the default), 1 = general aviation (bank = \
              autopilot.generalAviation.bankPerCourseError x course error, no integral, no \
              feed-forward; rate-limited climb command; airspeed by throttle)")
-            .integer().range(0.0, 1.0),
+            .int32().range(0.0, 1.0),
         GaBankPerCourseError = Variable::parameter("autopilot.generalAviation.bankPerCourseError",
             "1", GA.course.bank_per_course_error,
             "General-aviation autopilot: bank command K per rad of wrapped course error; course \

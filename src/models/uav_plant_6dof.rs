@@ -83,7 +83,7 @@ crate::fmu_variables! {
             "Dryden turbulence (MIL-F-8785C, low altitude) on top of the steady wind").boolean(),
         TurbulenceSeed = Variable::parameter("environment.turbulenceSeed", "", 1.0,
             "Seed of the turbulence noise; equal seeds give identical gusts")
-            .integer().range(0.0, 2147483647.0),
+            .int32().range(0.0, 2147483647.0),
         TurbulenceW20 = Variable::parameter("environment.turbulenceW20", "m/s", 7.716,
             "Wind speed at 20 ft, W20 (turbulence intensity; 15 kt = light)")
             .range(0.0, 100.0 * KNOT),

@@ -11,7 +11,7 @@ pub fn initialized<M: Model, I: VariableId>(reals: &[(I, f64)]) -> Instance<M> {
     instance.enter_initialization_mode().expect("enter");
     for (id, value) in reals {
         instance
-            .set(Kind::Real, &[id.vr()], &[*value])
+            .set(Kind::Float64, &[id.vr()], &[*value])
             .expect("set start value");
     }
     instance.exit_initialization_mode().expect("exit");
