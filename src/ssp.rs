@@ -361,7 +361,7 @@ fn escape(s: &str) -> String {
 
 // The project's systems: the paper's closed loop, and the same loop in light turbulence.
 
-use crate::models::{TrackingControllerFmu, UavPlantFmu};
+use crate::models::{TrackingControllerFmu, UavPlant6DofFmu, UavPlantFmu};
 
 /// The controller's parameters in the paper's scenario (Section III-A): gains and the inclined
 /// orbit of eq. (16).
@@ -420,7 +420,25 @@ pub fn light_turbulence_plant_parameters() -> ParameterSet {
 /// The closed loop: plant and controller joined by name (twelve connections), the controller's
 /// and the plant's parameter sets bound, 300 s at 0.2 s.
 pub fn closed_loop(name: &str, description: &str, plant: ParameterSet) -> SystemStructure {
-    let p = Component::of::<UavPlantFmu>("plant");
+    closed_loop_of::<UavPlantFmu>(
+        name,
+        description,
+        plant,
+        paper_controller_parameters(),
+        (0.0, 300.0, 0.2),
+    )
+}
+
+/// The closed loop of any plant `P` that has the plants' shared interface with
+/// TrackingController, joined by name, each bound to its parameter set.
+pub fn closed_loop_of<P: Model>(
+    name: &str,
+    description: &str,
+    plant: ParameterSet,
+    controller: ParameterSet,
+    experiment: (f64, f64, f64),
+) -> SystemStructure {
+    let p = Component::of::<P>("plant");
     let c = Component::of::<TrackingControllerFmu>("controller");
     let mut connections = connections_by_name(&p, &c);
     connections.extend(connections_by_name(&c, &p));
@@ -429,11 +447,8 @@ pub fn closed_loop(name: &str, description: &str, plant: ParameterSet) -> System
         description: description.into(),
         components: vec![p, c],
         connections,
-        bindings: vec![
-            ("plant", vec![plant]),
-            ("controller", vec![paper_controller_parameters()]),
-        ],
-        experiment: (0.0, 300.0, 0.2),
+        bindings: vec![("plant", vec![plant]), ("controller", vec![controller])],
+        experiment,
     }
 }
 
@@ -455,6 +470,85 @@ pub fn light_turbulence_scenario() -> SystemStructure {
          another plant parameter set",
         light_turbulence_plant_parameters(),
     )
+}
+
+/// Duration of the 6-DOF scenario, s: the main job's `--plant 6dof --duration 400` (two orbits
+/// of R = 400 m at 25 m/s take 201 s; the figures are taken after them).
+pub const AEROSONDE_6DOF_DURATION: f64 = 400.0;
+
+impl ParameterSet {
+    /// A set whose values come from elsewhere (a JSON `ParameterSet` of `examples/cosim.py`):
+    /// each name is resolved against the parameters `component` declares (the set then holds
+    /// the declaration's names) and each value checked against its range; an unknown name or a
+    /// bad value is refused, naming the set and the parameter.
+    pub fn declared_by(
+        name: &str,
+        description: &str,
+        component: &Component,
+        values: impl IntoIterator<Item = (String, f64)>,
+    ) -> Result<Self, String> {
+        let mut resolved = Vec::new();
+        for (parameter, value) in values {
+            let v = component
+                .variable(&parameter)
+                .filter(|v| v.causality == Causality::Parameter)
+                .ok_or_else(|| {
+                    format!(
+                        "parameter set {name}: {} has no parameter {parameter:?}",
+                        component.name
+                    )
+                })?;
+            v.check_value(value)
+                .map_err(|e| format!("parameter set {name}: {e}"))?;
+            resolved.push((v.name, value));
+        }
+        Ok(ParameterSet {
+            name: name.into(),
+            description: description.into(),
+            values: resolved,
+        })
+    }
+}
+
+/// `Aerosonde6Dof.ssp`: TrackingController configured for the Aerosonde flying UavPlant6Dof on
+/// its R = 400 m orbit, the main job's `--plant 6dof`: `controller` and `plant` are the two
+/// sections of `examples/aerosonde_6dof.json` (read by fmu-build), and the plant gets the main
+/// job's wind, 3 m/s from the west, unless its section sets one. 400 s at 0.2 s.
+pub fn aerosonde_6dof_scenario(
+    controller: Vec<(String, f64)>,
+    plant: Vec<(String, f64)>,
+) -> Result<SystemStructure, String> {
+    let mut plant = plant;
+    if !plant.iter().any(|(n, _)| n.starts_with("environment.wind")) {
+        plant.extend([
+            ("environment.windNorth".to_string(), 0.0),
+            ("environment.windEast".to_string(), 3.0),
+        ]);
+    }
+    let p = Component::of::<UavPlant6DofFmu>("plant");
+    let c = Component::of::<TrackingControllerFmu>("controller");
+    let plant = ParameterSet::declared_by(
+        "AerosondePlant",
+        "examples/aerosonde_6dof.json, plant: the far start (-600, -400) m trimmed at 25 m/s, \
+         3 m/s wind from the west",
+        &p,
+        plant,
+    )?;
+    let controller = ParameterSet::declared_by(
+        "AerosondeController",
+        "examples/aerosonde_6dof.json, controller: the Aerosonde's airframe and envelope, the \
+         R = 400 m orbit at 25 m/s",
+        &c,
+        controller,
+    )?;
+    Ok(closed_loop_of::<UavPlant6DofFmu>(
+        "Aerosonde6Dof",
+        "TrackingController configured for the Aerosonde and UavPlant6Dof joined by name, \
+         3 m/s wind from the west, 5 Hz (fly_paper_scenario.py --plant 6dof)",
+        plant,
+        controller,
+        (0.0, AEROSONDE_6DOF_DURATION, 0.2),
+    ))
 }
 
 #[cfg(test)]
@@ -530,5 +624,40 @@ mod tests {
         let mut s = paper_scenario();
         s.connections[0].end_connector = "command.airspeed";
         assert!(s.to_ssd().unwrap_err().contains("does not join"));
+    }
+
+    #[test]
+    fn the_6dof_scenario_joins_the_aerosonde_by_the_same_twelve_names() {
+        let controller = vec![
+            ("trajectory.radius".to_string(), 400.0),
+            ("trajectory.groundSpeed".to_string(), 25.0),
+        ];
+        let plant = vec![("initial.north".to_string(), -600.0)];
+        let s = aerosonde_6dof_scenario(controller.clone(), plant).unwrap();
+        assert_eq!(s.connections.len(), 12);
+        assert_eq!(s.components[0].source, "resources/UavPlant6Dof.fmu");
+        assert_eq!(s.experiment, (0.0, 400.0, 0.2));
+        let docs = s.documents().unwrap();
+        let ssv = |name: &str| &docs.iter().find(|(p, _)| p.ends_with(name)).unwrap().1;
+        // The main job's wind is added when the file sets none.
+        let plant_ssv = ssv("AerosondePlant.ssv");
+        assert!(plant_ssv.contains(
+            "<ssv:Parameter name=\"environment.windEast\"><ssv:Real value=\"3.0\" unit=\"m/s\"/>"
+        ));
+        assert!(plant_ssv.contains("name=\"initial.north\"><ssv:Real value=\"-600.0\""));
+        assert!(ssv("AerosondeController.ssv").contains("name=\"trajectory.radius\""));
+        let calm = vec![("environment.windEast".to_string(), 0.0)];
+        let s = aerosonde_6dof_scenario(controller.clone(), calm).unwrap();
+        assert_eq!(
+            s.bindings[0].1[0].values,
+            vec![("environment.windEast", 0.0)]
+        );
+        // A name the 6-DOF plant does not declare (the point-mass autopilot's) is refused.
+        let e = aerosonde_6dof_scenario(controller, vec![("autopilot.kind".to_string(), 1.0)])
+            .unwrap_err();
+        assert!(
+            e.contains("AerosondePlant") && e.contains("plant has no parameter \"autopilot.kind\""),
+            "{e}"
+        );
     }
 }

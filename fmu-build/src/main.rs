@@ -3,10 +3,9 @@
 //! Builds the FMU `cdylib`s (same profile as this binary unless `--profile` says otherwise), then
 //! writes `target/fmu/<modelIdentifier>.fmu` for each FMU with
 //! `modelDescription.xml`, `binaries/<platform>/<modelIdentifier>.<ext>` and
-//! `documentation/index.html`, then `target/ssp/PaperScenario.ssp` and `LightTurbulence.ssp` (the
-//! closed loop with both FMUs inside, [`uav_track_fmu::ssp`]). The model descriptions come from
-//! the variable declarations in
-//! the library, and are checked against the copies kept in `modelDescription/`
+//! `documentation/index.html`, then `target/ssp/PaperScenario.ssp`, `LightTurbulence.ssp` and
+//! `Aerosonde6Dof.ssp` (the closed loops with both FMUs inside, [`uav_track_fmu::ssp`]). The
+//! model descriptions come from the variable declarations in the library, and are checked against the copies kept in `modelDescription/`
 //! (`--update-model-descriptions` rewrites those copies).
 
 use std::fs;
@@ -321,12 +320,53 @@ fn run() -> Result<(), String> {
         .as_ref()
         .map(|o| o.join("ssp"))
         .unwrap_or_else(|| target.join("ssp"));
-    for system in [ssp::paper_scenario(), ssp::light_turbulence_scenario()] {
+    let aerosonde = aerosonde_6dof_system(&root)?;
+    for system in [
+        ssp::paper_scenario(),
+        ssp::light_turbulence_scenario(),
+        aerosonde,
+    ] {
         let path = ssp_dir.join(format!("{}.ssp", system.name));
         write_ssp(&path, &system, &out)?;
         println!("wrote {}", path.display());
     }
     Ok(())
+}
+
+/// `Aerosonde6Dof.ssp` from the one parameter file of the 6-DOF closed loop,
+/// `examples/aerosonde_6dof.json` (a `ParameterSet` of `examples/cosim.py`: numbers and
+/// booleans by FMU variable name, in a `controller` and a `plant` section).
+fn aerosonde_6dof_system(root: &Path) -> Result<ssp::SystemStructure, String> {
+    let path = root.join("examples").join("aerosonde_6dof.json");
+    let text =
+        fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let json: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| format!("{}: not JSON: {e}", path.display()))?;
+    let section = |key: &str| -> Result<Vec<(String, f64)>, String> {
+        let Some(map) = json.get(key) else {
+            return Ok(Vec::new());
+        };
+        let map = map
+            .as_object()
+            .ok_or_else(|| format!("{}: {key:?} is not an object", path.display()))?;
+        map.iter()
+            .map(|(name, value)| {
+                let number = match value {
+                    serde_json::Value::Bool(b) => Some(f64::from(u8::from(*b))),
+                    v => v.as_f64(),
+                };
+                number.map(|x| (name.clone(), x)).ok_or_else(|| {
+                    format!(
+                        "{}: {key}.{name} = {value} is not a number or a boolean (an SSV \
+                         parameter set here holds only those)",
+                        path.display()
+                    )
+                })
+            })
+            .collect()
+    };
+    ssp::aerosonde_6dof_scenario(section("controller")?, section("plant")?)
+        .map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// `system` as an SSP archive: its documents, and each component's `.fmu` from `fmu_dir`.

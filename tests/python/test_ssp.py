@@ -27,13 +27,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cosim import connect_by_name, inclined_orbit
+from cosim import connect_by_name, inclined_orbit, read_parameter_set
 
 ROOT = Path(__file__).resolve().parents[2]
 FMU_DIR = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "fmu"
 SSP_DIR = FMU_DIR.parent / "ssp"
 PAPER = SSP_DIR / "PaperScenario.ssp"
 TURBULENCE = SSP_DIR / "LightTurbulence.ssp"
+AEROSONDE = SSP_DIR / "Aerosonde6Dof.ssp"
+AEROSONDE_PARAMS = ROOT / "examples" / "aerosonde_6dof.json"
 NS = 1_000_000_000
 TWO_ORBITS = 170.0
 NSD = {
@@ -47,7 +49,8 @@ NSD = {
 def ssp_files(built_fmus) -> tuple[Path, Path]:
     """Both archives, rewritten by fmu-build when older than the FMUs they contain."""
     newest_fmu = max(Path(p).stat().st_mtime for p in built_fmus)
-    if not all(p.exists() and p.stat().st_mtime >= newest_fmu for p in (PAPER, TURBULENCE)):
+    newest_input = max(newest_fmu, AEROSONDE_PARAMS.stat().st_mtime)
+    if not all(p.exists() and p.stat().st_mtime >= newest_input for p in (PAPER, TURBULENCE, AEROSONDE)):
         subprocess.run(["cargo", "run", "--release", "-q", "-p", "fmu-build", "--", "--skip-build"],
                        cwd=ROOT, check=True, capture_output=True)
     return PAPER, TURBULENCE
@@ -103,7 +106,7 @@ def test_archives_hold_both_fmus_twelve_connections_and_valid_documents(ssp_file
         assert default_experiment(path) == (300.0, 0.2)
 
 
-def libcosim_flight(path: Path, until: float = 300.0):
+def libcosim_flight(path: Path, until: float = 300.0, extra: tuple[str, ...] = ()):
     from libcosimpy.CosimEnums import CosimVariableType
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
@@ -116,14 +119,14 @@ def libcosim_flight(path: Path, until: float = 300.0):
     assert ex.add_observer(series)
     plant = ex.slave_index_from_instance_name("plant")
     refs = {v.name.decode(): v.reference for v in ex.slave_variables(plant)}
-    names = ["position.north", "position.east", "position.down", "wind.east"]
+    names = ["position.north", "position.east", "position.down", "wind.east", *extra]
     for n in names:
         assert series.start_time_series(plant, refs[n], CosimVariableType.REAL)
     assert ex.simulate_until(int(round(until * NS)))
     assert ex.status().error_code == 0
     out = {}
     for n in names:
-        times, _, values = series.time_series_real_samples(plant, refs[n], from_step=0, sample_count=2000)
+        times, _, values = series.time_series_real_samples(plant, refs[n], from_step=0, sample_count=4000)
         out[n] = np.asarray(values)
     return np.asarray(times) / NS, out
 
@@ -187,3 +190,112 @@ def test_the_turbulence_archive_switches_the_plant_parameter_set(ssp_files, figu
     # The bounds of the Dryden test of test_closed_loop.py (gusts are an unknown N of ~1 m/s).
     assert d[after].max() <= 20.0
     assert math.sqrt(np.mean(d[after] ** 2)) <= 10.0
+
+
+@pytest.fixture(scope="module")
+def aerosonde_main_job_figure(plant_6dof_fmu, controller_fmu) -> tuple[float, float]:
+    """The main job's `--plant 6dof --duration 400` figure (fmpy, Gauss-Seidel): max |eta - eta_d|
+    after two orbits of its R = 400 m orbit, and the time of two orbits."""
+    params = read_parameter_set(str(AEROSONDE_PARAMS))
+    r = connect_by_name(plant_6dof_fmu, controller_fmu, step=0.2, duration=400.0,
+                        plant_start={**params.plant, "environment.windNorth": 0.0, "environment.windEast": 3.0},
+                        controller_start=params.controller)
+    d, two_orbits = aerosonde_distance(r.time, r.plant["position.north"], r.plant["position.east"],
+                                       r.plant["position.down"])
+    return float(d[r.time >= two_orbits].max()), two_orbits
+
+
+def aerosonde_distance(t, north, east, down):
+    """Distance to the orbit of examples/aerosonde_6dof.json (eq. 16 with its R, V_g, h, h_c)."""
+    c = read_parameter_set(str(AEROSONDE_PARAMS)).controller
+    eta_d = inclined_orbit(t, radius=c["trajectory.radius"], ground_speed=c["trajectory.groundSpeed"],
+                           altitude=c["trajectory.altitude"], amplitude=c["trajectory.altitudeAmplitude"])
+    d = np.linalg.norm(np.column_stack([north, east, down]) - eta_d, axis=1)
+    return d, 4 * math.pi * c["trajectory.radius"] / c["trajectory.groundSpeed"]
+
+
+def test_the_6dof_archive_holds_the_aerosonde_loop_and_its_parameter_file(ssp_files):
+    from fmpy.ssp.ssd import read_ssd
+
+    with zipfile.ZipFile(AEROSONDE) as z:
+        names = set(z.namelist())
+        assert {"SystemStructure.ssd", "resources/UavPlant6Dof.fmu", "resources/TrackingController.fmu",
+                "resources/AerosondePlant.ssv", "resources/AerosondeController.ssv"} <= names
+        for fmu in ("UavPlant6Dof.fmu", "TrackingController.fmu"):
+            assert z.read(f"resources/{fmu}") == (FMU_DIR / fmu).read_bytes()
+    ssd = read_ssd(str(AEROSONDE))  # validates the SSD and, through the bindings, both SSVs
+    assert [c.name for c in ssd.system.elements] == ["plant", "controller"]
+    pairs = {(k.startElement, k.startConnector, k.endElement, k.endConnector) for k in ssd.system.connections}
+    assert len(pairs) == 12
+    assert ("plant", "velocity.down", "controller", "velocity.down") in pairs
+    assert ("controller", "command.course", "plant", "command.course") in pairs
+    assert default_experiment(AEROSONDE) == (400.0, 0.2)
+    # The sets are the parameter file, value for value, plus the main job's wind.
+    params = read_parameter_set(str(AEROSONDE_PARAMS))
+    bound = {c.name: {p.name: float(p.value) for b in c.parameterBindings for s in b.parameterValues
+                      for p in s.parameters} for c in ssd.system.elements}
+    assert bound["controller"] == {k: float(v) for k, v in params.controller.items()}
+    assert bound["plant"] == {**{k: float(v) for k, v in params.plant.items()},
+                              "environment.windNorth": 0.0, "environment.windEast": 3.0}
+
+
+def test_libcosim_and_fmpy_fly_the_6dof_orbit_from_the_archive(ssp_files, aerosonde_main_job_figure, figures,
+                                                                plant_6dof_fmu, controller_fmu):
+    main_job, two_orbits = aerosonde_main_job_figure
+    t, p = libcosim_flight(AEROSONDE, 400.0, extra=("trim.residual",))
+    assert len(t) == 2000 and np.allclose(np.diff(t), 0.2)
+    assert np.allclose(p["wind.east"], 3.0)
+    assert np.all(p["trim.residual"] < 1e-9), "the 6-DOF plant, trimmed"
+    d, _ = aerosonde_distance(t, p["position.north"], p["position.east"], p["position.down"])
+    assert d[0] > 300.0, "the parameter file's far start was applied"
+    libcosim = float(d[t >= two_orbits].max())
+    t, r = fmpy_flight(AEROSONDE)
+    d, _ = aerosonde_distance(t, r["plant.position.north"], r["plant.position.east"], r["plant.position.down"])
+    fmpy = float(d[t >= two_orbits].max())
+    jacobi = jacobi_figure(plant_6dof_fmu, controller_fmu)
+    figures("main job --plant 6dof (fmpy, Gauss-Seidel) max |eta - eta_d| 201-400 s (m)", main_job)
+    figures("libcosim 6-DOF SSP max |eta - eta_d| 201-400 s (m)", libcosim)
+    figures("fmpy 6-DOF SSP max |eta - eta_d| 201-400 s (m)", fmpy)
+    figures("fmpy Jacobi master, same FMUs and parameter file (m)", jacobi)
+    # Both engines step Jacobi (each FMU from the other's outputs at t); the main job's master is
+    # Gauss-Seidel, controller first, so the plant flies the command computed for t + h: half a
+    # step (0.1 s) less delay. On this orbit that is worth 0.15 m (0.07 m on the paper's orbit):
+    # the archive is what the main job flies, up to the master's exchange order.
+    assert abs(libcosim - jacobi) <= 1e-3 and abs(fmpy - jacobi) <= 1e-3
+    assert abs(libcosim - main_job) <= 0.2 and abs(fmpy - main_job) <= 0.2
+
+
+def jacobi_figure(plant_fmu: str, controller_fmu: str) -> float:
+    """Max |eta - eta_d| after two orbits of the Aerosonde loop stepped Jacobi by fmpy: at each
+    communication point both FMUs get the other's outputs at t, then both step t -> t + h
+    (what libcosim's fixed-step algorithm and fmpy's SSP loop do)."""
+    from cosim import Slave
+
+    params = read_parameter_set(str(AEROSONDE_PARAMS))
+    measured = [f"{g}.{a}" for g in ("position", "velocity", "wind") for a in ("north", "east", "down")]
+    commands = ["command.airspeed", "command.course", "command.altitude"]
+    h, n = 0.2, 2000
+    with Slave(plant_fmu, "plant") as plant, Slave(controller_fmu, "controller") as controller:
+        plant.initialize({**params.plant, "environment.windNorth": 0.0, "environment.windEast": 3.0}, 0.0, n * h)
+        controller.instantiate()
+        controller.setup_experiment(0.0, n * h)
+        controller.set_many(params.controller)
+        controller.enter_initialization_mode()
+        controller.set_many(dict(zip(measured, plant.get_many(measured))))
+        controller.exit_initialization_mode()
+        times, positions = [], []
+        for k in range(n + 1):
+            t = k * h
+            y = plant.get_many(measured)
+            times.append(t)
+            positions.append(y[:3])
+            if k == n:
+                break
+            u = controller.get_many(commands)
+            controller.set_many(dict(zip(measured, y)))
+            plant.set_many(dict(zip(commands, u)))
+            controller.do_step(t, h)
+            plant.do_step(t, h)
+    t, eta = np.asarray(times), np.asarray(positions)
+    d, two_orbits = aerosonde_distance(t, eta[:, 0], eta[:, 1], eta[:, 2])
+    return float(d[t >= two_orbits].max())
