@@ -11,7 +11,8 @@ import numpy as np
 
 from cosim import inclined_orbit
 
-__all__ = ["inclined_orbit", "orbit", "line", "racetrack", "figure_eight", "weave", "write_csv"]
+__all__ = ["inclined_orbit", "orbit", "line", "racetrack", "figure_eight", "weave", "write_csv",
+           "racetrack_lap_time", "survey_racetrack_waypoints"]
 
 
 def orbit(t, radius=200.0, ground_speed=15.0, altitude=100.0, amplitude=5.0, clockwise=False):
@@ -33,6 +34,17 @@ def racetrack(t, length=1200.0, width=600.0, ground_speed=15.0, altitude=100.0, 
     """Straights of `length`, half turns of 30 deg curvature ramp (kappa_m (3x^2 - 2x^3)), 120 deg
     of constant curvature kappa_m, 30 deg ramp out; kappa_m set so the straights are `width`
     apart; t = 0 in the middle of the first straight. Integrated here on a fine arc-length grid."""
+    s, x, y = _racetrack_lap(length, width, clockwise, ds)
+    total = s[-1]
+    along = np.mod(ground_speed * np.asarray(t, dtype=float) + length / 2, total)
+    lx, ly = np.interp(along, s, x), np.interp(along, s, y)
+    c, sn = math.cos(course), math.sin(course)
+    return np.column_stack([north + lx * c - ly * sn, east + lx * sn + ly * c, np.full_like(lx, -altitude)])
+
+
+def _racetrack_lap(length, width, clockwise, ds):
+    """One lap of the racetrack from the start of the first straight: arc length s and the
+    centred (x, y) along it, on a grid of `ds` metres."""
     sigma = 1.0 if clockwise else -1.0
 
     def lap(kappa_m):
@@ -59,12 +71,7 @@ def racetrack(t, length=1200.0, width=600.0, ground_speed=15.0, altitude=100.0, 
     half = np.searchsorted(s, s[-1] / 2)
     kappa_m = abs(y[half]) / width
     s, x, y = lap(kappa_m)
-    x, y = x - length / 2, y - sigma * width / 2
-    total = s[-1]
-    along = np.mod(ground_speed * np.asarray(t, dtype=float) + length / 2, total)
-    lx, ly = np.interp(along, s, x), np.interp(along, s, y)
-    c, sn = math.cos(course), math.sin(course)
-    return np.column_stack([north + lx * c - ly * sn, east + lx * sn + ly * c, np.full_like(lx, -altitude)])
+    return s, x - length / 2, y - sigma * width / 2
 
 
 def figure_eight(t, length=1200.0, width=600.0, period=230.0, altitude=100.0, amplitude=5.0, north=0.0,
@@ -87,9 +94,37 @@ def weave(t, speed=15.0, amplitude=80.0, period=60.0, altitude=100.0, climb=10.0
     return np.column_stack([speed * t, amplitude * np.sin(w * t), -altitude - climb * np.sin(0.5 * w * t)])
 
 
-def write_csv(path, times, positions):
-    """A waypoint file: header time,north,east,altitude; altitude = -down."""
+def write_csv(path, times, positions, decimals=None):
+    """A waypoint file: header time,north,east,altitude; altitude = -down. Every digit of each
+    value, or `decimals` of them (a file for people to read: 3 = ms and mm)."""
+
+    def text(x):
+        return repr(float(x)) if decimals is None else f"{round(float(x), decimals) + 0.0:.{decimals}f}"
+
     with open(path, "w") as f:
         f.write("time,north,east,altitude\n")
         for t, (n, e, d) in zip(times, positions):
-            f.write(f"{float(t)!r},{float(n)!r},{float(e)!r},{float(-d)!r}\n")
+            f.write(f"{text(t)},{text(n)},{text(e)},{text(-d)}\n")
+
+
+def racetrack_lap_time(length=1200.0, width=600.0, ground_speed=15.0, ds=0.01):
+    """Time of one lap of `racetrack`, s."""
+    return float(_racetrack_lap(length, width, False, ds)[0][-1] / ground_speed)
+
+
+def survey_racetrack_waypoints(length=1200.0, width=600.0, ground_speed=15.0):
+    """The sample waypoint file packed into TrackingController.fmu's resources/
+    (``fmus/tracking-controller/resources/survey-racetrack.csv``): one lap of `racetrack`
+    (its defaults: 1200 m straights 600 m apart at 15 m/s, 100 m) sampled about every second,
+    the last row on the first point, to fly with ``trajectory.loop = true``. Returns
+    (times, positions). Written (to ms and mm) by::
+
+        cd examples && ../.venv/bin/python -c "import trajectory_curves as c; \\
+            c.write_csv('../fmus/tracking-controller/resources/survey-racetrack.csv', \\
+                        *c.survey_racetrack_waypoints(), decimals=3)"
+    """
+    lap = racetrack_lap_time(length, width, ground_speed)
+    times = np.linspace(0.0, lap, int(round(lap)) + 1)
+    positions = racetrack(times, length=length, width=width, ground_speed=ground_speed)
+    positions[-1] = positions[0]
+    return times, positions

@@ -2,8 +2,8 @@
 //!
 //! Builds the FMU `cdylib`s (same profile as this binary unless `--profile` says otherwise), then
 //! writes `target/fmu/<modelIdentifier>.fmu` for each FMU with
-//! `modelDescription.xml`, `binaries/<platform>/<modelIdentifier>.<ext>` and
-//! `documentation/index.html`, then `target/ssp/PaperScenario.ssp`, `LightTurbulence.ssp` and
+//! `modelDescription.xml`, `binaries/<platform>/<modelIdentifier>.<ext>`,
+//! `documentation/index.html` and the files of `fmus/<crate>/resources/` in `resources/`, then `target/ssp/PaperScenario.ssp`, `LightTurbulence.ssp` and
 //! `Aerosonde6Dof.ssp` (the closed loops with both FMUs inside, [`uav_track_fmu::ssp`]). The
 //! model descriptions come from the variable declarations in the library, and are checked against the copies kept in `modelDescription/`
 //! (`--update-model-descriptions` rewrites those copies).
@@ -193,11 +193,59 @@ fn fmi3_platform() -> &'static str {
     }
 }
 
-fn write_fmu(path: &Path, spec: &FmuSpec, library: &Path) -> Result<(), String> {
-    write_fmu_for(path, spec, library, platform().0)
+fn write_fmu(
+    path: &Path,
+    spec: &FmuSpec,
+    library: &Path,
+    resources: &[(String, Vec<u8>)],
+) -> Result<(), String> {
+    write_fmu_for(path, spec, library, platform().0, resources)
 }
 
-fn write_fmu_for(path: &Path, spec: &FmuSpec, library: &Path, folder: &str) -> Result<(), String> {
+/// The files an FMU ships in its `resources/` folder: every file below
+/// `fmus/<crate>/resources/` (the FMU's crate folder), by its path relative to that folder,
+/// sorted (the same tree gives the same archive). TrackingController ships its sample waypoint
+/// file there; a user's own waypoint files go beside it.
+fn resources_of(root: &Path, spec: &FmuSpec) -> Result<Vec<(String, Vec<u8>)>, String> {
+    let crate_dir = spec.package.strip_suffix("-fmu").unwrap_or(spec.package);
+    let dir = root.join("fmus").join(crate_dir).join("resources");
+    let mut files = Vec::new();
+    let mut pending = vec![dir.clone()];
+    while let Some(folder) = pending.pop() {
+        let Ok(entries) = fs::read_dir(&folder) else {
+            continue; // no resources folder: an FMU without resources
+        };
+        for entry in entries {
+            let path = entry
+                .map_err(|e| format!("cannot list {}: {e}", folder.display()))?
+                .path();
+            if path.is_dir() {
+                pending.push(path);
+                continue;
+            }
+            let relative = path
+                .strip_prefix(&dir)
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+            let name: Vec<String> = relative
+                .components()
+                .map(|c| c.as_os_str().to_string_lossy().into_owned())
+                .collect();
+            let bytes =
+                fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            files.push((format!("resources/{}", name.join("/")), bytes));
+        }
+    }
+    files.sort();
+    Ok(files)
+}
+
+fn write_fmu_for(
+    path: &Path,
+    spec: &FmuSpec,
+    library: &Path,
+    folder: &str,
+    resources: &[(String, Vec<u8>)],
+) -> Result<(), String> {
     let (_, _, extension) = platform();
     let binary =
         fs::read(library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
@@ -222,7 +270,10 @@ fn write_fmu_for(path: &Path, spec: &FmuSpec, library: &Path, folder: &str) -> R
             text,
         ),
     ];
-    for (name, bytes, options) in entries {
+    let resources = resources
+        .iter()
+        .map(|(name, bytes)| (name.clone(), bytes.as_slice(), text));
+    for (name, bytes, options) in entries.into_iter().chain(resources) {
         zip.start_file(name.as_str(), options)
             .map_err(|e| format!("{name}: {e}"))?;
         zip.write_all(bytes).map_err(|e| format!("{name}: {e}"))?;
@@ -293,7 +344,7 @@ fn run() -> Result<(), String> {
             .join(profile_dir)
             .join(format!("{prefix}{}.{extension}", spec.library));
         let path = out.join(format!("{}.fmu", spec.identifier));
-        write_fmu(&path, spec, &library)?;
+        write_fmu(&path, spec, &library, &resources_of(&root, spec)?)?;
         println!("wrote {}", path.display());
     }
     // FMI 3.0 Co-Simulation: the same libraries (they export both symbol sets), the FMI 3.0
@@ -311,7 +362,13 @@ fn run() -> Result<(), String> {
             documentation: (spec.fmi3_documentation)(),
             ..spec.clone()
         };
-        write_fmu_for(&path, &fmi3, &library, fmi3_platform())?;
+        write_fmu_for(
+            &path,
+            &fmi3,
+            &library,
+            fmi3_platform(),
+            &resources_of(&root, spec)?,
+        )?;
         println!("wrote {}", path.display());
     }
     // The closed loop as SSP, with the FMUs just written inside (`--out DIR`: DIR/ssp).

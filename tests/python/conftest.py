@@ -29,12 +29,12 @@ def pytest_configure(config):
 
 
 def _inputs_of_the_build() -> list[Path]:
-    """Everything fmu-build's output depends on: Rust sources, manifests, the lock file and
-    the kept model descriptions."""
+    """Everything fmu-build's output depends on: Rust sources, manifests, the lock file, the
+    kept model descriptions and the files packed into the FMUs' resources/."""
     files = [ROOT / "Cargo.toml", ROOT / "Cargo.lock"]
     for folder in ("src", "fmus", "fmu-build", "modelDescription"):
         for path in (ROOT / folder).rglob("*"):
-            if path.is_file() and path.suffix in (".rs", ".toml", ".xml"):
+            if path.is_file() and (path.suffix in (".rs", ".toml", ".xml") or "resources" in path.parts):
                 files.append(path)
     return [f for f in files if f.exists()]
 

@@ -213,3 +213,50 @@ def test_the_input_kind_flies_a_generator_fmu_in_one_master(plant_fmu, controlle
     d = np.linalg.norm(eta - truth, axis=1)[times >= CONVERGED].max()
     figures("input (TrajectoryGenerator figure-eight): max |eta - eta_d| 170-300 s (m)", d)
     assert d <= BOUND
+
+
+SAMPLE = Path(__file__).resolve().parents[2] / "fmus" / "tracking-controller" / "resources" / "survey-racetrack.csv"
+
+
+def test_the_sample_waypoint_file_is_the_racetrack_sampled(figures):
+    # The file fmu-build packs into resources/ is one lap of the racetrack curve, to the mm.
+    rows = np.loadtxt(SAMPLE, delimiter=",", skiprows=1)
+    assert open(SAMPLE).readline().strip() == "time,north,east,altitude"
+    t, eta = rows[:, 0], np.column_stack([rows[:, 1], rows[:, 2], -rows[:, 3]])
+    assert len(t) > 300 and np.all(np.diff(t) > 0.9) and np.all(np.diff(t) < 1.1)
+    gap = np.abs(eta - curves.racetrack(t)).max()
+    figures("sample file vs racetrack curve: max |difference| (m)", gap)
+    assert gap <= 0.01  # ms and mm in the file: 0.5 ms at 15 m/s is 7.5 mm
+    assert np.array_equal(eta[-1], eta[0]), "the lap closes, as trajectory.loop requires"
+
+
+@pytest.mark.parametrize("fmi", ["fmi2", "fmi3"])
+def test_the_packaged_sample_waypoint_file_is_found_by_a_relative_name(controller_fmu, fmi, tmp_path, monkeypatch):
+    import zipfile
+
+    fmu = Path(controller_fmu) if fmi == "fmi2" else Path(controller_fmu).parent / "fmi3" / "TrackingController.fmu"
+    with zipfile.ZipFile(fmu) as z:
+        assert z.read("resources/survey-racetrack.csv") == SAMPLE.read_bytes()
+    # Nothing of that name in the working directory: only the FMU's resources/ can give it.
+    monkeypatch.chdir(tmp_path)
+    assert not (tmp_path / "survey-racetrack.csv").exists()
+    from fmpy import simulate_fmu
+
+    r = simulate_fmu(str(fmu), stop_time=2.0, output_interval=0.2, output=["reference.north", "reference.east"],
+                     start_values={"trajectory.kind": "file", "trajectory.file": "survey-racetrack.csv",
+                                   "trajectory.loop": True, "position.north": 0.0, "position.east": 300.0,
+                                   "velocity.north": 15.0})
+    expected = curves.racetrack(r["time"])
+    assert np.abs(r["reference.north"] - expected[:, 0]).max() <= 0.05
+    assert np.abs(r["reference.east"] - expected[:, 1]).max() <= 0.05
+
+
+def test_the_packaged_sample_racetrack_is_flown_looped_within_3_m(plant_fmu, controller_fmu, figures, tmp_path,
+                                                                 monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    start = {"trajectory.kind": "file", "trajectory.file": "survey-racetrack.csv", "trajectory.loop": True}
+    # Past the end of the first lap (323 s), into the second: the looped spline across its join.
+    result = fly(plant_fmu, controller_fmu, start, duration=420.0)
+    error = flown_error(result, curves.racetrack)
+    figures("packaged survey-racetrack.csv, looped: max |eta - eta_d| 170-420 s (m)", error)
+    assert error <= BOUND
