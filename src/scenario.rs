@@ -49,6 +49,8 @@ pub struct Sample {
     pub airspeed: f64,
     pub course: f64,
     pub saturated: bool,
+    /// (T_V, T_χ, T_h) the controller leads its commands with (told or estimated), s.
+    pub time_constants: Vector3<f64>,
 }
 
 impl Sample {
@@ -94,6 +96,7 @@ pub fn fly(scenario: &Scenario, mut record: impl FnMut(&Sample)) -> Result<(), S
             airspeed: o.airspeed,
             course: o.course,
             saturated: c.saturated,
+            time_constants: c.time_constants,
         });
         if k == steps {
             break;

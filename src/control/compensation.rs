@@ -1,5 +1,5 @@
 //! Link latency and autopilot lag, compensated inside the controller
-//! (derivation: `docs/autopilot-compensation.md`, equations (C1)–(C6)).
+//! (derivation: `docs/autopilot-compensation.md`, equations (C1)–(C7)).
 //!
 //! - latency τ: the design model runs τ ahead of the wall clock (it tracks η_r(t + τ), (C1)), and
 //!   the observer compares η(t) with the model as it was τ ago, η̂(t − τ), read from a
@@ -7,7 +7,8 @@
 //! - first-order autopilot channels: each command is led by the exact inverse of its lag,
 //!   y_c = ŷ + T ŷ′ with ŷ′ from the design model ((C5); for a heading-rate course hold
 //!   χ_c = χ̂ + T ψ̂′, (C6)), see [`lead`];
-//! - the channel time constants can be estimated while flying ([`LagEstimator`]).
+//! - the channel time constants can be estimated while flying ([`LagEstimator`], an
+//!   instrumental-variable fit against the design model's own rates, (C7)).
 //!
 //! Everything here is plain `Copy` data: the FMU state stays a clone, nothing allocates.
 
@@ -41,6 +42,10 @@ pub const ESTIMATOR_MIN_EXCITATION: [f64; 3] = [0.02, 0.005, 0.05];
 /// Smallest ratio of an estimate to its standard error for it to be used: a lag the fit cannot
 /// tell from 0 is not led.
 pub const ESTIMATOR_MIN_CONFIDENCE: f64 = 3.0;
+/// Smallest correlation Σrz/√(Σr² Σz²) of the measured channel rate r with the design model's
+/// z for the instrumental fit: below, the aircraft does not follow the model's rate closely
+/// enough for z to be an instrument (and |T̂| ≤ RMS(x)/(ρ RMS(r)) loosens).
+pub const ESTIMATOR_MIN_CORRELATION: f64 = 0.3;
 
 /// Default airspeed at which a heading-rate course time constant is given, m/s.
 pub const COURSE_REFERENCE_AIRSPEED: f64 = 15.0;
@@ -66,6 +71,25 @@ pub struct Compensation {
     pub course_reference_airspeed: f64,
     /// Estimate T_V, T_χ, T_h online (`autopilot.estimateLag`).
     pub estimate_lag: bool,
+    /// How the online estimate is fitted (not an FMU parameter: the earlier fits are kept for
+    /// the comparison in `examples/lag_estimator_turbulence.rs`).
+    pub lag_fit: LagFit,
+}
+
+/// The regression [`LagEstimator`] fits per channel, with x = u − ȳ the lag behind the command,
+/// r the measured channel rate and z the design model's own rate (docs §3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum LagFit {
+    /// T̂ = Σxz/Σrz: r instrumented by z, which the gusts do not reach (docs (C7)).
+    #[default]
+    Instrumental,
+    /// T̂ = Σxz/Σz²: x regressed on z directly.
+    ModelRate,
+    /// T̂ = Σxr/Σr² (issue 8's final fit): biased towards 0 by noise in r (turbulence).
+    LeastSquares,
+    /// T̂ = Σx²/Σxr, 1/â of r ≈ â x (issue 8's first fit): runs away on loops with integral
+    /// action.
+    InverseRate,
 }
 
 impl Default for Compensation {
@@ -78,6 +102,7 @@ impl Default for Compensation {
             heading_rate_form: false,
             course_reference_airspeed: COURSE_REFERENCE_AIRSPEED,
             estimate_lag: false,
+            lag_fit: LagFit::default(),
         }
     }
 }
@@ -164,6 +189,9 @@ pub struct Sample {
     pub rate: Vector3<f64>,
     /// (V_c, χ_c unwrapped, h_c) sent (read by [`History::linear`]).
     pub command: Vector3<f64>,
+    /// The design model's channel rates the commands were led with, [`lead_rates`] (read by
+    /// [`History::linear`]; the lag estimator's instrument).
+    pub model_rate: Vector3<f64>,
 }
 
 /// A fixed-capacity record of the design model and its commands over the last `span` seconds.
@@ -217,6 +245,7 @@ impl History {
                         .iter()
                         .chain(&s.rate)
                         .chain(&s.command)
+                        .chain(&s.model_rate)
                         .all(|x| x.is_finite())
                     && (i == 0 || self.get(i - 1).time < s.time)
             })
@@ -295,17 +324,22 @@ impl History {
         Some((value, rate))
     }
 
-    /// The command at `t` by linear interpolation; the end samples outside the record.
-    pub fn linear(&self, t: f64) -> Option<Vector3<f64>> {
+    /// The command and the model rates at `t` by linear interpolation; the end samples outside
+    /// the record.
+    pub fn linear(&self, t: f64) -> Option<(Vector3<f64>, Vector3<f64>)> {
         let (a, b) = self.bracket(t)?;
         let d = b.time - a.time;
         if d <= 0.0 || t <= a.time {
-            return Some(a.command);
+            return Some((a.command, a.model_rate));
         }
         if t >= b.time {
-            return Some(b.command);
+            return Some((b.command, b.model_rate));
         }
-        Some(a.command + (b.command - a.command) * ((t - a.time) / d))
+        let u = (t - a.time) / d;
+        Some((
+            a.command + (b.command - a.command) * u,
+            a.model_rate + (b.model_rate - a.model_rate) * u,
+        ))
     }
 }
 
@@ -362,44 +396,57 @@ impl<'de> Deserialize<'de> for History {
     }
 }
 
-/// The commands (V_c, χ_c, h_c) led by the exact inverse of first-order channels with time
-/// constants `lags` = (T_V, T_χ, T_h), (C5)/(C6), at the design-model state `x` with its law
-/// evaluation `law` and the model's wind `wind`. `plain` are the unled commands (V̂_a, χ̂, ĥ).
-/// A channel with T = 0 is returned unchanged (bit for bit). Limits: airspeed within the
-/// envelope, |course lead| ≤ [`MAX_COURSE_LEAD`], |altitude lead| ≤ T_h V̂_a sin γ_max;
-/// a cut lead is reported as [`Saturation::COMPENSATION`].
-#[allow(clippy::too_many_arguments)]
-pub fn lead<M: DesignModel>(
+/// The design model's channel rates ŷ′ that the leads multiply, at the design-model state `x`
+/// with its law evaluation `law` and the model's wind `wind`: (V̂_a′ (m/s²), the course lead's
+/// rate (rad/s), ĥ′ (m/s)), so that each lead is T ŷ′ (C5). The course rate is the heading's
+/// share of χ̂′ ([`course_rate`]) in course form and, in heading-rate form with V_ref,
+/// (g/V_ref) atan(V̂_a ψ̂′/g) (C6). They are also the lag estimator's instrument (C7).
+pub fn lead_rates<M: DesignModel>(
     model: &M,
-    envelope: &Envelope,
     x: &ModelState,
     law: &LawOutput,
     wind: &Vector3<f64>,
+    heading_rate_airspeed: Option<f64>,
+) -> Vector3<f64> {
+    let course = match heading_rate_airspeed {
+        // (C6): the course error whose bank K·e turns the heading at ψ̂′,
+        // e = atan(V̂_a ψ̂′/g)/K with 1/K = g T/V_ref.
+        Some(v_ref) => GRAVITY / v_ref * (x.xi[0] * law.xi_dot[2] / GRAVITY).atan(),
+        None => course_rate(model, x, law, wind),
+    };
+    // ĥ′ = −η̂′₃, δ included.
+    Vector3::new(law.xi_dot[0], course, -law.position_dot[2])
+}
+
+/// The commands (V_c, χ_c, h_c) led by the exact inverse of first-order channels with time
+/// constants `lags` = (T_V, T_χ, T_h), y_c = ŷ + T ŷ′ with `rates` = ŷ′ from [`lead_rates`]
+/// ((C5)/(C6)), at the design-model state `x`. `plain` are the unled commands (V̂_a, χ̂, ĥ).
+/// A channel with T = 0 is returned unchanged (bit for bit). Limits: airspeed within the
+/// envelope, |course lead| ≤ [`MAX_COURSE_LEAD`], |altitude lead| ≤ T_h V̂_a sin γ_max;
+/// a cut lead is reported as [`Saturation::COMPENSATION`].
+pub fn lead(
+    envelope: &Envelope,
+    x: &ModelState,
+    rates: &Vector3<f64>,
     plain: &Vector3<f64>,
     lags: &Vector3<f64>,
-    heading_rate_airspeed: Option<f64>,
 ) -> (Vector3<f64>, Saturation) {
     let mut out = *plain;
     let mut cut = false;
     if lags[0] > 0.0 {
-        let wanted = plain[0] + lags[0] * law.xi_dot[0];
+        let wanted = plain[0] + lags[0] * rates[0];
         out[0] = wanted.clamp(envelope.airspeed_min, envelope.airspeed_max);
         cut |= out[0] != wanted;
     }
     if lags[1] > 0.0 {
-        let wanted = match heading_rate_airspeed {
-            // (C6): the course error whose bank K·e turns the heading at ψ̂′,
-            // e = atan(V̂_a ψ̂′/g)/K with 1/K = g T/V_ref.
-            Some(v_ref) => lags[1] * GRAVITY / v_ref * (x.xi[0] * law.xi_dot[2] / GRAVITY).atan(),
-            None => lags[1] * course_rate(model, x, law, wind),
-        };
+        let wanted = lags[1] * rates[1];
         let limited = wanted.clamp(-MAX_COURSE_LEAD, MAX_COURSE_LEAD);
         cut |= limited != wanted;
         out[1] = wrap(plain[1] + limited);
     }
     if lags[2] > 0.0 {
         let bound = lags[2] * x.xi[0].abs() * envelope.flight_path_max.sin();
-        let wanted = lags[2] * -law.position_dot[2]; // ĥ′ = −η̂′₃, δ included
+        let wanted = lags[2] * rates[2];
         let limited = wanted.clamp(-bound, bound);
         cut |= limited != wanted;
         out[2] = plain[2] + limited;
@@ -467,26 +514,33 @@ impl Observed {
     }
 }
 
-/// Online least-squares estimate of the three channel time constants (docs §3).
+/// Online estimate of the three channel time constants (docs §3, (C7)).
 ///
-/// Per communication step and channel, u − ȳ ≈ T y′ with u the command the aircraft was
+/// Per communication step and channel, x = u − ȳ ≈ T r with u the command the aircraft was
 /// flying (read from the command history at the middle of the step minus τ), ȳ the mean of the
-/// channel over the step, and y′ its change over the step divided by the step (the heading's in
-/// heading-rate form). T is fitted directly (the lag behind the command regressed on the rate),
-/// with exponential forgetting: a loop with integral action keeps u − ȳ ≈ 0 while y′ ≠ 0 and
-/// gets T ≈ 0, bounded by Cauchy–Schwarz (|T| ≤ RMS(u − ȳ)/RMS(y′)), where 1/T fitted from
-/// y′ ≈ (u − ȳ)/T divides by a vanishing regressor and runs away. An estimate is used once the
-/// estimator has flown [`ESTIMATOR_SETTLING`] s, the rate carried enough signal and T is at least
-/// [`ESTIMATOR_MIN_CONFIDENCE`] standard errors from 0; otherwise the channel is led with 0.
-/// A fitted T above [`MAX_TIME_CONSTANT`] is clipped and reported in [`LagEstimator::clipped`].
+/// channel over the step, and r its change over the step divided by the step (the heading's in
+/// heading-rate form). The default fit ([`LagFit::Instrumental`]) is T̂ = Σxz/Σrz with z the
+/// design model's rate that the lead multiplies, stored beside the command: gusts are noise in
+/// r, which attenuates least squares Σxr/Σr² towards 0, but reach z only through the observer.
+/// On a loop with integral action x ≈ 0 while r ≠ 0 and T̂ ≈ 0, bounded by Cauchy–Schwarz
+/// (|T̂| ≤ RMS(x)/(ρ RMS(r)), ρ the correlation of r and z), where 1/T fitted from r ≈ x/T
+/// divides by a vanishing regressor and runs away. An estimate is used once the estimator has
+/// flown [`ESTIMATOR_SETTLING`] s, the model rate carried enough signal, ρ ≥
+/// [`ESTIMATOR_MIN_CORRELATION`] and T̂ is at least [`ESTIMATOR_MIN_CONFIDENCE`] standard errors
+/// from 0; otherwise the channel is led with 0. A fitted T above [`MAX_TIME_CONSTANT`] is
+/// clipped and reported in [`LagEstimator::clipped`].
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct LagEstimator {
     previous: Option<Observed>,
     flown: f64,
-    /// Σ (u − ȳ) y′, Σ y′², Σ (u − ȳ)², Σ 1, forgotten exponentially.
+    /// With x = u − ȳ, r = y′ measured, z = ŷ′ of the model: Σxr, Σr², Σx², Σxz, Σrz, Σz²,
+    /// Σ 1, forgotten exponentially.
     sxy: [f64; 3],
     syy: [f64; 3],
     sxx: [f64; 3],
+    sxz: [f64; 3],
+    syz: [f64; 3],
+    szz: [f64; 3],
     weight: [f64; 3],
     /// (T_V, T_χ, T_h) in use, s.
     pub estimate: [f64; 3],
@@ -512,12 +566,14 @@ impl LagEstimator {
     }
 
     /// Adds the step from the previous observation to `now`, during which the aircraft was
-    /// flying `command` = (V_c, χ_c, h_c).
+    /// flying `command` = (V_c, χ_c, h_c) led at the model rates `model_rate` ([`lead_rates`]).
     pub fn update(
         &mut self,
         now: Observed,
         command: &Vector3<f64>,
+        model_rate: &Vector3<f64>,
         heading_rate_airspeed: Option<f64>,
+        how: LagFit,
     ) {
         let Some(before) = self.previous.replace(now) else {
             return;
@@ -548,18 +604,33 @@ impl LagEstimator {
         let forget = (-dt / ESTIMATOR_MEMORY).exp();
         self.flown += dt;
         for i in 0..3 {
-            let (x, y) = (lags[i], rates[i]);
-            if !(x.is_finite() && y.is_finite()) {
+            let (x, y, z) = (lags[i], rates[i], model_rate[i]);
+            if !(x.is_finite() && y.is_finite() && z.is_finite()) {
                 continue;
             }
             self.sxy[i] = forget * self.sxy[i] + x * y;
             self.syy[i] = forget * self.syy[i] + y * y;
             self.sxx[i] = forget * self.sxx[i] + x * x;
+            self.sxz[i] = forget * self.sxz[i] + x * z;
+            self.syz[i] = forget * self.syz[i] + y * z;
+            self.szz[i] = forget * self.szz[i] + z * z;
             self.weight[i] = forget * self.weight[i] + 1.0;
             if self.flown < ESTIMATOR_SETTLING {
                 continue;
             }
-            let (fit, confidence) = self.fit(i);
+            if how == LagFit::InverseRate {
+                // Issue 8's first fit, kept for comparison: no confidence test, the last
+                // estimate is held while the regressor is not excited.
+                let e = [0.1, 0.01, 0.1][i];
+                let a = self.sxy[i] / self.sxx[i];
+                if self.sxx[i] / self.weight[i] >= e * e && a > 0.0 {
+                    let fit = 1.0 / a;
+                    self.clipped[i] = fit > MAX_TIME_CONSTANT;
+                    self.estimate[i] = fit.min(MAX_TIME_CONSTANT);
+                }
+                continue;
+            }
+            let (fit, confidence) = self.fit(i, how);
             let used = confidence >= ESTIMATOR_MIN_CONFIDENCE && fit > 0.0;
             self.refused[i] = !used;
             self.clipped[i] = used && fit > MAX_TIME_CONSTANT;
@@ -572,16 +643,40 @@ impl LagEstimator {
     }
 
     /// Channel `i`'s fitted T, s, and its ratio to its standard error (0 without excitation).
-    fn fit(&self, i: usize) -> (f64, f64) {
+    fn fit(&self, i: usize, how: LagFit) -> (f64, f64) {
         let (sxy, syy, sxx, n) = (self.sxy[i], self.syy[i], self.sxx[i], self.weight[i]);
+        let (sxz, syz, szz) = (self.sxz[i], self.syz[i], self.szz[i]);
         let e = ESTIMATOR_MIN_EXCITATION[i];
-        if !(n > 2.0 && syy / n >= e * e) {
+        let excitation = match how {
+            LagFit::LeastSquares => syy,
+            _ => szz,
+        };
+        if !(n > 2.0 && excitation / n >= e * e) {
             return (0.0, 0.0);
         }
-        let t = sxy / syy;
-        // Residual Σ (x − T y)² = Σx² − T Σxy ≥ 0; se(T)² = residual/(n − 1)/Σy².
-        let residual = (sxx - t * sxy).max(0.0);
-        let se = (residual / (n - 1.0) / syy).sqrt();
+        let (t, se2) = match how {
+            LagFit::Instrumental => {
+                if syz <= ESTIMATOR_MIN_CORRELATION * (syy * szz).sqrt() {
+                    return (0.0, 0.0);
+                }
+                let t = sxz / syz;
+                // Σ (x − T r)² = Σx² − 2T Σxr + T² Σr²; se(T)² = residual/(n − 1) Σz²/(Σrz)².
+                let residual = (sxx - 2.0 * t * sxy + t * t * syy).max(0.0);
+                (t, residual / (n - 1.0) * szz / (syz * syz))
+            }
+            LagFit::ModelRate => {
+                let t = sxz / szz;
+                let residual = (sxx - t * sxz).max(0.0);
+                (t, residual / (n - 1.0) / szz)
+            }
+            _ => {
+                let t = sxy / syy;
+                // Residual Σ (x − T y)² = Σx² − T Σxy ≥ 0; se(T)² = residual/(n − 1)/Σy².
+                let residual = (sxx - t * sxy).max(0.0);
+                (t, residual / (n - 1.0) / syy)
+            }
+        };
+        let se = se2.sqrt();
         let confidence = if se > 0.0 {
             t.abs() / se
         } else {
@@ -604,6 +699,9 @@ impl LagEstimator {
                 .iter()
                 .chain(&self.syy)
                 .chain(&self.sxx)
+                .chain(&self.sxz)
+                .chain(&self.syz)
+                .chain(&self.szz)
                 .chain(&self.weight)
                 .all(|x| x.is_finite())
             && self
@@ -632,6 +730,7 @@ mod tests {
             value: p(t),
             rate: dp(t),
             command: Vector3::zeros(),
+            model_rate: Vector3::zeros(),
         }
     }
 
@@ -718,13 +817,15 @@ mod tests {
             h.push(Sample {
                 time: t,
                 command: Vector3::repeat(v),
+                model_rate: Vector3::repeat(-2.0 * v),
                 ..Sample::default()
             });
         }
-        assert_relative_eq!(h.linear(0.25).unwrap()[0], 0.5);
-        assert_relative_eq!(h.linear(0.75).unwrap()[0], 2.0);
-        assert_relative_eq!(h.linear(-1.0).unwrap()[0], 0.0);
-        assert_relative_eq!(h.linear(2.0).unwrap()[0], 3.0);
+        for (t, want) in [(0.25, 0.5), (0.75, 2.0), (-1.0, 0.0), (2.0, 3.0)] {
+            let (command, model_rate) = h.linear(t).unwrap();
+            assert_relative_eq!(command[0], want);
+            assert_relative_eq!(model_rate[2], -2.0 * want);
+        }
     }
 
     #[test]
@@ -753,19 +854,24 @@ mod tests {
             .contains("autopilot.altitudeTimeConstant"));
     }
 
+    /// The fits that must agree on noise-free data.
+    const FITS: [LagFit; 2] = [LagFit::Instrumental, LagFit::LeastSquares];
+
     /// A first-order course hold (heading-rate form) in a steady turn, flown exactly: the
     /// estimator recovers its time constant whatever lead the commands carry.
     #[test]
     fn estimator_recovers_a_first_order_lag_in_a_steady_turn() {
         for (form, t_true) in [(true, 5.0), (false, 2.0)] {
-            let mut est = LagEstimator::new(&Vector3::zeros());
+            let mut estimators = [LagEstimator::new(&Vector3::zeros()); 2];
             let (v, w, h) = (15.0, Vector3::new(0.0, 3.0, 0.0), 0.2);
             let (mut psi, omega) = (0.3_f64, 0.075);
             let observe = |t: f64, psi: f64| {
                 let vel = Vector3::new(v * psi.cos(), v * psi.sin(), 0.0) + w;
                 Observed::new(t, &Vector3::new(0.0, 0.0, -100.0 - 0.5 * t), &vel, &w)
             };
-            est.restart(observe(0.0, psi));
+            for e in &mut estimators {
+                e.restart(observe(0.0, psi));
+            }
             for k in 0..1500 {
                 let t = k as f64 * h;
                 let o = observe(t, psi);
@@ -790,22 +896,31 @@ mod tests {
                 }
                 let now = observe(t + h, psi);
                 let cmd = Vector3::new(v, chi_c, 100.0 + 0.5 * (t + 0.5 * h) + 0.5 * 3.0);
-                est.update(now, &cmd, form.then_some(v));
+                // The model's rates: the turn (in the regressand's units) and the climb.
+                let turn = if form {
+                    GRAVITY / v * (v * omega / GRAVITY).atan()
+                } else {
+                    omega
+                };
+                let model_rate = Vector3::new(0.0, turn, 0.5);
+                for (e, fit) in estimators.iter_mut().zip(FITS) {
+                    e.update(now, &cmd, &model_rate, form.then_some(v), fit);
+                }
             }
-            let got = est.time_constants();
-            assert_relative_eq!(got[1], t_true, max_relative = 0.05);
-            // Altitude: h′ = 0.5 m/s with h_c − h = 1.5 m: T = 3 s.
-            assert_relative_eq!(got[2], 3.0, max_relative = 0.05);
-            // Airspeed never excited: stays at the told 0.
-            assert_eq!(got[0], 0.0);
+            for (e, fit) in estimators.iter().zip(FITS) {
+                let got = e.time_constants();
+                assert_relative_eq!(got[1], t_true, max_relative = 0.05);
+                // Altitude: h′ = 0.5 m/s with h_c − h = 1.5 m: T = 3 s.
+                assert_relative_eq!(got[2], 3.0, max_relative = 0.05);
+                // Airspeed never excited: stays at the told 0.
+                assert_eq!(got[0], 0.0, "{fit:?}");
+            }
         }
     }
 
-    /// A type-2 course loop (PI on the course error: no steady lag behind a ramp) in a turn
-    /// whose rate varies, with the estimate fed back as a lead as the controller does: the
-    /// fitted lag stays near 0 instead of running to [`MAX_TIME_CONSTANT`].
-    #[test]
-    fn estimator_sees_no_lag_on_a_loop_with_integral_action() {
+    /// Flies a type-2 course loop with the estimate `fit` fed back as a lead; the largest
+    /// course estimate and the estimator at the end.
+    fn fly_type_2_course_loop(fit: LagFit) -> (f64, LagEstimator) {
         let mut est = LagEstimator::new(&Vector3::zeros());
         let (v, w, h) = (20.0, Vector3::zeros(), 0.2);
         let (kp, ki) = (0.8, 0.15);
@@ -831,14 +946,101 @@ mod tests {
                 integral += e * h / 20.0;
                 chi += (kp * e + ki * integral) * h / 20.0;
             }
-            est.update(observe(t + h, chi), &Vector3::new(v, chi_c, 100.0), None);
+            let model_rate = Vector3::new(0.0, r_dot, 0.0);
+            est.update(
+                observe(t + h, chi),
+                &Vector3::new(v, chi_c, 100.0),
+                &model_rate,
+                None,
+                fit,
+            );
             worst = worst.max(est.estimate[1]);
         }
-        assert!(worst < 1.0, "course estimate reached {worst} s");
-        assert!(!est.clipped.iter().any(|&c| c));
-        // Airspeed and altitude never move: refused, led with 0.
-        assert_eq!([est.estimate[0], est.estimate[2]], [0.0, 0.0]);
-        assert!(est.refused[0] && est.refused[2]);
+        (worst, est)
+    }
+
+    /// A type-2 course loop (PI on the course error: no steady lag behind a ramp) in a turn
+    /// whose rate varies, with the estimate fed back as a lead as the controller does: the
+    /// fitted lag stays near 0 instead of running to [`MAX_TIME_CONSTANT`] (issue 8's first 1/â
+    /// fit does run away).
+    #[test]
+    fn estimator_sees_no_lag_on_a_loop_with_integral_action() {
+        for fit in [
+            LagFit::Instrumental,
+            LagFit::LeastSquares,
+            LagFit::ModelRate,
+        ] {
+            let (worst, est) = fly_type_2_course_loop(fit);
+            assert!(worst < 1.0, "{fit:?}: course estimate reached {worst} s");
+            assert!(!est.clipped.iter().any(|&c| c));
+            // Airspeed and altitude never move: refused, led with 0.
+            assert_eq!([est.estimate[0], est.estimate[2]], [0.0, 0.0]);
+            assert!(est.refused[0] && est.refused[2]);
+        }
+        let (worst, _) = fly_type_2_course_loop(LagFit::InverseRate);
+        assert!(worst > 5.0, "1/a fit: {worst} s");
+    }
+
+    /// A first-order airspeed channel, T = 2 s, pushed by gusts (a random acceleration, new
+    /// every step) that the design model does not see, led with the instrumental estimate as
+    /// the controller does. The gusts are noise in the measured rate r: least squares Σxr/Σr²
+    /// is attenuated towards 0, the instrumental fit Σxz/Σrz with the model's rate z is not
+    /// (docs (C7)). Both are averaged over the last 300 s (the 60 s memory leaves each estimate
+    /// a few percent of scatter).
+    #[test]
+    fn the_instrumental_fit_is_not_attenuated_by_gusts_in_the_measured_rate() {
+        use crate::plant::turbulence::Rng;
+        let (t_true, h, sub) = (2.0, 0.2, 20);
+        let mut rng = Rng::new(7);
+        let mut v = 15.0_f64;
+        let model = |t: f64| (15.0 + 3.0 * (0.3 * t).sin(), 0.9 * (0.3 * t).cos());
+        let w = Vector3::zeros();
+        let observe = |t: f64, v: f64| {
+            Observed::new(
+                t,
+                &Vector3::new(0.0, 0.0, -100.0),
+                &Vector3::new(v, 0.0, 0.0),
+                &w,
+            )
+        };
+        let mut estimators = [LagEstimator::new(&Vector3::zeros()); 2];
+        for e in &mut estimators {
+            e.restart(observe(0.0, v));
+        }
+        let (mut signal, mut noise, mut mean, mut refused) = (0.0, 0.0, [0.0; 2], false);
+        let steps = 3000;
+        for k in 0..steps {
+            let t = k as f64 * h;
+            let (v_hat, v_hat_dot) = model(t + 0.5 * h);
+            let u = v_hat + estimators[0].estimate[0] * v_hat_dot;
+            let v_before = v;
+            let gust = 1.2 * rng.gaussian();
+            for _ in 0..sub {
+                v += ((u - v) / t_true + gust) * (h / sub as f64);
+            }
+            signal += v_hat_dot * v_hat_dot;
+            noise += ((v - v_before) / h - v_hat_dot).powi(2);
+            let model_rate = Vector3::new(v_hat_dot, 0.0, 0.0);
+            let command = Vector3::new(u, 0.0, 100.0);
+            for (e, fit) in estimators.iter_mut().zip(FITS) {
+                e.update(observe(t + h, v), &command, &model_rate, None, fit);
+            }
+            if k >= steps / 2 {
+                for (m, e) in mean.iter_mut().zip(&estimators) {
+                    *m += e.estimate[0] / (steps / 2) as f64;
+                }
+                refused |= estimators[0].refused[0];
+            }
+        }
+        // The gusts dominate the measured rate.
+        assert!(noise > 2.0 * signal, "noise {noise}, signal {signal}");
+        let [instrumental, least_squares] = mean;
+        assert_relative_eq!(instrumental, t_true, max_relative = 0.1);
+        assert!(!refused);
+        // Attenuation as errors-in-variables predicts: T Σz²/(Σz² + Σ(r − z)²).
+        let attenuated = t_true * signal / (signal + noise);
+        assert!(least_squares < 0.5 * t_true);
+        assert_relative_eq!(least_squares, attenuated, max_relative = 0.15);
     }
 
     /// A lag longer than [`MAX_TIME_CONSTANT`] (an altitude climbing 0.1 m/s, 6 m behind its
@@ -859,7 +1061,14 @@ mod tests {
         for k in 0..500 {
             let t = k as f64 * 0.2;
             let h_c = 100.0 + 0.1 * (t + 0.1) + 6.0;
-            est.update(observe(t + 0.2), &Vector3::new(20.0, 0.0, h_c), None);
+            let model_rate = Vector3::new(0.0, 0.0, 0.1);
+            est.update(
+                observe(t + 0.2),
+                &Vector3::new(20.0, 0.0, h_c),
+                &model_rate,
+                None,
+                LagFit::Instrumental,
+            );
         }
         assert_eq!(est.estimate[2], MAX_TIME_CONSTANT);
         assert!(est.clipped[2] && !est.refused[2]);

@@ -6,7 +6,9 @@
 //! controller is plain data (a waypoint spline is shared, not copied): cloning is the FMU state,
 //! nothing allocates.
 
-use super::compensation::{lead, Ahead, Compensation, History, LagEstimator, Observed, Sample};
+use super::compensation::{
+    lead, lead_rates, Ahead, Compensation, History, LagEstimator, Observed, Sample,
+};
 use super::design_model::{DesignModel, FixedWingUav};
 use super::envelope::{Envelope, Saturation};
 use super::law::{evaluate, integrate_step, DelayedModel, Gains, Held, LawOutput, ModelState};
@@ -352,15 +354,19 @@ impl TrackingController {
         if comp.estimate_lag {
             // The step that just ended was flown on the commands sent τ before its middle.
             let previous = self.held.time;
-            let command = self
+            let (command, model_rate) = self
                 .compensator
                 .history
                 .linear(0.5 * (previous + time) - comp.latency)
                 .unwrap_or_default();
             let now = Observed::new(time, &m.position, &m.velocity, &horizontal(&m.wind));
-            self.compensator
-                .estimator
-                .update(now, &command, comp.heading_rate_airspeed());
+            self.compensator.estimator.update(
+                now,
+                &command,
+                &model_rate,
+                comp.heading_rate_airspeed(),
+                comp.lag_fit,
+            );
             if self.compensator.estimator.clipped.iter().any(|&c| c) {
                 saturation.set_if(true, Saturation::COMPENSATION);
                 self.compensator.pending |= WARN_ESTIMATE_CLIPPED;
@@ -420,7 +426,18 @@ impl TrackingController {
     /// warning if a lead was cut.
     fn record(&mut self, velocity: Option<Vector3<f64>>) {
         let law = self.law_output();
-        let (mut commands, cut) = self.commands(&law);
+        let lags = self.time_constants();
+        let estimating = self.config.compensation.estimate_lag;
+        let model_rate = if estimating || lags != Vector3::zeros() {
+            self.lead_rates(&law)
+        } else {
+            Vector3::zeros()
+        };
+        let (mut commands, cut) = if lags == Vector3::zeros() {
+            (self.plain_commands(), Saturation::NONE)
+        } else {
+            self.led_commands(&model_rate, &lags)
+        };
         if let Some(last) = self.compensator.history.newest() {
             commands[1] = last.command[1] + crate::angle::wrap_angle(commands[1] - last.command[1]);
         }
@@ -429,6 +446,7 @@ impl TrackingController {
             value: self.state.position,
             rate: velocity.unwrap_or(law.position_dot),
             command: commands,
+            model_rate,
         });
         if cut.any() {
             self.compensator.pending |= WARN_COMPENSATION_CUT;
@@ -448,23 +466,44 @@ impl TrackingController {
     /// The commands (V_c, χ_c, h_c) at the current time for a law evaluation `law` there, and
     /// whether a lead was cut.
     fn commands(&self, law: &LawOutput) -> (Vector3<f64>, Saturation) {
+        let lags = self.time_constants();
+        if lags == Vector3::zeros() {
+            return (self.plain_commands(), Saturation::NONE);
+        }
+        self.led_commands(&self.lead_rates(law), &lags)
+    }
+
+    /// The unled commands (V̂_a, χ̂, ĥ).
+    fn plain_commands(&self) -> Vector3<f64> {
         let x = &self.state;
         let (v, gam, psi) = (x.xi[0], x.xi[1], x.xi[2]);
         let w = self.held.wind;
         let course = (v * psi.sin() * gam.cos() + w[1]).atan2(v * psi.cos() * gam.cos() + w[0]);
-        let plain = Vector3::new(v, course, -x.position[2]);
-        let lags = self.time_constants();
-        if lags == Vector3::zeros() {
-            return (plain, Saturation::NONE);
-        }
+        Vector3::new(v, course, -x.position[2])
+    }
+
+    /// The commands led with `lags` at the model rates `rates`, and whether a lead was cut.
+    fn led_commands(
+        &self,
+        rates: &Vector3<f64>,
+        lags: &Vector3<f64>,
+    ) -> (Vector3<f64>, Saturation) {
         lead(
-            &self.model(),
             &self.config.envelope,
-            x,
+            &self.state,
+            rates,
+            &self.plain_commands(),
+            lags,
+        )
+    }
+
+    /// The design model's channel rates ŷ′ now ([`lead_rates`]).
+    fn lead_rates(&self, law: &LawOutput) -> Vector3<f64> {
+        lead_rates(
+            &self.model(),
+            &self.state,
             law,
-            &w,
-            &plain,
-            &lags,
+            &self.held.wind,
             self.config.compensation.heading_rate_airspeed(),
         )
     }

@@ -238,6 +238,7 @@ pub fn controller_config(values: &Values) -> ControllerConfig {
             heading_rate_form: values.get_bool(AutopilotHeadingRateForm),
             course_reference_airspeed: values.get(AutopilotCourseReferenceAirspeed),
             estimate_lag: values.get_bool(AutopilotEstimateLag),
+            ..Compensation::default()
         },
     }
 }

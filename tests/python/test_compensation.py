@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 import pytest
 
 from cosim import Slave, connect_by_name
@@ -194,3 +196,43 @@ def test_a_general_aviation_autopilot_led_with_the_identified_parameters(plant_f
     error = max_after(fly(plant_fmu, controller_fmu, GENERAL_AVIATION, identified))
     figures("general aviation, identified parameters: max |eta - eta_d| 170-300 s (m)", error)
     assert error <= 3.5
+
+
+LIGHT_TURBULENCE = {"environment.turbulence": True}  # W20 = 15 kt, MIL-F-8785C low altitude
+ESTIMATING = {"autopilot.headingRateForm": True, "autopilot.estimateLag": True}
+
+
+def rms_after(result, start):
+    d = plant_distance(result)
+    return float(np.sqrt(np.mean(d[result.time >= start] ** 2)))
+
+
+def test_the_online_estimate_is_not_shortened_by_turbulence(plant_fmu, controller_fmu, figures):
+    # docs (C7): gusts are noise in the measured channel rate; the instrumental fit against the
+    # design model's own rate is not attenuated by it (issue 8's least-squares fit led with
+    # T_V 0.2, T_chi 3.0, T_h 0-1.5 s here and flew 23.7-26.3 m max; see
+    # examples/lag_estimator_turbulence.rs). Seeds 1-10, 300-420 s, beside the lags told.
+    rows = []
+    for seed in range(1, 11):
+        plant = {**GENERAL_AVIATION, **LIGHT_TURBULENCE, "environment.turbulenceSeed": seed}
+        told = fly(plant_fmu, controller_fmu, plant, TOLD_LAGS, duration=420.0)
+        estimated = fly(plant_fmu, controller_fmu, plant, ESTIMATING, duration=420.0)
+        c = estimated.controller
+        t_hat = [c[f"estimate.{n}TimeConstant"][-1] for n in ("airspeed", "course", "altitude")]
+        rows.append((seed, max_after(told, 300.0), rms_after(told, 300.0),
+                     max_after(estimated, 300.0), rms_after(estimated, 300.0), t_hat))
+    for seed, told_max, told_rms, est_max, est_rms, t_hat in rows:
+        figures(f"light turbulence seed {seed}: told max/rms, estimated max/rms (m); T_V T_chi T_h (s)",
+                f"{told_max:.2f}/{told_rms:.2f} {est_max:.2f}/{est_rms:.2f}; "
+                + " ".join(f"{t:.2f}" for t in t_hat))
+    told_max, told_rms, est_max, est_rms = (np.array([r[i] for r in rows]) for i in range(1, 5))
+    t_hat = np.array([r[5] for r in rows])
+    # As good as telling the lags, seed by seed, up to the estimate's scatter.
+    assert np.all(est_rms <= 1.25 * told_rms)
+    assert np.all(est_max <= 1.4 * told_max)
+    assert est_max.max() <= 15.0
+    # T_chi within 10 % of 5 s on every seed, T_V within 35 % of 2 s; T_h is either refused (0,
+    # too little excitation against the vertical gusts) or within a factor of 2.5 of 5 s.
+    assert np.all(np.abs(t_hat[:, 1] - 5.0) <= 0.5)
+    assert np.all(np.abs(t_hat[:, 0] - 2.0) <= 0.7)
+    assert np.all((t_hat[:, 2] == 0.0) | ((t_hat[:, 2] >= 2.0) & (t_hat[:, 2] <= 12.5)))
