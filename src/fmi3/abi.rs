@@ -101,6 +101,16 @@ pub fn time_reference<M: Model>() -> fmi3ValueReference {
     M::VARIABLES.len() as fmi3ValueReference
 }
 
+/// The refusal of `function` (`GetInt32`, `SetFloat64`, ...) on `time`: the model description
+/// declares it, so it is named, not called an unknown value reference.
+fn time_refusal<M: Model>(function: &str) -> String {
+    let r = time_reference::<M>();
+    match function.strip_prefix("Get") {
+        Some(wanted) => format!("valueReference {r} (time) is of type Float64, not {wanted}"),
+        None => format!("valueReference {r} (time) is the independent variable: it cannot be set"),
+    }
+}
+
 /// The arguments of one `fmi3Get*`/`fmi3Set*` call.
 pub struct Values<P> {
     pub vr: *const fmi3ValueReference,
@@ -345,6 +355,9 @@ pub unsafe fn get_values<M: Model, T>(
         let vrs = slice(vr, nvr, "valueReferences")?;
         let out = slice_mut(values, nvr, "values")?;
         let time = time_reference::<M>();
+        if kind != Kind::Float64 && vrs.contains(&time) {
+            return Err(time_refusal::<M>(name));
+        }
         if kind == Kind::Float64 && vrs.contains(&time) {
             for (k, &r) in vrs.iter().enumerate() {
                 if r == time {
@@ -381,6 +394,9 @@ pub unsafe fn set_values<M: Model, T: Copy>(
         let vrs = slice(vr, nvr, "valueReferences")?;
         let values = slice(values, nvr, "values")?;
         i.log_call(|| format!("fmi3{name}(nvr = {nvr})"));
+        if vrs.contains(&time_reference::<M>()) {
+            return Err(time_refusal::<M>(name));
+        }
         let mut buffer = [0.0; 32];
         let outputs_current = i.core.outputs_current;
         i.rollback_values.0.copy_from_slice(&i.core.values.0);
@@ -419,6 +435,7 @@ pub unsafe fn wrong_type<M: Model>(
         let vrs = slice(vr, nvr, "valueReferences")?;
         match vrs.first() {
             None => Ok(fmi3Status::OK),
+            Some(&r) if r == time_reference::<M>() => Err(time_refusal::<M>(name)),
             Some(&r) => Err(match M::VARIABLES.get(r as usize) {
                 None => format!(
                     "unknown valueReference {r} ({} has {} variables)",
@@ -450,6 +467,9 @@ pub unsafe fn get_strings<M: Model>(
         check_scalar_count(nvr, n_values)?;
         let vrs = slice(vr, nvr, "valueReferences")?;
         let out = slice_mut(values, nvr, "values")?;
+        if vrs.contains(&time_reference::<M>()) {
+            return Err(time_refusal::<M>("GetString"));
+        }
         i.read_strings(vrs, |k, s| out[k] = s.as_ptr())
     })
 }
@@ -470,6 +490,9 @@ pub unsafe fn set_strings<M: Model>(
         let vrs = slice(vr, nvr, "valueReferences")?;
         let pointers = slice(values, nvr, "values")?;
         i.log_call(|| format!("fmi3SetString(nvr = {nvr})"));
+        if vrs.contains(&time_reference::<M>()) {
+            return Err(time_refusal::<M>("SetString"));
+        }
         i.check_references(Kind::String, vrs)?;
         let mut strings = Vec::with_capacity(nvr);
         for (&r, &p) in vrs.iter().zip(pointers) {
@@ -499,6 +522,9 @@ unsafe fn bounded_c_str<'a>(p: fmi3String, limit: usize) -> Result<Option<&'a CS
 }
 
 fn output_dependencies<M: Model>(vr: fmi3ValueReference) -> Result<&'static [u32], String> {
+    if vr == time_reference::<M>() {
+        return Ok(&[]); // the independent variable depends on nothing
+    }
     match M::VARIABLES.get(vr as usize) {
         None => Err(format!(
             "unknown valueReference {vr} ({} has {} variables)",

@@ -408,7 +408,9 @@ macro_rules! export_fmi3 {
                 c: fmi3Instance,
                 vr: *const fmi3ValueReference,
                 nvr: usize,
-                values: *const fmi3Boolean,
+                // Read as bytes: a C `bool` array from a careless master may hold 2 or 255,
+                // which a Rust `bool` must never (any nonzero byte is true, as in C).
+                values: *const u8,
                 n_values: usize,
             ) -> fmi3Status {
                 abi::set_values::<M, _>(
@@ -421,7 +423,7 @@ macro_rules! export_fmi3 {
                         values,
                         n_values,
                     },
-                    |x: fmi3Boolean| if x { 1.0 } else { 0.0 },
+                    |x: u8| if x != 0 { 1.0 } else { 0.0 },
                 )
             }
             #[no_mangle]

@@ -415,8 +415,11 @@ impl<M: Model> Instance<M> {
             return Err(format!(
                 "currentCommunicationPoint = {current} does not match the FMU's time {}: \
                  communication points must follow each other without gaps or going back \
-                 (roll back with {}SetFMUstate)",
-                self.core.time, self.api.prefix
+                 (roll back with {}{})",
+                self.core.time,
+                self.api.prefix,
+                // FMI 3.0 capitalised the S of FMUState.
+                if self.api.prefix == "fmi3" { "SetFMUState" } else { "SetFMUstate" }
             ));
         }
         if let Some(stop) = self.core.stop_time {

@@ -1,6 +1,10 @@
-"""Hostile-master cases for the two FMUs, one per function, each meant to run in its own process
+"""Hostile-master cases for the FMUs, one per function, each meant to run in its own process
 (`python cases.py CASE`) so that a crash or a hang fails that case alone. `python cases.py --list`
 lists them. A case passes by returning; it fails by raising (exit code 1) or by crashing.
+
+Cases written with the helpers that fmi.Instance and fmi3.Instance share run against both
+versions: `CASE_<FMU>` is the FMI 2.0 unit, `CASE_<FMU>_fmi3` the FMI 3.0 one. Cases of calls
+only one version has are FMI 2.0 here and FMI 3.0 in cases_fmi3.py (registered below).
 
 Driven by test_hostile_cases.py; usable by hand: `.venv/bin/python tests/python/hostile/cases.py
 state_machine_UavPlant`.
@@ -18,6 +22,8 @@ import threading
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import fmi  # noqa: E402
+import fmi3  # noqa: E402
 from fmi import (  # noqa: E402
     CO_SIMULATION,
     CTRL_TO_PLANT,
@@ -26,7 +32,6 @@ from fmi import (  # noqa: E402
     OK,
     other_fmu,
     PLANT_TO_CTRL,
-    Instance,
     Library,
     Log,
     description,
@@ -39,28 +44,43 @@ from fmi import (  # noqa: E402
     vr_array,
 )
 
+# cases_fmi3.py imports this module by name; running it as a script must not make a second copy.
+sys.modules.setdefault("cases", sys.modules[__name__])
+
 CASES = {}
+BINDINGS = {2: fmi, 3: fmi3}
 
 
-def case(fn=None, *, per_fmu=False):
+def case(fn=None, *, per_fmu=False, versions=(2,)):
+    """Registers a case. With versions=(2, 3) the case takes the FMI version as its last
+    argument and is registered once per version (the FMI 3.0 one with the suffix _fmi3)."""
     def register(f):
-        if per_fmu:
-            for name in NAMES:
-                CASES[f"{f.__name__}_{name}"] = (lambda n=name: f(n))
-        else:
-            CASES[f.__name__] = f
+        for v in versions:
+            suffix = "" if v == 2 else "_fmi3"
+            both = versions != (2,)
+            if per_fmu:
+                for name in NAMES:
+                    CASES[f"{f.__name__}_{name}{suffix}"] = (
+                        (lambda n=name, v=v: f(n, v)) if both else (lambda n=name: f(n)))
+            else:
+                CASES[f"{f.__name__}{suffix}"] = (lambda v=v: f(v)) if both else f
         return f
 
     return register(fn) if fn else register
 
 
-_libs: dict[str, Library] = {}
+_libs: dict = {}
 
 
-def lib(name) -> Library:
-    if name not in _libs:
-        _libs[name] = Library(name)
-    return _libs[name]
+def lib(name, v=2):
+    """The library of FMU `name` in FMI version `v`, loaded once per process."""
+    if (name, v) not in _libs:
+        _libs[(name, v)] = BINDINGS[v].Library(name)
+    return _libs[(name, v)]
+
+
+def Instance(l, *args, **kwargs):  # noqa: N802  (stands for the class of the library's version)
+    return BINDINGS[l.version].Instance(l, *args, **kwargs)
 
 
 def bits(values):
@@ -68,7 +88,7 @@ def bits(values):
 
 
 def expect_refused(status, log: Log, *needles, what=""):
-    assert status == ERROR, f"{what}: expected fmi2Error (3), got {status}; log:\n{log}"
+    assert status == ERROR, f"{what}: expected Error (3), got {status}; log:\n{log}"
     errors = log.errors()
     assert errors, f"{what}: refused without a logged message"
     for n in needles:
@@ -78,7 +98,7 @@ def expect_refused(status, log: Log, *needles, what=""):
 def finite_outputs(inst: Instance):
     outs = [v.name for v in inst.md.of(causality="output", type_="Real")]
     s, v = inst.get_reals(outs)
-    assert s == OK, f"fmi2GetReal(outputs) = {s}: {inst.log}"
+    assert s == OK, f"get outputs = {s}: {inst.log}"
     bad = [n for n, x in zip(outs, v) if not math.isfinite(x)]
     assert not bad, f"non-finite outputs {bad}"
     return v
@@ -287,7 +307,7 @@ def still_in(inst: Instance, state: str) -> bool:
 def call_any(inst: Instance, fn: str, state_ptr=None):
     """Calls `fn` with valid arguments (so that only the state can make it fail)."""
     l, c, md = inst.lib, inst.c, inst.md
-    real_in = next(v for v in md.variables if v.causality == "input")
+    real_in = next((v for v in md.variables if v.causality == "input"), None)
     out = next(v for v in md.variables if v.causality == "output" and v.type == "Real")
     ivar = next((v for v in md.variables if v.type == "Integer"), None)
     bvar = next(v for v in md.variables if v.type == "Boolean")
@@ -311,6 +331,8 @@ def call_any(inst: Instance, fn: str, state_ptr=None):
     if fn == "GetBoolean":
         return l.GetBoolean(c, vr_array([bvar.valueReference]), 1, C.byref(i))
     if fn == "SetReal":
+        if real_in is None:  # no input (TrajectoryGenerator): an empty set, refused only by state
+            return l.SetReal(c, None, 0, None)
         return l.SetReal(c, vr_array([real_in.valueReference]), 1, real_array([float(real_in.start)]))
     if fn == "SetInteger":
         return l.SetInteger(c, None, 0, None)
@@ -381,11 +403,12 @@ def state_machine(name):
     assert checked > 50, checked
 
 
-@case(per_fmu=True)
-def error_state_keeps_values_and_recovers(name):
-    """After fmi2Error: values readable and unchanged, stepping refused; fmi2Reset gives a fresh
-    instance that reproduces a never-failed one bit for bit."""
-    l = lib(name)
+@case(per_fmu=True, versions=(2, 3))
+def error_state_keeps_values_and_recovers(name, v):
+    """After an Error: values readable and unchanged, stepping refused; Reset gives a fresh
+    instance that reproduces a never-failed one bit for bit. (FMI 3.0: an Error leads to
+    Terminated, where the getters stay allowed.)"""
+    l = lib(name, v)
     ref = Instance(l, "ref")
     ref.init()
     for _ in range(5):
@@ -396,12 +419,12 @@ def error_state_keeps_values_and_recovers(name):
     inst.init()
     assert inst.step(0.2) == OK
     before = inst.all_reals()[1]
-    expect_refused(inst.lib.DoStep(inst.c, 0.2, float("nan"), 1), inst.log, "communicationStepSize")
+    expect_refused(inst.do_step(0.2, float("nan")), inst.log, "communicationStepSize")
     s, after = inst.all_reals()
     assert s == OK and bits(after) == bits(before), "values changed by a refused step"
     finite_outputs(inst)
-    expect_refused(inst.lib.DoStep(inst.c, 0.2, 0.2, 1), inst.log, "illegal call sequence")
-    assert inst.lib.Reset(inst.c) == OK
+    expect_refused(inst.do_step(0.2, 0.2), inst.log, "illegal call sequence")
+    assert inst.reset() == OK
     inst.init()
     for _ in range(5):
         assert inst.step(0.2) == OK
@@ -412,9 +435,9 @@ def error_state_keeps_values_and_recovers(name):
 # fmi2DoStep arguments
 
 
-@case(per_fmu=True)
-def do_step_arguments(name):
-    l = lib(name)
+@case(per_fmu=True, versions=(2, 3))
+def do_step_arguments(name, v):
+    l = lib(name, v)
     inf, nan = float("inf"), float("nan")
     for label, current, h, needle in [
         ("negative step", 0.2, -0.2, "communicationStepSize"),
@@ -434,9 +457,16 @@ def do_step_arguments(name):
         assert inst.step(0.2) == OK
         before = inst.all_reals()[1]
         inst.log.clear()
-        s = l.DoStep(inst.c, current, h, 1)
-        if label == "subnormal step":
-            # Accepted (it is > 0) and must be harmless: one tiny substep.
+        s = inst.do_step(current, h)
+        if v == 3:
+            # Never early, never an event or a request to stop; lastSuccessfulTime is where the
+            # instance is: the end of the step, or (step refused and rolled back) its start.
+            assert inst.last_step.flags() == (False, False, False), (label, inst.last_step.flags())
+            want = 0.2 + h if s == OK else 0.2
+            assert inst.last_step.last.value == want, (label, inst.last_step.last.value, want)
+        if label == "subnormal step" or (name == "TrajectoryGenerator" and label.startswith("1e")):
+            # Accepted (it is > 0) and must be harmless: one tiny substep. TrajectoryGenerator
+            # evaluates a closed form, with no internal steps to count: any finite step is one.
             assert s == OK, inst.log
             finite_outputs(inst)
         else:
@@ -453,12 +483,12 @@ def do_step_arguments(name):
     inst.free()
 
 
-@case(per_fmu=True)
-def do_step_huge(name):
+@case(per_fmu=True, versions=(2, 3))
+def do_step_huge(name, v):
     """1000 s in one call: integrated with the same internal step (not one giant step), quickly."""
     import time
 
-    l = lib(name)
+    l = lib(name, v)
     inst = Instance(l, "huge")
     if name.startswith("UavPlant"):
         inst.init(paper_plant_params())
@@ -482,10 +512,10 @@ BAD = [float("nan"), float("inf"), float("-inf"), 1e300, -1e300]
 BAD_STRINGS = [b"x" * 5000, b"\xff\xfe"]
 
 
-@case(per_fmu=True)
-def bad_input_values(name):
-    l = lib(name)
-    md = description(name)
+@case(per_fmu=True, versions=(2, 3))
+def bad_input_values(name, v):
+    l = lib(name, v)
+    md = BINDINGS[v].description(name)
     inputs = md.of(causality="input")
     ref = Instance(l, "ref")
     ref.init()
@@ -514,16 +544,7 @@ def try_parameter(l: Library, var, x):
     """Returns (refused_at, log): 'set', 'exit' or None (accepted)."""
     inst = Instance(l, "param")
     assert inst.setup() == OK
-    md = inst.md
-    vr = vr_array([var.valueReference])
-    if var.type == "Real":
-        s = l.SetReal(inst.c, vr, 1, real_array([x]))
-    elif var.type == "String":
-        s = l.SetString(inst.c, vr, 1, (C.c_char_p * 1)(x))
-    elif var.type == "Integer":
-        s = l.SetInteger(inst.c, vr, 1, (C.c_int * 1)(int(x)))
-    else:
-        s = l.SetBoolean(inst.c, vr, 1, (C.c_int * 1)(int(x)))
+    s = inst.set_value(var, x)
     if s != OK:
         expect_refused(s, inst.log, var.name, what=f"set {var.name} = {x}")
         inst.free()
@@ -543,19 +564,19 @@ def try_parameter(l: Library, var, x):
     return None, inst.log
 
 
-@case(per_fmu=True)
-def bad_parameter_values(name):
-    l = lib(name)
-    md = description(name)
+@case(per_fmu=True, versions=(2, 3))
+def bad_parameter_values(name, v):
+    l = lib(name, v)
+    md = BINDINGS[v].description(name)
     accepted = []
     for var in md.of(causality="parameter"):
-        values = (BAD if var.type == "Real" else BAD_STRINGS if var.type == "String"
+        values = (BAD if var.kind == "Real" else BAD_STRINGS if var.kind == "String"
                   else [-1, -2147483648, 2147483647])
         for x in values:
-            if var.type == "Boolean":
+            if var.kind == "Boolean":
                 continue  # any integer is a valid C boolean
             where, _ = try_parameter(l, var, x)
-            if where is None and not (var.type == "Integer" and x == 2147483647):
+            if where is None and not (var.kind == "Integer" and x == 2147483647):
                 accepted.append(f"{var.name} = {x}")
     assert not accepted, "absurd parameter values accepted:\n  " + "\n  ".join(accepted)
 
@@ -568,7 +589,7 @@ def type_and_reference_errors(name):
     inst.init()
     c = inst.c
     n = len(md.variables)
-    real = next(v for v in md.variables if v.type == "Real" and v.causality == "input")
+    real = next(v for v in md.variables if v.type == "Real" and v.causality in ("input", "parameter"))
     boolean = next(v for v in md.variables if v.type == "Boolean")
     d = (C.c_double * 4)()
     i = (C.c_int * 4)()
@@ -689,9 +710,9 @@ def new_pair(k, lp, lc, tag=""):
     return p, c
 
 
-@case
-def many_instances_interleaved():
-    lp, lc = lib("UavPlant"), lib("TrackingController")
+@case(versions=(2, 3))
+def many_instances_interleaved(v):
+    lp, lc = lib("UavPlant", v), lib("TrackingController", v)
     n, steps = 60, 50
     alone = []
     for k in range(n):
@@ -712,10 +733,10 @@ def many_instances_interleaved():
         c.free()
 
 
-@case
-def threads():
+@case(versions=(2, 3))
+def threads(v):
     """8 threads, each driving 3 pairs of its own; ctypes releases the GIL in foreign calls."""
-    lp, lc = lib("UavPlant"), lib("TrackingController")
+    lp, lc = lib("UavPlant", v), lib("TrackingController", v)
     steps, per = 60, 3
     keys = list(range(8 * per))
     alone = {}
@@ -795,9 +816,9 @@ def load_unload_cycles():
 # FMU state
 
 
-@case
-def state_roundtrip_closed_loop():
-    lp, lc = lib("UavPlant"), lib("TrackingController")
+@case(versions=(2, 3))
+def state_roundtrip_closed_loop(v):
+    lp, lc = lib("UavPlant", v), lib("TrackingController", v)
     p, c = new_pair(0, lp, lc)
     run_pair(p, c, 100)
     sp, stp = p.get_state()
@@ -810,7 +831,7 @@ def state_roundtrip_closed_loop():
     second = run_pair(p, c, 50)
     assert first == second, "getFMUstate/step/setFMUstate/step is not reproducible"
     # Restoring a state also leaves the Error state.
-    assert p.lib.DoStep(p.c, p.time, -1.0, 1) == ERROR
+    assert p.do_step(p.time, -1.0) == ERROR
     assert p.set_state(stp) == OK
     p.time = t
     # Overwriting an existing state (the standard lets the master pass it back).
@@ -866,9 +887,7 @@ class Guarded:
 
 def deserialize_guarded(inst: Instance, blob: bytes):
     g = Guarded(blob)
-    st = C.c_void_p()
-    s = inst.lib.DeSerializeFMUstate(inst.c, g.address, g.size, C.byref(st))
-    return s, st.value
+    return inst.deserialize_at(g.address, g.size)
 
 
 def fnv(b: bytes) -> int:
@@ -879,10 +898,10 @@ def fnv(b: bytes) -> int:
     return h & 0xFFFFFFFFFFFFFFFF
 
 
-@case(per_fmu=True)
-def corrupted_state_blobs(name):
-    l = lib(name)
-    other = lib(other_fmu(name))
+@case(per_fmu=True, versions=(2, 3))
+def corrupted_state_blobs(name, v):
+    l = lib(name, v)
+    other = lib(other_fmu(name), v)
     src = Instance(l, "src")
     src.init()
     for _ in range(10):
@@ -914,7 +933,7 @@ def corrupted_state_blobs(name):
         s, ptr = deserialize_guarded(dst, b) if b else dst.deserialize(b)
         expect_refused(s, dst.log, *([needle] if needle else []), what=label)
         assert ptr is None, f"{label}: a state was returned"
-        assert dst.lib.Reset(dst.c) == OK
+        assert dst.reset() == OK
     # Payload corruption that passes the checksum (a hostile, not an accidental, blob): decoding
     # and the sanity check must refuse it or produce a state that can be used safely.
     accepted = 0
@@ -929,14 +948,13 @@ def corrupted_state_blobs(name):
             if s == OK:
                 accepted += 1
                 assert inst.set_state(ptr) == OK
-                z = C.c_double()
-                st2 = inst.lib.GetRealStatus(inst.c, 2, C.byref(z))
+                st2, t = inst.current_time()
                 assert 0 <= st2 <= 4
                 vals = inst.all_reals()
                 assert 0 <= vals[0] <= 4
                 # Whatever the blob said, a step either works with finite outputs or is refused.
                 if st2 == OK:
-                    s3 = inst.lib.DoStep(inst.c, z.value, 0.2, 1)
+                    s3 = inst.do_step(t, 0.2)
                     assert 0 <= s3 <= 4
                     if s3 == OK:
                         finite_outputs(inst)
@@ -945,18 +963,17 @@ def corrupted_state_blobs(name):
     print(f"checksum-valid corrupted payloads accepted: {accepted}")
     # A state pointer of the other FMU (in memory, not serialized) must be refused, not read.
     dst.log.clear()
-    s = l.SetFMUstate(dst.c, ost)
-    expect_refused(s, dst.log, what="fmi2SetFMUstate with the other FMU's state")
-    size = C.c_size_t()
-    for fn, call in [("SerializedFMUstateSize", lambda: l.SerializedFMUstateSize(dst.c, ost, C.byref(size))),
-                     ("FreeFMUstate", lambda: l.FreeFMUstate(dst.c, C.byref(C.c_void_p(ost))))]:
-        assert l.Reset(dst.c) == OK
+    s = dst.set_state(ost)
+    expect_refused(s, dst.log, "not created by this FMU", what="SetFMUstate with the other FMU's state")
+    for fn, call in [("SerializedFMUstateSize", lambda: dst.state_size(ost)[0]),
+                     ("FreeFMUstate", lambda: dst.free_state(ost))]:
+        assert dst.reset() == OK
         dst.log.clear()
-        expect_refused(call(), dst.log, what=f"fmi2{fn} with the other FMU's state")
+        expect_refused(call(), dst.log, "not created by this FMU", what=f"{fn} with the other FMU's state")
     # Buffer too small for the serialization: refused, nothing written past `size`.
-    assert l.Reset(dst.c) == OK
+    assert dst.reset() == OK
     buf = C.create_string_buffer(b"\xAA" * (n + 16))
-    expect_refused(l.SerializeFMUstate(dst.c, st, buf, n - 1), dst.log, "too small")
+    expect_refused(dst.serialize_into(st, buf, n - 1), dst.log, "too small")
     assert buf.raw[: n + 16] == b"\xAA" * (n + 16) or buf.raw[n - 1:n + 16] == b"\xAA" * 17
     src.free_state(st)
     osrc.free_state(ost)
@@ -966,15 +983,18 @@ def corrupted_state_blobs(name):
         i.free()
 
 
-@case(per_fmu=True)
-def free_state_twice(name):
-    l = lib(name)
+@case(per_fmu=True, versions=(2, 3))
+def free_state_twice(name, v):
+    l = lib(name, v)
+    free = l.FreeFMUstate if v == 2 else l.FreeFMUState
     inst = Instance(l, "twice")
     inst.init()
     _, st = inst.get_state()
     p = C.c_void_p(st)
-    assert l.FreeFMUstate(inst.c, C.byref(p)) == OK and p.value is None
-    assert l.FreeFMUstate(inst.c, C.byref(p)) == OK  # *state is NULL now: nothing to do
+    assert free(inst.c, C.byref(p)) == OK and p.value is None
+    assert free(inst.c, C.byref(p)) == OK  # *state is NULL now: nothing to do
+    # A stale copy of the freed handle: refused, not freed again.
+    expect_refused(inst.free_state(st), inst.log, what="FreeFMUstate of a freed state")
     inst.free()
 
 
@@ -1064,6 +1084,8 @@ def string_parameters():
                    what="unknown trajectory.kind at fmi2ExitInitializationMode")
     f.free()
 
+
+import cases_fmi3  # noqa: E402,F401  (registers the FMI 3.0 cases)
 
 if __name__ == "__main__":
     sys.exit(main(sys.argv[1:]))

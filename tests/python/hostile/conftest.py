@@ -15,11 +15,12 @@ from hostile_util import FMU_DIR, NAMES  # noqa: E402
 
 @pytest.fixture(scope="session")
 def fmu_env():
-    missing = [n for n in NAMES if not (FMU_DIR / f"{n}.fmu").is_file()]
+    files = {sub: FMU_DIR / f"{sub}.fmu" for n in NAMES for sub in (n, f"fmi3/{n}")}
+    missing = [str(f) for f in files.values() if not f.is_file()]
     if missing:
         pytest.fail(f"build the FMUs first (cargo run --release -p fmu-build): missing {missing}")
     d = Path(tempfile.mkdtemp(prefix="hostile-fmus-"))
-    for n in NAMES:
-        with zipfile.ZipFile(FMU_DIR / f"{n}.fmu") as z:
-            z.extractall(d / n)
+    for sub, f in files.items():  # FMI 2.0 units in d/<name>, FMI 3.0 units in d/fmi3/<name>
+        with zipfile.ZipFile(f) as z:
+            z.extractall(d / sub)
     return dict(os.environ, HOSTILE_FMU_DIR=str(d), RUST_BACKTRACE="0")

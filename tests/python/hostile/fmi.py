@@ -21,10 +21,11 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[3]
 FMU_DIR = Path(os.environ.get("HOSTILE_FMU_SOURCE", ROOT / "target" / "fmu"))
-NAMES = ("UavPlant", "TrackingController", "UavPlant6Dof")
+NAMES = ("UavPlant", "TrackingController", "UavPlant6Dof", "TrajectoryGenerator")
 # For each FMU, another one whose GUIDs and states it must refuse (the 6-DOF plant: the other
-# plant, whose variables it shares by name).
-OTHER = {"UavPlant": "TrackingController", "TrackingController": "UavPlant", "UavPlant6Dof": "UavPlant"}
+# plant, whose variables it shares by name; the trajectory generator: the controller it feeds).
+OTHER = {"UavPlant": "TrackingController", "TrackingController": "UavPlant", "UavPlant6Dof": "UavPlant",
+         "TrajectoryGenerator": "TrackingController"}
 
 
 def other_fmu(name: str) -> str:
@@ -94,24 +95,26 @@ SIGNATURES = {
 }
 
 
-def fmu_path(name: str) -> Path:
-    return FMU_DIR / f"{name}.fmu"
+def fmu_path(name: str, version: int = 2) -> Path:
+    return FMU_DIR / f"{name}.fmu" if version == 2 else FMU_DIR / "fmi3" / f"{name}.fmu"
 
 
-def extracted(name: str) -> Path:
-    """The directory the FMU is unzipped into (shared by processes, created atomically)."""
+def extracted(name: str, version: int = 2) -> Path:
+    """The directory the FMU (of FMI `version`) is unzipped into (shared by processes, created
+    atomically); the FMI 3.0 units under fmi3/."""
+    sub = name if version == 2 else f"fmi3/{name}"
     base = os.environ.get("HOSTILE_FMU_DIR")
     if base:
-        d = Path(base) / name
+        d = Path(base) / sub
         if d.is_dir():
             return d
-    data = fmu_path(name).read_bytes()
+    data = fmu_path(name, version).read_bytes()
     digest = hashlib.sha256(data).hexdigest()[:16]
     d = Path(tempfile.gettempdir()) / f"uav-track-fmu-hostile-{digest}" / name
     if not d.is_dir():
         d.parent.mkdir(parents=True, exist_ok=True)
         tmp = Path(tempfile.mkdtemp(dir=d.parent))
-        with zipfile.ZipFile(fmu_path(name)) as z:
+        with zipfile.ZipFile(fmu_path(name, version)) as z:
             z.extractall(tmp)
         try:
             os.rename(tmp, d)
@@ -131,6 +134,7 @@ class Var:
         self.causality = e.get("causality", "local")
         self.variability = e.get("variability", "continuous")
         self.type = vr_type
+        self.kind = vr_type  # the FMI 2.0 type name (fmi3.Var maps Float64 to Real, ...)
         t = e.find(vr_type)
         self.start = t.get("start") if t is not None else None
 
@@ -138,6 +142,8 @@ class Var:
 class Description:
     """What the tests need from modelDescription.xml (stdlib XML only, so that the fuzzer runs
     under valgrind without importing fmpy, lxml, numpy)."""
+
+    version = 2
 
     def __init__(self, name: str):
         import xml.etree.ElementTree as ET
@@ -172,6 +178,8 @@ def description(name: str) -> Description:
 
 class Library:
     """One dlopen of an FMU's shared library, with typed functions."""
+
+    version = 2
 
     def __init__(self, name: str, path: Path | None = None):
         self.name = name
@@ -245,7 +253,11 @@ def real_array(values):
 
 
 class Instance:
-    """An instance of one FMU, with helpers that return the raw status (never raise)."""
+    """An instance of one FMU, with helpers that return the raw status (never raise). fmi3.Instance
+    has the same helpers, so that a case written with them runs against both versions."""
+
+    version = 2
+    REAL = "Real"
 
     def __init__(self, lib: Library, instance_name: str = "inst", logging_on: int = 0, guid=None,
                  log: Log | None = None, resource_location: bytes | None = None):
@@ -294,10 +306,25 @@ class Instance:
             self.time = t + h
         return s
 
+    def do_step(self, t, h, no_set_prior=True):
+        return self.lib.DoStep(self.c, t, h, int(no_set_prior))
+
+    def reset(self):
+        return self.lib.Reset(self.c)
+
+    def terminate(self):
+        return self.lib.Terminate(self.c)
+
     def free(self):
         if self.c:
             self.lib.FreeInstance(self.c)
             self.c = None
+
+    def current_time(self):
+        """(status, the instance's time): fmi2GetRealStatus(fmi2LastSuccessfulTime)."""
+        v = C.c_double()
+        s = self.lib.GetRealStatus(self.c, 2, C.byref(v))
+        return s, v.value
 
     # --- values ---
     def get_reals(self, names):
@@ -316,6 +343,16 @@ class Instance:
         vrs = [self.md.vr[n] for n in names]
         return self.lib.SetReal(self.c, vr_array(vrs), len(vrs), real_array([mapping[n] for n in names]))
 
+    def set_value(self, var, x):
+        """Sets one variable with the setter of its type (x converted to it)."""
+        vr = vr_array([var.valueReference])
+        if var.type == "Real":
+            return self.lib.SetReal(self.c, vr, 1, real_array([x]))
+        if var.type == "String":
+            return self.lib.SetString(self.c, vr, 1, (C.c_char_p * 1)(x))
+        fn = self.lib.SetInteger if var.type == "Integer" else self.lib.SetBoolean
+        return fn(self.c, vr, 1, (C.c_int * 1)(int(x)))
+
     def all_reals(self):
         """Every Real variable's value (for bit-for-bit comparisons); raw status too."""
         names = [v.name for v in self.md.of(type_="Real")]
@@ -333,6 +370,19 @@ class Instance:
     def free_state(self, st):
         p = C.c_void_p(st)
         return self.lib.FreeFMUstate(self.c, C.byref(p))
+
+    def state_size(self, st):
+        size = C.c_size_t()
+        s = self.lib.SerializedFMUstateSize(self.c, st, C.byref(size))
+        return s, size.value
+
+    def serialize_into(self, st, buf, size):
+        return self.lib.SerializeFMUstate(self.c, st, buf, size)
+
+    def deserialize_at(self, address, size):
+        st = C.c_void_p()
+        s = self.lib.DeSerializeFMUstate(self.c, address, size, C.byref(st))
+        return s, st.value
 
     def serialize(self, st) -> tuple[int, bytes]:
         size = C.c_size_t()

@@ -10,7 +10,7 @@ import pytest
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[2]
 FMU_DIR = ROOT / "target" / "fmu"
-NAMES = ("UavPlant", "TrackingController", "UavPlant6Dof")
+NAMES = ("UavPlant", "TrackingController", "UavPlant6Dof", "TrajectoryGenerator")
 
 
 def run_child(env, args, timeout):
