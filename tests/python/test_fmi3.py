@@ -1,8 +1,6 @@
 """The FMI 3.0 Co-Simulation files (target/fmu/fmi3/*.fmu): valid, the paper's closed loop through
-fmpy's FMU3Slave on the trajectory of the FMI 2.0 files, a mixed pair, and the misbehaving-master
-cases that FMI 3.0 shares with FMI 2.0 (call order, NaN, unknown value references, bad
-parameters, a wrong instantiation token, state blobs of the other FMU, functions a unit without
-events does not provide)."""
+fmpy's FMU3Slave on the trajectory of the FMI 2.0 files, and mixed pairs. The misbehaving-importer
+cases of the FMI 3.0 units are in tests/python/hostile/."""
 
 from __future__ import annotations
 
@@ -14,8 +12,7 @@ import numpy as np
 import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
-from fmpy.fmi3 import FMU3Slave, fmi3LogMessageCallback
-from fmpy.fmi1 import FMICallException
+from fmpy.fmi3 import FMU3Slave
 from fmpy.validation import validate_fmu
 
 from cosim import connect_by_name
@@ -166,188 +163,8 @@ def test_mixed_pair_fmi3_controller_fmi2_plant_flies(fmi3_files, plant_fmu, cont
     mixed_other = fly(fmi3_files["UavPlant"], Path(controller_fmu))
     assert np.abs(mixed_other - fmi2).max() <= 1e-9
 
-
-# ---- misbehaving masters -------------------------------------------------------------------
-
-def status_of(call) -> int:
-    try:
-        call()
-    except FMICallException as e:
-        return e.status
-    return 0
-
-
-ERROR = 3
-
-
-@pytest.fixture
-def controller3(fmi3_files):
-    unit = Unit(fmi3_files["TrackingController"], "controller")
-    yield unit
-    unit.fmu.freeInstance()
-    shutil.rmtree(unit.dir, ignore_errors=True)
-
-
-def test_call_order_is_checked(controller3):
-    c = controller3
-    assert status_of(lambda: c.fmu.doStep(0.0, 0.2)) == ERROR
-    assert any("fmi3DoStep: illegal call sequence" in m for m in c.log)
-    assert status_of(lambda: c.fmu.exitInitializationMode()) == ERROR
-    # The refused calls changed nothing: initialization still works.
-    c.enter(0.0, 10.0)
-    c.fmu.exitInitializationMode()
-    c.step(0.0, 0.2)
-
-
-def test_nan_and_unknown_references_are_refused_with_their_names(controller3):
-    c = controller3
-    c.enter(0.0, 10.0)
-    c.fmu.exitInitializationMode()
-    vr = c.vrs["position.north"]
-    assert status_of(lambda: c.fmu.setFloat64([vr], [float("nan")])) == ERROR
-    assert any("position.north" in m and "finite" in m for m in c.log)
-    c.log.clear()
-    assert status_of(lambda: c.fmu.getFloat64([99999])) == ERROR
-    assert any("unknown valueReference 99999" in m for m in c.log)
-    c.log.clear()
-    assert status_of(lambda: c.fmu.getInt32([vr])) == ERROR
-    assert any("is of type Float64, not Int32" in m for m in c.log)
-    c.log.clear()
-    assert status_of(lambda: c.fmu.getUInt16([vr])) == ERROR
-    assert any("is of type Float64, not UInt16" in m for m in c.log)
-    # Values stay readable after the errors (FMI 3.0 error state), and reset recovers.
-    assert np.isfinite(c.get(["command.airspeed"])[0])
-    c.fmu.reset()
-
-
-def test_bad_parameter_is_named_at_exit_initialization(controller3):
-    c = controller3
-    c.enter(0.0, 10.0)
-    c.set({"k1": -1.0})
-    assert status_of(lambda: c.fmu.exitInitializationMode()) == ERROR
-    assert any("k1" in m for m in c.log)
-
-
-def test_wrong_instantiation_token_is_refused(fmi3_files):
-    md = read_model_description(str(fmi3_files["UavPlant"]))
-    d = extract(str(fmi3_files["UavPlant"]))
-    try:
-        fmu = FMU3Slave(guid="{00000000-0000-0000-0000-000000000000}", unzipDirectory=d,
-                        modelIdentifier=md.coSimulation.modelIdentifier, instanceName="plant")
-        messages = []
-        with pytest.raises(Exception, match="Failed to instantiate"):
-            fmu.instantiate(logMessage=lambda env, status, cat, msg: messages.append(msg.decode()))
-        assert any("instantiationToken" in m and "does not match" in m for m in messages)
-        # Event mode is refused too: the FMU declares hasEventMode="false".
-        messages.clear()
-        fmu.guid = md.instantiationToken
-        with pytest.raises(Exception, match="Failed to instantiate"):
-            fmu.instantiate(eventModeUsed=True,
-                            logMessage=lambda env, status, cat, msg: messages.append(msg.decode()))
-        assert any("eventModeUsed" in m for m in messages)
-    finally:
-        shutil.rmtree(d, ignore_errors=True)
-
-
-def test_state_round_trip_and_blobs_of_the_other_fmu(fmi3_files):
-    plant, controller = Unit(fmi3_files["UavPlant"], "plant"), Unit(fmi3_files["TrackingController"], "c")
-    try:
-        for u in (plant, controller):
-            u.enter(0.0, 100.0)
-            u.fmu.exitInitializationMode()
-        plant.step(0.0, 0.2)
-        state = plant.fmu.getFMUState()
-        blob = plant.fmu.serializeFMUState(state)
-        before = plant.get(MEASURED)
-        plant.step(0.2, 0.2)
-        restored = plant.fmu.deserializeFMUState(blob)
-        plant.fmu.setFMUState(restored)
-        assert plant.get(MEASURED) == before
-        plant.step(0.2, 0.2)  # the clock was restored too
-        # The plant's blob and state handle are refused by the controller, naming why.
-        assert status_of(lambda: controller.fmu.deserializeFMUState(blob)) == ERROR
-        assert any("written by FMU" in m for m in controller.log)
-        assert status_of(lambda: controller.fmu.setFMUState(state)) == ERROR
-        assert any("not created by this FMU" in m for m in controller.log)
-        plant.fmu.freeFMUState(state)
-        plant.fmu.freeFMUState(restored)
-    finally:
-        plant.close()
-        controller.fmu.freeInstance()
-
-
-def test_functions_of_event_mode_and_model_exchange_return_error_with_a_message(controller3):
-    c = controller3
-    c.enter(0.0, 10.0)
-    c.fmu.exitInitializationMode()
-    assert status_of(lambda: c.fmu.enterEventMode()) == ERROR
-    assert status_of(lambda: c.fmu.enterStepMode()) == ERROR
-    assert status_of(lambda: c.fmu.getOutputDerivatives([c.vrs["command.course"]], [1])) == ERROR
-    assert all("not supported" in m for m in c.log[-3:]) and len(c.log) >= 3
-    # Dependencies are answered from the declaration: error.tracking depends on the position.
-    from ctypes import byref, c_size_t
-    n = c_size_t()
-    c.fmu.fmi3GetNumberOfVariableDependencies(c.fmu.component, c.vrs["error.tracking"], byref(n))
-    assert n.value == 3
-
-
-@pytest.mark.parametrize("seed", [1])
-def test_seeded_call_sequences_never_crash_or_give_non_finite_outputs(fmi3_files, seed):
-    """A small call-sequence fuzzer on the FMI 3.0 units: random functions in random states with
-    random (often bad) arguments. Every call returns OK or an error status with a message; an
-    output read with OK is finite; the instance stays usable after reset."""
-    import random
-
-    rng = random.Random(seed)
-    calls = {"ok": 0, "error": 0}
-    for name in ("UavPlant", "TrackingController"):
-        u = Unit(fmi3_files[name], name)
-        floats = [v for v, t in u.types.items() if t == "Float64" and v != "time"]
-        outputs = [v.name for v in u.md.modelVariables if v.causality == "output" and v.type == "Float64"]
-        t = 0.0
-        try:
-            for _ in range(300):
-                action = rng.choice(["enter", "exit", "set", "get", "step", "state", "reset", "badvr",
-                                     "terminate", "event"])
-                values = [rng.choice([0.5, -1.0, 1e300, float("nan"), float("inf"), 15.0, 3.0])]
-
-                def do():
-                    nonlocal t
-                    if action == "enter":
-                        u.fmu.enterInitializationMode(startTime=0.0)
-                        t = 0.0
-                    elif action == "exit":
-                        u.fmu.exitInitializationMode()
-                    elif action == "set":
-                        u.fmu.setFloat64([u.vrs[rng.choice(floats)]], values)
-                    elif action == "get":
-                        names = rng.sample(outputs, 3)
-                        got = u.fmu.getFloat64([u.vrs[n] for n in names])
-                        assert all(np.isfinite(got)), (names, got)
-                    elif action == "step":
-                        h = rng.choice([0.2, 0.05, -0.1, 1e9, float("nan")])
-                        u.fmu.doStep(t, h)
-                        t += h
-                    elif action == "state":
-                        s = u.fmu.getFMUState()
-                        u.fmu.setFMUState(u.fmu.deserializeFMUState(u.fmu.serializeFMUState(s)))
-                        u.fmu.freeFMUState(s)
-                    elif action == "reset":
-                        u.fmu.reset()
-                        t = 0.0
-                    elif action == "badvr":
-                        u.fmu.getFloat64([rng.randrange(10**6, 10**7)])
-                    elif action == "terminate":
-                        u.fmu.terminate()
-                    else:
-                        u.fmu.enterEventMode()
-
-                calls["error" if status_of(do) else "ok"] += 1
-            u.fmu.reset()
-            u.enter(0.0, 10.0)
-            u.fmu.exitInitializationMode()
-            u.step(0.0, 0.2)
-        finally:
-            u.fmu.freeInstance()
-            shutil.rmtree(u.dir, ignore_errors=True)
-    assert calls["ok"] > 50 and calls["error"] > 50, calls
+# The misbehaving-importer cases (call order, NaN, unknown value references and wrong types,
+# bad parameters, wrong instantiation token, state blobs of the other FMU and version, functions a
+# unit without events does not provide) and the seeded call-sequence fuzzer run against the
+# FMI 3.0 units in tests/python/hostile/ (cases.py, cases_fmi3.py, fuzz_fmi3.py), each in its
+# own process.

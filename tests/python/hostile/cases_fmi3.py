@@ -60,7 +60,7 @@ def instantiate_refusals(name, v):
     l = lib(name, 3)
     token = F.description(name).guid
     for label, kwargs, needle in [
-        ("wrong token", dict(token=b"{00000000-0000-0000-0000-000000000000}"), "instantiationToken"),
+        ("wrong token", dict(token=b"{00000000-0000-0000-0000-000000000000}"), "does not match this binary"),
         ("token of the other FMU", dict(token=F.description(other_fmu(name)).guid.encode()), "instantiationToken"),
         ("token without braces", dict(token=token.strip("{}").encode()), "instantiationToken"),
         ("NULL token", dict(token=NULL), "instantiationToken"),

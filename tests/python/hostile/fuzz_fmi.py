@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""A seeded random call-sequence fuzzer for the two FMUs' C API.
+"""A seeded random call-sequence fuzzer for the FMUs' FMI 2.0 C API (fuzz_fmi3.py: the same for FMI 3.0).
 
 Each sequence instantiates a few instances of random FMUs and makes random calls of every
 exported function, in random states, with valid and invalid arguments: NULL pointers, unknown
@@ -57,9 +57,15 @@ class Inst:
 
 
 class Fuzzer:
+    """The FMI 2.0 fuzzer; fuzz_fmi3.Fuzzer3 drives the FMI 3.0 units with the same sequences
+    machinery (seeds, call budget, checks, blob mutation)."""
+
+    LIBRARY = Library
+    API = "fmi2"
+
     def __init__(self, seed: int, calls: int, max_call_seconds: float, verbose=False):
         self.seed, self.calls, self.max_call, self.verbose = seed, calls, max_call_seconds, verbose
-        self.libs = {n: Library(n) for n in NAMES}
+        self.libs = {n: self.LIBRARY(n) for n in NAMES}
         self.stats = {"calls": 0, "ok": 0, "error": 0, "discard": 0, "fatal": 0, "instances": 0}
         self.slowest = (0.0, "")
 
@@ -101,7 +107,7 @@ class Fuzzer:
         self.stats[{0: "ok", 1: "ok", 2: "discard", 3: "error", 4: "fatal"}[status]] += 1
         if inst is not None and status >= ERROR and inst.log is not None and logged_before is not None:
             if len(inst.log.records) == logged_before:
-                raise Failure(f"{what}: fmi2{'Error' if status == ERROR else 'Fatal'} without a logged message")
+                raise Failure(f"{what}: {self.API}{'Error' if status == ERROR else 'Fatal'} without a logged message")
         if inst is not None and status == FATAL:
             inst.fatal = True
         return status
@@ -390,18 +396,20 @@ class Fuzzer:
         # Clean up: every state freed by a fresh instance of its FMU, every instance freed.
         for name, lib in self.libs.items():
             mine = [s for s in self.states if s[0] is lib]
-            if not mine:
-                continue
-            cb, keep = make_callbacks(Log())
-            c = lib.Instantiate(b"cleanup", CO_SIMULATION, description(name).guid.encode(), None, C.byref(cb), 0, 0)
-            for _, st in mine:
-                p = C.c_void_p(st)
-                s = lib.FreeFMUstate(c, C.byref(p))
-                if s != OK:
-                    raise Failure(f"cleanup: fmi2FreeFMUstate = {s}")
-            lib.FreeInstance(c)
+            if mine:
+                self.free_states(name, lib, [st for _, st in mine])
         for i in insts:
             i.lib.FreeInstance(i.c)
+
+    def free_states(self, name, lib, states):
+        cb, keep = make_callbacks(Log())
+        c = lib.Instantiate(b"cleanup", CO_SIMULATION, description(name).guid.encode(), None, C.byref(cb), 0, 0)
+        for st in states:
+            p = C.c_void_p(st)
+            s = lib.FreeFMUstate(c, C.byref(p))
+            if s != OK:
+                raise Failure(f"cleanup: fmi2FreeFMUstate = {s}")
+        lib.FreeInstance(c)
 
     def recover(self, inst: Inst):
         """Leaves the Error state the two ways the standard allows: a state of this FMU or a reset."""
@@ -449,12 +457,12 @@ class Fuzzer:
                 self.run_sequence(k)
             except Failure as e:
                 print(f"FAIL seed {self.seed} sequence {k}: {e}\n"
-                      f"reproduce: fuzz_fmi.py --seed {self.seed} --first {k} --sequences 1 -v", file=sys.stderr)
+                      f"reproduce: {Path(sys.argv[0]).name} --seed {self.seed} --first {k} --sequences 1 -v", file=sys.stderr)
                 return 1
         return 0
 
 
-def main(argv=None):
+def main(argv=None, fuzzer=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--sequences", type=int, default=500)
@@ -463,7 +471,7 @@ def main(argv=None):
     ap.add_argument("--max-call-seconds", type=float, default=5.0)
     ap.add_argument("-v", "--verbose", action="store_true")
     a = ap.parse_args(argv)
-    f = Fuzzer(a.seed, a.calls, a.max_call_seconds, a.verbose)
+    f = (fuzzer or Fuzzer)(a.seed, a.calls, a.max_call_seconds, a.verbose)
     t0 = time.perf_counter()
     rc = f.run(a.first, a.sequences)
     dt = time.perf_counter() - t0
