@@ -419,7 +419,11 @@ impl<M: Model> Instance<M> {
                 self.core.time,
                 self.api.prefix,
                 // FMI 3.0 capitalised the S of FMUState.
-                if self.api.prefix == "fmi3" { "SetFMUState" } else { "SetFMUstate" }
+                if self.api.prefix == "fmi3" {
+                    "SetFMUState"
+                } else {
+                    "SetFMUstate"
+                }
             ));
         }
         if let Some(stop) = self.core.stop_time {
