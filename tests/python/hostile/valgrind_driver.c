@@ -3,13 +3,16 @@
  * FMU-state functions with good, truncated, flipped and foreign blobs, makes a series of refused
  * calls, frees everything and dlcloses. Exit status 0 when every call returned what it should.
  *
- *   valgrind_driver PLANT_DIR CONTROLLER_DIR [SECONDS]
+ *   valgrind_driver PLANT_DIR CONTROLLER_DIR [SECONDS [fmi3]]
  *
- * where each *_DIR is an extracted FMU (modelDescription.xml, binaries/linux64/<id>.so).
- * The FMI 2.0 types are declared here from the standard (no headers needed). */
+ * where each *_DIR is an extracted FMU (modelDescription.xml, binaries/linux64/<id>.so). With
+ * "fmi3" the two directories are the FMI 3.0 units (binaries/x86_64-linux/<id>.so) and the same
+ * closed loop, state round trip and bad blobs go through the FMI 3.0 API (fly_fmi3).
+ * The FMI 2.0 and 3.0 types are declared here from the standards (no headers needed). */
 #include <dlfcn.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -156,13 +159,176 @@ static const char *P2C[] = {"position.north", "position.east", "position.down",
                             "wind.north", "wind.east", "wind.down"};
 static const char *C2P[] = {"command.airspeed", "command.course", "command.altitude"};
 
+/* ---- FMI 3.0: the closed loop, a state round trip and bad blobs ---- */
+
+typedef void (*fmi3LogMessage)(void *, fmi2Status, const char *, const char *);
+
+typedef struct {
+    const char *id;
+    void *dl;
+    char token[64];
+    char *xml;
+    void *(*InstantiateCoSimulation)(const char *, const char *, const char *, bool, bool, bool, bool,
+                                     const fmi2ValueReference *, size_t, void *, fmi3LogMessage, void *);
+    void (*FreeInstance)(void *);
+    fmi2Status (*EnterInitializationMode)(void *, bool, double, double, bool, double);
+    fmi2Status (*ExitInitializationMode)(void *);
+    fmi2Status (*Terminate)(void *);
+    fmi2Status (*Reset)(void *);
+    fmi2Status (*GetFloat64)(void *, const fmi2ValueReference *, size_t, double *, size_t);
+    fmi2Status (*SetFloat64)(void *, const fmi2ValueReference *, size_t, const double *, size_t);
+    fmi2Status (*GetFMUState)(void *, void **);
+    fmi2Status (*SetFMUState)(void *, void *);
+    fmi2Status (*FreeFMUState)(void *, void **);
+    fmi2Status (*SerializedFMUStateSize)(void *, void *, size_t *);
+    fmi2Status (*SerializeFMUState)(void *, void *, unsigned char *, size_t);
+    fmi2Status (*DeserializeFMUState)(void *, const unsigned char *, size_t, void **);
+    fmi2Status (*DoStep)(void *, double, double, bool, bool *, bool *, bool *, double *);
+    fmi2Status (*EnterEventMode)(void *);
+} Fmu3;
+
+static void logger3(void *env, fmi2Status status, const char *category, const char *message) {
+    (void)env;
+    messages++;
+    if (!quiet) fprintf(stderr, "[%d] %s: %s\n", status, category, message);
+}
+
+static void *sym3(Fmu3 *f, const char *name) {
+    void *p = dlsym(f->dl, name);
+    if (!p) {
+        fprintf(stderr, "%s: missing %s\n", f->id, name);
+        exit(2);
+    }
+    return p;
+}
+
+static void load3(Fmu3 *f, const char *id, const char *dir) {
+    char path[4096];
+    f->id = id;
+    snprintf(path, sizeof path, "%s/modelDescription.xml", dir);
+    f->xml = read_file(path);
+    if (!f->xml) { fprintf(stderr, "cannot read %s\n", path); exit(2); }
+    const char *g = strstr(f->xml, "instantiationToken=\"");
+    if (!g) exit(2);
+    g += 20;
+    size_t n = strcspn(g, "\"");
+    memcpy(f->token, g, n < 63 ? n : 63);
+    f->token[n < 63 ? n : 63] = 0;
+    snprintf(path, sizeof path, "%s/binaries/x86_64-linux/%s.so", dir, id);
+    f->dl = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    if (!f->dl) { fprintf(stderr, "dlopen: %s\n", dlerror()); exit(2); }
+#define S(x) *(void **)&f->x = sym3(f, "fmi3" #x)
+    S(InstantiateCoSimulation); S(FreeInstance); S(EnterInitializationMode); S(ExitInitializationMode);
+    S(Terminate); S(Reset); S(GetFloat64); S(SetFloat64); S(GetFMUState); S(SetFMUState);
+    S(FreeFMUState); S(SerializedFMUStateSize); S(SerializeFMUState); S(DeserializeFMUState);
+    S(DoStep); S(EnterEventMode);
+#undef S
+}
+
+static void *instantiate3(Fmu3 *f, const char *name) {
+    void *c = f->InstantiateCoSimulation(name, f->token, "/tmp/a b/resources/", false, false, false, false,
+                                         NULL, 0, NULL, logger3, NULL);
+    CHECK(c != NULL, "%s: fmi3InstantiateCoSimulation", f->id);
+    return c;
+}
+
+static int step3(Fmu3 *f, void *c, double t, double h) {
+    bool event = true, terminate = true, early = true;
+    double last = NAN;
+    int s = f->DoStep(c, t, h, true, &event, &terminate, &early, &last);
+    CHECK(!event && !terminate && !early, "%s: fmi3DoStep out-arguments", f->id);
+    /* The end of the step, or where the instance stayed (t, up to the rounding of its clock). */
+    CHECK(s == 0 ? last == t + h : fabs(last - t) < 1e-9, "%s: lastSuccessfulTime %.17g after a step from %g",
+          f->id, last, t);
+    return s;
+}
+
+static int fly_fmi3(const char *plant_dir, const char *ctrl_dir, double seconds) {
+    Fmu3 plant = {0}, ctrl = {0};
+    Fmu vrp = {0}, vrc = {0}; /* only for vr(): the names are looked up in the XML */
+    load3(&plant, "UavPlant", plant_dir);
+    load3(&ctrl, "TrackingController", ctrl_dir);
+    vrp.id = plant.id; vrp.xml = plant.xml;
+    vrc.id = ctrl.id; vrc.xml = ctrl.xml;
+    fmi2ValueReference p_out[9], c_in[9], c_out[3], p_in[3];
+    for (int i = 0; i < 9; i++) { p_out[i] = vr(&vrp, P2C[i]); c_in[i] = vr(&vrc, P2C[i]); }
+    for (int i = 0; i < 3; i++) { c_out[i] = vr(&vrc, C2P[i]); p_in[i] = vr(&vrp, C2P[i]); }
+    fmi2ValueReference wind_east = vr(&vrp, "environment.windEast");
+    fmi2ValueReference err_vr = vr(&vrc, "error.tracking");
+
+    void *p = instantiate3(&plant, "plant"), *c = instantiate3(&ctrl, "controller");
+    double three = 3.0;
+    CHECK(plant.SetFloat64(p, &wind_east, 1, &three, 1) == 0, "wind");
+    const double h = 0.2;
+    int steps = (int)(seconds / h + 0.5);
+    CHECK(plant.EnterInitializationMode(p, false, 0.0, 0.0, true, steps * h) == 0, "plant enter");
+    CHECK(plant.ExitInitializationMode(p) == 0, "plant exit");
+    CHECK(ctrl.EnterInitializationMode(c, false, 0.0, 0.0, true, steps * h) == 0, "controller enter");
+    CHECK(ctrl.ExitInitializationMode(c) == 0, "controller exit");
+    double t = 0.0, x[9], u[3], err = 0.0;
+    void *mid_p = NULL;
+    for (int k = 0; k < steps; k++, t = k * h) {
+        CHECK(plant.GetFloat64(p, p_out, 9, x, 9) == 0, "get plant");
+        CHECK(ctrl.SetFloat64(c, c_in, 9, x, 9) == 0, "set ctrl");
+        CHECK(step3(&ctrl, c, t, h) == 0, "ctrl step at %g", t);
+        CHECK(ctrl.GetFloat64(c, c_out, 3, u, 3) == 0, "get ctrl");
+        CHECK(plant.SetFloat64(p, p_in, 3, u, 3) == 0, "set plant");
+        CHECK(step3(&plant, p, t, h) == 0, "plant step at %g", t);
+        if (k == steps / 2) CHECK(plant.GetFMUState(p, &mid_p) == 0, "get state");
+    }
+    CHECK(ctrl.GetFloat64(c, &err_vr, 1, &err, 1) == 0 && isfinite(err), "error.tracking");
+    printf("FMI 3.0 closed loop: %d steps of %g s, final error.tracking = %.3f m\n", steps, h, err);
+    CHECK(step3(&plant, p, t, h) == 3, "a step beyond stopTime is refused");
+
+    /* States: serialize, deserialize into another instance, bad blobs, the other FMU's blob. */
+    size_t n = 0;
+    CHECK(plant.SerializedFMUStateSize(p, mid_p, &n) == 0 && n > 66, "size");
+    unsigned char *blob = malloc(n);
+    CHECK(plant.SerializeFMUState(p, mid_p, blob, n) == 0, "serialize");
+    void *p2 = instantiate3(&plant, "plant2"), *st = NULL;
+    CHECK(plant.DeserializeFMUState(p2, blob, n, &st) == 0, "deserialize");
+    CHECK(plant.SetFMUState(p2, st) == 0, "set deserialized");
+    CHECK(step3(&plant, p2, (steps / 2 + 1) * h, h) == 0, "step deserialized");
+    CHECK(plant.FreeFMUState(p2, &st) == 0 && st == NULL, "free deserialized");
+    size_t cuts[] = {0, 1, 8, 50, 65, 66, 67, n / 2, n - 1};
+    for (size_t i = 0; i < sizeof cuts / sizeof *cuts; i++) {
+        unsigned char *b = malloc(cuts[i] ? cuts[i] : 1); /* exactly sized */
+        memcpy(b, blob, cuts[i]);
+        st = NULL;
+        CHECK(plant.DeserializeFMUState(p2, b, cuts[i], &st) == 3 && st == NULL, "truncated to %zu", cuts[i]);
+        CHECK(plant.Reset(p2) == 0, "reset");
+        free(b);
+    }
+    st = NULL;
+    CHECK(ctrl.DeserializeFMUState(c, blob, n, &st) == 3 && st == NULL, "plant blob into controller");
+    CHECK(ctrl.Reset(c) == 0, "controller reset");
+    CHECK(ctrl.SetFMUState(c, mid_p) == 3, "plant state into controller");
+    free(blob);
+    CHECK(plant.EnterEventMode(p2) == 3, "event mode refused");
+    CHECK(plant.InstantiateCoSimulation("x", "{bad}", NULL, false, false, false, false, NULL, 0, NULL,
+                                        logger3, NULL) == NULL, "bad token");
+    plant.FreeInstance(NULL);
+
+    CHECK(plant.FreeFMUState(p, &mid_p) == 0 && mid_p == NULL, "free");
+    plant.FreeInstance(p);
+    plant.FreeInstance(p2);
+    ctrl.FreeInstance(c);
+    dlclose(plant.dl);
+    dlclose(ctrl.dl);
+    free(plant.xml);
+    free(ctrl.xml);
+    printf("%d failures, %d logged messages\n", failures, messages);
+    return failures ? 1 : 0;
+}
+
 int main(int argc, char **argv) {
     if (argc < 3) {
-        fprintf(stderr, "usage: %s PLANT_DIR CONTROLLER_DIR [SECONDS]\n", argv[0]);
+        fprintf(stderr, "usage: %s PLANT_DIR CONTROLLER_DIR [SECONDS [fmi3]]\n", argv[0]);
         return 2;
     }
     double seconds = argc > 3 ? atof(argv[3]) : 60.0;
     quiet = getenv("VERBOSE") == NULL;
+    if (argc > 4 && strcmp(argv[4], "fmi3") == 0) return fly_fmi3(argv[1], argv[2], seconds);
     Fmu plant = {0}, ctrl = {0};
     load(&plant, "UavPlant", argv[1]);
     load(&ctrl, "TrackingController", argv[2]);

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Counts the valgrind (memcheck --xml=yes) errors that concern the FMUs: those with a frame in
-UavPlant.so or TrackingController.so in any of their stacks (the error's own stack, or where the
+one of the FMU libraries (UavPlant.so, TrackingController.so, UavPlant6Dof.so,
+TrajectoryGenerator.so, of either FMI version) in any of their stacks (the error's own stack, or where the
 block was allocated or freed). The interpreter's own noise (CPython under PYTHONMALLOC=malloc,
 ctypes, libffi, dlopen) has no such frame and is only counted in the totals.
 
@@ -11,7 +12,7 @@ import sys
 import xml.etree.ElementTree as ET
 from collections import Counter
 
-LIBS = ("UavPlant.so", "TrackingController.so")
+LIBS = ("UavPlant.so", "TrackingController.so", "UavPlant6Dof.so", "TrajectoryGenerator.so")
 
 
 def main(path):
