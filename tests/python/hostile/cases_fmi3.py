@@ -185,6 +185,8 @@ ALLOWED = {
     # Super state FMU State Setable: every state.
     **{f: A for f in ("GetFMUState", "SetFMUState", "FreeFMUState", "SerializedFMUStateSize",
                       "SerializeFMUState", "DeserializeFMUState")},
+    # The standard lists no state for these; answered from the declaration in any state (as the
+    # Reference FMUs' fmi3Functions.c does).
     "GetNumberOfVariableDependencies": A,
     "GetVariableDependencies": A,
     # Not provided by a CS unit without events, clocks, structural parameters or derivatives.
