@@ -1,0 +1,125 @@
+//! The FMI 3.0 independent variable `time` through the C bodies: the model description declares
+//! it (value reference after the declared variables), so a refusal names it instead of calling
+//! it an unknown value reference; it is read with `fmi3GetFloat64` only, never set, and depends
+//! on nothing. (The packaged units are driven the same way by tests/python/hostile/cases_fmi3.py.)
+
+use std::cell::RefCell;
+use std::ffi::{c_char, c_void, CStr, CString};
+use std::ptr;
+
+use uav_track_fmu::fmi3::abi::{self, time_reference, Values};
+use uav_track_fmu::fmi3::ffi::fmi3Instance;
+use uav_track_fmu::fmu::{Kind, Model, Status};
+use uav_track_fmu::models::UavPlantFmu;
+
+type M = UavPlantFmu;
+
+thread_local! {
+    static MESSAGES: RefCell<Vec<String>> = const { RefCell::new(Vec::new()) };
+}
+
+unsafe extern "C" fn log(
+    _env: *mut c_void,
+    _status: Status,
+    _category: *const c_char,
+    message: *const c_char,
+) {
+    let text = CStr::from_ptr(message).to_string_lossy().into_owned();
+    MESSAGES.with(|m| m.borrow_mut().push(text));
+}
+
+fn last_message() -> String {
+    MESSAGES.with(|m| m.borrow().last().cloned().unwrap_or_default())
+}
+
+fn initialized() -> fmi3Instance {
+    let name = CString::new("plant").unwrap();
+    let token = CString::new(M::guid()).unwrap();
+    unsafe {
+        let c = abi::instantiate_co_simulation::<M>(
+            name.as_ptr(),
+            token.as_ptr(),
+            ptr::null(),
+            false,
+            false,
+            false,
+            false,
+            ptr::null(),
+            0,
+            ptr::null_mut(),
+            Some(log),
+            None,
+        );
+        assert!(!c.is_null());
+        assert_eq!(
+            abi::enter_initialization_mode::<M>(c, false, 0.0, 0.0, false, 0.0),
+            Status::OK
+        );
+        assert_eq!(abi::exit_initialization_mode::<M>(c), Status::OK);
+        c
+    }
+}
+
+#[test]
+fn time_is_read_as_float64_and_named_in_every_refusal() {
+    let time = time_reference::<M>();
+    assert_eq!(time as usize, M::VARIABLES.len());
+    let vr = [time];
+    unsafe {
+        let c = initialized();
+        let mut t = [f64::NAN];
+        let read = Values {
+            vr: vr.as_ptr(),
+            nvr: 1,
+            values: t.as_mut_ptr(),
+            n_values: 1,
+        };
+        assert_eq!(
+            abi::get_values::<M, f64>(c, "GetFloat64", Kind::Float64, read, |x| x),
+            Status::OK
+        );
+        assert_eq!(t[0], 0.0);
+
+        let mut i = [0i32];
+        let read = Values {
+            vr: vr.as_ptr(),
+            nvr: 1,
+            values: i.as_mut_ptr(),
+            n_values: 1,
+        };
+        let s = abi::get_values::<M, i32>(c, "GetInt32", Kind::Int32, read, |x| x as i32);
+        assert_eq!(s, Status::Error);
+        assert_eq!(
+            last_message(),
+            format!("fmi3GetInt32: valueReference {time} (time) is of type Float64, not Int32")
+        );
+        abi::reset::<M>(c);
+
+        let one = [1.0];
+        let write = Values {
+            vr: vr.as_ptr(),
+            nvr: 1,
+            values: one.as_ptr(),
+            n_values: 1,
+        };
+        let s = abi::set_values::<M, f64>(c, "SetFloat64", Kind::Float64, write, |x| x);
+        assert_eq!(s, Status::Error);
+        assert!(last_message().contains(&format!(
+            "valueReference {time} (time) is the independent variable"
+        )));
+
+        let s = abi::wrong_type::<M>(c, "GetFloat32", "Float32", vr.as_ptr(), 1);
+        assert_eq!(s, Status::Error);
+        assert!(last_message().ends_with(&format!(
+            "valueReference {time} (time) is of type Float64, not Float32"
+        )));
+
+        let mut n = 99usize;
+        assert_eq!(
+            abi::get_number_of_variable_dependencies::<M>(c, time, &mut n),
+            Status::OK
+        );
+        assert_eq!(n, 0);
+        abi::free_instance::<M>(c);
+    }
+}
