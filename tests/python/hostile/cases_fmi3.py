@@ -180,8 +180,9 @@ ALLOWED = {
     "ExitInitializationMode": {"InitializationMode"},
     "Terminate": {"StepMode"},  # super state Initialized: after fmi3ExitInitializationMode
     "DoStep": {"StepMode"},
-    **{f"Get{t}": READABLE for t in ("Float64", "Int32", "Boolean", "String")},
-    **{f"Set{t}": SETTABLE for t in ("Float64", "Int32", "Boolean", "String")},
+    # Every value type, also those no variable of these units has (an empty call: state only).
+    **{f"Get{t}": READABLE for t in [*TYPES, "Binary"]},
+    **{f"Set{t}": SETTABLE for t in [*TYPES, "Binary"]},
     # Super state FMU State Setable: every state.
     **{f: A for f in ("GetFMUState", "SetFMUState", "FreeFMUState", "SerializedFMUStateSize",
                       "SerializeFMUState", "DeserializeFMUState")},
@@ -246,6 +247,8 @@ def call_any(inst: F.Instance, fn: str, snap):
         return l.SetFloat64(c, vr_array([inp.valueReference]), 1, (C.c_double * 1)(float(inp.start)), 1)
     if fn[:3] in ("Get", "Set") and fn[3:] in TYPES:
         return getattr(l, fn)(c, None, 0, None, 0)  # an empty call: refused by state only
+    if fn in ("GetBinary", "SetBinary"):
+        return getattr(l, fn)(c, None, 0, None, None, 0)
     if fn == "GetFMUState":
         s, st = inst.get_state()
         if st:
