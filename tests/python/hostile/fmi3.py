@@ -23,7 +23,6 @@ from pathlib import Path
 from fmi import NAMES, OK, Log, extracted  # noqa: F401  (re-exported for the cases)
 
 VERSION = 3
-FMI3_SOURCE = Path(os.environ.get("HOSTILE_FMU_SOURCE", Path(__file__).resolve().parents[3] / "target" / "fmu")) / "fmi3"
 
 LOGGER = C.CFUNCTYPE(None, C.c_void_p, C.c_int, C.c_char_p, C.c_char_p)
 INTERMEDIATE_UPDATE = C.CFUNCTYPE(None, C.c_void_p, C.c_double, C.c_bool, C.c_bool, C.c_bool, C.c_bool,
@@ -149,11 +148,8 @@ UNSUPPORTED = _unsupported()
 KIND = {"Float64": "Real", "Int32": "Integer", "Boolean": "Boolean", "String": "String"}
 
 
-def fmu_path(name: str) -> Path:
-    return FMI3_SOURCE / f"{name}.fmu"
-
-
 def unpacked(name: str) -> Path:
+    """The unzipped FMI 3.0 unit (fmi.extracted: $HOSTILE_FMU_DIR/fmi3/<name>, or target/fmu/fmi3)."""
     return extracted(name, version=3)
 
 
