@@ -9,7 +9,7 @@
 use uav_track_fmu::control::compensation::LagFit;
 use uav_track_fmu::control::Compensation;
 use uav_track_fmu::plant::autopilot::AutopilotKind;
-use uav_track_fmu::plant::turbulence::TurbulenceConfig;
+use uav_track_fmu::plant::turbulence::{TurbulenceConfig, KNOT};
 use uav_track_fmu::scenario::{fly, Scenario};
 
 const FITS: [(LagFit, &str); 4] = [
@@ -67,6 +67,16 @@ fn scenario(kind: AutopilotKind, compensation: Compensation, seed: Option<u64>) 
     s.plant.turbulence = seed.map(|seed| TurbulenceConfig {
         seed,
         ..TurbulenceConfig::default()
+    });
+    s
+}
+
+/// [`scenario`] in moderate turbulence (W20 = 30 kt).
+fn moderate(kind: AutopilotKind, compensation: Compensation, seed: u64) -> Scenario {
+    let mut s = scenario(kind, compensation, Some(seed));
+    s.plant.turbulence = Some(TurbulenceConfig {
+        seed,
+        w20: 30.0 * KNOT,
     });
     s
 }
@@ -137,6 +147,14 @@ fn main() {
                 label,
                 &flown(&scenario(ga, estimating(fit), Some(seed)), 300.0),
             );
+        }
+    }
+    println!("general-aviation autopilot, moderate Dryden turbulence (W20 = 30 kt), 300-420 s:");
+    for seed in 1..=seeds.min(3) {
+        println!("seed {seed}:");
+        row("told", &flown(&moderate(ga, told, seed), 300.0));
+        for (fit, label) in FITS {
+            row(label, &flown(&moderate(ga, estimating(fit), seed), 300.0));
         }
     }
     println!("general-aviation autopilot, calm (3 m/s wind), 300-420 s:");

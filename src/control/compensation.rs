@@ -1043,6 +1043,44 @@ mod tests {
         assert_relative_eq!(least_squares, attenuated, max_relative = 0.15);
     }
 
+    /// An aircraft that does not follow the model's rate (its airspeed swings at a frequency the
+    /// model's does not have): the instrument is not relevant, ρ ≈ 0, and the fit is refused
+    /// rather than dividing by a vanishing Σrz; least squares on the same data finds the lag.
+    #[test]
+    fn the_instrumental_fit_is_refused_when_the_aircraft_does_not_follow_the_model() {
+        let (t_true, h, sub) = (2.0, 0.2, 20);
+        let w = Vector3::zeros();
+        let observe = |t: f64, v: f64| {
+            Observed::new(
+                t,
+                &Vector3::new(0.0, 0.0, -100.0),
+                &Vector3::new(v, 0.0, 0.0),
+                &w,
+            )
+        };
+        let mut v = 15.0_f64;
+        let mut estimators = [LagEstimator::new(&Vector3::zeros()); 2];
+        for e in &mut estimators {
+            e.restart(observe(0.0, v));
+        }
+        for k in 0..1500 {
+            let t = k as f64 * h;
+            let u = 15.0 + 2.0 * (0.2 * t).sin();
+            for _ in 0..sub {
+                v += (u - v) / t_true * (h / sub as f64);
+            }
+            let model_rate = Vector3::new(0.5 * (0.37 * t).cos(), 0.0, 0.0);
+            let command = Vector3::new(u, 0.0, 100.0);
+            for (e, fit) in estimators.iter_mut().zip(FITS) {
+                e.update(observe(t + h, v), &command, &model_rate, None, fit);
+            }
+        }
+        let [instrumental, least_squares] = estimators;
+        assert!(instrumental.refused[0]);
+        assert_eq!(instrumental.estimate[0], 0.0);
+        assert_relative_eq!(least_squares.estimate[0], t_true, max_relative = 0.05);
+    }
+
     /// A lag longer than [`MAX_TIME_CONSTANT`] (an altitude climbing 0.1 m/s, 6 m behind its
     /// command: T = 60 s) is clipped to the limit and reported.
     #[test]

@@ -158,8 +158,9 @@ def test_the_controller_configured_for_the_aerosonde_flies_its_orbit(plant_6dof_
     assert np.max(np.abs(r.plant["roll"])) <= MAX_ROLL + 0.02
 
 
-def orbit_distance(plant_6dof_fmu, controller_fmu, plant_extra, controller_extra):
-    """Max and RMS distance after two orbits on the Aerosonde parameter set's orbit."""
+def orbit_flight(plant_6dof_fmu, controller_fmu, plant_extra, controller_extra):
+    """The Aerosonde parameter set's orbit: the result, and which samples are after two orbits
+    with their distance to the orbit."""
     params = read_parameter_set(str(ROOT / "examples" / "aerosonde_6dof.json"))
     c = {**params.controller, **controller_extra}
     r = connect_by_name(plant_6dof_fmu, controller_fmu, step=0.2, duration=400.0,
@@ -168,7 +169,13 @@ def orbit_distance(plant_6dof_fmu, controller_fmu, plant_extra, controller_extra
     eta_d = inclined_orbit(r.time, radius=c["trajectory.radius"], ground_speed=c["trajectory.groundSpeed"],
                            altitude=c["trajectory.altitude"], amplitude=c["trajectory.altitudeAmplitude"])
     eta = np.column_stack([r.plant["position.north"], r.plant["position.east"], r.plant["position.down"]])
-    distance = np.linalg.norm(eta - eta_d, axis=1)[r.time >= 4 * math.pi * c["trajectory.radius"] / c["trajectory.groundSpeed"]]
+    after = r.time >= 4 * math.pi * c["trajectory.radius"] / c["trajectory.groundSpeed"]
+    return r, after, np.linalg.norm(eta - eta_d, axis=1)[after]
+
+
+def orbit_distance(plant_6dof_fmu, controller_fmu, plant_extra, controller_extra):
+    """Max and RMS distance after two orbits on the Aerosonde parameter set's orbit."""
+    _, _, distance = orbit_flight(plant_6dof_fmu, controller_fmu, plant_extra, controller_extra)
     return float(distance.max()), float(np.sqrt(np.mean(distance ** 2)))
 
 
@@ -221,3 +228,19 @@ def test_estimating_the_lags_online_leaves_the_type_2_loops_unled(plant_6dof_fmu
             " ".join(f"{t[n].max():.2f}" for n in t))
     assert max(t["course"].max(), t["altitude"].max()) <= 1.0, "no lag invented on a type-2 loop"
     assert worst <= 3.0
+
+
+def test_in_turbulence_the_estimator_still_leaves_the_type_2_loops_unled(plant_6dof_fmu, controller_fmu, figures):
+    # docs (C7): the instrumental fit's cost on loops with integral action. Light Dryden
+    # turbulence, seeds 1-5: course and altitude (type 2) stay refused, and estimating costs
+    # nothing against the uncompensated orbit.
+    for seed in range(1, 6):
+        turbulent = {"environment.turbulence": True, "environment.turbulenceSeed": seed}
+        r, after, distance = orbit_flight(plant_6dof_fmu, controller_fmu, turbulent, {"autopilot.estimateLag": True})
+        largest = [r.controller[f"estimate.{n}TimeConstant"][after].max() for n in ("airspeed", "course", "altitude")]
+        worst, rms = float(distance.max()), float(np.sqrt(np.mean(distance ** 2)))
+        worst_off, rms_off = orbit_distance(plant_6dof_fmu, controller_fmu, turbulent, {})
+        figures(f"light turbulence seed {seed}: max / RMS off, estimateLag (m); largest T_V T_chi T_h (s)",
+                f"{worst_off:.2f} / {rms_off:.2f}, {worst:.2f} / {rms:.2f}; " + " ".join(f"{t:.2f}" for t in largest))
+        assert max(largest[1:]) <= 1.0, "no lag invented on a type-2 loop in turbulence"
+        assert worst <= worst_off + 1.0 and rms <= rms_off + 0.5
