@@ -42,6 +42,28 @@ impl ClosedLoop {
         }
     }
 
+    /// [`Self::new`] with the controller's online lag estimator at work as well
+    /// (`autopilot.estimateLag`, heading-rate form, docs (C7)).
+    fn estimating(h: f64, latency: f64) -> Self {
+        let mut run = Self::new(h, latency);
+        let mut controller = Instance::<TrackingControllerFmu>::standalone("estimating");
+        controller.setup_experiment(0.0, None).unwrap();
+        controller.enter_initialization_mode().unwrap();
+        controller
+            .set(Kind::Float64, &[CtrlVar::LinkLatency.vr()], &[latency])
+            .unwrap();
+        let booleans = [
+            CtrlVar::AutopilotHeadingRateForm,
+            CtrlVar::AutopilotEstimateLag,
+        ];
+        controller
+            .set(Kind::Boolean, &booleans.map(|v| v.vr()), &[1.0, 1.0])
+            .unwrap();
+        controller.exit_initialization_mode().unwrap();
+        run.controller = controller;
+        run
+    }
+
     /// One communication step; returns the time spent in the selected FMU's `fmi2DoStep`.
     fn step(&mut self, time_controller: bool) -> Duration {
         let from_plant: [u32; 9] = std::array::from_fn(|k| PlantVar::PositionNorth.vr() + k as u32);
@@ -108,6 +130,28 @@ fn fmu_steps(c: &mut Criterion) {
                     total
                 })
             });
+        }
+        if time_controller {
+            // The online lag estimator on top of the 1.6 s link.
+            group.bench_function(
+                BenchmarkId::from_parameter("0.2 latency 1.6 s estimateLag"),
+                |b| {
+                    b.iter_custom(|iters| {
+                        let mut run = ClosedLoop::estimating(0.2, 1.6);
+                        let mut total = Duration::ZERO;
+                        for k in 0..iters {
+                            if run.t > 600.0 || k == 0 {
+                                run = ClosedLoop::estimating(0.2, 1.6);
+                                for _ in 0..500 {
+                                    run.step(true);
+                                }
+                            }
+                            total += run.step(true);
+                        }
+                        total
+                    })
+                },
+            );
         }
         group.finish();
     }
