@@ -46,21 +46,13 @@ impl ClosedLoop {
     /// (`autopilot.estimateLag`, heading-rate form, docs (C7)).
     fn estimating(h: f64, latency: f64) -> Self {
         let mut run = Self::new(h, latency);
-        let mut controller = Instance::<TrackingControllerFmu>::standalone("estimating");
-        controller.setup_experiment(0.0, None).unwrap();
-        controller.enter_initialization_mode().unwrap();
-        controller
-            .set(Kind::Float64, &[CtrlVar::LinkLatency.vr()], &[latency])
-            .unwrap();
-        let booleans = [
-            CtrlVar::AutopilotHeadingRateForm,
-            CtrlVar::AutopilotEstimateLag,
-        ];
-        controller
-            .set(Kind::Boolean, &booleans.map(|v| v.vr()), &[1.0, 1.0])
-            .unwrap();
-        controller.exit_initialization_mode().unwrap();
-        run.controller = controller;
+        run.controller = support::initialized_with::<TrackingControllerFmu, CtrlVar>(
+            &[(CtrlVar::LinkLatency, latency)],
+            &[
+                CtrlVar::AutopilotHeadingRateForm,
+                CtrlVar::AutopilotEstimateLag,
+            ],
+        );
         run
     }
 

@@ -59,19 +59,16 @@ fn closed_loop_steps_through_a_full_command_link_allocate_nothing() {
 #[test]
 fn compensated_closed_loop_steps_allocate_nothing() {
     // The controller's latency history, course lead and online estimator all at work.
-    let mut controller = Instance::<TrackingControllerFmu>::standalone("compensated");
-    controller.setup_experiment(0.0, None).unwrap();
-    controller.enter_initialization_mode().unwrap();
-    let reals = [CtrlVar::LinkLatency, CtrlVar::AutopilotCourseTimeConstant].map(|v| v.vr());
-    controller.set(Kind::Float64, &reals, &[1.6, 5.0]).unwrap();
-    let booleans = [
-        CtrlVar::AutopilotHeadingRateForm,
-        CtrlVar::AutopilotEstimateLag,
-    ];
-    controller
-        .set(Kind::Boolean, &booleans.map(|v| v.vr()), &[1.0, 1.0])
-        .unwrap();
-    controller.exit_initialization_mode().unwrap();
+    let controller = support::initialized_with::<TrackingControllerFmu, CtrlVar>(
+        &[
+            (CtrlVar::LinkLatency, 1.6),
+            (CtrlVar::AutopilotCourseTimeConstant, 5.0),
+        ],
+        &[
+            CtrlVar::AutopilotHeadingRateForm,
+            CtrlVar::AutopilotEstimateLag,
+        ],
+    );
     closed_loop_allocates_nothing(
         &[
             (PlantVar::EnvironmentWindEast, 3.0),

@@ -981,6 +981,26 @@ mod tests {
         assert!(worst > 5.0, "1/a fit: {worst} s");
     }
 
+    /// Level flight north at airspeed `v`, 100 m, no wind.
+    fn flying_north(t: f64, v: f64) -> Observed {
+        let w = Vector3::zeros();
+        Observed::new(
+            t,
+            &Vector3::new(0.0, 0.0, -100.0),
+            &Vector3::new(v, 0.0, 0.0),
+            &w,
+        )
+    }
+
+    /// One estimator per fit of [`FITS`], started in level flight at `v`.
+    fn started_at(v: f64) -> [LagEstimator; 2] {
+        let mut estimators = [LagEstimator::new(&Vector3::zeros()); 2];
+        for e in &mut estimators {
+            e.restart(flying_north(0.0, v));
+        }
+        estimators
+    }
+
     /// A first-order airspeed channel, T = 2 s, pushed by gusts (a random acceleration, new
     /// every step) that the design model does not see, led with the instrumental estimate as
     /// the controller does. The gusts are noise in the measured rate r: least squares Σxr/Σr²
@@ -994,19 +1014,7 @@ mod tests {
         let mut rng = Rng::new(7);
         let mut v = 15.0_f64;
         let model = |t: f64| (15.0 + 3.0 * (0.3 * t).sin(), 0.9 * (0.3 * t).cos());
-        let w = Vector3::zeros();
-        let observe = |t: f64, v: f64| {
-            Observed::new(
-                t,
-                &Vector3::new(0.0, 0.0, -100.0),
-                &Vector3::new(v, 0.0, 0.0),
-                &w,
-            )
-        };
-        let mut estimators = [LagEstimator::new(&Vector3::zeros()); 2];
-        for e in &mut estimators {
-            e.restart(observe(0.0, v));
-        }
+        let mut estimators = started_at(v);
         let (mut signal, mut noise, mut mean, mut refused) = (0.0, 0.0, [0.0; 2], false);
         let steps = 3000;
         for k in 0..steps {
@@ -1023,7 +1031,7 @@ mod tests {
             let model_rate = Vector3::new(v_hat_dot, 0.0, 0.0);
             let command = Vector3::new(u, 0.0, 100.0);
             for (e, fit) in estimators.iter_mut().zip(FITS) {
-                e.update(observe(t + h, v), &command, &model_rate, None, fit);
+                e.update(flying_north(t + h, v), &command, &model_rate, None, fit);
             }
             if k >= steps / 2 {
                 for (m, e) in mean.iter_mut().zip(&estimators) {
@@ -1049,20 +1057,8 @@ mod tests {
     #[test]
     fn the_instrumental_fit_is_refused_when_the_aircraft_does_not_follow_the_model() {
         let (t_true, h, sub) = (2.0, 0.2, 20);
-        let w = Vector3::zeros();
-        let observe = |t: f64, v: f64| {
-            Observed::new(
-                t,
-                &Vector3::new(0.0, 0.0, -100.0),
-                &Vector3::new(v, 0.0, 0.0),
-                &w,
-            )
-        };
         let mut v = 15.0_f64;
-        let mut estimators = [LagEstimator::new(&Vector3::zeros()); 2];
-        for e in &mut estimators {
-            e.restart(observe(0.0, v));
-        }
+        let mut estimators = started_at(v);
         for k in 0..1500 {
             let t = k as f64 * h;
             let u = 15.0 + 2.0 * (0.2 * t).sin();
@@ -1072,7 +1068,7 @@ mod tests {
             let model_rate = Vector3::new(0.5 * (0.37 * t).cos(), 0.0, 0.0);
             let command = Vector3::new(u, 0.0, 100.0);
             for (e, fit) in estimators.iter_mut().zip(FITS) {
-                e.update(observe(t + h, v), &command, &model_rate, None, fit);
+                e.update(flying_north(t + h, v), &command, &model_rate, None, fit);
             }
         }
         let [instrumental, least_squares] = estimators;
