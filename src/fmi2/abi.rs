@@ -3,16 +3,17 @@
 //! instance handle, the call sequence (the FMI 2.0 table of `state.rs`) and its C arguments, then
 //! delegates to the version-independent [`Instance`](crate::fmu::Instance).
 
-use std::ffi::{c_void, CStr, CString};
+use std::ffi::{c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
 
 use super::ffi::*;
 use super::state::Function;
+use crate::fmu::c_api::{self, c_str, slice, slice_mut};
 pub use crate::fmu::instance::{percent_decode, resource_folder};
-use crate::fmu::instance::{Api, Emit, Logger, Outcome, INSTANCE_MAGIC};
-use crate::fmu::variables::{check_table, Kind, MAX_STRING_BYTES};
-use crate::fmu::{serialize, snapshot, Instance, Model, LOG_CATEGORIES};
+use crate::fmu::instance::{Api, Emit, Logger, Outcome};
+use crate::fmu::variables::Kind;
+use crate::fmu::{Instance, Model};
 
 /// The core's messages in FMI 2.0's words: `fmi2` functions, `Real` and `Integer` values.
 pub const API: Api = Api {
@@ -37,8 +38,7 @@ unsafe fn emit(
         fmi2String,
         ...
     ) = std::mem::transmute(logger.callback);
-    let message = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
-    let category = CString::new(category).unwrap_or_default();
+    let (category, message) = c_api::log_strings(category, message);
     // The "%s" format consumes exactly the one string argument passed.
     f(
         logger.environment,
@@ -71,39 +71,14 @@ unsafe fn call<M: Model>(
     function: Function,
     body: impl FnOnce(&mut Instance<M>) -> Outcome,
 ) -> fmi2Status {
-    if c.is_null() {
+    let Some(instance) = c_api::resolve::<M>(c) else {
         return fmi2Status::Error;
-    }
-    let instance = &mut *(c as *mut Instance<M>);
-    if instance.magic != INSTANCE_MAGIC {
-        return fmi2Status::Error;
-    }
+    };
     instance.run_checked(
         format_args!("{function:?}"),
         |state| function.is_allowed_in(state),
         body,
     )
-}
-
-/// A slice from a C array, refusing NULL when elements are expected.
-unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
-    match (p.is_null(), n) {
-        (_, 0) => Ok(&[]),
-        (true, _) => Err(format!("{what} is NULL but {n} elements were requested")),
-        (false, _) => Ok(std::slice::from_raw_parts(p, n)),
-    }
-}
-
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
-    match (p.is_null(), n) {
-        (_, 0) => Ok(&mut []),
-        (true, _) => Err(format!("{what} is NULL but {n} elements were requested")),
-        (false, _) => Ok(std::slice::from_raw_parts_mut(p, n)),
-    }
-}
-
-unsafe fn c_str<'a>(p: fmi2String) -> Option<&'a CStr> {
-    (!p.is_null()).then(|| CStr::from_ptr(p))
 }
 
 fn fmi_bool(b: fmi2Boolean) -> bool {
@@ -146,12 +121,9 @@ pub unsafe fn instantiate<M: Model>(
             );
             ptr::null_mut()
         };
-        let name = match c_str(instance_name) {
-            None => return refuse(c"", "instanceName must not be NULL".into()),
-            Some(n) if n.to_bytes().is_empty() => {
-                return refuse(n, "instanceName must not be empty".into())
-            }
-            Some(n) => n,
+        let name = match c_api::instance_name(instance_name) {
+            Ok(n) => n,
+            Err((n, message)) => return refuse(n, message),
         };
         if fmu_type != FMI2_CO_SIMULATION {
             return refuse(
@@ -162,28 +134,12 @@ pub unsafe fn instantiate<M: Model>(
                 ),
             );
         }
-        let expected = M::guid();
-        match c_str(fmu_guid).map(|g| g.to_string_lossy()) {
-            Some(g) if g == expected => {}
-            got => {
-                return refuse(
-                    name,
-                    format!(
-                        "GUID {} does not match this binary's {expected}: modelDescription.xml \
-                         and the shared library come from different builds",
-                        got.as_deref().unwrap_or("(NULL)")
-                    ),
-                )
-            }
-        }
-        if let Err(e) = check_table(M::VARIABLES) {
-            return refuse(
-                name,
-                format!(
-                    "{} declares its variables wrongly: {e}",
-                    M::MODEL_IDENTIFIER
-                ),
-            );
+        let expected = match c_api::check_token::<M>("GUID", c_str(fmu_guid)) {
+            Ok(guid) => guid,
+            Err(message) => return refuse(name, message),
+        };
+        if let Err(message) = c_api::check_declaration::<M>() {
+            return refuse(name, message);
         }
         let resources = c_str(resource_location)
             .and_then(|l| l.to_str().ok())
@@ -191,7 +147,7 @@ pub unsafe fn instantiate<M: Model>(
         let instance =
             Instance::<M>::new(name, logger, API, fmi_bool(logging_on), expected, resources);
         instance.log_call(|| format!("fmi2Instantiate({})", name.to_string_lossy()));
-        Box::into_raw(Box::new(instance)) as fmi2Component
+        c_api::into_handle(instance)
     }));
     result.unwrap_or(ptr::null_mut())
 }
@@ -206,9 +162,7 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
         Ok(fmi2Status::OK)
     });
     if free {
-        let instance = c as *mut Instance<M>;
-        (*instance).magic = 0;
-        let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(instance))));
+        c_api::free_handle::<M>(c);
     }
 }
 
@@ -221,22 +175,8 @@ pub unsafe fn set_debug_logging<M: Model>(
     categories: *const fmi2String,
 ) -> fmi2Status {
     call::<M>(c, Function::SetDebugLogging, |i| {
-        let on = fmi_bool(logging_on);
         let names = slice(categories, n_categories, "categories")?;
-        i.logging_on = on || i.logging_on;
-        if names.is_empty() {
-            i.categories = [on; LOG_CATEGORIES.len()];
-            i.logging_on = on;
-        }
-        for &p in names {
-            let name = c_str(p).ok_or("a category name is NULL")?.to_string_lossy();
-            let index = LOG_CATEGORIES
-                .iter()
-                .position(|(c, _)| *c == name)
-                .ok_or_else(|| format!("unknown log category {name:?}"))?;
-            i.categories[index] = on;
-        }
-        Ok(fmi2Status::OK)
+        c_api::set_debug_logging(i, fmi_bool(logging_on), names)
     })
 }
 
@@ -318,23 +258,8 @@ pub unsafe fn set_values<M: Model, T: Copy>(
     call::<M>(c, Function::setter(kind), |i| {
         let vrs = slice(vr, nvr, "vr")?;
         let values = slice(value, nvr, "value")?;
-        i.log_call(|| format!("fmi2Set{kind:?}(nvr = {nvr})"));
-        // Converted on the stack in chunks: no allocation on the per-step path. A refusal in a
-        // later chunk undoes the earlier ones, so the whole call stays all or nothing.
-        let mut buffer = [0.0; 32];
-        let outputs_current = i.core.outputs_current;
-        i.rollback_values.0.copy_from_slice(&i.core.values.0);
-        for (vr_chunk, value_chunk) in vrs.chunks(32).zip(values.chunks(32)) {
-            for (b, &v) in buffer.iter_mut().zip(value_chunk) {
-                *b = convert(v);
-            }
-            if let Err(e) = i.set(kind, vr_chunk, &buffer[..vr_chunk.len()]) {
-                i.core.values.0.copy_from_slice(&i.rollback_values.0);
-                i.core.outputs_current = outputs_current;
-                return Err(e);
-            }
-        }
-        Ok(fmi2Status::OK)
+        i.log_call(|| format!("fmi2Set{}(nvr = {nvr})", type_name(kind)));
+        c_api::set_converted(i, kind, vrs, values, convert)
     })
 }
 
@@ -370,65 +295,29 @@ pub unsafe fn set_strings<M: Model>(
         let vrs = slice(vr, nvr, "vr")?;
         let pointers = slice(value, nvr, "value")?;
         i.log_call(|| format!("fmi2SetString(nvr = {nvr})"));
-        // References are checked before any pointer is read, and each string is read at most
-        // one byte past the limit, so a wild pointer for a refused variable is never followed.
-        i.check_references(Kind::String, vrs)?;
-        let mut strings = Vec::with_capacity(nvr);
-        for (&r, &p) in vrs.iter().zip(pointers) {
-            let var = &M::VARIABLES[r as usize];
-            crate::fmu::core::check_settable(var, r, i.core.state)?;
-            strings.push(
-                bounded_c_str(p, MAX_STRING_BYTES)
-                    .map_err(|e| format!("{} (valueReference {r}) refused: {e}", var.name))?,
-            );
-        }
-        i.set_strings(vrs, &strings)
+        c_api::set_strings(i, vrs, pointers)
     })
-}
-
-/// A C string of at most `limit` bytes, read no further than its NUL or one byte past the
-/// limit; None for a NULL pointer (refused later, naming the variable).
-unsafe fn bounded_c_str<'a>(p: fmi2String, limit: usize) -> Result<Option<&'a CStr>, String> {
-    if p.is_null() {
-        return Ok(None);
-    }
-    for n in 0..=limit {
-        if *p.add(n) == 0 {
-            return Ok(Some(CStr::from_ptr(p)));
-        }
-    }
-    Err(format!(
-        "the string is longer than the limit of {limit} bytes"
-    ))
 }
 
 /// # Safety
 /// `state` points to a writable `fmi2FMUstate`.
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     call::<M>(c, Function::GetFMUstate, |i| {
-        if state.is_null() {
-            return Err("FMUstate is NULL".into());
-        }
-        snapshot::store(state, i.core.clone());
-        Ok(fmi2Status::OK)
+        c_api::get_fmu_state(i, state, "FMUstate")
     })
 }
 
 /// # Safety
 /// `state` as returned by `get_fmu_state::<M>`.
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    call::<M>(c, Function::SetFMUstate, |i| {
-        i.core = snapshot::get::<M>(state)?.core.clone();
-        Ok(fmi2Status::OK)
-    })
+    call::<M>(c, Function::SetFMUstate, |i| c_api::set_fmu_state(i, state))
 }
 
 /// # Safety
 /// `state` points to an `fmi2FMUstate` returned by `get_fmu_state::<M>`, or to null.
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     call::<M>(c, Function::FreeFMUstate, |_| {
-        snapshot::free::<M>(state)?;
-        Ok(fmi2Status::OK)
+        c_api::free_fmu_state::<M>(state)
     })
 }
 
@@ -440,12 +329,7 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     size: *mut usize,
 ) -> fmi2Status {
     call::<M>(c, Function::SerializedFMUstateSize, |i| {
-        if size.is_null() {
-            return Err("size is NULL".into());
-        }
-        let snapshot = snapshot::get::<M>(state)?;
-        *size = serialize::encode(&i.guid, &snapshot.core)?.len();
-        Ok(fmi2Status::OK)
+        c_api::serialized_fmu_state_size(i, state, size)
     })
 }
 
@@ -458,17 +342,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     size: usize,
 ) -> fmi2Status {
     call::<M>(c, Function::SerializeFMUstate, |i| {
-        let snapshot = snapshot::get::<M>(state)?;
-        let encoded = serialize::encode(&i.guid, &snapshot.core)?;
-        if size < encoded.len() {
-            return Err(format!(
-                "buffer of {size} bytes is too small: {} needed",
-                encoded.len()
-            ));
-        }
-        let out = slice_mut(bytes as *mut u8, encoded.len(), "serializedState")?;
-        out.copy_from_slice(&encoded);
-        Ok(fmi2Status::OK)
+        c_api::serialize_fmu_state(i, state, bytes as *mut u8, size)
     })
 }
 
@@ -481,13 +355,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     call::<M>(c, Function::DeSerializeFMUstate, |i| {
-        if state.is_null() {
-            return Err("FMUstate is NULL".into());
-        }
-        let input = slice(bytes as *const u8, size, "serializedState")?;
-        let core = serialize::decode::<M>(&i.guid, input, API.type_name)?;
-        snapshot::store(state, core);
-        Ok(fmi2Status::OK)
+        c_api::deserialize_fmu_state(i, bytes as *const u8, size, state, "FMUstate")
     })
 }
 

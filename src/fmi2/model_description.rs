@@ -3,14 +3,13 @@
 
 use std::io;
 
-use quick_xml::events::{BytesDecl, Event};
-use quick_xml::Writer;
-
 use super::ffi::type_name;
-use super::variables::{format_float, unit, Causality, Kind, Variable};
-use super::{Model, LOG_CATEGORIES};
-
-const GENERATION_TOOL: &str = concat!("uav-track-fmu ", env!("CARGO_PKG_VERSION"));
+use super::variables::{Causality, Kind, Variable};
+use super::Model;
+use crate::fmu::description::{
+    self, bound_text, root_attributes, write_default_experiment, write_log_categories,
+    write_unit_definitions, xml_document, XmlWriter,
+};
 
 fn units_used(variables: &[Variable]) -> Vec<&'static str> {
     let mut used: Vec<&'static str> = Vec::new();
@@ -24,26 +23,16 @@ fn units_used(variables: &[Variable]) -> Vec<&'static str> {
 
 /// The FMI 2.0 model description of `M`.
 pub fn model_description<M: Model>() -> String {
-    write_model_description::<M>().expect("writing XML to memory cannot fail")
+    xml_document(write_model_description::<M>)
 }
 
-fn write_model_description<M: Model>() -> io::Result<String> {
+fn write_model_description<M: Model>(w: &mut XmlWriter) -> io::Result<()> {
     let variables = M::VARIABLES;
     let guid = M::guid();
-    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
-    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
-    let (start, stop, step) = M::DEFAULT_EXPERIMENT;
+    let mut root = root_attributes::<M>("2.0", ("guid", &guid));
+    root.push(("numberOfEventIndicators", "0"));
     w.create_element("fmiModelDescription")
-        .with_attributes([
-            ("fmiVersion", "2.0"),
-            ("modelName", M::MODEL_IDENTIFIER),
-            ("guid", guid.as_str()),
-            ("description", M::DESCRIPTION),
-            ("generationTool", GENERATION_TOOL),
-            ("version", env!("CARGO_PKG_VERSION")),
-            ("variableNamingConvention", "structured"),
-            ("numberOfEventIndicators", "0"),
-        ])
+        .with_attributes(root)
         .write_inner_content(|w| {
             w.create_element("CoSimulation")
                 .with_attributes([
@@ -60,43 +49,9 @@ fn write_model_description<M: Model>() -> io::Result<String> {
                     ("providesDirectionalDerivative", "false"),
                 ])
                 .write_empty()?;
-            w.create_element("UnitDefinitions")
-                .write_inner_content(|w| {
-                    for name in units_used(variables) {
-                        let u =
-                            unit(name).unwrap_or_else(|| panic!("unit {name:?} is not in UNITS"));
-                        let exps = [("kg", u.kg), ("m", u.m), ("s", u.s), ("rad", u.rad)];
-                        let exps: Vec<(&str, String)> = exps
-                            .iter()
-                            .filter(|(_, e)| *e != 0)
-                            .map(|(n, e)| (*n, e.to_string()))
-                            .collect();
-                        w.create_element("Unit")
-                            .with_attribute(("name", name))
-                            .write_inner_content(|w| {
-                                w.create_element("BaseUnit")
-                                    .with_attributes(exps.iter().map(|(n, e)| (*n, e.as_str())))
-                                    .write_empty()?;
-                                Ok::<_, io::Error>(())
-                            })?;
-                    }
-                    Ok::<_, io::Error>(())
-                })?;
-            w.create_element("LogCategories").write_inner_content(|w| {
-                for (name, description) in LOG_CATEGORIES {
-                    w.create_element("Category")
-                        .with_attributes([("name", *name), ("description", *description)])
-                        .write_empty()?;
-                }
-                Ok::<_, io::Error>(())
-            })?;
-            w.create_element("DefaultExperiment")
-                .with_attributes([
-                    ("startTime", format_float(start).as_str()),
-                    ("stopTime", format_float(stop).as_str()),
-                    ("stepSize", format_float(step).as_str()),
-                ])
-                .write_empty()?;
+            write_unit_definitions(w, &units_used(variables))?;
+            write_log_categories(w)?;
+            write_default_experiment::<M>(w)?;
             w.create_element("ModelVariables")
                 .write_inner_content(|w| {
                     for (vr, v) in variables.iter().enumerate() {
@@ -140,12 +95,10 @@ fn write_model_description<M: Model>() -> io::Result<String> {
                 })?;
             Ok::<_, io::Error>(())
         })?;
-    let mut xml = String::from_utf8(w.into_inner()).map_err(io::Error::other)?;
-    xml.push('\n');
-    Ok(xml)
+    Ok(())
 }
 
-fn write_variable(w: &mut Writer<Vec<u8>>, vr: usize, v: &Variable) -> io::Result<()> {
+fn write_variable(w: &mut XmlWriter, vr: usize, v: &Variable) -> io::Result<()> {
     let vr_text = vr.to_string();
     let mut attributes = vec![
         ("name", v.name),
@@ -160,14 +113,7 @@ fn write_variable(w: &mut Writer<Vec<u8>>, vr: usize, v: &Variable) -> io::Resul
         Causality::Input => {}
     }
     let start = v.start_text();
-    let bound = |x: f64| {
-        if v.kind == Kind::Int32 {
-            format!("{}", x as i64)
-        } else {
-            format_float(x)
-        }
-    };
-    let (min, max) = (bound(v.min), bound(v.max));
+    let (min, max) = (bound_text(v, v.min), bound_text(v, v.max));
     let mut type_attributes: Vec<(&str, &str)> = Vec::new();
     if v.kind == Kind::Float64 && !v.unit.is_empty() {
         type_attributes.push(("unit", v.unit));
@@ -194,61 +140,12 @@ fn write_variable(w: &mut Writer<Vec<u8>>, vr: usize, v: &Variable) -> io::Resul
     Ok(())
 }
 
-fn escape_html(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
-
-fn start_column(v: &Variable) -> String {
-    if v.has_start() {
-        v.start_text()
-    } else {
-        String::new()
-    }
-}
-
-/// `documentation/index.html` of the FMU: what it is and the table of its variables.
+/// `documentation/index.html` of the FMI 2.0 file: what it is and the table of its variables.
 pub fn documentation_html<M: Model>() -> String {
-    let mut rows = String::new();
-    for (vr, v) in M::VARIABLES.iter().enumerate() {
-        rows.push_str(&format!(
-            "<tr><td><code>{}</code></td><td>{vr}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            escape_html(v.name),
-            v.causality_name(),
-            type_name(v.kind),
-            escape_html(v.unit),
-            start_column(v),
-            escape_html(v.description)
-        ));
-    }
-    format!(
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head><meta charset=\"utf-8\"><title>{id}</title>\n\
-         <style>body{{font-family:sans-serif;max-width:70em;margin:2em auto}}\
-         table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:.2em .5em;text-align:left}}</style>\n\
-         </head>\n<body>\n<h1>{id}</h1>\n<p>{desc}</p>\n<p>FMI 2.0 Co-Simulation, GUID <code>{guid}</code>, \
-         generated by {tool}.</p>\n<table>\n<tr><th>name</th><th>value reference</th><th>causality</th>\
-         <th>type</th><th>unit</th><th>start</th><th>description</th></tr>\n{rows}</table>\n</body>\n</html>\n",
-        id = M::MODEL_IDENTIFIER,
-        desc = escape_html(M::DESCRIPTION),
-        guid = M::guid(),
-        tool = GENERATION_TOOL,
-    )
+    description::documentation_html::<M>("FMI 2.0 Co-Simulation, GUID", type_name)
 }
 
-/// The variable table in Markdown, as in the README.
+/// The variable table in Markdown, as in the README (FMI 2.0 type names).
 pub fn variable_table_markdown<M: Model>() -> String {
-    let mut out = String::from("| name | vr | causality | type | unit | start | description |\n|---|---|---|---|---|---|---|\n");
-    for (vr, v) in M::VARIABLES.iter().enumerate() {
-        out.push_str(&format!(
-            "| `{}` | {vr} | {} | {} | {} | {} | {} |\n",
-            v.name,
-            v.causality_name(),
-            type_name(v.kind),
-            v.unit,
-            start_column(v),
-            v.description.replace('|', "\\|")
-        ));
-    }
-    out
+    description::variable_table_markdown::<M>(type_name)
 }

@@ -1,6 +1,7 @@
 //! The FMI 2.0 Co-Simulation state machine (standard §4.2.4) as a table of allowed states per
 //! function, in the manner of the Reference FMUs' call-sequence masks.
 
+use crate::fmu::state::mask;
 pub use crate::fmu::state::State;
 
 /// Every exported function that takes an instance.
@@ -39,28 +40,9 @@ pub enum Function {
     GetStringStatus,
 }
 
-const fn mask(states: &[State]) -> u16 {
-    let mut m = 0;
-    let mut i = 0;
-    while i < states.len() {
-        m |= states[i].bit();
-        i += 1;
-    }
-    m
-}
-
 use State::*;
 
-const ANY_BUT_FATAL: u16 = mask(&[
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepInProgress,
-    StepFailed,
-    StepCanceled,
-    Terminated,
-    Error,
-]);
+const ANY_BUT_FATAL: u16 = mask(&State::ALL) & !Fatal.bit();
 const CAN_FREE: u16 = mask(&[
     Instantiated,
     InitializationMode,
@@ -226,19 +208,8 @@ mod tests {
             (F::GetIntegerStatus, "..xxx.x.."),
             (F::GetBooleanStatus, "..xxx.x.."),
         ];
-        let states = [
-            Instantiated,
-            InitializationMode,
-            StepComplete,
-            StepInProgress,
-            StepFailed,
-            StepCanceled,
-            Terminated,
-            Error,
-            Fatal,
-        ];
         for (function, row) in table {
-            for (state, mark) in states.iter().zip(row.chars()) {
+            for (state, mark) in State::ALL.iter().zip(row.chars()) {
                 assert_eq!(
                     function.is_allowed_in(*state),
                     mark == 'x',

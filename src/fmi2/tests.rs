@@ -804,3 +804,37 @@ fn string_start_values_are_in_the_model_description() {
         .unwrap_err()
         .contains("must be parameters"));
 }
+
+#[test]
+fn messages_name_the_fmi2_types_and_functions() {
+    // The core names its types as FMI 3.0 does; everything an FMI 2.0 master reads says
+    // Real/Integer: the logged call, a type mismatch, the model description.
+    let m = Master::new();
+    let c = m.initialized();
+    unsafe { abi::set_debug_logging::<Toy>(c, 1, 0, ptr::null()) };
+    assert_eq!(set_real(c, ToyVar::U.vr(), 0.5), fmi2Status::OK);
+    assert_eq!(m.last_message(), "fmi2SetReal(nvr = 1)");
+    let vr = ToyVar::Count.vr();
+    let v: fmi2Integer = 3;
+    let s = unsafe { abi::set_values::<Toy, _>(c, Kind::Int32, &vr, 1, &v, |x| x as f64) };
+    assert_eq!(s, fmi2Status::Error);
+    let log = m.log.0.lock().unwrap().clone();
+    assert!(
+        log.iter().any(|(_, t)| t == "fmi2SetInteger(nvr = 1)"),
+        "{log:?}"
+    );
+    drop(log);
+    let vr = ToyVar::X.vr();
+    let mut out: fmi2Integer = 0;
+    let s = unsafe { abi::get_values::<Toy, _>(c, Kind::Int32, &vr, 1, &mut out, |x| x as i32) };
+    assert_eq!(s, fmi2Status::Error);
+    assert!(
+        m.last_message()
+            .ends_with("valueReference 3 (x) is of type Real, not Integer"),
+        "{}",
+        m.last_message()
+    );
+    let xml = model_description::model_description::<Toy>();
+    assert!(xml.contains("<Integer/>") && xml.contains("<Real unit=\"m\"/>"), "{xml}");
+    assert!(!xml.contains("Float64") && !xml.contains("Int32"), "{xml}");
+}

@@ -3,16 +3,17 @@
 //! version-independent [`Instance`]. Each `extern "C"` function of
 //! [`export_fmi3!`](crate::export_fmi3) is one call into this module.
 
-use std::ffi::{c_void, CStr, CString};
+use std::ffi::{c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 use std::ptr;
 
 use super::ffi::*;
 use super::state::Function;
-use crate::fmu::instance::{Api, Emit, Logger, Outcome, INSTANCE_MAGIC};
-use crate::fmu::variables::{check_table, Causality, Kind, MAX_STRING_BYTES};
-use crate::fmu::{serialize, snapshot, Instance, Model, LOG_CATEGORIES};
+use crate::fmu::c_api::{self, c_str, slice, slice_mut};
+use crate::fmu::instance::{Api, Emit, Logger, Outcome};
+use crate::fmu::variables::{Causality, Kind};
+use crate::fmu::{Instance, Model};
 
 /// The core's messages in FMI 3.0's words, which are the core's own (`Float64`, `Int32`).
 pub const API: Api = Api::FMI3;
@@ -22,8 +23,7 @@ unsafe fn emit(logger: &Logger, _name: &CStr, status: fmi3Status, category: &str
     // SAFETY: `callback` was stored from a non-null `fmi3LogMessageCallback` by `logger_of`.
     let f: unsafe extern "C" fn(fmi3InstanceEnvironment, fmi3Status, fmi3String, fmi3String) =
         std::mem::transmute(logger.callback);
-    let message = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
-    let category = CString::new(category).unwrap_or_default();
+    let (category, message) = c_api::log_strings(category, message);
     f(
         logger.environment,
         status,
@@ -54,34 +54,10 @@ unsafe fn call<M: Model>(
     name: &str,
     body: impl FnOnce(&mut Instance<M>) -> Outcome,
 ) -> fmi3Status {
-    if c.is_null() {
+    let Some(instance) = c_api::resolve::<M>(c) else {
         return fmi3Status::Error;
-    }
-    let instance = &mut *(c as *mut Instance<M>);
-    if instance.magic != INSTANCE_MAGIC {
-        return fmi3Status::Error;
-    }
+    };
     instance.run_checked(name, |state| function.is_allowed_in(state), body)
-}
-
-unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
-    match (p.is_null(), n) {
-        (_, 0) => Ok(&[]),
-        (true, _) => Err(format!("{what} is NULL but {n} elements were requested")),
-        (false, _) => Ok(std::slice::from_raw_parts(p, n)),
-    }
-}
-
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
-    match (p.is_null(), n) {
-        (_, 0) => Ok(&mut []),
-        (true, _) => Err(format!("{what} is NULL but {n} elements were requested")),
-        (false, _) => Ok(std::slice::from_raw_parts_mut(p, n)),
-    }
-}
-
-unsafe fn c_str<'a>(p: fmi3String) -> Option<&'a CStr> {
-    (!p.is_null()).then(|| CStr::from_ptr(p))
 }
 
 /// All variables here are scalars: one value per value reference.
@@ -157,27 +133,15 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
             );
             ptr::null_mut()
         };
-        let name = match c_str(instance_name) {
-            None => return refuse(c"", "instanceName must not be NULL".into()),
-            Some(n) if n.to_bytes().is_empty() => {
-                return refuse(n, "instanceName must not be empty".into())
-            }
-            Some(n) => n,
+        let name = match c_api::instance_name(instance_name) {
+            Ok(n) => n,
+            Err((n, message)) => return refuse(n, message),
         };
-        let expected = M::guid();
-        match c_str(instantiation_token).map(|g| g.to_string_lossy()) {
-            Some(g) if g == expected => {}
-            got => {
-                return refuse(
-                    name,
-                    format!(
-                        "instantiationToken {} does not match this binary's {expected}: \
-                         modelDescription.xml and the shared library come from different builds",
-                        got.as_deref().unwrap_or("(NULL)")
-                    ),
-                )
-            }
-        }
+        let expected =
+            match c_api::check_token::<M>("instantiationToken", c_str(instantiation_token)) {
+                Ok(token) => token,
+                Err(message) => return refuse(name, message),
+            };
         if event_mode_used {
             return refuse(
                 name,
@@ -196,14 +160,8 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
                     .into(),
             );
         }
-        if let Err(e) = check_table(M::VARIABLES) {
-            return refuse(
-                name,
-                format!(
-                    "{} declares its variables wrongly: {e}",
-                    M::MODEL_IDENTIFIER
-                ),
-            );
+        if let Err(message) = c_api::check_declaration::<M>() {
+            return refuse(name, message);
         }
         // FMI 3.0 passes a plain path (with a trailing separator), not a URI.
         let resources = c_str(resource_path)
@@ -212,7 +170,7 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
             .map(PathBuf::from);
         let instance = Instance::<M>::new(name, logger, API, logging_on, expected, resources);
         instance.log_call(|| format!("fmi3InstantiateCoSimulation({})", name.to_string_lossy()));
-        Box::into_raw(Box::new(instance)) as fmi3Instance
+        c_api::into_handle(instance)
     }));
     result.unwrap_or(ptr::null_mut())
 }
@@ -253,9 +211,7 @@ pub unsafe fn free_instance<M: Model>(c: fmi3Instance) {
         Ok(fmi3Status::OK)
     });
     if free {
-        let instance = c as *mut Instance<M>;
-        (*instance).magic = 0;
-        let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(instance))));
+        c_api::free_handle::<M>(c);
     }
 }
 
@@ -269,20 +225,7 @@ pub unsafe fn set_debug_logging<M: Model>(
 ) -> fmi3Status {
     call::<M>(c, Function::SetDebugLogging, "SetDebugLogging", |i| {
         let names = slice(categories, n_categories, "categories")?;
-        i.logging_on = logging_on || i.logging_on;
-        if names.is_empty() {
-            i.categories = [logging_on; LOG_CATEGORIES.len()];
-            i.logging_on = logging_on;
-        }
-        for &p in names {
-            let name = c_str(p).ok_or("a category name is NULL")?.to_string_lossy();
-            let index = LOG_CATEGORIES
-                .iter()
-                .position(|(c, _)| *c == name)
-                .ok_or_else(|| format!("unknown log category {name:?}"))?;
-            i.categories[index] = logging_on;
-        }
-        Ok(fmi3Status::OK)
+        c_api::set_debug_logging(i, logging_on, names)
     })
 }
 
@@ -397,20 +340,7 @@ pub unsafe fn set_values<M: Model, T: Copy>(
         if vrs.contains(&time_reference::<M>()) {
             return Err(time_refusal::<M>(name));
         }
-        let mut buffer = [0.0; 32];
-        let outputs_current = i.core.outputs_current;
-        i.rollback_values.0.copy_from_slice(&i.core.values.0);
-        for (vr_chunk, value_chunk) in vrs.chunks(32).zip(values.chunks(32)) {
-            for (b, &v) in buffer.iter_mut().zip(value_chunk) {
-                *b = convert(v);
-            }
-            if let Err(e) = i.set(kind, vr_chunk, &buffer[..vr_chunk.len()]) {
-                i.core.values.0.copy_from_slice(&i.rollback_values.0);
-                i.core.outputs_current = outputs_current;
-                return Err(e);
-            }
-        }
-        Ok(fmi3Status::OK)
+        c_api::set_converted(i, kind, vrs, values, convert)
     })
 }
 
@@ -493,32 +423,8 @@ pub unsafe fn set_strings<M: Model>(
         if vrs.contains(&time_reference::<M>()) {
             return Err(time_refusal::<M>("SetString"));
         }
-        i.check_references(Kind::String, vrs)?;
-        let mut strings = Vec::with_capacity(nvr);
-        for (&r, &p) in vrs.iter().zip(pointers) {
-            let var = &M::VARIABLES[r as usize];
-            crate::fmu::core::check_settable(var, r, i.core.state)?;
-            strings.push(
-                bounded_c_str(p, MAX_STRING_BYTES)
-                    .map_err(|e| format!("{} (valueReference {r}) refused: {e}", var.name))?,
-            );
-        }
-        i.set_strings(vrs, &strings)
+        c_api::set_strings(i, vrs, pointers)
     })
-}
-
-unsafe fn bounded_c_str<'a>(p: fmi3String, limit: usize) -> Result<Option<&'a CStr>, String> {
-    if p.is_null() {
-        return Ok(None);
-    }
-    for n in 0..=limit {
-        if *p.add(n) == 0 {
-            return Ok(Some(CStr::from_ptr(p)));
-        }
-    }
-    Err(format!(
-        "the string is longer than the limit of {limit} bytes"
-    ))
 }
 
 fn output_dependencies<M: Model>(vr: fmi3ValueReference) -> Result<&'static [u32], String> {
@@ -607,11 +513,7 @@ pub unsafe fn get_variable_dependencies<M: Model>(
 /// `state` points to a writable `fmi3FMUState`.
 pub unsafe fn get_fmu_state<M: Model>(c: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
     call::<M>(c, Function::GetFMUState, "GetFMUState", |i| {
-        if state.is_null() {
-            return Err("FMUState is NULL".into());
-        }
-        snapshot::store(state, i.core.clone());
-        Ok(fmi3Status::OK)
+        c_api::get_fmu_state(i, state, "FMUState")
     })
 }
 
@@ -619,8 +521,7 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi3Instance, state: *mut fmi3FMUState)
 /// `state` as returned by `get_fmu_state::<M>`.
 pub unsafe fn set_fmu_state<M: Model>(c: fmi3Instance, state: fmi3FMUState) -> fmi3Status {
     call::<M>(c, Function::SetFMUState, "SetFMUState", |i| {
-        i.core = snapshot::get::<M>(state)?.core.clone();
-        Ok(fmi3Status::OK)
+        c_api::set_fmu_state(i, state)
     })
 }
 
@@ -628,8 +529,7 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi3Instance, state: fmi3FMUState) -> f
 /// `state` points to an `fmi3FMUState` returned by `get_fmu_state::<M>`, or to null.
 pub unsafe fn free_fmu_state<M: Model>(c: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
     call::<M>(c, Function::FreeFMUState, "FreeFMUState", |_| {
-        snapshot::free::<M>(state)?;
-        Ok(fmi3Status::OK)
+        c_api::free_fmu_state::<M>(state)
     })
 }
 
@@ -644,14 +544,7 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
         c,
         Function::SerializedFMUStateSize,
         "SerializedFMUStateSize",
-        |i| {
-            if size.is_null() {
-                return Err("size is NULL".into());
-            }
-            let snapshot = snapshot::get::<M>(state)?;
-            *size = serialize::encode(&i.guid, &snapshot.core)?.len();
-            Ok(fmi3Status::OK)
-        },
+        |i| c_api::serialized_fmu_state_size(i, state, size),
     )
 }
 
@@ -664,17 +557,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     size: usize,
 ) -> fmi3Status {
     call::<M>(c, Function::SerializeFMUState, "SerializeFMUState", |i| {
-        let snapshot = snapshot::get::<M>(state)?;
-        let encoded = serialize::encode(&i.guid, &snapshot.core)?;
-        if size < encoded.len() {
-            return Err(format!(
-                "buffer of {size} bytes is too small: {} needed",
-                encoded.len()
-            ));
-        }
-        let out = slice_mut(bytes, encoded.len(), "serializedState")?;
-        out.copy_from_slice(&encoded);
-        Ok(fmi3Status::OK)
+        c_api::serialize_fmu_state(i, state, bytes, size)
     })
 }
 
@@ -690,15 +573,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
         c,
         Function::DeserializeFMUState,
         "DeserializeFMUState",
-        |i| {
-            if state.is_null() {
-                return Err("FMUState is NULL".into());
-            }
-            let input = slice(bytes, size, "serializedState")?;
-            let core = serialize::decode::<M>(&i.guid, input, API.type_name)?;
-            snapshot::store(state, core);
-            Ok(fmi3Status::OK)
-        },
+        |i| c_api::deserialize_fmu_state(i, bytes, size, state, "FMUState"),
     )
 }
 

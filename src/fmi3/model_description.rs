@@ -2,17 +2,16 @@
 
 use std::io;
 
-use quick_xml::events::{BytesDecl, Event};
-use quick_xml::Writer;
-
-use crate::fmu::variables::{format_float, unit, Causality, Kind, Variable};
-use crate::fmu::{Model, LOG_CATEGORIES};
-
-const GENERATION_TOOL: &str = concat!("uav-track-fmu ", env!("CARGO_PKG_VERSION"));
+use crate::fmu::description::{
+    self, bound_text, root_attributes, write_default_experiment, write_log_categories,
+    write_unit_definitions, xml_document, XmlWriter,
+};
+use crate::fmu::variables::{Causality, Kind, Variable};
+use crate::fmu::Model;
 
 /// The FMI 3.0 model description of `M`.
 pub fn model_description<M: Model>() -> String {
-    write::<M>().expect("writing XML to memory cannot fail")
+    xml_document(write::<M>)
 }
 
 fn units_used(variables: &[Variable]) -> Vec<&'static str> {
@@ -25,22 +24,11 @@ fn units_used(variables: &[Variable]) -> Vec<&'static str> {
     used
 }
 
-fn write<M: Model>() -> io::Result<String> {
+fn write<M: Model>(w: &mut XmlWriter) -> io::Result<()> {
     let variables = M::VARIABLES;
     let token = M::guid();
-    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
-    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
-    let (start, stop, step) = M::DEFAULT_EXPERIMENT;
     w.create_element("fmiModelDescription")
-        .with_attributes([
-            ("fmiVersion", "3.0"),
-            ("modelName", M::MODEL_IDENTIFIER),
-            ("instantiationToken", token.as_str()),
-            ("description", M::DESCRIPTION),
-            ("generationTool", GENERATION_TOOL),
-            ("version", env!("CARGO_PKG_VERSION")),
-            ("variableNamingConvention", "structured"),
-        ])
+        .with_attributes(root_attributes::<M>("3.0", ("instantiationToken", &token)))
         .write_inner_content(|w| {
             w.create_element("CoSimulation")
                 .with_attributes([
@@ -61,43 +49,9 @@ fn write<M: Model>() -> io::Result<String> {
                     ("providesEvaluateDiscreteStates", "false"),
                 ])
                 .write_empty()?;
-            w.create_element("UnitDefinitions")
-                .write_inner_content(|w| {
-                    for name in units_used(variables) {
-                        let u =
-                            unit(name).unwrap_or_else(|| panic!("unit {name:?} is not in UNITS"));
-                        let exps: Vec<(&str, String)> =
-                            [("kg", u.kg), ("m", u.m), ("s", u.s), ("rad", u.rad)]
-                                .iter()
-                                .filter(|(_, e)| *e != 0)
-                                .map(|(n, e)| (*n, e.to_string()))
-                                .collect();
-                        w.create_element("Unit")
-                            .with_attribute(("name", name))
-                            .write_inner_content(|w| {
-                                w.create_element("BaseUnit")
-                                    .with_attributes(exps.iter().map(|(n, e)| (*n, e.as_str())))
-                                    .write_empty()?;
-                                Ok::<_, io::Error>(())
-                            })?;
-                    }
-                    Ok::<_, io::Error>(())
-                })?;
-            w.create_element("LogCategories").write_inner_content(|w| {
-                for (name, description) in LOG_CATEGORIES {
-                    w.create_element("Category")
-                        .with_attributes([("name", *name), ("description", *description)])
-                        .write_empty()?;
-                }
-                Ok::<_, io::Error>(())
-            })?;
-            w.create_element("DefaultExperiment")
-                .with_attributes([
-                    ("startTime", format_float(start).as_str()),
-                    ("stopTime", format_float(stop).as_str()),
-                    ("stepSize", format_float(step).as_str()),
-                ])
-                .write_empty()?;
+            write_unit_definitions(w, &units_used(variables))?;
+            write_log_categories(w)?;
+            write_default_experiment::<M>(w)?;
             w.create_element("ModelVariables")
                 .write_inner_content(|w| {
                     // FMI 3.0 requires the independent variable; it takes the first value
@@ -145,12 +99,10 @@ fn write<M: Model>() -> io::Result<String> {
                 })?;
             Ok::<_, io::Error>(())
         })?;
-    let mut xml = String::from_utf8(w.into_inner()).map_err(io::Error::other)?;
-    xml.push('\n');
-    Ok(xml)
+    Ok(())
 }
 
-fn write_variable(w: &mut Writer<Vec<u8>>, vr: usize, v: &Variable) -> io::Result<()> {
+fn write_variable(w: &mut XmlWriter, vr: usize, v: &Variable) -> io::Result<()> {
     let vr_text = vr.to_string();
     // FMI 3.0: only Float variables may be continuous.
     let variability = match (v.variability_name(), v.kind) {
@@ -170,22 +122,15 @@ fn write_variable(w: &mut Writer<Vec<u8>>, vr: usize, v: &Variable) -> io::Resul
         Causality::Output => attributes.push(("initial", "calculated".into())),
         Causality::Input => {}
     }
-    let bound = |x: f64| {
-        if v.kind == Kind::Int32 {
-            format!("{}", x as i64)
-        } else {
-            format_float(x)
-        }
-    };
     if v.kind == Kind::Float64 && !v.unit.is_empty() {
         attributes.push(("unit", v.unit.into()));
     }
     if matches!(v.kind, Kind::Float64 | Kind::Int32) {
         if v.min.is_finite() {
-            attributes.push(("min", bound(v.min)));
+            attributes.push(("min", bound_text(v, v.min)));
         }
         if v.max.is_finite() {
-            attributes.push(("max", bound(v.max)));
+            attributes.push(("max", bound_text(v, v.max)));
         }
     }
     if v.has_start() && v.kind != Kind::String {
@@ -208,10 +153,8 @@ fn write_variable(w: &mut Writer<Vec<u8>>, vr: usize, v: &Variable) -> io::Resul
     Ok(())
 }
 
-/// `documentation/index.html` of the FMI 3.0 file: the FMI 2.0 page with its version line.
+/// `documentation/index.html` of the FMI 3.0 file: the version line, the instantiation token and
+/// the FMI 3.0 type names (`Float64`, `Int32`).
 pub fn documentation_html<M: Model>() -> String {
-    crate::fmi2::model_description::documentation_html::<M>().replace(
-        "FMI 2.0 Co-Simulation, GUID",
-        "FMI 3.0 Co-Simulation, instantiationToken",
-    )
+    description::documentation_html::<M>("FMI 3.0 Co-Simulation, instantiationToken", Kind::name)
 }

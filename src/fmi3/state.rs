@@ -1,6 +1,7 @@
 //! The FMI 3.0 Co-Simulation call sequence (standard §4.2, without event mode) as a table of
 //! allowed states per function. The states are the core's: `StepComplete` is FMI 3.0's Step Mode.
 
+use crate::fmu::state::mask;
 pub use crate::fmu::state::State;
 use State::*;
 
@@ -26,16 +27,6 @@ pub enum Function {
     DoStep,
     /// A function a Co-Simulation unit without events does not provide: refused with a message.
     Unsupported,
-}
-
-const fn mask(states: &[State]) -> u16 {
-    let mut m = 0;
-    let mut i = 0;
-    while i < states.len() {
-        m |= states[i].bit();
-        i += 1;
-    }
-    m
 }
 
 const ANY_BUT_FATAL: u16 = mask(&[

@@ -197,6 +197,11 @@ impl<M: Model> Instance<M> {
         self.api.prefix
     }
 
+    /// How the caller's FMI version spells the core's messages.
+    pub fn spelling(&self) -> Api {
+        self.api
+    }
+
     pub fn log_call(&self, message: impl FnOnce() -> String) {
         if self.category_enabled("logCalls") {
             self.log(Status::OK, "logCalls", &message());

@@ -5,9 +5,12 @@
 //!
 //! Dependencies run one way, each file only importing those before it (this file only declares and re-exports):
 //! `hash` → `variables` → `model`; `status`, `state` → `core` (the instance core) → `serialize`,
-//! `snapshot` → `instance` → the version shells `fmi2::abi` (and `fmi3::abi`) → their exports.
+//! `snapshot` → `instance` → `c_api` (what both shells' C bodies share) → the version shells
+//! `fmi2::abi` and `fmi3::abi` → their exports.
 
+pub mod c_api;
 pub mod core;
+pub mod description;
 pub mod hash;
 pub mod instance;
 pub mod model;

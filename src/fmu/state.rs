@@ -21,7 +21,31 @@ pub enum State {
 }
 
 impl State {
+    /// Every state, in declaration order (the order of a shell's table columns).
+    pub const ALL: [State; 9] = [
+        State::Instantiated,
+        State::InitializationMode,
+        State::StepComplete,
+        State::StepInProgress,
+        State::StepFailed,
+        State::StepCanceled,
+        State::Terminated,
+        State::Error,
+        State::Fatal,
+    ];
+
     pub const fn bit(self) -> u16 {
         1 << self as u16
     }
+}
+
+/// The bit set of `states`: one row of a shell's table of allowed states.
+pub const fn mask(states: &[State]) -> u16 {
+    let mut m = 0;
+    let mut i = 0;
+    while i < states.len() {
+        m |= states[i].bit();
+        i += 1;
+    }
+    m
 }
