@@ -835,6 +835,9 @@ fn messages_name_the_fmi2_types_and_functions() {
         m.last_message()
     );
     let xml = model_description::model_description::<Toy>();
-    assert!(xml.contains("<Integer/>") && xml.contains("<Real unit=\"m\"/>"), "{xml}");
+    assert!(
+        xml.contains("<Integer/>") && xml.contains("<Real unit=\"m\"/>"),
+        "{xml}"
+    );
     assert!(!xml.contains("Float64") && !xml.contains("Int32"), "{xml}");
 }
