@@ -179,7 +179,7 @@
     <ScalarVariable name="trim.aV2" valueReference="41" description="a_V2 at the trim" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <ScalarVariable name="environment.windNorth" valueReference="42" description="Steady wind w_n, north" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="environment.windNorth" valueReference="42" description="Steady wind w_n, north (the paper: 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="-50.0" max="50.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="environment.windEast" valueReference="43" description="Steady wind w_e, east (the paper: 3, i.e. from the west)" causality="parameter" variability="fixed" initial="exact">

@@ -28,6 +28,25 @@ pub fn check_substeps(step: f64, internal: f64, integrator: &str) -> Result<(), 
     Ok(())
 }
 
+/// A state that classical RK4 combines with its derivatives: `x + h·k`, k of the same type
+/// (each field holding d/dt of itself).
+pub trait Integrable: Copy {
+    fn add_scaled(&self, derivative: &Self, h: f64) -> Self;
+}
+
+/// One classical fourth-order Runge–Kutta step of `h` s of x' = `f`(x): x + h/6 k1 + h/3 k2 +
+/// h/3 k3 + h/6 k4, summed in that order (both plants integrate through it).
+pub fn rk4<S: Integrable>(x: &S, h: f64, f: impl Fn(&S) -> S) -> S {
+    let k1 = f(x);
+    let k2 = f(&x.add_scaled(&k1, 0.5 * h));
+    let k3 = f(&x.add_scaled(&k2, 0.5 * h));
+    let k4 = f(&x.add_scaled(&k3, h));
+    x.add_scaled(&k1, h / 6.0)
+        .add_scaled(&k2, h / 3.0)
+        .add_scaled(&k3, h / 3.0)
+        .add_scaled(&k4, h / 6.0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -45,5 +64,30 @@ mod tests {
             "{e}"
         );
         assert!(check_substeps(f64::INFINITY, 0.01, "RK4").is_err());
+    }
+
+    #[derive(Clone, Copy)]
+    struct Scalar(f64);
+
+    impl Integrable for Scalar {
+        fn add_scaled(&self, d: &Self, h: f64) -> Self {
+            Scalar(self.0 + d.0 * h)
+        }
+    }
+
+    #[test]
+    fn rk4_is_fourth_order() {
+        // x' = -x from 1 over 1 s: the error of n steps falls as h^4 (16x per halving).
+        let error = |n: u32| {
+            let h = 1.0 / f64::from(n);
+            let mut x = Scalar(1.0);
+            for _ in 0..n {
+                x = rk4(&x, h, |s| Scalar(-s.0));
+            }
+            (x.0 - (-1.0f64).exp()).abs()
+        };
+        let ratio = error(10) / error(20);
+        assert!((15.0..17.0).contains(&ratio), "{ratio}");
+        assert!(error(10) < 1e-6);
     }
 }

@@ -63,6 +63,8 @@ macro_rules! variables_with_airframe {
     };
 }
 
+#[macro_use]
+pub mod plant_interface;
 pub mod tracking_controller;
 pub mod trajectory_generator;
 pub mod uav_plant;

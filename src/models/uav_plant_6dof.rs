@@ -7,9 +7,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::check_substeps;
-use crate::fmu::{Model, Values, Variable, Vector3Vars};
-use crate::plant::turbulence::{TurbulenceConfig, KNOT};
-use crate::plant::{Commands, InitialState, MAX_LINK_LATENCY, MAX_POSITION, MAX_WIND};
+use crate::fmu::{Model, Values, Variable};
 use crate::plant6dof::autopilot::{
     AirspeedFromThrottle, AltitudeFromPitch, CourseFromRoll, PitchFromElevator, RollFromAileron,
     YawDamper,
@@ -21,130 +19,101 @@ use crate::plant6dof::{
 
 const G: AutopilotGains = DEFAULT_GAINS;
 
-crate::fmu_variables! {
-    /// The variables of `UavPlant6Dof.fmu`, in value-reference order.
+/// Largest |gain| of the autopilot accepted, in the gain's unit: far beyond any design (the
+/// defaults are below 6), so a typo or an absurd value is refused by `fmi2SetReal` by name.
+const MAX_GAIN: f64 = 1e3;
+
+/// An autopilot gain: a parameter in [-[`MAX_GAIN`], [`MAX_GAIN`]] (the sign is the design's:
+/// the elevator gains are negative).
+const fn gain(
+    name: &'static str,
+    unit: &'static str,
+    start: f64,
+    description: &'static str,
+) -> Variable {
+    Variable::parameter(name, unit, start, description).range(-MAX_GAIN, MAX_GAIN)
+}
+
+plant_variables! {
+    /// The variables of `UavPlant6Dof.fmu`, in value-reference order: the interface every plant
+    /// has ([`plant_variables!`]) with attitude, rates, aerodynamic angles, surfaces and the trim
+    /// among its outputs, then the autopilot gains.
     pub enum Plant6DofVar in PLANT_6DOF_VARIABLES {
-        CommandAirspeed = Variable::input("command.airspeed", "m/s", 25.0,
-            "Airspeed command V_a^c (clamped to autopilot.minAirspeedCommand..maxAirspeedCommand)")
-            .range(-1e3, 1e3),
-        CommandCourse = Variable::input("command.course", "rad", 0.0,
-            "Ground-track course command chi^c; any angle, the error is wrapped to +-pi")
-            .range(-1e4, 1e4),
-        CommandAltitude = Variable::input("command.altitude", "m", 100.0,
-            "Altitude command h^c = -p_d^c").range(-1e5, 1e5),
-        PositionNorth = Variable::output("position.north", "m", "North position p_n"),
-        PositionEast = Variable::output("position.east", "m", "East position p_e"),
-        PositionDown = Variable::output("position.down", "m", "Down position p_d"),
-        VelocityNorth = Variable::output("velocity.north", "m/s", "Ground velocity, north"),
-        VelocityEast = Variable::output("velocity.east", "m/s", "Ground velocity, east"),
-        VelocityDown = Variable::output("velocity.down", "m/s", "Ground velocity, down"),
-        WindNorth = Variable::output("wind.north", "m/s", "Wind estimate (2 s low-pass of the wind at the aircraft), north"),
-        WindEast = Variable::output("wind.east", "m/s", "Wind estimate, east"),
-        WindDown = Variable::output("wind.down", "m/s", "Wind estimate, down"),
-        Airspeed = Variable::output("airspeed", "m/s", "Airspeed V_a"),
-        Course = Variable::output("course", "rad", "Ground-track course chi in (-pi, pi]"),
-        Heading = Variable::output("heading", "rad", "Heading = yaw psi in (-pi, pi]"),
-        FlightPathAngle = Variable::output("flightPathAngle", "rad", "Air-mass flight-path angle gamma_a"),
-        Roll = Variable::output("roll", "rad", "Roll angle phi"),
-        Altitude = Variable::output("altitude", "m", "Altitude h = -p_d"),
-        Thrust = Variable::output("thrust", "N", "Propeller thrust T_p"),
-        LoadFactor = Variable::output("loadFactor", "1", "Lift / (m g)"),
-        Pitch = Variable::output("pitch", "rad", "Pitch angle theta"),
-        Yaw = Variable::output("yaw", "rad", "Yaw angle psi in (-pi, pi]"),
-        RollRate = Variable::output("rollRate", "rad/s", "Body roll rate p"),
-        PitchRate = Variable::output("pitchRate", "rad/s", "Body pitch rate q"),
-        YawRate = Variable::output("yawRate", "rad/s", "Body yaw rate r"),
-        AngleOfAttack = Variable::output("angleOfAttack", "rad", "Angle of attack alpha"),
-        Sideslip = Variable::output("sideslip", "rad", "Sideslip angle beta"),
-        SurfaceElevator = Variable::output("surface.elevator", "rad",
-            "Elevator delta_e after saturation (positive trailing edge down)"),
-        SurfaceAileron = Variable::output("surface.aileron", "rad", "Aileron delta_a after saturation"),
-        SurfaceRudder = Variable::output("surface.rudder", "rad", "Rudder delta_r after saturation"),
-        Throttle = Variable::output("throttle", "1", "Throttle delta_t in [0, 1]"),
-        TrimAlpha = Variable::output("trim.alpha", "rad", "Trim angle of attack (= pitch) at the initial airspeed"),
-        TrimElevator = Variable::output("trim.elevator", "rad", "Trim elevator"),
-        TrimThrottle = Variable::output("trim.throttle", "1", "Trim throttle"),
-        TrimResidual = Variable::output("trim.residual", "1",
-            "Norm of the six body accelerations at the trim solution (m/s2 and rad/s2)"),
-        TrimAPhi1 = Variable::output("trim.aPhi1", "1/s", "a_phi1 of phi/delta_a = a_phi2/(s(s + a_phi1)) at the trim"),
-        TrimAPhi2 = Variable::output("trim.aPhi2", "1/s2", "a_phi2 at the trim"),
-        TrimATheta1 = Variable::output("trim.aTheta1", "1/s", "a_theta1 of theta/delta_e = a_theta3/(s2 + a_theta1 s + a_theta2)"),
-        TrimATheta2 = Variable::output("trim.aTheta2", "1/s2", "a_theta2 at the trim"),
-        TrimATheta3 = Variable::output("trim.aTheta3", "1/s2", "a_theta3 at the trim"),
-        TrimAV1 = Variable::output("trim.aV1", "1/s", "a_V1 of V_a/delta_t = a_V2/(s + a_V1) at the trim"),
-        TrimAV2 = Variable::output("trim.aV2", "m/s2", "a_V2 at the trim"),
-        EnvironmentWindNorth = Variable::parameter("environment.windNorth", "m/s", 0.0,
-            "Steady wind w_n, north").range(-MAX_WIND, MAX_WIND),
-        EnvironmentWindEast = Variable::parameter("environment.windEast", "m/s", 0.0,
-            "Steady wind w_e, east (the paper: 3, i.e. from the west)").range(-MAX_WIND, MAX_WIND),
-        EnvironmentWindDown = Variable::parameter("environment.windDown", "m/s", 0.0,
-            "Steady wind w_d, down").range(-MAX_WIND, MAX_WIND),
-        Turbulence = Variable::parameter("environment.turbulence", "", 0.0,
-            "Dryden turbulence (MIL-F-8785C, low altitude) on top of the steady wind").boolean(),
-        TurbulenceSeed = Variable::parameter("environment.turbulenceSeed", "", 1.0,
-            "Seed of the turbulence noise; equal seeds give identical gusts")
-            .int32().range(0.0, 2147483647.0),
-        TurbulenceW20 = Variable::parameter("environment.turbulenceW20", "m/s", 7.716,
-            "Wind speed at 20 ft, W20 (turbulence intensity; 15 kt = light)")
-            .range(0.0, 100.0 * KNOT),
-        InitialNorth = Variable::parameter("initial.north", "m", -60.0, "Initial north position")
-            .range(-MAX_POSITION, MAX_POSITION),
-        InitialEast = Variable::parameter("initial.east", "m", -40.0, "Initial east position")
-            .range(-MAX_POSITION, MAX_POSITION),
-        InitialAltitude = Variable::parameter("initial.altitude", "m", 100.0, "Initial altitude")
-            .range(-MAX_POSITION, MAX_POSITION),
-        InitialAirspeed = Variable::parameter("initial.airspeed", "m/s", 25.0,
+        command.airspeed: start 25.0,
+            "Airspeed command V_a^c (clamped to autopilot.minAirspeedCommand..maxAirspeedCommand)";
+        wind: "Wind estimate (2 s low-pass of the wind at the aircraft), north",
+            "Wind estimate, east", "Wind estimate, down";
+        heading: "Heading = yaw psi in (-pi, pi]";
+        thrust: "Propeller thrust T_p";
+        loadFactor: "Lift / (m g)";
+        outputs {
+            Pitch = Variable::output("pitch", "rad", "Pitch angle theta"),
+            Yaw = Variable::output("yaw", "rad", "Yaw angle psi in (-pi, pi]"),
+            RollRate = Variable::output("rollRate", "rad/s", "Body roll rate p"),
+            PitchRate = Variable::output("pitchRate", "rad/s", "Body pitch rate q"),
+            YawRate = Variable::output("yawRate", "rad/s", "Body yaw rate r"),
+            AngleOfAttack = Variable::output("angleOfAttack", "rad", "Angle of attack alpha"),
+            Sideslip = Variable::output("sideslip", "rad", "Sideslip angle beta"),
+            SurfaceElevator = Variable::output("surface.elevator", "rad",
+                "Elevator delta_e after saturation (positive trailing edge down)"),
+            SurfaceAileron = Variable::output("surface.aileron", "rad", "Aileron delta_a after saturation"),
+            SurfaceRudder = Variable::output("surface.rudder", "rad", "Rudder delta_r after saturation"),
+            Throttle = Variable::output("throttle", "1", "Throttle delta_t in [0, 1]"),
+            TrimAlpha = Variable::output("trim.alpha", "rad", "Trim angle of attack (= pitch) at the initial airspeed"),
+            TrimElevator = Variable::output("trim.elevator", "rad", "Trim elevator"),
+            TrimThrottle = Variable::output("trim.throttle", "1", "Trim throttle"),
+            TrimResidual = Variable::output("trim.residual", "1",
+                "Norm of the six body accelerations at the trim solution (m/s2 and rad/s2)"),
+            TrimAPhi1 = Variable::output("trim.aPhi1", "1/s", "a_phi1 of phi/delta_a = a_phi2/(s(s + a_phi1)) at the trim"),
+            TrimAPhi2 = Variable::output("trim.aPhi2", "1/s2", "a_phi2 at the trim"),
+            TrimATheta1 = Variable::output("trim.aTheta1", "1/s", "a_theta1 of theta/delta_e = a_theta3/(s2 + a_theta1 s + a_theta2)"),
+            TrimATheta2 = Variable::output("trim.aTheta2", "1/s2", "a_theta2 at the trim"),
+            TrimATheta3 = Variable::output("trim.aTheta3", "1/s2", "a_theta3 at the trim"),
+            TrimAV1 = Variable::output("trim.aV1", "1/s", "a_V1 of V_a/delta_t = a_V2/(s + a_V1) at the trim"),
+            TrimAV2 = Variable::output("trim.aV2", "m/s2", "a_V2 at the trim"),
+        }
+        initial.airspeed: start 25.0, range INITIAL_AIRSPEED_RANGE,
             "Initial airspeed; the aircraft is trimmed for level flight at it (fmi2Error names \
-             the condition when no trim exists: stall, a saturated surface or throttle)")
-            .range(INITIAL_AIRSPEED_RANGE.0, INITIAL_AIRSPEED_RANGE.1),
-        InitialHeading = Variable::parameter("initial.heading", "rad", 0.0, "Initial heading (0 = north)")
-            .range(-1e3, 1e3),
-        LinkLatency = Variable::parameter("link.latency", "s", 0.0,
-            "Transport delay of the three commands on their way to the autopilot (0 = none), \
-             rounded to the internal step (0.01 s for the Aerosonde); with a delay the \
-             communication step must be a multiple of it")
-            .range(0.0, MAX_LINK_LATENCY),
-        RollKp = Variable::parameter("autopilot.roll.kp", "1", G.roll_from_aileron.kp,
-            "Aileron from roll: proportional gain (designed: omega_phi^2/a_phi2, omega_phi = 15 rad/s)")
-            .range(-1e3, 1e3),
-        RollKd = Variable::parameter("autopilot.roll.kd", "s", G.roll_from_aileron.kd,
-            "Aileron from roll: roll-rate gain ((2 zeta omega_phi - a_phi1)/a_phi2, zeta = 0.9)")
-            .range(-1e3, 1e3),
-        CourseKp = Variable::parameter("autopilot.course.kp", "1", G.course_from_roll.kp,
-            "Roll from course: proportional gain (2 zeta omega_chi V/g, omega_chi = omega_phi/15)")
-            .range(-1e3, 1e3),
-        CourseKi = Variable::parameter("autopilot.course.ki", "1/s", G.course_from_roll.ki,
-            "Roll from course: integral gain (omega_chi^2 V/g)").range(-1e3, 1e3),
-        MaxRoll = Variable::parameter("autopilot.maxRoll", "rad", G.course_from_roll.max_roll,
-            "Largest roll command (45 deg)").range(0.0, 1.5),
-        YawDamperKr = Variable::parameter("autopilot.yawDamper.kr", "s", G.yaw_damper.kr,
-            "Yaw damper: rudder per washed-out yaw rate (Dutch roll to zeta 0.5)").range(-1e3, 1e3),
-        YawDamperWashout = Variable::parameter("autopilot.yawDamper.washout", "rad/s", G.yaw_damper.washout,
-            "Yaw damper: washout corner frequency p_wo").range(0.0, 1e3),
-        PitchKp = Variable::parameter("autopilot.pitch.kp", "1", G.pitch_from_elevator.kp,
-            "Elevator from pitch: proportional gain ((omega_theta^2 - a_theta2)/a_theta3, omega_theta = 15 rad/s)")
-            .range(-1e3, 1e3),
-        PitchKd = Variable::parameter("autopilot.pitch.kd", "s", G.pitch_from_elevator.kd,
-            "Elevator from pitch: pitch-rate gain ((2 zeta omega_theta - a_theta1)/a_theta3, zeta = 0.8)")
-            .range(-1e3, 1e3),
-        AltitudeKp = Variable::parameter("autopilot.altitude.kp", "rad/m", G.altitude_from_pitch.kp,
-            "Pitch from altitude: proportional gain (2 zeta omega_h/(K_theta_DC V), omega_h = omega_theta/20)")
-            .range(-1e3, 1e3),
-        AltitudeKi = Variable::parameter("autopilot.altitude.ki", "rad/(m.s)", G.altitude_from_pitch.ki,
-            "Pitch from altitude: integral gain (omega_h^2/(K_theta_DC V))").range(-1e3, 1e3),
-        MaxPitch = Variable::parameter("autopilot.maxPitch", "rad", G.altitude_from_pitch.max_pitch,
-            "Largest |pitch command| (15 deg)").range(0.0, 1.5),
-        AirspeedKp = Variable::parameter("autopilot.airspeed.kp", "s/m", G.airspeed_from_throttle.kp,
-            "Throttle from airspeed: proportional gain ((2 zeta omega_V - a_V1)/a_V2, omega_V = 0.8 rad/s)")
-            .range(-1e3, 1e3),
-        AirspeedKi = Variable::parameter("autopilot.airspeed.ki", "1/m", G.airspeed_from_throttle.ki,
-            "Throttle from airspeed: integral gain (omega_V^2/a_V2)").range(-1e3, 1e3),
-        MinAirspeedCommand = Variable::parameter("autopilot.minAirspeedCommand", "m/s",
-            G.airspeed_from_throttle.min_airspeed_command,
-            "Airspeed commands below this are raised to it (stall 11.3 m/s)").range(0.0, 100.0),
-        MaxAirspeedCommand = Variable::parameter("autopilot.maxAirspeedCommand", "m/s",
-            G.airspeed_from_throttle.max_airspeed_command,
-            "Airspeed commands above this are lowered to it (top speed about 33 m/s)").range(0.0, 100.0),
+             the condition when no trim exists: stall, a saturated surface or throttle)";
+        link.latency: "Transport delay of the three commands on their way to the autopilot \
+            (0 = none), rounded to the internal step (0.01 s for the Aerosonde); with a delay \
+            the communication step must be a multiple of it";
+        parameters {
+            RollKp = gain("autopilot.roll.kp", "1", G.roll_from_aileron.kp,
+                "Aileron from roll: proportional gain (designed: omega_phi^2/a_phi2, omega_phi = 15 rad/s)"),
+            RollKd = gain("autopilot.roll.kd", "s", G.roll_from_aileron.kd,
+                "Aileron from roll: roll-rate gain ((2 zeta omega_phi - a_phi1)/a_phi2, zeta = 0.9)"),
+            CourseKp = gain("autopilot.course.kp", "1", G.course_from_roll.kp,
+                "Roll from course: proportional gain (2 zeta omega_chi V/g, omega_chi = omega_phi/15)"),
+            CourseKi = gain("autopilot.course.ki", "1/s", G.course_from_roll.ki,
+                "Roll from course: integral gain (omega_chi^2 V/g)"),
+            MaxRoll = Variable::parameter("autopilot.maxRoll", "rad", G.course_from_roll.max_roll,
+                "Largest roll command (45 deg)").range(0.0, 1.5),
+            YawDamperKr = gain("autopilot.yawDamper.kr", "s", G.yaw_damper.kr,
+                "Yaw damper: rudder per washed-out yaw rate (Dutch roll to zeta 0.5)"),
+            YawDamperWashout = Variable::parameter("autopilot.yawDamper.washout", "rad/s", G.yaw_damper.washout,
+                "Yaw damper: washout corner frequency p_wo").range(0.0, 1e3),
+            PitchKp = gain("autopilot.pitch.kp", "1", G.pitch_from_elevator.kp,
+                "Elevator from pitch: proportional gain ((omega_theta^2 - a_theta2)/a_theta3, omega_theta = 15 rad/s)"),
+            PitchKd = gain("autopilot.pitch.kd", "s", G.pitch_from_elevator.kd,
+                "Elevator from pitch: pitch-rate gain ((2 zeta omega_theta - a_theta1)/a_theta3, zeta = 0.8)"),
+            AltitudeKp = gain("autopilot.altitude.kp", "rad/m", G.altitude_from_pitch.kp,
+                "Pitch from altitude: proportional gain (2 zeta omega_h/(K_theta_DC V), omega_h = omega_theta/20)"),
+            AltitudeKi = gain("autopilot.altitude.ki", "rad/(m.s)", G.altitude_from_pitch.ki,
+                "Pitch from altitude: integral gain (omega_h^2/(K_theta_DC V))"),
+            MaxPitch = Variable::parameter("autopilot.maxPitch", "rad", G.altitude_from_pitch.max_pitch,
+                "Largest |pitch command| (15 deg)").range(0.0, 1.5),
+            AirspeedKp = gain("autopilot.airspeed.kp", "s/m", G.airspeed_from_throttle.kp,
+                "Throttle from airspeed: proportional gain ((2 zeta omega_V - a_V1)/a_V2, omega_V = 0.8 rad/s)"),
+            AirspeedKi = gain("autopilot.airspeed.ki", "1/m", G.airspeed_from_throttle.ki,
+                "Throttle from airspeed: integral gain (omega_V^2/a_V2)"),
+            MinAirspeedCommand = Variable::parameter("autopilot.minAirspeedCommand", "m/s",
+                G.airspeed_from_throttle.min_airspeed_command,
+                "Airspeed commands below this are raised to it (stall 11.3 m/s)").range(0.0, 100.0),
+            MaxAirspeedCommand = Variable::parameter("autopilot.maxAirspeedCommand", "m/s",
+                G.airspeed_from_throttle.max_airspeed_command,
+                "Airspeed commands above this are lowered to it (top speed about 33 m/s)").range(0.0, 100.0),
+        }
     }
 }
 
@@ -158,6 +127,7 @@ pub struct UavPlant6DofFmu {
 pub fn plant_6dof_config(values: &Values) -> Plant6DofConfig {
     use Plant6DofVar::*;
     let v = |id| values.get(id);
+    let interface = Plant6DofVar::INTERFACE;
     Plant6DofConfig {
         airframe: RigidAirframe::AEROSONDE,
         autopilot: AutopilotGains {
@@ -190,19 +160,10 @@ pub fn plant_6dof_config(values: &Values) -> Plant6DofConfig {
                 max_airspeed_command: v(MaxAirspeedCommand),
             },
         },
-        steady_wind: values.get3(&Plant6DofVar::STEADY_WIND),
-        turbulence: values.get_bool(Turbulence).then(|| TurbulenceConfig {
-            seed: v(TurbulenceSeed) as u64,
-            w20: v(TurbulenceW20),
-        }),
-        initial: InitialState {
-            north: v(InitialNorth),
-            east: v(InitialEast),
-            altitude: v(InitialAltitude),
-            airspeed: v(InitialAirspeed),
-            heading: v(InitialHeading),
-        },
-        link_latency: v(LinkLatency),
+        steady_wind: interface.steady_wind(values),
+        turbulence: interface.turbulence(values),
+        initial: interface.initial(values),
+        link_latency: interface.link_latency(values),
         ..Plant6DofConfig::aerosonde()
     }
 }
@@ -222,15 +183,10 @@ impl Model for UavPlant6DofFmu {
     }
 
     fn do_step(&mut self, values: &Values, _time: f64, step: f64) -> Result<(), String> {
-        use Plant6DofVar::*;
         check_substeps(step, self.plant.step(), "the 6-DOF plant's RK4")?;
         self.plant.check_step(step)?;
-        let commands = Commands {
-            airspeed: values.get(CommandAirspeed),
-            course: values.get(CommandCourse),
-            altitude: values.get(CommandAltitude),
-        };
-        self.plant.advance(&commands, step);
+        self.plant
+            .advance(&Plant6DofVar::INTERFACE.commands(values), step);
         Ok(())
     }
 
@@ -243,20 +199,10 @@ impl Model for UavPlant6DofFmu {
         let o = self.plant.outputs();
         let t = self.plant.trim();
         let tf = self.plant.transfer_functions();
-        values.set3(&Plant6DofVar::POSITION, &o.position);
-        values.set3(&Plant6DofVar::VELOCITY, &o.velocity);
-        values.set3(&Plant6DofVar::WIND_ESTIMATE, &o.wind_estimate);
+        Plant6DofVar::INTERFACE.set_outputs(values, &o.common);
         for (var, value) in [
-            (Airspeed, o.airspeed),
-            (Course, o.course),
-            (Heading, o.heading),
-            (FlightPathAngle, o.flight_path_angle),
-            (Roll, o.roll),
-            (Altitude, o.altitude),
-            (Thrust, o.thrust),
-            (LoadFactor, o.load_factor),
             (Pitch, o.pitch),
-            (Yaw, o.heading),
+            (Yaw, o.common.heading),
             (RollRate, o.rates.x),
             (PitchRate, o.rates.y),
             (YawRate, o.rates.z),
@@ -287,57 +233,5 @@ impl UavPlant6DofFmu {
     /// The wrapped plant, for tests.
     pub fn plant(&self) -> &Plant6Dof {
         &self.plant
-    }
-}
-
-/// The 3-vector groups of the 6-DOF plant's variables, each component by name.
-impl Plant6DofVar {
-    const POSITION: Vector3Vars<Plant6DofVar> = Vector3Vars([
-        Plant6DofVar::PositionNorth,
-        Plant6DofVar::PositionEast,
-        Plant6DofVar::PositionDown,
-    ]);
-    const VELOCITY: Vector3Vars<Plant6DofVar> = Vector3Vars([
-        Plant6DofVar::VelocityNorth,
-        Plant6DofVar::VelocityEast,
-        Plant6DofVar::VelocityDown,
-    ]);
-    const WIND_ESTIMATE: Vector3Vars<Plant6DofVar> = Vector3Vars([
-        Plant6DofVar::WindNorth,
-        Plant6DofVar::WindEast,
-        Plant6DofVar::WindDown,
-    ]);
-    const STEADY_WIND: Vector3Vars<Plant6DofVar> = Vector3Vars([
-        Plant6DofVar::EnvironmentWindNorth,
-        Plant6DofVar::EnvironmentWindEast,
-        Plant6DofVar::EnvironmentWindDown,
-    ]);
-}
-
-#[cfg(test)]
-mod group_tests {
-    use super::*;
-
-    #[test]
-    fn vector_groups_name_their_components() {
-        use crate::models::assert_group;
-        let t = PLANT_6DOF_VARIABLES;
-        for (g, prefix) in [
-            (Plant6DofVar::POSITION, "position"),
-            (Plant6DofVar::VELOCITY, "velocity"),
-            (Plant6DofVar::WIND_ESTIMATE, "wind"),
-        ] {
-            let n = ["north", "east", "down"].map(|a| format!("{prefix}.{a}"));
-            assert_group(t, &g, [&n[0], &n[1], &n[2]]);
-        }
-        assert_group(
-            t,
-            &Plant6DofVar::STEADY_WIND,
-            [
-                "environment.windNorth",
-                "environment.windEast",
-                "environment.windDown",
-            ],
-        );
     }
 }

@@ -10,6 +10,7 @@
 //! disturbance `N(t)` of the paper's Theorem 1).
 
 use crate::airframe::{Airframe, GRAVITY};
+use crate::steps::{rk4, Integrable};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -130,18 +131,6 @@ impl AirframeState {
             .min(airframe.max_load_factor(self.airspeed))
             .max(-airframe.max_load_factor(self.airspeed))
     }
-
-    fn add_scaled(&self, d: &AirframeState, h: f64) -> Self {
-        Self {
-            position: self.position + d.position * h,
-            airspeed: self.airspeed + d.airspeed * h,
-            flight_path_angle: self.flight_path_angle + d.flight_path_angle * h,
-            heading: self.heading + d.heading * h,
-            roll: self.roll + d.roll * h,
-            thrust: self.thrust + d.thrust * h,
-            load_factor: self.load_factor + d.load_factor * h,
-        }
-    }
 }
 
 /// Time derivative of the state (returned in the same struct: each field holds d/dt of itself).
@@ -180,6 +169,20 @@ pub fn derivative(
     }
 }
 
+impl Integrable for AirframeState {
+    fn add_scaled(&self, d: &AirframeState, h: f64) -> Self {
+        Self {
+            position: self.position + d.position * h,
+            airspeed: self.airspeed + d.airspeed * h,
+            flight_path_angle: self.flight_path_angle + d.flight_path_angle * h,
+            heading: self.heading + d.heading * h,
+            roll: self.roll + d.roll * h,
+            thrust: self.thrust + d.thrust * h,
+            load_factor: self.load_factor + d.load_factor * h,
+        }
+    }
+}
+
 /// One classical fourth-order Runge–Kutta step of length `h` (s) with commands and wind held.
 pub fn rk4_step(
     airframe: &Airframe,
@@ -189,16 +192,9 @@ pub fn rk4_step(
     wind: &Vector3<f64>,
     h: f64,
 ) -> AirframeState {
-    let f = |s: &AirframeState| derivative(airframe, config, s, commands, wind);
-    let k1 = f(state);
-    let k2 = f(&state.add_scaled(&k1, 0.5 * h));
-    let k3 = f(&state.add_scaled(&k2, 0.5 * h));
-    let k4 = f(&state.add_scaled(&k3, h));
-    let mut next = state
-        .add_scaled(&k1, h / 6.0)
-        .add_scaled(&k2, h / 3.0)
-        .add_scaled(&k3, h / 3.0)
-        .add_scaled(&k4, h / 6.0);
+    let mut next = rk4(state, h, |s| {
+        derivative(airframe, config, s, commands, wind)
+    });
     next.heading = super::wrap_angle(next.heading);
     next
 }

@@ -18,6 +18,7 @@
 pub mod autopilot;
 pub mod dynamics;
 pub mod responses;
+pub mod shared;
 pub mod turbulence;
 
 use crate::airframe::Airframe;
@@ -27,6 +28,7 @@ use serde::{Deserialize, Serialize};
 
 pub use autopilot::{Autopilot, AutopilotConfig, Measurements};
 pub use dynamics::{ActuatorCommands, AirframeState, DynamicsConfig};
+pub use shared::{validate_shared, Substep, Surroundings};
 pub use turbulence::{DrydenTurbulence, TurbulenceConfig};
 
 /// Largest |coordinate| accepted for the initial position, m.
@@ -185,19 +187,14 @@ impl PlantConfig {
         self.airframe.validate()?;
         self.dynamics.validate()?;
         self.autopilot.validate()?;
-        validate_steady_wind(&self.steady_wind)?;
-        if let Some(t) = &self.turbulence {
-            t.validate()?;
-        }
+        validate_shared(
+            &self.steady_wind,
+            self.turbulence.as_ref(),
+            &self.initial,
+            INITIAL_AIRSPEED_RANGE,
+            self.link_latency,
+        )?;
         let i = &self.initial;
-        i.validate_position_and_heading()?;
-        let (vmin, vmax) = INITIAL_AIRSPEED_RANGE;
-        if !(i.airspeed.is_finite() && (vmin..=vmax).contains(&i.airspeed)) {
-            return Err(format!(
-                "initial.airspeed must be in [{vmin}, {vmax}] m/s, got {}",
-                i.airspeed
-            ));
-        }
         if self.airframe.max_load_factor(i.airspeed) < 1.0 {
             return Err(format!(
                 "initial.airspeed = {} m/s is below the stall speed of the airframe",
@@ -218,7 +215,6 @@ impl PlantConfig {
                 self.step
             ));
         }
-        validate_link_latency(self.link_latency)?;
         CommandLink::samples_for("link.latency", self.link_latency, self.step)?;
         Ok(())
     }
@@ -268,13 +264,9 @@ pub struct UavPlant {
     airframe: Airframe,
     dynamics: DynamicsConfig,
     autopilot: Autopilot,
-    steady_wind: Vector3<f64>,
-    turbulence: Option<DrydenTurbulence>,
     state: AirframeState,
-    step: f64,
-    time: f64,
-    /// The command link (a delay of 0 samples when `link.latency` = 0, then bypassed).
-    link: CommandLink,
+    /// Wind, gusts, command link, internal step and clock.
+    surroundings: Surroundings,
 }
 
 impl UavPlant {
@@ -283,7 +275,6 @@ impl UavPlant {
         config.validate()?;
         let i = &config.initial;
         let position = Vector3::new(i.north, i.east, -i.altitude);
-        let delay = CommandLink::samples_for("link.latency", config.link_latency, config.step)?;
         let trim = Commands {
             airspeed: i.airspeed,
             course: 0.0,
@@ -293,98 +284,47 @@ impl UavPlant {
             airframe: config.airframe,
             dynamics: config.dynamics,
             autopilot: Autopilot::new(&config.autopilot, config.steady_wind),
-            steady_wind: config.steady_wind,
-            turbulence: config.turbulence.as_ref().map(DrydenTurbulence::new),
             state: AirframeState::trimmed(
                 &config.airframe,
                 position,
                 i.airspeed,
                 wrap_angle(i.heading),
             ),
-            step: config.step,
-            time: 0.0,
-            link: CommandLink::new(0, trim)?,
+            surroundings: Surroundings::new(
+                config.steady_wind,
+                config.turbulence.as_ref(),
+                config.step,
+                config.link_latency,
+                trim,
+            )?,
         };
-        plant.link = CommandLink::new(delay, plant.hold_commands())?;
+        let hold = plant.hold_commands();
+        plant.surroundings.hold(hold)?;
         Ok(plant)
     }
 
     /// The transport delay of the commands in internal steps, d = round(τ/h).
     pub fn link_delay_steps(&self) -> usize {
-        self.link.delay()
+        self.surroundings.link_delay_steps()
     }
 
-    /// Whether [`Self::advance`] may take `duration`: with a link latency the duration must be a
-    /// whole number of internal steps (within 1e-9 of one), so that the delay of d steps is
-    /// d·h seconds. Any duration is accepted without one.
+    /// Whether [`Self::advance`] may take `duration` ([`Surroundings::check_step`]): with a
+    /// link latency the duration must be a whole number of internal steps.
     pub fn check_step(&self, duration: f64) -> Result<(), String> {
-        if self.link.delay() == 0 {
-            return Ok(());
-        }
-        let n = duration / self.step;
-        if (n - n.round()).abs() > 1e-9 * n.max(1.0) || n.round() < 1.0 {
-            return Err(format!(
-                "with link.latency > 0 the communication step must be a whole multiple of the \
-                 plant's internal step {} s (the link is sampled at it), got {duration} s",
-                self.step
-            ));
-        }
-        Ok(())
+        self.surroundings.check_step(duration, "plant")
     }
 
     /// Advances by `duration` (s) with `commands` held: n = ⌈duration/step⌉ equal RK4 substeps,
     /// the autopilot updated at the start of each, on the commands as they leave the link
-    /// ([`PlantConfig::link_latency`]). Ignores non-positive or non-finite durations and those
-    /// needing more than [`crate::steps::MAX_SUBSTEPS`] substeps.
+    /// ([`PlantConfig::link_latency`], [`shared::advance`]). Ignores non-positive or non-finite
+    /// durations and those needing more than [`crate::steps::MAX_SUBSTEPS`] substeps.
     pub fn advance(&mut self, commands: &Commands, duration: f64) {
-        if !(duration.is_finite() && duration > 0.0) {
-            return;
-        }
-        let n = crate::steps::substep_count(duration, self.step);
-        if n > crate::steps::MAX_SUBSTEPS {
-            return; // refused (crate::steps): the FMU reports it before calling
-        }
-        let h = duration / n;
-        for _ in 0..n as u64 {
-            self.substep(commands, h);
-        }
-        self.time += duration;
-    }
-
-    fn substep(&mut self, commands: &Commands, h: f64) {
-        let delayed;
-        let commands = if self.link.delay() == 0 {
-            commands
-        } else {
-            delayed = self.link.push(*commands);
-            &delayed
-        };
-        let wind = self.wind_at_aircraft();
-        let measured = self.measurements(&wind);
-        let actuators = self
-            .autopilot
-            .update(&self.airframe, commands, &measured, h);
-        self.state = dynamics::rk4_step(
-            &self.airframe,
-            &self.dynamics,
-            &self.state,
-            &actuators,
-            &wind,
-            h,
-        );
-        if let Some(t) = &mut self.turbulence {
-            t.step(self.state.airspeed, -self.state.position.z, h);
-        }
-        let wind = self.wind_at_aircraft();
-        self.autopilot.update_wind_estimate(&wind, h);
+        shared::advance(self, commands, duration);
     }
 
     /// Total wind at the aircraft (steady + gust), NED, m/s.
     pub fn wind_at_aircraft(&self) -> Vector3<f64> {
-        match &self.turbulence {
-            Some(t) => self.steady_wind + t.gust_ned(self.state.heading),
-            None => self.steady_wind,
-        }
+        self.surroundings.wind_at(self.state.heading)
     }
 
     fn measurements(&self, wind: &Vector3<f64>) -> Measurements {
@@ -431,7 +371,7 @@ impl UavPlant {
 
     /// Simulated time since [`UavPlant::new`], s.
     pub fn time(&self) -> f64 {
-        self.time
+        self.surroundings.time()
     }
 
     /// The airframe state (for inspection and tests).
@@ -447,16 +387,7 @@ impl UavPlant {
         self.dynamics.validate()?;
         self.autopilot.config.validate()?;
         self.autopilot.check_consistency()?;
-        if !self
-            .link
-            .live()
-            .all(|c| c.airspeed.is_finite() && c.course.is_finite() && c.altitude.is_finite())
-        {
-            return Err("commands in the link are not finite".into());
-        }
-        if let Some(t) = &self.turbulence {
-            t.check_consistency()?;
-        }
+        self.surroundings.check_consistency(MAX_STEP)?;
         let s = &self.state;
         let scalars = [
             s.airspeed,
@@ -466,19 +397,37 @@ impl UavPlant {
             s.thrust,
             s.load_factor,
         ];
-        let finite = s
-            .position
-            .iter()
-            .chain(&scalars)
-            .chain(&[self.step, self.time])
-            .all(|x| x.is_finite());
-        if !(finite && self.step > 0.0 && self.step <= MAX_STEP && s.airspeed > 0.0) {
-            return Err(format!(
-                "plant state is not finite or not physical: {s:?}, step {}",
-                self.step
-            ));
+        let finite = s.position.iter().chain(&scalars).all(|x| x.is_finite());
+        if !(finite && s.airspeed > 0.0) {
+            return Err(format!("plant state is not finite or not physical: {s:?}"));
         }
         Ok(())
+    }
+}
+
+impl Substep for UavPlant {
+    fn surroundings_mut(&mut self) -> &mut Surroundings {
+        &mut self.surroundings
+    }
+
+    fn substep(&mut self, commands: &Commands, h: f64) {
+        let wind = self.wind_at_aircraft();
+        let measured = self.measurements(&wind);
+        let actuators = self
+            .autopilot
+            .update(&self.airframe, commands, &measured, h);
+        self.state = dynamics::rk4_step(
+            &self.airframe,
+            &self.dynamics,
+            &self.state,
+            &actuators,
+            &wind,
+            h,
+        );
+        self.surroundings
+            .step_gusts(self.state.airspeed, -self.state.position.z, h);
+        let wind = self.wind_at_aircraft();
+        self.autopilot.update_wind_estimate(&wind, h);
     }
 }
 

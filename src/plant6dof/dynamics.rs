@@ -16,6 +16,7 @@
 //! stays 1 to rounding (≈ 1e-16) for any flight length.
 
 use crate::airframe::GRAVITY;
+use crate::steps::{rk4, Integrable};
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -315,12 +316,14 @@ pub fn derivative(
     }
 }
 
-fn axpy(x: &RigidBodyState, k: &RigidBodyState, s: f64) -> RigidBodyState {
-    RigidBodyState {
-        position: x.position + k.position * s,
-        velocity: x.velocity + k.velocity * s,
-        attitude: x.attitude + k.attitude * s,
-        rates: x.rates + k.rates * s,
+impl Integrable for RigidBodyState {
+    fn add_scaled(&self, k: &Self, s: f64) -> Self {
+        RigidBodyState {
+            position: self.position + k.position * s,
+            velocity: self.velocity + k.velocity * s,
+            attitude: self.attitude + k.attitude * s,
+            rates: self.rates + k.rates * s,
+        }
     }
 }
 
@@ -334,15 +337,7 @@ pub fn rk4_step(
     wind: &Vector3<f64>,
     h: f64,
 ) -> RigidBodyState {
-    let f = |s: &RigidBodyState| derivative(airframe, inertia, s, surfaces, wind);
-    let k1 = f(x);
-    let k2 = f(&axpy(x, &k1, 0.5 * h));
-    let k3 = f(&axpy(x, &k2, 0.5 * h));
-    let k4 = f(&axpy(x, &k3, h));
-    let mut next = *x;
-    for (k, weight) in [(k1, 1.0), (k2, 2.0), (k3, 2.0), (k4, 1.0)] {
-        next = axpy(&next, &k, h * weight / 6.0);
-    }
+    let mut next = rk4(x, h, |s| derivative(airframe, inertia, s, surfaces, wind));
     let norm = next.attitude.norm();
     if norm > 0.0 && norm.is_finite() {
         next.attitude /= norm;

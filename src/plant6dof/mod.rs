@@ -32,10 +32,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::airframe::GRAVITY;
 use crate::angle::wrap_angle;
-use crate::plant::turbulence::{DrydenTurbulence, TurbulenceConfig};
-use crate::plant::{
-    validate_link_latency, validate_steady_wind, CommandLink, Commands, InitialState,
-};
+use crate::plant::shared::{self, validate_shared, Substep, Surroundings};
+use crate::plant::turbulence::TurbulenceConfig;
+use crate::plant::{Commands, InitialState, PlantOutputs};
 
 pub use aerosonde::RigidAirframe;
 pub use autopilot::{Autopilot6Dof, AutopilotDesign, AutopilotGains, Measured};
@@ -99,26 +98,19 @@ impl Plant6DofConfig {
     pub fn validate(&self) -> Result<(), String> {
         self.airframe.validate()?;
         self.autopilot.validate()?;
-        validate_steady_wind(&self.steady_wind)?;
-        if let Some(t) = &self.turbulence {
-            t.validate()?;
-        }
-        let i = &self.initial;
-        i.validate_position_and_heading()?;
-        let (vmin, vmax) = INITIAL_AIRSPEED_RANGE;
-        if !(i.airspeed.is_finite() && (vmin..=vmax).contains(&i.airspeed)) {
-            return Err(format!(
-                "initial.airspeed must be in [{vmin}, {vmax}] m/s, got {}",
-                i.airspeed
-            ));
-        }
+        validate_shared(
+            &self.steady_wind,
+            self.turbulence.as_ref(),
+            &self.initial,
+            INITIAL_AIRSPEED_RANGE,
+            self.link_latency,
+        )?;
         let tau = self.wind_estimate_time_constant;
         if !(tau.is_finite() && tau > 0.0) {
             return Err(format!(
                 "windEstimateTimeConstant must be finite and > 0, got {tau}"
             ));
         }
-        validate_link_latency(self.link_latency)?;
         Ok(())
     }
 }
@@ -159,29 +151,16 @@ pub const DEFAULT_GAINS: AutopilotGains = AutopilotGains {
 /// What the 6-DOF plant reports (FMU outputs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Outputs6Dof {
-    pub position: Vector3<f64>,
-    /// Ground velocity, NED, m/s.
-    pub velocity: Vector3<f64>,
-    pub wind_estimate: Vector3<f64>,
-    pub airspeed: f64,
-    /// χ = atan2(v_e, v_n) of the ground velocity, rad.
-    pub course: f64,
-    /// Yaw ψ, rad.
-    pub heading: f64,
-    /// Air-mass flight-path angle γ_a = asin(−v_air,down/V_a), rad.
-    pub flight_path_angle: f64,
-    pub roll: f64,
+    /// What every plant reports: position, ground velocity, wind estimate, airspeed, course,
+    /// heading (= yaw ψ), air-mass flight-path angle γ_a = asin(−v_air,down/V_a), roll,
+    /// altitude, propeller thrust (N), load factor lift/(m g).
+    pub common: PlantOutputs,
     pub pitch: f64,
-    pub altitude: f64,
     /// Body rates (p, q, r), rad/s.
     pub rates: Vector3<f64>,
     pub alpha: f64,
     pub beta: f64,
     pub surfaces: Surfaces,
-    /// Propeller thrust, N.
-    pub thrust: f64,
-    /// Lift/(m g), 1.
-    pub load_factor: f64,
 }
 
 /// The Aerosonde with its autopilot.
@@ -189,19 +168,15 @@ pub struct Outputs6Dof {
 pub struct Plant6Dof {
     airframe: RigidAirframe,
     autopilot: Autopilot6Dof,
-    steady_wind: Vector3<f64>,
-    turbulence: Option<DrydenTurbulence>,
     state: RigidBodyState,
     /// Surfaces applied over the last internal step (after saturation).
     surfaces: Surfaces,
     wind_estimate: Vector3<f64>,
     wind_estimate_time_constant: f64,
-    step: f64,
-    time: f64,
     trim: Trim,
     transfer_functions: TransferFunctions,
-    /// The command link (0 samples when `link.latency` = 0, then bypassed).
-    link: CommandLink,
+    /// Wind, gusts, command link, internal step and clock.
+    surroundings: Surroundings,
 }
 
 impl Plant6Dof {
@@ -212,63 +187,47 @@ impl Plant6Dof {
         let i = &config.initial;
         let trim = trim::trim_level(&config.airframe, i.airspeed)?;
         let step = internal_step(trim::fastest_mode(&config.airframe, &trim));
-        let delay = CommandLink::samples_for("link.latency", config.link_latency, step)?;
         let state = trim.state(
             Vector3::new(i.north, i.east, -i.altitude),
             wrap_angle(i.heading),
             &config.steady_wind,
         );
-        Ok(Self {
+        let mut plant = Self {
             airframe: config.airframe,
             autopilot: Autopilot6Dof::new(&config.autopilot, &trim),
-            steady_wind: config.steady_wind,
-            turbulence: config.turbulence.as_ref().map(DrydenTurbulence::new),
             state,
             surfaces: trim.surfaces,
             wind_estimate: config.steady_wind,
             wind_estimate_time_constant: config.wind_estimate_time_constant,
-            step,
-            time: 0.0,
             trim,
             transfer_functions: TransferFunctions::at(&config.airframe, &trim),
-            link: CommandLink::new(
-                delay,
+            surroundings: Surroundings::new(
+                config.steady_wind,
+                config.turbulence.as_ref(),
+                step,
+                config.link_latency,
                 Commands {
                     airspeed: i.airspeed,
                     course: wrap_angle(i.heading),
                     altitude: i.altitude,
                 },
             )?,
-        })
-        .map(|mut plant: Self| {
-            // Before the first command crosses the link, the autopilot holds the trim.
-            if let Ok(link) = CommandLink::new(delay, plant.hold_commands()) {
-                plant.link = link;
-            }
-            plant
-        })
+        };
+        // Before the first command crosses the link, the autopilot holds the trim.
+        let hold = plant.hold_commands();
+        plant.surroundings.hold(hold)?;
+        Ok(plant)
     }
 
     /// The transport delay of the commands in internal steps, d = round(τ/h).
     pub fn link_delay_steps(&self) -> usize {
-        self.link.delay()
+        self.surroundings.link_delay_steps()
     }
 
-    /// Whether [`Self::advance`] may take `duration`: with a link latency it must be a whole
-    /// number of internal steps (so that d steps are d·h seconds).
+    /// Whether [`Self::advance`] may take `duration` ([`Surroundings::check_step`]): with a
+    /// link latency it must be a whole number of internal steps.
     pub fn check_step(&self, duration: f64) -> Result<(), String> {
-        if self.link.delay() == 0 {
-            return Ok(());
-        }
-        let n = duration / self.step;
-        if (n - n.round()).abs() > 1e-9 * n.max(1.0) || n.round() < 1.0 {
-            return Err(format!(
-                "with link.latency > 0 the communication step must be a whole multiple of the \
-                 6-DOF plant's internal step {} s (the link is sampled at it), got {duration} s",
-                self.step
-            ));
-        }
-        Ok(())
+        self.surroundings.check_step(duration, "6-DOF plant")
     }
 
     /// The trim solved at initialization.
@@ -283,87 +242,51 @@ impl Plant6Dof {
 
     /// The internal RK4 step, s.
     pub fn step(&self) -> f64 {
-        self.step
+        self.surroundings.step()
     }
 
     /// Advances by `duration` (s) with `commands` held: n = ⌈duration/step⌉ equal RK4 substeps,
-    /// the autopilot updated at the start of each. Ignores non-positive or non-finite durations
-    /// and those needing more than [`crate::steps::MAX_SUBSTEPS`] substeps.
+    /// the autopilot updated at the start of each, on the commands as they leave the link
+    /// ([`shared::advance`]). Ignores non-positive or non-finite durations and those needing
+    /// more than [`crate::steps::MAX_SUBSTEPS`] substeps.
     pub fn advance(&mut self, commands: &Commands, duration: f64) {
-        let Some(n) = self.substeps(duration) else {
-            return;
-        };
-        let h = duration / n;
-        for _ in 0..n as u64 {
-            self.substep(commands, h);
-        }
-        self.time += duration;
+        shared::advance(self, commands, duration);
     }
 
     /// Advances with the surfaces and throttle held at `surfaces` (no autopilot), for tests
     /// of the bare airframe.
     pub fn advance_open_loop(&mut self, surfaces: &Surfaces, duration: f64) {
-        let Some(n) = self.substeps(duration) else {
+        let Some(n) = self.surroundings.substeps(duration) else {
             return;
         };
         let h = duration / n;
         self.surfaces = surfaces.saturated(&self.airframe);
-        let inertia = dynamics::Inertia::of(&self.airframe);
         for _ in 0..n as u64 {
             let wind = self.wind_at_aircraft();
-            self.state = dynamics::rk4_step(
-                &self.airframe,
-                &inertia,
-                &self.state,
-                &self.surfaces,
-                &wind,
-                h,
-            );
-            self.after_substep(h);
+            self.fly_surfaces(&wind, h);
         }
-        self.time += duration;
+        self.surroundings.elapse(duration);
     }
 
-    /// The substep count of `duration` (crate::steps), `None` for a duration not to take.
-    fn substeps(&self, duration: f64) -> Option<f64> {
-        if !(duration.is_finite() && duration > 0.0) {
-            return None;
-        }
-        let n = crate::steps::substep_count(duration, self.step);
-        (n <= crate::steps::MAX_SUBSTEPS).then_some(n)
-    }
-
-    fn substep(&mut self, commands: &Commands, h: f64) {
-        let delayed;
-        let commands = if self.link.delay() == 0 {
-            commands
-        } else {
-            delayed = self.link.push(*commands);
-            &delayed
-        };
-        let wind = self.wind_at_aircraft();
-        let measured = self.measured(&wind);
-        self.surfaces = self
-            .autopilot
-            .update(&self.airframe, commands, &measured, h)
-            .saturated(&self.airframe);
+    /// One RK4 step of `h` s with the surfaces held in this wind, then the gusts and the wind
+    /// estimate.
+    fn fly_surfaces(&mut self, wind: &Vector3<f64>, h: f64) {
         let inertia = dynamics::Inertia::of(&self.airframe);
         self.state = dynamics::rk4_step(
             &self.airframe,
             &inertia,
             &self.state,
             &self.surfaces,
-            &wind,
+            wind,
             h,
         );
         self.after_substep(h);
     }
 
     fn after_substep(&mut self, h: f64) {
-        if let Some(t) = &mut self.turbulence {
-            let air = dynamics::air_velocity(&self.state, &self.steady_wind);
-            t.step(air.norm(), -self.state.position.z, h);
-        }
+        let air = dynamics::air_velocity(&self.state, self.surroundings.steady_wind());
+        self.surroundings
+            .step_gusts(air.norm(), -self.state.position.z, h);
         let wind = self.wind_at_aircraft();
         let alpha = 1.0 - (-h / self.wind_estimate_time_constant).exp();
         self.wind_estimate += (wind - self.wind_estimate) * alpha;
@@ -372,10 +295,7 @@ impl Plant6Dof {
     /// Total wind at the aircraft (steady + gust), NED, m/s. The Dryden gusts are generated in
     /// heading axes (u along the horizontal projection of the body x axis).
     pub fn wind_at_aircraft(&self) -> Vector3<f64> {
-        match &self.turbulence {
-            Some(t) => self.steady_wind + t.gust_ned(self.euler().2),
-            None => self.steady_wind,
-        }
+        self.surroundings.wind_at(self.euler().2)
     }
 
     /// (roll φ, pitch θ, yaw ψ), rad.
@@ -412,32 +332,34 @@ impl Plant6Dof {
         let (roll, pitch, yaw) = rot.euler_angles();
         let loads = dynamics::aero_loads(&self.airframe, &air_body, &s.rates, &self.surfaces);
         Outputs6Dof {
-            position: s.position,
-            velocity,
-            wind_estimate: self.wind_estimate,
-            airspeed: air.airspeed,
-            course: wrap_angle(velocity.y.atan2(velocity.x)),
-            heading: wrap_angle(yaw),
-            flight_path_angle: if air.airspeed > 0.0 {
-                (-air_ned.z / air.airspeed).clamp(-1.0, 1.0).asin()
-            } else {
-                0.0
+            common: PlantOutputs {
+                position: s.position,
+                velocity,
+                wind_estimate: self.wind_estimate,
+                airspeed: air.airspeed,
+                course: wrap_angle(velocity.y.atan2(velocity.x)),
+                heading: wrap_angle(yaw),
+                flight_path_angle: if air.airspeed > 0.0 {
+                    (-air_ned.z / air.airspeed).clamp(-1.0, 1.0).asin()
+                } else {
+                    0.0
+                },
+                roll,
+                altitude: -s.position.z,
+                thrust: loads.thrust,
+                load_factor: loads.lift / (self.airframe.mass * GRAVITY),
             },
-            roll,
             pitch,
-            altitude: -s.position.z,
             rates: s.rates,
             alpha: air.alpha,
             beta: air.beta,
             surfaces: self.surfaces,
-            thrust: loads.thrust,
-            load_factor: loads.lift / (self.airframe.mass * GRAVITY),
         }
     }
 
     /// Commands that hold the current flight condition.
     pub fn hold_commands(&self) -> Commands {
-        let o = self.outputs();
+        let o = self.outputs().common;
         Commands {
             airspeed: o.airspeed,
             course: o.course,
@@ -452,7 +374,7 @@ impl Plant6Dof {
 
     /// Simulated time since [`Plant6Dof::new`], s.
     pub fn time(&self) -> f64 {
-        self.time
+        self.surroundings.time()
     }
 
     /// Checks a plant restored from a serialized state: valid configuration, finite states, a
@@ -460,9 +382,7 @@ impl Plant6Dof {
     pub fn check_consistency(&self) -> Result<(), String> {
         self.airframe.validate()?;
         self.autopilot.check_consistency()?;
-        if let Some(t) = &self.turbulence {
-            t.check_consistency()?;
-        }
+        self.surroundings.check_consistency(MAX_STEP)?;
         let s = &self.state;
         let q = s.attitude;
         let finite = s
@@ -471,28 +391,30 @@ impl Plant6Dof {
             .chain(s.velocity.iter())
             .chain(s.rates.iter())
             .chain(self.wind_estimate.iter())
-            .chain(&[
-                q.w,
-                q.i,
-                q.j,
-                q.k,
-                self.step,
-                self.time,
-                self.wind_estimate_time_constant,
-            ])
+            .chain(&[q.w, q.i, q.j, q.k, self.wind_estimate_time_constant])
             .all(|x| x.is_finite());
-        if !(finite
-            && (q.norm() - 1.0).abs() < 1e-6
-            && self.step > 0.0
-            && self.step <= MAX_STEP
-            && self.wind_estimate_time_constant > 0.0)
-        {
+        if !(finite && (q.norm() - 1.0).abs() < 1e-6 && self.wind_estimate_time_constant > 0.0) {
             return Err(format!(
-                "6-DOF plant state is not finite or not physical: {s:?}, step {}",
-                self.step
+                "6-DOF plant state is not finite or not physical: {s:?}"
             ));
         }
         Ok(())
+    }
+}
+
+impl Substep for Plant6Dof {
+    fn surroundings_mut(&mut self) -> &mut Surroundings {
+        &mut self.surroundings
+    }
+
+    fn substep(&mut self, commands: &Commands, h: f64) {
+        let wind = self.wind_at_aircraft();
+        let measured = self.measured(&wind);
+        self.surfaces = self
+            .autopilot
+            .update(&self.airframe, commands, &measured, h)
+            .saturated(&self.airframe);
+        self.fly_surfaces(&wind, h);
     }
 }
 

@@ -129,8 +129,8 @@ fn trimmed_level_flight_holds_for_60_s() {
         for _ in 0..300 {
             p.advance(&hold, 0.2);
             let o = p.outputs();
-            dh = dh.max((o.altitude - 100.0).abs());
-            dv = dv.max((o.airspeed - 25.0).abs());
+            dh = dh.max((o.common.altitude - 100.0).abs());
+            dv = dv.max((o.common.airspeed - 25.0).abs());
         }
         assert!(
             dh <= 0.5 && dv <= 0.2,
@@ -183,10 +183,14 @@ fn without_wind_ground_and_air_velocity_agree_and_with_wind_they_differ_by_it() 
             let o = p.outputs();
             let air = dynamics::rotation(&p.state().attitude)
                 .transform_vector(&dynamics::air_velocity(p.state(), &wind));
-            assert!((o.velocity - air - wind).norm() < 1e-12);
-            assert_relative_eq!(air.norm(), o.airspeed, max_relative = 1e-12);
+            assert!((o.common.velocity - air - wind).norm() < 1e-12);
+            assert_relative_eq!(air.norm(), o.common.airspeed, max_relative = 1e-12);
             if wind == Vector3::zeros() {
-                assert_relative_eq!(o.velocity.norm(), o.airspeed, max_relative = 1e-12);
+                assert_relative_eq!(
+                    o.common.velocity.norm(),
+                    o.common.airspeed,
+                    max_relative = 1e-12
+                );
             }
         }
     }
@@ -208,10 +212,10 @@ fn engine_off_glide_sinks_at_the_polar_rate() {
     };
     // 300 s lets the lightly damped phugoid die out.
     p.advance_open_loop(&glide, 300.0);
-    let (h0, time0) = (p.outputs().altitude, p.time());
+    let (h0, time0) = (p.outputs().common.altitude, p.time());
     p.advance_open_loop(&glide, 20.0);
     let o = p.outputs();
-    let sink = (h0 - o.altitude) / (p.time() - time0);
+    let sink = (h0 - o.common.altitude) / (p.time() - time0);
     // The polar at that α: tan γ = C_D/C_L, V = √(2 m g cos γ/(ρ S C_L)), sink = V sin γ.
     let a = RigidAirframe::AEROSONDE;
     let lo = &a.longitudinal;
@@ -222,17 +226,17 @@ fn engine_off_glide_sinks_at_the_polar_rate() {
     let expected = v * gamma.sin();
     println!(
         "engine-off glide: sink {sink:.4} m/s, polar {expected:.4} m/s, V {:.3} m/s, L/D {:.2}",
-        o.airspeed,
+        o.common.airspeed,
         cl / cd
     );
-    assert_eq!(o.thrust, 0.0);
-    assert!(o.roll.abs() < 1e-9 && o.beta.abs() < 1e-9, "{o:?}");
+    assert_eq!(o.common.thrust, 0.0);
+    assert!(o.common.roll.abs() < 1e-9 && o.beta.abs() < 1e-9, "{o:?}");
     assert!(
         (sink / expected - 1.0).abs() < 0.01,
         "sink {sink} m/s, polar {expected} m/s (V {v}, L/D {})",
         cl / cd
     );
-    assert_relative_eq!(o.airspeed, v, max_relative = 0.01);
+    assert_relative_eq!(o.common.airspeed, v, max_relative = 0.01);
 }
 
 #[test]
@@ -251,7 +255,10 @@ fn steps_respect_the_limits_and_settle() {
             p.advance(&c, 0.1);
             let o = p.outputs();
             let s = o.surfaces;
-            assert!(o.roll.abs() <= g.course_from_roll.max_roll + 0.05, "{o:?}");
+            assert!(
+                o.common.roll.abs() <= g.course_from_roll.max_roll + 0.05,
+                "{o:?}"
+            );
             assert!(
                 o.pitch.abs() <= g.altitude_from_pitch.max_pitch + 0.05,
                 "{o:?}"
@@ -260,12 +267,12 @@ fn steps_respect_the_limits_and_settle() {
             assert!(s.rudder.abs() <= a.limits.rudder && (0.0..=1.0).contains(&s.throttle));
         }
         let o = p.outputs();
-        assert!((o.airspeed - c.airspeed).abs() < 0.1, "{o:?}");
+        assert!((o.common.airspeed - c.airspeed).abs() < 0.1, "{o:?}");
         assert!(
-            crate::angle::wrap_angle(o.course - c.course).abs() < 2f64.to_radians(),
+            crate::angle::wrap_angle(o.common.course - c.course).abs() < 2f64.to_radians(),
             "{o:?}"
         );
-        assert!((o.altitude - c.altitude).abs() < 0.4, "{o:?}");
+        assert!((o.common.altitude - c.altitude).abs() < 0.4, "{o:?}");
     }
 }
 
@@ -295,12 +302,36 @@ fn the_link_delays_the_commands_by_whole_internal_steps() {
         delayed.advance(&c, 0.1);
         direct.advance(&c, 0.1);
         let (d, r) = (delayed.outputs(), direct.outputs());
-        assert!((d.course - r.course).abs() < 1e-9 && (d.roll - r.roll).abs() < 1e-9);
-        assert!((d.velocity - r.velocity).norm() < 1e-9);
+        assert!(
+            (d.common.course - r.common.course).abs() < 1e-9
+                && (d.common.roll - r.common.roll).abs() < 1e-9
+        );
+        assert!((d.common.velocity - r.common.velocity).norm() < 1e-9);
     }
-    assert!(direct.outputs().course > 0.3, "the turn has begun");
+    assert!(direct.outputs().common.course > 0.3, "the turn has begun");
 }
 
 use crate::airframe::GRAVITY;
 use crate::plant::turbulence::TurbulenceConfig;
 use std::f64::consts::FRAC_PI_2;
+
+#[test]
+fn a_restored_state_with_commands_in_the_link_that_are_not_finite_is_refused() {
+    // The shared check_consistency (plant::shared) covers the command link for both plants;
+    // before, only the point-mass plant looked at it.
+    let mut config = Plant6DofConfig::aerosonde();
+    config.link_latency = 0.4;
+    let plant = Plant6Dof::new(&config).unwrap();
+    assert!(plant.check_consistency().is_ok());
+    let nan = Commands {
+        airspeed: f64::NAN,
+        course: 0.0,
+        altitude: 100.0,
+    };
+    let poisoned = Plant6Dof {
+        surroundings: Surroundings::new(config.steady_wind, None, plant.step(), 0.4, nan).unwrap(),
+        ..plant
+    };
+    let e = poisoned.check_consistency().unwrap_err();
+    assert!(e.contains("link"), "{e}");
+}
