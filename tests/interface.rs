@@ -4,10 +4,13 @@
 use uav_track_fmu::control::ControllerConfig;
 use uav_track_fmu::fmi2::model_description::{model_description, variable_table_markdown};
 use uav_track_fmu::fmi2::{Causality, Model, Values, Variable};
+use uav_track_fmu::fmi3;
 use uav_track_fmu::models::tracking_controller::controller_config;
 use uav_track_fmu::models::uav_plant::plant_config;
 use uav_track_fmu::models::uav_plant_6dof::plant_6dof_config;
-use uav_track_fmu::models::{TrackingControllerFmu, UavPlant6DofFmu, UavPlantFmu};
+use uav_track_fmu::models::{
+    TrackingControllerFmu, TrajectoryGeneratorFmu, UavPlant6DofFmu, UavPlantFmu,
+};
 use uav_track_fmu::plant::PlantConfig;
 use uav_track_fmu::plant6dof::Plant6DofConfig;
 use uav_track_fmu::readme::readme_with_variable_table;
@@ -226,6 +229,16 @@ fn assert_kept_description_is_current<M: Model>() {
         kept == model_description::<M>(),
         "{path} is stale: run `cargo run -p fmu-build -- --update-model-descriptions`"
     );
+    let path = format!(
+        "{}/modelDescription/fmi3/{}.xml",
+        env!("CARGO_MANIFEST_DIR"),
+        M::MODEL_IDENTIFIER
+    );
+    let kept = std::fs::read_to_string(&path).unwrap_or_default();
+    assert!(
+        kept == fmi3::model_description::model_description::<M>(),
+        "{path} is stale: run `cargo run -p fmu-build -- --update-model-descriptions`"
+    );
     let readme_path = format!("{}/README.md", env!("CARGO_MANIFEST_DIR"));
     let readme = std::fs::read_to_string(&readme_path).unwrap();
     let marker = format!("<!-- variables:{} -->", M::MODEL_IDENTIFIER);
@@ -242,6 +255,31 @@ fn kept_model_descriptions_are_current() {
     assert_kept_description_is_current::<UavPlantFmu>();
     assert_kept_description_is_current::<UavPlant6DofFmu>();
     assert_kept_description_is_current::<TrackingControllerFmu>();
+    assert_kept_description_is_current::<TrajectoryGeneratorFmu>();
+}
+
+#[test]
+fn every_kept_model_description_belongs_to_an_fmu() {
+    // A renamed or removed FMU must not leave its old description behind.
+    let identifiers = [
+        UavPlantFmu::MODEL_IDENTIFIER,
+        UavPlant6DofFmu::MODEL_IDENTIFIER,
+        TrackingControllerFmu::MODEL_IDENTIFIER,
+        TrajectoryGeneratorFmu::MODEL_IDENTIFIER,
+    ];
+    for folder in ["modelDescription", "modelDescription/fmi3"] {
+        let dir = format!("{}/{folder}", env!("CARGO_MANIFEST_DIR"));
+        let mut kept: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap_or_else(|e| panic!("{dir}: {e}"))
+            .filter_map(|e| e.ok())
+            .filter(|e| e.path().is_file())
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .collect();
+        kept.sort();
+        let mut expected: Vec<String> = identifiers.iter().map(|i| format!("{i}.xml")).collect();
+        expected.sort();
+        assert_eq!(kept, expected, "{dir}");
+    }
 }
 
 #[test]

@@ -5,8 +5,9 @@
 //! `modelDescription.xml`, `binaries/<platform>/<modelIdentifier>.<ext>`,
 //! `documentation/index.html` and the files of `fmus/<crate>/resources/` in `resources/`, then `target/ssp/PaperScenario.ssp`, `LightTurbulence.ssp` and
 //! `Aerosonde6Dof.ssp` (the closed loops with both FMUs inside, [`uav_track_fmu::ssp`]). The
-//! model descriptions come from the variable declarations in the library, and are checked against the copies kept in `modelDescription/`
-//! (`--update-model-descriptions` rewrites those copies).
+//! model descriptions come from the variable declarations in the library, and are checked against
+//! the copies kept in `modelDescription/<id>.xml` (FMI 2.0) and `modelDescription/fmi3/<id>.xml`
+//! (FMI 3.0); `--update-model-descriptions` rewrites them.
 
 use std::fs;
 use std::io::Write;
@@ -283,13 +284,19 @@ fn write_fmu_for(
     Ok(())
 }
 
+/// The kept model descriptions of one FMU: FMI 2.0 in `modelDescription/`, FMI 3.0 in
+/// `modelDescription/fmi3/`.
+fn kept_paths(root: &Path, identifier: &str) -> [PathBuf; 2] {
+    let dir = root.join("modelDescription");
+    let file = format!("{identifier}.xml");
+    [dir.join(&file), dir.join("fmi3").join(&file)]
+}
+
 /// Compares (or rewrites) the generated interface documents kept in the repository — the
-/// copy in `modelDescription/` and the variable table in README.md; returns whether both were
-/// current.
+/// FMI 2.0 and FMI 3.0 copies in `modelDescription/` and the variable table in README.md;
+/// returns whether all were current.
 fn check_kept_description(root: &Path, spec: &FmuSpec, update: bool) -> Result<bool, String> {
-    let kept = root
-        .join("modelDescription")
-        .join(format!("{}.xml", spec.identifier));
+    let [kept, kept_fmi3] = kept_paths(root, spec.identifier);
     let readme = root.join("README.md");
     let readme_text = fs::read_to_string(&readme).unwrap_or_default();
     let readme_new =
@@ -301,12 +308,21 @@ fn check_kept_description(root: &Path, spec: &FmuSpec, update: bool) -> Result<b
             fs::read_to_string(&kept).unwrap_or_default(),
             spec.model_description.clone(),
         ),
+        (
+            &kept_fmi3,
+            fs::read_to_string(&kept_fmi3).unwrap_or_default(),
+            (spec.fmi3_description)(),
+        ),
         (&readme, readme_text, readme_new),
     ] {
         if old == new {
             continue;
         }
         if update {
+            if let Some(dir) = path.parent() {
+                fs::create_dir_all(dir)
+                    .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+            }
             fs::write(path, new).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
             println!("updated {}", path.display());
         } else {
@@ -334,10 +350,10 @@ fn run() -> Result<(), String> {
     for spec in &specs {
         if !check_kept_description(&root, spec, options.update_descriptions)? {
             eprintln!(
-                "warning: modelDescription/{}.xml or its README table is stale; the FMU gets the \
-                 description generated from the code. Run \
+                "warning: modelDescription/{id}.xml, modelDescription/fmi3/{id}.xml or its README \
+                 table is stale; the FMUs get the descriptions generated from the code. Run \
                  `cargo run -p fmu-build -- --update-model-descriptions`.",
-                spec.identifier
+                id = spec.identifier
             );
         }
         let library = target
