@@ -96,7 +96,7 @@
     <Float64 name="trim.aTheta3" valueReference="39" description="a_theta3 at the trim" causality="output" variability="continuous" initial="calculated" unit="1/s2"/>
     <Float64 name="trim.aV1" valueReference="40" description="a_V1 of V_a/delta_t = a_V2/(s + a_V1) at the trim" causality="output" variability="continuous" initial="calculated" unit="1/s"/>
     <Float64 name="trim.aV2" valueReference="41" description="a_V2 at the trim" causality="output" variability="continuous" initial="calculated" unit="m/s2"/>
-    <Float64 name="environment.windNorth" valueReference="42" description="Steady wind w_n, north" causality="parameter" variability="fixed" initial="exact" unit="m/s" min="-50.0" max="50.0" start="0.0"/>
+    <Float64 name="environment.windNorth" valueReference="42" description="Steady wind w_n, north (the paper: 0)" causality="parameter" variability="fixed" initial="exact" unit="m/s" min="-50.0" max="50.0" start="0.0"/>
     <Float64 name="environment.windEast" valueReference="43" description="Steady wind w_e, east (the paper: 3, i.e. from the west)" causality="parameter" variability="fixed" initial="exact" unit="m/s" min="-50.0" max="50.0" start="0.0"/>
     <Float64 name="environment.windDown" valueReference="44" description="Steady wind w_d, down" causality="parameter" variability="fixed" initial="exact" unit="m/s" min="-50.0" max="50.0" start="0.0"/>
     <Boolean name="environment.turbulence" valueReference="45" description="Dryden turbulence (MIL-F-8785C, low altitude) on top of the steady wind" causality="parameter" variability="fixed" initial="exact" start="false"/>
