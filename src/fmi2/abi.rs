@@ -19,6 +19,7 @@ use crate::fmu::{Instance, Model};
 pub const API: Api = Api {
     prefix: "fmi2",
     type_name,
+    fmu_state: "FMUstate",
 };
 
 /// The FMI 2.0 logger (variadic, instance name first), always called with `"%s"`.
@@ -302,9 +303,7 @@ pub unsafe fn set_strings<M: Model>(
 /// # Safety
 /// `state` points to a writable `fmi2FMUstate`.
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    call::<M>(c, Function::GetFMUstate, |i| {
-        c_api::get_fmu_state(i, state, "FMUstate")
-    })
+    call::<M>(c, Function::GetFMUstate, |i| c_api::get_fmu_state(i, state))
 }
 
 /// # Safety
@@ -316,8 +315,8 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
 /// # Safety
 /// `state` points to an `fmi2FMUstate` returned by `get_fmu_state::<M>`, or to null.
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    call::<M>(c, Function::FreeFMUstate, |_| {
-        c_api::free_fmu_state::<M>(state)
+    call::<M>(c, Function::FreeFMUstate, |i| {
+        c_api::free_fmu_state(i, state)
     })
 }
 
@@ -355,7 +354,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     call::<M>(c, Function::DeSerializeFMUstate, |i| {
-        c_api::deserialize_fmu_state(i, bytes as *const u8, size, state, "FMUstate")
+        c_api::deserialize_fmu_state(i, bytes as *const u8, size, state)
     })
 }
 

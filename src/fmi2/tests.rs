@@ -841,3 +841,32 @@ fn messages_name_the_fmi2_types_and_functions() {
     );
     assert!(!xml.contains("Float64") && !xml.contains("Int32"), "{xml}");
 }
+
+#[test]
+fn fmu_state_messages_spell_fmu_state_as_fmi2_does() {
+    let m = Master::new();
+    let c = m.initialized();
+    assert_eq!(
+        unsafe { abi::set_fmu_state::<Toy>(c, ptr::null_mut()) },
+        fmi2Status::Error
+    );
+    assert_eq!(m.last_message(), "fmi2SetFMUstate: FMUstate is NULL");
+    let mut not_a_state = [0u64; 4];
+    let p = not_a_state.as_mut_ptr() as fmi2FMUstate;
+    assert_eq!(
+        unsafe { abi::set_fmu_state::<Toy>(c, p) },
+        fmi2Status::Error
+    );
+    assert_eq!(
+        m.last_message(),
+        "fmi2SetFMUstate: FMUstate was not created by this FMU or was already freed"
+    );
+    let c = m.initialized();
+    assert_eq!(step(c, 0.5, 0.1), fmi2Status::Error);
+    assert!(
+        m.last_message()
+            .ends_with("(roll back with fmi2SetFMUstate)"),
+        "{}",
+        m.last_message()
+    );
+}

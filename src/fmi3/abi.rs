@@ -513,7 +513,7 @@ pub unsafe fn get_variable_dependencies<M: Model>(
 /// `state` points to a writable `fmi3FMUState`.
 pub unsafe fn get_fmu_state<M: Model>(c: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
     call::<M>(c, Function::GetFMUState, "GetFMUState", |i| {
-        c_api::get_fmu_state(i, state, "FMUState")
+        c_api::get_fmu_state(i, state)
     })
 }
 
@@ -528,8 +528,8 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi3Instance, state: fmi3FMUState) -> f
 /// # Safety
 /// `state` points to an `fmi3FMUState` returned by `get_fmu_state::<M>`, or to null.
 pub unsafe fn free_fmu_state<M: Model>(c: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
-    call::<M>(c, Function::FreeFMUState, "FreeFMUState", |_| {
-        c_api::free_fmu_state::<M>(state)
+    call::<M>(c, Function::FreeFMUState, "FreeFMUState", |i| {
+        c_api::free_fmu_state(i, state)
     })
 }
 
@@ -573,7 +573,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
         c,
         Function::DeserializeFMUState,
         "DeserializeFMUState",
-        |i| c_api::deserialize_fmu_state(i, bytes, size, state, "FMUState"),
+        |i| c_api::deserialize_fmu_state(i, bytes, size, state),
     )
 }
 

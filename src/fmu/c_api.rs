@@ -219,17 +219,14 @@ pub unsafe fn set_strings<M: Model>(
     i.set_strings(vrs, &strings)
 }
 
-/// `GetFMUState`: the instance core copied into `*state` (`what` names the argument).
+/// `GetFMUState`: the instance core copied into `*state`. Messages spell the state as the
+/// instance's version does (`FMUstate`, `FMUState`), here and below.
 ///
 /// # Safety
 /// `state` null or writable.
-pub unsafe fn get_fmu_state<M: Model>(
-    i: &Instance<M>,
-    state: *mut *mut c_void,
-    what: &str,
-) -> Outcome {
+pub unsafe fn get_fmu_state<M: Model>(i: &Instance<M>, state: *mut *mut c_void) -> Outcome {
     if state.is_null() {
-        return Err(format!("{what} is NULL"));
+        return Err(format!("{} is NULL", i.spelling().fmu_state));
     }
     snapshot::store(state, i.core.clone());
     Ok(Status::OK)
@@ -240,7 +237,9 @@ pub unsafe fn get_fmu_state<M: Model>(
 /// # Safety
 /// `state` as for [`snapshot::get`].
 pub unsafe fn set_fmu_state<M: Model>(i: &mut Instance<M>, state: *mut c_void) -> Outcome {
-    i.core = snapshot::get::<M>(state)?.core.clone();
+    i.core = snapshot::get::<M>(state, i.spelling().fmu_state)?
+        .core
+        .clone();
     Ok(Status::OK)
 }
 
@@ -248,8 +247,8 @@ pub unsafe fn set_fmu_state<M: Model>(i: &mut Instance<M>, state: *mut c_void) -
 ///
 /// # Safety
 /// `state` as for [`snapshot::free`].
-pub unsafe fn free_fmu_state<M: Model>(state: *mut *mut c_void) -> Outcome {
-    snapshot::free::<M>(state)?;
+pub unsafe fn free_fmu_state<M: Model>(i: &Instance<M>, state: *mut *mut c_void) -> Outcome {
+    snapshot::free::<M>(state, i.spelling().fmu_state)?;
     Ok(Status::OK)
 }
 
@@ -265,7 +264,7 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     if size.is_null() {
         return Err("size is NULL".into());
     }
-    let snapshot = snapshot::get::<M>(state)?;
+    let snapshot = snapshot::get::<M>(state, i.spelling().fmu_state)?;
     *size = serialize::encode(&i.guid, &snapshot.core)?.len();
     Ok(Status::OK)
 }
@@ -280,7 +279,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     bytes: *mut u8,
     size: usize,
 ) -> Outcome {
-    let snapshot = snapshot::get::<M>(state)?;
+    let snapshot = snapshot::get::<M>(state, i.spelling().fmu_state)?;
     let encoded = serialize::encode(&i.guid, &snapshot.core)?;
     if size < encoded.len() {
         return Err(format!(
@@ -293,8 +292,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     Ok(Status::OK)
 }
 
-/// `DeserializeFMUState` into `*state` (`what` names that argument), messages in the
-/// instance's spelling of the types.
+/// `DeserializeFMUState` into `*state`, messages in the instance's spelling of the types.
 ///
 /// # Safety
 /// `bytes` null or readable for `size` bytes; `state` null or writable.
@@ -303,13 +301,49 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     bytes: *const u8,
     size: usize,
     state: *mut *mut c_void,
-    what: &str,
 ) -> Outcome {
     if state.is_null() {
-        return Err(format!("{what} is NULL"));
+        return Err(format!("{} is NULL", i.spelling().fmu_state));
     }
     let input = slice(bytes, size, "serializedState")?;
     let core = serialize::decode::<M>(&i.guid, input, i.spelling().type_name)?;
     snapshot::store(state, core);
     Ok(Status::OK)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::models::UavPlantFmu;
+
+    #[test]
+    fn fmu_state_messages_follow_the_instance_spelling() {
+        // A standalone instance speaks FMI 3.0 (`FMUState`); fmi2/tests.rs checks `FMUstate`.
+        let mut i = Instance::<UavPlantFmu>::standalone("spelling");
+        let e = unsafe { set_fmu_state(&mut i, std::ptr::null_mut()) }.unwrap_err();
+        assert_eq!(e, "FMUState is NULL");
+        let mut not_a_state = [0u64; 4];
+        let p = not_a_state.as_mut_ptr() as *mut c_void;
+        let e = unsafe { set_fmu_state(&mut i, p) }.unwrap_err();
+        assert_eq!(
+            e,
+            "FMUState was not created by this FMU or was already freed"
+        );
+        let e = unsafe { get_fmu_state(&i, std::ptr::null_mut()) }.unwrap_err();
+        assert_eq!(e, "FMUState is NULL");
+        let mut slot = p;
+        let e = unsafe { free_fmu_state(&i, &mut slot) }.unwrap_err();
+        assert!(e.starts_with("FMUState was not created"), "{e}");
+    }
+
+    #[test]
+    fn null_arrays_are_refused_only_when_elements_are_expected() {
+        let empty: Result<&[u32], String> = unsafe { slice(std::ptr::null(), 0, "vr") };
+        assert_eq!(empty.unwrap().len(), 0);
+        let e = unsafe { slice::<u32>(std::ptr::null(), 2, "valueReferences") }.unwrap_err();
+        assert_eq!(e, "valueReferences is NULL but 2 elements were requested");
+        let long = vec![b'x' as c_char; MAX_STRING_BYTES + 1];
+        let e = unsafe { bounded_c_str(long.as_ptr(), MAX_STRING_BYTES) }.unwrap_err();
+        assert!(e.contains("longer than the limit"), "{e}");
+    }
 }

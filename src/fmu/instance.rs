@@ -29,6 +29,9 @@ pub struct Api {
     pub prefix: &'static str,
     /// The version's name of a value type (FMI 2.0 says `Real` for [`Kind::Float64`]).
     pub type_name: fn(Kind) -> &'static str,
+    /// The version's spelling of an FMU state in function and argument names (FMI 2.0
+    /// `FMUstate`, FMI 3.0 `FMUState`).
+    pub fmu_state: &'static str,
 }
 
 impl Api {
@@ -36,6 +39,7 @@ impl Api {
     pub const FMI3: Api = Api {
         prefix: "fmi3",
         type_name: Kind::name,
+        fmu_state: "FMUState",
     };
 }
 
@@ -330,7 +334,7 @@ impl<M: Model> Instance<M> {
             let var = &M::VARIABLES[vr as usize];
             check_settable(var, vr, state)?;
             // A parameter's range is checked with all the others at
-            // fmi2ExitInitializationMode, where the model names what is wrong; a non-finite
+            // ExitInitializationMode, where the model names what is wrong; a non-finite
             // value is never valid and is refused here.
             match var.causality {
                 Causality::Parameter if value.is_finite() => {}
@@ -420,15 +424,8 @@ impl<M: Model> Instance<M> {
             return Err(format!(
                 "currentCommunicationPoint = {current} does not match the FMU's time {}: \
                  communication points must follow each other without gaps or going back \
-                 (roll back with {}{})",
-                self.core.time,
-                self.api.prefix,
-                // FMI 3.0 capitalised the S of FMUState.
-                if self.api.prefix == "fmi3" {
-                    "SetFMUState"
-                } else {
-                    "SetFMUstate"
-                }
+                 (roll back with {}Set{})",
+                self.core.time, self.api.prefix, self.api.fmu_state
             ));
         }
         if let Some(stop) = self.core.stop_time {

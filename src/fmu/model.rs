@@ -17,12 +17,13 @@ pub trait Model: Clone + Serialize + DeserializeOwned + 'static {
     const DEFAULT_EXPERIMENT: (f64, f64, f64) = (0.0, 10.0, 0.01);
 
     /// Builds the model from the parameter and input values at the end of initialization.
-    /// An `Err` names the offending parameter; it is reported by `fmi2ExitInitializationMode`.
+    /// An `Err` names the offending parameter; it is reported by `ExitInitializationMode`
+    /// (`fmi2…`, `fmi3…`).
     fn new(values: &Values, start_time: f64) -> Result<Self, String>;
 
     /// [`Model::new`] with what the layer knows of the FMU's surroundings: the experiment's
     /// times and the `resources/` folder. Warnings pushed to `context.warnings` are logged and
-    /// make `fmi2ExitInitializationMode` return `fmi2Warning`. Default: [`Model::new`].
+    /// make `ExitInitializationMode` return Warning. Default: [`Model::new`].
     fn new_in(values: &Values, context: &mut Context) -> Result<Self, String> {
         Self::new(values, context.start_time)
     }
@@ -35,15 +36,15 @@ pub trait Model: Clone + Serialize + DeserializeOwned + 'static {
     /// of the model state and the inputs: it is called lazily whenever an input changed.
     fn calculate_outputs(&self, values: &mut Values);
 
-    /// Checks a model restored by `fmi2DeSerializeFMUstate` from bytes that passed the format
+    /// Checks a model restored by `fmi2DeSerializeFMUstate` / `fmi3DeserializeFMUState` from bytes that passed the format
     /// checks (a blob can be well formed and still describe an impossible state).
     fn check_restored(&self) -> Result<(), String> {
         Ok(())
     }
 
     /// A warning raised by the last step (or by initialization), reported once through the
-    /// master's logger with status fmi2Warning and category `logStatusWarning`; the step itself
-    /// still returns fmi2OK (default: none).
+    /// master's logger with status Warning and category `logStatusWarning`; the step itself
+    /// still returns OK (default: none).
     fn take_warning(&mut self) -> Option<&'static str> {
         None
     }
@@ -57,7 +58,7 @@ pub trait Model: Clone + Serialize + DeserializeOwned + 'static {
 /// What a model may know of its surroundings when it is built (see [`Model::new_in`]).
 #[derive(Debug, Clone, Default)]
 pub struct Context<'a> {
-    /// `startTime` of `fmi2SetupExperiment`, s.
+    /// `startTime` of `fmi2SetupExperiment` / `fmi3EnterInitializationMode`, s.
     pub start_time: f64,
     /// `stopTime`, s, when the master defined one.
     pub stop_time: Option<f64>,

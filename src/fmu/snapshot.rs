@@ -30,7 +30,7 @@ fn owner_tag<M: Model>() -> u64 {
 /// # Safety
 /// `state` points to a writable pointer that is null or any value a master passed.
 pub unsafe fn store<M: Model>(state: *mut *mut c_void, core: Core<M>) {
-    if get::<M>(*state).is_ok() {
+    if get::<M>(*state, "").is_ok() {
         (*(*state as *mut Snapshot<M>)).core = core;
     } else {
         let snapshot = Snapshot {
@@ -42,19 +42,22 @@ pub unsafe fn store<M: Model>(state: *mut *mut c_void, core: Core<M>) {
     }
 }
 
-/// The snapshot behind `state`, if it is one of this FMU's.
+/// The snapshot behind `state`, if it is one of this FMU's; `what` is the version's name of
+/// the argument in messages (`FMUstate`, `FMUState`).
 ///
 /// # Safety
 /// `state` is null or points to at least 16 readable bytes.
-pub unsafe fn get<'a, M: Model>(state: *mut c_void) -> Result<&'a Snapshot<M>, String> {
+pub unsafe fn get<'a, M: Model>(state: *mut c_void, what: &str) -> Result<&'a Snapshot<M>, String> {
     let s = state as *const Snapshot<M>;
     if s.is_null() {
-        return Err("FMUstate is NULL".into());
+        return Err(format!("{what} is NULL"));
     }
     // Read as plain u64 fields first: only when both match is the rest of the layout known.
     let header = state as *const u64;
     if *header != SNAPSHOT_MAGIC || *header.add(1) != owner_tag::<M>() {
-        return Err("FMUstate was not created by this FMU or was already freed".into());
+        return Err(format!(
+            "{what} was not created by this FMU or was already freed"
+        ));
     }
     Ok(&*s)
 }
@@ -63,11 +66,11 @@ pub unsafe fn get<'a, M: Model>(state: *mut c_void) -> Result<&'a Snapshot<M>, S
 ///
 /// # Safety
 /// `state` null or pointing to a pointer as for [`get`].
-pub unsafe fn free<M: Model>(state: *mut *mut c_void) -> Result<(), String> {
+pub unsafe fn free<M: Model>(state: *mut *mut c_void, what: &str) -> Result<(), String> {
     if state.is_null() || (*state).is_null() {
         return Ok(());
     }
-    get::<M>(*state)?;
+    get::<M>(*state, what)?;
     let snapshot = *state as *mut Snapshot<M>;
     // Cleared in place, before the memory is released, so that a stale copy of the handle is
     // refused (best effort, as for instances).

@@ -3,7 +3,7 @@
 //! in which state is each version shell's table.
 
 /// The states of a co-simulation slave. `StepInProgress`/`StepCanceled` never occur here
-/// (`fmi2DoStep` always completes synchronously) but are kept so the table reads like the
+/// (a step always completes synchronously) but are kept so the table reads like the
 /// standard's.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum State {
@@ -14,9 +14,9 @@ pub enum State {
     StepFailed,
     StepCanceled,
     Terminated,
-    /// Entered after a function returned `fmi2Error`; left by `fmi2Reset` or `fmi2SetFMUstate`.
+    /// Entered after a function returned Error; left by Reset or by setting an FMU state.
     Error,
-    /// Entered after `fmi2Fatal`; only `fmi2FreeInstance` remains.
+    /// Entered after Fatal; only FreeInstance remains.
     Fatal,
 }
 
