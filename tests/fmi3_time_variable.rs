@@ -123,3 +123,43 @@ fn time_is_read_as_float64_and_named_in_every_refusal() {
         abi::free_instance::<M>(c);
     }
 }
+
+/// A reference past `time` is unknown, and the refusal counts the variables as the FMI 3.0
+/// model description lists them (the declared ones and `time`), not as the core holds them.
+#[test]
+fn an_unknown_reference_is_counted_as_the_fmi3_description_lists_the_variables() {
+    let listed = M::VARIABLES.len() + 1;
+    let vr = [listed as u32];
+    unsafe {
+        let c = initialized();
+        let mut x = [0.0];
+        let read = Values {
+            vr: vr.as_ptr(),
+            nvr: 1,
+            values: x.as_mut_ptr(),
+            n_values: 1,
+        };
+        let s = abi::get_values::<M, f64>(c, "GetFloat64", Kind::Float64, read, |x| x);
+        assert_eq!(s, Status::Error);
+        assert_eq!(
+            last_message(),
+            format!(
+                "fmi3GetFloat64: unknown valueReference {listed} (UavPlant has {listed} variables: \
+                 value references 0 to {})",
+                listed - 1
+            )
+        );
+        abi::free_instance::<M>(c);
+        let c = initialized();
+        let s = abi::wrong_type::<M>(c, "GetFloat32", "Float32", vr.as_ptr(), 1);
+        assert_eq!(s, Status::Error);
+        assert!(last_message().contains(&format!("UavPlant has {listed} variables")));
+        let mut n = 0usize;
+        assert_eq!(
+            abi::get_number_of_variable_dependencies::<M>(c, listed as u32, &mut n),
+            Status::Error
+        );
+        assert!(last_message().contains(&format!("UavPlant has {listed} variables")));
+        abi::free_instance::<M>(c);
+    }
+}

@@ -20,6 +20,7 @@ pub const API: Api = Api {
     prefix: "fmi2",
     type_name,
     fmu_state: "FMUstate",
+    declares_time: false,
 };
 
 /// The FMI 2.0 logger (variadic, instance name first), always called with `"%s"`.

@@ -270,6 +270,12 @@ fn unknown_references_wrong_types_and_outputs_are_refused() {
     let c = m.initialized();
     assert_eq!(get_real(c, 99).0, fmi2Status::Error);
     assert!(m.last_message().contains("unknown valueReference 99"));
+    // FMI 2.0 declares no `time`: the count is the model's own.
+    let n = Toy::VARIABLES.len();
+    assert!(m.last_message().contains(&format!(
+        "has {n} variables: value references 0 to {}",
+        n - 1
+    )));
     assert_eq!(get_real(c, ToyVar::Count.vr()).0, fmi2Status::Error);
     assert!(m.last_message().contains("Integer"));
     let m = Master::new();

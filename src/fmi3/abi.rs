@@ -367,11 +367,7 @@ pub unsafe fn wrong_type<M: Model>(
             None => Ok(fmi3Status::OK),
             Some(&r) if r == time_reference::<M>() => Err(time_refusal::<M>(name)),
             Some(&r) => Err(match M::VARIABLES.get(r as usize) {
-                None => format!(
-                    "unknown valueReference {r} ({} has {} variables)",
-                    M::MODEL_IDENTIFIER,
-                    M::VARIABLES.len()
-                ),
+                None => Api::FMI3.unknown_reference(r, M::MODEL_IDENTIFIER, M::VARIABLES.len()),
                 Some(v) => format!(
                     "valueReference {r} ({}) is of type {}, not {wanted}",
                     v.name,
@@ -432,11 +428,7 @@ fn output_dependencies<M: Model>(vr: fmi3ValueReference) -> Result<&'static [u32
         return Ok(&[]); // the independent variable depends on nothing
     }
     match M::VARIABLES.get(vr as usize) {
-        None => Err(format!(
-            "unknown valueReference {vr} ({} has {} variables)",
-            M::MODEL_IDENTIFIER,
-            M::VARIABLES.len()
-        )),
+        None => Err(Api::FMI3.unknown_reference(vr, M::MODEL_IDENTIFIER, M::VARIABLES.len())),
         Some(v) if v.causality == Causality::Output => Ok(v.depends_on),
         Some(_) => Ok(&[]),
     }

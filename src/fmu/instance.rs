@@ -32,6 +32,9 @@ pub struct Api {
     /// The version's spelling of an FMU state in function and argument names (FMI 2.0
     /// `FMUstate`, FMI 3.0 `FMUState`).
     pub fmu_state: &'static str,
+    /// The version declares the independent variable `time` after the model's own variables
+    /// (FMI 3.0), so it has one value reference more than the model declares.
+    pub declares_time: bool,
 }
 
 impl Api {
@@ -40,7 +43,18 @@ impl Api {
         prefix: "fmi3",
         type_name: Kind::name,
         fmu_state: "FMUState",
+        declares_time: true,
     };
+
+    /// The refusal of a value reference the model description does not declare, counting the
+    /// variables as this version's model description lists them.
+    pub fn unknown_reference(&self, vr: u32, model: &str, declared: usize) -> String {
+        let n = declared + usize::from(self.declares_time);
+        format!(
+            "unknown valueReference {vr} ({model} has {n} variables: value references 0 to {})",
+            n - 1
+        )
+    }
 }
 
 /// The master's logger as the shell found it: the callback and environment pointers, and the
@@ -387,10 +401,10 @@ impl<M: Model> Instance<M> {
         for &vr in vrs {
             match M::VARIABLES.get(vr as usize) {
                 None => {
-                    return Err(format!(
-                        "unknown valueReference {vr} ({} has {} variables)",
+                    return Err(self.api.unknown_reference(
+                        vr,
                         M::MODEL_IDENTIFIER,
-                        M::VARIABLES.len()
+                        M::VARIABLES.len(),
                     ))
                 }
                 Some(v) if v.kind != kind => {
