@@ -170,6 +170,7 @@ pub fn derivative(
 }
 
 impl Integrable for AirframeState {
+    #[inline]
     fn add_scaled(&self, d: &AirframeState, h: f64) -> Self {
         Self {
             position: self.position + d.position * h,

@@ -100,16 +100,29 @@ impl Surroundings {
     /// Total wind at the aircraft (steady + gust), NED, m/s; the gusts are generated in the
     /// axes of `heading` (rad).
     pub fn wind_at(&self, heading: f64) -> Vector3<f64> {
+        self.wind_with_heading(|| heading)
+    }
+
+    /// [`Self::wind_at`] with the heading computed only when there are gusts: the 6-DOF
+    /// plant's heading is the yaw of its quaternion (two atan2 and an asin), twice a substep.
+    #[inline]
+    pub fn wind_with_heading(&self, heading: impl FnOnce() -> f64) -> Vector3<f64> {
         match &self.turbulence {
-            Some(t) => self.steady_wind + t.gust_ned(heading),
+            Some(t) => self.steady_wind + t.gust_ned(heading()),
             None => self.steady_wind,
         }
     }
 
     /// Advances the gusts by `h` s at this airspeed (m/s) and altitude (m).
     pub fn step_gusts(&mut self, airspeed: f64, altitude: f64, h: f64) {
+        self.step_gusts_with(|| airspeed, altitude, h);
+    }
+
+    /// [`Self::step_gusts`] with the airspeed computed only when there are gusts.
+    #[inline]
+    pub fn step_gusts_with(&mut self, airspeed: impl FnOnce() -> f64, altitude: f64, h: f64) {
         if let Some(t) = &mut self.turbulence {
-            t.step(airspeed, altitude, h);
+            t.step(airspeed(), altitude, h);
         }
     }
 

@@ -317,6 +317,7 @@ pub fn derivative(
 }
 
 impl Integrable for RigidBodyState {
+    #[inline]
     fn add_scaled(&self, k: &Self, s: f64) -> Self {
         RigidBodyState {
             position: self.position + k.position * s,

@@ -284,9 +284,13 @@ impl Plant6Dof {
     }
 
     fn after_substep(&mut self, h: f64) {
-        let air = dynamics::air_velocity(&self.state, self.surroundings.steady_wind());
-        self.surroundings
-            .step_gusts(air.norm(), -self.state.position.z, h);
+        let (state, surroundings) = (&self.state, &mut self.surroundings);
+        let steady_wind = *surroundings.steady_wind();
+        surroundings.step_gusts_with(
+            || dynamics::air_velocity(state, &steady_wind).norm(),
+            -state.position.z,
+            h,
+        );
         let wind = self.wind_at_aircraft();
         let alpha = 1.0 - (-h / self.wind_estimate_time_constant).exp();
         self.wind_estimate += (wind - self.wind_estimate) * alpha;
@@ -295,7 +299,7 @@ impl Plant6Dof {
     /// Total wind at the aircraft (steady + gust), NED, m/s. The Dryden gusts are generated in
     /// heading axes (u along the horizontal projection of the body x axis).
     pub fn wind_at_aircraft(&self) -> Vector3<f64> {
-        self.surroundings.wind_at(self.euler().2)
+        self.surroundings.wind_with_heading(|| self.euler().2)
     }
 
     /// (roll φ, pitch θ, yaw ψ), rad.
