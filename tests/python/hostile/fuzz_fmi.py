@@ -62,6 +62,10 @@ class Fuzzer:
 
     LIBRARY = Library
     API = "fmi2"
+    # How the version spells the FMU-state functions (FMI 3.0: FMUState, DeserializeFMUState).
+    FMU_STATE = "FMUstate"
+    DESERIALIZE = "DeSerializeFMUstate"
+    STATE_KINDS = ("getstate", "setstate", "freestate", "serialize", "deserialize")
 
     def __init__(self, seed: int, calls: int, max_call_seconds: float, verbose=False):
         self.seed, self.calls, self.max_call, self.verbose = seed, calls, max_call_seconds, verbose
@@ -238,86 +242,8 @@ class Fuzzer:
             nulls = rng.random() < 0.1
             self.call(inst, f"fmi2SetDebugLogging({cats})",
                       lambda: l.SetDebugLogging(c, rng.randint(0, 1), n + (1 if nulls else 0), None if nulls else arr))
-        elif kind == "getstate":
-            mine = self.states_of(l)
-            others = [s for s in self.states if s[0] is not l]
-            r = rng.random()
-            existing = None
-            if r < 0.3 and mine:
-                existing = rng.choice(mine)
-            elif r < 0.35 and others:
-                existing = rng.choice(others)
-            p = C.c_void_p(existing[1] if existing else None)
-            s = self.call(inst, "fmi2GetFMUstate", lambda: l.GetFMUstate(c, C.byref(p)))
-            if s == OK:
-                if existing is not None and existing[0] is l:
-                    if p.value != existing[1]:
-                        raise Failure("fmi2GetFMUstate did not overwrite the given state")
-                    self.forged.discard(p.value)  # now holds a genuine snapshot
-                else:
-                    self.states.append((l, p.value))
-            elif existing is None and p.value is not None:
-                raise Failure("fmi2GetFMUstate failed but returned a state")
-        elif kind == "setstate":
-            r = rng.random()
-            st = rng.choice(self.states)[1] if self.states and r < 0.9 else None
-            s = self.call(inst, "fmi2SetFMUstate", lambda: l.SetFMUstate(c, st))
-            if s == OK:
-                inst.tainted = any(st == t for t in self.forged)
-                tt = C.c_double()
-                if l.GetRealStatus(c, 2, C.byref(tt)) == OK:
-                    inst.time = tt.value
-        elif kind == "freestate":
-            if self.states and rng.random() < 0.9:
-                k = rng.randrange(len(self.states))
-                lib, st = self.states[k]
-                p = C.c_void_p(st)
-                s = self.call(inst, "fmi2FreeFMUstate", lambda: l.FreeFMUstate(c, C.byref(p)))
-                if s == OK:
-                    if lib is not l:
-                        raise Failure("fmi2FreeFMUstate freed the state of another FMU")
-                    if p.value is not None:
-                        raise Failure("fmi2FreeFMUstate did not set *state to NULL")
-                    del self.states[k]
-                    # The address may be handed out again by malloc (how soon depends on the
-                    # allocator, e.g. valgrind's): it must not stay marked as forged.
-                    self.forged.discard(st)
-            else:
-                p = C.c_void_p(None)
-                self.call(inst, "fmi2FreeFMUstate(&NULL)", lambda: l.FreeFMUstate(c, C.byref(p)))
-        elif kind == "serialize":
-            st = rng.choice(self.states)[1] if self.states and rng.random() < 0.9 else None
-            size = C.c_size_t()
-            s = self.call(inst, "fmi2SerializedFMUstateSize", lambda: l.SerializedFMUstateSize(c, st, C.byref(size)))
-            if s == OK:
-                n = size.value
-                cap = rng.choice([n, n, n, n - 1, 0, n + 10])
-                buf = C.create_string_buffer(b"\xAA" * (max(cap, 0) + 8))
-                s = self.call(inst, f"fmi2SerializeFMUstate(size={cap})", lambda: l.SerializeFMUstate(c, st, buf, max(cap, 0)))
-                if buf.raw[max(cap, 0):max(cap, 0) + 8] != b"\xAA" * 8:
-                    raise Failure("fmi2SerializeFMUstate wrote past the given size")
-                if s == OK:
-                    self.blobs.append(buf.raw[:n])
-        elif kind == "deserialize":
-            blob = self.mutated_blob()
-            forged = self.last_forged
-            buf = (C.c_char * max(1, len(blob))).from_buffer_copy(blob or b"\0")
-            p = C.c_void_p(None)
-            r = rng.random()
-            existing = None
-            if r < 0.2 and self.states_of(l):
-                existing = rng.choice(self.states_of(l))
-                p = C.c_void_p(existing[1])
-            nullbuf = rng.random() < 0.03
-            s = self.call(inst, f"fmi2DeSerializeFMUstate({len(blob)} bytes)",
-                          lambda: l.DeSerializeFMUstate(c, None if nullbuf else buf, len(blob), C.byref(p)))
-            if s == OK:
-                if existing is None:
-                    self.states.append((l, p.value))
-                if forged:
-                    self.forged.add(p.value)
-                else:
-                    self.forged.discard(p.value)
+        elif kind in self.STATE_KINDS:
+            self.state_action(inst, kind)
         elif kind == "unsupported":
             fn = rng.choice(["GetDirectionalDerivative", "SetRealInputDerivatives", "GetRealOutputDerivatives", "CancelStep"])
             vr = (C.c_uint * 1)(0)
@@ -339,6 +265,100 @@ class Fuzzer:
         elif kind == "nulls":
             fn = rng.choice(["GetReal", "SetReal", "GetInteger", "SetBoolean", "GetString", "SetString"])
             self.call(inst, f"fmi2{fn}(NULL, 0, NULL)", lambda: getattr(l, fn)(c, None, 0, None))
+
+    def time_of(self, inst: Inst):
+        """(status, the instance's current time) as the version reads it."""
+        tt = C.c_double()
+        return inst.lib.GetRealStatus(inst.c, 2, C.byref(tt)), tt.value
+
+    def state_action(self, inst: Inst, kind: str):
+        """One FMU-state call, the same in both versions but for the functions' spelling: get
+        (new, into one of this FMU's states, into another FMU's), set, free (and free NULL),
+        serialize into a buffer one byte short, exact or longer, deserialize a mutated blob."""
+        rng, l, c = self.rng, inst.lib, inst.c
+        fs = self.FMU_STATE
+        fn = lambda name: getattr(l, name)  # noqa: E731
+        api = self.API
+        if kind == "getstate":
+            mine = self.states_of(l)
+            others = [s for s in self.states if s[0] is not l]
+            r = rng.random()
+            existing = None
+            if r < 0.3 and mine:
+                existing = rng.choice(mine)
+            elif r < 0.35 and others:
+                existing = rng.choice(others)
+            p = C.c_void_p(existing[1] if existing else None)
+            s = self.call(inst, f"{api}Get{fs}", lambda: fn(f"Get{fs}")(c, C.byref(p)))
+            if s == OK:
+                if existing is not None and existing[0] is l:
+                    if p.value != existing[1]:
+                        raise Failure(f"{api}Get{fs} did not overwrite the given state")
+                    self.forged.discard(p.value)  # now holds a genuine snapshot
+                else:
+                    self.states.append((l, p.value))
+            elif existing is None and p.value is not None:
+                raise Failure(f"{api}Get{fs} failed but returned a state")
+        elif kind == "setstate":
+            st = rng.choice(self.states)[1] if self.states and rng.random() < 0.9 else None
+            s = self.call(inst, f"{api}Set{fs}", lambda: fn(f"Set{fs}")(c, st))
+            if s == OK:
+                inst.tainted = any(st == t for t in self.forged)
+                ts, now = self.time_of(inst)
+                if ts == OK:
+                    inst.time = now
+        elif kind == "freestate":
+            if self.states and rng.random() < 0.9:
+                k = rng.randrange(len(self.states))
+                lib, st = self.states[k]
+                p = C.c_void_p(st)
+                s = self.call(inst, f"{api}Free{fs}", lambda: fn(f"Free{fs}")(c, C.byref(p)))
+                if s == OK:
+                    if lib is not l:
+                        raise Failure(f"{api}Free{fs} freed the state of another FMU")
+                    if p.value is not None:
+                        raise Failure(f"{api}Free{fs} did not set *state to NULL")
+                    del self.states[k]
+                    # The address may be handed out again by malloc (how soon depends on the
+                    # allocator, e.g. valgrind's): it must not stay marked as forged.
+                    self.forged.discard(st)
+            else:
+                p = C.c_void_p(None)
+                self.call(inst, f"{api}Free{fs}(&NULL)", lambda: fn(f"Free{fs}")(c, C.byref(p)))
+        elif kind == "serialize":
+            st = rng.choice(self.states)[1] if self.states and rng.random() < 0.9 else None
+            size = C.c_size_t()
+            s = self.call(inst, f"{api}Serialized{fs}Size",
+                          lambda: fn(f"Serialized{fs}Size")(c, st, C.byref(size)))
+            if s == OK:
+                n = size.value
+                cap = rng.choice([n, n, n, n - 1, 0, n + 10])
+                buf = C.create_string_buffer(b"\xAA" * (max(cap, 0) + 8))
+                s = self.call(inst, f"{api}Serialize{fs}(size={cap})",
+                              lambda: fn(f"Serialize{fs}")(c, st, buf, max(cap, 0)))
+                if buf.raw[max(cap, 0):max(cap, 0) + 8] != b"\xAA" * 8:
+                    raise Failure(f"{api}Serialize{fs} wrote past the given size")
+                if s == OK:
+                    self.blobs.append(buf.raw[:n])
+        elif kind == "deserialize":
+            blob = self.mutated_blob()
+            forged = self.last_forged
+            buf = (C.c_char * max(1, len(blob))).from_buffer_copy(blob or b"\0")
+            p = C.c_void_p(None)
+            existing = None
+            if rng.random() < 0.2 and self.states_of(l):
+                existing = rng.choice(self.states_of(l))
+                p = C.c_void_p(existing[1])
+            nullbuf = rng.random() < 0.03
+            s = self.call(inst, f"{api}{self.DESERIALIZE}({len(blob)} bytes)",
+                          lambda: fn(self.DESERIALIZE)(c, None if nullbuf else buf, len(blob), C.byref(p)))
+            if s == OK:
+                if existing is None:
+                    self.states.append((l, p.value))
+                if forged:
+                    self.forged.add(p.value)
+                else:
+                    self.forged.discard(p.value)
 
     def mutated_blob(self) -> bytes:
         rng = self.rng

@@ -34,6 +34,8 @@ OTHER_TYPES = [t for t in F.TYPES if t not in DECLARED]
 class Fuzzer3(Fuzzer):
     LIBRARY = F.Library
     API = "fmi3"
+    FMU_STATE = "FMUState"
+    DESERIALIZE = "DeserializeFMUState"
 
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
@@ -206,82 +208,8 @@ class Fuzzer3(Fuzzer):
             nulls = rng.random() < 0.1
             self.call(inst, f"fmi3SetDebugLogging({cats})",
                       lambda: l.SetDebugLogging(c, rng.random() < 0.5, n + (1 if nulls else 0), None if nulls else arr))
-        elif kind == "getstate":
-            mine = self.states_of(l)
-            others = [s for s in self.states if s[0] is not l]
-            r = rng.random()
-            existing = None
-            if r < 0.3 and mine:
-                existing = rng.choice(mine)
-            elif r < 0.35 and others:
-                existing = rng.choice(others)
-            p = C.c_void_p(existing[1] if existing else None)
-            s = self.call(inst, "fmi3GetFMUState", lambda: l.GetFMUState(c, C.byref(p)))
-            if s == OK:
-                if existing is not None and existing[0] is l:
-                    if p.value != existing[1]:
-                        raise Failure("fmi3GetFMUState did not overwrite the given state")
-                    self.forged.discard(p.value)
-                else:
-                    self.states.append((l, p.value))
-            elif existing is None and p.value is not None:
-                raise Failure("fmi3GetFMUState failed but returned a state")
-        elif kind == "setstate":
-            st = rng.choice(self.states)[1] if self.states and rng.random() < 0.9 else None
-            s = self.call(inst, "fmi3SetFMUState", lambda: l.SetFMUState(c, st))
-            if s == OK:
-                inst.tainted = any(st == t for t in self.forged)
-                ts, now = self.time_of(inst)
-                if ts == OK:
-                    inst.time = now
-        elif kind == "freestate":
-            if self.states and rng.random() < 0.9:
-                k = rng.randrange(len(self.states))
-                lib, st = self.states[k]
-                p = C.c_void_p(st)
-                s = self.call(inst, "fmi3FreeFMUState", lambda: l.FreeFMUState(c, C.byref(p)))
-                if s == OK:
-                    if lib is not l:
-                        raise Failure("fmi3FreeFMUState freed the state of another FMU")
-                    if p.value is not None:
-                        raise Failure("fmi3FreeFMUState did not set *state to NULL")
-                    del self.states[k]
-                    self.forged.discard(st)
-            else:
-                p = C.c_void_p(None)
-                self.call(inst, "fmi3FreeFMUState(&NULL)", lambda: l.FreeFMUState(c, C.byref(p)))
-        elif kind == "serialize":
-            st = rng.choice(self.states)[1] if self.states and rng.random() < 0.9 else None
-            size = C.c_size_t()
-            s = self.call(inst, "fmi3SerializedFMUStateSize", lambda: l.SerializedFMUStateSize(c, st, C.byref(size)))
-            if s == OK:
-                n = size.value
-                cap = rng.choice([n, n, n, n - 1, 0, n + 10])
-                buf = C.create_string_buffer(b"\xAA" * (max(cap, 0) + 8))
-                s = self.call(inst, f"fmi3SerializeFMUState(size={cap})", lambda: l.SerializeFMUState(c, st, buf, max(cap, 0)))
-                if buf.raw[max(cap, 0):max(cap, 0) + 8] != b"\xAA" * 8:
-                    raise Failure("fmi3SerializeFMUState wrote past the given size")
-                if s == OK:
-                    self.blobs.append(buf.raw[:n])
-        elif kind == "deserialize":
-            blob = self.mutated_blob()
-            forged = self.last_forged
-            buf = (C.c_char * max(1, len(blob))).from_buffer_copy(blob or b"\0")
-            p = C.c_void_p(None)
-            existing = None
-            if rng.random() < 0.2 and self.states_of(l):
-                existing = rng.choice(self.states_of(l))
-                p = C.c_void_p(existing[1])
-            nullbuf = rng.random() < 0.03
-            s = self.call(inst, f"fmi3DeserializeFMUState({len(blob)} bytes)",
-                          lambda: l.DeserializeFMUState(c, None if nullbuf else buf, len(blob), C.byref(p)))
-            if s == OK:
-                if existing is None:
-                    self.states.append((l, p.value))
-                if forged:
-                    self.forged.add(p.value)
-                else:
-                    self.forged.discard(p.value)
+        elif kind in self.STATE_KINDS:
+            self.state_action(inst, kind)
         elif kind == "unsupported":
             fn = rng.choice(list(F.UNSUPPORTED))
             s = self.call(inst, f"fmi3{fn}", lambda: F.UNSUPPORTED[fn](l, c))
