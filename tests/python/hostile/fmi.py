@@ -180,12 +180,15 @@ class Library:
     """One dlopen of an FMU's shared library, with typed functions."""
 
     version = 2
+    # What fmi3.Library changes: the C signatures and where the library is in the archive.
+    signatures = SIGNATURES
+    default_path = staticmethod(library_path)
 
     def __init__(self, name: str, path: Path | None = None):
         self.name = name
-        self.path = str(path or library_path(name))
+        self.path = str(path or self.default_path(name))
         self.dll = C.CDLL(self.path, mode=os.RTLD_NOW | os.RTLD_LOCAL)
-        for fn, (res, args) in SIGNATURES.items():
+        for fn, (res, args) in self.signatures.items():
             f = getattr(self.dll, fn)
             f.restype = res
             f.argtypes = args

@@ -21,6 +21,7 @@ import os
 from pathlib import Path
 
 from fmi import NAMES, OK, Log, extracted  # noqa: F401  (re-exported for the cases)
+from fmi import Library as FmiLibrary
 
 VERSION = 3
 
@@ -212,26 +213,12 @@ def description(name: str) -> Description:
     return _descriptions[name]
 
 
-class Library:
+class Library(FmiLibrary):
     """One dlopen of an FMI 3.0 unit's shared library, with typed functions."""
 
     version = 3
-
-    def __init__(self, name: str, path: Path | None = None):
-        self.name = name
-        self.path = str(path or library_path(name))
-        self.dll = C.CDLL(self.path, mode=os.RTLD_NOW | os.RTLD_LOCAL)
-        for fn, (res, args) in SIGNATURES.items():
-            f = getattr(self.dll, fn)
-            f.restype = res
-            f.argtypes = args
-            setattr(self, fn[4:], f)
-
-    def close(self):
-        import _ctypes
-
-        _ctypes.dlclose(self.dll._handle)
-        self.dll = None
+    signatures = SIGNATURES
+    default_path = staticmethod(library_path)
 
 
 class Log3(Log):
