@@ -13,6 +13,9 @@
 #                                        # only the mutants whose name matches
 #   MUTANTS_ARGS=--in-place ...          # mutate this tree itself (a scratch copy: no rebuild
 #                                        # of the dependencies in a temporary copy)
+#   MUTANTS_PROFILE=release ...          # the profile the mutants are built with (default
+#                                        # `mutants`: release code generation, incremental, no
+#                                        # debug info; Cargo.toml says why)
 #
 # Output: mutants.out/ (caught.txt, missed.txt, timeout.txt, unviable.txt, outcomes.json).
 set -euo pipefail
@@ -37,5 +40,5 @@ if [ -n "${MUTANTS_LIST:-}" ]; then
 fi
 read -r -a tests <<< "${MUTANTS_TESTS:---lib}"
 exec cargo mutants "${files[@]}" "${extra[@]}" --no-shuffle --timeout "${MUTANTS_TIMEOUT:-60}" \
-  --build-timeout "${MUTANTS_BUILD_TIMEOUT:-600}" --profile release \
+  --build-timeout "${MUTANTS_BUILD_TIMEOUT:-600}" --profile "${MUTANTS_PROFILE:-mutants}" \
   --output "$root" -- "${tests[@]}"

@@ -695,6 +695,36 @@ fn singularity_guards() {
     assert!(o.saturation.contains(Saturation::INVALID_INPUT));
 }
 
+/// The law's last line of defence: when its own arithmetic overflows (finite but absurd held
+/// values, which the controller's input guards never pass on), it holds still and says so — the
+/// model flies on at f1(ξ̂) + w_c (eq. 1 with δ = 0), every input is zero, and SINGULAR is set.
+#[test]
+fn an_overflowing_evaluation_holds_still_and_reports_a_singularity() {
+    let orbit = InclinedOrbit::default();
+    let m = uav();
+    let g = Gains::default();
+    let wind = Vector3::new(2.0, -3.0, 0.5);
+    let hold = Held {
+        time: 0.0,
+        position: Vector3::new(f64::MAX, -f64::MAX, 0.0),
+        velocity: Vector3::new(f64::MAX, 0.0, 0.0),
+        wind,
+        delayed_model: None,
+    };
+    let x = ModelState {
+        position: Vector3::new(-60.0, -40.0, -100.0),
+        xi: Vector3::new(15.0, 0.05, 0.3),
+        phi: 0.2,
+    };
+    let o = evaluate(&m, &g, 1.0, &x, &orbit.at(1.0), &hold);
+    let expected = m.f1(&x.xi) + wind;
+    assert!((o.position_dot - expected).norm() < 1e-12, "{o:?}");
+    assert!(o.saturation.contains(Saturation::SINGULAR), "{o:?}");
+    assert_eq!(o.inputs, Vector3::zeros());
+    assert_eq!(o.phi_dot, 0.0);
+    assert_eq!(o.xi_dot, Vector3::zeros());
+}
+
 #[test]
 fn start_uses_the_measured_air_velocity_or_falls_back() {
     let mut c = TrackingController::new(&ControllerConfig::default()).unwrap();
