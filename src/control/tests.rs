@@ -218,6 +218,40 @@ fn lemma1_holds_for_another_vehicle() {
     assert!(run[5_000].1.lyapunov < 1e-3 * run[0].1.lyapunov);
 }
 
+/// Eq. (12) with gains other than the paper's: k2 = 1 there, so a law with k1/k2 for k1·k2 in
+/// the e-term of α̂ (eq. 4, via z of eq. 9) flies the paper's case unchanged; with k2 ≠ 1 it
+/// breaks V3' = −k1|e|² − k2|z|² − k3 z_φ².
+#[test]
+fn lemma1_holds_for_gains_other_than_the_papers() {
+    let orbit = InclinedOrbit::default();
+    let x0 = ModelState {
+        position: orbit.at(0.0).position + Vector3::new(3.0, -2.0, 1.0),
+        xi: Vector3::new(14.0, 1.0, 0.0),
+        phi: 0.1,
+    };
+    let g = Gains {
+        k1: 0.5,
+        k2: 2.0,
+        k3: 4.0,
+        ell: 0.0,
+    };
+    let h = 0.002;
+    let run = simulate(
+        &PointMass,
+        &g,
+        &orbit,
+        &held(Vector3::zeros()),
+        x0,
+        0.0,
+        h,
+        2_000,
+        true,
+    );
+    let mismatch = lyapunov_mismatch(&run, h, 1e-6 * run[0].1.lyapunov);
+    assert!(mismatch < 1e-4, "relative V3' mismatch {mismatch}");
+    assert!(run[2_000].1.lyapunov < run[0].1.lyapunov * (-2.0 * 0.5 * 4.0f64).exp());
+}
+
 /// α̂₃' (dual numbers, including δ'' and the implicit û3 dependence) against a central
 /// difference of α̂₃ along the closed-loop trajectory with ℓ > 0 and a moving measurement.
 #[test]
