@@ -183,6 +183,8 @@ class Library:
     # What fmi3.Library changes: the C signatures and where the library is in the archive.
     signatures = SIGNATURES
     default_path = staticmethod(library_path)
+    fmu_state = "FMUstate"
+    deserialize = "DeSerializeFMUstate"
 
     def __init__(self, name: str, path: Path | None = None):
         self.name = name
@@ -255,7 +257,55 @@ def real_array(values):
     return (C.c_double * len(values))(*values)
 
 
-class Instance:
+class FmuStateCalls:
+    """The FMU-state calls of an instance (`self.lib`, `self.c`), spelled as its library's FMI
+    version spells them (`Library.fmu_state`, `Library.deserialize`): shared by fmi.Instance and
+    fmi3.Instance."""
+
+    def _state_fn(self, pattern: str):
+        return getattr(self.lib, pattern.format(self.lib.fmu_state))
+
+    def get_state(self, existing=None):
+        st = C.c_void_p(existing)
+        s = self._state_fn("Get{}")(self.c, C.byref(st))
+        return s, st.value
+
+    def set_state(self, st):
+        return self._state_fn("Set{}")(self.c, st)
+
+    def free_state(self, st):
+        p = C.c_void_p(st)
+        return self._state_fn("Free{}")(self.c, C.byref(p))
+
+    def state_size(self, st):
+        size = C.c_size_t()
+        s = self._state_fn("Serialized{}Size")(self.c, st, C.byref(size))
+        return s, size.value
+
+    def serialize_into(self, st, buf, size):
+        return self._state_fn("Serialize{}")(self.c, st, buf, size)
+
+    def serialize(self, st) -> tuple[int, bytes]:
+        s, n = self.state_size(st)
+        if s != OK:
+            return s, b""
+        buf = C.create_string_buffer(n)
+        s = self.serialize_into(st, buf, n)
+        return s, buf.raw
+
+    def deserialize_at(self, address, size):
+        st = C.c_void_p()
+        s = getattr(self.lib, self.lib.deserialize)(self.c, address, size, C.byref(st))
+        return s, st.value
+
+    def deserialize(self, blob: bytes):
+        """Deserializes from an exactly-sized heap copy, so reading past its end is caught by
+        valgrind (and usually by nothing else: test also with guard bytes)."""
+        buf = (C.c_char * len(blob)).from_buffer_copy(blob) if blob else None
+        return self.deserialize_at(buf, len(blob))
+
+
+class Instance(FmuStateCalls):
     """An instance of one FMU, with helpers that return the raw status (never raise). fmi3.Instance
     has the same helpers, so that a case written with them runs against both versions."""
 
@@ -361,48 +411,6 @@ class Instance:
         names = [v.name for v in self.md.of(type_="Real")]
         return self.get_reals(names)
 
-    # --- FMU state ---
-    def get_state(self, existing=None):
-        st = C.c_void_p(existing)
-        s = self.lib.GetFMUstate(self.c, C.byref(st))
-        return s, st.value
-
-    def set_state(self, st):
-        return self.lib.SetFMUstate(self.c, st)
-
-    def free_state(self, st):
-        p = C.c_void_p(st)
-        return self.lib.FreeFMUstate(self.c, C.byref(p))
-
-    def state_size(self, st):
-        size = C.c_size_t()
-        s = self.lib.SerializedFMUstateSize(self.c, st, C.byref(size))
-        return s, size.value
-
-    def serialize_into(self, st, buf, size):
-        return self.lib.SerializeFMUstate(self.c, st, buf, size)
-
-    def deserialize_at(self, address, size):
-        st = C.c_void_p()
-        s = self.lib.DeSerializeFMUstate(self.c, address, size, C.byref(st))
-        return s, st.value
-
-    def serialize(self, st) -> tuple[int, bytes]:
-        size = C.c_size_t()
-        s = self.lib.SerializedFMUstateSize(self.c, st, C.byref(size))
-        if s != OK:
-            return s, b""
-        buf = C.create_string_buffer(size.value)
-        s = self.lib.SerializeFMUstate(self.c, st, buf, size.value)
-        return s, buf.raw
-
-    def deserialize(self, blob: bytes):
-        """Deserializes from an exactly-sized heap copy, so reading past its end is caught by
-        valgrind (and usually by nothing else: test also with guard bytes)."""
-        buf = (C.c_char * len(blob)).from_buffer_copy(blob) if blob else None
-        st = C.c_void_p()
-        s = self.lib.DeSerializeFMUstate(self.c, buf, len(blob), C.byref(st))
-        return s, st.value
 
 
 def fail(msg):

@@ -21,6 +21,7 @@ import os
 from pathlib import Path
 
 from fmi import NAMES, OK, Log, extracted  # noqa: F401  (re-exported for the cases)
+from fmi import FmuStateCalls
 from fmi import Library as FmiLibrary
 
 VERSION = 3
@@ -219,6 +220,8 @@ class Library(FmiLibrary):
     version = 3
     signatures = SIGNATURES
     default_path = staticmethod(library_path)
+    fmu_state = "FMUState"
+    deserialize = "DeserializeFMUState"
 
 
 class Log3(Log):
@@ -258,7 +261,7 @@ class StepOut:
         return self.event.value, self.terminate.value, self.early.value
 
 
-class Instance:
+class Instance(FmuStateCalls):
     """An FMI 3.0 Co-Simulation instance with the helpers of fmi.Instance; raw statuses, never
     raises except where a helper asserts a precondition (init)."""
 
@@ -363,41 +366,3 @@ class Instance:
     def all_reals(self):
         """Every Float64 variable's value (time included), for bit-for-bit comparisons."""
         return self.get_reals([v.name for v in self.md.variables if v.type == "Float64"])
-
-    # --- FMU state ---
-    def get_state(self, existing=None):
-        st = C.c_void_p(existing)
-        s = self.lib.GetFMUState(self.c, C.byref(st))
-        return s, st.value
-
-    def set_state(self, st):
-        return self.lib.SetFMUState(self.c, st)
-
-    def free_state(self, st):
-        p = C.c_void_p(st)
-        return self.lib.FreeFMUState(self.c, C.byref(p))
-
-    def state_size(self, st):
-        size = C.c_size_t()
-        s = self.lib.SerializedFMUStateSize(self.c, st, C.byref(size))
-        return s, size.value
-
-    def serialize(self, st) -> tuple[int, bytes]:
-        s, n = self.state_size(st)
-        if s != OK:
-            return s, b""
-        buf = C.create_string_buffer(n)
-        s = self.lib.SerializeFMUState(self.c, st, buf, n)
-        return s, buf.raw
-
-    def serialize_into(self, st, buf, size):
-        return self.lib.SerializeFMUState(self.c, st, buf, size)
-
-    def deserialize_at(self, address, size):
-        st = C.c_void_p()
-        s = self.lib.DeserializeFMUState(self.c, address, size, C.byref(st))
-        return s, st.value
-
-    def deserialize(self, blob: bytes):
-        buf = (C.c_char * len(blob)).from_buffer_copy(blob) if blob else None
-        return self.deserialize_at(buf, len(blob))

@@ -63,8 +63,8 @@ class Fuzzer:
     LIBRARY = Library
     API = "fmi2"
     # How the version spells the FMU-state functions (FMI 3.0: FMUState, DeserializeFMUState).
-    FMU_STATE = "FMUstate"
-    DESERIALIZE = "DeSerializeFMUstate"
+    FMU_STATE = Library.fmu_state
+    DESERIALIZE = Library.deserialize
     STATE_KINDS = ("getstate", "setstate", "freestate", "serialize", "deserialize")
 
     def __init__(self, seed: int, calls: int, max_call_seconds: float, verbose=False):

@@ -34,8 +34,8 @@ OTHER_TYPES = [t for t in F.TYPES if t not in DECLARED]
 class Fuzzer3(Fuzzer):
     LIBRARY = F.Library
     API = "fmi3"
-    FMU_STATE = "FMUState"
-    DESERIALIZE = "DeserializeFMUState"
+    FMU_STATE = F.Library.fmu_state
+    DESERIALIZE = F.Library.deserialize
 
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
