@@ -50,6 +50,38 @@ pub const ESTIMATOR_MIN_CORRELATION: f64 = 0.3;
 /// Default airspeed at which a heading-rate course time constant is given, m/s.
 pub const COURSE_REFERENCE_AIRSPEED: f64 = 15.0;
 
+/// When the plant flies the command the controller outputs at a communication point t_k, for
+/// the compensation of the link's sample-and-hold (`link.hold`; docs/autopilot-compensation.md
+/// §4, (C8)). The FMU cannot see the master's order, so it is told.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Hold {
+    /// No compensation: the commands are the design model's outputs at t_k (the paper's law).
+    #[default]
+    Off,
+    /// Held over the coming step [t_k, t_k + h]: parallel (Jacobi) masters such as libcosim and
+    /// SSP runners, and a real link. The model runs h/2 further ahead, an added latency (C8).
+    NextStep,
+    /// Held over the step that ends at t_k, [t_k − h, t_k]: Gauss–Seidel masters that step the
+    /// controller before the plant (`examples/cosim.py`). The commands are the model's outputs
+    /// at the middle of that step, ŷ(t_k − h/2) (C9).
+    SameStep,
+}
+
+impl Hold {
+    /// The `link.hold` spellings, in [`Hold`] order.
+    pub const NAMES: [&'static str; 3] = ["off", "nextStep", "sameStep"];
+
+    /// The hold a `link.hold` value names.
+    pub fn parse(name: &str) -> Option<Self> {
+        match name {
+            "off" => Some(Self::Off),
+            "nextStep" => Some(Self::NextStep),
+            "sameStep" => Some(Self::SameStep),
+            _ => None,
+        }
+    }
+}
+
 /// What the controller is told about the link and the autopilot (all 0/false = the law as in
 /// the paper, bit for bit).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -74,6 +106,8 @@ pub struct Compensation {
     /// How the online estimate is fitted (not an FMU parameter: the earlier fits are kept for
     /// the comparison in `examples/lag_estimator_turbulence.rs`).
     pub lag_fit: LagFit,
+    /// When the plant flies a command (`link.hold`).
+    pub hold: Hold,
 }
 
 /// The regression [`LagEstimator`] fits per channel, with x = u − ȳ the lag behind the command,
@@ -103,6 +137,7 @@ impl Default for Compensation {
             course_reference_airspeed: COURSE_REFERENCE_AIRSPEED,
             estimate_lag: false,
             lag_fit: LagFit::default(),
+            hold: Hold::Off,
         }
     }
 }
@@ -157,9 +192,10 @@ impl Compensation {
         )
     }
 
-    /// True if the controller must keep histories (latency, or estimation).
+    /// True if the controller must keep histories (latency, a hold over the coming step, or
+    /// estimation).
     pub fn needs_history(&self) -> bool {
-        self.latency > 0.0 || self.estimate_lag
+        self.latency > 0.0 || self.estimate_lag || self.hold == Hold::NextStep
     }
 }
 
@@ -472,6 +508,25 @@ pub fn course_rate<M: DesignModel>(
 ) -> f64 {
     let v = model.f1(&x.xi) + wind;
     let dv = model.df1(&x.xi).column(2) * law.xi_dot[2];
+    let g2 = v[0] * v[0] + v[1] * v[1];
+    if g2 < 1e-6 {
+        0.0
+    } else {
+        (v[0] * dv[1] - v[1] * dv[0]) / g2
+    }
+}
+
+/// The full rate of the design model's course command, χ̂′ = d/dt atan2(v̂_e, v̂_n) with
+/// v̂ = f1(ξ̂) + w and v̂′ = (∂f1/∂ξ) ξ̂′ (the wind held): what a time shift of the command needs
+/// (C9), unlike the lead's heading share ([`course_rate`]); 0 where the ground speed vanishes.
+pub fn full_course_rate<M: DesignModel>(
+    model: &M,
+    x: &ModelState,
+    law: &LawOutput,
+    wind: &Vector3<f64>,
+) -> f64 {
+    let v = model.f1(&x.xi) + wind;
+    let dv = model.df1(&x.xi) * law.xi_dot;
     let g2 = v[0] * v[0] + v[1] * v[1];
     if g2 < 1e-6 {
         0.0

@@ -7,7 +7,8 @@
 //! nothing allocates.
 
 use super::compensation::{
-    lead, lead_rates, Ahead, Compensation, History, LagEstimator, Observed, Sample,
+    full_course_rate, lead, lead_rates, Ahead, Compensation, History, Hold, LagEstimator, Observed,
+    Sample,
 };
 use super::design_model::{DesignModel, FixedWingUav};
 use super::envelope::{Envelope, Saturation};
@@ -237,6 +238,8 @@ pub struct TrackingController {
     /// Limits that acted during the last `advance`.
     step_saturation: Saturation,
     compensator: Compensator,
+    /// The communication step h the master steps with (its first step), s; 0 until known.
+    communication_step: f64,
 }
 
 impl TrackingController {
@@ -253,6 +256,7 @@ impl TrackingController {
             held: Held::default(),
             step_saturation: Saturation::NONE,
             compensator: Compensator::default(),
+            communication_step: 0.0,
         })
     }
 
@@ -286,7 +290,7 @@ impl TrackingController {
         let projected = model.project(&mut state.xi, &mut state.phi);
         let velocity = model.f1(&state.xi) + horizontal(&m.wind);
         let comp = self.config.compensation;
-        let tau = comp.latency;
+        let tau = self.latency();
         if tau > 0.0 {
             // The model runs τ ahead (C1): it starts where the aircraft will be when the first
             // command arrives, flying straight on its hold commands until then.
@@ -337,6 +341,22 @@ impl TrackingController {
     /// held; starts first if not started. A duration that is not finite and positive, or needs
     /// more than [`crate::steps::MAX_SUBSTEPS`] internal steps, leaves the state unchanged.
     pub fn advance(&mut self, time: f64, duration: f64, measured: &Measurement) {
+        if self.communication_step == 0.0 && duration.is_finite() && duration > 0.0 {
+            let restart = self.started
+                && self.time == self.held.time
+                && self.config.compensation.hold == Hold::NextStep;
+            self.communication_step = duration;
+            if restart {
+                // The first step tells h, and with it the latency the model runs ahead by.
+                let held = self.held;
+                let start = Measurement {
+                    position: held.position,
+                    velocity: held.velocity,
+                    wind: held.wind,
+                };
+                self.start(self.time, &start);
+            }
+        }
         if !self.started {
             self.start(time, measured);
         }
@@ -352,12 +372,17 @@ impl TrackingController {
         }
         let comp = self.config.compensation;
         if comp.estimate_lag {
-            // The step that just ended was flown on the commands sent τ before its middle.
+            // The step that just ended was flown on the commands sent τ before its middle (with
+            // a hold over the same step: the commands sent at its end, τ before).
             let previous = self.held.time;
+            let flown = match comp.hold {
+                Hold::SameStep => time,
+                Hold::Off | Hold::NextStep => 0.5 * (previous + time),
+            };
             let (command, model_rate) = self
                 .compensator
                 .history
-                .linear(0.5 * (previous + time) - comp.latency)
+                .linear(flown - self.latency())
                 .unwrap_or_default();
             let now = Observed::new(time, &m.position, &m.velocity, &horizontal(&m.wind));
             self.compensator.estimator.update(
@@ -373,7 +398,7 @@ impl TrackingController {
             }
         }
         let mut held = self.hold(time, &m);
-        if comp.latency > 0.0 {
+        if self.latency() > 0.0 {
             held.delayed_model = self.delayed_model(time);
         }
         let model = self.model();
@@ -388,7 +413,7 @@ impl TrackingController {
         };
         let reference = Ahead {
             base: &blended,
-            by: comp.latency,
+            by: self.latency(),
         };
         // Count steps in integers so that t stays exact.
         for i in 0..(n as u64) {
@@ -414,10 +439,7 @@ impl TrackingController {
 
     /// η̂(t − τ), η̂′(t − τ) from the history (C2).
     fn delayed_model(&self, t: f64) -> Option<DelayedModel> {
-        let (position, velocity) = self
-            .compensator
-            .history
-            .hermite(t - self.config.compensation.latency)?;
+        let (position, velocity) = self.compensator.history.hermite(t - self.latency())?;
         Some(DelayedModel { position, velocity })
     }
 
@@ -434,9 +456,9 @@ impl TrackingController {
             Vector3::zeros()
         };
         let (mut commands, cut) = if lags == Vector3::zeros() {
-            (self.plain_commands(), Saturation::NONE)
+            (self.plain_commands(&law), Saturation::NONE)
         } else {
-            self.led_commands(&model_rate, &lags)
+            self.led_commands(&law, &model_rate, &lags)
         };
         if let Some(last) = self.compensator.history.newest() {
             commands[1] = last.command[1] + crate::angle::wrap_angle(commands[1] - last.command[1]);
@@ -450,6 +472,27 @@ impl TrackingController {
         });
         if cut.any() {
             self.compensator.pending |= WARN_COMPENSATION_CUT;
+        }
+    }
+
+    /// τ: how far the design model runs ahead and the observer looks back, s — the told
+    /// `link.latency`, plus h/2 with a hold over the coming step (`link.hold = nextStep`,
+    /// docs (C8)) once the communication step h is known.
+    pub fn latency(&self) -> f64 {
+        let comp = &self.config.compensation;
+        match comp.hold {
+            Hold::NextStep => comp.latency + 0.5 * self.communication_step,
+            Hold::Off | Hold::SameStep => comp.latency,
+        }
+    }
+
+    /// Tells the controller the communication step h it will be stepped with, before
+    /// [`Self::start`] (the FMU does at its first step); otherwise the first
+    /// [`Self::advance`] tells it. Later steps of another size keep this h for `link.hold =
+    /// nextStep`; `sameStep` follows each step.
+    pub fn set_communication_step(&mut self, h: f64) {
+        if h.is_finite() && h > 0.0 {
+            self.communication_step = h;
         }
     }
 
@@ -468,23 +511,35 @@ impl TrackingController {
     fn commands(&self, law: &LawOutput) -> (Vector3<f64>, Saturation) {
         let lags = self.time_constants();
         if lags == Vector3::zeros() {
-            return (self.plain_commands(), Saturation::NONE);
+            return (self.plain_commands(law), Saturation::NONE);
         }
-        self.led_commands(&self.lead_rates(law), &lags)
+        self.led_commands(law, &self.lead_rates(law), &lags)
     }
 
-    /// The unled commands (V̂_a, χ̂, ĥ).
-    fn plain_commands(&self) -> Vector3<f64> {
+    /// The unled commands (V̂_a, χ̂, ĥ); with a hold over the step just taken, at its middle:
+    /// ŷ − (h/2) ŷ′ with the full rates ŷ′ (C9).
+    fn plain_commands(&self, law: &LawOutput) -> Vector3<f64> {
         let x = &self.state;
         let (v, gam, psi) = (x.xi[0], x.xi[1], x.xi[2]);
         let w = self.held.wind;
         let course = (v * psi.sin() * gam.cos() + w[1]).atan2(v * psi.cos() * gam.cos() + w[0]);
-        Vector3::new(v, course, -x.position[2])
+        let plain = Vector3::new(v, course, -x.position[2]);
+        let h = self.time - self.held.time;
+        if self.config.compensation.hold != Hold::SameStep || !(h > 0.0) {
+            return plain;
+        }
+        let rates = Vector3::new(
+            law.xi_dot[0],
+            full_course_rate(&self.model(), x, law, &w),
+            -law.position_dot[2],
+        );
+        plain - 0.5 * h * rates
     }
 
     /// The commands led with `lags` at the model rates `rates`, and whether a lead was cut.
     fn led_commands(
         &self,
+        law: &LawOutput,
         rates: &Vector3<f64>,
         lags: &Vector3<f64>,
     ) -> (Vector3<f64>, Saturation) {
@@ -492,7 +547,7 @@ impl TrackingController {
             &self.config.envelope,
             &self.state,
             rates,
-            &self.plain_commands(),
+            &self.plain_commands(law),
             lags,
         )
     }
@@ -537,7 +592,7 @@ impl TrackingController {
         let x = &self.state;
         let (v, gam, psi) = (x.xi[0], x.xi[1], x.xi[2]);
         let (commands, cut) = self.commands(&law);
-        let tau = self.config.compensation.latency;
+        let tau = self.latency();
         let eta_d = self.config.trajectory.at(self.time).position;
         // With a latency the model tracks η_d(t + τ) and the aircraft flies η̂(t − τ).
         let (model_target, compared) = if tau > 0.0 {
@@ -617,13 +672,21 @@ impl TrackingController {
             h.velocity,
             h.wind,
         ];
-        let scalars = [st.phi, self.time, b.start_time, b.duration, e.time, h.time];
+        let scalars = [
+            st.phi,
+            self.time,
+            b.start_time,
+            b.duration,
+            e.time,
+            h.time,
+            self.communication_step,
+        ];
         let finite = vectors
             .iter()
             .flat_map(|v| v.iter())
             .chain(&scalars)
             .all(|x| x.is_finite());
-        if !finite || st.xi.x <= 0.0 {
+        if !finite || st.xi.x <= 0.0 || self.communication_step < 0.0 {
             return Err(format!(
                 "design-model state is not finite or not physical: {st:?}"
             ));
@@ -658,7 +721,7 @@ impl TrackingController {
 
     /// The tracked reference η_r(t) (η_d with the initial offset faded out) and its derivatives.
     pub fn tracked_reference(&self, t: f64) -> RefPoint {
-        let model_time = t + self.config.compensation.latency;
+        let model_time = t + self.latency();
         self.blend
             .apply(model_time, self.config.trajectory.at(model_time))
     }

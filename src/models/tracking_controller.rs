@@ -5,7 +5,9 @@
 use serde::{Deserialize, Serialize};
 
 use super::{airframe_from, airframe_range, check_substeps};
-use crate::control::compensation::{COURSE_REFERENCE_AIRSPEED, MAX_LATENCY, MAX_TIME_CONSTANT};
+use crate::control::compensation::{
+    Hold, COURSE_REFERENCE_AIRSPEED, MAX_LATENCY, MAX_TIME_CONSTANT,
+};
 use crate::control::controller::horizontal;
 use crate::control::trajectory::{
     check_feasibility, feasibility, FigureEight, InputHold, Line, Racetrack, Waypoints, KINDS,
@@ -161,6 +163,9 @@ variables_with_airframe! {
         LinkLatency = Variable::parameter("link.latency", "s", 0.0,
             "Transport delay of the commands to compensate: the design model runs this far ahead and the observer compares with it as it was this long ago; 0 = none")
             .range(0.0, MAX_LATENCY),
+        LinkHold = Variable::parameter("link.hold", "", 0.0,
+            "When the plant flies the commands sent at a communication point, compensated as the link's sample-and-hold: off (the paper's law), nextStep (held over the coming step: parallel/Jacobi masters such as libcosim and SSP runners, a real link; the model runs h/2 further ahead), sameStep (held over the step that ends there: Gauss-Seidel masters that step the controller first; the commands are the model's at the middle of the step)")
+            .string("off"),
         AutopilotAirspeedTimeConstant = Variable::parameter("autopilot.airspeedTimeConstant", "s", 0.0,
             "First-order lag of the autopilot's airspeed channel, led by V_c = V_hat + T V_hat'; 0 = none")
             .range(0.0, MAX_TIME_CONSTANT),
@@ -238,9 +243,21 @@ pub fn controller_config(values: &Values) -> ControllerConfig {
             heading_rate_form: values.get_bool(AutopilotHeadingRateForm),
             course_reference_airspeed: values.get(AutopilotCourseReferenceAirspeed),
             estimate_lag: values.get_bool(AutopilotEstimateLag),
+            hold: hold_from(values).unwrap_or_default(),
             ..Compensation::default()
         },
     }
+}
+
+/// The `link.hold` the parameter names; an unknown name is refused naming the ones that exist.
+fn hold_from(values: &Values) -> Result<Hold, String> {
+    let name = values.string(CtrlVar::LinkHold);
+    Hold::parse(name).ok_or_else(|| {
+        format!(
+            "link.hold = {name:?} is not a hold; the holds are {}",
+            Hold::NAMES.join(", ")
+        )
+    })
 }
 
 /// The trajectory the `trajectory.*` parameters describe; `file` is read here (relative paths
@@ -358,6 +375,7 @@ impl Model for TrackingControllerFmu {
     fn new_in(values: &Values, context: &mut Context) -> Result<Self, String> {
         let start_time = context.start_time;
         let mut config = controller_config(values);
+        config.compensation.hold = hold_from(values)?;
         config.trajectory = trajectory_from(values, context.resources)?;
         let mut controller = TrackingController::new(&config)?;
         let measured = measurement(values);
@@ -425,6 +443,7 @@ impl Model for TrackingControllerFmu {
             }
         }
         if !self.has_stepped {
+            self.controller.set_communication_step(step);
             self.controller.start(time, &measured);
             self.has_stepped = true;
         }
