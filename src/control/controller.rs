@@ -525,7 +525,7 @@ impl TrackingController {
         let course = (v * psi.sin() * gam.cos() + w[1]).atan2(v * psi.cos() * gam.cos() + w[0]);
         let plain = Vector3::new(v, course, -x.position[2]);
         let h = self.time - self.held.time;
-        if self.config.compensation.hold != Hold::SameStep || !(h > 0.0) {
+        if self.config.compensation.hold != Hold::SameStep || h.is_nan() || h <= 0.0 {
             return plain;
         }
         let rates = Vector3::new(
