@@ -496,6 +496,12 @@ impl TrackingController {
         }
     }
 
+    /// Changes `link.hold` of a running controller (tests compare holds from one state).
+    #[cfg(test)]
+    pub(crate) fn set_hold_for_tests(&mut self, hold: Hold) {
+        self.config.compensation.hold = hold;
+    }
+
     /// The time constants the commands are led with now (told, or estimated), s.
     pub fn time_constants(&self) -> Vector3<f64> {
         let comp = &self.config.compensation;

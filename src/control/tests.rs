@@ -903,3 +903,133 @@ fn vertical_wind_estimate_changes_no_command() {
     assert_eq!(run(0.0), run(-2.0));
     assert_eq!(run(0.0), run(1.5));
 }
+
+/// The paper's start flown for 40 s at `h` (blend on), then one more step from the same state:
+/// the controller after that step and the measurement it held.
+fn after_one_step(hold: compensation::Hold, h: f64) -> (TrackingController, Measurement) {
+    let mut cfg = ControllerConfig::default();
+    cfg.compensation.hold = hold;
+    let mut c = TrackingController::new(&cfg).unwrap();
+    let orbit = InclinedOrbit::default();
+    let wind = Vector3::new(0.0, 3.0, 0.0);
+    let at = |t: f64| {
+        // An aircraft 2 m outside the orbit, flying its velocity.
+        let r = orbit.at(t);
+        Measurement {
+            position: r.position + Vector3::new(2.0, 0.0, 0.0),
+            velocity: r.velocity,
+            wind,
+        }
+    };
+    c.start(0.0, &at(0.0));
+    let n = (40.0 / h).round() as usize;
+    for k in 0..n {
+        c.advance(k as f64 * h, h, &at(k as f64 * h));
+    }
+    (c, at(n as f64 * h))
+}
+
+/// (C9): with `link.hold = sameStep` the commands sent at t_k + h are the design model's at the
+/// middle of the step just taken, to second order in h: an unshifted controller stepped only
+/// h/2 from the same state with the same held measurement gives ŷ(t_k + h/2); the difference
+/// shrinks 4x per halving of h.
+#[test]
+fn same_step_hold_commands_the_middle_of_the_step_to_second_order() {
+    use compensation::Hold;
+    let mut errors = Vec::new();
+    for h in [0.8, 0.4, 0.2] {
+        let (before, m) = after_one_step(Hold::Off, 0.1);
+        let t = before.time();
+        let mut mid = before.clone();
+        mid.advance(t, 0.5 * h, &m);
+        let mut end = before.clone();
+        end.advance(t, h, &m);
+        let want = mid.outputs(&m);
+        // The sameStep command at t + h: the end state's commands shifted back by h/2.
+        let mut same = end.clone();
+        same.set_hold_for_tests(Hold::SameStep);
+        let got = same.outputs(&m);
+        let plain = end.outputs(&m);
+        let err = Vector3::new(
+            got.command_airspeed - want.command_airspeed,
+            crate::angle::wrap_angle(got.command_course - want.command_course) * 15.0,
+            got.command_altitude - want.command_altitude,
+        )
+        .norm();
+        let unshifted = Vector3::new(
+            plain.command_airspeed - want.command_airspeed,
+            crate::angle::wrap_angle(plain.command_course - want.command_course) * 15.0,
+            plain.command_altitude - want.command_altitude,
+        )
+        .norm();
+        // The shift removes the first-order part: far closer than the end-of-step command.
+        assert!(
+            err < 0.2 * unshifted,
+            "h = {h}: {err} vs unshifted {unshifted}"
+        );
+        errors.push(err);
+    }
+    // Measured: 8.6, 2.9, 0.74 mm-equivalent (orders 1.5, 2.0): second order as h shrinks.
+    for pair in errors.windows(2) {
+        let order = (pair[0] / pair[1]).log2();
+        assert!(
+            order > 1.4,
+            "convergence order {order:.2} (errors {errors:?})"
+        );
+    }
+    let overall = (errors[0] / errors[2]).log2() / 2.0;
+    assert!(
+        overall > 1.7,
+        "convergence order {overall:.2} (errors {errors:?})"
+    );
+}
+
+/// (C8): with `link.hold = nextStep` the model runs τ + h/2 ahead, h from the first step, and
+/// keeps it when a master changes its step; `off` and `sameStep` add nothing.
+#[test]
+fn next_step_hold_adds_half_the_first_step_to_the_latency() {
+    use compensation::Hold;
+    for (hold, want) in [
+        (Hold::NextStep, 0.6 + 0.25),
+        (Hold::SameStep, 0.6),
+        (Hold::Off, 0.6),
+    ] {
+        let mut cfg = ControllerConfig::default();
+        cfg.compensation.latency = 0.6;
+        cfg.compensation.hold = hold;
+        let mut c = TrackingController::new(&cfg).unwrap();
+        let m = Measurement {
+            position: Vector3::new(-60.0, -40.0, -100.0),
+            velocity: Vector3::new(15.0, 3.0, 0.0),
+            wind: Vector3::new(0.0, 3.0, 0.0),
+        };
+        c.start(0.0, &m);
+        assert_eq!(
+            c.latency(),
+            0.6,
+            "{hold:?}: h is not known before the first step"
+        );
+        c.advance(0.0, 0.5, &m);
+        assert_eq!(c.latency(), want, "{hold:?}");
+        c.advance(0.5, 0.13, &m);
+        assert_eq!(
+            c.latency(),
+            want,
+            "{hold:?}: a changed step keeps the first"
+        );
+        assert!(c.outputs(&m).command_airspeed.is_finite());
+        // The first step restarted the model τ + h/2 ahead: the same as telling the latency.
+        if hold == Hold::NextStep {
+            let mut told = cfg.clone();
+            told.compensation.hold = Hold::Off;
+            told.compensation.latency = want;
+            let mut d = TrackingController::new(&told).unwrap();
+            d.start(0.0, &m);
+            d.advance(0.0, 0.5, &m);
+            let mut e = TrackingController::new(&cfg).unwrap();
+            e.start(0.0, &m);
+            e.advance(0.0, 0.5, &m);
+            assert!((d.state().position - e.state().position).norm() < 1e-9);
+        }
+    }
+}
