@@ -78,6 +78,9 @@ def _replay(row, meta, folder: str, scenario) -> tuple[str, str]:
     # The main job flies the paper's wind unless the file sets one: always give the run's.
     plant.setdefault("environment.windNorth", 0.0)
     plant.setdefault("environment.windEast", 0.0)
+    # The campaign flew the controller's own link.hold (off unless the spec sets it); the main
+    # job would tell it sameStep.
+    controller.setdefault("link.hold", "off")
     os.makedirs(folder, exist_ok=True)
     path = os.path.join(folder, f"run-{int(row['run']):05d}.json")
     write_parameter_set(path, ParameterSet(controller=controller, plant=plant,

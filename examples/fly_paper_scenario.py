@@ -230,7 +230,9 @@ def main(argv=None):
                         "is told its channel lags (from the plant's gains) unless the parameter file tells them or "
                         "--no-compensation")
     parser.add_argument("--no-compensation", action="store_true",
-                        help="do not tell the controller the latency or the autopilot's lags (today's controller)")
+                        help="do not tell the controller the latency, the link's hold or the autopilot's lags "
+                        "(the paper's law); by default it is told that this master holds each command over the "
+                        "step it was computed for (link.hold = sameStep)")
     parser.add_argument("--params", metavar="FILE", default=None,
                         help="JSON parameter set for the two FMUs (examples/cosim.py, ParameterSet); "
                         "the options above win over it")
@@ -303,9 +305,12 @@ def main(argv=None):
         nominal = general_aviation_lags(os.path.join(args.fmu_dir, "UavPlant.fmu"), plant_start)
         # Identified values in the parameter file win over the nominal ones.
         controller_start = {**nominal, **controller_start}
+    # This master steps the controller first (examples/cosim.py): the plant flies each command
+    # over the step it was computed for, which the controller compensates (link.hold, issue 21).
+    controller_start.setdefault("link.hold", "sameStep")
     if args.no_compensation:
         controller_start = {k: v for k, v in controller_start.items()
-                            if not (k == "link.latency" or k.startswith("autopilot."))}
+                            if not (k.startswith("link.") or k.startswith("autopilot."))}
     os.makedirs(args.out, exist_ok=True)
 
     n_steps = int(round(args.duration / args.step))
