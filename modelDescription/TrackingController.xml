@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TrackingController" guid="{4974e734-ab91-da7c-88a5-d97a19662bee}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TrackingController" guid="{5ff048b4-97d7-9127-5d3f-7ed2cecd9eb4}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TrackingController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -284,58 +284,61 @@
     <ScalarVariable name="link.latency" valueReference="77" description="Transport delay of the commands to compensate: the design model runs this far ahead and the observer compares with it as it was this long ago; 0 = none" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" max="5.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="link.hold" valueReference="78" description="When the plant flies the commands sent at a communication point, compensated as the link&apos;s sample-and-hold: off (the paper&apos;s law), nextStep (held over the coming step: parallel/Jacobi masters such as libcosim and SSP runners, a real link; the model runs h/2 further ahead), sameStep (held over the step that ends there: Gauss-Seidel masters that step the controller first; the commands are the model&apos;s at the middle of the step)" causality="parameter" variability="fixed" initial="exact">
-      <String start="off"/>
-    </ScalarVariable>
-    <ScalarVariable name="autopilot.airspeedTimeConstant" valueReference="79" description="First-order lag of the autopilot&apos;s airspeed channel, led by V_c = V_hat + T V_hat&apos;; 0 = none" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="autopilot.airspeedTimeConstant" valueReference="78" description="First-order lag of the autopilot&apos;s airspeed channel, led by V_c = V_hat + T V_hat&apos;; 0 = none" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" max="30.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="autopilot.courseTimeConstant" valueReference="80" description="First-order lag of the autopilot&apos;s course channel, led by chi_c = chi_hat + T chi_hat&apos; (or T psi_hat&apos; in heading-rate form); 0 = none" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="autopilot.courseTimeConstant" valueReference="79" description="First-order lag of the autopilot&apos;s course channel, led by chi_c = chi_hat + T chi_hat&apos; (or T psi_hat&apos; in heading-rate form); 0 = none" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" max="30.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="autopilot.altitudeTimeConstant" valueReference="81" description="First-order lag of the autopilot&apos;s altitude channel, led by h_c = h_hat + T h_hat&apos;; 0 = none" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="autopilot.altitudeTimeConstant" valueReference="80" description="First-order lag of the autopilot&apos;s altitude channel, led by h_c = h_hat + T h_hat&apos;; 0 = none" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" max="30.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="autopilot.headingRateForm" valueReference="82" description="The course lag acts on the heading: the autopilot banks in proportion to the course error and turns at psi&apos; = (g/V) tan(bank), as general-aviation autopilots do" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="autopilot.headingRateForm" valueReference="81" description="The course lag acts on the heading: the autopilot banks in proportion to the course error and turns at psi&apos; = (g/V) tan(bank), as general-aviation autopilots do" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
-    <ScalarVariable name="autopilot.courseReferenceAirspeed" valueReference="83" description="Heading-rate form: the airspeed V at which autopilot.courseTimeConstant T holds (bank per course error K = V/(g T))" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="autopilot.courseReferenceAirspeed" valueReference="82" description="Heading-rate form: the airspeed V at which autopilot.courseTimeConstant T holds (bank per course error K = V/(g T))" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="0.001" max="1000.0" start="15.0"/>
     </ScalarVariable>
-    <ScalarVariable name="autopilot.estimateLag" valueReference="84" description="Estimate the three channel time constants online from the commands sent and the measured velocity and altitude, and lead with the estimates" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="autopilot.estimateLag" valueReference="83" description="Estimate the three channel time constants online from the commands sent and the measured velocity and altitude, and lead with the estimates" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
-    <ScalarVariable name="estimate.airspeedTimeConstant" valueReference="85" description="Airspeed time constant the commands are led with now (told, or estimated with autopilot.estimateLag)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="estimate.airspeedTimeConstant" valueReference="84" description="Airspeed time constant the commands are led with now (told, or estimated with autopilot.estimateLag)" causality="output" variability="continuous" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="estimate.courseTimeConstant" valueReference="86" description="Course time constant the commands are led with now" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="estimate.courseTimeConstant" valueReference="85" description="Course time constant the commands are led with now" causality="output" variability="continuous" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="estimate.altitudeTimeConstant" valueReference="87" description="Altitude time constant the commands are led with now" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="estimate.altitudeTimeConstant" valueReference="86" description="Altitude time constant the commands are led with now" causality="output" variability="continuous" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.mass" valueReference="88" description="Design-model mass m" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="link.hold" valueReference="87" description="When the plant flies the commands sent at a communication point, compensated as the link&apos;s sample-and-hold: off (the paper&apos;s law), nextStep (held over the coming step: parallel/Jacobi masters such as libcosim and SSP runners, a real link; the model runs h/2 further ahead), sameStep (held over the step that ends there: Gauss-Seidel masters that step the controller first; the commands are the model&apos;s at the middle of the step)" causality="parameter" variability="fixed" initial="exact">
+      <String start="off"/>
+    </ScalarVariable>
+    <ScalarVariable name="saturation" valueReference="88" description="Which limits acted in the last step, a bit set (0 = none; saturated = saturation &gt; 0): 1 airspeed, 2 flightPathAngle, 4 roll, 8 rollRate, 16 loadFactor, 32 thrust, 64 singularity guard, 128 invalid input replaced, 256 a latency/lag compensation cut" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="airframe.mass" valueReference="89" description="Design-model mass m" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0.001" max="100000.0" start="1.56"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.wingArea" valueReference="89" description="Design-model wing area S" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.wingArea" valueReference="90" description="Design-model wing area S" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m2" min="0.0001" max="1000.0" start="0.2589"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.wingSpan" valueReference="90" description="Design-model wing span b" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.wingSpan" valueReference="91" description="Design-model wing span b" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.01" max="100.0" start="1.4224"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.airDensity" valueReference="91" description="Design-model air density rho" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.airDensity" valueReference="92" description="Design-model air density rho" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg/m3" min="0.001" max="10.0" start="1.2682"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.parasiticDrag" valueReference="92" description="Design-model parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.parasiticDrag" valueReference="93" description="Design-model parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.0" max="10.0" start="0.025"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.oswaldEfficiency" valueReference="93" description="Design-model Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.oswaldEfficiency" valueReference="94" description="Design-model Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.01" max="1.0" start="0.9"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.maxLiftCoefficient" valueReference="94" description="Design-model maximum lift coefficient (stall)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.maxLiftCoefficient" valueReference="95" description="Design-model maximum lift coefficient (stall)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.01" max="10.0" start="1.2"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.maxThrust" valueReference="95" description="Design-model thrust limit" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.maxThrust" valueReference="96" description="Design-model thrust limit" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" min="0.0" max="1000000.0" start="10.0"/>
     </ScalarVariable>
   </ModelVariables>
@@ -367,9 +370,10 @@
       <Unknown index="33" dependencies="" dependenciesKind=""/>
       <Unknown index="67" dependencies="" dependenciesKind=""/>
       <Unknown index="68" dependencies="" dependenciesKind=""/>
+      <Unknown index="85" dependencies="" dependenciesKind=""/>
       <Unknown index="86" dependencies="" dependenciesKind=""/>
       <Unknown index="87" dependencies="" dependenciesKind=""/>
-      <Unknown index="88" dependencies="" dependenciesKind=""/>
+      <Unknown index="89" dependencies="" dependenciesKind=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="10"/>
@@ -398,9 +402,10 @@
       <Unknown index="33"/>
       <Unknown index="67"/>
       <Unknown index="68"/>
+      <Unknown index="85"/>
       <Unknown index="86"/>
       <Unknown index="87"/>
-      <Unknown index="88"/>
+      <Unknown index="89"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

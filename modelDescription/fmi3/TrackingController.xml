@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="TrackingController" instantiationToken="{4974e734-ab91-da7c-88a5-d97a19662bee}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="TrackingController" instantiationToken="{5ff048b4-97d7-9127-5d3f-7ed2cecd9eb4}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="TrackingController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -50,7 +50,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="300.0" stepSize="0.2"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="96" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="time" valueReference="97" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
     <Float64 name="position.north" valueReference="0" description="Measured UAV position eta, north" causality="input" variability="continuous" unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     <Float64 name="position.east" valueReference="1" description="Measured UAV position eta, east" causality="input" variability="continuous" unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     <Float64 name="position.down" valueReference="2" description="Measured UAV position eta, down" causality="input" variability="continuous" unit="m" min="-10000000.0" max="10000000.0" start="-100.0"/>
@@ -133,26 +133,27 @@
     <Boolean name="useVelocityInput" valueReference="75" description="delta&apos; from the velocity.* inputs (true) or from successive position samples (false, for plants without velocity)" causality="parameter" variability="fixed" initial="exact" start="true"/>
     <Float64 name="integration.step" valueReference="76" description="Fixed RK4 step of the design model inside each communication step" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.0001" max="1.0" start="0.05"/>
     <Float64 name="link.latency" valueReference="77" description="Transport delay of the commands to compensate: the design model runs this far ahead and the observer compares with it as it was this long ago; 0 = none" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.0" max="5.0" start="0.0"/>
-    <String name="link.hold" valueReference="78" description="When the plant flies the commands sent at a communication point, compensated as the link&apos;s sample-and-hold: off (the paper&apos;s law), nextStep (held over the coming step: parallel/Jacobi masters such as libcosim and SSP runners, a real link; the model runs h/2 further ahead), sameStep (held over the step that ends there: Gauss-Seidel masters that step the controller first; the commands are the model&apos;s at the middle of the step)" causality="parameter" variability="fixed" initial="exact">
+    <Float64 name="autopilot.airspeedTimeConstant" valueReference="78" description="First-order lag of the autopilot&apos;s airspeed channel, led by V_c = V_hat + T V_hat&apos;; 0 = none" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.0" max="30.0" start="0.0"/>
+    <Float64 name="autopilot.courseTimeConstant" valueReference="79" description="First-order lag of the autopilot&apos;s course channel, led by chi_c = chi_hat + T chi_hat&apos; (or T psi_hat&apos; in heading-rate form); 0 = none" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.0" max="30.0" start="0.0"/>
+    <Float64 name="autopilot.altitudeTimeConstant" valueReference="80" description="First-order lag of the autopilot&apos;s altitude channel, led by h_c = h_hat + T h_hat&apos;; 0 = none" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.0" max="30.0" start="0.0"/>
+    <Boolean name="autopilot.headingRateForm" valueReference="81" description="The course lag acts on the heading: the autopilot banks in proportion to the course error and turns at psi&apos; = (g/V) tan(bank), as general-aviation autopilots do" causality="parameter" variability="fixed" initial="exact" start="false"/>
+    <Float64 name="autopilot.courseReferenceAirspeed" valueReference="82" description="Heading-rate form: the airspeed V at which autopilot.courseTimeConstant T holds (bank per course error K = V/(g T))" causality="parameter" variability="fixed" initial="exact" unit="m/s" min="0.001" max="1000.0" start="15.0"/>
+    <Boolean name="autopilot.estimateLag" valueReference="83" description="Estimate the three channel time constants online from the commands sent and the measured velocity and altitude, and lead with the estimates" causality="parameter" variability="fixed" initial="exact" start="false"/>
+    <Float64 name="estimate.airspeedTimeConstant" valueReference="84" description="Airspeed time constant the commands are led with now (told, or estimated with autopilot.estimateLag)" causality="output" variability="continuous" initial="calculated" unit="s"/>
+    <Float64 name="estimate.courseTimeConstant" valueReference="85" description="Course time constant the commands are led with now" causality="output" variability="continuous" initial="calculated" unit="s"/>
+    <Float64 name="estimate.altitudeTimeConstant" valueReference="86" description="Altitude time constant the commands are led with now" causality="output" variability="continuous" initial="calculated" unit="s"/>
+    <String name="link.hold" valueReference="87" description="When the plant flies the commands sent at a communication point, compensated as the link&apos;s sample-and-hold: off (the paper&apos;s law), nextStep (held over the coming step: parallel/Jacobi masters such as libcosim and SSP runners, a real link; the model runs h/2 further ahead), sameStep (held over the step that ends there: Gauss-Seidel masters that step the controller first; the commands are the model&apos;s at the middle of the step)" causality="parameter" variability="fixed" initial="exact">
       <Start value="off"/>
     </String>
-    <Float64 name="autopilot.airspeedTimeConstant" valueReference="79" description="First-order lag of the autopilot&apos;s airspeed channel, led by V_c = V_hat + T V_hat&apos;; 0 = none" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.0" max="30.0" start="0.0"/>
-    <Float64 name="autopilot.courseTimeConstant" valueReference="80" description="First-order lag of the autopilot&apos;s course channel, led by chi_c = chi_hat + T chi_hat&apos; (or T psi_hat&apos; in heading-rate form); 0 = none" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.0" max="30.0" start="0.0"/>
-    <Float64 name="autopilot.altitudeTimeConstant" valueReference="81" description="First-order lag of the autopilot&apos;s altitude channel, led by h_c = h_hat + T h_hat&apos;; 0 = none" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.0" max="30.0" start="0.0"/>
-    <Boolean name="autopilot.headingRateForm" valueReference="82" description="The course lag acts on the heading: the autopilot banks in proportion to the course error and turns at psi&apos; = (g/V) tan(bank), as general-aviation autopilots do" causality="parameter" variability="fixed" initial="exact" start="false"/>
-    <Float64 name="autopilot.courseReferenceAirspeed" valueReference="83" description="Heading-rate form: the airspeed V at which autopilot.courseTimeConstant T holds (bank per course error K = V/(g T))" causality="parameter" variability="fixed" initial="exact" unit="m/s" min="0.001" max="1000.0" start="15.0"/>
-    <Boolean name="autopilot.estimateLag" valueReference="84" description="Estimate the three channel time constants online from the commands sent and the measured velocity and altitude, and lead with the estimates" causality="parameter" variability="fixed" initial="exact" start="false"/>
-    <Float64 name="estimate.airspeedTimeConstant" valueReference="85" description="Airspeed time constant the commands are led with now (told, or estimated with autopilot.estimateLag)" causality="output" variability="continuous" initial="calculated" unit="s"/>
-    <Float64 name="estimate.courseTimeConstant" valueReference="86" description="Course time constant the commands are led with now" causality="output" variability="continuous" initial="calculated" unit="s"/>
-    <Float64 name="estimate.altitudeTimeConstant" valueReference="87" description="Altitude time constant the commands are led with now" causality="output" variability="continuous" initial="calculated" unit="s"/>
-    <Float64 name="airframe.mass" valueReference="88" description="Design-model mass m" causality="parameter" variability="fixed" initial="exact" unit="kg" min="0.001" max="100000.0" start="1.56"/>
-    <Float64 name="airframe.wingArea" valueReference="89" description="Design-model wing area S" causality="parameter" variability="fixed" initial="exact" unit="m2" min="0.0001" max="1000.0" start="0.2589"/>
-    <Float64 name="airframe.wingSpan" valueReference="90" description="Design-model wing span b" causality="parameter" variability="fixed" initial="exact" unit="m" min="0.01" max="100.0" start="1.4224"/>
-    <Float64 name="airframe.airDensity" valueReference="91" description="Design-model air density rho" causality="parameter" variability="fixed" initial="exact" unit="kg/m3" min="0.001" max="10.0" start="1.2682"/>
-    <Float64 name="airframe.parasiticDrag" valueReference="92" description="Design-model parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact" unit="1" min="0.0" max="10.0" start="0.025"/>
-    <Float64 name="airframe.oswaldEfficiency" valueReference="93" description="Design-model Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)" causality="parameter" variability="fixed" initial="exact" unit="1" min="0.01" max="1.0" start="0.9"/>
-    <Float64 name="airframe.maxLiftCoefficient" valueReference="94" description="Design-model maximum lift coefficient (stall)" causality="parameter" variability="fixed" initial="exact" unit="1" min="0.01" max="10.0" start="1.2"/>
-    <Float64 name="airframe.maxThrust" valueReference="95" description="Design-model thrust limit" causality="parameter" variability="fixed" initial="exact" unit="N" min="0.0" max="1000000.0" start="10.0"/>
+    <Int32 name="saturation" valueReference="88" description="Which limits acted in the last step, a bit set (0 = none; saturated = saturation &gt; 0): 1 airspeed, 2 flightPathAngle, 4 roll, 8 rollRate, 16 loadFactor, 32 thrust, 64 singularity guard, 128 invalid input replaced, 256 a latency/lag compensation cut" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="airframe.mass" valueReference="89" description="Design-model mass m" causality="parameter" variability="fixed" initial="exact" unit="kg" min="0.001" max="100000.0" start="1.56"/>
+    <Float64 name="airframe.wingArea" valueReference="90" description="Design-model wing area S" causality="parameter" variability="fixed" initial="exact" unit="m2" min="0.0001" max="1000.0" start="0.2589"/>
+    <Float64 name="airframe.wingSpan" valueReference="91" description="Design-model wing span b" causality="parameter" variability="fixed" initial="exact" unit="m" min="0.01" max="100.0" start="1.4224"/>
+    <Float64 name="airframe.airDensity" valueReference="92" description="Design-model air density rho" causality="parameter" variability="fixed" initial="exact" unit="kg/m3" min="0.001" max="10.0" start="1.2682"/>
+    <Float64 name="airframe.parasiticDrag" valueReference="93" description="Design-model parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact" unit="1" min="0.0" max="10.0" start="0.025"/>
+    <Float64 name="airframe.oswaldEfficiency" valueReference="94" description="Design-model Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)" causality="parameter" variability="fixed" initial="exact" unit="1" min="0.01" max="1.0" start="0.9"/>
+    <Float64 name="airframe.maxLiftCoefficient" valueReference="95" description="Design-model maximum lift coefficient (stall)" causality="parameter" variability="fixed" initial="exact" unit="1" min="0.01" max="10.0" start="1.2"/>
+    <Float64 name="airframe.maxThrust" valueReference="96" description="Design-model thrust limit" causality="parameter" variability="fixed" initial="exact" unit="N" min="0.0" max="1000000.0" start="10.0"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="9" dependencies=""/>
@@ -181,9 +182,10 @@
     <Output valueReference="32" dependencies=""/>
     <Output valueReference="66" dependencies=""/>
     <Output valueReference="67" dependencies=""/>
+    <Output valueReference="84" dependencies=""/>
     <Output valueReference="85" dependencies=""/>
     <Output valueReference="86" dependencies=""/>
-    <Output valueReference="87" dependencies=""/>
+    <Output valueReference="88" dependencies=""/>
     <InitialUnknown valueReference="9" dependencies=""/>
     <InitialUnknown valueReference="10" dependencies=""/>
     <InitialUnknown valueReference="11" dependencies=""/>
@@ -210,8 +212,9 @@
     <InitialUnknown valueReference="32" dependencies=""/>
     <InitialUnknown valueReference="66" dependencies=""/>
     <InitialUnknown valueReference="67" dependencies=""/>
+    <InitialUnknown valueReference="84" dependencies=""/>
     <InitialUnknown valueReference="85" dependencies=""/>
     <InitialUnknown valueReference="86" dependencies=""/>
-    <InitialUnknown valueReference="87" dependencies=""/>
+    <InitialUnknown valueReference="88" dependencies=""/>
   </ModelStructure>
 </fmiModelDescription>

@@ -163,9 +163,6 @@ variables_with_airframe! {
         LinkLatency = Variable::parameter("link.latency", "s", 0.0,
             "Transport delay of the commands to compensate: the design model runs this far ahead and the observer compares with it as it was this long ago; 0 = none")
             .range(0.0, MAX_LATENCY),
-        LinkHold = Variable::parameter("link.hold", "", 0.0,
-            "When the plant flies the commands sent at a communication point, compensated as the link's sample-and-hold: off (the paper's law), nextStep (held over the coming step: parallel/Jacobi masters such as libcosim and SSP runners, a real link; the model runs h/2 further ahead), sameStep (held over the step that ends there: Gauss-Seidel masters that step the controller first; the commands are the model's at the middle of the step)")
-            .string("off"),
         AutopilotAirspeedTimeConstant = Variable::parameter("autopilot.airspeedTimeConstant", "s", 0.0,
             "First-order lag of the autopilot's airspeed channel, led by V_c = V_hat + T V_hat'; 0 = none")
             .range(0.0, MAX_TIME_CONSTANT),
@@ -191,6 +188,12 @@ variables_with_airframe! {
             "Course time constant the commands are led with now"),
         EstimateAltitudeTimeConstant = Variable::output("estimate.altitudeTimeConstant", "s",
             "Altitude time constant the commands are led with now"),
+        LinkHold = Variable::parameter("link.hold", "", 0.0,
+            "When the plant flies the commands sent at a communication point, compensated as the link's sample-and-hold: off (the paper's law), nextStep (held over the coming step: parallel/Jacobi masters such as libcosim and SSP runners, a real link; the model runs h/2 further ahead), sameStep (held over the step that ends there: Gauss-Seidel masters that step the controller first; the commands are the model's at the middle of the step)")
+            .string("off"),
+        SaturationBits = Variable::output("saturation", "",
+            "Which limits acted in the last step, a bit set (0 = none; saturated = saturation > 0): 1 airspeed, 2 flightPathAngle, 4 roll, 8 rollRate, 16 loadFactor, 32 thrust, 64 singularity guard, 128 invalid input replaced, 256 a latency/lag compensation cut")
+            .int32(),
     }
 }
 
@@ -485,6 +488,7 @@ impl Model for TrackingControllerFmu {
             values.set(var, value);
         }
         values.set_bool(Saturated, o.saturated);
+        values.set(SaturationBits, f64::from(o.saturation.0));
         // The margin is finite unless the trajectory has no flight condition at all.
         let margin = if self.margin.0.is_finite() {
             self.margin.0.clamp(-1e9, 1e9)
