@@ -10,6 +10,7 @@
 //! (`docs/closed-loop-bounds.md`).
 
 use nalgebra::Vector3;
+use uav_track_fmu::control::compensation::Hold;
 use uav_track_fmu::scenario::{fly, Scenario};
 
 /// The paper's ultimate bound N̄/ℓ = 1 m/s / 0.1 1/s.
@@ -145,6 +146,28 @@ fn the_readme_headline_figures_hold_within_their_rounding() {
     assert!(near(f.max_model_error, 0.004, 0.001), "{f:?}");
     assert!(near(f.max_observer_error, 0.22, 0.01), "{f:?}");
     assert!(near(f.saturation_time, 4.1, 0.1), "{f:?}");
+}
+
+#[test]
+fn the_readme_headline_figures_with_the_hold_told_hold_within_their_rounding() {
+    // README "Results: the paper's scenario", the main job's column: the same loop told that
+    // its master holds each command over the step it was computed for (link.hold = sameStep).
+    let near = |value: f64, printed: f64, last_digit: f64| (value - printed).abs() <= last_digit;
+    let mut scenario = Scenario::paper();
+    scenario.controller.compensation.hold = Hold::SameStep;
+    let f = figures(&scenario);
+    assert!(near(f.max_tracking_error, 0.20, 0.01), "{f:?}");
+    assert!(near(f.rms_tracking_error, 0.14, 0.01), "{f:?}");
+    assert!(near(f.time_within_10m, 44.0, 1.0), "{f:?}");
+    assert!(near(f.max_model_error, 0.008, 0.001), "{f:?}");
+    assert!(near(f.max_observer_error, 0.20, 0.01), "{f:?}");
+    assert!(near(f.saturation_time, 4.6, 0.1), "{f:?}");
+    assert!(near(f.min_airspeed_command, 10.1, 0.1), "{f:?}");
+    assert!(near(f.max_airspeed_command, 18.0, 0.1), "{f:?}");
+    scenario.step = 1.0;
+    let f = figures(&scenario);
+    assert!(near(f.max_tracking_error, 0.24, 0.01), "{f:?}");
+    assert!(near(f.rms_tracking_error, 0.13, 0.01), "{f:?}");
 }
 
 #[test]
