@@ -604,6 +604,8 @@ pub struct LagEstimator {
     pub refused: [bool; 3],
     /// Per channel: the last fit exceeded [`MAX_TIME_CONSTANT`] and was clipped.
     pub clipped: [bool; 3],
+    /// Per channel: how long the fit has been used without a refusal, s.
+    used_for: [f64; 3],
 }
 
 impl LagEstimator {
@@ -689,11 +691,18 @@ impl LagEstimator {
             let used = confidence >= ESTIMATOR_MIN_CONFIDENCE && fit > 0.0;
             self.refused[i] = !used;
             self.clipped[i] = used && fit > MAX_TIME_CONSTANT;
-            self.estimate[i] = if used {
-                fit.min(MAX_TIME_CONSTANT)
-            } else {
-                0.0
-            };
+            if used {
+                self.used_for[i] += dt;
+                self.estimate[i] = fit.min(MAX_TIME_CONSTANT);
+            } else if self.used_for[i] < ESTIMATOR_MEMORY {
+                // A lag seen for less than a memory is not trusted: led with 0.
+                self.used_for[i] = 0.0;
+                self.estimate[i] = 0.0;
+            }
+            // A lag fitted without a refusal for a whole memory is kept when the fit later
+            // loses confidence (docs §3): dropping it to 0 is the untold controller's error
+            // again (JSBSim's c172x: its airspeed lead, used from 30 s, refused at 365 s; the
+            // error went from ≤ 19 m to 38 m).
         }
     }
 
@@ -749,6 +758,7 @@ impl LagEstimator {
         });
         previous
             && self.flown.is_finite()
+            && self.used_for.iter().all(|t| t.is_finite() && *t >= 0.0)
             && self
                 .sxy
                 .iter()
