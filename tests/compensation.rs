@@ -24,6 +24,12 @@ struct LagPlant {
     airspeed: f64,
     heading: f64,
     altitude: f64,
+    /// Heading-rate form only: the bank follows K (χ_c − χ), clipped to ±`bank_limit`, through a
+    /// first-order lag of `bank_lag` s (0: at once): a second-order, saturating course loop like
+    /// JSBSim's c172ap heading hold.
+    bank_lag: f64,
+    bank_limit: f64,
+    bank: f64,
 }
 
 impl LagPlant {
@@ -37,6 +43,18 @@ impl LagPlant {
             airspeed: 15.0,
             heading: 0.0,
             altitude: 100.0,
+            bank_lag: 0.0,
+            bank_limit: 1.0,
+            bank: 0.0,
+        }
+    }
+
+    /// The c172ap-like aircraft: bank clipped to ±30° behind a 2 s lag, and a slow throttle.
+    fn second_order(lags: [f64; 3]) -> Self {
+        Self {
+            bank_lag: 2.0,
+            bank_limit: 30f64.to_radians(),
+            ..Self::new(lags, true)
         }
     }
 
@@ -76,7 +94,13 @@ impl LagPlant {
             let error = wrap(command[1] - self.course());
             let heading_rate = if self.heading_rate_form {
                 let k = COURSE_REFERENCE_AIRSPEED / (GRAVITY * tc);
-                GRAVITY / self.airspeed * (k * error).clamp(-1.0, 1.0).tan()
+                let wanted = (k * error).clamp(-self.bank_limit, self.bank_limit);
+                if self.bank_lag > 0.0 {
+                    self.bank += (wanted - self.bank) / self.bank_lag * dt;
+                } else {
+                    self.bank = wanted;
+                }
+                GRAVITY / self.airspeed * self.bank.tan()
             } else {
                 // χ′ = error/T_χ through dχ/dψ = V (v·e_ψ)/V_g².
                 let (s, c) = self.heading.sin_cos();
@@ -213,4 +237,46 @@ fn the_lags_are_estimated_online() {
         assert!(relative < 0.2, "channel {i}: {:?}", f.time_constants);
     }
     assert!(f.max_error < 3.0, "{} m", f.max_error);
+}
+
+/// docs/autopilot-compensation.md §2b: a course loop of second order that clips its bank, and a
+/// slow throttle (ℓ T_V = 2: the along-track observer loop T_V s² + s + ℓ has ζ = 0.35). The
+/// first-order leads and the estimate must never fly it worse than telling nothing.
+#[test]
+fn on_a_second_order_saturating_loop_with_a_slow_throttle_no_lead_is_worse_than_none() {
+    let lags = [20.0, 5.0, 3.0];
+    let plant = LagPlant::second_order(lags);
+    let untold = fly(plant, 0, Compensation::default(), 420.0, 300.0).max_error;
+    let all = fly(plant, 0, told(0.0, lags, true), 420.0, 300.0).max_error;
+    let summed = fly(plant, 0, told(0.0, [20.0, 7.0, 3.0], true), 420.0, 300.0).max_error;
+    let course_only = fly(plant, 0, told(0.0, [0.0, 7.0, 0.0], true), 420.0, 300.0).max_error;
+    let estimating = Compensation {
+        heading_rate_form: true,
+        estimate_lag: true,
+        ..Compensation::default()
+    };
+    let estimated = fly(plant, 0, estimating, 420.0, 300.0);
+    eprintln!(
+        "second order, slow throttle: untold {untold:.2} m, all told {all:.2} m (course lag + bank lag told: {summed:.2} m), course only \
+         {course_only:.2} m, estimated {:.2} m (T = {:.2?} s)",
+        estimated.max_error, estimated.time_constants
+    );
+    assert!(untold > 20.0, "the lags must matter: {untold} m");
+    // Measured 93.4 m untold; 2.30 m told the steady-turn lag; 1.85 m estimated.
+    assert!(
+        all < 3.0 && estimated.max_error < 3.0,
+        "{all} m, {} m",
+        estimated.max_error
+    );
+    // The course estimate is the steady-turn lag 1/(g K/V) = 5 s; the bank lag adds none.
+    assert!(
+        (estimated.time_constants[1] - 5.0).abs() < 0.3,
+        "{:?}",
+        estimated.time_constants
+    );
+    // Leading by the sum of the loop's time constants (7 s) over-leads the turn (17.9 m), and
+    // leaving the slow throttle unled costs half of the untold error (51.3 m): both still
+    // better than nothing told.
+    assert!(summed > 3.0 * all && summed < untold, "{summed} m");
+    assert!(course_only < untold, "{course_only} m");
 }
