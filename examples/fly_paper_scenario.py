@@ -229,10 +229,14 @@ def main(argv=None):
                         "(bank proportional to course error, autopilot.kind = 1); with general-aviation the controller "
                         "is told its channel lags (from the plant's gains) unless the parameter file tells them or "
                         "--no-compensation")
+    parser.add_argument("--hold", action="store_true",
+                        help="tell the controller that this master flies each command over the step it was "
+                        "computed for (link.hold = sameStep): the paper's scenario 0.20 m instead of 1.01 m at "
+                        "5 Hz; not the default, since it also takes away what that timing did for an untold "
+                        "autopilot lag (docs/autopilot-compensation.md section 4)")
     parser.add_argument("--no-compensation", action="store_true",
                         help="do not tell the controller the latency, the link's hold or the autopilot's lags "
-                        "(the paper's law); by default it is told that this master holds each command over the "
-                        "step it was computed for (link.hold = sameStep)")
+                        "(the paper's law)")
     parser.add_argument("--params", metavar="FILE", default=None,
                         help="JSON parameter set for the two FMUs (examples/cosim.py, ParameterSet); "
                         "the options above win over it")
@@ -259,6 +263,8 @@ def main(argv=None):
     if args.trajectory == "input":
         parser.error("--trajectory input needs a trajectory source FMU beside the controller; "
                      "see tests/python/test_trajectories.py for a three-FMU master")
+    if args.hold and args.no_compensation:
+        parser.error("--hold tells the controller about the link, --no-compensation tells it nothing: give one")
     if args.step > args.duration:
         parser.error(f"--step {args.step:g} is longer than --duration {args.duration:g}")
     if args.latency is not None and args.latency > MAX_LATENCY:
@@ -305,9 +311,10 @@ def main(argv=None):
         nominal = general_aviation_lags(os.path.join(args.fmu_dir, "UavPlant.fmu"), plant_start)
         # Identified values in the parameter file win over the nominal ones.
         controller_start = {**nominal, **controller_start}
-    # This master steps the controller first (examples/cosim.py): the plant flies each command
-    # over the step it was computed for, which the controller compensates (link.hold, issue 21).
-    controller_start.setdefault("link.hold", "sameStep")
+    if args.hold:
+        # This master steps the controller first (examples/cosim.py): the plant flies each
+        # command over the step it was computed for, which the controller compensates.
+        controller_start["link.hold"] = "sameStep"
     if args.no_compensation:
         controller_start = {k: v for k, v in controller_start.items()
                             if not (k.startswith("link.") or k.startswith("autopilot."))}

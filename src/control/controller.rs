@@ -539,7 +539,12 @@ impl TrackingController {
             full_course_rate(&self.model(), x, law, &w),
             -law.position_dot[2],
         );
-        plain - 0.5 * h * rates
+        let mut shifted = plain - 0.5 * h * rates;
+        // The model's airspeed at mid-step was inside the envelope; its first-order estimate
+        // can step past it (JSBSim c172x: 55.01 m/s for 55): clamped, as the true value is.
+        let env = &self.config.envelope;
+        shifted[0] = shifted[0].clamp(env.airspeed_min, env.airspeed_max);
+        shifted
     }
 
     /// The commands led with `lags` at the model rates `rates`, and whether a lead was cut.
