@@ -1,0 +1,141 @@
+#!/usr/bin/env python3
+"""Issue 17's table on real aircraft: TrackingController.fmu flying JsbsimPlant.fmu (JSBSim's c172x
+under c172ap.xml, the c310 under c310ap.xml) through the fmpy master of examples/cosim.py.
+
+For each aircraft, each wind (calm; 5 m/s from the west = environment.windEast 5) and each way of
+telling the controller about the autopilot (``untold``: the controller's defaults plus the
+aircraft's parameter set examples/jsbsim_<aircraft>.json; ``estimateLag``: the same plus
+``autopilot.estimateLag = true``), flies --duration s at a --step s communication step and prints
+the max and RMS of the controller's ``error.tracking`` after the judging time (the c172x: 300 s,
+the issue's; the others: two orbit periods 4 pi R / V_g).
+
+    .venv/bin/python examples/real_aircraft.py                      # the whole table (8 flights)
+    .venv/bin/python examples/real_aircraft.py --aircraft c310 --wind 5 --mode estimateLag
+    .venv/bin/python examples/real_aircraft.py --no-wind-correction  # course as heading setpoint
+
+Needs target/fmu/TrackingController.fmu and target/fmu/JsbsimPlant.fmu (cargo run --release
+-p fmu-build writes both).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+import time as wallclock
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cosim import ParameterSetError, connect_by_name, read_parameter_set  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+AIRCRAFT = ("c172x", "c310")
+MODES = {"untold": {}, "estimateLag": {"autopilot.estimateLag": True}}
+JUDGE_AFTER = {"c172x": 300.0}  # the issue's figure; others: two orbit periods
+
+
+def parameter_file(aircraft: str) -> str:
+    return os.path.join(ROOT, "examples", f"jsbsim_{aircraft}.json")
+
+
+def judging_time(aircraft: str, controller: dict) -> float:
+    if aircraft in JUDGE_AFTER:
+        return JUDGE_AFTER[aircraft]
+    return 4 * math.pi * float(controller["trajectory.radius"]) / float(controller["trajectory.groundSpeed"])
+
+
+def fly(aircraft, wind_east, mode, duration=600.0, step=0.2, fmu_dir=None, wind_correction=True):
+    """One flight; returns (max, RMS) of error.tracking after the judging time, the time, the
+    fraction of steps with the design model saturated, and the result."""
+    fmu_dir = fmu_dir or os.path.join(ROOT, "target", "fmu")
+    parameters = read_parameter_set(parameter_file(aircraft))
+    plant = {**parameters.plant, "environment.windEast": float(wind_east),
+             "autopilot.windCorrection": bool(wind_correction)}
+    controller = {**parameters.controller, **MODES[mode]}
+    result = connect_by_name(
+        os.path.join(fmu_dir, "JsbsimPlant.fmu"), os.path.join(fmu_dir, "TrackingController.fmu"),
+        step=step, duration=duration, plant_start=plant, controller_start=controller,
+        plant_signals=["position.north", "position.east", "altitude", "airspeed", "course"],
+        controller_signals=["error.tracking", "saturated", "command.airspeed"],
+    )
+    after = judging_time(aircraft, controller)
+    judged = result.time >= after - 1e-9
+    error = result.controller["error.tracking"][judged]
+    saturated = float(np.mean(result.controller["saturated"][judged].astype(float)))
+    return float(error.max()), float(np.sqrt(np.mean(error**2))), after, saturated, result
+
+
+class _OneLineParser(argparse.ArgumentParser):
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
+
+
+def _positive(text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"{text!r} must be a finite number > 0")
+    return value
+
+
+def _wind(text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (math.isfinite(value) and abs(value) <= 20.0):
+        raise argparse.ArgumentTypeError(f"{text!r} must be a wind speed within +-20 m/s")
+    return value
+
+
+def main(argv=None) -> int:
+    parser = _OneLineParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--aircraft", choices=AIRCRAFT, action="append", help="aircraft to fly (default: all)")
+    parser.add_argument("--wind", type=_wind, action="append", metavar="M/S",
+                        help="environment.windEast, m/s (wind from the west); default: 0 and 5")
+    parser.add_argument("--mode", choices=sorted(MODES), action="append", help="default: untold and estimateLag")
+    parser.add_argument("--duration", type=_positive, default=600.0, help="flight time, s (default 600)")
+    parser.add_argument("--step", type=_positive, default=0.2, help="communication step, s (default 0.2)")
+    parser.add_argument("--no-wind-correction", action="store_true",
+                        help="JsbsimPlant autopilot.windCorrection = false: the course is the heading setpoint")
+    parser.add_argument("--fmu-dir", default=os.path.join(ROOT, "target", "fmu"), help="folder of the .fmu files")
+    args = parser.parse_args(argv)
+    for name in ("JsbsimPlant.fmu", "TrackingController.fmu"):
+        if not os.path.isfile(os.path.join(args.fmu_dir, name)):
+            parser.error(f"{os.path.join(args.fmu_dir, name)} not found (build: cargo run --release -p fmu-build)")
+    aircraft = args.aircraft or list(AIRCRAFT)
+    for a in aircraft:
+        try:
+            controller = read_parameter_set(parameter_file(a)).controller
+        except ParameterSetError as error:
+            parser.error(str(error))
+        if judging_time(a, controller) >= args.duration:
+            parser.error(f"--duration {args.duration:g} s ends before {a}'s judging time "
+                         f"{judging_time(a, controller):.0f} s")
+    winds = args.wind if args.wind is not None else [0.0, 5.0]
+    modes = args.mode or list(MODES)
+    print(f"{args.duration:g} s flights at {args.step:g} s; error.tracking after the judging time; "
+          f"course mapping: {'course as heading' if args.no_wind_correction else 'wind-corrected'}")
+    print(f"{'aircraft':9s} {'wind E':>6s} {'mode':12s} {'after':>6s} {'max (m)':>9s} {'RMS (m)':>9s} "
+          f"{'saturated':>9s} {'wall':>6s}")
+    for a in aircraft:
+        for wind in winds:
+            for mode in modes:
+                started = wallclock.perf_counter()
+                try:
+                    worst, rms, after, saturated, _ = fly(a, wind, mode, args.duration, args.step, args.fmu_dir,
+                                                          not args.no_wind_correction)
+                except Exception as error:  # an FMU refusing: one line per flight, the table goes on
+                    print(f"{a:9s} {wind:6g} {mode:12s} failed: {error}")
+                    continue
+                print(f"{a:9s} {wind:6g} {mode:12s} {after:6.0f} {worst:9.1f} {rms:9.1f} {saturated:9.0%} "
+                      f"{wallclock.perf_counter() - started:5.0f}s", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
