@@ -29,7 +29,7 @@ import time as wallclock
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from cosim import ParameterSet, ParameterSetError, connect_by_name, inclined_orbit as reference, read_parameter_set, wind_vector  # noqa: E402
+from cosim import ParameterSet, ParameterSetError, Slave, connect_by_name, inclined_orbit as reference, read_parameter_set, wind_vector  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # The values of TrackingController's trajectory.kind.
@@ -38,7 +38,20 @@ ULTIMATE_BOUND = 10.0  # N/ell = (1 m/s) / (0.1 1/s), the paper's Section III-A
 TWO_ORBITS = 170.0  # 2 * 2 pi R / V_g = 167.6 s, rounded up
 MAX_LATENCY = 5.0  # s, the declared maximum of link.latency on both FMUs
 GRAVITY = 9.80665  # m/s^2, as src/airframe.rs
-PLANTS = {"point-mass": "UavPlant.fmu", "6dof": "UavPlant6Dof.fmu"}
+PLANTS = {"point-mass": "UavPlant.fmu", "6dof": "UavPlant6Dof.fmu", "jsbsim": "JsbsimPlant.fmu"}
+
+
+def jsbsim_parameter_file(aircraft):
+    """The controller's parameter set for a JSBSim aircraft (examples/jsbsim_<aircraft>.json)."""
+    return os.path.join(ROOT, "examples", f"jsbsim_{aircraft}.json")
+
+
+class _LoggingSlave(Slave):
+    """A plant instantiated with logging on: PythonFMU (JsbsimPlant) forwards its messages, such
+    as why the aircraft does not trim, only then, and a failed flight should say why."""
+
+    def instantiate(self, logging_on: bool = True) -> None:
+        super().instantiate(logging_on=True)
 
 
 def orbit_of(controller_start):
@@ -237,8 +250,12 @@ def main(argv=None):
                         help="JSON parameter set for the two FMUs (examples/cosim.py, ParameterSet); "
                         "the options above win over it")
     parser.add_argument("--plant", choices=sorted(PLANTS), default="point-mass",
-                        help="the plant FMU: point-mass (UavPlant.fmu, the paper's) or 6dof (UavPlant6Dof.fmu, "
-                        "the Aerosonde; --params defaults to examples/aerosonde_6dof.json then)")
+                        help="the plant FMU: point-mass (UavPlant.fmu, the paper's), 6dof (UavPlant6Dof.fmu, "
+                        "the Aerosonde; --params defaults to examples/aerosonde_6dof.json then) or jsbsim "
+                        "(JsbsimPlant.fmu, a JSBSim aircraft under its own autopilot; see --aircraft)")
+    parser.add_argument("--aircraft", default=None, metavar="NAME",
+                        help="--plant jsbsim: the JSBSim aircraft (jsbsim.aircraft; default c172x); --params "
+                        "defaults to examples/jsbsim_NAME.json (c172x, c310)")
     parser.add_argument("--trajectory", choices=TRAJECTORY_KINDS, default=None,
                         help="trajectory.kind to fly (default: the paper's inclinedOrbit); its "
                              "trajectory.* parameters come from --params")
@@ -263,8 +280,17 @@ def main(argv=None):
         parser.error(f"--step {args.step:g} is longer than --duration {args.duration:g}")
     if args.latency is not None and args.latency > MAX_LATENCY:
         parser.error(f"--latency {args.latency:g} is longer than the {MAX_LATENCY:g} s both FMUs accept")
-    if args.plant == "6dof" and args.autopilot is not None:
-        parser.error("--autopilot chooses UavPlant's autopilot (autopilot.kind); the 6dof plant has its own")
+    if args.plant in ("6dof", "jsbsim") and args.autopilot is not None:
+        parser.error(f"--autopilot chooses UavPlant's autopilot (autopilot.kind); the {args.plant} plant has its own")
+    if args.aircraft is not None and args.plant != "jsbsim":
+        parser.error("--aircraft names a JSBSim aircraft: use it with --plant jsbsim")
+    if args.plant == "jsbsim":
+        if args.turbulence or args.latency is not None:
+            parser.error("--plant jsbsim flies steady wind only, without a command link: no --turbulence or --latency")
+        args.aircraft = args.aircraft or "c172x"
+        if args.params is None and not os.path.isfile(jsbsim_parameter_file(args.aircraft)):
+            parser.error(f"--aircraft {args.aircraft}: no parameter set {os.path.relpath(jsbsim_parameter_file(args.aircraft))} "
+                         "(give the controller's airframe, envelope and orbit with --params FILE)")
     for name in (PLANTS[args.plant], "TrackingController.fmu"):
         if not os.path.isfile(os.path.join(args.fmu_dir, name)):
             parser.error(f"{os.path.join(args.fmu_dir, name)} not found (build it: cargo run --release -p fmu-build)")
@@ -273,6 +299,9 @@ def main(argv=None):
         # The controller configured for the Aerosonde and its orbit, unless a file is given.
         args.params = os.path.join(ROOT, "examples", "aerosonde_6dof.json")
         print(f"--plant 6dof: parameters from {os.path.relpath(args.params)}")
+    if args.plant == "jsbsim" and args.params is None:
+        args.params = jsbsim_parameter_file(args.aircraft)
+        print(f"--plant jsbsim --aircraft {args.aircraft}: parameters from {os.path.relpath(args.params)}")
     try:
         from_file = read_parameter_set(args.params) if args.params else ParameterSet()
     except ParameterSetError as error:
@@ -299,6 +328,8 @@ def main(argv=None):
             controller_start["link.latency"] = args.latency
     if args.autopilot is not None:
         plant_start["autopilot.kind"] = 1 if args.autopilot == "general-aviation" else 0
+    if args.plant == "jsbsim":
+        plant_start["jsbsim.aircraft"] = args.aircraft
     start = from_file.merged(ParameterSet(controller=controller_start, plant=plant_start))
     plant_start, controller_start = start.plant, start.controller
     if args.autopilot == "general-aviation" and not args.no_compensation:
@@ -318,6 +349,7 @@ def main(argv=None):
           f"wind {args.wind:g} m/s from {args.wind_from:g} deg{' with turbulence' if args.turbulence else ''} ...",
           flush=True)
     started = wallclock.perf_counter()
+    owned_plant = None  # a plant Slave made here (connect_by_name leaves those to the caller)
 
     tty = sys.stdout.isatty()
     shown = [-1]
@@ -332,8 +364,11 @@ def main(argv=None):
             print(f"  t = {t:7.1f} s / {args.duration:g} s", flush=True)
 
     try:
+        plant_fmu = os.path.join(args.fmu_dir, PLANTS[args.plant])
+        if args.plant == "jsbsim":
+            plant_fmu = owned_plant = _LoggingSlave(plant_fmu, "plant")
         result = connect_by_name(
-            os.path.join(args.fmu_dir, PLANTS[args.plant]),
+            plant_fmu,
             os.path.join(args.fmu_dir, "TrackingController.fmu"),
             step=args.step,
             duration=args.duration,
@@ -344,6 +379,9 @@ def main(argv=None):
     except Exception as error:  # an FMU refusing a value or a step: one line, not a traceback
         print(f"\nfly_paper_scenario: the flight failed: {error}", file=sys.stderr)
         return 1
+    finally:
+        if owned_plant is not None:
+            owned_plant.free()
     elapsed = wallclock.perf_counter() - started
     print(f"{chr(13) if tty else ''}  done: {args.duration:g} s of flight in {elapsed:.1f} s of wall time")
 

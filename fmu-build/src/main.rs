@@ -4,7 +4,8 @@
 //! writes `target/fmu/<modelIdentifier>.fmu` for each FMU with
 //! `modelDescription.xml`, `binaries/<platform>/<modelIdentifier>.<ext>`,
 //! `documentation/index.html` and the files of `fmus/<crate>/resources/` in `resources/`, then `target/ssp/PaperScenario.ssp`, `LightTurbulence.ssp` and
-//! `Aerosonde6Dof.ssp` (the closed loops with both FMUs inside, [`uav_track_fmu::ssp`]). The
+//! `Aerosonde6Dof.ssp` (the closed loops with both FMUs inside, [`uav_track_fmu::ssp`]), and
+//! `JsbsimPlant.fmu` (Python, `fmus/jsbsim-plant/build.py`) when `.venv` exists. The
 //! model descriptions come from the variable declarations in the library, and are checked against
 //! the copies kept in `modelDescription/<id>.xml` (FMI 2.0) and `modelDescription/fmi3/<id>.xml`
 //! (FMI 3.0); `--update-model-descriptions` rewrites them.
@@ -402,6 +403,31 @@ fn run() -> Result<(), String> {
         let path = ssp_dir.join(format!("{}.ssp", system.name));
         write_ssp(&path, &system, &out)?;
         println!("wrote {}", path.display());
+    }
+    build_jsbsim_plant(&root, &out)
+}
+
+/// `JsbsimPlant.fmu` is Python (PythonFMU, FMI 2.0 only): `fmus/jsbsim-plant/build.py` packs it
+/// with the project's `.venv` (made by `scripts/python-env.sh`, which installs jsbsim); a tree
+/// without `.venv` gets the Rust FMUs only, and says so.
+fn build_jsbsim_plant(root: &Path, out: &Path) -> Result<(), String> {
+    let python = root.join(".venv").join("bin").join("python");
+    if !python.is_file() {
+        println!(
+            "skipped JsbsimPlant.fmu: no {} (run scripts/python-env.sh)",
+            python.display()
+        );
+        return Ok(());
+    }
+    let script = root.join("fmus").join("jsbsim-plant").join("build.py");
+    let status = Command::new(&python)
+        .arg(&script)
+        .arg("--out")
+        .arg(out)
+        .status()
+        .map_err(|e| format!("cannot run {}: {e}", python.display()))?;
+    if !status.success() {
+        return Err(format!("{} failed ({status})", script.display()));
     }
     Ok(())
 }

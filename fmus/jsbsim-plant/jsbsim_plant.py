@@ -23,10 +23,12 @@ all in this file (``FT``).
 from __future__ import annotations
 
 import ctypes
+import io
 import math
 import os
 import re
 import shutil
+import sys
 import tempfile
 
 from pythonfmu import Boolean, Fmi2Causality, Fmi2Slave, Fmi2Variability, Real, String
@@ -58,8 +60,8 @@ PARAMETERS = {
     "environment.windNorth": (0.0, "Steady wind, north component (m/s; the velocity of the air, NED)"),
     "environment.windEast": (0.0, "Steady wind, east component (m/s)"),
     "environment.windDown": (0.0, "Steady wind, down component (m/s)"),
-    "initial.north": (-1000.0, "Initial position north of the local origin (m)"),
-    "initial.east": (-600.0, "Initial position east of the local origin (m)"),
+    "initial.north": (-300.0, "Initial position north of the local origin (m)"),
+    "initial.east": (600.0, "Initial position east of the local origin (m)"),
     "initial.altitude": (1000.0, "Initial altitude above sea level = above the (flat, 0 m) terrain (m)"),
     "initial.airspeed": (45.0, "Initial true airspeed, trimmed by JSBSim (m/s)"),
     "initial.heading": (0.0, "Initial true heading (rad)"),
@@ -104,8 +106,9 @@ OUTPUTS = {
 
 
 class _CapturedStdout:
-    """Captures what JSBSim's C++ code prints on file descriptor 1 (the trim's reasons), so the
-    FMU can quote it in its message instead of writing to the master's terminal."""
+    """Captures what JSBSim prints (the trim's reasons), so the FMU can quote it in its message
+    instead of writing to the master's terminal: both file descriptor 1 and ``sys.stdout``, as
+    the jsbsim package may send C++'s std::cout to either."""
 
     def __enter__(self):
         self.text = ""
@@ -113,14 +116,16 @@ class _CapturedStdout:
         _flush_c_stdout()
         self._saved = os.dup(1)
         os.dup2(self._file.fileno(), 1)
+        self._stdout, sys.stdout = sys.stdout, io.StringIO()
         return self
 
     def __exit__(self, *exc):
         _flush_c_stdout()
+        python_text, sys.stdout = sys.stdout.getvalue(), self._stdout
         os.dup2(self._saved, 1)
         os.close(self._saved)
         self._file.seek(0)
-        self.text = self._file.read().decode("utf-8", "replace")
+        self.text = self._file.read().decode("utf-8", "replace") + python_text
         self._file.close()
 
 
@@ -404,21 +409,37 @@ class JsbsimPlant(Fmi2Slave):
             self.aircraft.close()
         try:
             self.aircraft = Aircraft({n: self.values[n] for n in PARAMETERS})
-        except PlantError as error:
-            # PythonFMU turns the exception into an error status; the log says why.
+        except Exception as error:  # noqa: BLE001 - every refusal must reach the master as one message
             self.log(f"fmi2ExitInitializationMode: {error}", Fmi2Status.error)
+            self._before_raising()
+            # The only way PythonFMU lets this call fail: an exception, reported as fmi2Fatal.
             raise
         self.values.update(self.aircraft.outputs())
 
+    def _before_raising(self):
+        """PythonFMU 0.7.0 releases the class, the instance and its log queue when it handles an
+        exception, and again in fmi2FreeInstance: one extra reference each makes the second
+        release the real one instead of a use-after-free (a crash at the next garbage
+        collection of the master's process)."""
+        if getattr(self, "_compensated", False):
+            return
+        self._compensated = True
+        for obj in (type(self), self, self.log_queue):
+            ctypes.pythonapi.Py_IncRef(ctypes.py_object(obj))
+
     def do_step(self, current_time, step_size):
+        # Never raise here (see _before_raising): a refused step returns False (fmi2Error).
         v = self.values
         command = (v["command.airspeed"], v["command.course"], v["command.altitude"])
+        if self.aircraft is None:
+            self.log("fmi2DoStep: the aircraft was not initialized", Fmi2Status.error)
+            return False
         if not all(math.isfinite(c) for c in command):
             self.log(f"fmi2DoStep: a command is not finite: {command}", Fmi2Status.error)
             return False
         try:
             self.aircraft.step(current_time, step_size, command)
-        except PlantError as error:
+        except Exception as error:  # noqa: BLE001
             self.log(f"fmi2DoStep: {error}", Fmi2Status.error)
             return False
         v.update(self.aircraft.outputs())

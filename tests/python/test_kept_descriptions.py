@@ -23,7 +23,9 @@ VERSIONS = [(KEPT, FMU_DIR, "2.0"), (KEPT / "fmi3", FMU_DIR / "fmi3", "3.0")]
 @pytest.mark.parametrize("kept_dir, fmu_dir, version", VERSIONS, ids=["fmi2", "fmi3"])
 def test_the_packed_descriptions_are_the_kept_ones(built_fmus, kept_dir, fmu_dir, version):
     kept = sorted(p.stem for p in kept_dir.glob("*.xml"))
-    packed = sorted(p.stem for p in fmu_dir.glob("*.fmu"))
+    # JsbsimPlant.fmu is PythonFMU's (fmus/jsbsim-plant): its description is generated at each
+    # build (GUID, date) and tested by test_jsbsim_plant.py, so none is kept.
+    packed = sorted(p.stem for p in fmu_dir.glob("*.fmu") if p.stem != "JsbsimPlant")
     assert kept == packed, f"kept {kept} but fmu-build wrote {packed}"
     for name in kept:
         with zipfile.ZipFile(fmu_dir / f"{name}.fmu") as z:
