@@ -377,7 +377,7 @@ def main(argv=None):
             progress=progress,
         )
     except Exception as error:  # an FMU refusing a value or a step: one line, not a traceback
-        print(f"\nfly_paper_scenario: the flight failed: {error}", file=sys.stderr)
+        print(f"\nfly_paper_scenario: the flight failed: {str(error).replace(chr(10), ' ')}", file=sys.stderr)
         return 1
     finally:
         if owned_plant is not None:

@@ -245,13 +245,19 @@ class Aircraft:
         fdm["ic/vw-dir-deg"] = math.degrees(math.atan2(we, wn)) % 360.0  # where the wind blows to
         fdm.run_ic()
         fdm["propulsion/set-running"] = -1
+        # The setpoints before the trim: the autopilot's filters run during the trim's
+        # iterations, and with the default setpoints (0 ft, 0 deg) their lags would be charged
+        # with a full-scale error (a -100 ft climb-rate demand) that kicks the aircraft when the
+        # holds are engaged.
+        fdm["ap/altitude_setpoint"] = h0 / FT
+        fdm["ap/heading_setpoint"] = math.degrees(psi) % 360.0
         if self._has("gear/gear-cmd-norm"):  # in flight: a retractable gear up (the c310 does not trim with it down)
             fdm["gear/gear-cmd-norm"] = 0.0
             fdm["gear/gear-pos-norm"] = 0.0
         import jsbsim
 
         condition = (f"{p['jsbsim.aircraft']} at initial.airspeed = {p['initial.airspeed']:g} m/s, "
-                     f"initial.altitude = {h0:g} m, wind ({wn:g}, {we:g}, {wd:g}) m/s")
+                     f"initial.altitude = {h0:g} m, wind ({wn:.2f}, {we:.2f}, {wd:.2f}) m/s")
         with _CapturedStdout() as out:
             try:
                 fdm["simulation/do_simple_trim"] = 1  # JSBSim's full trim

@@ -88,11 +88,12 @@ def test_trims_and_starts_where_told(jsbsim_fmu):
                                                  "heading", "velocity.down"])
         assert (n, e, h) == pytest.approx((120.0, -340.0, 900.0), abs=0.01)
         assert v == pytest.approx(40.0, abs=0.01) and psi == pytest.approx(1.0, abs=1e-3)
-        # Trimmed: 10 s later still about level at the same airspeed and heading (the holds,
-        # engaged at the trim, move it by a few m and about 1.5 deg).
+        # Trimmed, and the holds engaged without a kick: 10 s later still level at the same
+        # airspeed and heading (with the autopilot's filters charged during the trim by its
+        # default setpoints, the aircraft dipped metres and turned degrees here).
         fly(slave, 10.0, {"command.airspeed": 40.0, "command.course": 1.0, "command.altitude": 900.0})
         h, v, psi = slave.get_many(["altitude", "airspeed", "heading"])
-        assert abs(h - 900.0) < 8.0 and abs(v - 40.0) < 1.0 and abs(psi - 1.0) < math.radians(3.0)
+        assert abs(h - 900.0) < 0.5 and abs(v - 40.0) < 0.2 and abs(psi - 1.0) < math.radians(0.5)
     finally:
         slave.free()
 
@@ -215,7 +216,9 @@ def test_closed_loop_with_the_tracking_controller_converges_on_the_c172(jsbsim_f
 def test_the_c310_trims_at_its_speed_and_flies_its_own_autopilot(jsbsim_fmu):
     slave = started(jsbsim_fmu, {"jsbsim.aircraft": "c310", "initial.airspeed": 60.0, "environment.windEast": 5.0})
     try:
-        fly(slave, 30.0, {"command.airspeed": 62.0, "command.course": 0.3, "command.altitude": 1020.0})
+        t = fly(slave, 10.0, {"command.airspeed": 60.0, "command.course": slave.get("course"), "command.altitude": 1000.0})
+        assert abs(slave.get("altitude") - 1000.0) < 0.5 and abs(slave.get("airspeed") - 60.0) < 0.2
+        fly(slave, 30.0, {"command.airspeed": 62.0, "command.course": 0.3, "command.altitude": 1020.0}, t=t)
         course, altitude, airspeed = slave.get_many(["course", "altitude", "airspeed"])
         assert abs(course - 0.3) < math.radians(2.0)
         assert abs(altitude - 1020.0) < 5.0 and abs(airspeed - 62.0) < 1.5
