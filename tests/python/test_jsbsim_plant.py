@@ -4,6 +4,7 @@ fmpy. Short flights only (JSBSim flies about 100x faster than real time here).""
 from __future__ import annotations
 
 import math
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -224,3 +225,51 @@ def test_the_c310_trims_at_its_speed_and_flies_its_own_autopilot(jsbsim_fmu):
         assert abs(altitude - 1020.0) < 5.0 and abs(airspeed - 62.0) < 1.5
     finally:
         slave.free()
+
+
+MAIN_JOB = ROOT / "examples" / "fly_paper_scenario.py"
+TABLE = ROOT / "examples" / "real_aircraft.py"
+
+
+@pytest.mark.parametrize("command, arguments, says", [
+    (MAIN_JOB, ["--aircraft", "c172x"], "--aircraft names a JSBSim aircraft: use it with --plant jsbsim"),
+    (MAIN_JOB, ["--plant", "jsbsim", "--aircraft", "c999"], "no parameter set examples/jsbsim_c999.json"),
+    (MAIN_JOB, ["--plant", "jsbsim", "--turbulence"], "no --turbulence or --latency"),
+    (MAIN_JOB, ["--plant", "jsbsim", "--autopilot", "fast"], "the jsbsim plant has its own"),
+    (TABLE, ["--aircraft", "c999"], "invalid choice: 'c999'"),
+    (TABLE, ["--duration", "100"], "--duration 100 s ends before c172x's judging time 300 s"),
+    (TABLE, ["--wind", "50"], "must be a wind speed within +-20 m/s"),
+])
+def test_the_commands_refuse_bad_arguments_in_one_line(command, arguments, says):
+    run = subprocess.run([sys.executable, str(command), *arguments], capture_output=True, text=True, timeout=60)
+    assert run.returncode == 2
+    assert says in run.stderr and len(run.stderr.strip().splitlines()) == 1, run.stderr
+
+
+def test_the_main_job_flies_the_c310(jsbsim_fmu, controller_fmu, tmp_path):
+    fmus = tmp_path / "fmu"
+    fmus.mkdir()
+    shutil.copy(jsbsim_fmu, fmus)
+    shutil.copy(controller_fmu, fmus)
+    run = subprocess.run([sys.executable, str(MAIN_JOB), "--plant", "jsbsim", "--aircraft", "c310", "--duration", "20",
+                          "--fmu-dir", str(fmus), "--out", str(tmp_path / "out")],
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    assert "parameters from examples/jsbsim_c310.json" in run.stdout
+    assert "all signals finite: True" in run.stdout
+    assert (tmp_path / "out" / "paper_scenario.csv").is_file()
+
+
+def test_a_flight_that_cannot_trim_says_why_in_one_line(jsbsim_fmu, controller_fmu, tmp_path):
+    fmus = tmp_path / "fmu"
+    fmus.mkdir()
+    shutil.copy(jsbsim_fmu, fmus)
+    shutil.copy(controller_fmu, fmus)
+    # The c310 with the c172's parameter set starts at 45 m/s, where JSBSim does not trim it.
+    run = subprocess.run([sys.executable, str(MAIN_JOB), "--plant", "jsbsim", "--aircraft", "c310", "--duration", "5",
+                          "--params", str(ROOT / "examples" / "jsbsim_c172x.json"),
+                          "--fmu-dir", str(fmus), "--out", str(tmp_path / "out")],
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 1
+    assert "JSBSim does not trim c310 at initial.airspeed = 45 m/s" in run.stderr
+    assert len(run.stderr.strip().splitlines()) == 1, run.stderr
