@@ -12,6 +12,10 @@ the issue's; the others: two orbit periods 4 pi R / V_g).
     .venv/bin/python examples/real_aircraft.py                      # the whole table (8 flights)
     .venv/bin/python examples/real_aircraft.py --aircraft c310 --wind 5 --mode estimateLag
     .venv/bin/python examples/real_aircraft.py --no-wind-correction  # course as heading setpoint
+    .venv/bin/python examples/real_aircraft.py --aircraft c172x --told out/identified_autopilot.json
+
+``--told FILE`` adds a row ``told``: the controller values of a parameter set (e.g. what
+scripts/identify-autopilot.sh wrote) on top of the aircraft's set.
 
 Needs target/fmu/TrackingController.fmu and target/fmu/JsbsimPlant.fmu (cargo run --release
 -p fmu-build writes both).
@@ -46,14 +50,16 @@ def judging_time(aircraft: str, controller: dict) -> float:
     return 4 * math.pi * float(controller["trajectory.radius"]) / float(controller["trajectory.groundSpeed"])
 
 
-def fly(aircraft, wind_east, mode, duration=600.0, step=0.2, fmu_dir=None, wind_correction=True):
+def fly(aircraft, wind_east, mode, duration=600.0, step=0.2, fmu_dir=None, wind_correction=True, told=None):
     """One flight; returns (max, RMS) of error.tracking after the judging time, the time, the
-    fraction of steps with the design model saturated, and the result."""
+    fraction of steps with the design model saturated, and the result. Mode ``told``: the
+    controller values of the parameter set `told` on top of the aircraft's."""
     fmu_dir = fmu_dir or os.path.join(ROOT, "target", "fmu")
     parameters = read_parameter_set(parameter_file(aircraft))
     plant = {**parameters.plant, "environment.windEast": float(wind_east),
              "autopilot.windCorrection": bool(wind_correction)}
-    controller = {**parameters.controller, **MODES[mode]}
+    extra = dict(told.controller) if mode == "told" else MODES[mode]
+    controller = {**parameters.controller, **extra}
     result = connect_by_name(
         os.path.join(fmu_dir, "JsbsimPlant.fmu"), os.path.join(fmu_dir, "TrackingController.fmu"),
         step=step, duration=duration, plant_start=plant, controller_start=controller,
@@ -102,6 +108,8 @@ def main(argv=None) -> int:
     parser.add_argument("--step", type=_positive, default=0.2, help="communication step, s (default 0.2)")
     parser.add_argument("--no-wind-correction", action="store_true",
                         help="JsbsimPlant autopilot.windCorrection = false: the course is the heading setpoint")
+    parser.add_argument("--told", metavar="FILE", default=None,
+                        help="a parameter set whose controller values are told in an extra row (mode told)")
     parser.add_argument("--fmu-dir", default=os.path.join(ROOT, "target", "fmu"), help="folder of the .fmu files")
     args = parser.parse_args(argv)
     for name in ("JsbsimPlant.fmu", "TrackingController.fmu"):
@@ -116,8 +124,14 @@ def main(argv=None) -> int:
         if judging_time(a, controller) >= args.duration:
             parser.error(f"--duration {args.duration:g} s ends before {a}'s judging time "
                          f"{judging_time(a, controller):.0f} s")
+    told = None
+    if args.told is not None:
+        try:
+            told = read_parameter_set(args.told)
+        except ParameterSetError as error:
+            parser.error(str(error))
     winds = args.wind if args.wind is not None else [0.0, 5.0]
-    modes = args.mode or list(MODES)
+    modes = (args.mode or list(MODES)) + (["told"] if told is not None else [])
     print(f"{args.duration:g} s flights at {args.step:g} s; error.tracking after the judging time; "
           f"course mapping: {'course as heading' if args.no_wind_correction else 'wind-corrected'}")
     print(f"{'aircraft':9s} {'wind E':>6s} {'mode':12s} {'after':>6s} {'max (m)':>9s} {'RMS (m)':>9s} "
@@ -128,7 +142,7 @@ def main(argv=None) -> int:
                 started = wallclock.perf_counter()
                 try:
                     worst, rms, after, saturated, _ = fly(a, wind, mode, args.duration, args.step, args.fmu_dir,
-                                                          not args.no_wind_correction)
+                                                          not args.no_wind_correction, told)
                 except Exception as error:  # an FMU refusing: one line per flight, the table goes on
                     print(f"{a:9s} {wind:6g} {mode:12s} failed: {error}")
                     continue
