@@ -367,9 +367,12 @@ class Aircraft:
         }
 
     def close(self):
-        if self._tmp:
+        if getattr(self, "_tmp", None):
             shutil.rmtree(self._tmp, ignore_errors=True)
             self._tmp = None
+
+    def __del__(self):  # fmi2Reset drops the instance without fmi2Terminate
+        self.close()
 
 
 class JsbsimPlant(Fmi2Slave):
