@@ -11,6 +11,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+# The installed pythonfmu, imported before any PythonFMU FMU is instantiated here: an FMU's
+# slave module imports the copy inside its resources/ (without the binaries), and an FmuBuilder
+# later in the same process (tests/python/other_plant) would then pack FMUs without a library.
+import pythonfmu  # noqa: F401
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
@@ -273,3 +277,31 @@ def test_a_flight_that_cannot_trim_says_why_in_one_line(jsbsim_fmu, controller_f
     assert run.returncode == 1
     assert "JSBSim does not trim c310 at initial.airspeed = 45 m/s" in run.stderr
     assert len(run.stderr.strip().splitlines()) == 1, run.stderr
+
+
+def test_libcosim_flies_it_with_the_controller(jsbsim_fmu, controller_fmu):
+    # Another master (libcosim, both FMUs stepped in parallel). The execution is freed inside the
+    # test: PythonFMU instances released at interpreter shutdown, without the GIL, abort Python.
+    import gc
+
+    from test_libcosim import Execution
+
+    parameters = read_parameter_set(str(ROOT / "examples" / "jsbsim_c172x.json"))
+    ex = Execution()
+    try:
+        ex.add(jsbsim_fmu, "plant")
+        ex.add(controller_fmu, "controller")
+        ex.connect_pair()
+        for name, value in parameters.controller.items():
+            ex.initial("controller", name, float(value))
+        for name, value in parameters.plant.items():
+            if not isinstance(value, str):
+                ex.initial("plant", name, float(value))
+        ex.run_until(60.0)
+        north, east, altitude, airspeed = ex.values("plant", ["position.north", "position.east", "altitude", "airspeed"])
+        commanded = ex.values("controller", ["command.airspeed"])[0]
+    finally:
+        del ex
+        gc.collect()
+    assert abs(math.hypot(north, east) - 800.0) < 300.0  # near the orbit after 60 s
+    assert abs(altitude - 1000.0) < 80.0 and 35.0 < airspeed < 60.0 and 38.0 <= commanded <= 55.0
