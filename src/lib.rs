@@ -13,6 +13,8 @@
 //!   exported C ABI (`export_fmi2!`), writes its `modelDescription.xml` and checks every call;
 //! - [`steps`]: how a communication step is cut into internal steps, and the limit;
 //! - [`fmi3`]: the FMI 3.0 Co-Simulation shell on the same core (`export_fmi3!`);
+//! - [`param_file`]: every file a parameter names, read bounded (regular files only, no
+//!   blocking open, a size limit);
 //! - [`link`]: a fixed-capacity transport delay (the radio link's latency, any model's history);
 //! - [`ssp`]: the closed loop as an SSP archive (SystemStructure.ssd, parameter sets);
 //! - [`readme`]: the README's generated variable tables;
@@ -26,6 +28,7 @@ pub mod fmi3;
 pub mod fmu;
 pub mod link;
 pub mod models;
+pub mod param_file;
 pub mod plant;
 pub mod plant6dof;
 pub mod readme;

@@ -221,8 +221,14 @@ pub fn controller_config(values: &Values) -> ControllerConfig {
             roll_rate_max: values.get(EnvelopeMaxRollRate),
             ..Envelope::default()
         },
-        // Built-in kinds are built here; `file` needs the resources folder (trajectory_from).
-        trajectory: trajectory_from(values, None).unwrap_or_default(),
+        // Built-in kinds are built here; `file` is read once, by new_in, where the resources
+        // folder is known (reading it here too read it a second time, from the working
+        // directory, before any check).
+        trajectory: if values.string(CtrlVar::TrajectoryKind) == "file" {
+            Trajectory::default()
+        } else {
+            trajectory_from(values, None).unwrap_or_default()
+        },
         blend_time: values.get(TrajectoryBlendTime),
         step: values.get(IntegrationStep),
         velocity_source: if values.get_bool(UseVelocityInput) {

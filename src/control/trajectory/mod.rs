@@ -169,4 +169,6 @@ impl Reference for Trajectory {
 }
 
 #[cfg(test)]
+mod fuzz;
+#[cfg(test)]
 mod tests;

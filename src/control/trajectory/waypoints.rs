@@ -13,10 +13,57 @@ pub const HEADER: &str = "time,north,east,altitude";
 /// Most data rows accepted (a 1 s file of 5000 rows is 83 min of flight); bounds the FMU
 /// state, which carries the spline.
 pub const MAX_ROWS: usize = 5000;
-/// Largest file read, bytes.
-const MAX_FILE_BYTES: u64 = 16 << 20;
+/// Largest waypoint file read, bytes: the limit for every file a parameter names.
+pub const MAX_FILE_BYTES: u64 = crate::param_file::MAX_PARAMETER_FILE_BYTES;
+/// The parameter that names the file, for messages.
+const PARAMETER: &str = "trajectory.file";
 /// With `trajectory.loop`, how far the last row may be from the first, m.
 pub const LOOP_CLOSURE: f64 = 1e-3;
+/// Largest |north| and |east| of a row, m (the range of `trajectory.centerNorth`/`centerEast`).
+pub const MAX_HORIZONTAL: f64 = 1e7;
+/// Largest |altitude| of a row, m (the range of `trajectory.altitude`).
+pub const MAX_ALTITUDE: f64 = 1e5;
+/// Largest |time| of a row, s (about 32 years).
+pub const MAX_TIME: f64 = 1e9;
+/// Least time between consecutive rows, s (1 µs: far below any real waypoint spacing, so
+/// rounding of a file written in ms never meets it). Finite numbers alone do not make a finite spline:
+/// fuzzing found rows 1e306 m apart whose knots were finite but whose values between them
+/// overflowed to NaN; within these bounds every derivative of the spline stays finite.
+pub const MIN_SPACING: f64 = 1e-6;
+
+/// Why a row is outside the bounds above (None when it is inside).
+fn out_of_bounds(row: &[f64; 4]) -> Option<String> {
+    let limits = [
+        ("time", MAX_TIME, "s"),
+        ("north", MAX_HORIZONTAL, "m"),
+        ("east", MAX_HORIZONTAL, "m"),
+        ("altitude", MAX_ALTITUDE, "m"),
+    ];
+    row.iter()
+        .zip(limits)
+        .find(|(x, (_, limit, _))| x.abs() > *limit)
+        .map(|(x, (name, limit, unit))| {
+            format!("{name} = {x:e} is outside [-{limit:e}, {limit:e}] {unit}")
+        })
+}
+
+/// Why a row at time `t` cannot follow one at `last` (None when it can): times increase
+/// strictly, by at least [`MIN_SPACING`].
+fn spacing_problem(last: f64, t: f64) -> Option<String> {
+    if t <= last {
+        Some(format!(
+            "time {t} s is not after {last} s: times must increase strictly"
+        ))
+    } else if t - last < MIN_SPACING {
+        Some(format!(
+            "time {t} s is only {:e} s after {last} s: rows must be at least {MIN_SPACING} s \
+             apart",
+            t - last
+        ))
+    } else {
+        None
+    }
+}
 
 /// One knot of the spline: time, and η, η', η'' there (NED).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -80,6 +127,22 @@ impl Waypoints {
                     ""
                 }
             ));
+        }
+        for (i, row) in rows.iter().enumerate() {
+            let problem = if row.iter().any(|x| !x.is_finite()) {
+                Some("a value is not finite".to_string())
+            } else {
+                out_of_bounds(row).or_else(|| {
+                    i.checked_sub(1)
+                        .and_then(|j| spacing_problem(rows[j][0], row[0]))
+                })
+            };
+            if let Some(problem) = problem {
+                return Err(format!(
+                    "trajectory.file {what}: data row {}: {problem}",
+                    i + 1
+                ));
+            }
         }
         let points: Vec<(f64, Vector3<f64>)> = rows
             .iter()
@@ -157,7 +220,7 @@ mod shared_knots {
 
 /// Where `trajectory.file` = `name` is read from: a `file:` URI names its file; an absolute path
 /// is taken as it is; a relative path is looked up in the FMU's `resources/` folder first,
-/// then in the working directory.
+/// then in the working directory ([`crate::param_file::resolve`]).
 pub fn resolve(name: &str, resources: Option<&Path>) -> Result<PathBuf, String> {
     if name.trim().is_empty() {
         return Err(
@@ -166,60 +229,13 @@ pub fn resolve(name: &str, resources: Option<&Path>) -> Result<PathBuf, String> 
                 .into(),
         );
     }
-    if name.starts_with("file:") {
-        return crate::fmi2::abi::resource_folder(name).ok_or_else(|| {
-            format!("trajectory.file {name:?} is not a local file URI (file:///path)")
-        });
-    }
-    let path = Path::new(name);
-    if path.is_absolute() {
-        return Ok(path.to_path_buf());
-    }
-    let mut looked = Vec::new();
-    if let Some(dir) = resources {
-        let candidate = dir.join(path);
-        if candidate.exists() {
-            return Ok(candidate);
-        }
-        looked.push(candidate.display().to_string());
-    }
-    let cwd = std::env::current_dir().map_err(|e| format!("no working directory: {e}"))?;
-    let candidate = cwd.join(path);
-    if candidate.exists() {
-        return Ok(candidate);
-    }
-    looked.push(candidate.display().to_string());
-    Err(format!(
-        "trajectory.file {name:?} not found: looked for {}",
-        looked.join(" and ")
-    ))
+    crate::param_file::resolve(PARAMETER, name, resources)
 }
 
+/// The file's text, read with the bounds of every parameter file ([`crate::param_file`]):
+/// a regular file only, opened without blocking, at most [`MAX_FILE_BYTES`].
 fn read_text(path: &Path) -> Result<String, String> {
-    let shown = path.display();
-    let meta = std::fs::metadata(path).map_err(|e| match e.kind() {
-        std::io::ErrorKind::NotFound => format!("trajectory.file {shown}: not found"),
-        _ => format!("trajectory.file {shown}: cannot be read: {e}"),
-    })?;
-    if meta.is_dir() {
-        return Err(format!(
-            "trajectory.file {shown}: is a directory, not a CSV file"
-        ));
-    }
-    if meta.len() > MAX_FILE_BYTES {
-        return Err(format!(
-            "trajectory.file {shown}: {} bytes is larger than the {MAX_FILE_BYTES}-byte limit",
-            meta.len()
-        ));
-    }
-    let bytes =
-        std::fs::read(path).map_err(|e| format!("trajectory.file {shown}: cannot be read: {e}"))?;
-    String::from_utf8(bytes).map_err(|e| {
-        format!(
-            "trajectory.file {shown}: unreadable: not UTF-8 text (byte {})",
-            e.utf8_error().valid_up_to()
-        )
-    })
+    crate::param_file::read_text(PARAMETER, path, MAX_FILE_BYTES)
 }
 
 /// The data rows of a waypoint CSV, every problem named with its line: header, column count,
@@ -271,6 +287,9 @@ pub fn parse(text: &str, shown: &str) -> Result<Vec<[f64; 4]>, String> {
             }
             row[k] = x;
         }
+        if let Some(problem) = out_of_bounds(&row) {
+            return Err(at(n, problem));
+        }
         if let Some(last) = rows.last() {
             if row[0] <= last[0] {
                 return Err(at(
@@ -281,6 +300,9 @@ pub fn parse(text: &str, shown: &str) -> Result<Vec<[f64; 4]>, String> {
                         row[0], last[0]
                     ),
                 ));
+            }
+            if let Some(problem) = spacing_problem(last[0], row[0]) {
+                return Err(at(n, format!("{problem} (line {previous_line})")));
             }
         }
         if rows.len() == MAX_ROWS {

@@ -1085,6 +1085,101 @@ def string_parameters():
     f.free()
 
 
+# ---------------------------------------------------------------------------------------------
+# Files that parameters name (trajectory.file): untrusted paths
+
+#: src/param_file.rs MAX_PARAMETER_FILE_BYTES.
+PARAMETER_FILE_LIMIT = 1 << 20
+FILE_CASE_SECONDS = 2.0
+FILE_CASE_RSS = 200 << 20
+
+
+def _rss_bytes():
+    """(current, peak) resident set size of this process, bytes (Linux /proc and getrusage)."""
+    import resource
+
+    with open("/proc/self/statm") as f:
+        current = int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+    return current, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+
+
+def _resource_location(v, folder: Path) -> bytes:
+    # As each version's master passes it: FMI 2.0 a file URI, FMI 3.0 a path ending in a separator.
+    return folder.as_uri().encode() if v == 2 else (str(folder) + os.sep).encode()
+
+
+@case(versions=(2, 3))
+def file_parameters(v):
+    """trajectory.file naming what is not a small regular file: /dev/zero, /dev/urandom, /dev/null,
+    a FIFO nobody writes, a socket, a directory, a file over the 1 MiB limit, each absolute and
+    (through symlinks and names) relative to fmuResourceLocation. Each is refused at
+    ExitInitializationMode with Error and a message naming trajectory.file and what the path is,
+    within 2 s, the process staying under 200 MB; reading outputs in Initialization Mode (which
+    builds a provisional model from the file) neither hangs nor fails. A good file relative to the
+    same resource location is accepted, so the refusals are for the path alone."""
+    import socket
+    import tempfile
+    import time
+
+    name = "TrackingController"
+    l = lib(name, v)
+    d = Path(tempfile.mkdtemp(prefix="param-files-"))
+    res = d / "resources"
+    res.mkdir()
+    os.mkfifo(d / "fifo.csv")
+    sock = socket.socket(socket.AF_UNIX)
+    sock.bind(str(d / "sock.csv"))
+    (d / "dir.csv").mkdir()
+    with open(d / "big.csv", "wb") as f:  # sparse: only its size matters
+        f.truncate(PARAMETER_FILE_LIMIT + 1)
+    for link, target in [("zero.csv", "/dev/zero"), ("urandom.csv", "/dev/urandom"),
+                         ("fifo.csv", d / "fifo.csv"), ("sock.csv", d / "sock.csv"),
+                         ("dir.csv", d / "dir.csv"), ("big.csv", d / "big.csv")]:
+        os.symlink(target, res / link)
+    (res / "good.csv").write_text("time,north,east,altitude\n0,0,0,100\n10,150,0,100\n")
+    device, fifo, sockk, folder = ("is a character device", "is a FIFO (named pipe)", "is a socket",
+                                   "is a directory")
+    big = f"{PARAMETER_FILE_LIMIT + 1} bytes is larger than the {PARAMETER_FILE_LIMIT}-byte (1 MiB) limit"
+    cases = [(str(p), p, needle) for p, needle in [
+        ("/dev/zero", device), ("/dev/urandom", device), ("/dev/null", device),
+        (d / "fifo.csv", fifo), (d / "sock.csv", sockk), (d / "dir.csv", folder), (d / "big.csv", big)]]
+    cases += [(f"{n} in resources", n, needle) for n, needle in [
+        ("zero.csv", device), ("urandom.csv", device), ("fifo.csv", fifo), ("sock.csv", sockk),
+        ("dir.csv", folder), ("big.csv", big), (".", folder)]]
+    cases.append(("file: URI of /dev/zero", "file:///dev/zero", device))
+    md = description(name) if v == 2 else fmi3.description(name)
+    kind, file = md.by_name["trajectory.kind"], md.by_name["trajectory.file"]
+    outputs = [x.name for x in md.of(causality="output", type_="Real")]
+    timings = []
+    for label, path, needle in cases:
+        t0 = time.monotonic()
+        inst = Instance(l, "files", resource_location=_resource_location(v, res))
+        assert inst.setup() == OK
+        assert inst.set_value(kind, b"file") == OK and inst.set_value(file, str(path).encode()) == OK, inst.log
+        assert inst.enter() == OK, inst.log
+        s, _ = inst.get_reals(outputs)  # a provisional model: the file is read (and refused) here too
+        assert s == OK, f"{label}: outputs in Initialization Mode = {s}: {inst.log}"
+        expect_refused(inst.exit(), inst.log, "trajectory.file", str(path) if label.startswith("/") else "",
+                       needle, what=f"trajectory.file = {label}")
+        inst.free()
+        elapsed = time.monotonic() - t0
+        timings.append((label, elapsed))
+        assert elapsed < FILE_CASE_SECONDS, f"{label}: refused after {elapsed:.2f} s"
+        current, peak = _rss_bytes()
+        assert peak < FILE_CASE_RSS, f"{label}: peak RSS {peak >> 20} MB"
+    # The same resource location with a good file: flown.
+    inst = Instance(l, "good", resource_location=_resource_location(v, res))
+    assert inst.setup() == OK
+    assert inst.set_value(kind, b"file") == OK and inst.set_value(file, b"good.csv") == OK
+    assert inst.enter() == OK and inst.exit() == OK, f"good.csv in resources refused: {inst.log}"
+    assert inst.step(0.2) == OK, inst.log
+    inst.free()
+    sock.close()
+    current, peak = _rss_bytes()
+    print(f"file_parameters FMI {v}: {len(cases)} paths refused, slowest "
+          f"{max(t for _, t in timings) * 1000:.1f} ms, RSS {current >> 20} MB (peak {peak >> 20} MB)")
+
+
 import cases_fmi3  # noqa: E402,F401  (registers the FMI 3.0 cases)
 
 if __name__ == "__main__":
