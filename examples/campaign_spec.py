@@ -61,7 +61,7 @@ from typing import Any
 import numpy as np
 from fmpy import read_model_description
 
-from cosim import wind_vector
+from cosim import finite_number, read_bounded_text, wind_vector
 
 SECTIONS = ("fmus", "name_map", "scenario", "sampling", "fixed", "factors")
 SCENARIO_DEFAULTS = {"step": 0.2, "duration": 300.0, "settle": 170.0, "bound": 10.0}
@@ -76,6 +76,10 @@ DERIVED = {
     "mismatch.drag": ("1", "plant airframe.parasiticDrag / controller airframe.parasiticDrag"),
 }
 _MISMATCH = {"mismatch.mass": "airframe.mass", "mismatch.drag": "airframe.parasiticDrag"}
+#: Most runs a campaign may have, and so most levels of one factor: a typo such as step = 1e-9
+#: is refused at once instead of enumerating 10^9 levels (at ~8 runs/s a worker, 100 000 runs
+#: are 3.5 h on one worker).
+MAX_RUNS = 100_000
 
 
 class SpecError(ValueError):
@@ -211,8 +215,8 @@ def typed(value: Any, variable, where: str) -> Any:
         raise SpecError(f"{where}: {variable.name} is of type {kind}, which campaigns do not set")
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise SpecError(f"{where}: {variable.name} is {kind}, got {value!r}")
-    if not math.isfinite(float(value)):
-        raise SpecError(f"{where}: {variable.name} = {value!r} is not finite")
+    if not finite_number(value):
+        raise SpecError(f"{where}: {variable.name} = {value!r} is not finite (as a 64-bit float)")
     if kind == "Integer":
         if float(value) != int(value):
             raise SpecError(f"{where}: {variable.name} is Integer, got {value!r}")
@@ -263,19 +267,15 @@ def _variables(path: str) -> dict:
 
 def load(path: str, seed: int | None = None) -> Campaign:
     """Reads, validates and samples a spec; raises SpecError naming the line of the first problem."""
-    try:
-        with open(path, "rb") as f:
-            text = f.read().decode("utf-8")
-    except OSError as e:
-        raise SpecError(f"{path}: cannot read: {e.strerror}") from None
-    except UnicodeDecodeError:
-        raise SpecError(f"{path}: not UTF-8 text") from None
+    text = read_bounded_text(path, SpecError)  # a regular file of at most 1 MiB, UTF-8
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         m = re.search(r"\(at line (\d+), column (\d+)\)", str(e))
         where = f"{path}:{m.group(1)}" if m else path
         raise SpecError(f"{where}: not valid TOML: {re.sub(r' *[(]at line.*', '', str(e))}") from None
+    except RecursionError:
+        raise SpecError(f"{path}: not valid TOML for this reader: nested too deeply") from None
     lines = _Lines(text)
 
     def at(*keys: str) -> str:
@@ -320,8 +320,8 @@ def load(path: str, seed: int | None = None) -> Campaign:
     for key, value in data.get("scenario", {}).items():
         if key not in SCENARIO_DEFAULTS:
             raise SpecError(f"{at('scenario', key)}: unknown key scenario.{key} ({', '.join(SCENARIO_DEFAULTS)})")
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-            raise SpecError(f"{at('scenario', key)}: scenario.{key} must be a number, got {value!r}")
+        if not finite_number(value):
+            raise SpecError(f"{at('scenario', key)}: scenario.{key} must be a finite number, got {value!r}")
         scenario[key] = float(value)
     for key in ("step", "duration", "bound"):
         if scenario[key] <= 0:
@@ -346,6 +346,8 @@ def load(path: str, seed: int | None = None) -> Campaign:
         raise SpecError(f"{at('sampling', 'runs')}: sampling.runs is for random / lhs; a grid flies every combination")
     if method != "grid" and (isinstance(n_runs, bool) or not isinstance(n_runs, int) or n_runs < 1):
         raise SpecError(f"{at('sampling', 'runs') if 'runs' in sampling else at('sampling')}: {method} sampling needs runs = N (an integer >= 1)")
+    if method != "grid" and n_runs > MAX_RUNS:
+        raise SpecError(f"{at('sampling', 'runs')}: runs = {n_runs} is more than a campaign may fly ({MAX_RUNS})")
 
     def target(name: str, where: str):
         side, _, variable = name.partition(".")
@@ -404,6 +406,11 @@ def load(path: str, seed: int | None = None) -> Campaign:
         where = at("factors", "wind.speed" if "wind.speed" in given else "wind.from")
         raise SpecError(f"{where}: wind.speed and wind.from go together; give {missing} as a factor or in [fixed]")
 
+    if method == "grid":
+        combinations = math.prod(len(f.levels) for f in factors)
+        if combinations > MAX_RUNS:
+            raise SpecError(f"{at('factors')}: the grid has {combinations} combinations, more than a campaign may fly "
+                            f"({MAX_RUNS})")
     samples = _sample(factors, method, campaign_seed, n_runs)
     runs = []
     for index, inputs in enumerate(samples):
@@ -439,7 +446,7 @@ def load(path: str, seed: int | None = None) -> Campaign:
 
 
 def _derived_value(name: str, value: Any, where: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+    if not finite_number(value):
         raise SpecError(f"{where}: {name} must be a finite number, got {value!r}")
     if name == "wind.speed" and value < 0:
         raise SpecError(f"{where}: wind.speed must be >= 0, got {value!r}")
@@ -470,7 +477,7 @@ def _factor(name: str, spec: Any, variable, method: str, where: str, line: int) 
         return f
     if "range" in spec:
         r = spec["range"]
-        if not (isinstance(r, list) and len(r) == 2 and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in r)):
+        if not (isinstance(r, list) and len(r) == 2 and all(finite_number(x) for x in r)):
             raise SpecError(f"{where}: {name}: range must be [low, high], got {r!r}")
         if kind not in ("Real", "Integer"):
             raise SpecError(f"{where}: {name} is {kind}: give values = [...], not a range")
@@ -485,16 +492,24 @@ def _factor(name: str, spec: Any, variable, method: str, where: str, line: int) 
             n = spec["count"]
             if isinstance(n, bool) or not isinstance(n, int) or n < 1 or (n > 1 and lo == hi):
                 raise SpecError(f"{where}: {name}: count must be an integer >= 1 (1 for an empty range), got {n!r}")
+            if n > MAX_RUNS:
+                raise SpecError(f"{where}: {name}: count = {n} is more levels than a campaign may fly ({MAX_RUNS})")
             f.levels = [check(x) for x in np.linspace(lo, hi, n)] if n > 1 else [check(lo)]
         elif "step" in spec:
             s = spec["step"]
-            if isinstance(s, bool) or not isinstance(s, (int, float)) or not s > 0:
-                raise SpecError(f"{where}: {name}: step must be > 0, got {s!r}")
-            n = int(math.floor((hi - lo) / s + 1e-9)) + 1
+            if not finite_number(s) or not s > 0:
+                raise SpecError(f"{where}: {name}: step must be a finite number > 0, got {s!r}")
+            levels = (hi - lo) / s + 1e-9
+            if not levels < MAX_RUNS:
+                raise SpecError(f"{where}: {name}: step = {s!r} makes more levels than a campaign may fly ({MAX_RUNS})")
+            n = int(math.floor(levels)) + 1
             f.levels = [check(lo + k * s) for k in range(n)]
         elif kind == "Integer":
             if lo != int(lo) or hi != int(hi):
                 raise SpecError(f"{where}: {name} is Integer: its range needs integer ends")
+            if hi - lo + 1 > MAX_RUNS:
+                raise SpecError(f"{where}: {name}: the range has {int(hi - lo + 1)} integers, more levels than a "
+                                f"campaign may fly ({MAX_RUNS})")
             f.levels = list(range(int(lo), int(hi) + 1))
         elif method == "grid":
             raise SpecError(f"{where}: {name}: a grid needs count = n or step = s for the range of a Real")
@@ -509,7 +524,7 @@ def _factor(name: str, spec: Any, variable, method: str, where: str, line: int) 
     params = {}
     for key in DISTRIBUTIONS[dist]:
         value = spec.get(key)
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        if not finite_number(value):
             raise SpecError(f"{where}: {name}: a {dist} distribution needs {' and '.join(DISTRIBUTIONS[dist])} (numbers)")
         params[key] = float(value)
     extra = sorted(set(spec) - {"distribution", *DISTRIBUTIONS[dist]})
