@@ -20,9 +20,13 @@ def test_an_hour_in_turbulence_stays_finite_bounded_and_the_same_size(built_fmus
         # No NaN (soak raises on one) and no refused step: the whole hour was flown.
         assert segments[-1]["sim_time_s"] == 3600.0
         checks = r["checks"]
-        for name in ("state sizes constant", "RSS growth after the first hour <= 2 MB",
-                     "step cost flat (best 1000-step block, last hour within 50 % of the first)"):
+        for name in ("state sizes constant", "RSS growth after the first hour <= 2 MB"):
             assert checks[name], (v, name, segments)
+        # Step cost flat: the best 1000-step block of the last half hour against the first's (the
+        # best of nine blocks each, so that a busy machine does not decide it).
+        for fmu in ("plant", "controller"):
+            best = [s[f"{fmu}_best_us_per_step"] for s in segments]
+            assert min(best[3:]) <= 1.5 * min(best[:3]), (v, fmu, best)
         # Light turbulence: the documented 300 s flights have max 4.9-16.4 m and RMS 2.2-5.3 m.
         assert max(s["error_max_m"] for s in segments) < 30.0, segments
         assert all(s["error_rms_m"] < 8.0 for s in segments), segments
