@@ -25,10 +25,13 @@ pub const MAX_HORIZONTAL: f64 = 1e7;
 pub const MAX_ALTITUDE: f64 = 1e5;
 /// Largest |time| of a row, s (about 32 years).
 pub const MAX_TIME: f64 = 1e9;
-/// Least time between consecutive rows, s (1 µs: far below any real waypoint spacing, so
-/// rounding of a file written in ms never meets it). Finite numbers alone do not make a finite spline:
-/// fuzzing found rows 1e306 m apart whose knots were finite but whose values between them
-/// overflowed to NaN; within these bounds every derivative of the spline stays finite.
+/// Least time between consecutive rows, s (1 µs: far below any real waypoint spacing, so the
+/// rounding of a file written in ms never meets it).
+///
+/// Why bounds at all: finite numbers alone do not make a finite spline. Fuzzing found rows
+/// 1e306 m apart whose knots were finite but whose values between them overflowed to NaN.
+/// Within these bounds the spline and its derivatives stay finite (`fuzz.rs` checks it with
+/// rows at the bounds and 1.5 µs apart).
 pub const MIN_SPACING: f64 = 1e-6;
 
 /// Why a row is outside the bounds above (None when it is inside).
@@ -190,10 +193,16 @@ impl Waypoints {
 
     /// Checks a spline that did not come from [`Self::load`] (a deserialized FMU state).
     pub fn validate(&self) -> Result<(), String> {
+        // The bounds of a file's rows too: a restored state is no more trusted than a file.
         let ok = self.knots.len() >= 2
-            && self.knots.windows(2).all(|w| w[1].t > w[0].t)
+            && self
+                .knots
+                .windows(2)
+                .all(|w| spacing_problem(w[0].t, w[1].t).is_none())
             && self.knots.iter().all(|k| {
-                k.t.is_finite() && k.p.iter().chain(&k.v).chain(&k.a).all(|x| x.is_finite())
+                k.t.is_finite()
+                    && k.p.iter().chain(&k.v).chain(&k.a).all(|x| x.is_finite())
+                    && out_of_bounds(&[k.t, k.p[0], k.p[1], -k.p[2]]).is_none()
             });
         if ok {
             Ok(())
@@ -537,5 +546,46 @@ impl Reference for Waypoints {
             out.jerk[c] = d3 / (h * h * h);
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod bounds_tests {
+    use super::*;
+
+    #[test]
+    fn a_restored_spline_is_held_to_the_bounds_of_a_file() {
+        let rows = [[0.0, 0.0, 0.0, 100.0], [10.0, 150.0, 0.0, 100.0]];
+        let good = Waypoints::from_rows(&rows, false, "f.csv").unwrap();
+        assert!(good.validate().is_ok());
+        let with = |edit: fn(&mut Knot)| {
+            let mut knots = good.knots().to_vec();
+            edit(&mut knots[1]);
+            Waypoints {
+                knots: knots.into(),
+                ..good.clone()
+            }
+        };
+        // Finite, but beyond what a file may hold: refused like a file would be.
+        assert!(with(|k| k.p[0] = 1e306).validate().is_err());
+        assert!(with(|k| k.p[2] = -2e5).validate().is_err());
+        assert!(with(|k| k.t = 1e-9).validate().is_err());
+        assert!(with(|k| k.t = 2e9).validate().is_err());
+        // A file with the same rows is refused with the row and the bound.
+        let e = Waypoints::from_rows(&[rows[0], [10.0, 1e306, 0.0, 100.0]], false, "f.csv")
+            .unwrap_err();
+        assert!(
+            e.contains("data row 2: north = 1e306 is outside [-1e7, 1e7] m"),
+            "{e}"
+        );
+        let e = parse(
+            "time,north,east,altitude\n0,0,0,100\n0.0000001,1,0,100\n",
+            "f.csv",
+        )
+        .unwrap_err();
+        assert!(
+            e.contains("line 3: time 0.0000001 s is only 1e-7 s after 0 s"),
+            "{e}"
+        );
     }
 }
