@@ -8,8 +8,9 @@ hour it reports:
 
 - the tracking error |eta - eta_d| (`error.tracking`): max and RMS over the hour;
 - every exchanged value and the tracking error finite, at every step (a NaN stops the soak);
-- the cost of a step: microseconds of fmi2DoStep / fmi3DoStep per FMU, the hour's mean and its
-  best block of 1000 steps (the least disturbed by other processes on a shared machine);
+- the cost of a step: microseconds of fmi2DoStep / fmi3DoStep per FMU (wall clock), the hour's
+  mean and its best block of 1000 steps, and the CPU time of this thread per communication step
+  (both FMUs and the master's loop); all three follow the load of a shared machine;
 - the resident set size of the process (which holds both FMUs), sampled every 1000 steps;
 - the serialized FMU-state size of both instances (fmi*SerializedFMU*Size of a state got then).
 
@@ -18,8 +19,10 @@ start transient) and exits non-zero unless: the RMS error of the last hour is wi
 first's and the day's least-squares trend of the hourly RMS is under 10 % of its mean; the last
 hour's max is under twice the median hourly max (a gust extreme is one sample: the RMS is the
 stationarity test, the max only must not run away); the RSS grew by at most 2 MB after the first
-hour; the best-block step cost of the last hour is within 50 % of the first's; the state sizes
-never changed. A day takes about 1.5 min per FMI version here, so it is a bench, not CI;
+hour; at the end, the pair that flew the whole run costs at most 25 % more per step than a fresh
+pair flown beside it in alternating 1000-step blocks (best block of ten each: the same load for
+both, so the ratio is what the run itself did; the hourly figures are reported, not judged); the
+state sizes never changed. A day takes 30-60 s per FMI version here: a bench, not CI;
 tests/python/test_soak.py runs one hour of it per version in CI.
 
 usage: .venv/bin/python benches/soak.py [--fmi 2|3] [--hours 24] [--json FILE]
@@ -96,44 +99,47 @@ class Unit:
         return size
 
 
-def soak(version: int, hours: float, segment_s: float = 3600.0) -> dict:
-    """Flies `hours` and reports every `segment_s` (an hour for the day-long soak; the CI test
-    takes 10-minute segments of one hour). Raises SystemExit on a refused step or a NaN."""
-    binding = fmi if version == 2 else fmi3
-    plant, ctrl = Unit(binding, "UavPlant"), Unit(binding, "TrackingController")
-    assert plant.inst.setup() == fmi.OK and ctrl.inst.setup() == fmi.OK
-    assert plant.inst.set_reals(PLANT_PARAMETERS) == fmi.OK, plant.inst.log
-    for name, x in PLANT_FLAGS.items():
-        assert plant.inst.set_value(plant.md.by_name[name], x) == fmi.OK, plant.inst.log
-    for u in (plant, ctrl):
-        assert u.inst.enter() == fmi.OK and u.inst.exit() == fmi.OK, u.inst.log
-    get_plant, set_ctrl = plant.getter(EXCHANGE_OUT), ctrl.setter(EXCHANGE_OUT)
-    get_ctrl, set_plant = ctrl.getter(COMMANDS + ["error.tracking"]), plant.setter(COMMANDS)
-    commands = (C.c_double * 3)()
-    pc, cc = plant.inst.c, ctrl.inst.c
-    if version == 2:
-        step_p = lambda t: plant.lib.DoStep(pc, t, H, 1)  # noqa: E731
-        step_c = lambda t: ctrl.lib.DoStep(cc, t, H, 1)  # noqa: E731
-    else:
-        flags = [C.c_bool(), C.c_bool(), C.c_bool(), C.c_double()]
-        refs = [C.byref(x) for x in flags]
-        step_p = lambda t: plant.lib.DoStep(pc, t, H, True, *refs)  # noqa: E731
-        step_c = lambda t: ctrl.lib.DoStep(cc, t, H, True, *refs)  # noqa: E731
-    clock = time.perf_counter_ns
-    isfinite = math.isfinite
-    t = 0.0
-    hours_out = []
-    wall0 = time.monotonic()
-    total_steps = round(hours * STEPS_PER_HOUR)
-    per_segment = round(segment_s / H)
-    for hour in range(math.ceil(total_steps / per_segment)):
-        n = min(per_segment, total_steps - hour * per_segment)
+class Loop:
+    """A plant and a controller of one FMI version, initialized for the scenario, flown
+    Gauss-Seidel by `fly`."""
+
+    def __init__(self, binding):
+        self.plant, self.ctrl = plant, ctrl = Unit(binding, "UavPlant"), Unit(binding, "TrackingController")
+        assert plant.inst.setup() == fmi.OK and ctrl.inst.setup() == fmi.OK
+        assert plant.inst.set_reals(PLANT_PARAMETERS) == fmi.OK, plant.inst.log
+        for name, x in PLANT_FLAGS.items():
+            assert plant.inst.set_value(plant.md.by_name[name], x) == fmi.OK, plant.inst.log
+        for u in (plant, ctrl):
+            assert u.inst.enter() == fmi.OK and u.inst.exit() == fmi.OK, u.inst.log
+        self.get_plant, self.set_ctrl = plant.getter(EXCHANGE_OUT), ctrl.setter(EXCHANGE_OUT)
+        self.get_ctrl, self.set_plant = ctrl.getter(COMMANDS + ["error.tracking"]), plant.setter(COMMANDS)
+        pc, cc = plant.inst.c, ctrl.inst.c
+        if binding is fmi:
+            self.step_p = lambda t: plant.lib.DoStep(pc, t, H, 1)
+            self.step_c = lambda t: ctrl.lib.DoStep(cc, t, H, 1)
+        else:
+            flags = [C.c_bool(), C.c_bool(), C.c_bool(), C.c_double()]
+            refs = [C.byref(x) for x in flags]
+            self.step_p = lambda t: plant.lib.DoStep(pc, t, H, True, *refs)
+            self.step_c = lambda t: ctrl.lib.DoStep(cc, t, H, True, *refs)
+        self.t = 0.0
+
+    def fly(self, n: int, settle: float = 0.0) -> dict:
+        """n communication steps; the error figures leave out t <= settle. Raises SystemExit on
+        a refused step or a value that is not finite."""
+        get_plant, set_ctrl, get_ctrl, set_plant = self.get_plant, self.set_ctrl, self.get_ctrl, self.set_plant
+        step_p, step_c = self.step_p, self.step_c
+        commands = (C.c_double * 3)()
+        clock = time.perf_counter_ns
+        isfinite = math.isfinite
+        t = self.t
         err_max = sq = 0.0
         counted = 0
         ns_p = ns_c = 0
         block_p = block_c = 0
         best_p = best_c = math.inf
         rss_max = 0
+        cpu0 = time.thread_time_ns()
         for k in range(n):
             values = get_plant()
             set_ctrl(values)
@@ -148,14 +154,14 @@ def soak(version: int, hours: float, segment_s: float = 3600.0) -> dict:
             t3 = clock()
             if sc != fmi.OK or sp != fmi.OK:
                 raise SystemExit(f"t = {t:.1f} s: DoStep controller {sc}, plant {sp}: "
-                                 f"{ctrl.inst.log} {plant.inst.log}")
+                                 f"{self.ctrl.inst.log} {self.plant.inst.log}")
             block_c += t1 - t0
             block_p += t3 - t2
             e = out[3]
             if not (isfinite(e) and all(isfinite(x) for x in values) and all(isfinite(x) for x in out)):
                 raise SystemExit(f"t = {t:.1f} s: a value is not finite: {list(values)} {list(out)}")
             t += H
-            if hour > 0 or t > SETTLE:
+            if t > settle:
                 err_max = max(err_max, e)
                 sq += e * e
                 counted += 1
@@ -165,16 +171,49 @@ def soak(version: int, hours: float, segment_s: float = 3600.0) -> dict:
                 best_p, best_c = min(best_p, block_p / size), min(best_c, block_c / size)
                 ns_p, ns_c = ns_p + block_p, ns_c + block_c
                 block_p = block_c = 0
-        row = {
-            "segment": hour + 1, "sim_time_s": round(t, 3), "error_max_m": err_max,
-            "error_rms_m": math.sqrt(sq / max(counted, 1)),
+        cpu_us = (time.thread_time_ns() - cpu0) / n / 1e3
+        self.t = t
+        return {
+            "sim_time_s": round(t, 3), "error_max_m": err_max, "error_rms_m": math.sqrt(sq / max(counted, 1)),
             "plant_us_per_step": ns_p / n / 1e3, "controller_us_per_step": ns_c / n / 1e3,
             "plant_best_us_per_step": best_p / 1e3, "controller_best_us_per_step": best_c / 1e3,
-            "rss_mb": rss_max / 2**20, "plant_state_bytes": plant.state_size(),
-            "controller_state_bytes": ctrl.state_size(), "wall_s": time.monotonic() - wall0,
+            "cpu_us_per_step": cpu_us, "rss_mb": rss_max / 2**20,
         }
+
+
+def aged_against_fresh(aged: Loop, binding, rounds: int = 10) -> dict:
+    """The step cost of the loop that has flown the whole run against a fresh pair flown at the
+    same time (past its start transient), in alternating blocks of 1000 steps: both see the same
+    load of the machine, so their ratio is the slow-down the run itself caused."""
+    fresh = Loop(binding)
+    fresh.fly(3 * RSS_EVERY)  # 600 s: past the start transient
+    best = {"aged": math.inf, "fresh": math.inf}
+    for _ in range(rounds):
+        for name, loop in (("aged", aged), ("fresh", fresh)):
+            r = loop.fly(RSS_EVERY)
+            best[name] = min(best[name], r["plant_best_us_per_step"] + r["controller_best_us_per_step"])
+    return {"aged_us_per_step": best["aged"], "fresh_us_per_step": best["fresh"],
+            "ratio": best["aged"] / best["fresh"]}
+
+
+def soak(version: int, hours: float, segment_s: float = 3600.0) -> dict:
+    """Flies `hours` and reports every `segment_s` (an hour for the day-long soak; the CI test
+    takes 10-minute segments of one hour). Raises SystemExit on a refused step or a NaN."""
+    binding = fmi if version == 2 else fmi3
+    loop = Loop(binding)
+    hours_out = []
+    wall0 = time.monotonic()
+    total_steps = round(hours * STEPS_PER_HOUR)
+    per_segment = round(segment_s / H)
+    for segment in range(math.ceil(total_steps / per_segment)):
+        n = min(per_segment, total_steps - segment * per_segment)
+        row = {"segment": segment + 1, **loop.fly(n, settle=SETTLE if segment == 0 else 0.0),
+               "plant_state_bytes": loop.plant.state_size(), "controller_state_bytes": loop.ctrl.state_size(),
+               "wall_s": time.monotonic() - wall0}
         hours_out.append(row)
         print(json.dumps(row), flush=True)
+    versus = aged_against_fresh(loop, binding)
+    print(json.dumps({"aged_against_fresh": versus}), flush=True)
     first, last = hours_out[0], hours_out[-1]
     rms = [h["error_rms_m"] for h in hours_out]
     maxima = sorted(h["error_max_m"] for h in hours_out)
@@ -190,13 +229,13 @@ def soak(version: int, hours: float, segment_s: float = 3600.0) -> dict:
         "RMS error trend over the run under 10 % of its mean": abs(trend) <= 0.1 * mean_rms,
         "last hour's max error under twice the median hourly max": last["error_max_m"] <= 2 * median_max,
         "RSS growth after the first hour <= 2 MB": max(h["rss_mb"] for h in hours_out) - first["rss_mb"] <= 2.0,
-        "step cost flat (best 1000-step block, last hour within 50 % of the first)": all(
-            last[k] <= 1.5 * first[k] for k in ("plant_best_us_per_step", "controller_best_us_per_step")),
+        "step cost flat (the aged pair within 25 % of a fresh pair flown beside it)": versus["ratio"] <= 1.25,
         "state sizes constant": len({(h["plant_state_bytes"], h["controller_state_bytes"])
                                      for h in hours_out}) == 1,
     }
     return {"fmi": version, "hours": hours, "steps": total_steps, "wall_s": time.monotonic() - wall0,
             "first": first, "last": last, "rms_trend_m": trend, "median_hourly_max_m": median_max,
+            "aged_against_fresh": versus,
             "per_hour": hours_out, "checks": checks}
 
 

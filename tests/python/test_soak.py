@@ -22,11 +22,8 @@ def test_an_hour_in_turbulence_stays_finite_bounded_and_the_same_size(built_fmus
         checks = r["checks"]
         for name in ("state sizes constant", "RSS growth after the first hour <= 2 MB"):
             assert checks[name], (v, name, segments)
-        # Step cost flat: the best 1000-step block of the last half hour against the first's (the
-        # best of nine blocks each, so that a busy machine does not decide it).
-        for fmu in ("plant", "controller"):
-            best = [s[f"{fmu}_best_us_per_step"] for s in segments]
-            assert min(best[3:]) <= 1.5 * min(best[:3]), (v, fmu, best)
+        # Step cost flat: the pair that flew the hour against a fresh one flown beside it.
+        assert r["aged_against_fresh"]["ratio"] <= 1.5, (v, r["aged_against_fresh"])
         # Light turbulence: the documented 300 s flights have max 4.9-16.4 m and RMS 2.2-5.3 m.
         assert max(s["error_max_m"] for s in segments) < 30.0, segments
         assert all(s["error_rms_m"] < 8.0 for s in segments), segments
