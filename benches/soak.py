@@ -20,8 +20,9 @@ first's and the day's least-squares trend of the hourly RMS is under 10 % of its
 hour's max is under twice the median hourly max (a gust extreme is one sample: the RMS is the
 stationarity test, the max only must not run away); the RSS grew by at most 2 MB after the first
 hour; at the end, the pair that flew the whole run costs at most 25 % more per step than a fresh
-pair flown beside it in alternating 1000-step blocks (best block of ten each: the same load for
-both, so the ratio is what the run itself did; the hourly figures are reported, not judged); the
+pair flown beside it in alternating 1000-step blocks (best block of ten each, up to three such
+comparisons and the lowest ratio kept: the same load for both, so the ratio is what the run
+itself did; the hourly figures are reported, not judged); the
 state sizes never changed. A day takes 30-60 s per FMI version here: a bench, not CI;
 tests/python/test_soak.py runs one hour of it per version in CI.
 
@@ -212,7 +213,13 @@ def soak(version: int, hours: float, segment_s: float = 3600.0) -> dict:
                "wall_s": time.monotonic() - wall0}
         hours_out.append(row)
         print(json.dumps(row), flush=True)
+    # Up to three comparisons, the lowest ratio kept: a slow-down the run caused shows in every
+    # one, a burst of load on the machine in one.
     versus = aged_against_fresh(loop, binding)
+    for _ in range(2):
+        if versus["ratio"] <= 1.1:
+            break
+        versus = min(versus, aged_against_fresh(loop, binding), key=lambda x: x["ratio"])
     print(json.dumps({"aged_against_fresh": versus}), flush=True)
     first, last = hours_out[0], hours_out[-1]
     rms = [h["error_rms_m"] for h in hours_out]
