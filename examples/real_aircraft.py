@@ -64,7 +64,7 @@ def fly(aircraft, wind_east, mode, duration=600.0, step=0.2, fmu_dir=None, wind_
         os.path.join(fmu_dir, "JsbsimPlant.fmu"), os.path.join(fmu_dir, "TrackingController.fmu"),
         step=step, duration=duration, plant_start=plant, controller_start=controller,
         plant_signals=["position.north", "position.east", "altitude", "airspeed", "course"],
-        controller_signals=["error.tracking", "saturated", "command.airspeed"],
+        controller_signals=["error.tracking", "saturated", "command.airspeed", "reference.north", "reference.east"],
     )
     after = judging_time(aircraft, controller)
     judged = result.time >= after - 1e-9
@@ -110,6 +110,8 @@ def main(argv=None) -> int:
                         help="JsbsimPlant autopilot.windCorrection = false: the course is the heading setpoint")
     parser.add_argument("--told", metavar="FILE", default=None,
                         help="a parameter set whose controller values are told in an extra row (mode told)")
+    parser.add_argument("--plot", metavar="PNG", default=None,
+                        help="also draw the orbits flown (top-down, one panel per aircraft and wind) into PNG")
     parser.add_argument("--fmu-dir", default=os.path.join(ROOT, "target", "fmu"), help="folder of the .fmu files")
     args = parser.parse_args(argv)
     for name in ("JsbsimPlant.fmu", "TrackingController.fmu"):
@@ -136,19 +138,56 @@ def main(argv=None) -> int:
           f"course mapping: {'course as heading' if args.no_wind_correction else 'wind-corrected'}")
     print(f"{'aircraft':9s} {'wind E':>6s} {'mode':12s} {'after':>6s} {'max (m)':>9s} {'RMS (m)':>9s} "
           f"{'saturated':>9s} {'wall':>6s}")
+    flown = {}
     for a in aircraft:
         for wind in winds:
             for mode in modes:
                 started = wallclock.perf_counter()
                 try:
-                    worst, rms, after, saturated, _ = fly(a, wind, mode, args.duration, args.step, args.fmu_dir,
+                    worst, rms, after, saturated, flown[a, wind, mode] = fly(a, wind, mode, args.duration, args.step, args.fmu_dir,
                                                           not args.no_wind_correction, told)
                 except Exception as error:  # an FMU refusing: one line per flight, the table goes on
                     print(f"{a:9s} {wind:6g} {mode:12s} failed: {error}")
                     continue
                 print(f"{a:9s} {wind:6g} {mode:12s} {after:6.0f} {worst:9.1f} {rms:9.1f} {saturated:9.0%} "
                       f"{wallclock.perf_counter() - started:5.0f}s", flush=True)
+    if args.plot:
+        draw(flown, aircraft, winds, modes, args.plot)
+        print(f"wrote {args.plot}")
     return 0
+
+
+def draw(flown, aircraft, winds, modes, path):
+    """Top-down view of every flight: one panel per aircraft and wind, the reference orbit and
+    the aircraft's track after the judging time's first half (the approach left out)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(len(aircraft), len(winds), figsize=(5.0 * len(winds), 5.0 * len(aircraft)),
+                             squeeze=False)
+    for i, a in enumerate(aircraft):
+        for j, wind in enumerate(winds):
+            ax = axes[i][j]
+            reference = None
+            for mode in modes:
+                r = flown.get((a, wind, mode))
+                if r is None:
+                    continue
+                later = r.time >= 0.5 * judging_time(a, read_parameter_set(parameter_file(a)).controller)
+                ax.plot(r.plant["position.east"][later], r.plant["position.north"][later], lw=1.0, label=mode)
+                reference = r
+            if reference is not None:
+                ax.plot(reference.controller["reference.east"], reference.controller["reference.north"], "k--",
+                        lw=0.8, label="reference")
+            ax.set_title(f"{a}, wind {wind:g} m/s from the west")
+            ax.set_xlabel("east (m)")
+            ax.set_ylabel("north (m)")
+            ax.set_aspect("equal")
+            ax.legend(loc="upper right", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
 
 
 if __name__ == "__main__":
