@@ -32,7 +32,7 @@ import time as wallclock
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from cosim import ParameterSetError, connect_by_name, read_parameter_set  # noqa: E402
+from cosim import ParameterSet, ParameterSetError, connect_by_name, read_parameter_set  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 AIRCRAFT = ("c172x", "c310")
@@ -60,11 +60,16 @@ def fly(aircraft, wind_east, mode, duration=600.0, step=0.2, fmu_dir=None, wind_
              "autopilot.windCorrection": bool(wind_correction)}
     extra = dict(told.controller) if mode == "told" else MODES[mode]
     controller = {**parameters.controller, **extra}
+    if mode == "told":
+        plant.update(told.plant)
     result = connect_by_name(
         os.path.join(fmu_dir, "JsbsimPlant.fmu"), os.path.join(fmu_dir, "TrackingController.fmu"),
         step=step, duration=duration, plant_start=plant, controller_start=controller,
-        plant_signals=["position.north", "position.east", "altitude", "airspeed", "course"],
-        controller_signals=["error.tracking", "saturated", "command.airspeed", "reference.north", "reference.east"],
+        plant_signals=["position.north", "position.east", "position.down", "altitude", "airspeed", "course",
+                       "velocity.north", "velocity.east", "velocity.down", "wind.north", "wind.east"],
+        controller_signals=["error.tracking", "error.observer", "saturated", "command.airspeed",
+                            "reference.north", "reference.east", "reference.down",
+                            "model.airspeed", "model.flightPathAngle", "model.heading"],
     )
     after = judging_time(aircraft, controller)
     judged = result.time >= after - 1e-9
@@ -98,6 +103,41 @@ def _wind(text):
     return value
 
 
+def breakdown(result, after, ell):
+    """Where the error comes from after `after` s: max |.| of the along-track, cross-track and
+    vertical parts of eta - eta_d, and Theorem 1's bound N/ell with N the largest velocity error
+    of the aircraft against the design model's commanded f1 + w_c (the autopilot's tracking
+    error, Assumption 1), beside the largest observer error |eta - eta_hat| it bounds."""
+    t = result.time
+    later = t >= after - 1e-9
+    p, c = result.plant, result.controller
+    eta = np.column_stack([p["position.north"], p["position.east"], p["position.down"]])
+    ref = np.column_stack([c["reference.north"], c["reference.east"], c["reference.down"]])
+    along_dir = np.gradient(ref[:, :2], t, axis=0)
+    along_dir /= np.linalg.norm(along_dir, axis=1)[:, None]
+    e = eta - ref
+    along = np.abs((e[:, :2] * along_dir).sum(axis=1))
+    cross = np.abs(e[:, 0] * -along_dir[:, 1] + e[:, 1] * along_dir[:, 0])
+    v, gam, psi = c["model.airspeed"], c["model.flightPathAngle"], c["model.heading"]
+    f1_w = np.column_stack([v * np.cos(psi) * np.cos(gam) + p["wind.north"],
+                            v * np.sin(psi) * np.cos(gam) + p["wind.east"], -v * np.sin(gam)])
+    velocity = np.column_stack([p[f"velocity.{a}"] for a in ("north", "east", "down")])
+    n = np.linalg.norm(velocity - f1_w, axis=1)
+    return {"along": float(along[later].max()), "cross": float(cross[later].max()),
+            "vertical": float(np.abs(e[later, 2]).max()), "N": float(n[later].max()),
+            "bound": float(n[later].max() / ell), "observer": float(c["error.observer"][later].max())}
+
+
+def _value(text: str):
+    """A --tell/--start value: true/false, a number, or a string."""
+    if text in ("true", "false"):
+        return text == "true"
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
 def main(argv=None) -> int:
     parser = _OneLineParser(description=__doc__.split("\n")[0])
     parser.add_argument("--aircraft", choices=AIRCRAFT, action="append", help="aircraft to fly (default: all)")
@@ -110,8 +150,16 @@ def main(argv=None) -> int:
                         help="JsbsimPlant autopilot.windCorrection = false: the course is the heading setpoint")
     parser.add_argument("--told", metavar="FILE", default=None,
                         help="a parameter set whose controller values are told in an extra row (mode told)")
+    parser.add_argument("--breakdown", action="store_true",
+                        help="also print where the error comes from: the along-track, cross-track and vertical "
+                        "parts and Theorem 1's N/ell with the measured autopilot tracking error N")
     parser.add_argument("--plot", metavar="PNG", default=None,
                         help="also draw the orbits flown (top-down, one panel per aircraft and wind) into PNG")
+    parser.add_argument("--tell", action="append", metavar="NAME=VALUE",
+                        help="a controller value told in the extra row (mode told), e.g. "
+                        "autopilot.courseTimeConstant=4.5; repeatable")
+    parser.add_argument("--start", action="append", metavar="NAME=VALUE",
+                        help="a plant start value for the told row, e.g. initial.north=0; repeatable")
     parser.add_argument("--fmu-dir", default=os.path.join(ROOT, "target", "fmu"), help="folder of the .fmu files")
     args = parser.parse_args(argv)
     for name in ("JsbsimPlant.fmu", "TrackingController.fmu"):
@@ -132,6 +180,14 @@ def main(argv=None) -> int:
             told = read_parameter_set(args.told)
         except ParameterSetError as error:
             parser.error(str(error))
+    if args.tell or args.start:
+        told = told or ParameterSet()
+        for option, pairs, section in (("--tell", args.tell, told.controller), ("--start", args.start, told.plant)):
+            for pair in pairs or []:
+                name, sep, value = pair.partition("=")
+                if not sep or not name:
+                    parser.error(f"{option} {pair!r}: expected NAME=VALUE")
+                section[name] = _value(value)
     winds = args.wind if args.wind is not None else [0.0, 5.0]
     modes = (args.mode or list(MODES)) + (["told"] if told is not None else [])
     print(f"{args.duration:g} s flights at {args.step:g} s; error.tracking after the judging time; "
@@ -151,6 +207,12 @@ def main(argv=None) -> int:
                     continue
                 print(f"{a:9s} {wind:6g} {mode:12s} {after:6.0f} {worst:9.1f} {rms:9.1f} {saturated:9.0%} "
                       f"{wallclock.perf_counter() - started:5.0f}s", flush=True)
+                if args.breakdown:
+                    ell = float(read_parameter_set(parameter_file(a)).controller.get("ell", 0.1))
+                    b = breakdown(flown[a, wind, mode], after, ell)
+                    print(f"{'':9s} max along {b['along']:.1f} m, cross {b['cross']:.1f} m, vertical "
+                          f"{b['vertical']:.1f} m; N = {b['N']:.2f} m/s, N/ell = {b['bound']:.1f} m "
+                          f"against max |eta - eta_hat| {b['observer']:.1f} m", flush=True)
     if args.plot:
         draw(flown, aircraft, winds, modes, args.plot)
         print(f"wrote {args.plot}")

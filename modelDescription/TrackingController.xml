@@ -116,7 +116,7 @@
     <ScalarVariable name="model.roll" valueReference="21" description="Design-model roll phi_hat" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="model.velocity.north" valueReference="22" description="Design-model ground velocity f1 + w_c, north" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="model.velocity.north" valueReference="22" description="Design-model ground velocity eta_hat&apos; = f1 + w_c + delta (the commands fly f1 + w_c), north" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <ScalarVariable name="model.velocity.east" valueReference="23" description="Design-model ground velocity, east" causality="output" variability="continuous" initial="calculated">

@@ -73,7 +73,7 @@
     <Float64 name="model.flightPathAngle" valueReference="19" description="Design-model flight-path angle gamma_hat_a" causality="output" variability="continuous" initial="calculated" unit="rad"/>
     <Float64 name="model.heading" valueReference="20" description="Design-model heading psi_hat" causality="output" variability="continuous" initial="calculated" unit="rad"/>
     <Float64 name="model.roll" valueReference="21" description="Design-model roll phi_hat" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="model.velocity.north" valueReference="22" description="Design-model ground velocity f1 + w_c, north" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
+    <Float64 name="model.velocity.north" valueReference="22" description="Design-model ground velocity eta_hat&apos; = f1 + w_c + delta (the commands fly f1 + w_c), north" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
     <Float64 name="model.velocity.east" valueReference="23" description="Design-model ground velocity, east" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
     <Float64 name="model.velocity.down" valueReference="24" description="Design-model ground velocity, down" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
     <Float64 name="model.thrust" valueReference="25" description="Design-model input u_tau (eq. 6)" causality="output" variability="continuous" initial="calculated" unit="N"/>

@@ -57,7 +57,7 @@ variables_with_airframe! {
         ModelFlightPathAngle = Variable::output("model.flightPathAngle", "rad", "Design-model flight-path angle gamma_hat_a"),
         ModelHeading = Variable::output("model.heading", "rad", "Design-model heading psi_hat"),
         ModelRoll = Variable::output("model.roll", "rad", "Design-model roll phi_hat"),
-        ModelVelocityNorth = Variable::output("model.velocity.north", "m/s", "Design-model ground velocity f1 + w_c, north"),
+        ModelVelocityNorth = Variable::output("model.velocity.north", "m/s", "Design-model ground velocity eta_hat' = f1 + w_c + delta (the commands fly f1 + w_c), north"),
         ModelVelocityEast = Variable::output("model.velocity.east", "m/s", "Design-model ground velocity, east"),
         ModelVelocityDown = Variable::output("model.velocity.down", "m/s", "Design-model ground velocity, down"),
         ModelThrust = Variable::output("model.thrust", "N", "Design-model input u_tau (eq. 6)"),
