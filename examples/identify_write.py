@@ -1,0 +1,134 @@
+"""The identify command's parameter set (examples/identify_autopilot.py): the controller's
+declared ranges read from its model description, the identified values clipped into them (with
+a message), what the aircraft with its autopilot can do mapped onto the design model's envelope
+and airframe, and the set tried on the controller (its fmi2ExitInitializationMode must pass).
+
+The mapping, with U = USABLE (the share of a measured limit the design model may use) and V0
+the trim airspeed:
+
+* bank limit phi_max (the largest |roll| of a turn pinned at its limit; without a roll output
+  atan(V0 w_max/g) from the largest turn rate w_max)  ->  envelope.maxRoll = atan(U tan phi_max)
+  (the design model turns at most at U w_max at V0);
+* roll-rate limit p_max (the largest |roll rate| of that turn)  ->  envelope.maxRollRate = U p_max;
+* climb-rate limit hdot_max (a big altitude step's rate that did not grow with the step)
+  ->  envelope.maxFlightPathAngle = asin(U hdot_max / V0);
+* acceleration limit a_max (a big airspeed step's)  ->  airframe.maxThrust = D(V0) + m U a_max,
+  D(V0) the design model's own drag in level flight at V0 (airframe.mass m, wingArea,
+  wingSpan, airDensity, parasiticDrag, oswaldEfficiency of the base set): the design model's
+  excess thrust at V0 is then m U a_max;
+* a limit written only where it is tighter than the base set's (the controller's declared
+  start values, or --params FILE): identification never makes the design model faster.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cosim import CoSimulationError, connect_by_name  # noqa: E402
+from identify_experiments import G, IdentificationError  # noqa: E402
+
+USABLE = 0.8
+
+
+class Declared:
+    """The controller's parameters as declared in its model description: start, min, max."""
+
+    def __init__(self, controller_fmu: str):
+        from fmpy import read_model_description
+
+        md = read_model_description(controller_fmu)
+        self.variables = {v.name: v for v in md.modelVariables}
+
+    def _number(self, name, attribute):
+        v = self.variables[name]
+        text = getattr(v, attribute)
+        if text is None:
+            return None
+        if v.type == "Boolean":
+            return str(text).lower() in ("true", "1")
+        return float(text)
+
+    def start(self, name):
+        return self._number(name, "start")
+
+    def clip(self, name: str, value: float, notes: list[str]) -> float:
+        """``value`` inside the declared [min, max] of ``name``; a note says when it was cut."""
+        if name not in self.variables:
+            raise IdentificationError(f"the controller has no parameter {name!r}: it cannot be told this")
+        lo, hi = self._number(name, "min"), self._number(name, "max")
+        if hi is not None and value > hi:
+            notes.append(f"{name}: identified {value:.4g}, above the controller's declared maximum {hi:g}: written as {hi:g}")
+            return hi
+        if lo is not None and value < lo:
+            notes.append(f"{name}: identified {value:.4g}, below the controller's declared minimum {lo:g}: written as {lo:g}")
+            return lo
+        return value
+
+
+def level_drag(airframe: dict, v0: float) -> float:
+    """The design model's drag in level flight at v0 (the polar of src/airframe.rs)."""
+    m, s, b = airframe["airframe.mass"], airframe["airframe.wingArea"], airframe["airframe.wingSpan"]
+    rho, cd0, e = airframe["airframe.airDensity"], airframe["airframe.parasiticDrag"], airframe["airframe.oswaldEfficiency"]
+    q = 0.5 * rho * v0 * v0
+    cl = m * G / (q * s)
+    return q * s * (cd0 + cl * cl / (math.pi * e * b * b / s))
+
+
+def envelope(limits: dict, v0: float, base: dict, declared: Declared, notes: list[str]) -> dict:
+    """The envelope/airframe entries the limits call for (see the module docstring): name ->
+    (value, why), only where tighter than the base."""
+    def current(name):
+        return float(base.get(name, declared.start(name)))
+
+    proposed = {}
+    course = limits.get("course")
+    if course is not None and course.saturated:
+        if course.bank is not None:
+            bank = course.bank
+            why = f"bank limit {math.degrees(bank):.1f} deg"
+        else:
+            bank = math.atan(v0 * course.value / G)
+            why = f"turn-rate limit {course.value:.3f} rad/s at {v0:.3g} m/s"
+        proposed["envelope.maxRoll"] = (math.atan(USABLE * math.tan(bank)), why)
+        if course.roll_rate is not None:
+            proposed["envelope.maxRollRate"] = (USABLE * course.roll_rate, f"roll rate up to {course.roll_rate:.3f} rad/s")
+    altitude = limits.get("altitude")
+    if altitude is not None and altitude.saturated:
+        proposed["envelope.maxFlightPathAngle"] = (
+            math.asin(min(1.0, USABLE * altitude.value / v0)), f"climb-rate limit {altitude.value:.3g} m/s at {v0:.3g} m/s")
+    airspeed = limits.get("airspeed")
+    if airspeed is not None and airspeed.saturated:
+        airframe = {n: current(n) for n in ("airframe.mass", "airframe.wingArea", "airframe.wingSpan",
+                                             "airframe.airDensity", "airframe.parasiticDrag",
+                                             "airframe.oswaldEfficiency")}
+        drag = level_drag(airframe, v0)
+        proposed["airframe.maxThrust"] = (
+            drag + airframe["airframe.mass"] * USABLE * airspeed.value,
+            f"acceleration limit {airspeed.value:.3g} m/s^2: drag {drag:.4g} N at {v0:.3g} m/s + m x {USABLE:g} x a")
+    chosen = {}
+    for name, (value, why) in proposed.items():
+        value = declared.clip(name, value, notes)
+        if value < current(name) - 1e-9:
+            chosen[name] = (round(value, 4), why)
+        else:
+            notes.append(f"{name}: the aircraft allows {value:.4g} ({why}); the base's {current(name):.4g} is already within it")
+    return chosen
+
+
+def try_on_controller(plant_fmu: str, controller_fmu: str, name_map: dict, plant: dict, controller: dict,
+                      step: float) -> str | None:
+    """Flies one communication step of the closed loop with these start values; None if the
+    controller accepted them (its exitInitializationMode and first step passed), else why not."""
+    try:
+        connect_by_name(plant_fmu, controller_fmu, step=step, duration=step, plant_start=plant,
+                        controller_start=controller, name_map=name_map,
+                        plant_signals=[], controller_signals=[])
+    except CoSimulationError as e:
+        errors = [m.message for m in e.controller_log + e.plant_log if m.status >= 3]
+        return errors[-1] if errors else str(e)
+    except (KeyError, ValueError) as e:
+        return str(e)
+    return None
