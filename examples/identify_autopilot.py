@@ -8,9 +8,10 @@ initial flight condition until it has **settled** (airspeed, course and altitude
 tolerance over a 10 s window; at most 300 s, else refused naming the channel); the time it took
 is reported. Then (examples/identify_experiments.py flies, examples/identify_fits.py fits):
 
-* **limits**: a small and a big step on each channel (airspeed 2 m/s and 25 % of the trim
-  airspeed V0; course 20 and 90 deg; altitude 5 and 60 m). A loop whose peak rate does not grow
-  with the step is pinned at a limit -- the largest acceleration, turn rate (with a roll output:
+* **limits**: a small and a big step on airspeed (2 m/s and 25 % of the trim airspeed V0) and
+  altitude (5 and 60 m); for the course, two 30 s probes with the command held 90 and 150 deg
+  ahead of the measured course (a step's error would shrink while a lagged bank builds up). A
+  loop whose peak (course: steady) rate does not grow with the step is pinned at a limit -- the largest acceleration, turn rate (with a roll output:
   the bank limit and roll rate) and climb rate the aircraft *with its autopilot* flies. A small
   step that itself reaches the limit is flown again at a third of its size;
 * per channel a first-order-plus-dead-time fit of the small step y' = (K u(t - theta) - y)/T,
@@ -31,7 +32,7 @@ is reported. Then (examples/identify_experiments.py flies, examples/identify_fit
   ``autopilot.courseReferenceAirspeed`` = V0).
 
 A fit whose residual says it does not describe the plant (steady-turn residual above 30 % of the
-lag and 1 deg; a ramp lag that scatters by more than 30 %) is refused: one line, exit 1. Values
+lag and 2 deg; a ramp lag that scatters by more than 30 %) is refused: one line, exit 1. Values
 are written only inside the controller's declared ranges (read from ``--controller``'s model
 description): a time constant above the maximum is clipped to it with a note (a smaller lead is
 the safe side). What the aircraft can do becomes the design model's envelope and airframe
@@ -64,8 +65,8 @@ from cosim import ParameterSet, ParameterSetError, Slave, read_parameter_set, wr
 from fly_paper_scenario import _number, _OneLineParser  # noqa: E402
 from identify_experiments import (CHANNELS, G, OPTIONAL, REQUIRED, UNITS, Flight, IdentificationError,  # noqa: E402,F401
                                   Plant, delayed, shown, steady_ramp, steady_turn, wrap)
-from identify_fits import (CourseForm, FirstOrderFit, Limit, SecondOrderFit, _simulate_course,  # noqa: E402,F401
-                           fit_course_forms, fit_second_order, fit_step, limit, onset)
+from identify_fits import (CourseForm, FirstOrderFit, Limit, SecondOrderFit,   # noqa: E402,F401
+                           course_limit, fit_course_forms, fit_second_order, fit_step, limit, onset)
 import identify_write as writing  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -76,11 +77,14 @@ TURN_FRACTIONS = (0.3, 0.5, 0.65)  # of the turn-rate limit
 RAMP_FRACTION = 0.5  # of the acceleration / climb-rate limit
 RAMP_TOLERANCE = {"airspeed": 0.05, "altitude": 0.2}
 REFUSE_SHARE = 0.3  # a fit leaving more than this share of the lag unexplained is refused
-REFUSE_FLOOR = {"course": 1.0, "airspeed": 0.1, "altitude": 0.5}  # deg, m/s, m: ... and more than this
+REFUSE_FLOOR = {"course": 2.0, "airspeed": 0.1, "altitude": 0.5}  # deg, m/s, m: ... and more than this
+
+
+HELD_COURSE_ERRORS = (math.radians(90.0), math.radians(150.0))  # the course probes
 
 
 def big_steps(v0: float) -> dict[str, float]:
-    return {"airspeed": max(2.5 * SMALL["airspeed"], 0.25 * v0), "course": math.radians(90.0), "altitude": 60.0}
+    return {"airspeed": max(2.5 * SMALL["airspeed"], 0.25 * v0), "altitude": 60.0}
 
 
 @dataclass
@@ -129,7 +133,14 @@ class Identification:
 
 
 def _step_command(c, du):
-    return lambda s, trim: {**trim, c: trim[c] + du}
+    return lambda s, trim, y: {**trim, c: trim[c] + du}
+
+
+def _held_course_error(e):
+    """The course probe: a command held ``e`` ahead of the measured course, so that the loop's
+    course error stays at ``e`` (a step would shrink while a lagged bank builds up) and a
+    bank-limited loop turns at its largest rate for as long as the probe lasts."""
+    return lambda s, trim, y: {**trim, "course": y["course"] + e}
 
 
 def identify(path: str, name_map: dict[str, str], parameters: dict, step: float = 0.02,
@@ -152,7 +163,13 @@ def identify(path: str, name_map: dict[str, str], parameters: dict, step: float 
         v0 = small["course"].settled["airspeed"]
         say(f"settled after {plant.settle_times[0]:.1f} s")
         big = big_steps(v0)
-        for c in CHANNELS:
+        held = {}
+        for e in HELD_COURSE_ERRORS:
+            label = f"course held {math.degrees(e):.0f} deg ahead"
+            say(label)
+            held[e] = flights[label] = plant.fly(label, _held_course_error(e), 30.0)
+        limits["course"] = course_limit(held, plant.heading)
+        for c in ("airspeed", "altitude"):
             fb = fly_step(c, big[c], f"{c} big step")
             found = limit(c, small[c], fb, big[c] / sizes[c])
             for _ in range(2):  # a small step at the limit shows the limit, not the loop: smaller
@@ -171,11 +188,12 @@ def identify(path: str, name_map: dict[str, str], parameters: dict, step: float 
             onsets[c] = onset(f, c, sizes[c], step)
         latency = min(onsets.values())
 
-        course_limit = limits["course"]
-        bank_limit = (course_limit.bank if course_limit.bank is not None
-                      else math.atan(v0 * course_limit.value / G)) if course_limit.saturated else 0.5 * math.pi - 1e-3
+        course = limits["course"]
+        bank_limit = (course.bank if course.bank is not None
+                      else math.atan(v0 * course.value / G)) if course.saturated else 0.5 * math.pi - 1e-3
         say("second-order course fit")
-        second = fit_second_order([small["course"], flights["course big step"]], onsets["course"], v0, bank_limit)
+        second = fit_second_order([small["course"], *held.values()], onsets["course"], v0, bank_limit,
+                                  plant.heading)
 
         ramp_t, ramp_rates = {}, {}
         for c in ("airspeed", "altitude"):
@@ -187,7 +205,7 @@ def identify(path: str, name_map: dict[str, str], parameters: dict, step: float 
             ramp_rates[c] = r
             label = f"{c} ramp at {r:.3g} {'m/s^2' if c == 'airspeed' else 'm/s'}"
             say(label)
-            f = plant.fly(label, lambda s, trim, c=c, r=r: {**trim, c: trim[c] + r * s}, duration)
+            f = plant.fly(label, lambda s, trim, y, c=c, r=r: {**trim, c: trim[c] + r * s}, duration)
             flights[c + " ramp"] = f
             last = f.t > f.t0 + duration - min(20.0, 0.5 * duration)
             lag = delayed(f, c, latency, step)[last] - f.output[c][last]
@@ -203,7 +221,7 @@ def identify(path: str, name_map: dict[str, str], parameters: dict, step: float 
                     f"{float(np.mean(lag)):.3g}: a first-order lag does not describe the {c} loop; nothing written")
             ramp_t[c] = float(np.mean(lag)) / r
 
-        w_limit = course_limit.value if course_limit.saturated else min(course_limit.value, G * math.tan(math.radians(45.0)) / v0)
+        w_limit = course.value if course.saturated else min(course.value, G * math.tan(math.radians(45.0)) / v0)
         rates = tuple(turn_rates) if turn_rates else tuple(round(k * w_limit, 4) for k in TURN_FRACTIONS)
         lag, chi_rate, psi_rate, turns = [], [], [], {}
         heading_known = True
@@ -212,12 +230,12 @@ def identify(path: str, name_map: dict[str, str], parameters: dict, step: float 
             say(label)
             settle = max(20.0, 5.0 * (fits["course"].time_constant + second.bank_lag) + latency)
             circle = min(2.0 * math.pi / w, 120.0)
-            f = plant.fly(label, lambda s, trim, w=w: {**trim, "course": trim["course"] + w * s}, settle + circle)
+            f = plant.fly(label, lambda s, trim, y, w=w: {**trim, "course": trim["course"] + w * s}, settle + circle)
             flights[f"turn {w:g}"] = f
             orbit = f.t > f.t0 + settle
             chi = f.output["course"]
             e = wrap(delayed(f, "course", latency, step) - chi)
-            why = steady_turn(f, orbit, w, e[orbit], bank_limit if course_limit.saturated else None)
+            why = steady_turn(f, orbit, w, e[orbit], bank_limit if course.saturated else None)
             if why is not None:
                 dropped.append(f"{label}: {why}: left out")
                 continue

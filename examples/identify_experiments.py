@@ -105,7 +105,7 @@ class Plant:
 
     def fly(self, label: str, command, duration: float, until_settled: float | None = None) -> Flight:
         """Settles the plant on the commands that hold its initial flight condition, then flies
-        ``command(s, trim)`` (s = time since it settled) for ``duration`` s -- or, with
+        ``command(s, trim, y)`` (s = time since it settled, y the outputs read last) for ``duration`` s -- or, with
         ``until_settled`` = a longer cap, on until the outputs have settled again (a step
         response that has finished). Raises IdentificationError when the plant refuses, never
         settles or diverges."""
@@ -138,7 +138,7 @@ class Plant:
                 if until_settled is None or k >= k_cap or self._settled(
                         rows_y, max(window, (k - k0) // 2), trim, lead=0.5) is None:
                     break
-            u = dict(trim) if k0 is None else command((k - k0) * self.step, trim)
+            u = dict(trim) if k0 is None else command((k - k0) * self.step, trim, rows_y[-1])
             try:
                 s.set_many({self.names["command." + c]: u[c] for c in CHANNELS})
                 s.step(self.step)

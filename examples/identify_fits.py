@@ -130,6 +130,29 @@ def limit(channel: str, small: Flight, big: Flight, ratio: float) -> Limit:
     return found
 
 
+def course_limit(held: dict[float, Flight], heading) -> Limit:
+    """The course loop's turn-rate limit from two probes that hold the course error at e1 < e2
+    (``held``: error -> flight): a linear loop turns at a rate that grows with the held error
+    (at least e2/e1 times: tan grows faster than the bank), a bank-limited one at the same rate.
+    The rate is the heading's (the air-relative turn, constant in wind) over the last 10 s,
+    else the course's."""
+    (e1, f1), (e2, f2) = sorted(held.items())
+    rates = []
+    for f in (f1, f2):
+        last = f.t > f.t[-1] - 10.0
+        psi = heading(f)
+        y = psi if psi is not None else f.output["course"]
+        rates.append(abs(float(np.polyfit(f.t[last], y[last], 1)[0])))
+    ratio = e2 / e1
+    found = Limit("course", rates[0], rates[1], ratio, saturated=rates[1] < 0.75 * ratio * rates[0])
+    if "roll" in f2.output:
+        after = f2.after()
+        roll = f2.output["roll"]
+        found.bank = float(np.max(np.abs(roll[after])))
+        found.roll_rate = float(np.max(np.abs(np.gradient(roll, f2.t)[after])))
+    return found
+
+
 def _nelder_mead(f, x0, scale, iterations=120):
     """A small Nelder-Mead minimiser (the project's environment has no scipy)."""
     n = len(x0)
@@ -159,37 +182,48 @@ def _nelder_mead(f, x0, scale, iterations=120):
     return simplex[i], values[i]
 
 
-def _simulate_course(t, u, chi0, v0, tau, lag, delay, bank_limit, dt=0.05):
-    """The SecondOrderFit model's course at the times t (u the command at those times)."""
+def _simulate_course(t, u, chi0, psi0, v0, wind, tau, lag, delay, bank_limit, dt=0.05):
+    """The SecondOrderFit model's course at the times t (u the command at those times): bank
+    phi' = (clip(K wrap(u - chi), +-limit) - phi)/lag, heading psi' = g tan(phi)/V0, and the
+    course of the ground velocity V0 (cos psi, sin psi) + wind."""
     grid = np.arange(t[0], t[-1] + dt, dt)
     ug = np.interp(grid - delay, t, u)
     k = v0 / (G * tau)
-    chi, w = chi0, 0.0
+    wn, we = wind
+    psi, phi = psi0, 0.0
+    chi = chi0
     out = np.empty(len(grid))
     for i, ui in enumerate(ug):
+        chi += math.remainder(math.atan2(v0 * math.sin(psi) + we, v0 * math.cos(psi) + wn) - chi, 2 * math.pi)
         out[i] = chi
-        bank = max(-bank_limit, min(bank_limit, k * (ui - chi)))
-        wc = G / v0 * math.tan(bank)
-        chi, w = chi + dt * w, w + dt * (wc - w) / lag
+        bank = max(-bank_limit, min(bank_limit, k * math.remainder(ui - chi, 2 * math.pi)))
+        psi, phi = psi + dt * G / v0 * math.tan(phi), phi + dt * (bank - phi) / lag
     return np.interp(t, grid, out)
 
 
-def fit_second_order(flights: list[Flight], delay: float, v0: float, bank_limit: float) -> SecondOrderFit:
+def fit_second_order(flights: list[Flight], delay: float, v0: float, bank_limit: float,
+                     heading=None) -> SecondOrderFit:
     """Fits SecondOrderFit's T and bank lag to course steps (all of them at once: the small one
-    shows the small-signal loop, the big one its limit), with the delay and bank limit given."""
+    shows the small-signal loop, the big one its limit), with the delay and bank limit given;
+    ``heading(flight)`` gives the measured heading (None: the course, i.e. calm air)."""
     data = []
     for f in flights:
         keep = f.t > f.t0 - 2.0
-        t = f.t[keep][::max(1, int(round(0.1 / (f.t[1] - f.t[0]))))]
-        data.append((t, np.interp(t, f.t, f.command["course"]), np.interp(t, f.t, f.output["course"])))
+        every = max(1, int(round(0.1 / (f.t[1] - f.t[0]))))
+        t = f.t[keep][::every]
+        y = f.output["course"][keep][::every]
+        psi = heading(f) if heading is not None else None
+        psi0 = float(psi[keep][0]) if psi is not None else float(y[0])
+        wind = (float(np.mean(f.output.get("wind.north", [0.0]))), float(np.mean(f.output.get("wind.east", [0.0]))))
+        data.append((t, f.command["course"][keep][::every], y, psi0, wind))
 
     def cost(x):
         tau, lag = math.exp(x[0]), math.exp(x[1])
         if not (0.05 <= tau <= 200.0 and 0.02 <= lag <= 50.0):
             return 1e9
         total, n = 0.0, 0
-        for t, u, y in data:
-            r = y - _simulate_course(t, u, y[0], v0, tau, lag, delay, bank_limit)
+        for t, u, y, psi0, wind in data:
+            r = y - _simulate_course(t, u, y[0], psi0, v0, wind, tau, lag, delay, bank_limit)
             total, n = total + float(r @ r), n + len(r)
         return total / n
 
