@@ -1,8 +1,14 @@
 #!/usr/bin/env bash
-# Identify a plant FMU's autopilot (latency, channel lags) as TrackingController parameters:
-# builds the FMUs, then runs examples/identify_autopilot.py (see --help), which writes
-# out/identified_autopilot.json (a parameter set for fly-paper-scenario.sh --params) and
-# out/identified_autopilot.png. Example: --plant autopilot.kind=1 --plant environment.windEast=3
+# Identify a plant FMU's autopilot (latency, channel lags, limits) as TrackingController parameters:
+# builds the FMUs, then runs examples/identify_autopilot.py (see --help). It waits until the plant
+# has settled, measures what the aircraft with its autopilot can do (turn rate / bank, climb
+# rate, acceleration), sizes its ramps and turns to that, leaves out experiments that did not
+# reach a steady state, refuses fits that do not describe the plant, and writes
+# out/identified_autopilot.json (lags within the controller's declared ranges, plus a tighter
+# envelope/airframe where the aircraft is slower than the design model; a parameter set for
+# fly-paper-scenario.sh --params) and out/identified_autopilot.png.
+# Example: --plant autopilot.kind=1 --plant environment.windEast=3
+# For an aircraft with its own parameter set (airframe, envelope, orbit): --params FILE.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
