@@ -59,23 +59,57 @@ def run(*args) -> subprocess.CompletedProcess:
                           capture_output=True, text=True, timeout=300)
 
 
-def test_the_command_writes_a_parameter_set_the_controller_accepts_and_a_plot(plant_fmu, controller_fmu, tmp_path):
+@pytest.mark.parametrize("kind", [0, 1])
+def test_the_command_writes_a_parameter_set_the_controller_accepts_and_a_plot(plant_fmu, controller_fmu, tmp_path, kind):
     out, png = tmp_path / "p.json", tmp_path / "p.png"
-    done = run("--fmu", plant_fmu, "--plant", "autopilot.kind=1", "--plant", "link.latency=0.4",
+    done = run("--fmu", plant_fmu, "--plant", f"autopilot.kind={kind}", "--plant", "link.latency=0.4",
                "--turn-rates", "0.1", "--step-duration", "20", "--ramp-duration", "20",
                "--out", str(out), "--plot", str(png))
     assert done.returncode == 0, done.stderr
     assert "autopilot.courseTimeConstant" in done.stdout
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     params = read_parameter_set(str(out))
-    assert set(params.controller) == {"link.latency", "autopilot.airspeedTimeConstant",
-                                      "autopilot.courseTimeConstant", "autopilot.altitudeTimeConstant",
-                                      "autopilot.headingRateForm"}
-    assert params.plant == {"autopilot.kind": 1, "link.latency": 0.4}
+    lags = {"link.latency", "autopilot.airspeedTimeConstant", "autopilot.courseTimeConstant",
+            "autopilot.altitudeTimeConstant", "autopilot.headingRateForm"}
+    assert lags <= set(params.controller)
+    # What the aircraft with its autopilot can do: the bank limit (45 deg, kind 0; 30 deg, kind 1,
+    # reached by the 150 deg probe) and the climb-rate limit, at 80 %, where tighter than the
+    # controller's defaults (45 deg bank, 15 deg flight path).
+    extra = set(params.controller) - lags
+    assert extra == {"envelope.maxRoll", "envelope.maxFlightPathAngle"}, done.stdout
+    bank = math.radians(45.0 if kind == 0 else 30.0)
+    assert params.controller["envelope.maxRoll"] == pytest.approx(math.atan(0.8 * math.tan(bank)), abs=0.01)
+    climb = 2.0 if kind == 1 else 3.89  # the general-aviation autopilot's maxClimbRate; kind 0 measured
+    assert params.controller["envelope.maxFlightPathAngle"] == pytest.approx(math.asin(0.8 * climb / 15.0), abs=0.01)
+    assert params.plant == {"autopilot.kind": kind, "link.latency": 0.4}
     assert abs(params.controller["link.latency"] - 0.4) <= 0.1
     with Slave(controller_fmu) as c:
         c.initialize(params.controller)  # every name exists and every value is accepted
         assert c.errors() == []
+
+
+def test_values_beyond_the_declared_range_are_clipped_with_a_note(controller_fmu):
+    import identify_write as writing
+
+    declared = writing.Declared(controller_fmu)
+    notes = []
+    assert declared.clip("autopilot.airspeedTimeConstant", 31.45, notes) == 30.0
+    assert notes == ["autopilot.airspeedTimeConstant: identified 31.45, above the controller's declared maximum 30: "
+                     "written as 30"]
+    assert declared.clip("autopilot.courseTimeConstant", 7.0, notes) == 7.0 and len(notes) == 1
+
+
+def test_a_turn_beyond_the_bank_limit_is_left_out(plant_fmu):
+    # General-aviation autopilot, 30 deg bank at 15 m/s: at most g tan(30 deg)/15 = 0.377 rad/s.
+    plant = {"autopilot.kind": 1}
+    r = ident.identify(plant_fmu, {}, plant, turn_rates=(0.1, 0.6), step_duration=20.0, ramp_duration=20.0)
+    assert r.limits["course"].saturated
+    assert r.limits["course"].value == pytest.approx(9.80665 * math.tan(math.radians(30.0)) / 15.0, rel=0.03)
+    assert [d.split(":")[0] for d in r.dropped] == ["turn at 0.6 rad/s"], r.dropped
+    assert "the lag grows without bound" in r.dropped[0]
+    assert list(r.turns) == ["turn 0.1"]
+    # The kept turn alone gives the time constant the controller leads with.
+    assert r.controller_parameters()["autopilot.courseTimeConstant"] == pytest.approx(5.0, rel=0.05)
 
 
 @pytest.mark.parametrize("args,match", [
@@ -99,11 +133,17 @@ def test_a_missing_variable_gets_one_line_and_exit_1(plant_fmu, tmp_path):
     assert len(done.stderr.strip().splitlines()) == 1, done.stderr
 
 
-def test_a_plant_that_does_not_trim_is_refused(plant_fmu):
-    # Severe turbulence: the hold commands cannot hold the course within 2 deg.
+def test_a_plant_that_never_settles_is_refused(plant_fmu):
+    # Severe turbulence: the hold commands cannot hold the course within 1 deg over 10 s, ever.
     plant = {"environment.turbulence": True, "environment.turbulenceW20": 40.0}
-    with pytest.raises(ident.IdentificationError, match="does not trim: its (course|altitude|airspeed)"):
+    with pytest.raises(ident.IdentificationError, match="does not settle: its (course|altitude|airspeed) still moves by .* "
+                                                        "after 300 s"):
         ident.identify(plant_fmu, {}, plant, **SHORT)
+
+
+def test_a_settled_plant_is_not_held_longer_than_the_window(plant_fmu):
+    r = ident.identify(plant_fmu, {}, {"autopilot.kind": 1}, **SHORT)
+    assert r.settle_times and all(t == pytest.approx(10.0, abs=0.05) for t in r.settle_times)
 
 
 def test_a_plant_that_refuses_its_parameters_or_diverges_is_reported():
