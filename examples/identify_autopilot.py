@@ -20,7 +20,8 @@ is reported. Then (examples/identify_experiments.py flies, examples/identify_fit
 * the **latency** (TrackingController ``link.latency``): the earliest time any channel starts to
   answer its small step;
 * ramps of airspeed and altitude at half the limit found (or half the most seen), and steady
-  turns at 30, 50 and 65 % of the turn-rate limit (``--turn-rates`` overrides), each long enough
+  turns at 30, 50 and 65 % of the turn-rate limit, and of the rate whose lag would be 90 deg
+  (``--turn-rates`` overrides), each long enough
   for the lag to settle (5 x the step's T), in the wind the plant parameters give. A first-order
   channel lags a ramp of rate r by T r behind the delayed command, and that steady lag is what
   the controller leads (``autopilot.*TimeConstant``; docs/autopilot-compensation.md (C5)/(C6)).
@@ -222,6 +223,9 @@ def identify(path: str, name_map: dict[str, str], parameters: dict, step: float 
             ramp_t[c] = float(np.mean(lag)) / r
 
         w_limit = course.value if course.saturated else min(course.value, G * math.tan(math.radians(45.0)) / v0)
+        # ... and the lag the turns take within 90 deg x the fraction (the controller limits its
+        # course lead to +-90 deg, and beyond it the autopilot's wrapped error turns the other way).
+        w_limit = min(w_limit, 0.5 * math.pi / (fits["course"].time_constant + fits["course"].delay + second.bank_lag))
         rates = tuple(turn_rates) if turn_rates else tuple(round(k * w_limit, 4) for k in TURN_FRACTIONS)
         lag, chi_rate, psi_rate, turns = [], [], [], {}
         heading_known = True

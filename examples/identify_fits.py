@@ -16,6 +16,9 @@ from identify_experiments import G, Flight, IdentificationError, rate
 ONSET = 1e-4  # a channel has answered when it has moved by this fraction of its step
 #: a big step whose peak rate grew by less than this share of the step ratio hit a limit
 SATURATION_RATIO = 0.7
+#: the course probes' steady rate (or bank) grew by less than this share of the held errors' ratio:
+#: a limit (tan makes a linear bank-proportional loop's rate grow faster than the error)
+COURSE_SATURATION = 0.9
 
 
 @dataclass
@@ -137,6 +140,7 @@ def course_limit(held: dict[float, Flight], heading) -> Limit:
     The rate is the heading's (the air-relative turn, constant in wind) over the last 10 s,
     else the course's."""
     (e1, f1), (e2, f2) = sorted(held.items())
+    # Steady rates: a linear loop's grows at least e2/e1 times (with a roll output the bank too).
     rates = []
     for f in (f1, f2):
         last = f.t > f.t[-1] - 10.0
@@ -144,8 +148,14 @@ def course_limit(held: dict[float, Flight], heading) -> Limit:
         y = psi if psi is not None else f.output["course"]
         rates.append(abs(float(np.polyfit(f.t[last], y[last], 1)[0])))
     ratio = e2 / e1
-    found = Limit("course", rates[0], rates[1], ratio, saturated=rates[1] < 0.75 * ratio * rates[0])
+    found = Limit("course", rates[0], rates[1], ratio, saturated=rates[1] < COURSE_SATURATION * ratio * rates[0])
     if "roll" in f2.output:
+        banks = []
+        for f in (f1, f2):
+            last = f.t > f.t[-1] - 10.0
+            banks.append(float(np.mean(np.abs(f.output["roll"][last]))))
+        # The bank grows with the held error in a linear loop; a bank clip stops it.
+        found.saturated = found.saturated or banks[1] < COURSE_SATURATION * ratio * banks[0]
         after = f2.after()
         roll = f2.output["roll"]
         found.bank = float(np.max(np.abs(roll[after])))
