@@ -44,6 +44,8 @@ def main(argv=None) -> int:
     parser.add_argument("--untold", action="store_true")
     parser.add_argument("--duration", type=_number("positive"), default=None)
     parser.add_argument("--step", type=_number("positive"), default=0.2)
+    parser.add_argument("--from", dest="start", type=_number("nonnegative"), default=None,
+                        help="judge from this time on (default: two orbits)")
     args = parser.parse_args(argv)
     p = read_parameter_set(args.params) if args.params else ParameterSet()
     controller, plant = dict(p.controller), dict(p.plant)
@@ -66,6 +68,7 @@ def main(argv=None) -> int:
     eta = np.column_stack([n[dict(args.map).get(f"position.{a}", f"position.{a}")] for a in ("north", "east", "down")])
     ref = np.column_stack([r.controller[f"reference.{a}"] for a in ("north", "east", "down")])
     d = np.linalg.norm(eta - ref, axis=1)
+    two = two if args.start is None else args.start
     after = r.time >= two
     sat = float(np.mean(r.controller["saturated"][after] > 0)) if "saturated" in r.controller else math.nan
     print(f"{os.path.basename(args.fmu)} {os.path.basename(args.params or '-')}{' untold' if args.untold else ''}: "
