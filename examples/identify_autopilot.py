@@ -289,7 +289,7 @@ def identify(path: str, name_map: dict[str, str], parameters: dict, step: float 
 def report(result: Identification, parameters: dict | None = None, notes=()) -> str:
     s = result.settle_times
     lines = [f"settled on the hold commands after {s[0]:.1f} s (over all {len(s)} flights {min(s):.1f}-{max(s):.1f} s)",
-             "limits (peak rate after a small / a big step; 'limit' when it did not grow with the step):"]
+             "limits (largest rate held 5 s after a small / a big step; course: the steady turn rate with the error held 90 / 150 deg; 'limit' when it did not grow with the step):"]
     for c, lim in result.limits.items():
         u = UNITS[c] + "/s"
         text = (f"  {c:9} {shown(c, lim.small_peak):8.3f} / {shown(c, lim.big_peak):8.3f} {u:7} for x{lim.step_ratio:.1f}: "

@@ -115,9 +115,13 @@ def onset(flight: Flight, channel: str, du: float, step: float) -> float:
     return max(float(t[moved[0]] - flight.t0 - step), 0.0)
 
 
+SUSTAINED = 5.0  # s: a limit is a rate held this long (a zoom climb's peak is not a climb rate)
+
+
 def peak_rate(flight: Flight, channel: str) -> float:
+    """The largest rate the channel held over SUSTAINED s after the step."""
     after = flight.after()
-    return float(np.max(np.abs(rate(flight, channel)[after])))
+    return float(np.max(np.abs(rate(flight, channel, smooth=SUSTAINED)[after])))
 
 
 def limit(channel: str, small: Flight, big: Flight, ratio: float) -> Limit:
