@@ -103,13 +103,16 @@ def fit_step(t, y, t0, du, y0, step) -> FirstOrderFit:
 
 
 def onset(flight: Flight, channel: str, du: float, step: float) -> float:
-    """When the channel first moved by ONSET of its step (or 5 x its wander while it settled),
-    minus one sample: the delay before the plant answers at all, s after the step."""
+    """When the channel first left the trend it had while it settled (a line through its last
+    5 s, extrapolated) by ONSET of its step or 5 x its scatter about that line, minus one
+    sample: the delay before the plant answers at all, s after the step. (Against the last
+    sample alone, a settled aircraft's slow drift would count as a delay.)"""
     t, y = flight.t, flight.output[channel]
     before = (t > flight.t0 - 5.0) & (t <= flight.t0 + 1e-9)
-    y0 = y[before][-1]
-    threshold = max(ONSET * abs(du), 5.0 * float(np.max(np.abs(y[before] - y0))))
-    moved = np.nonzero((t > flight.t0) & (np.abs(y - y0) > threshold))[0]
+    slope, offset = np.polyfit(t[before] - flight.t0, y[before], 1)
+    trend = offset + slope * (t - flight.t0)
+    threshold = max(ONSET * abs(du), 5.0 * float(np.max(np.abs(y[before] - trend[before]))))
+    moved = np.nonzero((t > flight.t0) & (np.abs(y - trend) > threshold))[0]
     if len(moved) == 0:
         raise IdentificationError(f"{channel} step: the plant's {channel} did not answer its command")
     return max(float(t[moved[0]] - flight.t0 - step), 0.0)
