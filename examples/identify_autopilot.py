@@ -104,6 +104,7 @@ class Identification:
     dropped: list[str] = field(default_factory=list)  # experiments left out, with why
     ramp_rates: dict[str, float] = field(default_factory=dict)
     turn_rates: tuple = ()
+    wind: tuple = (0.0, 0.0)  # the mean wind.north/east the plant reported (0 without those outputs)
     flights: dict[str, Flight] = field(default_factory=dict)
     step_sizes: dict[str, float] = field(default_factory=dict)
     #: per turn kept: (time since the turn began, course lag, course rate, heading rate or None)
@@ -281,7 +282,9 @@ def identify(path: str, name_map: dict[str, str], parameters: dict, step: float 
                               course_forms=forms, heading_rate_form=heading_rate, calm=calm,
                               trim_airspeed=v0, limits=limits, second_order=second,
                               settle_times=list(plant.settle_times), dropped=dropped, ramp_rates=ramp_rates,
-                              turn_rates=rates, flights=flights, step_sizes=sizes, turns=turns)
+                              turn_rates=rates, flights=flights, step_sizes=sizes, turns=turns,
+                              wind=tuple(float(np.mean(small["course"].output.get(f"wind.{a}", [0.0])))
+                                         for a in ("north", "east")))
     finally:
         plant.close()
 
@@ -315,6 +318,9 @@ def report(result: Identification, parameters: dict | None = None, notes=()) -> 
     lines.append(f"steady turns at {', '.join(f'{w:g}' for w in result.turn_rates)} rad/s, course lag = T x course rate "
                  "(course form) or T x (g/V0) atan(V_a psi'/g) (heading-rate form):")
     for form in result.course_forms.values():
+        if not math.isfinite(form.time_constant):
+            lines.append(f"  {form.name + ' form':18} not available (the plant has no heading output, nor velocity)")
+            continue
         lines.append(f"  {form.name + ' form':18} T = {form.time_constant:.3f} s   residual {form.residual:.3f} deg "
                      f"of {form.lag_rms:.3f} deg lag")
     if result.course_forms:
@@ -494,15 +500,15 @@ def main(argv=None) -> int:
                           args.ramp_duration, progress=lambda m: print(f"flying: {m}", file=sys.stderr))
         notes = []
         controller, lags, limits = written_set(result, declared, base, notes)
-        refused = writing.try_on_controller(args.fmu, args.controller, name_map, parameters, controller, args.step)
+        wind = result.wind
+        refused = writing.try_on_controller(args.controller, controller, wind)
         if refused is not None and limits:
             # The tighter envelope makes the base's trajectory infeasible: keep the base's.
             notes.append(f"the controller refused the tightened envelope ({refused}); the base's envelope is written instead")
             controller = {**base.controller, **lags}
-            refused = writing.try_on_controller(args.fmu, args.controller, name_map, parameters, controller, args.step)
+            refused = writing.try_on_controller(args.controller, controller, wind)
         if refused is not None:
-            if writing.try_on_controller(args.fmu, args.controller, name_map, parameters, dict(base.controller),
-                                         args.step) is None:
+            if writing.try_on_controller(args.controller, dict(base.controller), wind) is None:
                 raise IdentificationError(f"the controller refuses the identified parameters: {refused}")
             notes.append(f"the controller refuses the base parameters themselves here ({refused}): give the "
                          "aircraft's parameter set with --params (its airframe, envelope and orbit)")

@@ -1,7 +1,7 @@
 """The identify command's parameter set (examples/identify_autopilot.py): the controller's
 declared ranges read from its model description, the identified values clipped into them (with
 a message), what the aircraft with its autopilot can do mapped onto the design model's envelope
-and airframe, and the set tried on the controller (its fmi2ExitInitializationMode must pass).
+and airframe, and the set tried on the controller (its fmi2ExitInitializationMode, in the plant's wind, must pass).
 
 The mapping, with U = USABLE (the share of a measured limit the design model may use) and V0
 the trim airspeed:
@@ -27,7 +27,6 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from cosim import CoSimulationError, connect_by_name  # noqa: E402
 from identify_experiments import G, IdentificationError  # noqa: E402
 
 USABLE = 0.8
@@ -118,17 +117,23 @@ def envelope(limits: dict, v0: float, base: dict, declared: Declared, notes: lis
     return chosen
 
 
-def try_on_controller(plant_fmu: str, controller_fmu: str, name_map: dict, plant: dict, controller: dict,
-                      step: float) -> str | None:
-    """Flies one communication step of the closed loop with these start values; None if the
-    controller accepted them (its exitInitializationMode and first step passed), else why not."""
+def try_on_controller(controller_fmu: str, controller: dict, wind: tuple[float, float]) -> str | None:
+    """Initializes the controller with these start values and the wind the plant flew in on its
+    wind.* inputs (the trajectory's feasibility is checked in that wind); None if its
+    fmi2ExitInitializationMode passed, else the controller's message."""
+    from cosim import FMICallException, Slave
+
+    c = Slave(controller_fmu, "controller")
     try:
-        connect_by_name(plant_fmu, controller_fmu, step=step, duration=step, plant_start=plant,
-                        controller_start=controller, name_map=name_map,
-                        plant_signals=[], controller_signals=[])
-    except CoSimulationError as e:
-        errors = [m.message for m in e.controller_log + e.plant_log if m.status >= 3]
+        c.instantiate()
+        c.setup_experiment(0.0)
+        c.set_many(controller)
+        c.enter_initialization_mode()
+        c.set_many({"wind.north": wind[0], "wind.east": wind[1]})
+        c.exit_initialization_mode()
+    except FMICallException as e:
+        errors = [m.message for m in c.log if m.status >= 3]
         return errors[-1] if errors else str(e)
-    except (KeyError, ValueError) as e:
-        return str(e)
+    finally:
+        c.free()
     return None

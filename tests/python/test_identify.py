@@ -159,3 +159,13 @@ def test_refused_parameters_are_one_line(plant_fmu, tmp_path):
     done = run("--fmu", plant_fmu, "--plant", "link.latency=7", "--out", str(tmp_path / "x.json"))
     assert done.returncode == 1
     assert "refused its parameters" in done.stderr and "link.latency" in done.stderr
+
+
+def test_a_set_the_controller_refuses_is_named(controller_fmu):
+    # What the command checks before it writes: the controller's exitInitializationMode in the
+    # plant's wind. A bank limit the paper's orbit (6.5 deg of bank) cannot be flown within.
+    import identify_write as writing
+
+    assert writing.try_on_controller(controller_fmu, {"envelope.maxRoll": 0.3}, (0.0, 3.0)) is None
+    refused = writing.try_on_controller(controller_fmu, {"envelope.maxRoll": 0.05}, (0.0, 3.0))
+    assert refused is not None and "not flyable" in refused, refused
