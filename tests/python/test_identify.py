@@ -119,6 +119,8 @@ def test_a_turn_beyond_the_bank_limit_is_left_out(plant_fmu):
     (["--plant", "autopilot.kind=1.5"], "Integer"),
     (["--turn-rates", "0.1,x"], "turn-rates"),
     (["--fmu", "/nonexistent.fmu"], "not found"),
+    (["--controller", "/nonexistent.fmu"], "--controller /nonexistent.fmu not found"),
+    (["--params", "/nonexistent.json"], "/nonexistent.json: cannot read"),
 ])
 def test_bad_arguments_get_one_line_and_exit_2(plant_fmu, args, match):
     done = run("--fmu", plant_fmu, *args)
