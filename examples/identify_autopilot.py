@@ -65,7 +65,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from cosim import ParameterSet, ParameterSetError, Slave, read_parameter_set, write_parameter_set  # noqa: E402
 from fly_paper_scenario import _number, _OneLineParser  # noqa: E402
 from identify_experiments import (CHANNELS, G, OPTIONAL, REQUIRED, UNITS, Flight, IdentificationError,  # noqa: E402,F401
-                                  Plant, delayed, shown, steady_ramp, steady_turn, wrap)
+                                  Plant, delayed, rate, shown, steady_ramp, steady_turn, wrap)
 from identify_fits import (CourseForm, FirstOrderFit, Limit, SecondOrderFit,   # noqa: E402,F401
                            course_limit, fit_course_forms, fit_second_order, fit_step, limit, onset)
 import identify_write as writing  # noqa: E402
@@ -134,6 +134,17 @@ class Identification:
         return parameters
 
 
+def refuse_poor_turn_fit(best: CourseForm) -> None:
+    """Raises IdentificationError when the steady-turn fit leaves more than REFUSE_SHARE of the
+    lag (and REFUSE_FLOOR) unexplained: a lag proportional to the turn rate does not describe
+    the course loop, and its T must not be written."""
+    if best.residual > max(REFUSE_FLOOR["course"], REFUSE_SHARE * best.lag_rms):
+        raise IdentificationError(
+            f"steady turns: the best fit ({best.name} form, T = {best.time_constant:.3g} s) leaves "
+            f"{best.residual:.3g} deg of a {best.lag_rms:.3g} deg lag unexplained: a lag does not describe "
+            "this course loop; nothing written")
+
+
 def _step_command(c, du):
     return lambda s, trim, y: {**trim, c: trim[c] + du}
 
@@ -170,7 +181,15 @@ def identify(path: str, name_map: dict[str, str], parameters: dict, step: float 
             label = f"course held {math.degrees(e):.0f} deg ahead"
             say(label)
             held[e] = flights[label] = plant.fly(label, _held_course_error(e), 30.0)
-        limits["course"] = course_limit(held, plant.heading)
+        limits["course"] = course = course_limit(held, plant.heading)
+        for _ in range(2):  # a course step that turns at the limit shows the limit, not the loop
+            peak = float(np.max(np.abs(rate(small["course"], "course")[small["course"].after()])))
+            if not (course.saturated and peak > 0.8 * course.value):
+                break
+            dropped.append(f"course step of {shown('course', sizes['course']):.3g} deg: it turned at "
+                           f"{math.degrees(peak):.3g} deg/s, at the limit; flown again at a third")
+            sizes["course"] /= 3.0
+            small["course"] = fly_step("course", sizes["course"], "course step")
         for c in ("airspeed", "altitude"):
             fb = fly_step(c, big[c], f"{c} big step")
             found = limit(c, small[c], fb, big[c] / sizes[c])
@@ -190,7 +209,6 @@ def identify(path: str, name_map: dict[str, str], parameters: dict, step: float 
             onsets[c] = onset(f, c, sizes[c], step)
         latency = min(onsets.values())
 
-        course = limits["course"]
         bank_limit = (course.bank if course.bank is not None
                       else math.atan(v0 * course.value / G)) if course.saturated else 0.5 * math.pi - 1e-3
         say("second-order course fit")
@@ -270,12 +288,7 @@ def identify(path: str, name_map: dict[str, str], parameters: dict, step: float 
             calm = heading_known and float(np.max(np.abs(regressors["course"] - regressors["heading-rate"]))) < 1e-3
             heading_rate = (heading_known and not calm
                             and forms["heading-rate"].residual < 0.9 * forms["course"].residual)
-            best = forms["heading-rate" if heading_rate else "course"]
-            if best.residual > max(REFUSE_FLOOR["course"], REFUSE_SHARE * best.lag_rms):
-                raise IdentificationError(
-                    f"steady turns: the best fit ({best.name} form, T = {best.time_constant:.3g} s) leaves "
-                    f"{best.residual:.3g} deg of a {best.lag_rms:.3g} deg lag unexplained: a lag does not describe "
-                    "this course loop; nothing written")
+            refuse_poor_turn_fit(forms["heading-rate" if heading_rate else "course"])
         else:
             dropped.append("no steady turn left: no course lead written")
         return Identification(latency=latency, steps=fits, onsets=onsets, ramp_time_constants=ramp_t,

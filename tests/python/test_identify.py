@@ -171,3 +171,20 @@ def test_a_set_the_controller_refuses_is_named(controller_fmu):
     assert writing.try_on_controller(controller_fmu, {"envelope.maxRoll": 0.3}, (0.0, 3.0)) is None
     refused = writing.try_on_controller(controller_fmu, {"envelope.maxRoll": 0.05}, (0.0, 3.0))
     assert refused is not None and "not flyable" in refused, refused
+
+
+def test_a_steady_turn_fit_that_does_not_describe_the_plant_is_refused():
+    # Issue 17's faster twin: turns beyond its bank limit, the lag growing without bound, fitted
+    # anyway (residual 40 deg) into T = 19.4 s. Such a fit is refused in one line.
+    import numpy as np
+
+    t = np.linspace(0.0, 60.0, 601)
+    rate = np.full_like(t, 0.08)  # the aircraft turns at its limit ...
+    runaway = np.radians(10.0) + 0.02 * t  # ... while the lag grows
+    form = ident.fit_course_forms(runaway, {"course": rate})["course"]
+    with pytest.raises(ident.IdentificationError, match=r"steady turns: the best fit \(course form, T = .* s\) leaves .* "
+                                                       "unexplained: a lag does not describe this course loop"):
+        ident.refuse_poor_turn_fit(form)
+    steady = ident.fit_course_forms(5.0 * rate, {"course": rate})["course"]
+    ident.refuse_poor_turn_fit(steady)  # a lag T x rate is kept
+    assert steady.time_constant == pytest.approx(5.0)
