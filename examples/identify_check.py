@@ -47,7 +47,10 @@ def main(argv=None) -> int:
     parser.add_argument("--from", dest="start", type=_number("nonnegative"), default=None,
                         help="judge from this time on (default: two orbits)")
     args = parser.parse_args(argv)
-    p = read_parameter_set(args.params) if args.params else ParameterSet()
+    try:
+        p = read_parameter_set(args.params) if args.params else ParameterSet()
+    except ValueError as e:
+        parser.error(str(e))
     controller, plant = dict(p.controller), dict(p.plant)
     for name, text in args.plant:
         try:
@@ -62,8 +65,11 @@ def main(argv=None) -> int:
     speed = float(controller.get("trajectory.groundSpeed", 15.0))
     two = 4.0 * math.pi * radius / speed
     duration = args.duration or max(300.0, two + 130.0)
-    r = connect_by_name(args.fmu, args.controller, step=args.step, duration=duration, plant_start=plant,
-                        controller_start=controller, name_map=dict(args.map))
+    try:
+        r = connect_by_name(args.fmu, args.controller, step=args.step, duration=duration, plant_start=plant,
+                            controller_start=controller, name_map=dict(args.map))
+    except Exception as e:  # an FMU refusing a value or a step: one line, not a traceback
+        parser.exit(1, f"{parser.prog}: the flight failed: {e}\n")
     n = r.plant
     eta = np.column_stack([n[dict(args.map).get(f"position.{a}", f"position.{a}")] for a in ("north", "east", "down")])
     ref = np.column_stack([r.controller[f"reference.{a}"] for a in ("north", "east", "down")])
