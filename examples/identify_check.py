@@ -65,6 +65,8 @@ def main(argv=None) -> int:
     speed = float(controller.get("trajectory.groundSpeed", 15.0))
     two = 4.0 * math.pi * radius / speed
     duration = args.duration or max(300.0, two + 130.0)
+    if (two if args.start is None else args.start) >= duration:
+        parser.error(f"--duration {duration:g} s ends before the judging starts ({two if args.start is None else args.start:.0f} s)")
     try:
         r = connect_by_name(args.fmu, args.controller, step=args.step, duration=duration, plant_start=plant,
                             controller_start=controller, name_map=dict(args.map))
