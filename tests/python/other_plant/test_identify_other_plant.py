@@ -7,6 +7,7 @@ second time in the pytest process (test_other_plant.py builds it too) made a lat
 collection crash (SIGSEGV, in test_campaign's or test_closed_loop's setup)."""
 
 import json
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -34,7 +35,7 @@ def point_mass_plant(tmp_path_factory):
     return str(out / "PointMassPlant.fmu")
 
 
-def test_identifies_a_course_form_plant_through_a_name_map(point_mass_plant, tmp_path):
+def test_identifies_a_course_form_plant_through_a_name_map(point_mass_plant, tmp_path, controller_fmu):
     out = tmp_path / "identified.json"
     args = [sys.executable, str(EXAMPLES / "identify_autopilot.py"), "--fmu", point_mass_plant,
             "--plant", "wind_east=3", "--plant", "tau_course=4", "--plant", "tau_airspeed=2",
@@ -56,3 +57,12 @@ def test_identifies_a_course_form_plant_through_a_name_map(point_mass_plant, tmp
                 for line in done.stdout.splitlines() if line.startswith("  ") and " form " in line and "residual" in line}
     course, heading = residual["course"], residual["heading-rate"]
     assert course < 0.1 * heading, done.stdout
+    # Its 4 m/s climb limit, at 80 %, tightens the design model's 15 deg flight path; the set is
+    # accepted by the controller.
+    assert p["envelope.maxFlightPathAngle"] == pytest.approx(math.asin(0.8 * 4.0 / 15.0), abs=0.005)
+    sys.path.insert(0, str(EXAMPLES))
+    from cosim import Slave
+
+    with Slave(controller_fmu) as c:
+        c.initialize(p)
+        assert c.errors() == []
