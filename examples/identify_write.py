@@ -111,7 +111,7 @@ def envelope(limits: dict, v0: float, base: dict, declared: Declared, notes: lis
     for name, (value, why) in proposed.items():
         value = declared.clip(name, value, notes)
         if value < current(name) - 1e-9:
-            chosen[name] = (round(value, 4), why)
+            chosen[name] = (float(f"{value:.5g}"), why)
         else:
             notes.append(f"{name}: the aircraft allows {value:.4g} ({why}); the base's {current(name):.4g} is already within it")
     return chosen
