@@ -39,7 +39,8 @@ description): a time constant above the maximum is clipped to it with a note (a 
 the safe side). What the aircraft can do becomes the design model's envelope and airframe
 (examples/identify_write.py: bank limit -> ``envelope.maxRoll``, roll rate ->
 ``envelope.maxRollRate``, climb-rate limit -> ``envelope.maxFlightPathAngle`` at V0,
-acceleration limit -> ``airframe.maxThrust`` via the airframe's mass and drag), each at 80 % of
+acceleration limit -> ``airframe.maxThrust`` via the airframe's mass and drag, only reported unless
+``--thrust-limit``: held to it the design model saturates on the JSBSim aircraft), each at 80 % of
 the limit and only where tighter than the base set (``--params FILE``: an aircraft's parameter
 set, whose plant section is also flown; else the controller's declared defaults). The set is
 then tried on the controller (one closed-loop step: its fmi2ExitInitializationMode must pass).
@@ -442,11 +443,12 @@ def _plant_value(slave_vars, name: str, text: str):
     return value
 
 
-def written_set(result: Identification, declared: "writing.Declared", base: ParameterSet, notes: list) -> dict:
+def written_set(result: Identification, declared: "writing.Declared", base: ParameterSet, notes: list,
+                write_thrust: bool = False) -> dict:
     """The controller section to write: the base's, with the identified lags (clipped into the
     declared ranges) and the envelope/airframe limits (only where tighter) on top."""
     lags = result.controller_parameters(declared, notes)
-    limits = writing.envelope(result.limits, result.trim_airspeed, base.controller, declared, notes)
+    limits = writing.envelope(result.limits, result.trim_airspeed, base.controller, declared, notes, write_thrust)
     for name, (value, why) in limits.items():
         notes.append(f"{name} = {value:g}: {why}")
     return {**base.controller, **lags, **{n: v for n, (v, _) in limits.items()}}, lags, limits
@@ -467,6 +469,9 @@ def main(argv=None) -> int:
     parser.add_argument("--controller", default=os.path.join(ROOT, "target", "fmu", "TrackingController.fmu"),
                         help="the controller FMU whose declared ranges bound the values and that must accept the set "
                              "(default: target/fmu/TrackingController.fmu)")
+    parser.add_argument("--thrust-limit", action="store_true",
+                        help="also write airframe.maxThrust from the acceleration limit (reported otherwise: a design "
+                             "model held to the aircraft's own acceleration saturates on the JSBSim aircraft)")
     parser.add_argument("--step", type=_number("positive"), default=0.02, help="communication step in s (default 0.02)")
     parser.add_argument("--turn-rates", type=_rates, default=None, metavar="W1,W2,...",
                         help="turn rates of the steady turns, rad/s (default: 30, 50, 65 %% of the turn-rate limit found)")
@@ -512,7 +517,7 @@ def main(argv=None) -> int:
         result = identify(args.fmu, name_map, parameters, args.step, args.turn_rates, args.step_duration,
                           args.ramp_duration, progress=lambda m: print(f"flying: {m}", file=sys.stderr))
         notes = []
-        controller, lags, limits = written_set(result, declared, base, notes)
+        controller, lags, limits = written_set(result, declared, base, notes, args.thrust_limit)
         wind = result.wind
         refused = writing.try_on_controller(args.controller, controller, wind)
         if refused is not None and limits:

@@ -15,7 +15,11 @@ the trim airspeed:
 * acceleration limit a_max (a big airspeed step's)  ->  airframe.maxThrust = D(V0) + m U a_max,
   D(V0) the design model's own drag in level flight at V0 (airframe.mass m, wingArea,
   wingSpan, airDensity, parasiticDrag, oswaldEfficiency of the base set): the design model's
-  excess thrust at V0 is then m U a_max;
+  excess thrust at V0 is then m U a_max. **Reported, written only with write_thrust**
+  (``--thrust-limit``): on both JSBSim aircraft a design model held to the aircraft's own
+  acceleration saturates all the time and tracks far worse (c310: 118 m instead of 12 m after
+  two orbits; c172x: 275 m instead of 209 m) -- the law needs thrust beyond what the orbit
+  takes to correct, and the aircraft gives it through its autothrottle's own lag;
 * a limit written only where it is tighter than the base set's (the controller's declared
   start values, or --params FILE): identification never makes the design model faster.
 """
@@ -76,7 +80,8 @@ def level_drag(airframe: dict, v0: float) -> float:
     return q * s * (cd0 + cl * cl / (math.pi * e * b * b / s))
 
 
-def envelope(limits: dict, v0: float, base: dict, declared: Declared, notes: list[str]) -> dict:
+def envelope(limits: dict, v0: float, base: dict, declared: Declared, notes: list[str],
+             write_thrust: bool = False) -> dict:
     """The envelope/airframe entries the limits call for (see the module docstring): name ->
     (value, why), only where tighter than the base."""
     def current(name):
@@ -108,6 +113,10 @@ def envelope(limits: dict, v0: float, base: dict, declared: Declared, notes: lis
             drag + airframe["airframe.mass"] * USABLE * airspeed.value,
             f"acceleration limit {airspeed.value:.3g} m/s^2: drag {drag:.4g} N at {v0:.3g} m/s + m x {USABLE:g} x a")
     chosen = {}
+    if not write_thrust and "airframe.maxThrust" in proposed:
+        value, why = proposed.pop("airframe.maxThrust")
+        notes.append(f"airframe.maxThrust: the aircraft's {why} corresponds to {value:.5g} N (base "
+                     f"{current('airframe.maxThrust'):.5g} N); not written (--thrust-limit writes it)")
     for name, (value, why) in proposed.items():
         value = declared.clip(name, value, notes)
         if value < current(name) - 1e-9:

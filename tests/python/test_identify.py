@@ -188,3 +188,27 @@ def test_a_steady_turn_fit_that_does_not_describe_the_plant_is_refused():
     steady = ident.fit_course_forms(5.0 * rate, {"course": rate})["course"]
     ident.refuse_poor_turn_fit(steady)  # a lag T x rate is kept
     assert steady.time_constant == pytest.approx(5.0)
+
+
+def test_an_acceleration_limit_maps_to_a_thrust_limit_written_only_when_asked(controller_fmu):
+    # maxThrust = D(V0) + m 0.8 a_max with the design model's own level-flight drag; reported, and
+    # written only with --thrust-limit (held to it the design model saturates on the JSBSim aircraft).
+    import identify_fits as fits
+    import identify_write as writing
+
+    declared = writing.Declared(controller_fmu)
+    airframe = {"airframe.mass": 1124.9, "airframe.wingArea": 16.165, "airframe.wingSpan": 10.973,
+                "airframe.airDensity": 1.1117, "airframe.parasiticDrag": 0.036, "airframe.oswaldEfficiency": 1.0,
+                "airframe.maxThrust": 1750.0}
+    limits = {"airspeed": fits.Limit("airspeed", 0.2, 0.54, 5.6, saturated=True)}
+    drag = writing.level_drag(airframe, 45.0)
+    q = 0.5 * 1.1117 * 45.0 ** 2
+    cl = 1124.9 * 9.80665 / (q * 16.165)
+    assert drag == pytest.approx(q * 16.165 * (0.036 + cl ** 2 / (math.pi * 10.973 ** 2 / 16.165)))
+    notes = []
+    assert writing.envelope(limits, 45.0, airframe, declared, notes) == {}
+    assert "airframe.maxThrust" in notes[0] and "not written" in notes[0]
+    written = writing.envelope(limits, 45.0, airframe, declared, [], write_thrust=True)
+    assert written["airframe.maxThrust"][0] == pytest.approx(drag + 1124.9 * 0.8 * 0.54, rel=1e-4)
+    # A limit looser than the base is never written: identification does not make the model faster.
+    assert writing.envelope(limits, 45.0, {**airframe, "airframe.maxThrust": 1000.0}, declared, [], True) == {}
