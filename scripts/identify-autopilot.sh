@@ -5,7 +5,8 @@
 # rate, acceleration), sizes its ramps and turns to that, leaves out experiments that did not
 # reach a steady state, refuses fits that do not describe the plant, and writes
 # out/identified_autopilot.json (lags within the controller's declared ranges, plus a tighter
-# envelope/airframe where the aircraft is slower than the design model; a parameter set for
+# envelope where the aircraft is slower than the design model, airframe.maxThrust only with
+# --thrust-limit; a parameter set for
 # fly-paper-scenario.sh --params) and out/identified_autopilot.png.
 # Example: --plant autopilot.kind=1 --plant environment.windEast=3
 # For an aircraft with its own parameter set (airframe, envelope, orbit): --params FILE.
