@@ -11,14 +11,16 @@ is reported. Then (examples/identify_experiments.py flies, examples/identify_fit
 * **limits**: a small and a big step on airspeed (2 m/s and 25 % of the trim airspeed V0) and
   altitude (5 and 60 m); for the course, two 30 s probes with the command held 90 and 150 deg
   ahead of the measured course (a step's error would shrink while a lagged bank builds up). A
-  loop whose peak (course: steady) rate does not grow with the step is pinned at a limit -- the largest acceleration, turn rate (with a roll output:
-  the bank limit and roll rate) and climb rate the aircraft *with its autopilot* flies. A small
-  step that itself reaches the limit is flown again at a third of its size;
+  loop whose rate held 5 s (course: steady rate, or bank) does not grow with the step is pinned
+  at a limit -- the largest acceleration, turn rate (with a roll output: the bank limit and roll
+  rate) and climb rate the aircraft *with its autopilot* flies. A small step that itself
+  reaches the limit is flown again at a third of its size;
 * per channel a first-order-plus-dead-time fit of the small step y' = (K u(t - theta) - y)/T,
-  and for the course a **second-order, bank-limited** loop fitted to both course steps (turn
-  rate (g/V0) tan(clip(V0/(g T) e, +-bank limit)) through a bank lag; examples/identify_fits.py);
-* the **latency** (TrackingController ``link.latency``): the earliest time any channel starts to
-  answer its small step;
+  and for the course a **second-order, bank-limited** loop fitted to the small step and both
+  probes (bank phi' = (clip(K e, +-bank limit) - phi)/bank lag, psi' = (g/V0) tan phi, K = V0/(g T),
+  with the wind triangle; reported: its steady-turn lag is the T below);
+* the **latency** (TrackingController ``link.latency``): the earliest time any channel leaves
+  the trend it had while settling after its small step;
 * ramps of airspeed and altitude at half the limit found (or half the most seen), and steady
   turns at 30, 50 and 65 % of the turn-rate limit, and of the rate whose lag would be 90 deg
   (``--turn-rates`` overrides), each long enough
@@ -43,7 +45,8 @@ acceleration limit -> ``airframe.maxThrust`` via the airframe's mass and drag, o
 ``--thrust-limit``: held to it the design model saturates on the JSBSim aircraft), each at 80 % of
 the limit and only where tighter than the base set (``--params FILE``: an aircraft's parameter
 set, whose plant section is also flown; else the controller's declared defaults). The set is
-then tried on the controller (one closed-loop step: its fmi2ExitInitializationMode must pass).
+then tried on the controller (its fmi2ExitInitializationMode, in the plant's wind, must pass; a
+tightened envelope it refuses is dropped with a note, a set it still refuses is not written).
 
 Prints the fits and the controller parameters, writes them as a parameter set (examples/cosim.py,
 ``ParameterSet``: the controller section, and the plant parameters flown) that
