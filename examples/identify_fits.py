@@ -1,6 +1,7 @@
 """The identify command's fits (examples/identify_autopilot.py): first order plus dead time to a
 step, the limits a pair of steps shows (a rate that does not grow with the step is pinned at a
-limit), a second-order bank-limited course loop fitted to the two course steps, and the
+limit; the course: two probes holding its error at 90 and 150 deg), a second-order
+bank-limited course loop fitted to the course step and the probes, and the
 steady-turn lag of the two course forms.
 """
 
@@ -128,16 +129,11 @@ def peak_rate(flight: Flight, channel: str) -> float:
 
 
 def limit(channel: str, small: Flight, big: Flight, ratio: float) -> Limit:
-    """Compares the peak rates of a small and a big step (``ratio`` = big/small): a linear loop's
-    rate grows with the step; one pinned at a limit does not."""
+    """Airspeed, altitude: compares the rates held after a small and a big step (``ratio`` =
+    big/small): a linear loop's rate grows with the step; one pinned at a limit does not.
+    (The course: course_limit.)"""
     a, b = peak_rate(small, channel), peak_rate(big, channel)
-    found = Limit(channel, a, b, ratio, saturated=b < SATURATION_RATIO * ratio * a)
-    if channel == "course" and "roll" in big.output:
-        after = big.after()
-        roll = big.output["roll"]
-        found.bank = float(np.max(np.abs(roll[after])))
-        found.roll_rate = float(np.max(np.abs(np.gradient(roll, big.t)[after])))
-    return found
+    return Limit(channel, a, b, ratio, saturated=b < SATURATION_RATIO * ratio * a)
 
 
 def course_limit(held: dict[float, Flight], heading) -> Limit:
