@@ -114,16 +114,30 @@ class Identification:
     #: per turn kept: (time since the turn began, course lag, course rate, heading rate or None)
     turns: dict[str, tuple] = field(default_factory=dict)
 
-    def controller_parameters(self, declared: "writing.Declared | None" = None, notes: list | None = None) -> dict:
+    def controller_parameters(self, declared: "writing.Declared | None" = None, notes: list | None = None,
+                              ell: float = 0.1) -> dict:
         """The lag parameters, inside the controller's declared ranges when ``declared`` is given
-        (a clipped value gets a note)."""
+        (a clipped value gets a note). ``ell``: the controller's observer gain.
+
+        A channel with integral action has no steady lag behind a ramp (its ramp T is ~0, or
+        its ramp never settled), and the lead is left at 0 -- unless its step is so slow that
+        the observer loop cannot damp it unled: with a lag T in the loop, s (T s + 1) + ell = 0
+        has zeta = 1/(2 sqrt(ell T)) (main's docs (C10)), underdamped for ell T > 1/4 (a 20 s
+        throttle: zeta 0.35, the along-track limit cycle of issue 17). Such a channel is told
+        its step's T, with a note."""
         notes = [] if notes is None else notes
         clip = (lambda n, v: declared.clip(n, v, notes)) if declared else (lambda n, v: v)
         form = self.course_forms.get("heading-rate" if self.heading_rate_form else "course")
         values = {"link.latency": self.latency}
         for c in ("airspeed", "altitude"):
-            if self.ramp_time_constants.get(c) is not None:
-                values[f"autopilot.{c}TimeConstant"] = max(self.ramp_time_constants[c], 0.0)
+            ramp, step = self.ramp_time_constants.get(c), self.steps[c].time_constant
+            if (ramp is None or ramp < 0.5 * step) and ell * step > 0.25:
+                notes.append(f"autopilot.{c}TimeConstant: the step's T = {step:.3g} s, not the ramp's "
+                             f"{'(left out)' if ramp is None else f'{ramp:.3g} s'}: ell T = {ell * step:.2g} > 1/4, "
+                             "unled the observer loop would be underdamped")
+                values[f"autopilot.{c}TimeConstant"] = step
+            elif ramp is not None:
+                values[f"autopilot.{c}TimeConstant"] = max(ramp, 0.0)
         if form is not None and math.isfinite(form.time_constant):
             values["autopilot.courseTimeConstant"] = max(form.time_constant, 0.0)
         parameters = {name: round(clip(name, v), 3) for name, v in values.items()}
@@ -450,7 +464,8 @@ def written_set(result: Identification, declared: "writing.Declared", base: Para
                 write_thrust: bool = False) -> dict:
     """The controller section to write: the base's, with the identified lags (clipped into the
     declared ranges) and the envelope/airframe limits (only where tighter) on top."""
-    lags = result.controller_parameters(declared, notes)
+    ell = float(base.controller.get("ell", declared.start("ell")))
+    lags = result.controller_parameters(declared, notes, ell)
     limits = writing.envelope(result.limits, result.trim_airspeed, base.controller, declared, notes, write_thrust)
     for name, (value, why) in limits.items():
         notes.append(f"{name} = {value:g}: {why}")
