@@ -249,7 +249,7 @@ def identify(path: str, name_map: dict[str, str], parameters: dict, step: float 
             lag = delayed(f, c, latency, step)[last] - f.output[c][last]
             why = steady_ramp(lag, f.t[last], RAMP_TOLERANCE[c])
             if why is not None:
-                dropped.append(f"{label}: {why}: left out, no {c} lead written")
+                dropped.append(f"{label}: {why}: left out (no steady lag to lead)")
                 ramp_t[c] = None
                 continue
             scatter = float(np.std(lag))

@@ -212,3 +212,24 @@ def test_an_acceleration_limit_maps_to_a_thrust_limit_written_only_when_asked(co
     assert written["airframe.maxThrust"][0] == pytest.approx(drag + 1124.9 * 0.8 * 0.54, rel=1e-4)
     # A limit looser than the base is never written: identification does not make the model faster.
     assert writing.envelope(limits, 45.0, {**airframe, "airframe.maxThrust": 1000.0}, declared, [], True) == {}
+
+
+def test_a_slow_channel_with_integral_action_is_told_its_step_lag():
+    # A PI autothrottle follows a ramp without steady lag, but with a 21 s step the observer loop
+    # s (T s + 1) + ell = 0 is underdamped unled (ell T = 2.1 > 1/4: the c172x's limit cycle);
+    # a fast PI loop (0.66 s, UavPlant6Dof) keeps the ramp's lag.
+    def identification(step_t, ramp_t):
+        fit = ident.FirstOrderFit(gain=1.0, time_constant=step_t, delay=0.0, residual=0.0)
+        return ident.Identification(latency=0.0, steps={"airspeed": fit, "course": fit, "altitude": fit},
+                                    onsets={}, ramp_time_constants={"airspeed": ramp_t, "altitude": ramp_t},
+                                    course_forms={}, heading_rate_form=False, calm=True, trim_airspeed=45.0)
+
+    notes = []
+    slow = identification(21.2, -0.5).controller_parameters(notes=notes, ell=0.1)
+    assert slow["autopilot.airspeedTimeConstant"] == pytest.approx(21.2)
+    assert any("the step's T = 21.2 s" in n and "underdamped" in n for n in notes)
+    assert identification(21.2, None).controller_parameters(ell=0.1)["autopilot.airspeedTimeConstant"] == pytest.approx(21.2)
+    fast = identification(0.66, 0.44).controller_parameters(ell=0.1)
+    assert fast["autopilot.airspeedTimeConstant"] == pytest.approx(0.44)
+    # The rule follows the observer gain: ell = 0.01 damps even the 21 s loop (ell T = 0.21).
+    assert identification(21.2, -0.5).controller_parameters(ell=0.01)["autopilot.airspeedTimeConstant"] == 0.0
