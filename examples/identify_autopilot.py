@@ -122,7 +122,7 @@ class Identification:
         A channel with integral action has no steady lag behind a ramp (its ramp T is ~0, or
         its ramp never settled), and the lead is left at 0 -- unless its step is so slow that
         the observer loop cannot damp it unled: with a lag T in the loop, s (T s + 1) + ell = 0
-        has zeta = 1/(2 sqrt(ell T)) (main's docs (C10)), underdamped for ell T > 1/4 (a 20 s
+        has zeta = 1/(2 sqrt(ell T)) (docs/autopilot-compensation.md (C10)), underdamped for ell T > 1/4 (a 20 s
         throttle: zeta 0.35, the along-track limit cycle of issue 17). Such a channel is told
         its step's T, with a note."""
         notes = [] if notes is None else notes
