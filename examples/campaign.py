@@ -36,6 +36,7 @@ from typing import Any, Callable
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import campaign_run  # noqa: E402
+import campaign_ship  # noqa: E402
 import campaign_spec  # noqa: E402
 from campaign_run import METRICS, FmuBlob  # noqa: E402
 from campaign_spec import Campaign, SpecError  # noqa: E402
@@ -45,6 +46,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 HERE = os.path.dirname(os.path.abspath(__file__))
 HEAD = ["run", "seed", "status", "pass"]
 TAIL = ["reference", "message", "plant_guid", "controller_guid", "campaign"]
+#: Exit status of `run` when some runs did not fly (2: bad arguments or spec, 130: interrupted).
+EXIT_NOT_FLOWN = 3
 
 
 class CampaignError(RuntimeError):
@@ -119,8 +122,7 @@ def run_campaign(
     failed, passed, wall time, the time from the cluster being up to the last result, workers,
     the per-worker-process counters)."""
     from dask import config as dask_config
-    from distributed import Client, KilledWorker, LocalCluster, as_completed
-    from distributed.diagnostics.plugin import UploadFile
+    from distributed import Client, LocalCluster, as_completed
 
     blobs = FmuBlob.of(campaign.plant_fmu), FmuBlob.of(campaign.controller_fmu)
     fingerprint = campaign.fingerprint((blobs[0].sha256, blobs[1].sha256))
@@ -151,13 +153,15 @@ def run_campaign(
                    "controller_fmu": campaign.controller_fmu, "name_map": campaign.name_map,
                    "method": campaign.method, "seed": campaign.seed, "runs": len(campaign.runs)}, f, indent=2)
     pending = [r for r in campaign.runs if r.run not in done]
-    summary = {"runs": len(campaign.runs), "already": len(done), "flown": 0, "workers": 0, "processes": {}}
+    summary = {"runs": len(campaign.runs), "already": len(done), "flown": 0, "workers": 0, "processes": {},
+               "not_flown": 0, "first_error": None}
     if done:
         log(f"resuming: {len(done)} of {len(campaign.runs)} runs are in {out}")
     started = time.perf_counter()
     show = _progress_printer(len(campaign.runs)) if progress else (lambda *a, **k: None)
     cluster = None
-    # A run is retried after up to two worker deaths; the third records it as failed.
+    # A run is retried after up to two worker deaths; after the third it did not fly (not a
+    # result: --resume flies it). An existing cluster applies its own allowed-failures.
     with dask_config.set({"distributed.scheduler.allowed-failures": 2}):
         if scheduler:
             client = Client(scheduler, timeout="20s")
@@ -167,20 +171,22 @@ def run_campaign(
                                    silence_logs=50)
             client = Client(cluster)
     try:
-        # The worker code, for clusters without our files; to the workers only (Client.upload_file
-        # would also reload the modules in the scheduler's process, which may be this one).
-        for module in ("cosim.py", "campaign_run.py"):
-            client.register_plugin(UploadFile(os.path.join(HERE, module), load=True), name=f"uav-campaign-{module}")
         summary["workers"] = len(client.scheduler_info()["workers"])
         if progress:
             log(f"{summary['workers']} Dask workers; dashboard {client.dashboard_link} (if bokeh is installed)")
         flying = time.perf_counter()
-        futures_blobs = [client.submit(campaign_run.hold, b, key=f"fmu-{b.sha256}", pure=False) for b in blobs]
+        # The worker code and the FMUs travel as data, each one future; the task functions by
+        # value: the scheduler and workers need none of our files (examples/campaign_ship.py).
+        code = campaign_ship.bundle()
+        hold = campaign_ship.hold()
+        code_future = client.submit(hold, code, key=f"code-{code['sha256']}", pure=False)
+        futures_blobs = [client.submit(hold, b.wire(), key=f"fmu-{b.sha256}", pure=False) for b in blobs]
+        fly = campaign_ship.remote("fly")
         base = {"scenario": campaign.scenario, "name_map": campaign.name_map}
         futures = {}
         for r in pending:
             task = {**base, "run": r.run, "plant": r.plant, "controller": r.controller}
-            future = client.submit(campaign_run.fly, *futures_blobs, task, key=f"run-{fingerprint}-{r.run}", pure=False)
+            future = client.submit(fly, code_future, *futures_blobs, task, key=f"run-{fingerprint}-{r.run}", pure=False)
             futures[future] = r
         show(len(done), counts["failed"], counts["passed"])
         with open(out, "a", newline="") as f:
@@ -189,11 +195,14 @@ def run_campaign(
                 r = futures.pop(future)
                 try:
                     result = future.result()
-                except KilledWorker:
-                    result = {"run": r.run, "status": "failed", "reference": "",
-                              "message": "the worker process running it died each time it was tried (KilledWorker)"}
                 except Exception as e:
-                    result = {"run": r.run, "status": "failed", "reference": "", "message": f"{type(e).__name__}: {e}"}
+                    # The run never flew (a lost worker after the retries, a task the cluster
+                    # could not deliver or unpickle, ...): not a result; --resume flies it.
+                    summary["not_flown"] += 1
+                    if summary["first_error"] is None:
+                        text = " ".join(str(e).split())
+                        summary["first_error"] = f"run {r.run}: {type(e).__name__}" + (f": {text}" if text else "")
+                    continue
                 process = result.pop("_process", None)
                 if process:
                     summary["processes"][process["pid"]] = process
@@ -331,6 +340,10 @@ def main(argv=None) -> int:
     print(f"{done} runs ({summary['flown']} flown now on {summary['workers']} workers in {summary['wall']:.1f} s), "
           f"{summary['failed']} failed, {summary['passed']} passed the {s['bound']:g} m bound "
           f"({100.0 * summary['passed'] / max(done, 1):.1f} %)\nwrote {out}")
+    if summary["not_flown"]:
+        print(f"campaign: {summary['not_flown']} of {summary['runs']} runs did not fly (cluster errors, not results; "
+              f"--resume flies them); first: {summary['first_error']}", file=sys.stderr)
+        return EXIT_NOT_FLOWN
     return 0
 
 

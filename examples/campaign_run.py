@@ -2,9 +2,13 @@
 
 The FMUs travel as :class:`FmuBlob` (the ``.fmu`` bytes and their SHA-256), not as paths: no
 shared file system is assumed. Each worker process extracts each FMU once (keyed by its hash)
-and keeps one plant and one controller instance per FMU pair, reset with ``fmi2Reset`` between
-runs (``cosim.connect_by_name`` reuses :class:`cosim.Slave` objects). After a failed run the pair
-is freed and the next run instantiates again from the same extracted folders.
+and each of its threads keeps its own plant and controller instance per FMU pair, reset with
+``fmi2Reset`` between runs (``cosim.connect_by_name`` reuses :class:`cosim.Slave` objects), so a
+multi-threaded worker (``dask worker``'s default) flies one run per thread in parallel. After a
+failed run the thread's pair is freed and its next run instantiates again from the same
+extracted folders. A plant or controller made with PythonFMU (it runs Python in this
+interpreter) flies one run at a time per process. On a cluster this module arrives as data
+(``examples/campaign_ship.py``).
 
 :func:`fly` measures a run from the plant's position and the trajectory's own formula (eq. (16),
 ``cosim.inclined_orbit``, with the controller's trajectory parameters), not from the controller's
@@ -38,6 +42,7 @@ import math
 import os
 import shutil
 import tempfile
+import threading
 import time
 import zipfile
 from dataclasses import dataclass
@@ -89,24 +94,29 @@ class FmuBlob:
     def __repr__(self) -> str:  # not the megabytes
         return f"FmuBlob({self.name!r}, sha256={self.sha256[:12]})"
 
+    def wire(self) -> tuple[str, str, str, bytes]:
+        """The blob as plain data, for a task graph the Dask scheduler unpickles without this
+        module (``examples/campaign_ship.py``)."""
+        return (self.name, self.sha256, self.guid, self.data)
 
-def hold(blob: FmuBlob) -> FmuBlob:
-    """The task that makes a blob a Dask future (recomputable if the worker holding it dies)."""
-    return blob
+    @classmethod
+    def received(cls, value: "FmuBlob | tuple") -> "FmuBlob":
+        return value if isinstance(value, FmuBlob) else cls(*value)
 
 
-# ---- per-process cache ------------------------------------------------------------------------
+# ---- per-process and per-thread caches ----------------------------------------------------------
 
-# A new campaign sends this module again and the worker reloads it: the extracted folders stay
-# (same hash, same files); the instances of the previous cosim.Slave class are freed.
-_folders: dict[str, str] = globals().get("_folders", {})
-for _old in globals().get("_pairs", {}).values():
-    for _slave in _old:
-        try:
-            _slave.close()
-        except Exception:
-            pass
-_pairs: dict[tuple, tuple[Slave, Slave]] = {}
+# A worker process extracts each FMU once (keyed by its hash, shared by its threads) and keeps
+# one instance pair per thread: FMI instances are not to be called from two threads at once,
+# and a Dask worker runs one task per thread (``dask worker`` defaults to one thread per core).
+_lock = threading.RLock()
+_folders: dict[str, str] = {}
+_local = threading.local()  # .pairs: {(plant sha, controller sha): (Slave, Slave)} of this thread
+_every_pair: list[tuple[Slave, Slave]] = []  # of all threads, for forget()
+#: FMUs that run Python in this interpreter (PythonFMU) fly one at a time per process: they hold
+#: the GIL anyway, and cosim's repair of PythonFMU's instantiate counts references of the slave
+#: module, which another thread running that module would disturb.
+_python_fmu = threading.RLock()
 #: How often this process extracted an FMU and instantiated a pair (for the tests and benches).
 counters = {"extractions": 0, "instantiations": 0, "runs": 0, "cpu": 0.0}
 
@@ -123,33 +133,45 @@ def _scratch() -> str | None:
 
 
 def _folder(blob: FmuBlob) -> str:
-    folder = _folders.get(blob.sha256)
-    if folder is None or not os.path.isdir(folder):
-        if hashlib.sha256(blob.data).hexdigest() != blob.sha256:
-            raise ValueError(f"{blob.name}: the bytes received do not match their SHA-256")
-        scratch = _scratch()
-        folder = tempfile.mkdtemp(prefix=f"uav-campaign-{blob.sha256[:12]}-", dir=scratch)
-        if scratch is None:
-            atexit.register(shutil.rmtree, folder, True)
-        with zipfile.ZipFile(io.BytesIO(blob.data)) as z:
-            z.extractall(folder)
-        _folders[blob.sha256] = folder
-        counters["extractions"] += 1
-    return folder
+    with _lock:
+        folder = _folders.get(blob.sha256)
+        if folder is None or not os.path.isdir(folder):
+            if hashlib.sha256(blob.data).hexdigest() != blob.sha256:
+                raise ValueError(f"{blob.name}: the bytes received do not match their SHA-256")
+            scratch = _scratch()
+            folder = tempfile.mkdtemp(prefix=f"uav-campaign-{blob.sha256[:12]}-", dir=scratch)
+            if scratch is None:
+                atexit.register(shutil.rmtree, folder, True)
+            with zipfile.ZipFile(io.BytesIO(blob.data)) as z:
+                z.extractall(folder)
+            _folders[blob.sha256] = folder
+            counters["extractions"] += 1
+        return folder
+
+
+def _pairs() -> dict:
+    pairs = getattr(_local, "pairs", None)
+    if pairs is None:
+        pairs = _local.pairs = {}
+    return pairs
 
 
 def _pair(plant: FmuBlob, controller: FmuBlob) -> tuple[Slave, Slave]:
     key = (plant.sha256, controller.sha256)
-    pair = _pairs.get(key)
+    pair = _pairs().get(key)
     if pair is None:
         pair = (Slave(_folder(plant), "plant"), Slave(_folder(controller), "controller"))
-        _pairs[key] = pair
-        counters["instantiations"] += 1
+        _pairs()[key] = pair
+        with _lock:
+            _every_pair.append(pair)
+            counters["instantiations"] += 1
     return pair
 
 
-def _drop(plant: FmuBlob, controller: FmuBlob) -> None:
-    pair = _pairs.pop((plant.sha256, controller.sha256), None)
+def _close(pair) -> None:
+    with _lock:
+        if pair in _every_pair:
+            _every_pair.remove(pair)
     for slave in pair or ():
         try:
             slave.close()
@@ -157,17 +179,26 @@ def _drop(plant: FmuBlob, controller: FmuBlob) -> None:
             pass  # an instance in the fatal state: the folder stays, the next pair starts anew
 
 
+def _drop(plant: FmuBlob, controller: FmuBlob) -> None:
+    _close(_pairs().pop((plant.sha256, controller.sha256), None))
+
+
 def forget() -> None:
-    """Frees every kept instance and removes the extracted folders of this process."""
-    for key in list(_pairs):
-        for slave in _pairs.pop(key):
-            try:
-                slave.close()
-            except Exception:
-                pass
-    for folder in _folders.values():
-        shutil.rmtree(folder, ignore_errors=True)
-    _folders.clear()
+    """Frees every kept instance (of every thread: call it when no flight is running) and
+    removes the extracted folders of this process."""
+    with _lock:
+        pairs = list(_every_pair)
+    for pair in pairs:
+        _close(pair)
+    _pairs().clear()
+    with _lock:
+        for folder in _folders.values():
+            shutil.rmtree(folder, ignore_errors=True)
+        _folders.clear()
+
+
+def _runs_python(slave: Slave) -> bool:
+    return (slave.model_description.generationTool or "").startswith("PythonFMU")
 
 
 # ---- one run ----------------------------------------------------------------------------------
@@ -182,15 +213,29 @@ def _effective(slave: Slave, given: dict[str, Any], name: str) -> Any:
     return {"Real": float, "Integer": int}.get(v.type, str)(v.start)
 
 
-def fly(plant: FmuBlob, controller: FmuBlob, run: dict[str, Any]) -> dict[str, Any]:
+def fly(plant: FmuBlob | tuple, controller: FmuBlob | tuple, run: dict[str, Any]) -> dict[str, Any]:
     """Flies one run; returns ``{"run", "status", "message", "reference", <METRICS>}`` (and
-    ``"_process"``: this process's counters, which the campaign does not write)."""
+    ``"_process"``: this process's counters, which the campaign does not write). The FMUs are
+    :class:`FmuBlob` or their :meth:`FmuBlob.wire` tuples. Safe to call from several threads
+    at once (each flies its own instance pair)."""
+    plant, controller = FmuBlob.received(plant), FmuBlob.received(controller)
+    try:
+        p, c = _pair(plant, controller)
+    except Exception as e:  # e.g. not an FMI 2.0 Co-Simulation FMU: this run's failure
+        return _finish({"run": run["run"], "status": "failed", "reference": "", "message": f"{type(e).__name__}: {e}"},
+                       time.process_time())
+    if _runs_python(p) or _runs_python(c):
+        with _python_fmu:
+            return _fly(plant, controller, p, c, run)
+    return _fly(plant, controller, p, c, run)
+
+
+def _fly(plant: FmuBlob, controller: FmuBlob, p: Slave, c: Slave, run: dict[str, Any]) -> dict[str, Any]:
     cpu = time.process_time()
     scenario = run["scenario"]
     name_map = run.get("name_map") or {}
     row: dict[str, Any] = {"run": run["run"], "status": "failed", "message": "", "reference": ""}
     try:
-        p, c = _pair(plant, controller)
         positions = [name_map.get(f"position.{a}", f"position.{a}") for a in AXES]
         kind = _effective(c, run["controller"], "trajectory.kind")
         formula = kind in (None, "inclinedOrbit")
@@ -208,7 +253,8 @@ def fly(plant: FmuBlob, controller: FmuBlob, run: dict[str, Any]) -> dict[str, A
         except BaseException:
             _drop(plant, controller)
             raise
-        counters["runs"] += 1
+        with _lock:
+            counters["runs"] += 1
         t = result.time
         eta = np.column_stack([result.plant[n] for n in positions])
         if formula:
@@ -239,9 +285,11 @@ def fly(plant: FmuBlob, controller: FmuBlob, run: dict[str, Any]) -> dict[str, A
 
 
 def _finish(row: dict[str, Any], cpu: float) -> dict[str, Any]:
-    counters["cpu"] += time.process_time() - cpu
+    with _lock:
+        counters["cpu"] += time.process_time() - cpu
+        process = {"pid": os.getpid(), **counters, "folders": sorted(_folders.values()), "pairs": len(_every_pair)}
     row["message"] = " ".join(row["message"].split())  # one line in the table
-    row["_process"] = {"pid": os.getpid(), **counters, "folders": sorted(_folders.values())}
+    row["_process"] = process
     return row
 
 
