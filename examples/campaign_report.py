@@ -71,29 +71,75 @@ def _worst(rows, n=10):
     return sorted((r for r in rows if r["status"] == "ok"), key=lambda r: (-_number(r["max_distance"]), int(r["run"])))[:n]
 
 
-def _replay(row, meta, folder: str, scenario) -> tuple[str, str]:
-    """Writes the run's ParameterSet; returns (file, the main-job command that flies it)."""
+def _declared(fmu: str) -> dict:
+    """name -> start value (typed) of an FMU's variables; {} if the file is gone."""
+    try:
+        from fmpy import read_model_description
+
+        md = read_model_description(fmu)
+    except Exception:
+        return {}
+    starts = {}
+    for v in md.modelVariables:
+        if v.start is not None:
+            starts[v.name] = {"Real": float, "Integer": int, "Boolean": lambda x: str(x).lower() in ("true", "1")}.get(v.type, str)(v.start)
+        else:
+            starts[v.name] = None
+    return starts
+
+
+def _shown_path(path: str) -> str:
+    rel = os.path.relpath(os.path.abspath(path), ROOT)
+    return path if rel.startswith("..") else rel
+
+
+def _replay(row, meta, folder: str, scenario, declared=None) -> tuple[str, str]:
+    """Writes the run's ParameterSet (and the campaign's name map); returns (file, the main-job
+    command that flies it alone: the campaign's plant and controller FMUs, name map, step and
+    duration, and every parameter the campaign set)."""
+    plant_vars, controller_vars = declared or (_declared(meta["plant_fmu"]), _declared(meta["controller_fmu"]))
     plant = {k[6:]: _value(v) for k, v in row.items() if k.startswith("plant.") and v != ""}
     controller = {k[11:]: _value(v) for k, v in row.items() if k.startswith("controller.") and v != ""}
-    # The main job flies the paper's wind unless the file sets one: always give the run's.
-    plant.setdefault("environment.windNorth", 0.0)
-    plant.setdefault("environment.windEast", 0.0)
+    # The main job flies the paper's wind unless the file sets one: always give the run's (the
+    # plant's own start value when the campaign did not set it).
+    for name in ("environment.windNorth", "environment.windEast"):
+        if name in plant_vars:
+            plant.setdefault(name, plant_vars[name] if plant_vars[name] is not None else 0.0)
     # The campaign flew the controller's own link.hold (off unless the spec sets it); the main
     # job would tell it sameStep.
-    controller.setdefault("link.hold", "off")
+    if "link.hold" in controller_vars or not controller_vars:
+        controller.setdefault("link.hold", controller_vars.get("link.hold") or "off")
     os.makedirs(folder, exist_ok=True)
     path = os.path.join(folder, f"run-{int(row['run']):05d}.json")
     write_parameter_set(path, ParameterSet(controller=controller, plant=plant,
                                            comment=f"run {row['run']} of campaign {row['campaign']} ({meta['spec']})"))
-    fmu_dir = os.path.dirname(meta["plant_fmu"])
-    rel = os.path.relpath(path, ROOT)
-    command = ["bash", "scripts/fly-paper-scenario.sh", "--params", rel if not rel.startswith("..") else path,
-               "--step", f"{scenario['step']:g}", "--duration", f"{scenario['duration']:g}",
-               "--out", os.path.join("out", "replay", f"run-{int(row['run']):05d}")]
-    standard = (os.path.basename(meta["plant_fmu"]), os.path.basename(meta["controller_fmu"])) == ("UavPlant.fmu", "TrackingController.fmu")
-    if standard and os.path.dirname(meta["controller_fmu"]) == fmu_dir and os.path.abspath(fmu_dir) != os.path.join(ROOT, "target", "fmu"):
-        command += ["--fmu-dir", fmu_dir]
+    command = ["bash", "scripts/fly-paper-scenario.sh", "--params", _shown_path(path),
+               "--plant-fmu", _shown_path(meta["plant_fmu"]), "--controller-fmu", _shown_path(meta["controller_fmu"])]
+    if meta.get("name_map"):
+        name_map = os.path.join(folder, "name_map.json")
+        with open(name_map, "w", encoding="utf-8") as f:
+            json.dump(meta["name_map"], f, indent=2, sort_keys=True)
+        command += ["--name-map", _shown_path(name_map)]
+    command += ["--step", f"{scenario['step']!r}", "--duration", f"{scenario['duration']!r}",
+                "--out", os.path.join("out", "replay", f"run-{int(row['run']):05d}")]
     return path, " ".join(shlex.quote(c) for c in command)
+
+
+def _changed_fmus(rows, meta) -> list[str]:
+    """The FMU files whose GUID is not the campaign's any more (rebuilt since): their replays
+    may not reproduce the campaign."""
+    changed = []
+    for side in ("plant", "controller"):
+        try:
+            from fmpy import read_model_description
+
+            guid = read_model_description(meta[f"{side}_fmu"]).guid
+        except Exception:
+            changed.append(f"{meta[side + '_fmu']} (missing)")
+            continue
+        if rows and rows[0].get(f"{side}_guid") and rows[0][f"{side}_guid"] != guid:
+            changed.append(meta[f"{side}_fmu"])
+    return changed
 
 
 def _figure(rows, meta, path: str) -> None:

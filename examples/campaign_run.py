@@ -160,11 +160,11 @@ def _pair(plant: FmuBlob, controller: FmuBlob) -> tuple[Slave, Slave]:
     key = (plant.sha256, controller.sha256)
     pair = _pairs().get(key)
     if pair is None:
-        pair = (Slave(_folder(plant), "plant"), Slave(_folder(controller), "controller"))
-        _pairs()[key] = pair
-        with _lock:
+        with _lock:  # one at a time: fmpy's model description reader (lxml's schema) is not thread-safe
+            pair = (Slave(_folder(plant), "plant"), Slave(_folder(controller), "controller"))
             _every_pair.append(pair)
             counters["instantiations"] += 1
+        _pairs()[key] = pair
     return pair
 
 

@@ -141,16 +141,17 @@ def plot(path, t, result, distance, title, orbit=None, two_orbits=TWO_ORBITS, et
         ],
     ):
         commanded = c[cmd] * scale
-        flown = p[actual] * scale
         style = ("b.", "r.") if label == "course" else ("b-", "r--")  # course wraps at +-180 deg
         a.plot(t, commanded, style[0], ms=2, lw=1, label="commanded (design model)")
-        a.plot(t, flown, style[1], ms=1, lw=1, label="actual (UAV)")
+        if actual in p:  # another plant may not have it under this name
+            a.plot(t, p[actual] * scale, style[1], ms=1, lw=1, label="actual (UAV)")
         a.set(xlabel="time (s)", ylabel=f"{label} ({unit})", title=f"(e) {label}")
         a.legend(fontsize=8)
 
     a = ax[2, 1]
     for name in ["wind.north", "wind.east", "wind.down"]:
-        a.plot(t, p[name], lw=1, label=name)
+        if name in p:
+            a.plot(t, p[name], lw=1, label=name)
     a.set(xlabel="time (s)", ylabel="wind (m/s)", title="(f) autopilot wind estimate")
     a.legend(fontsize=8)
 
@@ -213,6 +214,22 @@ class _OneLineParser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
 
 
+def _name_map(parser, path):
+    """The --name-map file as a dict of strings (a bad file: one line from the parser)."""
+    if path is None:
+        return {}
+    import json
+
+    try:
+        with open(path, encoding="utf-8") as f:
+            data = json.load(f)
+    except (OSError, ValueError) as error:
+        parser.error(f"--name-map {path}: {getattr(error, 'strerror', None) or error}")
+    if not isinstance(data, dict) or not all(isinstance(k, str) and isinstance(v, str) for k, v in data.items()):
+        parser.error(f"--name-map {path}: not a JSON object of names (controller-side name -> plant variable)")
+    return data
+
+
 def main(argv=None):
     parser = _OneLineParser(description=__doc__.split("\n")[0])
     parser.add_argument("--step", type=_number("positive"), default=0.2, help="communication step in s (paper: 0.2)")
@@ -247,7 +264,19 @@ def main(argv=None):
                              "implies --trajectory file")
     parser.add_argument("--out", default=os.path.join(ROOT, "out"), help="output folder (default out/)")
     parser.add_argument("--fmu-dir", default=os.path.join(ROOT, "target", "fmu"), help="folder of the .fmu files")
+    parser.add_argument("--plant-fmu", metavar="PATH", default=None,
+                        help="fly this FMI 2.0 Co-Simulation plant instead of --plant's (e.g. a campaign's, a "
+                        "third-party plant through --name-map); the paper's wind is set only if it declares "
+                        "environment.windNorth/East")
+    parser.add_argument("--controller-fmu", metavar="PATH", default=None,
+                        help="the controller FMU (default: TrackingController.fmu in --fmu-dir)")
+    parser.add_argument("--name-map", metavar="FILE", default=None,
+                        help="JSON object: controller-side name -> plant variable, for a plant whose variables "
+                        "have other names (as examples/cosim.py's connect_by_name takes it)")
     args = parser.parse_args(argv)
+    plant_fmu = args.plant_fmu or os.path.join(args.fmu_dir, PLANTS[args.plant])
+    controller_fmu = args.controller_fmu or os.path.join(args.fmu_dir, "TrackingController.fmu")
+    name_map = _name_map(parser, args.name_map)
     if args.trajectory_file is not None:
         if args.trajectory not in (None, "file"):
             parser.error(f"--trajectory-file flies --trajectory file, not {args.trajectory}")
@@ -265,9 +294,12 @@ def main(argv=None):
         parser.error(f"--latency {args.latency:g} is longer than the {MAX_LATENCY:g} s both FMUs accept")
     if args.plant == "6dof" and args.autopilot is not None:
         parser.error("--autopilot chooses UavPlant's autopilot (autopilot.kind); the 6dof plant has its own")
-    for name in (PLANTS[args.plant], "TrackingController.fmu"):
-        if not os.path.isfile(os.path.join(args.fmu_dir, name)):
-            parser.error(f"{os.path.join(args.fmu_dir, name)} not found (build it: cargo run --release -p fmu-build)")
+    for path in (plant_fmu, controller_fmu):
+        if not os.path.isfile(path):
+            parser.error(f"{path} not found (build it: cargo run --release -p fmu-build)")
+    from fmpy import read_model_description
+
+    plant_names = {v.name for v in read_model_description(plant_fmu).modelVariables}
 
     if args.plant == "6dof" and args.params is None:
         # The controller configured for the Aerosonde and its orbit, unless a file is given.
@@ -286,6 +318,10 @@ def main(argv=None):
     args.wind_from = 270.0 if args.wind_from is None else args.wind_from
     wn, we = wind_vector(args.wind, args.wind_from)
     plant_start = {"environment.windNorth": wn, "environment.windEast": we}
+    if not {"environment.windNorth", "environment.windEast"} <= plant_names:
+        if args.wind != 3.0 or args.wind_from != 270.0:
+            parser.error(f"{os.path.basename(plant_fmu)} has no environment.windNorth/East: set its wind in --params")
+        plant_start = {}  # another plant: its own wind, or what --params sets
     if args.turbulence:
         plant_start["environment.turbulence"] = True
     controller_start = {} if args.ell is None else {"ell": args.ell}
@@ -302,7 +338,7 @@ def main(argv=None):
     start = from_file.merged(ParameterSet(controller=controller_start, plant=plant_start))
     plant_start, controller_start = start.plant, start.controller
     if args.autopilot == "general-aviation" and not args.no_compensation:
-        nominal = general_aviation_lags(os.path.join(args.fmu_dir, "UavPlant.fmu"), plant_start)
+        nominal = general_aviation_lags(plant_fmu, plant_start)
         # Identified values in the parameter file win over the nominal ones.
         controller_start = {**nominal, **controller_start}
     # This master steps the controller first (examples/cosim.py): the plant flies each command
@@ -333,8 +369,9 @@ def main(argv=None):
 
     try:
         result = connect_by_name(
-            os.path.join(args.fmu_dir, PLANTS[args.plant]),
-            os.path.join(args.fmu_dir, "TrackingController.fmu"),
+            plant_fmu,
+            controller_fmu,
+            name_map=name_map,
             step=args.step,
             duration=args.duration,
             plant_start=plant_start,
@@ -348,6 +385,10 @@ def main(argv=None):
     print(f"{chr(13) if tty else ''}  done: {args.duration:g} s of flight in {elapsed:.1f} s of wall time")
 
     t = result.time
+    write_csv(os.path.join(args.out, "paper_scenario.csv"), result)  # the plant's own names
+    # Another plant's signals under the names of docs/interface.md, for the figures and panels.
+    result.plant = {**result.plant, **{ours: result.plant[theirs] for ours, theirs in name_map.items()
+                                       if theirs in result.plant}}
     p, c = result.plant, result.controller
     eta = np.column_stack([p["position.north"], p["position.east"], p["position.down"]])
     eta_hat = np.column_stack([c["model.north"], c["model.east"], c["model.down"]])
@@ -364,7 +405,6 @@ def main(argv=None):
 
     csv_path = os.path.join(args.out, "paper_scenario.csv")
     png_path = os.path.join(args.out, "paper_scenario.png")
-    write_csv(csv_path, result)
     plot(png_path, t, result, distance,
          f"Sun, Beard & Pack, Fig. 3 reproduced: {args.step:g} s link, wind {args.wind:g} m/s from {args.wind_from:g} deg"
          if eta_d is None else f"trajectory.kind = {controller_start.get('trajectory.kind', 'inclinedOrbit')}: {args.step:g} s link, "

@@ -402,3 +402,104 @@ def test_another_plant_through_the_name_map_flies_the_same_runs(tmp_path, plant_
     bad = SMALL.replace("[scenario]", '[name_map]\n"position.north" = "noSuchOutput"\n\n[scenario]')
     with pytest.raises(SpecError, match=r"bad.toml:6: name_map maps 'position.north' to 'noSuchOutput'"):
         campaign_spec.load(str(write_spec(tmp_path, other, controller_fmu, bad, name="bad.toml")))
+
+
+# ---- replays of other plants ----------------------------------------------------------------------
+
+REPLAY_SPEC = """\
+[fmus]
+plant = "{plant}"
+controller = "{controller}"
+{name_map}
+[scenario]
+step = 0.2
+duration = 60.0
+settle = 30.0
+bound = 10.0
+
+[sampling]
+method = "grid"
+seed = 4
+
+[fixed]
+{fixed}
+[factors]
+{factors}
+"""
+
+
+def _aerosonde_fixed() -> str:
+    import json
+
+    with open(ROOT / "examples" / "aerosonde_6dof.json") as f:
+        p = json.load(f)
+    return "".join(f'"{side}.{k}" = {v!r}\n' for side in ("controller", "plant") for k, v in p[side].items())
+
+
+@pytest.fixture(scope="module")
+def one_worker():
+    """A LocalCluster of one 2-thread worker process, for the replay campaigns below."""
+    from distributed import LocalCluster
+
+    with LocalCluster(n_workers=1, threads_per_worker=2, processes=True, dashboard_address=":0") as cluster:
+        yield cluster.scheduler_address
+
+
+@pytest.mark.parametrize("plant", ["point-mass", "6dof", "pythonfmu"])
+def test_every_replay_command_flies_the_campaigns_plant_and_reproduces_its_figures(plant, tmp_path, one_worker,
+                                                                                  plant_fmu, plant_6dof_fmu, controller_fmu):
+    """The report's replay command carries the campaign's plant FMU, its name map and every
+    parameter: the main job flies the same flight (the same metrics, computed here from its CSV
+    the way the campaign computes them) for the point mass, the 6-DOF Aerosonde and a PythonFMU
+    plant with other variable names."""
+    import campaign_report
+    from fly_paper_scenario import orbit_of
+
+    name_map = {}
+    if plant == "point-mass":
+        fmu, fixed = plant_fmu, '"plant.environment.turbulence" = true\n'
+        factors = '"wind.speed" = [2, 5]\n"wind.from" = [135]\n'
+    elif plant == "6dof":
+        fmu, fixed = plant_6dof_fmu, _aerosonde_fixed()
+        factors = '"wind.speed" = [1, 4]\n"wind.from" = [90]\n'
+    else:
+        pytest.importorskip("pythonfmu")
+        sys.path.insert(0, str(ROOT / "tests" / "python" / "other_plant"))
+        from build_plants import build
+        from test_other_plant import NAME_MAP
+
+        fmu, fixed, name_map = str(build(tmp_path / "fmus")["point_mass_plant"]), "", NAME_MAP
+        factors = '"plant.wind_east" = [1.0, 3.0]\n"plant.wind_north" = [-2.0]\n'
+    table = "[name_map]\n" + "".join(f'"{k}" = "{v}"\n' for k, v in name_map.items()) if name_map else ""
+    spec = tmp_path / "spec.toml"
+    spec.write_text(REPLAY_SPEC.format(plant=fmu, controller=controller_fmu, name_map=table, fixed=fixed, factors=factors))
+    out = tmp_path / "results.csv"
+    c = campaign_spec.load(str(spec))
+    summary = campaign.run_campaign(c, str(out), scheduler=one_worker, progress=False, log=lambda s: None)
+    assert summary["not_flown"] == 0 and summary["failed"] == 0, rows_of(out)
+    page = Path(campaign_report.write_report(str(out), str(tmp_path / "report"))).read_text()
+    rows = rows_of(out)
+    assert page.count("scripts/fly-paper-scenario.sh --params") == len(rows) == 2
+    for row in rows:
+        command = page.split(f"run {row['run']}: <code>")[1].split("</code>")[0].split()
+        assert (ROOT / command[command.index("--plant-fmu") + 1]).resolve() == Path(fmu).resolve()
+        assert ("--name-map" in command) == bool(name_map)
+        command[command.index("--out") + 1] = str(tmp_path / f"replay-{row['run']}")
+        main_job = subprocess.run([sys.executable, str(ROOT / "examples" / "fly_paper_scenario.py")] + command[2:],
+                                  capture_output=True, text=True, timeout=300, cwd=ROOT)
+        assert main_job.returncode == 0, main_job.stderr
+        with open(tmp_path / f"replay-{row['run']}" / "paper_scenario.csv", newline="") as f:
+            flown = list(csv.DictReader(f))
+        column = lambda name: np.array([float(r[name]) for r in flown])  # noqa: E731
+        t = column("time")
+        eta = np.column_stack([column(f"plant:{name_map.get(f'position.{a}', f'position.{a}')}")
+                               for a in ("north", "east", "down")])
+        params = read_parameter_set(str(tmp_path / "report" / "replay" / f"run-{int(row['run']):05d}.json"))
+        eta_d = inclined_orbit(t, **orbit_of(params.controller)[0])
+        controller = {n: column(f"controller:{n}") for n in ("command.airspeed", "command.course", "command.altitude",
+                                                              "saturated")}
+        figures = campaign_run.measure(t, eta, eta_d, controller, c.scenario)
+        for name, value in figures.items():
+            want = row[name]
+            assert (value is None and want == "") or value == pytest.approx(float(want), rel=1e-12, abs=1e-12), \
+                (name, value, want)
