@@ -152,7 +152,8 @@ def _figure(rows, meta, path: str) -> None:
     ok = [r for r in rows if r["status"] == "ok"]
     d = np.array([_number(r["max_distance"]) for r in ok])
     factors = meta["factors"]
-    n_panels = 2 + len(factors)
+    wind = wind_map(rows, meta) is not None
+    n_panels = 2 + wind + len(factors)
     cols = 3
     n_rows = math.ceil(n_panels / cols)
     fig, axes = plt.subplots(n_rows, cols, figsize=(15, 4.2 * n_rows), squeeze=False)
@@ -173,7 +174,9 @@ def _figure(rows, meta, path: str) -> None:
     a.axvline(bound, color="k", ls="--", label=f"bound {bound:g} m")
     a.set(xlabel="max distance after settle (m)", ylabel="fraction of all runs", title="max distance: CDF (failures never reach 1)", ylim=(0, 1.02))
     a.legend(fontsize=8)
-    for k, name in enumerate(factors):
+    if wind:
+        _wind_panel(axes[0, 2], rows, meta)
+    for k, name in enumerate(factors, start=wind):
         a = axes[(2 + k) // cols, (2 + k) % cols]
         x = [_value(r.get(name, "")) for r in ok]
         levels = sorted(set(x), key=lambda v: (isinstance(v, str), v))
@@ -189,6 +192,84 @@ def _figure(rows, meta, path: str) -> None:
     fig.tight_layout(rect=(0, 0, 1, 1 - 0.35 / (4.2 * n_rows)))
     fig.savefig(path, dpi=90)
     plt.close(fig)
+
+
+#: Parameter columns a derived factor sets (shown through the factor, not again).
+DERIVED_COLUMNS = {
+    "wind.speed": ("plant.environment.windNorth", "plant.environment.windEast"),
+    "wind.from": ("plant.environment.windNorth", "plant.environment.windEast"),
+    "mismatch.mass": ("plant.airframe.mass",),
+    "mismatch.drag": ("plant.airframe.parasiticDrag",),
+}
+
+
+def _distance(x: float) -> str:
+    """A distance in m: to 0.1 m (0.01 m below 1 m), what a tracking error means."""
+    if not math.isfinite(x):
+        return "-"
+    return f"{x:.2f}" if abs(x) < 1.0 else f"{x:.1f}"
+
+
+def _cell_text(text: str) -> str:
+    """A parameter or factor value as the table shows it: integers, booleans and strings as
+    they are, other numbers to 4 significant digits."""
+    value = _value(text)
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    return str(value).lower() if isinstance(value, bool) else str(value)
+
+
+def inputs_shown(rows, meta) -> tuple[list[str], dict[str, str]]:
+    """(columns that vary between runs: the factors, then other parameters that vary and are
+    not set by a derived factor; parameters equal in every run -> their value)."""
+    derived = {c for f in meta["factors"] for c in DERIVED_COLUMNS.get(f, ())}
+    params = [c for c in rows[0] if c.startswith(("plant.", "controller.")) and c not in meta["factors"]]
+    varying = [c for c in params if c not in derived and len({r.get(c, "") for r in rows}) > 1]
+    fixed = {c: rows[0][c] for c in params if c not in derived and len({r.get(c, "") for r in rows}) == 1 and rows[0][c] != ""}
+    return meta["factors"] + varying, fixed
+
+
+def _levels(values: list[float], kind: str) -> tuple[list[str], list[int]]:
+    """Labels and the level index of each value: the values themselves when there are at most
+    12, else bins (speed: 6 equal bins; direction: 8 sectors of 45 deg around N, NE, ...)."""
+    distinct = sorted(set(values))
+    if len(distinct) <= 12:
+        return [f"{v:g}" for v in distinct], [distinct.index(v) for v in values]
+    if kind == "from":
+        labels = [f"{c} ({45 * k:g})" for k, c in enumerate(("N", "NE", "E", "SE", "S", "SW", "W", "NW"))]
+        return labels, [int(((v % 360.0) + 22.5) // 45.0) % 8 for v in values]
+    edges = np.linspace(min(values), max(values), 7)
+    labels = [f"{edges[k]:.1f}-{edges[k + 1]:.1f}" for k in range(6)]
+    return labels, [min(int(np.searchsorted(edges, v, side="right")) - 1, 5) for v in values]
+
+
+def wind_map(rows, meta):
+    """For a campaign with the factors wind.speed and wind.from: (speed labels, direction
+    labels, runs[i][j], passed[i][j]); None otherwise. Failed runs count as not passed."""
+    if not {"wind.speed", "wind.from"} <= set(meta["factors"]):
+        return None
+    speeds, si = _levels([_number(r["wind.speed"]) for r in rows], "speed")
+    directions, di = _levels([_number(r["wind.from"]) for r in rows], "from")
+    runs = np.zeros((len(speeds), len(directions)), dtype=int)
+    passed = np.zeros_like(runs)
+    for r, i, j in zip(rows, si, di):
+        runs[i, j] += 1
+        passed[i, j] += r["pass"] == "true"
+    return speeds, directions, runs, passed
+
+
+def _wind_panel(a, rows, meta) -> None:
+    speeds, directions, runs, passed = wind_map(rows, meta)
+    rate = np.where(runs > 0, passed / np.maximum(runs, 1), np.nan)
+    image = a.imshow(rate, cmap="RdYlGn", vmin=0.0, vmax=1.0, aspect="auto", origin="lower")
+    for i in range(len(speeds)):
+        for j in range(len(directions)):
+            if runs[i, j]:
+                a.text(j, i, f"{passed[i, j]}/{runs[i, j]}", ha="center", va="center", fontsize=7)
+    a.set_xticks(range(len(directions)), directions, fontsize=7, rotation=45 if len(directions) > 8 else 0)
+    a.set_yticks(range(len(speeds)), speeds, fontsize=7)
+    a.set(xlabel="wind from (deg)", ylabel="wind speed (m/s)", title="pass rate: wind speed x direction")
+    a.figure.colorbar(image, ax=a, fraction=0.046, pad=0.02)
 
 
 def by_factor(rows, meta) -> dict[str, list[tuple[str, int, int, float, float]]]:
@@ -221,10 +302,18 @@ def summary_lines(results: str) -> list[str]:
     d = np.array([_number(r["max_distance"]) for r in ok])
     if len(d):
         q = np.percentile(d, [50, 90, 99, 100])
-        lines.append(f"max distance: median {q[0]:.2f} m, 90 % {q[1]:.2f} m, 99 % {q[2]:.2f} m, largest {q[3]:.2f} m")
+        lines.append(f"max distance: median {_distance(q[0])} m, 90 % {_distance(q[1])} m, 99 % {_distance(q[2])} m, "
+                     f"largest {_distance(q[3])} m")
     for name, table in by_factor(rows, meta).items():
-        lines.append(f"{name:>12s}: " + "; ".join(f"{lv}: {p}/{n} pass, median {med:.1f} m, max {mx:.1f} m"
+        lines.append(f"{name:>12s}: " + "; ".join(f"{lv}: {p}/{n} pass, median {_distance(med)} m, max {_distance(mx)} m"
                                                  for lv, n, p, med, mx in table))
+    wind = wind_map(rows, meta)
+    if wind is not None:
+        speeds, directions, runs, passed = wind
+        lines.append("pass rate by wind speed (m/s) x from (deg) " + " ".join(f"{d:>6s}" for d in directions))
+        for i, speed in enumerate(speeds):
+            lines.append(f"{speed:>42s} " + " ".join(f"{100 * passed[i, j] / runs[i, j]:5.0f}%" if runs[i, j] else "     -"
+                                                     for j in range(len(directions))))
     return lines
 
 
@@ -240,51 +329,89 @@ def write_report(results: str, out: str | None = None) -> str:
     d = np.array([_number(r["max_distance"]) for r in ok])
     passed = sum(r["pass"] == "true" for r in rows)
     worst = _worst(rows)
-    shown = meta["factors"] + [c for c in rows[0] if c.startswith(("plant.", "controller.")) and c not in meta["factors"]]
+    shown, fixed = inputs_shown(rows, meta)
     e = html.escape
     parts = [
         "<!doctype html><meta charset='utf-8'><title>campaign report</title>",
-        "<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse;font-size:12px}"
-        "td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}code{font-size:12px}</style>",
+        "<style>body{font-family:sans-serif;margin:2em;max-width:80em}table{border-collapse:collapse;font-size:12px}"
+        "td,th{border:1px solid #ccc;padding:2px 5px;text-align:right}th{font-weight:normal;background:#f4f4f4;"
+        "max-width:9em;overflow-wrap:anywhere}td.text{text-align:left;max-width:40em;overflow-wrap:anywhere}"
+        "code{font-size:12px;overflow-wrap:anywhere}.wide{overflow-x:auto}</style>",
         f"<h1>Campaign {e(os.path.basename(meta['spec']))}</h1>",
         f"<p>{len(rows)} runs ({e(meta['method'])}, seed {meta['seed']}), {scenario['duration']:g} s at h = {scenario['step']:g} s; "
         f"{len(rows) - len(ok)} failed; <b>pass rate {100.0 * passed / len(rows):.1f} %</b> "
         f"(max distance after {scenario['settle']:g} s &le; {scenario['bound']:g} m). "
         f"Results: <code>{e(os.path.abspath(results))}</code>; campaign {e(meta['fingerprint'])}.</p>",
     ]
+    if fixed:
+        parts.append("<p>Set in every run: " + ", ".join(f"<code>{e(c)} = {e(_cell_text(v))}</code>" for c, v in fixed.items())
+                     + ".</p>")
+    changed = _changed_fmus(rows, meta)
+    if changed:
+        parts.append("<p><b>Warning:</b> " + ", ".join(f"<code>{e(c)}</code>" for c in changed)
+                     + " changed since the campaign (another GUID): the replays below may not reproduce it.</p>")
     if len(d):
         q = np.percentile(d, [50, 90, 99, 100])
-        parts.append(f"<p>max distance over the runs that flew: median {q[0]:.2f} m, 90 % {q[1]:.2f} m, "
-                     f"99 % {q[2]:.2f} m, largest {q[3]:.2f} m.</p>")
+        parts.append(f"<p>max distance over the runs that flew: median {_distance(q[0])} m, 90 % {_distance(q[1])} m, "
+                     f"99 % {_distance(q[2])} m, largest {_distance(q[3])} m.</p>")
+    wind = wind_map(rows, meta)
+    if wind is not None:
+        speeds, directions, runs, n_passed = wind
+        parts.append("<h3>pass rate by wind speed and direction</h3><table><tr><th>speed (m/s) \\ from (deg)</th>"
+                     + "".join(f"<th>{e(x)}</th>" for x in directions) + "</tr>")
+        for i, speed in enumerate(speeds):
+            cells = []
+            for j in range(len(directions)):
+                if runs[i, j]:
+                    rate = n_passed[i, j] / runs[i, j]
+                    cells.append(f"<td style='background:hsl({120 * rate:.0f},60%,78%)' title='{n_passed[i, j]} of "
+                                 f"{runs[i, j]}'>{100 * rate:.0f} %</td>")
+                else:
+                    cells.append("<td></td>")
+            parts.append(f"<tr><th>{e(speed)}</th>{''.join(cells)}</tr>")
+        parts.append("</table>")
     for name, table in by_factor(rows, meta).items():
         parts.append(f"<h3>by {e(name)}</h3><table><tr><th>{e(name)}</th><th>runs</th><th>passed</th>"
                      "<th>median max distance (m)</th><th>largest (m)</th></tr>")
         for level, n, p, med, mx in table:
-            parts.append(f"<tr><td>{e(level)}</td><td>{n}</td><td>{p} ({100.0 * p / n:.0f} %)</td><td>{med:.2f}</td><td>{mx:.2f}</td></tr>")
+            parts.append(f"<tr><td>{e(level)}</td><td>{n}</td><td>{p} ({100.0 * p / n:.0f} %)</td><td>{_distance(med)}</td>"
+                         f"<td>{_distance(mx)}</td></tr>")
         parts.append("</table>")
     with open(png, "rb") as f:
         parts.append(f"<img alt='report' style='max-width:100%' src='data:image/png;base64,{base64.b64encode(f.read()).decode()}'>")
-    parts.append("<h2>The ten worst runs that flew</h2><table><tr><th>run</th><th>status</th><th>max distance (m)</th>"
-                 "<th>RMS (m)</th>" + "".join(f"<th>{e(c)}</th>" for c in shown) + "<th>message</th></tr>")
+    parts.append("<h2>The ten worst runs that flew</h2><div class='wide'><table><tr><th>run</th><th>max distance (m)</th>"
+                 "<th>RMS (m)</th><th>inside the bound from (s)</th><th>saturated (s)</th><th>airspeed command (m/s)</th>"
+                 + "".join(f"<th>{e(c)}</th>" for c in shown) + "</tr>")
     commands = []
+    declared = _declared(meta["plant_fmu"]), _declared(meta["controller_fmu"])
     for r in worst:
-        path, command = _replay(r, meta, os.path.join(out, "replay"), scenario)
+        path, command = _replay(r, meta, os.path.join(out, "replay"), scenario, declared)
         commands.append((r["run"], command))
-        parts.append(f"<tr><td>{r['run']}</td><td>{e(r['status'])}</td><td>{e(r['max_distance'])}</td><td>{e(r['rms_distance'])}</td>"
-                     + "".join(f"<td>{e(r.get(c, ''))}</td>" for c in shown) + f"<td style='text-align:left'>{e(r['message'])}</td></tr>")
-    parts.append("</table><h2>Replaying one run alone (the main job: its Fig. 3 panels and CSV; from the repository root)</h2><ul>")
+        enter = _number(r["time_to_bound"])
+        saturated = _number(r["saturation_time"])
+        lo, hi = _number(r["airspeed_command_min"]), _number(r["airspeed_command_max"])
+        parts.append(f"<tr><td>{r['run']}</td><td>{_distance(_number(r['max_distance']))}</td>"
+                     f"<td>{_distance(_number(r['rms_distance']))}</td>"
+                     f"<td>{'never' if math.isnan(enter) else f'{enter:.1f}'}</td>"
+                     f"<td>{'-' if math.isnan(saturated) else f'{saturated:.1f}'}</td>"
+                     f"<td>{'-' if math.isnan(lo) else f'{lo:.1f}&ndash;{hi:.1f}'}</td>"
+                     + "".join(f"<td>{e(_cell_text(r.get(c, '')))}</td>" for c in shown) + "</tr>")
+    parts.append("</table></div><h2>Replaying one run alone (the main job: its Fig. 3 panels and CSV; from the repository root)</h2><ul>")
     for run, command in commands:
         parts.append(f"<li>run {run}: <code>{e(command)}</code></li>")
-    parts.append("</ul><p>The main job flies <code>UavPlant.fmu</code> and <code>TrackingController.fmu</code> from "
-                 "<code>--fmu-dir</code>; the parameter files hold every parameter the campaign set for that run.</p>")
+    parts.append("</ul><p>Each command flies the campaign's plant and controller FMUs (<code>--plant-fmu</code>, "
+                 "<code>--controller-fmu</code>) through its name map (<code>--name-map</code>) at its step and "
+                 "duration; the parameter files hold every parameter the campaign set for that run, the plant's "
+                 "wind and the controller's <code>link.hold</code>.</p>")
     failed = [r for r in rows if r["status"] != "ok"]
     if failed:
         parts.append(f"<h2>Failures ({len(failed)} runs{', the first 30 shown' if len(failed) > 30 else ''})</h2>"
-                     "<table><tr><th>run</th>" + "".join(f"<th>{e(c)}</th>" for c in shown) + "<th>message</th></tr>")
+                     "<div class='wide'><table><tr><th>run</th>" + "".join(f"<th>{e(c)}</th>" for c in shown)
+                     + "<th>message</th></tr>")
         for r in failed[:30]:
-            parts.append(f"<tr><td>{r['run']}</td>" + "".join(f"<td>{e(r.get(c, ''))}</td>" for c in shown)
-                         + f"<td style='text-align:left'>{e(r['message'])}</td></tr>")
-        parts.append("</table>")
+            parts.append(f"<tr><td>{r['run']}</td>" + "".join(f"<td>{e(_cell_text(r.get(c, '')))}</td>" for c in shown)
+                         + f"<td class='text'>{e(r['message'])}</td></tr>")
+        parts.append("</table></div>")
     page = os.path.join(out, "report.html")
     with open(page, "w", encoding="utf-8") as f:
         f.write("\n".join(parts) + "\n")

@@ -503,3 +503,43 @@ def test_every_replay_command_flies_the_campaigns_plant_and_reproduces_its_figur
             want = row[name]
             assert (value is None and want == "") or value == pytest.approx(float(want), rel=1e-12, abs=1e-12), \
                 (name, value, want)
+
+
+def test_the_report_rounds_shows_each_worst_runs_envelope_and_maps_the_pass_rate_by_wind(fresh, tmp_path):
+    import re
+
+    import campaign_report
+
+    spec, out, _ = fresh
+    page = Path(campaign_report.write_report(str(out), str(tmp_path / "report"))).read_text()
+    rows = rows_of(out)
+    worst = page.split("<h2>The ten worst runs that flew</h2>")[1].split("</table>")[0]
+    header = re.findall(r"<th>(.*?)</th>", worst)
+    # The inputs that vary, not the wind components the wind factors set, nor what every run shares.
+    assert header == ["run", "max distance (m)", "RMS (m)", "inside the bound from (s)", "saturated (s)",
+                      "airspeed command (m/s)", "plant.airframe.maxThrust", "wind.speed", "wind.from",
+                      "plant.environment.turbulenceSeed"]
+    assert "Set in every run: <code>plant.environment.turbulence = true</code>" in page
+    table = [re.findall(r"<td>(.*?)</td>", line) for line in worst.split("<tr>")[2:]]
+    assert len(table) == 10
+    by_run = {r["run"]: r for r in rows}
+    for cells in table:
+        r = by_run[cells[0]]
+        d = float(r["max_distance"])
+        assert cells[1] == (f"{d:.1f}" if d >= 1 else f"{d:.2f}")
+        assert cells[3] == ("never" if r["time_to_bound"] == "" else f"{float(r['time_to_bound']):.1f}")
+        assert cells[4] == f"{float(r['saturation_time']):.1f}"
+        assert cells[5] == f"{float(r['airspeed_command_min']):.1f}&ndash;{float(r['airspeed_command_max']):.1f}"
+        assert cells[6:9] == [f"{float(r['plant.airframe.maxThrust']):g}", f"{float(r['wind.speed']):g}", f"{float(r['wind.from']):g}"]
+    assert not re.search(r"\d\.\d{5}", worst)  # no float printed to its last digit
+    # The wind map: pass rate per (speed, direction), from the table.
+    speeds, directions, runs, passed = campaign_report.wind_map(rows, {"factors": ["wind.speed", "wind.from"]})
+    assert (speeds, directions) == (["2", "5"], ["0", "90", "180", "270"]) and runs.sum() == N_SMALL
+    section = page.split("<h3>pass rate by wind speed and direction</h3>")[1].split("</table>")[0]
+    shown = [re.findall(r">(\d+) %</td>", line) for line in section.split("<tr>")[2:]]
+    for i, speed in enumerate((2.0, 5.0)):
+        for j, wind_from in enumerate((0.0, 90.0, 180.0, 270.0)):
+            group = [r for r in rows if float(r["wind.speed"]) == speed and float(r["wind.from"]) == wind_from]
+            assert runs[i, j] == len(group) == 6
+            assert int(shown[i][j]) == round(100 * sum(r["pass"] == "true" for r in group) / 6)
+    assert any("pass rate by wind speed" in line for line in campaign_report.summary_lines(str(out)))
