@@ -14,7 +14,11 @@ file (default ``out/campaign/<spec>.csv``) as they arrive, one row per run: run 
 status, pass, the inputs, the FMU parameters set, the metrics (``examples/campaign_run.py``), the
 failure message, the FMU GUIDs and the campaign's fingerprint. When every run is done the file
 is rewritten in run order, so the same spec and seed give the same file. ``--resume`` continues a
-campaign that was killed: the runs already in the file are kept, the others flown.
+campaign that was killed: the runs already in the file are kept, the others flown. A run that
+never flew (a worker lost after the retries, a task the cluster could not deliver) is no row:
+``run`` exits with status 3 naming how many and the first error, and ``--resume`` flies them.
+Any Dask cluster works: the worker code and the FMUs travel as data, and the scheduler imports
+none of our modules (``examples/campaign_ship.py``; ``docs/campaign-cluster.md``).
 Beside it, ``<results>.json`` records the spec, factors, scenario and FMU paths for the report.
 
 ``check`` validates a spec and prints how many runs it has. ``report`` turns a results file into

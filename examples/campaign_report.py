@@ -1,10 +1,16 @@
 """The report of a campaign: one HTML page and one PNG sheet from a results CSV.
 
 Shows the distribution of the max distance after the settle time (histogram and CDF) against the
-bound, the pass rate, the max distance against each factor (box plots for a factor with few
-levels, scatter otherwise), the ten worst runs with their parameters, and for each of them a
-parameter file (``replay/run-NNNNN.json``, the main job's ParameterSet format) and the exact
-command that flies that run alone with the main job and draws its Fig. 3 panels.
+bound, the pass rate, for wind campaigns (factors wind.speed and wind.from) the pass rate over
+speed x direction, the max distance against each factor (box plots for a factor with few
+levels, scatter otherwise), the ten worst runs with the inputs that vary, their time inside the
+bound, saturation time and airspeed command range, and for each of them a parameter file
+(``replay/run-NNNNN.json``, the main job's ParameterSet format) and the exact command that flies
+that run alone with the main job and draws its Fig. 3 panels: the campaign's plant and
+controller FMUs, its name map (``replay/name_map.json``) and every parameter it set, so that the
+replay's metrics are the campaign's (``tests/python/test_campaign.py``). Numbers are rounded to
+what they mean: distances to 0.1 m (0.01 m below 1 m), times and airspeeds to 0.1, parameters to
+4 significant digits; the CSV keeps every digit.
 """
 
 from __future__ import annotations
