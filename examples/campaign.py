@@ -168,7 +168,10 @@ def run_campaign(
     # result: --resume flies it). An existing cluster applies its own allowed-failures.
     with dask_config.set({"distributed.scheduler.allowed-failures": 2}):
         if scheduler:
-            client = Client(scheduler, timeout="20s")
+            try:
+                client = Client(scheduler, timeout="20s")
+            except (ValueError, TypeError) as e:  # e.g. an unknown address scheme
+                raise CampaignError(f"--scheduler {scheduler}: {e}") from None
         else:
             n = workers or len(os.sched_getaffinity(0))
             cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
@@ -328,6 +331,15 @@ def main(argv=None) -> int:
     s = campaign.scenario
     print(f"{len(campaign.runs)} runs of {s['duration']:g} s at h = {s['step']:g} s "
           f"({campaign.method}, seed {campaign.seed}) -> {out}", flush=True)
+    # Dask's own logs (e.g. a traceback per reconnection attempt when the scheduler is gone):
+    # what they mean is in the summary and the exit status (the embedded LocalCluster is
+    # silenced the same way).
+    import logging
+
+    import distributed  # noqa: F401  (sets up its loggers, some with their own levels)
+
+    for name in [n for n in logging.root.manager.loggerDict if n == "distributed" or n.startswith("distributed.")]:
+        logging.getLogger(name).setLevel(logging.CRITICAL)
     try:
         summary = run_campaign(campaign, out, workers=args.workers, scheduler=args.scheduler, resume=args.resume,
                                overwrite=args.overwrite, progress=not args.quiet)

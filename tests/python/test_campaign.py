@@ -543,3 +543,21 @@ def test_the_report_rounds_shows_each_worst_runs_envelope_and_maps_the_pass_rate
             assert runs[i, j] == len(group) == 6
             assert int(shown[i][j]) == round(100 * sum(r["pass"] == "true" for r in group) / 6)
     assert any("pass rate by wind speed" in line for line in campaign_report.summary_lines(str(out)))
+
+
+def test_bad_replay_and_scheduler_arguments_are_one_line(tmp_path, plant_fmu, controller_fmu):
+    main_job = [sys.executable, str(ROOT / "examples" / "fly_paper_scenario.py")]
+    bad_map = tmp_path / "map.json"
+    bad_map.write_text('["position.north", "x"]')
+    for args, message in [
+        (["--plant-fmu", str(tmp_path / "no.fmu")], "no.fmu not found"),
+        (["--plant-fmu", plant_fmu, "--name-map", str(tmp_path / "none.json")], "--name-map"),
+        (["--plant-fmu", plant_fmu, "--name-map", str(bad_map)], "not a JSON object of names"),
+    ]:
+        run = subprocess.run(main_job + args + ["--duration", "1", "--out", str(tmp_path / "o")], capture_output=True,
+                             text=True, timeout=60)
+        assert run.returncode == 2 and run.stderr.count("\n") == 1 and message in run.stderr, (args, run.stderr)
+    spec = write_spec(tmp_path, plant_fmu, controller_fmu)
+    run = subprocess.run(CLI + ["run", str(spec), "--out", str(tmp_path / "o.csv"), "--scheduler", "nonsense://x"],
+                         capture_output=True, text=True, timeout=60)
+    assert run.returncode == 2 and run.stderr.count("\n") == 1 and "unknown address scheme" in run.stderr, run.stderr
