@@ -83,7 +83,9 @@ def dask_cluster(tmp_path, request):
     with Client(address, timeout="30s") as client:
         client.wait_for_workers(2, timeout=60)
         threads = sorted(w["nthreads"] for w in client.scheduler_info()["workers"].values())
-    assert threads == [len(os.sched_getaffinity(0))] * 2 or threads == [os.cpu_count()] * 2, threads
+    from distributed.system import CPU_COUNT
+
+    assert threads == [CPU_COUNT] * 2, threads  # dask worker's default: a thread per core
     return address, workers, home
 
 
@@ -94,8 +96,9 @@ def test_a_dask_cluster_started_the_ordinary_way_flies_the_campaign_through_a_ki
     process = subprocess.Popen(CLI + ["run", str(spec), "--out", str(out), "--scheduler", address, "--quiet"],
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
-        _wait_for_rows(out, 4, process, timeout=60)
+        written = _wait_for_rows(out, 4, process, timeout=60)
         os.killpg(workers[0].pid, signal.SIGKILL)  # one `dask worker` (nanny and worker process), mid-run
+        assert written < N_SMALL
         stdout, stderr = process.communicate(timeout=120)
     finally:
         if process.poll() is None:
