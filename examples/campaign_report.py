@@ -10,7 +10,7 @@ that run alone with the main job and draws its Fig. 3 panels: the campaign's pla
 controller FMUs, its name map (``replay/name_map.json``) and every parameter it set, so that the
 replay's metrics are the campaign's (``tests/python/test_campaign.py``). Numbers are rounded to
 what they mean: distances to 0.1 m (0.01 m below 1 m), times and airspeeds to 0.1, parameters to
-4 significant digits; the CSV keeps every digit.
+3 significant digits; the CSV keeps every digit.
 """
 
 from __future__ import annotations
@@ -218,10 +218,10 @@ def _distance(x: float) -> str:
 
 def _cell_text(text: str) -> str:
     """A parameter or factor value as the table shows it: integers, booleans and strings as
-    they are, other numbers to 4 significant digits."""
+    they are, other numbers to 3 significant digits (whole numbers from 100 on)."""
     value = _value(text)
     if isinstance(value, float):
-        return f"{value:.4g}"
+        return f"{value:.0f}" if abs(value) >= 100 else f"{value:.3g}"
     return str(value).lower() if isinstance(value, bool) else str(value)
 
 
@@ -316,10 +316,11 @@ def summary_lines(results: str) -> list[str]:
     wind = wind_map(rows, meta)
     if wind is not None:
         speeds, directions, runs, passed = wind
-        lines.append("pass rate by wind speed (m/s) x from (deg) " + " ".join(f"{d:>6s}" for d in directions))
+        w = max(6, *(len(d) for d in directions))
+        lines.append("pass rate by wind speed (m/s) x from (deg) " + " ".join(f"{d:>{w}s}" for d in directions))
         for i, speed in enumerate(speeds):
-            lines.append(f"{speed:>42s} " + " ".join(f"{100 * passed[i, j] / runs[i, j]:5.0f}%" if runs[i, j] else "     -"
-                                                     for j in range(len(directions))))
+            lines.append(f"{speed:>42s} " + " ".join(f"{100 * passed[i, j] / runs[i, j]:{w - 1}.0f}%" if runs[i, j]
+                                                     else " " * (w - 1) + "-" for j in range(len(directions))))
     return lines
 
 
