@@ -83,7 +83,7 @@ def dask_cluster(tmp_path, request):
     with Client(address, timeout="30s") as client:
         client.wait_for_workers(2, timeout=60)
         threads = sorted(w["nthreads"] for w in client.scheduler_info()["workers"].values())
-    from distributed.system import CPU_COUNT
+    from dask.system import CPU_COUNT
 
     assert threads == [CPU_COUNT] * 2, threads  # dask worker's default: a thread per core
     return address, workers, home
