@@ -111,8 +111,8 @@ def _replay(row, meta, folder: str, scenario, declared=None) -> tuple[str, str]:
     for name in ("environment.windNorth", "environment.windEast"):
         if name in plant_vars:
             plant.setdefault(name, plant_vars[name] if plant_vars[name] is not None else 0.0)
-    # The campaign flew the controller's own link.hold (off unless the spec sets it); the main
-    # job would tell it sameStep.
+    # The campaign flew the controller's own link.hold (off unless the spec sets it): written
+    # out, so the replay does not depend on the main job's default (--hold tells sameStep).
     if "link.hold" in controller_vars or not controller_vars:
         controller.setdefault("link.hold", controller_vars.get("link.hold") or "off")
     os.makedirs(folder, exist_ok=True)

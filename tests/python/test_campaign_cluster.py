@@ -185,3 +185,24 @@ def test_threads_of_one_process_fly_at_once_each_with_its_own_instance_pair(plan
         assert len({alone[k]["max_distance"] for k in range(6)}) == 6
     finally:
         campaign_run.forget()
+
+
+def test_the_shipped_code_imports_no_project_module_it_does_not_ship():
+    """Workers have only what campaign_ship.bundle() sends: a module of examples/ imported by
+    the shipped ones (at any depth of their code) must be shipped too."""
+    import ast
+
+    import campaign_ship
+
+    examples = Path(campaign_ship.HERE)
+    code = campaign_ship.bundle()
+    assert [name for name, _ in code["modules"]] == list(campaign_ship.MODULES)
+    for name, source in code["modules"]:
+        imported = set()
+        for node in ast.walk(ast.parse(source)):
+            if isinstance(node, ast.Import):
+                imported |= {a.name.split(".")[0] for a in node.names}
+            elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+                imported.add(node.module.split(".")[0])
+        ours = {m for m in imported if (examples / f"{m}.py").exists()}
+        assert ours <= set(campaign_ship.MODULES[:campaign_ship.MODULES.index(name)]), (name, ours)
