@@ -52,6 +52,8 @@ HEAD = ["run", "seed", "status", "pass"]
 TAIL = ["reference", "message", "plant_guid", "controller_guid", "campaign"]
 #: Exit status of `run` when some runs did not fly (2: bad arguments or spec, 130: interrupted).
 EXIT_NOT_FLOWN = 3
+#: Runs per task graph sent to the scheduler.
+SUBMIT_CHUNK = 2000
 
 
 class CampaignError(RuntimeError):
@@ -191,10 +193,15 @@ def run_campaign(
         fly = campaign_ship.remote("fly")
         base = {"scenario": campaign.scenario, "name_map": campaign.name_map}
         futures = {}
-        for r in pending:
-            task = {**base, "run": r.run, "plant": r.plant, "controller": r.controller}
-            future = client.submit(fly, code_future, *futures_blobs, task, key=f"run-{fingerprint}-{r.run}", pure=False)
-            futures[future] = r
+        # In graphs of SUBMIT_CHUNK runs: the callable (3.4 kB pickled) once per graph, not per
+        # run, and no graph large enough for Dask's large-graph warning.
+        for start in range(0, len(pending), SUBMIT_CHUNK):
+            chunk = pending[start:start + SUBMIT_CHUNK]
+            tasks = [{**base, "run": r.run, "plant": r.plant, "controller": r.controller} for r in chunk]
+            n = len(chunk)
+            submitted = client.map(fly, [code_future] * n, [futures_blobs[0]] * n, [futures_blobs[1]] * n, tasks,
+                                   key=[f"run-{fingerprint}-{r.run}" for r in chunk], pure=False)
+            futures.update(zip(submitted, chunk))
         show(len(done), counts["failed"], counts["passed"])
         with open(out, "a", newline="") as f:
             writer = csv.writer(f)
