@@ -172,7 +172,12 @@ def run_campaign(
         if scheduler:
             try:
                 client = Client(scheduler, timeout="20s")
-            except (ValueError, TypeError) as e:  # e.g. an unknown address scheme
+            except (ValueError, TypeError, OSError) as e:  # an unknown address scheme, no scheduler there
+                if not done:  # nothing flown: no results file to --resume or --overwrite next time
+                    for path in (out, out + ".json"):
+                        os.remove(path)
+                if isinstance(e, OSError):
+                    raise
                 raise CampaignError(f"--scheduler {scheduler}: {e}") from None
         else:
             n = workers or len(os.sched_getaffinity(0))

@@ -561,3 +561,4 @@ def test_bad_replay_and_scheduler_arguments_are_one_line(tmp_path, plant_fmu, co
     run = subprocess.run(CLI + ["run", str(spec), "--out", str(tmp_path / "o.csv"), "--scheduler", "nonsense://x"],
                          capture_output=True, text=True, timeout=60)
     assert run.returncode == 2 and run.stderr.count("\n") == 1 and "unknown address scheme" in run.stderr, run.stderr
+    assert not (tmp_path / "o.csv").exists()  # no empty results file left to --resume or --overwrite
