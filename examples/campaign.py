@@ -14,7 +14,11 @@ file (default ``out/campaign/<spec>.csv``) as they arrive, one row per run: run 
 status, pass, the inputs, the FMU parameters set, the metrics (``examples/campaign_run.py``), the
 failure message, the FMU GUIDs and the campaign's fingerprint. When every run is done the file
 is rewritten in run order, so the same spec and seed give the same file. ``--resume`` continues a
-campaign that was killed: the runs already in the file are kept, the others flown.
+campaign that was killed: the runs already in the file are kept, the others flown. A run that
+never flew (a worker lost after the retries, a task the cluster could not deliver) is no row:
+``run`` exits with status 3 naming how many and the first error, and ``--resume`` flies them.
+Any Dask cluster works: the worker code and the FMUs travel as data, and the scheduler imports
+none of our modules (``examples/campaign_ship.py``; ``docs/campaign-cluster.md``).
 Beside it, ``<results>.json`` records the spec, factors, scenario and FMU paths for the report.
 
 ``check`` validates a spec and prints how many runs it has. ``report`` turns a results file into
@@ -36,6 +40,7 @@ from typing import Any, Callable
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import campaign_run  # noqa: E402
+import campaign_ship  # noqa: E402
 import campaign_spec  # noqa: E402
 from campaign_run import METRICS, FmuBlob  # noqa: E402
 from campaign_spec import Campaign, SpecError  # noqa: E402
@@ -45,6 +50,10 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 HERE = os.path.dirname(os.path.abspath(__file__))
 HEAD = ["run", "seed", "status", "pass"]
 TAIL = ["reference", "message", "plant_guid", "controller_guid", "campaign"]
+#: Exit status of `run` when some runs did not fly (2: bad arguments or spec, 130: interrupted).
+EXIT_NOT_FLOWN = 3
+#: Runs per task graph sent to the scheduler.
+SUBMIT_CHUNK = 2000
 
 
 class CampaignError(RuntimeError):
@@ -119,8 +128,7 @@ def run_campaign(
     failed, passed, wall time, the time from the cluster being up to the last result, workers,
     the per-worker-process counters)."""
     from dask import config as dask_config
-    from distributed import Client, KilledWorker, LocalCluster, as_completed
-    from distributed.diagnostics.plugin import UploadFile
+    from distributed import Client, LocalCluster, as_completed
 
     blobs = FmuBlob.of(campaign.plant_fmu), FmuBlob.of(campaign.controller_fmu)
     fingerprint = campaign.fingerprint((blobs[0].sha256, blobs[1].sha256))
@@ -151,37 +159,54 @@ def run_campaign(
                    "controller_fmu": campaign.controller_fmu, "name_map": campaign.name_map,
                    "method": campaign.method, "seed": campaign.seed, "runs": len(campaign.runs)}, f, indent=2)
     pending = [r for r in campaign.runs if r.run not in done]
-    summary = {"runs": len(campaign.runs), "already": len(done), "flown": 0, "workers": 0, "processes": {}}
+    summary = {"runs": len(campaign.runs), "already": len(done), "flown": 0, "workers": 0, "processes": {},
+               "not_flown": 0, "first_error": None}
     if done:
         log(f"resuming: {len(done)} of {len(campaign.runs)} runs are in {out}")
     started = time.perf_counter()
     show = _progress_printer(len(campaign.runs)) if progress else (lambda *a, **k: None)
     cluster = None
-    # A run is retried after up to two worker deaths; the third records it as failed.
+    # A run is retried after up to two worker deaths; after the third it did not fly (not a
+    # result: --resume flies it). An existing cluster applies its own allowed-failures.
     with dask_config.set({"distributed.scheduler.allowed-failures": 2}):
         if scheduler:
-            client = Client(scheduler, timeout="20s")
+            try:
+                client = Client(scheduler, timeout="20s")
+            except (ValueError, TypeError, OSError) as e:  # an unknown address scheme, no scheduler there
+                if not done:  # nothing flown: no results file to --resume or --overwrite next time
+                    for path in (out, out + ".json"):
+                        os.remove(path)
+                if isinstance(e, OSError):
+                    raise
+                raise CampaignError(f"--scheduler {scheduler}: {e}") from None
         else:
             n = workers or len(os.sched_getaffinity(0))
             cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                                    silence_logs=50)
             client = Client(cluster)
     try:
-        # The worker code, for clusters without our files; to the workers only (Client.upload_file
-        # would also reload the modules in the scheduler's process, which may be this one).
-        for module in ("cosim.py", "campaign_run.py"):
-            client.register_plugin(UploadFile(os.path.join(HERE, module), load=True), name=f"uav-campaign-{module}")
         summary["workers"] = len(client.scheduler_info()["workers"])
         if progress:
             log(f"{summary['workers']} Dask workers; dashboard {client.dashboard_link} (if bokeh is installed)")
         flying = time.perf_counter()
-        futures_blobs = [client.submit(campaign_run.hold, b, key=f"fmu-{b.sha256}", pure=False) for b in blobs]
+        # The worker code and the FMUs travel as data, each one future; the task functions by
+        # value: the scheduler and workers need none of our files (examples/campaign_ship.py).
+        code = campaign_ship.bundle()
+        hold = campaign_ship.hold()
+        code_future = client.submit(hold, code, key=f"code-{code['sha256']}", pure=False)
+        futures_blobs = [client.submit(hold, b.wire(), key=f"fmu-{b.sha256}", pure=False) for b in blobs]
+        fly = campaign_ship.remote("fly")
         base = {"scenario": campaign.scenario, "name_map": campaign.name_map}
         futures = {}
-        for r in pending:
-            task = {**base, "run": r.run, "plant": r.plant, "controller": r.controller}
-            future = client.submit(campaign_run.fly, *futures_blobs, task, key=f"run-{fingerprint}-{r.run}", pure=False)
-            futures[future] = r
+        # In graphs of SUBMIT_CHUNK runs: the callable (3.4 kB pickled) once per graph, not per
+        # run, and no graph large enough for Dask's large-graph warning.
+        for start in range(0, len(pending), SUBMIT_CHUNK):
+            chunk = pending[start:start + SUBMIT_CHUNK]
+            tasks = [{**base, "run": r.run, "plant": r.plant, "controller": r.controller} for r in chunk]
+            n = len(chunk)
+            submitted = client.map(fly, [code_future] * n, [futures_blobs[0]] * n, [futures_blobs[1]] * n, tasks,
+                                   key=[f"run-{fingerprint}-{r.run}" for r in chunk], pure=False)
+            futures.update(zip(submitted, chunk))
         show(len(done), counts["failed"], counts["passed"])
         with open(out, "a", newline="") as f:
             writer = csv.writer(f)
@@ -189,11 +214,14 @@ def run_campaign(
                 r = futures.pop(future)
                 try:
                     result = future.result()
-                except KilledWorker:
-                    result = {"run": r.run, "status": "failed", "reference": "",
-                              "message": "the worker process running it died each time it was tried (KilledWorker)"}
                 except Exception as e:
-                    result = {"run": r.run, "status": "failed", "reference": "", "message": f"{type(e).__name__}: {e}"}
+                    # The run never flew (a lost worker after the retries, a task the cluster
+                    # could not deliver or unpickle, ...): not a result; --resume flies it.
+                    summary["not_flown"] += 1
+                    if summary["first_error"] is None:
+                        text = " ".join(str(e).split())
+                        summary["first_error"] = f"run {r.run}: {type(e).__name__}" + (f": {text}" if text else "")
+                    continue
                 process = result.pop("_process", None)
                 if process:
                     summary["processes"][process["pid"]] = process
@@ -315,6 +343,15 @@ def main(argv=None) -> int:
     s = campaign.scenario
     print(f"{len(campaign.runs)} runs of {s['duration']:g} s at h = {s['step']:g} s "
           f"({campaign.method}, seed {campaign.seed}) -> {out}", flush=True)
+    # Dask's own logs (e.g. a traceback per reconnection attempt when the scheduler is gone):
+    # what they mean is in the summary and the exit status (the embedded LocalCluster is
+    # silenced the same way).
+    import logging
+
+    import distributed  # noqa: F401  (sets up its loggers, some with their own levels)
+
+    for name in [n for n in logging.root.manager.loggerDict if n == "distributed" or n.startswith("distributed.")]:
+        logging.getLogger(name).setLevel(logging.CRITICAL)
     try:
         summary = run_campaign(campaign, out, workers=args.workers, scheduler=args.scheduler, resume=args.resume,
                                overwrite=args.overwrite, progress=not args.quiet)
@@ -331,6 +368,10 @@ def main(argv=None) -> int:
     print(f"{done} runs ({summary['flown']} flown now on {summary['workers']} workers in {summary['wall']:.1f} s), "
           f"{summary['failed']} failed, {summary['passed']} passed the {s['bound']:g} m bound "
           f"({100.0 * summary['passed'] / max(done, 1):.1f} %)\nwrote {out}")
+    if summary["not_flown"]:
+        print(f"campaign: {summary['not_flown']} of {summary['runs']} runs did not fly (cluster errors, not results; "
+              f"--resume flies them); first: {summary['first_error']}", file=sys.stderr)
+        return EXIT_NOT_FLOWN
     return 0
 
 

@@ -1,10 +1,16 @@
 """The report of a campaign: one HTML page and one PNG sheet from a results CSV.
 
 Shows the distribution of the max distance after the settle time (histogram and CDF) against the
-bound, the pass rate, the max distance against each factor (box plots for a factor with few
-levels, scatter otherwise), the ten worst runs with their parameters, and for each of them a
-parameter file (``replay/run-NNNNN.json``, the main job's ParameterSet format) and the exact
-command that flies that run alone with the main job and draws its Fig. 3 panels.
+bound, the pass rate, for wind campaigns (factors wind.speed and wind.from) the pass rate over
+speed x direction, the max distance against each factor (box plots for a factor with few
+levels, scatter otherwise), the ten worst runs with the inputs that vary, their time inside the
+bound, saturation time and airspeed command range, and for each of them a parameter file
+(``replay/run-NNNNN.json``, the main job's ParameterSet format) and the exact command that flies
+that run alone with the main job and draws its Fig. 3 panels: the campaign's plant and
+controller FMUs, its name map (``replay/name_map.json``) and every parameter it set, so that the
+replay's metrics are the campaign's (``tests/python/test_campaign.py``). Numbers are rounded to
+what they mean: distances to 0.1 m (0.01 m below 1 m), times and airspeeds to 0.1, parameters to
+3 significant digits; the CSV keeps every digit.
 """
 
 from __future__ import annotations
@@ -71,29 +77,75 @@ def _worst(rows, n=10):
     return sorted((r for r in rows if r["status"] == "ok"), key=lambda r: (-_number(r["max_distance"]), int(r["run"])))[:n]
 
 
-def _replay(row, meta, folder: str, scenario) -> tuple[str, str]:
-    """Writes the run's ParameterSet; returns (file, the main-job command that flies it)."""
+def _declared(fmu: str) -> dict:
+    """name -> start value (typed) of an FMU's variables; {} if the file is gone."""
+    try:
+        from fmpy import read_model_description
+
+        md = read_model_description(fmu)
+    except Exception:
+        return {}
+    starts = {}
+    for v in md.modelVariables:
+        if v.start is not None:
+            starts[v.name] = {"Real": float, "Integer": int, "Boolean": lambda x: str(x).lower() in ("true", "1")}.get(v.type, str)(v.start)
+        else:
+            starts[v.name] = None
+    return starts
+
+
+def _shown_path(path: str) -> str:
+    rel = os.path.relpath(os.path.abspath(path), ROOT)
+    return path if rel.startswith("..") else rel
+
+
+def _replay(row, meta, folder: str, scenario, declared=None) -> tuple[str, str]:
+    """Writes the run's ParameterSet (and the campaign's name map); returns (file, the main-job
+    command that flies it alone: the campaign's plant and controller FMUs, name map, step and
+    duration, and every parameter the campaign set)."""
+    plant_vars, controller_vars = declared or (_declared(meta["plant_fmu"]), _declared(meta["controller_fmu"]))
     plant = {k[6:]: _value(v) for k, v in row.items() if k.startswith("plant.") and v != ""}
     controller = {k[11:]: _value(v) for k, v in row.items() if k.startswith("controller.") and v != ""}
-    # The main job flies the paper's wind unless the file sets one: always give the run's.
-    plant.setdefault("environment.windNorth", 0.0)
-    plant.setdefault("environment.windEast", 0.0)
-    # The campaign flew the controller's own link.hold (off unless the spec sets it); the main
-    # job would tell it sameStep.
-    controller.setdefault("link.hold", "off")
+    # The main job flies the paper's wind unless the file sets one: always give the run's (the
+    # plant's own start value when the campaign did not set it).
+    for name in ("environment.windNorth", "environment.windEast"):
+        if name in plant_vars:
+            plant.setdefault(name, plant_vars[name] if plant_vars[name] is not None else 0.0)
+    # The campaign flew the controller's own link.hold (off unless the spec sets it): written
+    # out, so the replay does not depend on the main job's default (--hold tells sameStep).
+    if "link.hold" in controller_vars or not controller_vars:
+        controller.setdefault("link.hold", controller_vars.get("link.hold") or "off")
     os.makedirs(folder, exist_ok=True)
     path = os.path.join(folder, f"run-{int(row['run']):05d}.json")
     write_parameter_set(path, ParameterSet(controller=controller, plant=plant,
                                            comment=f"run {row['run']} of campaign {row['campaign']} ({meta['spec']})"))
-    fmu_dir = os.path.dirname(meta["plant_fmu"])
-    rel = os.path.relpath(path, ROOT)
-    command = ["bash", "scripts/fly-paper-scenario.sh", "--params", rel if not rel.startswith("..") else path,
-               "--step", f"{scenario['step']:g}", "--duration", f"{scenario['duration']:g}",
-               "--out", os.path.join("out", "replay", f"run-{int(row['run']):05d}")]
-    standard = (os.path.basename(meta["plant_fmu"]), os.path.basename(meta["controller_fmu"])) == ("UavPlant.fmu", "TrackingController.fmu")
-    if standard and os.path.dirname(meta["controller_fmu"]) == fmu_dir and os.path.abspath(fmu_dir) != os.path.join(ROOT, "target", "fmu"):
-        command += ["--fmu-dir", fmu_dir]
+    command = ["bash", "scripts/fly-paper-scenario.sh", "--params", _shown_path(path),
+               "--plant-fmu", _shown_path(meta["plant_fmu"]), "--controller-fmu", _shown_path(meta["controller_fmu"])]
+    if meta.get("name_map"):
+        name_map = os.path.join(folder, "name_map.json")
+        with open(name_map, "w", encoding="utf-8") as f:
+            json.dump(meta["name_map"], f, indent=2, sort_keys=True)
+        command += ["--name-map", _shown_path(name_map)]
+    command += ["--step", f"{scenario['step']!r}", "--duration", f"{scenario['duration']!r}",
+                "--out", os.path.join("out", "replay", f"run-{int(row['run']):05d}")]
     return path, " ".join(shlex.quote(c) for c in command)
+
+
+def _changed_fmus(rows, meta) -> list[str]:
+    """The FMU files whose GUID is not the campaign's any more (rebuilt since): their replays
+    may not reproduce the campaign."""
+    changed = []
+    for side in ("plant", "controller"):
+        try:
+            from fmpy import read_model_description
+
+            guid = read_model_description(meta[f"{side}_fmu"]).guid
+        except Exception:
+            changed.append(f"{meta[side + '_fmu']} (missing)")
+            continue
+        if rows and rows[0].get(f"{side}_guid") and rows[0][f"{side}_guid"] != guid:
+            changed.append(meta[f"{side}_fmu"])
+    return changed
 
 
 def _figure(rows, meta, path: str) -> None:
@@ -106,7 +158,8 @@ def _figure(rows, meta, path: str) -> None:
     ok = [r for r in rows if r["status"] == "ok"]
     d = np.array([_number(r["max_distance"]) for r in ok])
     factors = meta["factors"]
-    n_panels = 2 + len(factors)
+    wind = wind_map(rows, meta) is not None
+    n_panels = 2 + wind + len(factors)
     cols = 3
     n_rows = math.ceil(n_panels / cols)
     fig, axes = plt.subplots(n_rows, cols, figsize=(15, 4.2 * n_rows), squeeze=False)
@@ -127,7 +180,9 @@ def _figure(rows, meta, path: str) -> None:
     a.axvline(bound, color="k", ls="--", label=f"bound {bound:g} m")
     a.set(xlabel="max distance after settle (m)", ylabel="fraction of all runs", title="max distance: CDF (failures never reach 1)", ylim=(0, 1.02))
     a.legend(fontsize=8)
-    for k, name in enumerate(factors):
+    if wind:
+        _wind_panel(axes[0, 2], rows, meta)
+    for k, name in enumerate(factors, start=wind):
         a = axes[(2 + k) // cols, (2 + k) % cols]
         x = [_value(r.get(name, "")) for r in ok]
         levels = sorted(set(x), key=lambda v: (isinstance(v, str), v))
@@ -143,6 +198,84 @@ def _figure(rows, meta, path: str) -> None:
     fig.tight_layout(rect=(0, 0, 1, 1 - 0.35 / (4.2 * n_rows)))
     fig.savefig(path, dpi=90)
     plt.close(fig)
+
+
+#: Parameter columns a derived factor sets (shown through the factor, not again).
+DERIVED_COLUMNS = {
+    "wind.speed": ("plant.environment.windNorth", "plant.environment.windEast"),
+    "wind.from": ("plant.environment.windNorth", "plant.environment.windEast"),
+    "mismatch.mass": ("plant.airframe.mass",),
+    "mismatch.drag": ("plant.airframe.parasiticDrag",),
+}
+
+
+def _distance(x: float) -> str:
+    """A distance in m: to 0.1 m (0.01 m below 1 m), what a tracking error means."""
+    if not math.isfinite(x):
+        return "-"
+    return f"{x:.2f}" if abs(x) < 1.0 else f"{x:.1f}"
+
+
+def _cell_text(text: str) -> str:
+    """A parameter or factor value as the table shows it: integers, booleans and strings as
+    they are, other numbers to 3 significant digits (whole numbers from 100 on)."""
+    value = _value(text)
+    if isinstance(value, float):
+        return f"{value:.0f}" if abs(value) >= 100 else f"{value:.3g}"
+    return str(value).lower() if isinstance(value, bool) else str(value)
+
+
+def inputs_shown(rows, meta) -> tuple[list[str], dict[str, str]]:
+    """(columns that vary between runs: the factors, then other parameters that vary and are
+    not set by a derived factor; parameters equal in every run -> their value)."""
+    derived = {c for f in meta["factors"] for c in DERIVED_COLUMNS.get(f, ())}
+    params = [c for c in rows[0] if c.startswith(("plant.", "controller.")) and c not in meta["factors"]]
+    varying = [c for c in params if c not in derived and len({r.get(c, "") for r in rows}) > 1]
+    fixed = {c: rows[0][c] for c in params if c not in derived and len({r.get(c, "") for r in rows}) == 1 and rows[0][c] != ""}
+    return meta["factors"] + varying, fixed
+
+
+def _levels(values: list[float], kind: str) -> tuple[list[str], list[int]]:
+    """Labels and the level index of each value: the values themselves when there are at most
+    12, else bins (speed: 6 equal bins; direction: 8 sectors of 45 deg around N, NE, ...)."""
+    distinct = sorted(set(values))
+    if len(distinct) <= 12:
+        return [f"{v:g}" for v in distinct], [distinct.index(v) for v in values]
+    if kind == "from":
+        labels = [f"{c} ({45 * k:g})" for k, c in enumerate(("N", "NE", "E", "SE", "S", "SW", "W", "NW"))]
+        return labels, [int(((v % 360.0) + 22.5) // 45.0) % 8 for v in values]
+    edges = np.linspace(min(values), max(values), 7)
+    labels = [f"{edges[k]:.1f}-{edges[k + 1]:.1f}" for k in range(6)]
+    return labels, [min(int(np.searchsorted(edges, v, side="right")) - 1, 5) for v in values]
+
+
+def wind_map(rows, meta):
+    """For a campaign with the factors wind.speed and wind.from: (speed labels, direction
+    labels, runs[i][j], passed[i][j]); None otherwise. Failed runs count as not passed."""
+    if not {"wind.speed", "wind.from"} <= set(meta["factors"]):
+        return None
+    speeds, si = _levels([_number(r["wind.speed"]) for r in rows], "speed")
+    directions, di = _levels([_number(r["wind.from"]) for r in rows], "from")
+    runs = np.zeros((len(speeds), len(directions)), dtype=int)
+    passed = np.zeros_like(runs)
+    for r, i, j in zip(rows, si, di):
+        runs[i, j] += 1
+        passed[i, j] += r["pass"] == "true"
+    return speeds, directions, runs, passed
+
+
+def _wind_panel(a, rows, meta) -> None:
+    speeds, directions, runs, passed = wind_map(rows, meta)
+    rate = np.where(runs > 0, passed / np.maximum(runs, 1), np.nan)
+    image = a.imshow(rate, cmap="RdYlGn", vmin=0.0, vmax=1.0, aspect="auto", origin="lower")
+    for i in range(len(speeds)):
+        for j in range(len(directions)):
+            if runs[i, j]:
+                a.text(j, i, f"{passed[i, j]}/{runs[i, j]}", ha="center", va="center", fontsize=7)
+    a.set_xticks(range(len(directions)), directions, fontsize=7, rotation=45 if len(directions) > 8 else 0)
+    a.set_yticks(range(len(speeds)), speeds, fontsize=7)
+    a.set(xlabel="wind from (deg)", ylabel="wind speed (m/s)", title="pass rate: wind speed x direction")
+    a.figure.colorbar(image, ax=a, fraction=0.046, pad=0.02)
 
 
 def by_factor(rows, meta) -> dict[str, list[tuple[str, int, int, float, float]]]:
@@ -175,10 +308,19 @@ def summary_lines(results: str) -> list[str]:
     d = np.array([_number(r["max_distance"]) for r in ok])
     if len(d):
         q = np.percentile(d, [50, 90, 99, 100])
-        lines.append(f"max distance: median {q[0]:.2f} m, 90 % {q[1]:.2f} m, 99 % {q[2]:.2f} m, largest {q[3]:.2f} m")
+        lines.append(f"max distance: median {_distance(q[0])} m, 90 % {_distance(q[1])} m, 99 % {_distance(q[2])} m, "
+                     f"largest {_distance(q[3])} m")
     for name, table in by_factor(rows, meta).items():
-        lines.append(f"{name:>12s}: " + "; ".join(f"{lv}: {p}/{n} pass, median {med:.1f} m, max {mx:.1f} m"
+        lines.append(f"{name:>12s}: " + "; ".join(f"{lv}: {p}/{n} pass, median {_distance(med)} m, max {_distance(mx)} m"
                                                  for lv, n, p, med, mx in table))
+    wind = wind_map(rows, meta)
+    if wind is not None:
+        speeds, directions, runs, passed = wind
+        w = max(6, *(len(d) for d in directions))
+        lines.append("pass rate by wind speed (m/s) x from (deg) " + " ".join(f"{d:>{w}s}" for d in directions))
+        for i, speed in enumerate(speeds):
+            lines.append(f"{speed:>42s} " + " ".join(f"{100 * passed[i, j] / runs[i, j]:{w - 1}.0f}%" if runs[i, j]
+                                                     else " " * (w - 1) + "-" for j in range(len(directions))))
     return lines
 
 
@@ -194,51 +336,89 @@ def write_report(results: str, out: str | None = None) -> str:
     d = np.array([_number(r["max_distance"]) for r in ok])
     passed = sum(r["pass"] == "true" for r in rows)
     worst = _worst(rows)
-    shown = meta["factors"] + [c for c in rows[0] if c.startswith(("plant.", "controller.")) and c not in meta["factors"]]
+    shown, fixed = inputs_shown(rows, meta)
     e = html.escape
     parts = [
         "<!doctype html><meta charset='utf-8'><title>campaign report</title>",
-        "<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse;font-size:12px}"
-        "td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}code{font-size:12px}</style>",
+        "<style>body{font-family:sans-serif;margin:2em;max-width:80em}table{border-collapse:collapse;font-size:12px}"
+        "td,th{border:1px solid #ccc;padding:2px 5px;text-align:right}th{font-weight:normal;background:#f4f4f4;"
+        "max-width:9em;overflow-wrap:anywhere}td.text{text-align:left;max-width:40em;overflow-wrap:anywhere}"
+        "code{font-size:12px;overflow-wrap:anywhere}.wide{overflow-x:auto}</style>",
         f"<h1>Campaign {e(os.path.basename(meta['spec']))}</h1>",
         f"<p>{len(rows)} runs ({e(meta['method'])}, seed {meta['seed']}), {scenario['duration']:g} s at h = {scenario['step']:g} s; "
         f"{len(rows) - len(ok)} failed; <b>pass rate {100.0 * passed / len(rows):.1f} %</b> "
         f"(max distance after {scenario['settle']:g} s &le; {scenario['bound']:g} m). "
         f"Results: <code>{e(os.path.abspath(results))}</code>; campaign {e(meta['fingerprint'])}.</p>",
     ]
+    if fixed:
+        parts.append("<p>Set in every run: " + ", ".join(f"<code>{e(c)} = {e(_cell_text(v))}</code>" for c, v in fixed.items())
+                     + ".</p>")
+    changed = _changed_fmus(rows, meta)
+    if changed:
+        parts.append("<p><b>Warning:</b> " + ", ".join(f"<code>{e(c)}</code>" for c in changed)
+                     + " changed since the campaign (another GUID): the replays below may not reproduce it.</p>")
     if len(d):
         q = np.percentile(d, [50, 90, 99, 100])
-        parts.append(f"<p>max distance over the runs that flew: median {q[0]:.2f} m, 90 % {q[1]:.2f} m, "
-                     f"99 % {q[2]:.2f} m, largest {q[3]:.2f} m.</p>")
+        parts.append(f"<p>max distance over the runs that flew: median {_distance(q[0])} m, 90 % {_distance(q[1])} m, "
+                     f"99 % {_distance(q[2])} m, largest {_distance(q[3])} m.</p>")
+    wind = wind_map(rows, meta)
+    if wind is not None:
+        speeds, directions, runs, n_passed = wind
+        parts.append("<h3>pass rate by wind speed and direction</h3><table><tr><th>speed (m/s) \\ from (deg)</th>"
+                     + "".join(f"<th>{e(x)}</th>" for x in directions) + "</tr>")
+        for i, speed in enumerate(speeds):
+            cells = []
+            for j in range(len(directions)):
+                if runs[i, j]:
+                    rate = n_passed[i, j] / runs[i, j]
+                    cells.append(f"<td style='background:hsl({120 * rate:.0f},60%,78%)' title='{n_passed[i, j]} of "
+                                 f"{runs[i, j]}'>{100 * rate:.0f} %</td>")
+                else:
+                    cells.append("<td></td>")
+            parts.append(f"<tr><th>{e(speed)}</th>{''.join(cells)}</tr>")
+        parts.append("</table>")
     for name, table in by_factor(rows, meta).items():
         parts.append(f"<h3>by {e(name)}</h3><table><tr><th>{e(name)}</th><th>runs</th><th>passed</th>"
                      "<th>median max distance (m)</th><th>largest (m)</th></tr>")
         for level, n, p, med, mx in table:
-            parts.append(f"<tr><td>{e(level)}</td><td>{n}</td><td>{p} ({100.0 * p / n:.0f} %)</td><td>{med:.2f}</td><td>{mx:.2f}</td></tr>")
+            parts.append(f"<tr><td>{e(level)}</td><td>{n}</td><td>{p} ({100.0 * p / n:.0f} %)</td><td>{_distance(med)}</td>"
+                         f"<td>{_distance(mx)}</td></tr>")
         parts.append("</table>")
     with open(png, "rb") as f:
         parts.append(f"<img alt='report' style='max-width:100%' src='data:image/png;base64,{base64.b64encode(f.read()).decode()}'>")
-    parts.append("<h2>The ten worst runs that flew</h2><table><tr><th>run</th><th>status</th><th>max distance (m)</th>"
-                 "<th>RMS (m)</th>" + "".join(f"<th>{e(c)}</th>" for c in shown) + "<th>message</th></tr>")
+    parts.append("<h2>The ten worst runs that flew</h2><div class='wide'><table><tr><th>run</th><th>max distance (m)</th>"
+                 "<th>RMS (m)</th><th>inside the bound from (s)</th><th>saturated (s)</th><th>airspeed command (m/s)</th>"
+                 + "".join(f"<th>{e(c)}</th>" for c in shown) + "</tr>")
     commands = []
+    declared = _declared(meta["plant_fmu"]), _declared(meta["controller_fmu"])
     for r in worst:
-        path, command = _replay(r, meta, os.path.join(out, "replay"), scenario)
+        path, command = _replay(r, meta, os.path.join(out, "replay"), scenario, declared)
         commands.append((r["run"], command))
-        parts.append(f"<tr><td>{r['run']}</td><td>{e(r['status'])}</td><td>{e(r['max_distance'])}</td><td>{e(r['rms_distance'])}</td>"
-                     + "".join(f"<td>{e(r.get(c, ''))}</td>" for c in shown) + f"<td style='text-align:left'>{e(r['message'])}</td></tr>")
-    parts.append("</table><h2>Replaying one run alone (the main job: its Fig. 3 panels and CSV; from the repository root)</h2><ul>")
+        enter = _number(r["time_to_bound"])
+        saturated = _number(r["saturation_time"])
+        lo, hi = _number(r["airspeed_command_min"]), _number(r["airspeed_command_max"])
+        parts.append(f"<tr><td>{r['run']}</td><td>{_distance(_number(r['max_distance']))}</td>"
+                     f"<td>{_distance(_number(r['rms_distance']))}</td>"
+                     f"<td>{'never' if math.isnan(enter) else f'{enter:.1f}'}</td>"
+                     f"<td>{'-' if math.isnan(saturated) else f'{saturated:.1f}'}</td>"
+                     f"<td>{'-' if math.isnan(lo) else f'{lo:.1f}&ndash;{hi:.1f}'}</td>"
+                     + "".join(f"<td>{e(_cell_text(r.get(c, '')))}</td>" for c in shown) + "</tr>")
+    parts.append("</table></div><h2>Replaying one run alone (the main job: its Fig. 3 panels and CSV; from the repository root)</h2><ul>")
     for run, command in commands:
         parts.append(f"<li>run {run}: <code>{e(command)}</code></li>")
-    parts.append("</ul><p>The main job flies <code>UavPlant.fmu</code> and <code>TrackingController.fmu</code> from "
-                 "<code>--fmu-dir</code>; the parameter files hold every parameter the campaign set for that run.</p>")
+    parts.append("</ul><p>Each command flies the campaign's plant and controller FMUs (<code>--plant-fmu</code>, "
+                 "<code>--controller-fmu</code>) through its name map (<code>--name-map</code>) at its step and "
+                 "duration; the parameter files hold every parameter the campaign set for that run, the plant's "
+                 "wind and the controller's <code>link.hold</code>.</p>")
     failed = [r for r in rows if r["status"] != "ok"]
     if failed:
         parts.append(f"<h2>Failures ({len(failed)} runs{', the first 30 shown' if len(failed) > 30 else ''})</h2>"
-                     "<table><tr><th>run</th>" + "".join(f"<th>{e(c)}</th>" for c in shown) + "<th>message</th></tr>")
+                     "<div class='wide'><table><tr><th>run</th>" + "".join(f"<th>{e(c)}</th>" for c in shown)
+                     + "<th>message</th></tr>")
         for r in failed[:30]:
-            parts.append(f"<tr><td>{r['run']}</td>" + "".join(f"<td>{e(r.get(c, ''))}</td>" for c in shown)
-                         + f"<td style='text-align:left'>{e(r['message'])}</td></tr>")
-        parts.append("</table>")
+            parts.append(f"<tr><td>{r['run']}</td>" + "".join(f"<td>{e(_cell_text(r.get(c, '')))}</td>" for c in shown)
+                         + f"<td class='text'>{e(r['message'])}</td></tr>")
+        parts.append("</table></div>")
     page = os.path.join(out, "report.html")
     with open(page, "w", encoding="utf-8") as f:
         f.write("\n".join(parts) + "\n")
