@@ -507,13 +507,7 @@ pub fn course_rate<M: DesignModel>(
     wind: &Vector3<f64>,
 ) -> f64 {
     let v = model.f1(&x.xi) + wind;
-    let dv = model.df1(&x.xi).column(2) * law.xi_dot[2];
-    let g2 = v[0] * v[0] + v[1] * v[1];
-    if g2 < 1e-6 {
-        0.0
-    } else {
-        (v[0] * dv[1] - v[1] * dv[0]) / g2
-    }
+    ground_track_rate(&v, &(model.df1(&x.xi).column(2) * law.xi_dot[2]))
 }
 
 /// The full rate of the design model's course command, χ̂′ = d/dt atan2(v̂_e, v̂_n) with
@@ -526,7 +520,12 @@ pub fn full_course_rate<M: DesignModel>(
     wind: &Vector3<f64>,
 ) -> f64 {
     let v = model.f1(&x.xi) + wind;
-    let dv = model.df1(&x.xi) * law.xi_dot;
+    ground_track_rate(&v, &(model.df1(&x.xi) * law.xi_dot))
+}
+
+/// d/dt atan2(v_e, v_n) for a ground velocity `v` changing at `dv`, rad/s; 0 where the ground
+/// speed vanishes.
+fn ground_track_rate(v: &Vector3<f64>, dv: &Vector3<f64>) -> f64 {
     let g2 = v[0] * v[0] + v[1] * v[1];
     if g2 < 1e-6 {
         0.0
