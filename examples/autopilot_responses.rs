@@ -1,5 +1,5 @@
 //! Step and ramp responses of UavPlant's two autopilots (`autopilot.kind` 0 and 1), the table in
-//! the README's "Autopilots" section: `cargo run --release --example autopilot_responses`.
+//! docs/plants.md: `cargo run --release --example autopilot_responses`.
 //! The measurements are `uav_track_fmu::plant::responses::measure`, the same the tests assert.
 
 use uav_track_fmu::airframe::GRAVITY;

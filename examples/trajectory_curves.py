@@ -1,5 +1,5 @@
 """The trajectory kinds of TrackingController.fmu, written again in numpy from their definitions
-(README, "Trajectories"), independently of the Rust code, so that a master can judge a flight
+(docs/trajectories.md), independently of the Rust code, so that a master can judge a flight
 against the true curve: each function returns eta_d(t) (NED, m) as an (n, 3) array.
 """
 

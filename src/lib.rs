@@ -17,7 +17,7 @@
 //!   blocking open, a size limit);
 //! - [`link`]: a fixed-capacity transport delay (the radio link's latency, any model's history);
 //! - [`ssp`]: the closed loop as an SSP archive (SystemStructure.ssd, parameter sets);
-//! - [`readme`]: the README's generated variable tables;
+//! - [`readme`]: the generated variable tables of `docs/variables.md`;
 //! - [`models`]: the FMUs, each a variable declaration plus a thin adapter onto the layer.
 
 pub mod airframe;

@@ -1,4 +1,4 @@
-//! The project's README carries each FMU's variable table between generated markers; this is
+//! `docs/variables.md` carries each FMU's variable table between generated markers; this is
 //! the splicing, kept out of the generic FMI layer (which only writes the table).
 
 /// `readme` with the text between `<!-- variables:ID -->` and `<!-- /variables:ID -->` replaced

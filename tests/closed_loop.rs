@@ -124,7 +124,7 @@ fn at_50_hz_the_error_is_within_0_35_m() {
 
 #[test]
 fn the_readme_headline_figures_hold_within_their_rounding() {
-    // README "Results: the paper's scenario", 5 Hz and 50 Hz columns (the same loop in plain
+    // docs/results.md "Results: the paper's scenario" (and the README), 5 Hz and 50 Hz columns (the same loop in plain
     // Rust gives the fmpy figures to the millimetre): each within ±1 in its last printed digit.
     let near = |value: f64, printed: f64, last_digit: f64| (value - printed).abs() <= last_digit;
     let f = figures(&Scenario::paper());
@@ -150,7 +150,7 @@ fn the_readme_headline_figures_hold_within_their_rounding() {
 
 #[test]
 fn the_readme_headline_figures_with_the_hold_told_hold_within_their_rounding() {
-    // README "Results: the paper's scenario", the main job's column: the same loop told that
+    // docs/results.md "Results: the paper's scenario" (and the README), the main job's column: the same loop told that
     // its master holds each command over the step it was computed for (link.hold = sameStep).
     let near = |value: f64, printed: f64, last_digit: f64| (value - printed).abs() <= last_digit;
     let mut scenario = Scenario::paper();
@@ -172,7 +172,7 @@ fn the_readme_headline_figures_with_the_hold_told_hold_within_their_rounding() {
 
 #[test]
 fn steady_winds_from_four_directions_are_tracked_as_the_readme_says() {
-    // README: 0 and 3 m/s from the four directions ≤ 1.02 m; at 6 m/s the airspeed floor
+    // docs/results.md: 0 and 3 m/s from the four directions ≤ 1.02 m; at 6 m/s the airspeed floor
     // saturates the envelope and the error is 8.1–8.3 m, inside 10 m.
     for speed in [0.0, 3.0, 6.0] {
         for from_deg in [0.0f64, 90.0, 180.0, 270.0] {

@@ -239,13 +239,13 @@ fn assert_kept_description_is_current<M: Model>() {
         kept == fmi3::model_description::model_description::<M>(),
         "{path} is stale: run `cargo run -p fmu-build -- --update-model-descriptions`"
     );
-    let readme_path = format!("{}/README.md", env!("CARGO_MANIFEST_DIR"));
+    let readme_path = format!("{}/docs/variables.md", env!("CARGO_MANIFEST_DIR"));
     let readme = std::fs::read_to_string(&readme_path).unwrap();
     let marker = format!("<!-- variables:{} -->", M::MODEL_IDENTIFIER);
-    assert!(readme.contains(&marker), "README.md lacks {marker}");
+    assert!(readme.contains(&marker), "docs/variables.md lacks {marker}");
     assert!(
         readme_with_variable_table(&readme, M::MODEL_IDENTIFIER, &variable_table_markdown::<M>()) == readme,
-        "the {} table in README.md is stale: run `cargo run -p fmu-build -- --update-model-descriptions`",
+        "the {} table in docs/variables.md is stale: run `cargo run -p fmu-build -- --update-model-descriptions`",
         M::MODEL_IDENTIFIER
     );
 }

@@ -294,11 +294,12 @@ fn kept_paths(root: &Path, identifier: &str) -> [PathBuf; 2] {
 }
 
 /// Compares (or rewrites) the generated interface documents kept in the repository — the
-/// FMI 2.0 and FMI 3.0 copies in `modelDescription/` and the variable table in README.md;
+/// FMI 2.0 and FMI 3.0 copies in `modelDescription/` and the variable table in
+/// `docs/variables.md`;
 /// returns whether all were current.
 fn check_kept_description(root: &Path, spec: &FmuSpec, update: bool) -> Result<bool, String> {
     let [kept, kept_fmi3] = kept_paths(root, spec.identifier);
-    let readme = root.join("README.md");
+    let readme = root.join("docs").join("variables.md");
     let readme_text = fs::read_to_string(&readme).unwrap_or_default();
     let readme_new =
         readme_with_variable_table(&readme_text, spec.identifier, &spec.variable_table);
@@ -351,7 +352,7 @@ fn run() -> Result<(), String> {
     for spec in &specs {
         if !check_kept_description(&root, spec, options.update_descriptions)? {
             eprintln!(
-                "warning: modelDescription/{id}.xml, modelDescription/fmi3/{id}.xml or its README \
+                "warning: modelDescription/{id}.xml, modelDescription/fmi3/{id}.xml or its docs/variables.md \
                  table is stale; the FMUs get the descriptions generated from the code. Run \
                  `cargo run -p fmu-build -- --update-model-descriptions`.",
                 id = spec.identifier

@@ -145,7 +145,7 @@ pub fn documentation_html<M: Model>() -> String {
     description::documentation_html::<M>("FMI 2.0 Co-Simulation, GUID", type_name)
 }
 
-/// The variable table in Markdown, as in the README (FMI 2.0 type names).
+/// The variable table in Markdown, as in `docs/variables.md` (FMI 2.0 type names).
 pub fn variable_table_markdown<M: Model>() -> String {
     description::variable_table_markdown::<M>(type_name)
 }

@@ -1,5 +1,5 @@
 //! Step and ramp responses of the plant's autopilots, measured one way for the tests and for the
-//! README table (`cargo run --release --example autopilot_responses`).
+//! docs/plants.md table (`cargo run --release --example autopilot_responses`).
 //!
 //! Every response starts trimmed at 15 m/s, 100 m, heading north, in calm air, and commands are
 //! refreshed every internal step (0.01 s) so that what is measured is the autopilot, not a

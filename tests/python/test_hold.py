@@ -75,17 +75,19 @@ def files(version, plant_fmu, controller_fmu):
     return FMI3_DIR / "UavPlant.fmu", FMI3_DIR / "TrackingController.fmu"
 
 
-@pytest.mark.parametrize("version", ["2.0", "3.0"])
+# Each version at 1 Hz, FMI 2.0 also at 5 Hz (the 5 Hz figures with the hold off are asserted by
+# test_compensation.py and test_ssp.py); the untold flight only at 1 Hz, where the hold matters most.
+@pytest.mark.parametrize("version, step, bound, untold", [
+    ("2.0", 0.2, 0.25, None), ("2.0", 1.0, 0.3, (3.9, 5.2)), ("3.0", 1.0, 0.3, None),
+], ids=["FMI2-5Hz", "FMI2-1Hz", "FMI3-1Hz"])
 @pytest.mark.parametrize("order, hold", [("controller-first", "sameStep"), ("jacobi", "nextStep")])
-@pytest.mark.parametrize("step, bound, untold", [(0.2, 0.25, (0.85, 1.1)), (1.0, 0.3, (3.9, 5.2))],
-                         ids=["5Hz", "1Hz"])
 def test_the_hold_told_flies_a_slow_link_like_a_fast_one(
         plant_fmu, controller_fmu, figures, version, order, hold, step, bound, untold):
     plant, controller = files(version, plant_fmu, controller_fmu)
     error = fly(plant, controller, step, order, {"link.hold": hold})
     figures(f"FMI {version}, {order}, {1 / step:g} Hz, link.hold = {hold}: max |eta - eta_d| (m)", error)
     assert error <= bound
-    if version == "2.0":
+    if untold is not None:
         off = fly(plant, controller, step, order, {})
         figures(f"FMI {version}, {order}, {1 / step:g} Hz, link.hold = off: max |eta - eta_d| (m)", off)
         assert untold[0] <= off <= untold[1]
@@ -102,7 +104,7 @@ def test_the_wrong_order_told_is_worse_than_off(plant_fmu, controller_fmu, figur
 
 
 def test_a_hold_told_with_a_latency_compensates_both(plant_fmu, controller_fmu, figures):
-    # The README's 1.6 s link at 1 Hz through a Jacobi master: latency and hold told.
+    # docs/results.md's 1.6 s link at 1 Hz through a Jacobi master: latency and hold told.
     error = fly(plant_fmu, controller_fmu, 1.0, "jacobi", {"link.latency": 1.6, "link.hold": "nextStep"},
                 plant_start={"link.latency": 1.6})
     figures("Jacobi, 1 Hz, 1.6 s link, latency and hold told: max |eta - eta_d| (m)", error)

@@ -5,7 +5,7 @@ trim failures at initialization, and the controller configured for the Aerosonde
 
 The aircraft starts trimmed, level, heading north at 25 m/s and 100 m; commands are start
 values, so each response is a step at t = 0. Figures are printed in the pytest summary
-("measured figures") and quoted in the README."""
+("measured figures") and quoted in docs/plants.md."""
 
 from __future__ import annotations
 

@@ -43,7 +43,7 @@ def test_the_plant_reference_shows_the_manoeuvre():
 def test_the_6dof_reference_shows_the_manoeuvre_from_the_trim():
     ref = reference.read(reference.REFERENCE / "UavPlant6Dof_ref.csv")
     before = ref["time"] < 5.0
-    # Trimmed at 25 m/s (the README's trim: alpha 2.85 deg, residual ~1e-15); until the first
+    # Trimmed at 25 m/s (docs/plants.md's trim: alpha 2.85 deg, residual ~1e-15); until the first
     # step it only turns out of the 3 m/s crosswind's 0.12 rad of drift onto course 0.
     assert np.allclose(ref["altitude"][before], 100.0, atol=0.5)
     assert np.allclose(ref["airspeed"][before], 25.0, atol=0.2)
