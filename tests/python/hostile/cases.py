@@ -1180,6 +1180,38 @@ def file_parameters(v):
           f"{max(t for _, t in timings) * 1000:.1f} ms, RSS {current >> 20} MB (peak {peak >> 20} MB)")
 
 
+@case(versions=(2, 3))
+def hold_with_steps_that_change_size(v):
+    """link.hold told (nextStep, sameStep), then a master that changes its communication step
+    from call to call: every step OK, the commands finite and the airspeed command inside the
+    design model's envelope, a state taken mid-flight restores to the same outputs."""
+    l = lib("TrackingController", v)
+    steps = [0.2, 0.05, 1.0, 0.37, 0.001, 0.2, 2.5, 0.013] * 6
+    for hold in (b"nextStep", b"sameStep"):
+        inst = Instance(l, hold.decode())
+        var = next(x for x in inst.md.variables if x.name == "link.hold")
+        assert inst.setup() == OK and inst.set_value(var, hold) == OK, inst.log
+        assert inst.enter() == OK and inst.exit() == OK, inst.log
+        low, high = inst.get("envelope.minAirspeed"), inst.get("envelope.maxAirspeed")
+        commands = ["command.airspeed", "command.course", "command.altitude"]
+        for k, h in enumerate(steps):
+            assert inst.step(h) == OK, (hold, k, h, inst.log)
+            s, (va, chi, alt) = inst.get_reals(commands)
+            assert s == OK and all(math.isfinite(x) for x in (va, chi, alt)), (hold, h, va, chi, alt)
+            assert low <= va <= high, f"{hold}: airspeed command {va} outside [{low}, {high}] after a {h} s step"
+            if k == len(steps) // 2:
+                s, state = inst.get_state()
+                assert s == OK, inst.log
+                _, saved = inst.get_reals(commands)
+                at = inst.time
+        assert inst.set_state(state) == OK, inst.log
+        inst.time = at
+        s, restored = inst.get_reals(commands)
+        assert s == OK and bits(restored) == bits(saved), (hold, restored, saved)
+        assert inst.free_state(state) == OK, inst.log
+        inst.free()
+
+
 import cases_fmi3  # noqa: E402,F401  (registers the FMI 3.0 cases)
 
 if __name__ == "__main__":
