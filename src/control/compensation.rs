@@ -893,6 +893,24 @@ mod tests {
     }
 
     #[test]
+    fn every_hold_name_parses_to_its_own_hold_and_nothing_else_does() {
+        let holds = [Hold::Off, Hold::NextStep, Hold::SameStep];
+        for (name, hold) in Hold::NAMES.iter().zip(holds) {
+            assert_eq!(Hold::parse(name), Some(hold), "{name}");
+        }
+        for other in ["", "Off", "nextstep", "same_step", "everyStep", " off"] {
+            assert_eq!(Hold::parse(other), None, "{other:?}");
+        }
+        // Only a hold over the coming step adds a latency, so only it needs the histories.
+        let told = |hold| Compensation {
+            hold,
+            ..Compensation::default()
+        };
+        assert!(told(Hold::NextStep).needs_history());
+        assert!(!told(Hold::SameStep).needs_history() && !told(Hold::Off).needs_history());
+    }
+
+    #[test]
     fn validation_names_the_parameter() {
         assert_eq!(Compensation::default().validate(), Ok(()));
         let c = Compensation {
