@@ -911,6 +911,18 @@ mod tests {
     }
 
     #[test]
+    fn the_ground_track_rate_is_that_of_atan2_and_zero_without_ground_speed() {
+        // A velocity turning at 0.1 rad/s: v = 15 (cos, sin) of 0.3 rad, v' = 0.1 x v rotated.
+        let (s, c) = 0.3f64.sin_cos();
+        let v = Vector3::new(15.0 * c, 15.0 * s, -1.0);
+        let dv = Vector3::new(-1.5 * s, 1.5 * c, 0.4);
+        assert_relative_eq!(ground_track_rate(&v, &dv), 0.1, epsilon = 1e-12);
+        // No ground speed (a hover in the wind): no course to turn, 0 rather than 0/0.
+        assert_eq!(ground_track_rate(&Vector3::zeros(), &dv), 0.0);
+        assert_eq!(ground_track_rate(&Vector3::new(1e-4, 0.0, 0.0), &dv), 0.0);
+    }
+
+    #[test]
     fn validation_names_the_parameter() {
         assert_eq!(Compensation::default().validate(), Ok(()));
         let c = Compensation {
