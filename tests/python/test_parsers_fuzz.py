@@ -2,7 +2,7 @@
 sets of ``examples/cosim.py`` (JSON) and the campaign specs of ``examples/campaign_spec.py``
 (TOML). Every input either reads into values that are finite numbers, booleans or strings, or is
 refused with the reader's one-line exception (ParameterSetError / SpecError) naming the file;
-never another exception, a hang (each input has 5 s) or a non-finite number. Written sets read
+never another exception, a hang (each input has 60 s) or a non-finite number. Written sets read
 back as they were. Fixed budgets, derandomized (the same inputs every run); the number of inputs
 tried is printed among the measured figures."""
 
@@ -29,7 +29,9 @@ from cosim import ParameterSet, ParameterSetError, read_parameter_set, write_par
 EXAMPLES = 300
 FUZZ = settings(max_examples=EXAMPLES, derandomize=True, deadline=None, database=None,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
-PER_INPUT_SECONDS = 5
+# A hang, not a slow input: a spec at the run cap takes seconds to enumerate, and 5 s timed out
+# once on a loaded 2-core machine (Hypothesis then reported a FlakyFailure).
+PER_INPUT_SECONDS = 60
 
 
 @contextlib.contextmanager
