@@ -688,20 +688,21 @@ impl LagEstimator {
             }
             let (fit, confidence) = self.fit(i, how);
             let used = confidence >= ESTIMATOR_MIN_CONFIDENCE && fit > 0.0;
+            let was_clipped = self.clipped[i];
             self.refused[i] = !used;
             self.clipped[i] = used && fit > MAX_TIME_CONSTANT;
             if used {
                 self.used_for[i] += dt;
                 self.estimate[i] = fit.min(MAX_TIME_CONSTANT);
-            } else if self.used_for[i] < ESTIMATOR_MEMORY {
+            } else if self.used_for[i] < ESTIMATOR_MEMORY || was_clipped {
+                // A fit that ran to the clip is a lag model that broke down, not one to keep.
                 // A lag seen for less than a memory is not trusted: led with 0.
                 self.used_for[i] = 0.0;
                 self.estimate[i] = 0.0;
             }
-            // A lag fitted without a refusal for a whole memory is kept when the fit later
-            // loses confidence (docs §3): dropping it to 0 is the untold controller's error
-            // again (JSBSim's c172x: its airspeed lead, used from 30 s, refused at 365 s; the
-            // error went from ≤ 19 m to 38 m).
+            // A lag fitted without a refusal for a whole memory, and inside the clip, is kept
+            // when the fit later loses confidence (docs §3): dropping it to 0 is the untold
+            // controller's error again.
         }
     }
 
@@ -1084,6 +1085,78 @@ mod tests {
             &Vector3::new(v, 0.0, 0.0),
             &w,
         )
+    }
+
+    /// An airspeed channel of T = 2 s whose command ramps at 0.05 m/s² for `ramp` s and then
+    /// holds for 200 s: the estimate at the end, when the fit has long lost its excitation.
+    fn airspeed_estimate_after_a_quiet_spell(ramp: f64) -> f64 {
+        let (t_true, h, a) = (2.0, 0.2, 0.05);
+        let mut est = LagEstimator::new(&Vector3::zeros());
+        est.restart(flying_north(0.0, 15.0));
+        let mut y = 15.0;
+        for k in 0..((ramp + 200.0) / h).round() as usize {
+            let t = k as f64 * h;
+            let rate = if t < ramp { a } else { 0.0 };
+            let model = 15.0 + a * t.min(ramp);
+            for _ in 0..20 {
+                y += (model - y) / t_true * h / 20.0;
+            }
+            est.update(
+                flying_north(t + h, y),
+                &Vector3::new(model + 0.5 * h * rate, 0.0, 100.0),
+                &Vector3::new(rate, 0.0, 0.0),
+                None,
+                LagFit::Instrumental,
+            );
+        }
+        assert!(est.refused[0], "the quiet spell must refuse the fit");
+        est.time_constants()[0]
+    }
+
+    /// An airspeed channel of T = 2 s following a command that ramps at 0.05 m/s² for `ramp` s;
+    /// then for 200 s the design model ramps on while the aircraft slows at the same rate (it no
+    /// longer follows the model: the correlation test refuses the fit). The estimate at the end
+    /// and how long the fit had been used.
+    fn airspeed_estimate_after_a_contradiction(ramp: f64) -> (f64, f64) {
+        let (t_true, h, a) = (2.0, 0.2, 0.05);
+        let mut est = LagEstimator::new(&Vector3::zeros());
+        est.restart(flying_north(0.0, 15.0));
+        let mut y = 15.0;
+        let steps = ((ramp + 200.0) / h).round() as usize;
+        for k in 0..steps {
+            let t = k as f64 * h;
+            let model = 15.0 + a * t;
+            if t < ramp {
+                for _ in 0..20 {
+                    y += (model - y) / t_true * h / 20.0;
+                }
+            } else {
+                y -= a * h;
+            }
+            est.update(
+                flying_north(t + h, y),
+                &Vector3::new(model + 0.5 * a * h, 0.0, 100.0),
+                &Vector3::new(a, 0.0, 0.0),
+                None,
+                LagFit::Instrumental,
+            );
+        }
+        assert!(est.refused[0], "the contradiction must refuse the fit");
+        (est.time_constants()[0], est.used_for[0])
+    }
+
+    /// docs §3: a fit used without a refusal for a whole memory is kept when the fit then loses
+    /// confidence; one used for less is dropped to 0.
+    #[test]
+    fn a_lag_fitted_for_a_memory_is_kept_when_the_fit_loses_confidence() {
+        // Fitted for 20 s, then contradicted: refused before a memory of use, dropped.
+        assert_eq!(airspeed_estimate_after_a_contradiction(40.0), (0.0, 0.0));
+        // Fitted for 60 s, then contradicted: the fit runs to the clip before it is refused,
+        // so it is not kept either (a lag model that broke down).
+        assert_eq!(airspeed_estimate_after_a_contradiction(80.0).0, 0.0);
+        // Fitted for 100 s, then the channel goes quiet: refused for want of excitation, kept.
+        let kept = airspeed_estimate_after_a_quiet_spell(ESTIMATOR_SETTLING + 80.0);
+        assert_relative_eq!(kept, 2.0, max_relative = 0.1);
     }
 
     /// One estimator per fit of [`FITS`], started in level flight at `v`.
