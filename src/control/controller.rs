@@ -477,22 +477,13 @@ impl TrackingController {
 
     /// τ: how far the design model runs ahead and the observer looks back, s — the told
     /// `link.latency`, plus h/2 with a hold over the coming step (`link.hold = nextStep`,
-    /// docs (C8)) once the communication step h is known.
+    /// docs (C8)) once the first [`Self::advance`] has told h (it restarts the model then, so
+    /// that the model runs ahead by the whole τ from the start; later steps keep that h).
     pub fn latency(&self) -> f64 {
         let comp = &self.config.compensation;
         match comp.hold {
             Hold::NextStep => comp.latency + 0.5 * self.communication_step,
             Hold::Off | Hold::SameStep => comp.latency,
-        }
-    }
-
-    /// Tells the controller the communication step h it will be stepped with, before
-    /// [`Self::start`] (the FMU does at its first step); otherwise the first
-    /// [`Self::advance`] tells it. Later steps of another size keep this h for `link.hold =
-    /// nextStep`; `sameStep` follows each step.
-    pub fn set_communication_step(&mut self, h: f64) {
-        if h.is_finite() && h > 0.0 {
-            self.communication_step = h;
         }
     }
 

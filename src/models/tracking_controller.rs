@@ -452,7 +452,6 @@ impl Model for TrackingControllerFmu {
             }
         }
         if !self.has_stepped {
-            self.controller.set_communication_step(step);
             self.controller.start(time, &measured);
             self.has_stepped = true;
         }
