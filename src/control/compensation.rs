@@ -1087,19 +1087,26 @@ mod tests {
         )
     }
 
-    /// An airspeed channel of T = 2 s whose command ramps at 0.05 m/s² for `ramp` s and then
-    /// holds for 200 s: the estimate at the end, when the fit has long lost its excitation.
-    fn airspeed_estimate_after_a_quiet_spell(ramp: f64) -> f64 {
+    /// An airspeed channel of T = 2 s following a design model that ramps at 0.05 m/s² for `ramp`
+    /// s; then for 200 s either the model holds (`contradicted = false`: the channel goes quiet,
+    /// the fit loses its excitation) or it ramps on while the aircraft slows at the same rate
+    /// (it no longer follows the model: the correlation test refuses the fit). The estimator at
+    /// the end, its airspeed fit refused.
+    fn airspeed_channel_after_its_ramp(ramp: f64, contradicted: bool) -> LagEstimator {
         let (t_true, h, a) = (2.0, 0.2, 0.05);
         let mut est = LagEstimator::new(&Vector3::zeros());
         est.restart(flying_north(0.0, 15.0));
         let mut y = 15.0;
         for k in 0..((ramp + 200.0) / h).round() as usize {
             let t = k as f64 * h;
-            let rate = if t < ramp { a } else { 0.0 };
-            let model = 15.0 + a * t.min(ramp);
-            for _ in 0..20 {
-                y += (model - y) / t_true * h / 20.0;
+            let rate = if t < ramp || contradicted { a } else { 0.0 };
+            let model = 15.0 + a * if contradicted { t } else { t.min(ramp) };
+            if t < ramp || !contradicted {
+                for _ in 0..20 {
+                    y += (model - y) / t_true * h / 20.0;
+                }
+            } else {
+                y -= a * h;
             }
             est.update(
                 flying_north(t + h, y),
@@ -1109,40 +1116,11 @@ mod tests {
                 LagFit::Instrumental,
             );
         }
-        assert!(est.refused[0], "the quiet spell must refuse the fit");
-        est.time_constants()[0]
-    }
-
-    /// An airspeed channel of T = 2 s following a command that ramps at 0.05 m/s² for `ramp` s;
-    /// then for 200 s the design model ramps on while the aircraft slows at the same rate (it no
-    /// longer follows the model: the correlation test refuses the fit). The estimate at the end
-    /// and how long the fit had been used.
-    fn airspeed_estimate_after_a_contradiction(ramp: f64) -> (f64, f64) {
-        let (t_true, h, a) = (2.0, 0.2, 0.05);
-        let mut est = LagEstimator::new(&Vector3::zeros());
-        est.restart(flying_north(0.0, 15.0));
-        let mut y = 15.0;
-        let steps = ((ramp + 200.0) / h).round() as usize;
-        for k in 0..steps {
-            let t = k as f64 * h;
-            let model = 15.0 + a * t;
-            if t < ramp {
-                for _ in 0..20 {
-                    y += (model - y) / t_true * h / 20.0;
-                }
-            } else {
-                y -= a * h;
-            }
-            est.update(
-                flying_north(t + h, y),
-                &Vector3::new(model + 0.5 * a * h, 0.0, 100.0),
-                &Vector3::new(a, 0.0, 0.0),
-                None,
-                LagFit::Instrumental,
-            );
-        }
-        assert!(est.refused[0], "the contradiction must refuse the fit");
-        (est.time_constants()[0], est.used_for[0])
+        assert!(
+            est.refused[0],
+            "ramp {ramp} s, contradicted {contradicted}: the fit must be refused"
+        );
+        est
     }
 
     /// docs §3: a fit used without a refusal for a whole memory is kept when the fit then loses
@@ -1150,13 +1128,14 @@ mod tests {
     #[test]
     fn a_lag_fitted_for_a_memory_is_kept_when_the_fit_loses_confidence() {
         // Fitted for 20 s, then contradicted: refused before a memory of use, dropped.
-        assert_eq!(airspeed_estimate_after_a_contradiction(40.0), (0.0, 0.0));
+        let early = airspeed_channel_after_its_ramp(40.0, true);
+        assert_eq!((early.estimate[0], early.used_for[0]), (0.0, 0.0));
         // Fitted for 60 s, then contradicted: the fit runs to the clip before it is refused,
         // so it is not kept either (a lag model that broke down).
-        assert_eq!(airspeed_estimate_after_a_contradiction(80.0).0, 0.0);
+        assert_eq!(airspeed_channel_after_its_ramp(80.0, true).estimate[0], 0.0);
         // Fitted for 100 s, then the channel goes quiet: refused for want of excitation, kept.
-        let kept = airspeed_estimate_after_a_quiet_spell(ESTIMATOR_SETTLING + 80.0);
-        assert_relative_eq!(kept, 2.0, max_relative = 0.1);
+        let kept = airspeed_channel_after_its_ramp(ESTIMATOR_SETTLING + 80.0, false);
+        assert_relative_eq!(kept.estimate[0], 2.0, max_relative = 0.1);
     }
 
     /// One estimator per fit of [`FITS`], started in level flight at `v`.
