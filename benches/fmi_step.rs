@@ -11,7 +11,7 @@ mod support;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::time::{Duration, Instant};
 
-use uav_track_fmu::fmi2::{Instance, Kind};
+use uav_track_fmu::fmu::{Instance, Kind};
 use uav_track_fmu::models::tracking_controller::CtrlVar;
 use uav_track_fmu::models::uav_plant::PlantVar;
 use uav_track_fmu::models::{TrackingControllerFmu, UavPlant6DofFmu, UavPlantFmu};

@@ -1,5 +1,5 @@
 //! Trajectory tracking for a fixed-wing UAV with an unmodifiable autopilot in the loop
-//! (L. Sun, R. W. Beard, D. Pack), packaged as FMI 2.0 Co-Simulation units.
+//! (L. Sun, R. W. Beard, D. Pack), packaged as FMI 2.0 and FMI 3.0 Co-Simulation units.
 //!
 //! Layers, from the physics outwards (see `ARCHITECTURE.md`):
 //! - [`airframe`]: aircraft parameters as data, shared by the plant and the design model;
@@ -16,8 +16,6 @@
 //! - [`param_file`]: every file a parameter names, read bounded (regular files only, no
 //!   blocking open, a size limit);
 //! - [`link`]: a fixed-capacity transport delay (the radio link's latency, any model's history);
-//! - [`ssp`]: the closed loop as an SSP archive (SystemStructure.ssd, parameter sets);
-//! - [`readme`]: the generated variable tables of `docs/variables.md`;
 //! - [`models`]: the FMUs, each a variable declaration plus a thin adapter onto the layer.
 
 pub mod airframe;
@@ -31,7 +29,5 @@ pub mod models;
 pub mod param_file;
 pub mod plant;
 pub mod plant6dof;
-pub mod readme;
 pub mod scenario;
-pub mod ssp;
 pub mod steps;

@@ -6,7 +6,7 @@ mod support;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use uav_track_fmu::fmi2::{Instance, Kind, Model, VariableId};
+use uav_track_fmu::fmu::{Instance, Kind, Model, VariableId};
 use uav_track_fmu::models::tracking_controller::CtrlVar;
 use uav_track_fmu::models::uav_plant::PlantVar;
 use uav_track_fmu::models::uav_plant_6dof::Plant6DofVar;

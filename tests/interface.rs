@@ -2,9 +2,9 @@
 //! kept model descriptions are current, and start values are the Rust defaults.
 
 use uav_track_fmu::control::ControllerConfig;
-use uav_track_fmu::fmi2::model_description::{model_description, variable_table_markdown};
-use uav_track_fmu::fmi2::{Causality, Model, Values, Variable};
+use uav_track_fmu::fmi2::model_description::model_description;
 use uav_track_fmu::fmi3;
+use uav_track_fmu::fmu::{Causality, Model, Values, Variable};
 use uav_track_fmu::models::tracking_controller::controller_config;
 use uav_track_fmu::models::uav_plant::plant_config;
 use uav_track_fmu::models::uav_plant_6dof::plant_6dof_config;
@@ -13,7 +13,6 @@ use uav_track_fmu::models::{
 };
 use uav_track_fmu::plant::PlantConfig;
 use uav_track_fmu::plant6dof::Plant6DofConfig;
-use uav_track_fmu::readme::readme_with_variable_table;
 
 fn find<'a>(vars: &'a [Variable], name: &str) -> &'a Variable {
     vars.iter()
@@ -238,15 +237,6 @@ fn assert_kept_description_is_current<M: Model>() {
     assert!(
         kept == fmi3::model_description::model_description::<M>(),
         "{path} is stale: run `cargo run -p fmu-build -- --update-model-descriptions`"
-    );
-    let readme_path = format!("{}/docs/variables.md", env!("CARGO_MANIFEST_DIR"));
-    let readme = std::fs::read_to_string(&readme_path).unwrap();
-    let marker = format!("<!-- variables:{} -->", M::MODEL_IDENTIFIER);
-    assert!(readme.contains(&marker), "docs/variables.md lacks {marker}");
-    assert!(
-        readme_with_variable_table(&readme, M::MODEL_IDENTIFIER, &variable_table_markdown::<M>()) == readme,
-        "the {} table in docs/variables.md is stale: run `cargo run -p fmu-build -- --update-model-descriptions`",
-        M::MODEL_IDENTIFIER
     );
 }
 

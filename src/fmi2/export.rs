@@ -12,7 +12,7 @@ macro_rules! export_fmi2 {
             use $crate::fmi2::abi;
             use $crate::fmi2::ffi::*;
             use $crate::fmi2::state::Function;
-            use $crate::fmi2::Kind;
+            use $crate::fmu::Kind;
             type M = $model;
 
             #[no_mangle]

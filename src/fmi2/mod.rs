@@ -14,12 +14,5 @@ pub mod ffi;
 pub mod model_description;
 pub mod state;
 
-// The version-independent core under its old paths, so that `crate::fmi2::Model`,
-// `crate::fmi2::variables::…`, `fmi2::Instance` keep compiling.
-pub use crate::fmu::{
-    hash, serialize, variables, Causality, Context, Instance, Kind, Model, State, Values,
-    Variability, Variable, VariableId, Vector3Vars, LOG_CATEGORIES, MAX_STRING_BYTES,
-};
-
 #[cfg(test)]
 mod tests;

@@ -4,12 +4,12 @@
 use std::io;
 
 use super::ffi::type_name;
-use super::variables::{Causality, Kind, Variable};
-use super::Model;
 use crate::fmu::description::{
     self, bound_text, root_attributes, write_default_experiment, write_log_categories,
     write_unit_definitions, xml_document, XmlWriter,
 };
+use crate::fmu::variables::{Causality, Kind, Variable};
+use crate::fmu::Model;
 
 fn units_used(variables: &[Variable]) -> Vec<&'static str> {
     let mut used: Vec<&'static str> = Vec::new();

@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 use super::abi;
 use super::ffi::*;
 use super::*;
+use crate::fmu::*;
 use crate::fmu_variables;
 
 fmu_variables! {
@@ -732,7 +733,7 @@ fn string_values_are_part_of_the_fmu_state_and_its_serialization() {
         p.extend_from_slice(&payload[at + 3..]);
         let mut h = header.to_vec();
         h[50..58].copy_from_slice(&(p.len() as u64).to_le_bytes());
-        let sum = super::hash::checksum(&p);
+        let sum = crate::fmu::hash::checksum(&p);
         h[58..66].copy_from_slice(&sum.to_le_bytes());
         h.extend_from_slice(&p);
         h

@@ -165,7 +165,7 @@ fn check<M: Model>(core: &Core<M>, type_name: fn(Kind) -> &'static str) -> Resul
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmi2::Instance;
+    use crate::fmu::Instance;
     use crate::models::{TrackingControllerFmu, UavPlantFmu};
 
     /// A blob that passes every format check (its checksum recomputed) but whose model holds

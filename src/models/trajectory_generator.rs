@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::control::trajectory::FigureEight;
 use crate::control::Reference;
-use crate::fmi2::{Model, Values, Variable};
+use crate::fmu::{Model, Values, Variable};
 use crate::fmu_variables;
 
 fmu_variables! {

@@ -2,7 +2,7 @@
 
 #![allow(dead_code)]
 
-use uav_track_fmu::fmi2::{Instance, Kind, Model, State, VariableId};
+use uav_track_fmu::fmu::{Instance, Kind, Model, State, VariableId};
 
 /// An initialized instance of `M` with the given real start values.
 pub fn initialized<M: Model, I: VariableId>(reals: &[(I, f64)]) -> Instance<M> {

@@ -16,8 +16,8 @@
 
 use std::fmt::Write as _;
 
-use crate::fmi2::variables::format_float;
-use crate::fmi2::{Causality, Kind, Model, Variable};
+use uav_track_fmu::fmu::variables::format_float;
+use uav_track_fmu::fmu::{Causality, Kind, Model, Variable};
 
 /// One FMU inside the system.
 #[derive(Debug, Clone)]
@@ -333,7 +333,7 @@ fn units_xml<'a>(prefix: &str, variables: impl Iterator<Item = &'a Variable>) ->
     }
     let mut xml = format!("  <{prefix}:Units>\n");
     for name in names {
-        let Some(u) = crate::fmi2::variables::unit(name) else {
+        let Some(u) = uav_track_fmu::fmu::variables::unit(name) else {
             continue;
         };
         let mut base = String::new();
@@ -361,7 +361,7 @@ fn escape(s: &str) -> String {
 
 // The project's systems: the paper's closed loop, and the same loop in light turbulence.
 
-use crate::models::{TrackingControllerFmu, UavPlant6DofFmu, UavPlantFmu};
+use uav_track_fmu::models::{TrackingControllerFmu, UavPlant6DofFmu, UavPlantFmu};
 
 /// The controller's parameters in the paper's scenario (Section III-A): gains and the inclined
 /// orbit of eq. (16).

@@ -1,0 +1,279 @@
+//! The parameter-set JSON files (`examples/*.json`): read into the `controller` and `plant`
+//! sections of an SSV parameter set, every value finite or the file refused with a message.
+
+use std::fs;
+use std::path::Path;
+
+use crate::ssp;
+
+/// One section of a parameter set: (variable name, value).
+pub type Section = Vec<(String, f64)>;
+
+/// The `controller` and `plant` sections of a parameter-set JSON text (the format of
+/// `examples/cosim.py`'s `read_parameter_set`): an object with `controller`, `plant` and
+/// `comment`, each section an object of numbers and booleans (true = 1). Anything else (not
+/// JSON, another top level, an unknown section, a string or a number out of range) is refused
+/// naming `shown` and the problem; every value returned is finite.
+pub fn parameter_sections(text: &str, shown: &str) -> Result<(Section, Section), String> {
+    let json: serde_json::Value =
+        serde_json::from_str(text).map_err(|e| format!("{shown}: not JSON: {e}"))?;
+    let top = json.as_object().ok_or_else(|| {
+        format!("{shown}: expected a JSON object with \"controller\" and/or \"plant\"")
+    })?;
+    if let Some(unknown) = top
+        .keys()
+        .find(|k| !matches!(k.as_str(), "controller" | "plant" | "comment"))
+    {
+        return Err(format!(
+            "{shown}: unknown section {unknown:?} (sections: controller, plant, comment)"
+        ));
+    }
+    if top.get("comment").is_some_and(|c| !c.is_string()) {
+        return Err(format!("{shown}: \"comment\" must be a string"));
+    }
+    let section = |key: &str| -> Result<Section, String> {
+        let Some(map) = top.get(key) else {
+            return Ok(Vec::new());
+        };
+        let map = map
+            .as_object()
+            .ok_or_else(|| format!("{shown}: {key:?} is not an object"))?;
+        map.iter()
+            .map(|(name, value)| {
+                let number = match value {
+                    serde_json::Value::Bool(b) => Some(f64::from(u8::from(*b))),
+                    v => v.as_f64().filter(|x| x.is_finite()),
+                };
+                number.map(|x| (name.clone(), x)).ok_or_else(|| {
+                    format!(
+                        "{shown}: {key}.{name} = {value} is not a finite number or a boolean (an \
+                         SSV parameter set here holds only those)"
+                    )
+                })
+            })
+            .collect()
+    };
+    Ok((section("controller")?, section("plant")?))
+}
+
+/// `Aerosonde6Dof.ssp` from the one parameter file of the 6-DOF closed loop,
+/// `examples/aerosonde_6dof.json` (a `ParameterSet` of `examples/cosim.py`: numbers and
+/// booleans by FMU variable name, in a `controller` and a `plant` section).
+pub fn aerosonde_6dof_system(root: &Path) -> Result<ssp::SystemStructure, String> {
+    let path = root.join("examples").join("aerosonde_6dof.json");
+    let text =
+        fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let shown = path.display().to_string();
+    let (controller, plant) = parameter_sections(&text, &shown)?;
+    ssp::aerosonde_6dof_scenario(controller, plant).map_err(|e| format!("{shown}: {e}"))
+}
+
+#[cfg(test)]
+mod tests {
+    //! Property-based tests of the parameter-set reader: generated JSON documents (valid sets,
+    //! near misses, any JSON value) and arbitrary text. Every input is read into finite values
+    //! or refused with a one-line message naming the file; valid sets read back exactly as
+    //! written. A fixed seed and case count (`cargo test --release -p fmu-build --
+    //! --nocapture` prints the counts).
+    use super::*;
+    use proptest::prelude::*;
+    use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};
+    use serde_json::{json, Map, Value};
+    use std::cell::Cell;
+
+    const CASES: u32 = 3000;
+
+    fn fuzz<S: Strategy>(
+        name: &str,
+        seed: u8,
+        strategy: S,
+        test: impl Fn(S::Value) -> Result<(), TestCaseError>,
+    ) where
+        S::Value: std::fmt::Debug,
+    {
+        let config = Config {
+            cases: CASES,
+            failure_persistence: None,
+            ..Config::default()
+        };
+        let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32]);
+        let mut runner = TestRunner::new_with_rng(config, rng);
+        let tried = Cell::new(0u64);
+        let result = runner.run(&strategy, |v| {
+            tried.set(tried.get() + 1);
+            test(v)
+        });
+        println!("fuzz {name}: {} inputs tried (seed {seed})", tried.get());
+        if let Err(e) = result {
+            panic!("{name}: {e}");
+        }
+    }
+
+    /// Any JSON value, a few levels deep.
+    fn value() -> impl Strategy<Value = Value> {
+        let leaf = prop_oneof![
+            Just(Value::Null),
+            any::<bool>().prop_map(Value::from),
+            any::<f64>().prop_map(|x| json!(x)),
+            any::<i64>().prop_map(Value::from),
+            any::<u64>().prop_map(Value::from),
+            "\\PC{0,8}".prop_map(Value::from),
+        ];
+        leaf.prop_recursive(4, 32, 6, |inner| {
+            prop_oneof![
+                prop::collection::vec(inner.clone(), 0..6).prop_map(Value::from),
+                prop::collection::btree_map(name(), inner, 0..6)
+                    .prop_map(|m| Value::Object(m.into_iter().collect())),
+            ]
+        })
+    }
+
+    fn name() -> impl Strategy<Value = String> {
+        prop_oneof![
+            3 => prop::sample::select(vec![
+                "controller", "plant", "comment", "ell", "k1", "link.latency",
+                "environment.windEast", "airframe.mass", "initial.north", "trajectory.kind",
+            ])
+            .prop_map(str::to_string),
+            1 => "\\PC{0,10}",
+        ]
+    }
+
+    /// Documents shaped like parameter sets: the sections with any values, sometimes others.
+    fn document() -> impl Strategy<Value = Value> {
+        let section = prop::collection::btree_map(name(), value(), 0..8)
+            .prop_map(|m| Value::Object(m.into_iter().collect()));
+        let top = prop::collection::btree_map(
+            prop::sample::select(vec!["controller", "plant", "comment", "extra"]),
+            prop_oneof![3 => section, 1 => value()],
+            0..4,
+        )
+        .prop_map(|m| Value::Object(m.into_iter().map(|(k, v)| (k.to_string(), v)).collect()));
+        prop_oneof![4 => top, 1 => value()]
+    }
+
+    fn check(text: &str) -> Result<(), TestCaseError> {
+        match parameter_sections(text, "set.json") {
+            Ok((c, p)) => {
+                prop_assert!(
+                    c.iter().chain(&p).all(|(_, x)| x.is_finite()),
+                    "{c:?} {p:?}"
+                );
+                // And on into the SSP writer: a system or a message, never a panic.
+                match ssp::aerosonde_6dof_scenario(c, p) {
+                    Ok(system) => {
+                        let docs = system.documents();
+                        prop_assert!(docs.is_ok() || !docs.unwrap_err().is_empty());
+                    }
+                    Err(e) => prop_assert!(!e.is_empty() && !e.contains('\n'), "{e:?}"),
+                }
+            }
+            Err(e) => {
+                prop_assert!(e.starts_with("set.json: "), "{e}");
+                prop_assert!(!e.contains('\n'), "{e:?}");
+            }
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn generated_documents_are_read_or_refused_with_a_message() {
+        fuzz("parameter-set JSON documents", 11, document(), |doc| {
+            check(&doc.to_string())?;
+            check(&serde_json::to_string_pretty(&doc).unwrap())
+        });
+    }
+
+    #[test]
+    fn arbitrary_and_truncated_texts_are_read_or_refused_with_a_message() {
+        let text = prop_oneof![
+            "\\PC{0,80}",
+            // A valid document cut anywhere, or with a literal JSON does not have.
+            (
+                document(),
+                any::<prop::sample::Index>(),
+                prop::sample::select(vec![
+                    "",
+                    "NaN",
+                    "Infinity",
+                    "-Infinity",
+                    "1e400",
+                    "-1e999",
+                    "1e-400",
+                    "[",
+                    "}",
+                    "99999999999999999999999999999999999999",
+                    "\"\\ud800\"",
+                ])
+            )
+                .prop_map(|(doc, cut, extra)| {
+                    let s = doc.to_string();
+                    let mut at = cut.index(s.len() + 1);
+                    while !s.is_char_boundary(at) {
+                        at -= 1;
+                    }
+                    format!("{}{extra}{}", &s[..at], &s[at..])
+                }),
+        ];
+        fuzz("parameter-set JSON texts", 12, text, |t| check(&t));
+    }
+
+    #[test]
+    fn written_sets_read_back_exactly() {
+        // (the JSON value written, the number it must read back as)
+        let section = || {
+            let value = prop_oneof![
+                any::<bool>().prop_map(|b| (Value::from(b), f64::from(u8::from(b)))),
+                any::<f64>()
+                    .prop_filter("finite", |x| x.is_finite())
+                    .prop_map(|x| (json!(x), x)),
+            ];
+            prop::collection::btree_map(name(), value, 0..10)
+        };
+        fuzz(
+            "parameter-set JSON round trip",
+            13,
+            (section(), section()),
+            |(c, p)| {
+                let as_json = |m: &std::collections::BTreeMap<String, (Value, f64)>| {
+                    Value::Object(
+                        m.iter()
+                            .map(|(k, (v, _))| (k.clone(), v.clone()))
+                            .collect::<Map<_, _>>(),
+                    )
+                };
+                let doc = json!({"comment": "generated", "controller": as_json(&c), "plant": as_json(&p)});
+                let (rc, rp) =
+                    parameter_sections(&serde_json::to_string_pretty(&doc).unwrap(), "set.json")
+                        .map_err(TestCaseError::fail)?;
+                let expect = |m: &std::collections::BTreeMap<String, (Value, f64)>| -> Section {
+                    m.iter().map(|(k, (_, x))| (k.clone(), *x)).collect()
+                };
+                prop_assert_eq!(rc, expect(&c));
+                prop_assert_eq!(rp, expect(&p));
+                Ok(())
+            },
+        );
+    }
+
+    #[test]
+    fn the_shipped_set_is_read_and_refusals_name_the_problem() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        aerosonde_6dof_system(&root).expect("examples/aerosonde_6dof.json");
+        for (text, needle) in [
+            ("[1, 2]", "expected a JSON object"),
+            ("{\"controlr\": {}}", "unknown section \"controlr\""),
+            (
+                "{\"plant\": {\"x\": \"1\"}}",
+                "plant.x = \"1\" is not a finite number",
+            ),
+            ("{\"plant\": {\"x\": 1e400}}", "not JSON"),
+            ("{\"plant\": {\"x\": NaN}}", "not JSON"),
+            ("{\"comment\": 3}", "\"comment\" must be a string"),
+            ("{\"plant\": []}", "\"plant\" is not an object"),
+        ] {
+            let e = parameter_sections(text, "set.json").unwrap_err();
+            assert!(e.contains(needle), "{text}: {e}");
+        }
+    }
+}
