@@ -127,36 +127,12 @@ macro_rules! export_fmi3 {
                 abi::exit_initialization_mode::<M>(c)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3EnterEventMode(c: fmi3Instance) -> fmi3Status {
-                abi::unsupported::<M>(c, "EnterEventMode", NO_EVENTS)
-            }
-            #[no_mangle]
             pub unsafe extern "C" fn fmi3Terminate(c: fmi3Instance) -> fmi3Status {
                 abi::terminate::<M>(c)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3Reset(c: fmi3Instance) -> fmi3Status {
                 abi::reset::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetFloat32(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                _values: *mut fmi3Float32,
-                _n_values: usize,
-            ) -> fmi3Status {
-                abi::wrong_type::<M>(c, "GetFloat32", "Float32", vr, nvr)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetFloat32(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                _values: *const fmi3Float32,
-                _n_values: usize,
-            ) -> fmi3Status {
-                abi::wrong_type::<M>(c, "SetFloat32", "Float32", vr, nvr)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetFloat64(
@@ -201,86 +177,6 @@ macro_rules! export_fmi3 {
                 )
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetInt8(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                _values: *mut fmi3Int8,
-                _n_values: usize,
-            ) -> fmi3Status {
-                abi::wrong_type::<M>(c, "GetInt8", "Int8", vr, nvr)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetInt8(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                _values: *const fmi3Int8,
-                _n_values: usize,
-            ) -> fmi3Status {
-                abi::wrong_type::<M>(c, "SetInt8", "Int8", vr, nvr)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetUInt8(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                _values: *mut fmi3UInt8,
-                _n_values: usize,
-            ) -> fmi3Status {
-                abi::wrong_type::<M>(c, "GetUInt8", "UInt8", vr, nvr)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetUInt8(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                _values: *const fmi3UInt8,
-                _n_values: usize,
-            ) -> fmi3Status {
-                abi::wrong_type::<M>(c, "SetUInt8", "UInt8", vr, nvr)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetInt16(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                _values: *mut fmi3Int16,
-                _n_values: usize,
-            ) -> fmi3Status {
-                abi::wrong_type::<M>(c, "GetInt16", "Int16", vr, nvr)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetInt16(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                _values: *const fmi3Int16,
-                _n_values: usize,
-            ) -> fmi3Status {
-                abi::wrong_type::<M>(c, "SetInt16", "Int16", vr, nvr)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetUInt16(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                _values: *mut fmi3UInt16,
-                _n_values: usize,
-            ) -> fmi3Status {
-                abi::wrong_type::<M>(c, "GetUInt16", "UInt16", vr, nvr)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetUInt16(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                _values: *const fmi3UInt16,
-                _n_values: usize,
-            ) -> fmi3Status {
-                abi::wrong_type::<M>(c, "SetUInt16", "UInt16", vr, nvr)
-            }
-            #[no_mangle]
             pub unsafe extern "C" fn fmi3GetInt32(
                 c: fmi3Instance,
                 vr: *const fmi3ValueReference,
@@ -321,66 +217,6 @@ macro_rules! export_fmi3 {
                     },
                     |x: fmi3Int32| x as f64,
                 )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetUInt32(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                _values: *mut fmi3UInt32,
-                _n_values: usize,
-            ) -> fmi3Status {
-                abi::wrong_type::<M>(c, "GetUInt32", "UInt32", vr, nvr)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetUInt32(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                _values: *const fmi3UInt32,
-                _n_values: usize,
-            ) -> fmi3Status {
-                abi::wrong_type::<M>(c, "SetUInt32", "UInt32", vr, nvr)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetInt64(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                _values: *mut fmi3Int64,
-                _n_values: usize,
-            ) -> fmi3Status {
-                abi::wrong_type::<M>(c, "GetInt64", "Int64", vr, nvr)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetInt64(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                _values: *const fmi3Int64,
-                _n_values: usize,
-            ) -> fmi3Status {
-                abi::wrong_type::<M>(c, "SetInt64", "Int64", vr, nvr)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetUInt64(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                _values: *mut fmi3UInt64,
-                _n_values: usize,
-            ) -> fmi3Status {
-                abi::wrong_type::<M>(c, "GetUInt64", "UInt64", vr, nvr)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetUInt64(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                _values: *const fmi3UInt64,
-                _n_values: usize,
-            ) -> fmi3Status {
-                abi::wrong_type::<M>(c, "SetUInt64", "UInt64", vr, nvr)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetBoolean(
@@ -445,46 +281,6 @@ macro_rules! export_fmi3 {
                 n_values: usize,
             ) -> fmi3Status {
                 abi::set_strings::<M>(c, vr, nvr, values, n_values)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetBinary(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                _sizes: *mut usize,
-                _values: *mut fmi3Binary,
-                _n_values: usize,
-            ) -> fmi3Status {
-                abi::wrong_type::<M>(c, "GetBinary", "Binary", vr, nvr)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetBinary(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                _sizes: *const usize,
-                _values: *const fmi3Binary,
-                _n_values: usize,
-            ) -> fmi3Status {
-                abi::wrong_type::<M>(c, "SetBinary", "Binary", vr, nvr)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetClock(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                _values: *mut fmi3Clock,
-            ) -> fmi3Status {
-                abi::wrong_type::<M>(c, "GetClock", "Clock", vr, nvr)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetClock(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                _values: *const fmi3Clock,
-            ) -> fmi3Status {
-                abi::wrong_type::<M>(c, "SetClock", "Clock", vr, nvr)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
@@ -562,269 +358,6 @@ macro_rules! export_fmi3 {
                 abi::deserialize_fmu_state::<M>(c, bytes, size, state)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
-                c: fmi3Instance,
-                _unknowns: *const fmi3ValueReference,
-                _n_unknowns: usize,
-                _knowns: *const fmi3ValueReference,
-                _n_knowns: usize,
-                _seed: *const fmi3Float64,
-                _n_seed: usize,
-                _sensitivity: *mut fmi3Float64,
-                _n_sensitivity: usize,
-            ) -> fmi3Status {
-                abi::unsupported::<M>(
-                    c,
-                    "GetDirectionalDerivative",
-                    "providesDirectionalDerivatives=\"false\"",
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetAdjointDerivative(
-                c: fmi3Instance,
-                _unknowns: *const fmi3ValueReference,
-                _n_unknowns: usize,
-                _knowns: *const fmi3ValueReference,
-                _n_knowns: usize,
-                _seed: *const fmi3Float64,
-                _n_seed: usize,
-                _sensitivity: *mut fmi3Float64,
-                _n_sensitivity: usize,
-            ) -> fmi3Status {
-                abi::unsupported::<M>(
-                    c,
-                    "GetAdjointDerivative",
-                    "providesAdjointDerivatives=\"false\"",
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3EnterConfigurationMode(c: fmi3Instance) -> fmi3Status {
-                abi::unsupported::<M>(
-                    c,
-                    "EnterConfigurationMode",
-                    "this FMU has no structural parameters",
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3ExitConfigurationMode(c: fmi3Instance) -> fmi3Status {
-                abi::unsupported::<M>(
-                    c,
-                    "ExitConfigurationMode",
-                    "this FMU has no structural parameters",
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetIntervalDecimal(
-                c: fmi3Instance,
-                _vr: *const fmi3ValueReference,
-                _nvr: usize,
-                _intervals: *mut fmi3Float64,
-                _qualifiers: *mut fmi3IntervalQualifier,
-            ) -> fmi3Status {
-                abi::unsupported::<M>(c, "GetIntervalDecimal", NO_CLOCKS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetIntervalFraction(
-                c: fmi3Instance,
-                _vr: *const fmi3ValueReference,
-                _nvr: usize,
-                _counters: *mut fmi3UInt64,
-                _resolutions: *mut fmi3UInt64,
-                _qualifiers: *mut fmi3IntervalQualifier,
-            ) -> fmi3Status {
-                abi::unsupported::<M>(c, "GetIntervalFraction", NO_CLOCKS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetShiftDecimal(
-                c: fmi3Instance,
-                _vr: *const fmi3ValueReference,
-                _nvr: usize,
-                _shifts: *mut fmi3Float64,
-            ) -> fmi3Status {
-                abi::unsupported::<M>(c, "GetShiftDecimal", NO_CLOCKS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetShiftFraction(
-                c: fmi3Instance,
-                _vr: *const fmi3ValueReference,
-                _nvr: usize,
-                _counters: *mut fmi3UInt64,
-                _resolutions: *mut fmi3UInt64,
-            ) -> fmi3Status {
-                abi::unsupported::<M>(c, "GetShiftFraction", NO_CLOCKS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetIntervalDecimal(
-                c: fmi3Instance,
-                _vr: *const fmi3ValueReference,
-                _nvr: usize,
-                _intervals: *const fmi3Float64,
-            ) -> fmi3Status {
-                abi::unsupported::<M>(c, "SetIntervalDecimal", NO_CLOCKS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetIntervalFraction(
-                c: fmi3Instance,
-                _vr: *const fmi3ValueReference,
-                _nvr: usize,
-                _counters: *const fmi3UInt64,
-                _resolutions: *const fmi3UInt64,
-            ) -> fmi3Status {
-                abi::unsupported::<M>(c, "SetIntervalFraction", NO_CLOCKS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetShiftDecimal(
-                c: fmi3Instance,
-                _vr: *const fmi3ValueReference,
-                _nvr: usize,
-                _shifts: *const fmi3Float64,
-            ) -> fmi3Status {
-                abi::unsupported::<M>(c, "SetShiftDecimal", NO_CLOCKS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetShiftFraction(
-                c: fmi3Instance,
-                _vr: *const fmi3ValueReference,
-                _nvr: usize,
-                _counters: *const fmi3UInt64,
-                _resolutions: *const fmi3UInt64,
-            ) -> fmi3Status {
-                abi::unsupported::<M>(c, "SetShiftFraction", NO_CLOCKS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(c: fmi3Instance) -> fmi3Status {
-                abi::unsupported::<M>(c, "EvaluateDiscreteStates", NO_EVENTS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
-                c: fmi3Instance,
-                _discrete_states_need_update: *mut fmi3Boolean,
-                _terminate_simulation: *mut fmi3Boolean,
-                _nominals_changed: *mut fmi3Boolean,
-                _values_changed: *mut fmi3Boolean,
-                _next_event_time_defined: *mut fmi3Boolean,
-                _next_event_time: *mut fmi3Float64,
-            ) -> fmi3Status {
-                abi::unsupported::<M>(c, "UpdateDiscreteStates", NO_EVENTS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(c: fmi3Instance) -> fmi3Status {
-                abi::unsupported::<M>(
-                    c,
-                    "EnterContinuousTimeMode",
-                    "Model Exchange is not provided",
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
-                c: fmi3Instance,
-                _no_set_prior: fmi3Boolean,
-                _enter_event_mode: *mut fmi3Boolean,
-                _terminate_simulation: *mut fmi3Boolean,
-            ) -> fmi3Status {
-                abi::unsupported::<M>(
-                    c,
-                    "CompletedIntegratorStep",
-                    "Model Exchange is not provided",
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetTime(
-                c: fmi3Instance,
-                _time: fmi3Float64,
-            ) -> fmi3Status {
-                abi::unsupported::<M>(c, "SetTime", "Model Exchange is not provided")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetContinuousStates(
-                c: fmi3Instance,
-                _x: *const fmi3Float64,
-                _nx: usize,
-            ) -> fmi3Status {
-                abi::unsupported::<M>(c, "SetContinuousStates", "Model Exchange is not provided")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
-                c: fmi3Instance,
-                _derivatives: *mut fmi3Float64,
-                _nx: usize,
-            ) -> fmi3Status {
-                abi::unsupported::<M>(
-                    c,
-                    "GetContinuousStateDerivatives",
-                    "Model Exchange is not provided",
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetEventIndicators(
-                c: fmi3Instance,
-                _indicators: *mut fmi3Float64,
-                _n: usize,
-            ) -> fmi3Status {
-                abi::unsupported::<M>(c, "GetEventIndicators", "Model Exchange is not provided")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetContinuousStates(
-                c: fmi3Instance,
-                _x: *mut fmi3Float64,
-                _nx: usize,
-            ) -> fmi3Status {
-                abi::unsupported::<M>(c, "GetContinuousStates", "Model Exchange is not provided")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
-                c: fmi3Instance,
-                _nominals: *mut fmi3Float64,
-                _nx: usize,
-            ) -> fmi3Status {
-                abi::unsupported::<M>(
-                    c,
-                    "GetNominalsOfContinuousStates",
-                    "Model Exchange is not provided",
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
-                c: fmi3Instance,
-                _n: *mut usize,
-            ) -> fmi3Status {
-                abi::unsupported::<M>(
-                    c,
-                    "GetNumberOfEventIndicators",
-                    "Model Exchange is not provided",
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
-                c: fmi3Instance,
-                _n: *mut usize,
-            ) -> fmi3Status {
-                abi::unsupported::<M>(
-                    c,
-                    "GetNumberOfContinuousStates",
-                    "Model Exchange is not provided",
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3EnterStepMode(c: fmi3Instance) -> fmi3Status {
-                abi::unsupported::<M>(
-                    c,
-                    "EnterStepMode",
-                    "without event mode the FMU is in step mode after fmi3ExitInitializationMode",
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetOutputDerivatives(
-                c: fmi3Instance,
-                _vr: *const fmi3ValueReference,
-                _nvr: usize,
-                _orders: *const fmi3Int32,
-                _values: *mut fmi3Float64,
-                _n_values: usize,
-            ) -> fmi3Status {
-                abi::unsupported::<M>(c, "GetOutputDerivatives", "maxOutputDerivativeOrder=\"0\"")
-            }
-            #[no_mangle]
             pub unsafe extern "C" fn fmi3DoStep(
                 c: fmi3Instance,
                 current: fmi3Float64,
@@ -846,18 +379,221 @@ macro_rules! export_fmi3 {
                     last_successful_time,
                 )
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3ActivateModelPartition(
-                c: fmi3Instance,
-                _clock: fmi3ValueReference,
-                _activation_time: fmi3Float64,
-            ) -> fmi3Status {
-                abi::unsupported::<M>(
+            $crate::fmi3_refusals! {
+                M;
+                // Types this FMU does not declare: refused naming the variable's type.
+                wrong_type {
+                fmi3GetFloat32(c, vr, nvr, _values: *mut fmi3Float32, _n_values: usize) => "Float32";
+                fmi3SetFloat32(c, vr, nvr, _values: *const fmi3Float32, _n_values: usize) => "Float32";
+                fmi3GetInt8(c, vr, nvr, _values: *mut fmi3Int8, _n_values: usize) => "Int8";
+                fmi3SetInt8(c, vr, nvr, _values: *const fmi3Int8, _n_values: usize) => "Int8";
+                fmi3GetUInt8(c, vr, nvr, _values: *mut fmi3UInt8, _n_values: usize) => "UInt8";
+                fmi3SetUInt8(c, vr, nvr, _values: *const fmi3UInt8, _n_values: usize) => "UInt8";
+                fmi3GetInt16(c, vr, nvr, _values: *mut fmi3Int16, _n_values: usize) => "Int16";
+                fmi3SetInt16(c, vr, nvr, _values: *const fmi3Int16, _n_values: usize) => "Int16";
+                fmi3GetUInt16(c, vr, nvr, _values: *mut fmi3UInt16, _n_values: usize) => "UInt16";
+                fmi3SetUInt16(c, vr, nvr, _values: *const fmi3UInt16, _n_values: usize) => "UInt16";
+                fmi3GetUInt32(c, vr, nvr, _values: *mut fmi3UInt32, _n_values: usize) => "UInt32";
+                fmi3SetUInt32(c, vr, nvr, _values: *const fmi3UInt32, _n_values: usize) => "UInt32";
+                fmi3GetInt64(c, vr, nvr, _values: *mut fmi3Int64, _n_values: usize) => "Int64";
+                fmi3SetInt64(c, vr, nvr, _values: *const fmi3Int64, _n_values: usize) => "Int64";
+                fmi3GetUInt64(c, vr, nvr, _values: *mut fmi3UInt64, _n_values: usize) => "UInt64";
+                fmi3SetUInt64(c, vr, nvr, _values: *const fmi3UInt64, _n_values: usize) => "UInt64";
+                fmi3GetBinary(
+                    c, vr, nvr,
+                    _sizes: *mut usize,
+                    _values: *mut fmi3Binary,
+                    _n_values: usize,
+                ) => "Binary";
+                fmi3SetBinary(
+                    c, vr, nvr,
+                    _sizes: *const usize,
+                    _values: *const fmi3Binary,
+                    _n_values: usize,
+                ) => "Binary";
+                fmi3GetClock(c, vr, nvr, _values: *mut fmi3Clock) => "Clock";
+                fmi3SetClock(c, vr, nvr, _values: *const fmi3Clock) => "Clock";
+                }
+                // Interface types and modes it does not provide: refused naming why.
+                unsupported {
+                fmi3EnterEventMode(c) => NO_EVENTS;
+                fmi3GetDirectionalDerivative(
                     c,
-                    "ActivateModelPartition",
-                    "Scheduled Execution is not provided",
-                )
+                    _unknowns: *const fmi3ValueReference,
+                    _n_unknowns: usize,
+                    _knowns: *const fmi3ValueReference,
+                    _n_knowns: usize,
+                    _seed: *const fmi3Float64,
+                    _n_seed: usize,
+                    _sensitivity: *mut fmi3Float64,
+                    _n_sensitivity: usize,
+                ) => "providesDirectionalDerivatives=\"false\"";
+                fmi3GetAdjointDerivative(
+                    c,
+                    _unknowns: *const fmi3ValueReference,
+                    _n_unknowns: usize,
+                    _knowns: *const fmi3ValueReference,
+                    _n_knowns: usize,
+                    _seed: *const fmi3Float64,
+                    _n_seed: usize,
+                    _sensitivity: *mut fmi3Float64,
+                    _n_sensitivity: usize,
+                ) => "providesAdjointDerivatives=\"false\"";
+                fmi3EnterConfigurationMode(c) => "this FMU has no structural parameters";
+                fmi3ExitConfigurationMode(c) => "this FMU has no structural parameters";
+                fmi3GetIntervalDecimal(
+                    c,
+                    _vr: *const fmi3ValueReference,
+                    _nvr: usize,
+                    _intervals: *mut fmi3Float64,
+                    _qualifiers: *mut fmi3IntervalQualifier,
+                ) => NO_CLOCKS;
+                fmi3GetIntervalFraction(
+                    c,
+                    _vr: *const fmi3ValueReference,
+                    _nvr: usize,
+                    _counters: *mut fmi3UInt64,
+                    _resolutions: *mut fmi3UInt64,
+                    _qualifiers: *mut fmi3IntervalQualifier,
+                ) => NO_CLOCKS;
+                fmi3GetShiftDecimal(
+                    c,
+                    _vr: *const fmi3ValueReference,
+                    _nvr: usize,
+                    _shifts: *mut fmi3Float64,
+                ) => NO_CLOCKS;
+                fmi3GetShiftFraction(
+                    c,
+                    _vr: *const fmi3ValueReference,
+                    _nvr: usize,
+                    _counters: *mut fmi3UInt64,
+                    _resolutions: *mut fmi3UInt64,
+                ) => NO_CLOCKS;
+                fmi3SetIntervalDecimal(
+                    c,
+                    _vr: *const fmi3ValueReference,
+                    _nvr: usize,
+                    _intervals: *const fmi3Float64,
+                ) => NO_CLOCKS;
+                fmi3SetIntervalFraction(
+                    c,
+                    _vr: *const fmi3ValueReference,
+                    _nvr: usize,
+                    _counters: *const fmi3UInt64,
+                    _resolutions: *const fmi3UInt64,
+                ) => NO_CLOCKS;
+                fmi3SetShiftDecimal(
+                    c,
+                    _vr: *const fmi3ValueReference,
+                    _nvr: usize,
+                    _shifts: *const fmi3Float64,
+                ) => NO_CLOCKS;
+                fmi3SetShiftFraction(
+                    c,
+                    _vr: *const fmi3ValueReference,
+                    _nvr: usize,
+                    _counters: *const fmi3UInt64,
+                    _resolutions: *const fmi3UInt64,
+                ) => NO_CLOCKS;
+                fmi3EvaluateDiscreteStates(c) => NO_EVENTS;
+                fmi3UpdateDiscreteStates(
+                    c,
+                    _discrete_states_need_update: *mut fmi3Boolean,
+                    _terminate_simulation: *mut fmi3Boolean,
+                    _nominals_changed: *mut fmi3Boolean,
+                    _values_changed: *mut fmi3Boolean,
+                    _next_event_time_defined: *mut fmi3Boolean,
+                    _next_event_time: *mut fmi3Float64,
+                ) => NO_EVENTS;
+                fmi3EnterContinuousTimeMode(c) => "Model Exchange is not provided";
+                fmi3CompletedIntegratorStep(
+                    c,
+                    _no_set_prior: fmi3Boolean,
+                    _enter_event_mode: *mut fmi3Boolean,
+                    _terminate_simulation: *mut fmi3Boolean,
+                ) => "Model Exchange is not provided";
+                fmi3SetTime(c, _time: fmi3Float64) => "Model Exchange is not provided";
+                fmi3SetContinuousStates(
+                    c,
+                    _x: *const fmi3Float64,
+                    _nx: usize,
+                ) => "Model Exchange is not provided";
+                fmi3GetContinuousStateDerivatives(
+                    c,
+                    _derivatives: *mut fmi3Float64,
+                    _nx: usize,
+                ) => "Model Exchange is not provided";
+                fmi3GetEventIndicators(
+                    c,
+                    _indicators: *mut fmi3Float64,
+                    _n: usize,
+                ) => "Model Exchange is not provided";
+                fmi3GetContinuousStates(
+                    c,
+                    _x: *mut fmi3Float64,
+                    _nx: usize,
+                ) => "Model Exchange is not provided";
+                fmi3GetNominalsOfContinuousStates(
+                    c,
+                    _nominals: *mut fmi3Float64,
+                    _nx: usize,
+                ) => "Model Exchange is not provided";
+                fmi3GetNumberOfEventIndicators(c, _n: *mut usize) => "Model Exchange is not provided";
+                fmi3GetNumberOfContinuousStates(c, _n: *mut usize) => "Model Exchange is not provided";
+                fmi3EnterStepMode(
+                    c,
+                ) => "without event mode the FMU is in step mode after fmi3ExitInitializationMode";
+                fmi3GetOutputDerivatives(
+                    c,
+                    _vr: *const fmi3ValueReference,
+                    _nvr: usize,
+                    _orders: *const fmi3Int32,
+                    _values: *mut fmi3Float64,
+                    _n_values: usize,
+                ) => "maxOutputDerivativeOrder=\"0\"";
+                fmi3ActivateModelPartition(
+                    c,
+                    _clock: fmi3ValueReference,
+                    _activation_time: fmi3Float64,
+                ) => "Scheduled Execution is not provided";
+                }
             }
         }
+    };
+}
+
+/// The refusals of [`export_fmi3!`](crate::export_fmi3) as one table: each row is a C signature
+/// and what the function answers. `wrong_type` rows (`fmi3Get<T>`/`fmi3Set<T>` of a type no
+/// variable has) take the instance, the value references and their count first and refuse
+/// naming the referenced variable's type; `unsupported` rows refuse with `not supported: why`.
+/// The function's name in the message is the C name without its `fmi3` prefix.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! fmi3_refusals {
+    (
+        $M:ty;
+        wrong_type { $( $wf:ident($wc:ident, $vr:ident, $nvr:ident $(, $wa:ident: $wt:ty)* $(,)?) => $wanted:literal; )* }
+        unsupported { $( $uf:ident($uc:ident $(, $ua:ident: $ut:ty)* $(,)?) => $why:expr; )* }
+    ) => {
+        $(
+            #[no_mangle]
+            pub unsafe extern "C" fn $wf(
+                $wc: $crate::fmi3::ffi::fmi3Instance,
+                $vr: *const $crate::fmi3::ffi::fmi3ValueReference,
+                $nvr: usize,
+                $($wa: $wt),*
+            ) -> $crate::fmi3::ffi::fmi3Status {
+                $crate::fmi3::abi::wrong_type::<$M>($wc, &stringify!($wf)[4..], $wanted, $vr, $nvr)
+            }
+        )*
+        $(
+            #[no_mangle]
+            pub unsafe extern "C" fn $uf(
+                $uc: $crate::fmi3::ffi::fmi3Instance,
+                $($ua: $ut),*
+            ) -> $crate::fmi3::ffi::fmi3Status {
+                $crate::fmi3::abi::unsupported::<$M>($uc, &stringify!($uf)[4..], $why)
+            }
+        )*
     };
 }
