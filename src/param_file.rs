@@ -24,6 +24,56 @@ use std::path::{Path, PathBuf};
 /// (5000 rows of four numbers) is under 0.5 MB; the limit keeps a wrong path from filling memory.
 pub const MAX_PARAMETER_FILE_BYTES: u64 = 1 << 20;
 
+/// The folder a `fmuResourceLocation` URI names: `file:///abs/path`, `file://localhost/abs`,
+/// `file:/abs` (percent-escapes decoded; a Windows drive keeps its letter), or a plain absolute
+/// path as some masters pass. Anything else (another scheme, a relative path, escapes that do
+/// not decode to UTF-8) gives None.
+pub fn resource_folder(location: &str) -> Option<PathBuf> {
+    let rest = if let Some(r) = location.strip_prefix("file://") {
+        // An authority: empty or "localhost"; any other host is not a local file.
+        let slash = r.find('/')?;
+        match &r[..slash] {
+            "" | "localhost" => &r[slash..],
+            _ => return None,
+        }
+    } else if let Some(r) = location.strip_prefix("file:") {
+        r
+    } else if location.starts_with('/') {
+        return Some(PathBuf::from(location));
+    } else {
+        return None;
+    };
+    let decoded = percent_decode(rest)?;
+    // "/C:/x" is the path "C:/x" on Windows.
+    let b = decoded.as_bytes();
+    let path = if cfg!(windows) && b.len() >= 3 && b[0] == b'/' && b[2] == b':' {
+        decoded[1..].to_string()
+    } else {
+        decoded
+    };
+    path.starts_with('/')
+        .then(|| PathBuf::from(&path))
+        .or_else(|| cfg!(windows).then(|| PathBuf::from(&path)))
+}
+
+/// `%XX` escapes decoded (RFC 3986); None for a malformed escape or a result that is not UTF-8.
+pub fn percent_decode(text: &str) -> Option<String> {
+    let bytes = text.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' {
+            let hex = text.get(i + 1..i + 3)?;
+            out.push(u8::from_str_radix(hex, 16).ok()?);
+            i += 3;
+        } else {
+            out.push(bytes[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8(out).ok()
+}
+
 /// Where the file `name` that `parameter` gives is: a `file:` URI names its file; an absolute
 /// path is taken as it is; a relative path is looked up in `resources` (the FMU's `resources/`
 /// folder) first, then in the working directory. Nothing is opened here (`exists` is a `stat`,
@@ -33,7 +83,7 @@ pub fn resolve(parameter: &str, name: &str, resources: Option<&Path>) -> Result<
         return Err(format!("{parameter} is empty: it must name a file"));
     }
     if name.starts_with("file:") {
-        return crate::fmu::instance::resource_folder(name)
+        return resource_folder(name)
             .ok_or_else(|| format!("{parameter} {name:?} is not a local file URI (file:///path)"));
     }
     let path = Path::new(name);

@@ -10,10 +10,10 @@ use std::ptr;
 use super::ffi::*;
 use super::state::Function;
 use crate::fmu::c_api::{self, c_str, slice, slice_mut};
-pub use crate::fmu::instance::{percent_decode, resource_folder};
 use crate::fmu::instance::{Api, Emit, Logger, Outcome};
 use crate::fmu::variables::Kind;
 use crate::fmu::{Instance, Model};
+pub use crate::param_file::{percent_decode, resource_folder};
 
 /// The core's messages in FMI 2.0's words: `fmi2` functions, `Real` and `Integer` values.
 pub const API: Api = Api {

@@ -492,56 +492,6 @@ impl<M: Model> Instance<M> {
     }
 }
 
-/// The folder a `fmuResourceLocation` URI names: `file:///abs/path`, `file://localhost/abs`,
-/// `file:/abs` (percent-escapes decoded; a Windows drive keeps its letter), or a plain absolute
-/// path as some masters pass. Anything else (another scheme, a relative path, escapes that do
-/// not decode to UTF-8) gives None.
-pub fn resource_folder(location: &str) -> Option<PathBuf> {
-    let rest = if let Some(r) = location.strip_prefix("file://") {
-        // An authority: empty or "localhost"; any other host is not a local file.
-        let slash = r.find('/')?;
-        match &r[..slash] {
-            "" | "localhost" => &r[slash..],
-            _ => return None,
-        }
-    } else if let Some(r) = location.strip_prefix("file:") {
-        r
-    } else if location.starts_with('/') {
-        return Some(PathBuf::from(location));
-    } else {
-        return None;
-    };
-    let decoded = percent_decode(rest)?;
-    // "/C:/x" is the path "C:/x" on Windows.
-    let b = decoded.as_bytes();
-    let path = if cfg!(windows) && b.len() >= 3 && b[0] == b'/' && b[2] == b':' {
-        decoded[1..].to_string()
-    } else {
-        decoded
-    };
-    path.starts_with('/')
-        .then(|| PathBuf::from(&path))
-        .or_else(|| cfg!(windows).then(|| PathBuf::from(&path)))
-}
-
-/// `%XX` escapes decoded (RFC 3986); None for a malformed escape or a result that is not UTF-8.
-pub fn percent_decode(text: &str) -> Option<String> {
-    let bytes = text.as_bytes();
-    let mut out = Vec::with_capacity(bytes.len());
-    let mut i = 0;
-    while i < bytes.len() {
-        if bytes[i] == b'%' {
-            let hex = text.get(i + 1..i + 3)?;
-            out.push(u8::from_str_radix(hex, 16).ok()?);
-            i += 3;
-        } else {
-            out.push(bytes[i]);
-            i += 1;
-        }
-    }
-    String::from_utf8(out).ok()
-}
-
 /// The text of a caught panic.
 pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
     payload
