@@ -23,9 +23,8 @@ import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(ROOT, "examples"))
-import campaign  # noqa: E402
-import campaign_spec  # noqa: E402
+from uav_track.campaign import runner as campaign
+from uav_track.campaign import spec as campaign_spec
 
 SPEC = """\
 [fmus]

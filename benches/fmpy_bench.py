@@ -16,8 +16,7 @@ import sys
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(ROOT, "examples"))
-from cosim import Slave, connect_by_name  # noqa: E402
+from uav_track.master import Slave, connect_by_name
 
 FMU = os.path.join(ROOT, "target", "fmu")
 PLANT, CONTROLLER = os.path.join(FMU, "UavPlant.fmu"), os.path.join(FMU, "TrackingController.fmu")

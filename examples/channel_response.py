@@ -24,8 +24,7 @@ import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from cosim import FMICallException, ParameterSetError, Slave, read_parameter_set  # noqa: E402
+from uav_track.master import FMICallException, ParameterSetError, Slave, read_parameter_set
 
 CHANNELS = {"airspeed": "command.airspeed", "altitude": "command.altitude", "course": "command.course"}
 

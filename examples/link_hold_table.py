@@ -24,8 +24,7 @@ import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from cosim import Slave, _connections, inclined_orbit, read_parameter_set  # noqa: E402
+from uav_track.master import Slave, _connections, inclined_orbit, read_parameter_set
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PAPER_WIND = {"environment.windEast": 3.0}

@@ -31,8 +31,7 @@ import time as wallclock
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from cosim import ParameterSet, ParameterSetError, connect_by_name, read_parameter_set  # noqa: E402
+from uav_track.master import ParameterSet, ParameterSetError, connect_by_name, read_parameter_set
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 AIRCRAFT = ("c172x", "c310")

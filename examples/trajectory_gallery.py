@@ -16,9 +16,8 @@ import tempfile
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import trajectory_curves as curves  # noqa: E402
-from cosim import Slave, connect_by_name  # noqa: E402
+from uav_track import trajectory_curves as curves
+from uav_track.master import Slave, connect_by_name
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 FMU = os.path.join(ROOT, "target", "fmu")

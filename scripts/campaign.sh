@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Robustness campaigns on Dask: build both FMUs and the Python environment, then run
-# examples/campaign.py (subcommands run, check, report; see --help), e.g.
+# `uav-track campaign` (python/uav_track/campaign; subcommands run, check, report; see --help), e.g.
 #   bash scripts/campaign.sh run examples/campaign_winds.toml
 #   bash scripts/campaign.sh report out/campaign/campaign_winds.csv
 set -euo pipefail
@@ -8,4 +8,4 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 bash scripts/python-env.sh
 cargo run --release --quiet -p fmu-build
-.venv/bin/python examples/campaign.py "$@"
+.venv/bin/uav-track campaign "$@"

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Identify a plant FMU's autopilot (latency, channel lags, limits) as TrackingController parameters:
-# builds the FMUs, then runs examples/identify_autopilot.py (see --help). It waits until the plant
+# builds the FMUs, then runs `uav-track identify` (python/uav_track/identify; see --help). It waits until the plant
 # has settled, measures what the aircraft with its autopilot can do (turn rate / bank, climb
 # rate, acceleration), sizes its ramps and turns to that, leaves out experiments that did not
 # reach a steady state, refuses fits that do not describe the plant, and writes
@@ -15,4 +15,4 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 bash scripts/python-env.sh
 cargo run --release --quiet -p fmu-build
-.venv/bin/python examples/identify_autopilot.py "$@"
+.venv/bin/uav-track identify "$@"

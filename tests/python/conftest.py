@@ -1,8 +1,10 @@
 """Shared fixtures of the packaged-FMU tests (fmpy and libcosimpy).
 
 The FMUs are (re)built once per session with ``cargo run --release -q -p fmu-build`` when they
-are missing or older than any Rust source, manifest or the lock file. ``examples/`` is put on
-``sys.path`` so the tests use the product's master library, ``cosim``.
+are missing or older than any Rust source, manifest or the lock file. The tests import the
+project's package ``uav_track`` (installed in editable mode by scripts/python-env.sh) and, as
+plain modules, the helpers beside them (``support``, ``reference``, ...): pytest's default import
+mode puts this folder on the path.
 """
 
 from __future__ import annotations
@@ -19,9 +21,6 @@ FMU_DIR = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "fmu"
 PLANT_FMU = FMU_DIR / "UavPlant.fmu"
 CONTROLLER_FMU = FMU_DIR / "TrackingController.fmu"
 PLANT_6DOF_FMU = FMU_DIR / "UavPlant6Dof.fmu"
-
-sys.path.insert(0, str(ROOT / "examples"))
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 
 def pytest_configure(config):

@@ -17,12 +17,10 @@ import os
 import sys
 from pathlib import Path
 
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parents[1] / "examples"))
-sys.path.insert(0, str(HERE / "other_plant"))
+from uav_track import master as cosim
+from uav_track.master import CoSimulationError, Slave, connect_by_name
 
-import cosim  # noqa: E402
-from cosim import CoSimulationError, Slave, connect_by_name  # noqa: E402
+HERE = Path(__file__).resolve().parent
 
 FAIL_AT = 30.0
 
@@ -113,8 +111,8 @@ def nan_plant_mid_run(plant_fmu: str, controller_fmu: str, name_map) -> str:
 
 def main() -> int:
     plant_fmu, controller_fmu, out = sys.argv[1:4]
-    from build_plants import build
-    from test_other_plant import NAME_MAP
+    from other_plant.build_plants import build
+    from other_plant.test_other_plant import NAME_MAP
 
     other = build(Path(out))["point_mass_plant_no_velocity"]
     no_velocity = {k: v for k, v in NAME_MAP.items() if not k.startswith("velocity.")}

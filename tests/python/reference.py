@@ -20,11 +20,11 @@ from pathlib import Path
 
 import numpy as np
 
+from uav_track.master import Slave, connect_by_name
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 REFERENCE = ROOT / "tests" / "reference"
-sys.path.insert(0, str(ROOT / "examples"))
-from cosim import Slave, connect_by_name  # noqa: E402
 
 STEP = 0.2
 

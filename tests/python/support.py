@@ -1,4 +1,4 @@
-"""Helpers shared by the tests (imported as ``support``; conftest puts this folder on sys.path)."""
+"""Helpers shared by the tests (imported as ``support``: pytest puts this folder on the path)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from typing import Callable
 import numpy as np
 import pytest
 
-from cosim import FMICallException, Slave
+from uav_track.master import FMICallException, Slave
 
 FMI2_ERROR = 3
 

@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from cosim import Slave
+from uav_track.master import Slave
 from support import expect_parameter_refused, initialized
 
 G = 9.80665

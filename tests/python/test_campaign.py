@@ -16,14 +16,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import campaign
-import campaign_run
-import campaign_spec
-from campaign_spec import SpecError
-from cosim import inclined_orbit, read_parameter_set, wind_vector
+from uav_track.campaign import run as campaign_run
+from uav_track.campaign import runner as campaign
+from uav_track.campaign import spec as campaign_spec
+from uav_track.campaign.spec import SpecError
+from uav_track.master import inclined_orbit, read_parameter_set, wind_vector
 
 ROOT = Path(__file__).resolve().parents[2]
-CLI = [sys.executable, str(ROOT / "examples" / "campaign.py")]
+CLI = [sys.executable, "-m", "uav_track", "campaign"]
+MAIN_JOB = [sys.executable, "-m", "uav_track", "fly"]
 
 # 2 thrust limits (0.1 N: the plant refuses to trim, a failure) x 2 wind speeds x 4 directions
 # x 3 seeds = 48 runs of 120 s.
@@ -339,7 +340,7 @@ def test_the_report_and_its_replay_command_reproduce_a_worst_run(fresh, tmp_path
     command = page.split(f"run {worst['run']}: <code>")[1].split("</code>")[0].split()
     command[command.index("--out") + 1] = str(tmp_path / "replay")
     assert command[:2] == ["bash", "scripts/fly-paper-scenario.sh"]
-    main_job = subprocess.run([sys.executable, str(ROOT / "examples" / "fly_paper_scenario.py")] + command[2:],
+    main_job = subprocess.run(MAIN_JOB + command[2:],
                               capture_output=True, text=True, timeout=300, cwd=ROOT)
     assert main_job.returncode == 0, main_job.stderr
     with open(tmp_path / "replay" / "paper_scenario.csv", newline="") as f:
@@ -452,8 +453,8 @@ def test_every_replay_command_flies_the_campaigns_plant_and_reproduces_its_figur
     parameter: the main job flies the same flight (the same metrics, computed here from its CSV
     the way the campaign computes them) for the point mass, the 6-DOF Aerosonde and a PythonFMU
     plant with other variable names."""
-    import campaign_report
-    from fly_paper_scenario import orbit_of
+    from uav_track.campaign import report as campaign_report
+    from uav_track.fly import orbit_of
 
     name_map = {}
     if plant == "point-mass":
@@ -464,9 +465,8 @@ def test_every_replay_command_flies_the_campaigns_plant_and_reproduces_its_figur
         factors = '"wind.speed" = [1, 4]\n"wind.from" = [90]\n'
     else:
         pytest.importorskip("pythonfmu")
-        sys.path.insert(0, str(ROOT / "tests" / "python" / "other_plant"))
-        from build_plants import build
-        from test_other_plant import NAME_MAP
+        from other_plant.build_plants import build
+        from other_plant.test_other_plant import NAME_MAP
 
         fmu, fixed, name_map = str(build(tmp_path / "fmus")["point_mass_plant"]), "", NAME_MAP
         factors = '"plant.wind_east" = [1.0, 3.0]\n"plant.wind_north" = [-2.0]\n'
@@ -485,7 +485,7 @@ def test_every_replay_command_flies_the_campaigns_plant_and_reproduces_its_figur
         assert (ROOT / command[command.index("--plant-fmu") + 1]).resolve() == Path(fmu).resolve()
         assert ("--name-map" in command) == bool(name_map)
         command[command.index("--out") + 1] = str(tmp_path / f"replay-{row['run']}")
-        main_job = subprocess.run([sys.executable, str(ROOT / "examples" / "fly_paper_scenario.py")] + command[2:],
+        main_job = subprocess.run(MAIN_JOB + command[2:],
                                   capture_output=True, text=True, timeout=300, cwd=ROOT)
         assert main_job.returncode == 0, main_job.stderr
         with open(tmp_path / f"replay-{row['run']}" / "paper_scenario.csv", newline="") as f:
@@ -508,7 +508,7 @@ def test_every_replay_command_flies_the_campaigns_plant_and_reproduces_its_figur
 def test_the_report_rounds_shows_each_worst_runs_envelope_and_maps_the_pass_rate_by_wind(fresh, tmp_path):
     import re
 
-    import campaign_report
+    from uav_track.campaign import report as campaign_report
 
     spec, out, _ = fresh
     page = Path(campaign_report.write_report(str(out), str(tmp_path / "report"))).read_text()
@@ -546,7 +546,7 @@ def test_the_report_rounds_shows_each_worst_runs_envelope_and_maps_the_pass_rate
 
 
 def test_bad_replay_and_scheduler_arguments_are_one_line(tmp_path, plant_fmu, controller_fmu):
-    main_job = [sys.executable, str(ROOT / "examples" / "fly_paper_scenario.py")]
+    main_job = MAIN_JOB
     bad_map = tmp_path / "map.json"
     bad_map.write_text('["position.north", "x"]')
     for args, message in [

@@ -16,9 +16,9 @@ from pathlib import Path
 
 import pytest
 
-import campaign
-import campaign_run
-import campaign_spec
+from uav_track.campaign import run as campaign_run
+from uav_track.campaign import runner as campaign
+from uav_track.campaign import spec as campaign_spec
 from test_campaign import CLI, N_SMALL, SMALL, _wait_for_rows, rows_of, write_spec
 
 BIN = Path(sys.executable).parent
@@ -192,7 +192,7 @@ def test_the_shipped_code_imports_no_project_module_it_does_not_ship():
     the shipped ones (at any depth of their code) must be shipped too."""
     import ast
 
-    import campaign_ship
+    from uav_track.campaign import ship as campaign_ship
 
     examples = Path(campaign_ship.HERE)
     code = campaign_ship.bundle()

@@ -16,7 +16,7 @@ import math
 import numpy as np
 import pytest
 
-from cosim import CoSimulationError, connect_by_name, inclined_orbit, wind_vector
+from uav_track.master import CoSimulationError, connect_by_name, inclined_orbit, wind_vector
 
 TWO_ORBITS = 170.0
 ULTIMATE_BOUND = 10.0  # N/ell with N = 1 m/s, ell = 0.1 1/s (paper, Section III-A)

@@ -7,7 +7,7 @@ import sys
 import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-MAIN_JOB = os.path.join(ROOT, "examples", "fly_paper_scenario.py")
+MAIN_JOB = [sys.executable, "-m", "uav_track", "fly"]
 
 
 @pytest.mark.parametrize(
@@ -31,11 +31,11 @@ MAIN_JOB = os.path.join(ROOT, "examples", "fly_paper_scenario.py")
         (["--trajectory", "spiral"], "argument --trajectory: invalid choice: 'spiral'"),
         (["--trajectory", "file"], "--trajectory file needs --trajectory-file PATH"),
         (["--trajectory-file", "/no/such.csv"], "--trajectory-file /no/such.csv: no such file"),
-        (["--trajectory", "line", "--trajectory-file", MAIN_JOB], "--trajectory-file flies --trajectory file, not line"),
+        (["--trajectory", "line", "--trajectory-file", os.path.abspath(__file__)], "--trajectory-file flies --trajectory file, not line"),
     ],
 )
 def test_main_job_refuses_bad_arguments_in_one_line(arguments, says):
-    run = subprocess.run([sys.executable, MAIN_JOB, *arguments], capture_output=True, text=True, timeout=60)
+    run = subprocess.run([*MAIN_JOB, *arguments], capture_output=True, text=True, timeout=60)
     assert run.returncode == 2
     assert "Traceback" not in run.stderr
     lines = run.stderr.strip().splitlines()
@@ -45,7 +45,7 @@ def test_main_job_refuses_bad_arguments_in_one_line(arguments, says):
 
 
 def test_parameter_set_round_trips(tmp_path):
-    from cosim import ParameterSet, read_parameter_set, write_parameter_set
+    from uav_track.master import ParameterSet, read_parameter_set, write_parameter_set
 
     written = ParameterSet(
         controller={"ell": 0.2, "useVelocityInput": False},
@@ -68,7 +68,7 @@ def test_parameter_set_round_trips(tmp_path):
     ],
 )
 def test_bad_parameter_files_are_named(tmp_path, text, says):
-    from cosim import ParameterSetError, read_parameter_set
+    from uav_track.master import ParameterSetError, read_parameter_set
 
     path = tmp_path / "bad.json"
     path.write_text(text)
@@ -76,7 +76,7 @@ def test_bad_parameter_files_are_named(tmp_path, text, says):
         read_parameter_set(str(path))
     assert str(error.value).startswith(str(path))
     assert says in str(error.value)
-    run = subprocess.run([sys.executable, MAIN_JOB, "--params", str(path)], capture_output=True, text=True, timeout=60)
+    run = subprocess.run([*MAIN_JOB, "--params", str(path)], capture_output=True, text=True, timeout=60)
     assert run.returncode == 2 and "Traceback" not in run.stderr
     assert len(run.stderr.strip().splitlines()) == 1 and says in run.stderr
 
@@ -85,7 +85,7 @@ def test_main_job_flies_a_parameter_file(tmp_path, built_fmus):
     path = tmp_path / "calm.json"
     path.write_text('{"plant": {"environment.windNorth": 2.0, "environment.windEast": 0.0}, "controller": {"ell": 0.2}}')
     run = subprocess.run(
-        [sys.executable, MAIN_JOB, "--params", str(path), "--duration", "4", "--out", str(tmp_path)],
+        [*MAIN_JOB, "--params", str(path), "--duration", "4", "--out", str(tmp_path)],
         capture_output=True, text=True, timeout=120,
     )
     assert run.returncode == 0, run.stderr
@@ -96,7 +96,7 @@ def test_main_job_flies_a_parameter_file(tmp_path, built_fmus):
 
 def test_main_job_flies_the_6dof_plant_with_its_parameter_set(tmp_path, built_fmus):
     run = subprocess.run(
-        [sys.executable, MAIN_JOB, "--plant", "6dof", "--duration", "4", "--out", str(tmp_path)],
+        [*MAIN_JOB, "--plant", "6dof", "--duration", "4", "--out", str(tmp_path)],
         capture_output=True, text=True, timeout=120,
     )
     assert run.returncode == 0, run.stderr
@@ -109,7 +109,7 @@ def test_main_job_flies_the_6dof_plant_with_its_parameter_set(tmp_path, built_fm
 def test_main_job_names_a_bad_waypoint_file_in_one_line(tmp_path, built_fmus):
     bad = tmp_path / "bad.csv"
     bad.write_text("time,north,east,altitude\n0,0,0,100\n1,x,0,100\n")
-    run = subprocess.run([sys.executable, MAIN_JOB, "--trajectory-file", str(bad), "--out", str(tmp_path)],
+    run = subprocess.run([*MAIN_JOB, "--trajectory-file", str(bad), "--out", str(tmp_path)],
                          capture_output=True, text=True, timeout=120)
     assert run.returncode == 1 and "Traceback" not in run.stderr
     lines = run.stderr.strip().splitlines()
@@ -118,7 +118,36 @@ def test_main_job_names_a_bad_waypoint_file_in_one_line(tmp_path, built_fmus):
 
 
 def test_main_job_flies_another_trajectory(tmp_path, built_fmus):
-    run = subprocess.run([sys.executable, MAIN_JOB, "--trajectory", "racetrack", "--duration", "60",
+    run = subprocess.run([*MAIN_JOB, "--trajectory", "racetrack", "--duration", "60",
                           "--out", str(tmp_path)], capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stderr
     assert (tmp_path / "paper_scenario.png").stat().st_size > 10_000
+
+
+# ---- the console script ----------------------------------------------------------------------
+
+UAV_TRACK = os.path.join(os.path.dirname(sys.executable), "uav-track")
+
+
+@pytest.mark.parametrize("command", [[], ["fly"], ["identify"], ["identify-check"], ["campaign"],
+                                     ["campaign", "run"], ["campaign", "check"], ["campaign", "report"]])
+def test_the_console_script_and_each_command_have_help(command):
+    run = subprocess.run([UAV_TRACK, *command, "--help"], capture_output=True, text=True, timeout=60)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.startswith(" ".join(["usage: uav-track", *command])), run.stdout
+
+
+@pytest.mark.parametrize("arguments, says", [
+    ([], "uav-track: error: the following arguments are required: COMMAND"),
+    (["fy"], "uav-track: error: argument COMMAND: invalid choice: 'fy'"),
+    (["fly", "--step", "x"], "uav-track fly: error: argument --step: 'x' is not a number"),
+    (["identify", "--no-such-option"], "uav-track identify: error: unrecognized arguments: --no-such-option"),
+    (["campaign", "walk"], "uav-track campaign: error: argument command: invalid choice: 'walk'"),
+    (["campaign", "run"], "uav-track campaign run: error: the following arguments are required: spec"),
+])
+def test_the_console_script_refuses_bad_arguments_in_one_line(arguments, says):
+    run = subprocess.run([UAV_TRACK, *arguments], capture_output=True, text=True, timeout=60)
+    assert run.returncode == 2 and "Traceback" not in run.stderr
+    lines = run.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(says), run.stderr
+    assert run.stdout == ""

@@ -14,7 +14,7 @@ import numpy as np
 
 import pytest
 
-from cosim import Slave, connect_by_name
+from uav_track.master import Slave, connect_by_name
 from support import expect_parameter_refused
 from test_closed_loop import PAPER_WIND, TWO_ORBITS, plant_distance
 
@@ -187,7 +187,7 @@ def test_a_general_aviation_autopilot_behind_a_latency_both_told(plant_fmu, cont
 def test_a_general_aviation_autopilot_led_with_the_identified_parameters(plant_fmu, controller_fmu, figures):
     # The identify command (examples/identify_autopilot.py, shortened flights as in its own
     # tests) on the same plant, then the paper's flight with what it found.
-    import identify_autopilot as ident
+    from uav_track.identify import autopilot as ident
 
     plant = {**GENERAL_AVIATION, **PAPER_WIND}
     identified = ident.identify(plant_fmu, {}, plant, turn_rates=(0.1,), step_duration=20.0,

@@ -14,7 +14,7 @@ import math
 import numpy as np
 import pytest
 
-from cosim import Slave
+from uav_track.master import Slave
 from support import expect_error, expect_parameter_refused, initialized, real_outputs
 
 H = 0.2

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cosim import CoSimulationError, connect_by_name
+from uav_track.master import CoSimulationError, connect_by_name
 
 AXES = ("north", "east", "down")
 MEASURED = [f"{g}.{a}" for g in ("position", "velocity", "wind") for a in AXES]
@@ -159,7 +159,7 @@ def test_reused_instances_fly_the_same_loop_after_reset(plant_fmu, controller_fm
     after a run the plant refused; the folder survives the Slaves."""
     from fmpy import extract
 
-    from cosim import Slave
+    from uav_track.master import Slave
 
     folders = [extract(plant_fmu, unzipdir=str(tmp_path / "p")), extract(controller_fmu, unzipdir=str(tmp_path / "c"))]
     plant, controller = Slave(folders[0], "plant"), Slave(folders[1], "controller")

@@ -9,7 +9,7 @@ import re
 
 import pytest
 
-from cosim import FMICallException, Slave
+from uav_track.master import FMICallException, Slave
 from support import FMI2_ERROR, expect_error, expect_parameter_refused, initialized
 
 ILLEGAL = "illegal call sequence"

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cosim import Slave, inclined_orbit
+from uav_track.master import Slave, inclined_orbit
 from support import expect_error
 from test_fmi3 import COMMANDS, FMI3_DIR, MEASURED, PAPER_WIND, Unit
 from test_libcosim import NS, Execution

@@ -12,11 +12,9 @@ from pathlib import Path
 
 import pytest
 
-from cosim import Slave, read_parameter_set
+from uav_track.master import Slave, read_parameter_set
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
-sys.path.insert(0, str(EXAMPLES))
-import identify_autopilot as ident  # noqa: E402
+from uav_track.identify import autopilot as ident
 
 SHORT = {"turn_rates": (0.1,), "step_duration": 20.0, "ramp_duration": 20.0}
 
@@ -55,7 +53,7 @@ def test_recovers_the_general_aviation_course_time_constant_and_form_in_wind(pla
 
 
 def run(*args) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, str(EXAMPLES / "identify_autopilot.py"), *args],
+    return subprocess.run([sys.executable, "-m", "uav_track", "identify", *args],
                           capture_output=True, text=True, timeout=300)
 
 
@@ -89,7 +87,7 @@ def test_the_command_writes_a_parameter_set_the_controller_accepts_and_a_plot(pl
 
 
 def test_values_beyond_the_declared_range_are_clipped_with_a_note(controller_fmu):
-    import identify_write as writing
+    from uav_track.identify import write as writing
 
     declared = writing.Declared(controller_fmu)
     notes = []
@@ -166,7 +164,7 @@ def test_refused_parameters_are_one_line(plant_fmu, tmp_path):
 def test_a_set_the_controller_refuses_is_named(controller_fmu):
     # What the command checks before it writes: the controller's exitInitializationMode in the
     # plant's wind. A bank limit the paper's orbit (6.5 deg of bank) cannot be flown within.
-    import identify_write as writing
+    from uav_track.identify import write as writing
 
     assert writing.try_on_controller(controller_fmu, {"envelope.maxRoll": 0.3}, (0.0, 3.0)) is None
     refused = writing.try_on_controller(controller_fmu, {"envelope.maxRoll": 0.05}, (0.0, 3.0))
@@ -193,8 +191,8 @@ def test_a_steady_turn_fit_that_does_not_describe_the_plant_is_refused():
 def test_an_acceleration_limit_maps_to_a_thrust_limit_written_only_when_asked(controller_fmu):
     # maxThrust = D(V0) + m 0.8 a_max with the design model's own level-flight drag; reported, and
     # written only with --thrust-limit (held to it the design model saturates on the JSBSim aircraft).
-    import identify_fits as fits
-    import identify_write as writing
+    from uav_track.identify import fits
+    from uav_track.identify import write as writing
 
     declared = writing.Declared(controller_fmu)
     airframe = {"airframe.mass": 1124.9, "airframe.wingArea": 16.165, "airframe.wingSpan": 10.973,

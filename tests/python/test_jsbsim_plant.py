@@ -18,7 +18,7 @@ import pythonfmu  # noqa: F401
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from cosim import FMICallException, Slave, connect_by_name, read_parameter_set
+from uav_track.master import FMICallException, Slave, connect_by_name, read_parameter_set
 
 pytest.importorskip("jsbsim")
 
@@ -231,8 +231,8 @@ def test_the_c310_trims_at_its_speed_and_flies_its_own_autopilot(jsbsim_fmu):
         slave.free()
 
 
-MAIN_JOB = ROOT / "examples" / "fly_paper_scenario.py"
-TABLE = ROOT / "examples" / "real_aircraft.py"
+MAIN_JOB = ["-m", "uav_track", "fly"]
+TABLE = [str(ROOT / "examples" / "real_aircraft.py")]
 
 
 @pytest.mark.parametrize("command, arguments, says", [
@@ -245,7 +245,7 @@ TABLE = ROOT / "examples" / "real_aircraft.py"
     (TABLE, ["--wind", "50"], "must be a wind speed within +-20 m/s"),
 ])
 def test_the_commands_refuse_bad_arguments_in_one_line(command, arguments, says):
-    run = subprocess.run([sys.executable, str(command), *arguments], capture_output=True, text=True, timeout=60)
+    run = subprocess.run([sys.executable, *command, *arguments], capture_output=True, text=True, timeout=60)
     assert run.returncode == 2
     assert says in run.stderr and len(run.stderr.strip().splitlines()) == 1, run.stderr
 
@@ -255,7 +255,7 @@ def test_the_main_job_flies_the_c310(jsbsim_fmu, controller_fmu, tmp_path):
     fmus.mkdir()
     shutil.copy(jsbsim_fmu, fmus)
     shutil.copy(controller_fmu, fmus)
-    run = subprocess.run([sys.executable, str(MAIN_JOB), "--plant", "jsbsim", "--aircraft", "c310", "--duration", "20",
+    run = subprocess.run([sys.executable, *MAIN_JOB, "--plant", "jsbsim", "--aircraft", "c310", "--duration", "20",
                           "--fmu-dir", str(fmus), "--out", str(tmp_path / "out")],
                          capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stderr
@@ -270,7 +270,7 @@ def test_a_flight_that_cannot_trim_says_why_in_one_line(jsbsim_fmu, controller_f
     shutil.copy(jsbsim_fmu, fmus)
     shutil.copy(controller_fmu, fmus)
     # The c310 with the c172's parameter set starts at 45 m/s, where JSBSim does not trim it.
-    run = subprocess.run([sys.executable, str(MAIN_JOB), "--plant", "jsbsim", "--aircraft", "c310", "--duration", "5",
+    run = subprocess.run([sys.executable, *MAIN_JOB, "--plant", "jsbsim", "--aircraft", "c310", "--duration", "5",
                           "--params", str(ROOT / "examples" / "jsbsim_c172x.json"),
                           "--fmu-dir", str(fmus), "--out", str(tmp_path / "out")],
                          capture_output=True, text=True, timeout=300)

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from cosim import Slave
+from uav_track.master import Slave
 
 from libcosimpy.CosimEnums import CosimExecutionState, CosimVariableType
 from libcosimpy.CosimExecution import CosimExecution

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cosim import Slave
+from uav_track.master import Slave
 from support import expect_error, expect_parameter_refused, initialized
 
 H = 0.2

@@ -22,9 +22,9 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-import campaign_spec
-from campaign_spec import SpecError
-from cosim import ParameterSet, ParameterSetError, read_parameter_set, write_parameter_set
+from uav_track.campaign import spec as campaign_spec
+from uav_track.campaign.spec import SpecError
+from uav_track.master import ParameterSet, ParameterSetError, read_parameter_set, write_parameter_set
 
 EXAMPLES = 300
 FUZZ = settings(max_examples=EXAMPLES, derandomize=True, deadline=None, database=None,

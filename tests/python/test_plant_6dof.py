@@ -17,8 +17,8 @@ import pytest
 from fmpy import simulate_fmu
 from fmpy.validation import validate_fmu
 
-from cosim import connect_by_name, inclined_orbit, read_parameter_set
-from cosim import Slave
+from uav_track.master import connect_by_name, inclined_orbit, read_parameter_set
+from uav_track.master import Slave
 from support import expect_parameter_refused, wrap
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -182,7 +182,7 @@ def orbit_distance(plant_6dof_fmu, controller_fmu, plant_extra, controller_extra
 def test_the_identified_compensation_recovers_the_orbit_behind_a_latency(plant_6dof_fmu, controller_fmu, figures):
     # Issue 8's chain on the 6-DOF plant behind a 0.8 s link: identify (shortened flights), tell
     # the controller what was identified, fly the orbit.
-    import identify_autopilot as ident
+    from uav_track.identify import autopilot as ident
 
     plant = {"environment.windEast": 3.0, "link.latency": 0.8}
     identified = ident.identify(plant_6dof_fmu, {}, plant, turn_rates=(0.0625,), step_duration=20.0,

@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cosim import connect_by_name, inclined_orbit, read_parameter_set
+from uav_track.master import connect_by_name, inclined_orbit, read_parameter_set
 
 ROOT = Path(__file__).resolve().parents[2]
 FMU_DIR = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "fmu"
@@ -269,7 +269,7 @@ def jacobi_figure(plant_fmu: str, controller_fmu: str) -> float:
     """Max |eta - eta_d| after two orbits of the Aerosonde loop stepped Jacobi by fmpy: at each
     communication point both FMUs get the other's outputs at t, then both step t -> t + h
     (what libcosim's fixed-step algorithm and fmpy's SSP loop do)."""
-    from cosim import Slave
+    from uav_track.master import Slave
 
     params = read_parameter_set(str(AEROSONDE_PARAMS))
     measured = [f"{g}.{a}" for g in ("position", "velocity", "wind") for a in ("north", "east", "down")]

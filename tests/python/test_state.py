@@ -9,7 +9,7 @@ import math
 import pytest
 from fmpy import read_model_description
 
-from cosim import FMICallException, Slave
+from uav_track.master import FMICallException, Slave
 from support import FMI2_ERROR, expect_error, initialized
 
 H = 0.2

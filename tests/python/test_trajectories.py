@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
 
-import trajectory_curves as curves
-from cosim import CoSimulationError, Slave, connect_by_name
+from uav_track import trajectory_curves as curves
+from uav_track.master import CoSimulationError, Slave, connect_by_name
 
 WIND = {"environment.windEast": 3.0}
 CONVERGED = 170.0

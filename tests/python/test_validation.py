@@ -12,7 +12,7 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from cosim import Slave
+from uav_track.master import Slave
 from support import initialized
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -21,7 +21,6 @@ import sys
 import threading
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 import fmi  # noqa: E402
 import fmi3  # noqa: E402
 from fmi import (  # noqa: E402

@@ -9,7 +9,6 @@ from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 from hostile_util import FMU_DIR, NAMES  # noqa: E402
 
 

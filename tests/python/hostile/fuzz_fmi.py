@@ -29,7 +29,6 @@ import sys
 import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 from fmi import CO_SIMULATION, ERROR, FATAL, NAMES, OK, Library, Log, description, make_callbacks, other_fmu  # noqa: E402
 
 HEADER = 66

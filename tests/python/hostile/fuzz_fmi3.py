@@ -22,7 +22,6 @@ import math
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 import fmi3 as F  # noqa: E402
 from fmi import ERROR, NAMES, OK, other_fmu  # noqa: E402
 from fuzz_fmi import Failure, Fuzzer, Inst, main  # noqa: E402

@@ -12,7 +12,6 @@ def build(out: Path | None = None) -> dict[str, Path]:
 
     out = Path(out or ROOT / "target" / "fmu" / "other_plant")
     out.mkdir(parents=True, exist_ok=True)
-    sys.path.insert(0, str(HERE))
     fmus = {}
     for script, extra in [("point_mass_plant.py", []), ("point_mass_plant_no_velocity.py", ["point_mass_plant.py"])]:
         path = FmuBuilder.build_FMU(HERE / script, dest=out, project_files=[HERE / e for e in extra])

@@ -15,7 +15,6 @@ from pathlib import Path
 import pytest
 
 HERE = Path(__file__).resolve().parent
-EXAMPLES = HERE.parents[2] / "examples"
 
 #: our name -> PointMassPlant's (no heading output: the command derives it from velocity - wind).
 NAME_MAP = {
@@ -37,7 +36,7 @@ def point_mass_plant(tmp_path_factory):
 
 def test_identifies_a_course_form_plant_through_a_name_map(point_mass_plant, tmp_path, controller_fmu):
     out = tmp_path / "identified.json"
-    args = [sys.executable, str(EXAMPLES / "identify_autopilot.py"), "--fmu", point_mass_plant,
+    args = [sys.executable, "-m", "uav_track", "identify", "--fmu", point_mass_plant,
             "--plant", "wind_east=3", "--plant", "tau_course=4", "--plant", "tau_airspeed=2",
             "--step", "0.05", "--turn-rates", "0.1", "--step-duration", "20", "--ramp-duration", "20",
             "--out", str(out), "--plot", str(tmp_path / "identified.png")]
@@ -60,8 +59,7 @@ def test_identifies_a_course_form_plant_through_a_name_map(point_mass_plant, tmp
     # Its 4 m/s climb limit, at 80 %, tightens the design model's 15 deg flight path; the set is
     # accepted by the controller.
     assert p["envelope.maxFlightPathAngle"] == pytest.approx(math.asin(0.8 * 4.0 / 15.0), abs=0.005)
-    sys.path.insert(0, str(EXAMPLES))
-    from cosim import Slave
+    from uav_track.master import Slave
 
     with Slave(controller_fmu) as c:
         c.initialize(p)

@@ -17,7 +17,6 @@ import pytest
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[2]
-EXAMPLES = ROOT / "examples"
 
 BUILD = """
 import sys
@@ -38,7 +37,7 @@ def saturating_plant(tmp_path_factory):
 
 def identify(fmu, tmp_path, *args):
     out = tmp_path / "identified.json"
-    done = subprocess.run([sys.executable, str(EXAMPLES / "identify_autopilot.py"), "--fmu", fmu,
+    done = subprocess.run([sys.executable, "-m", "uav_track", "identify", "--fmu", fmu,
                            "--out", str(out), "--plot", str(tmp_path / "identified.png"), *args],
                           capture_output=True, text=True, timeout=600)
     return done, out
@@ -69,8 +68,7 @@ def test_waits_for_a_slow_plant_finds_the_bank_limit_and_drops_a_turn_beyond_it(
     # The design model may bank to 80 % of the aircraft's turn rate and climb at 80 % of its 3 m/s.
     assert p["envelope.maxRoll"] == pytest.approx(math.atan(0.8 * math.tan(math.radians(30.0))), abs=0.01)
     assert p["envelope.maxFlightPathAngle"] == pytest.approx(math.asin(0.8 * 3.0 / 30.0), abs=0.005)
-    sys.path.insert(0, str(EXAMPLES))
-    from cosim import Slave
+    from uav_track.master import Slave
 
     with Slave(controller_fmu) as c:
         c.initialize(p)  # every value is inside the declared ranges and the orbit stays feasible

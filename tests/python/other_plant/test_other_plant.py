@@ -10,9 +10,7 @@ import pytest
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[2]
-sys.path.insert(0, str(HERE))
-sys.path.insert(0, str(ROOT / "examples"))
-from cosim import inclined_orbit  # noqa: E402
+from uav_track.master import inclined_orbit
 
 PLANT_FMU = ROOT / "target" / "fmu" / "UavPlant.fmu"
 CONTROLLER_FMU = ROOT / "target" / "fmu" / "TrackingController.fmu"
@@ -29,13 +27,13 @@ NAME_MAP = {
 @pytest.fixture(scope="module")
 def other_plants(tmp_path_factory):
     pytest.importorskip("pythonfmu")
-    from build_plants import build
+    from .build_plants import build
 
     return build(tmp_path_factory.mktemp("other_plant"))
 
 
 def fly(plant_fmu, name_map, controller_start=None):
-    from cosim import connect_by_name
+    from uav_track.master import connect_by_name
 
     r = connect_by_name(str(plant_fmu), str(CONTROLLER_FMU), step=0.2, duration=300.0,
                         plant_start={"wind_east": 3.0},  # 3 m/s east wind; start (-60, -40) m,
@@ -72,8 +70,8 @@ def test_container_fmu_matches_gauss_seidel(tmp_path):
     exchanges values in its own order (a command reaches the plant one communication step later
     than in the controller-first Gauss-Seidel master), and one step of delay at 15 m/s and
     h = 0.2 s is at most 3 m along the track (observed: about 1.8 m)."""
-    from container import create
-    from cosim import connect_by_name
+    from .container import create
+    from uav_track.master import connect_by_name
     from fmpy import simulate_fmu
 
     container = create(PLANT_FMU, CONTROLLER_FMU, tmp_path / "Container.fmu", step=0.2, wind_east=3.0)

@@ -30,8 +30,7 @@ import math
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from identify_experiments import G, IdentificationError  # noqa: E402
+from uav_track.identify.experiments import G, IdentificationError
 
 USABLE = 0.8
 
@@ -130,7 +129,7 @@ def try_on_controller(controller_fmu: str, controller: dict, wind: tuple[float, 
     """Initializes the controller with these start values and the wind the plant flew in on its
     wind.* inputs (the trajectory's feasibility is checked in that wind); None if its
     fmi2ExitInitializationMode passed, else the controller's message."""
-    from cosim import FMICallException, Slave
+    from uav_track.master import FMICallException, Slave
 
     c = Slave(controller_fmu, "controller")
     try:

@@ -25,10 +25,9 @@ import shlex
 
 import numpy as np
 
-from campaign_run import METRICS
-from cosim import ParameterSet, write_parameter_set
-
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+from uav_track.campaign.run import METRICS
+from uav_track.master import ParameterSet, write_parameter_set
+from uav_track.paths import ROOT
 
 
 class ReportError(ValueError):

@@ -17,8 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from cosim import FMICallException, Slave  # noqa: E402
+from uav_track.master import FMICallException, Slave
 
 #: Our names (docs/interface.md) of what the identification reads and writes.
 REQUIRED = ("command.airspeed", "command.course", "command.altitude", "airspeed", "course", "altitude")

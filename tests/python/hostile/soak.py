@@ -41,9 +41,8 @@ import sys
 import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python" / "hostile"))
-import fmi  # noqa: E402
-import fmi3  # noqa: E402
+import fmi
+import fmi3
 
 H = 0.2
 STEPS_PER_HOUR = round(3600 / H)

@@ -65,16 +65,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from cosim import ParameterSet, ParameterSetError, Slave, read_parameter_set, write_parameter_set  # noqa: E402
-from fly_paper_scenario import _number, _OneLineParser  # noqa: E402
-from identify_experiments import (CHANNELS, G, OPTIONAL, REQUIRED, UNITS, Flight, IdentificationError,  # noqa: E402,F401
+from uav_track.fly import _number, _OneLineParser
+from uav_track.identify import write as writing
+from uav_track.identify.experiments import (CHANNELS, G, OPTIONAL, REQUIRED, UNITS, Flight, IdentificationError,  # noqa: E402,F401
                                   Plant, delayed, rate, shown, steady_ramp, steady_turn, wrap)
-from identify_fits import (CourseForm, FirstOrderFit, Limit, SecondOrderFit,   # noqa: E402,F401
+from uav_track.identify.fits import (CourseForm, FirstOrderFit, Limit, SecondOrderFit,   # noqa: E402,F401
                            course_limit, fit_course_forms, fit_second_order, fit_step, limit, onset)
-import identify_write as writing  # noqa: E402
-
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+from uav_track.master import ParameterSet, ParameterSetError, Slave, read_parameter_set, write_parameter_set
+from uav_track.paths import ROOT
 
 SMALL = {"airspeed": 2.0, "course": math.radians(20.0), "altitude": 5.0}
 STEP_CAP = 300.0  # s: a step response is flown until it has settled, at most this long
@@ -472,8 +470,8 @@ def written_set(result: Identification, declared: "writing.Declared", base: Para
     return {**base.controller, **lags, **{n: v for n, (v, _) in limits.items()}}, lags, limits
 
 
-def main(argv=None) -> int:
-    parser = _OneLineParser(description=__doc__.split("\n")[0])
+def main(argv=None, prog=None) -> int:
+    parser = _OneLineParser(prog=prog, description=__doc__.split("\n")[0])
     parser.add_argument("--fmu", default=os.path.join(ROOT, "target", "fmu", "UavPlant.fmu"),
                         help="the plant FMU (default: target/fmu/UavPlant.fmu)")
     parser.add_argument("--plant", type=_assignment, action="append", default=[], metavar="NAME=VALUE",

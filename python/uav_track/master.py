@@ -16,7 +16,7 @@ Two layers:
 
 Example::
 
-    from cosim import connect_by_name
+    from uav_track.master import connect_by_name
 
     result = connect_by_name("target/fmu/UavPlant.fmu", "target/fmu/TrackingController.fmu",
                              step=0.2, duration=300.0,

@@ -21,20 +21,18 @@ import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from cosim import ParameterSet, connect_by_name, read_parameter_set  # noqa: E402
-from fly_paper_scenario import _number, _OneLineParser  # noqa: E402
-from identify_autopilot import _assignment  # noqa: E402
-
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+from uav_track.fly import _number, _OneLineParser
+from uav_track.identify.autopilot import _assignment
+from uav_track.master import ParameterSet, connect_by_name, read_parameter_set
+from uav_track.paths import ROOT
 
 
 def told(name: str) -> bool:
     return name == "link.latency" or name.startswith("autopilot.")
 
 
-def main(argv=None) -> int:
-    parser = _OneLineParser(description=__doc__.split("\n")[0])
+def main(argv=None, prog=None) -> int:
+    parser = _OneLineParser(prog=prog, description=__doc__.split("\n")[0])
     parser.add_argument("--fmu", default=os.path.join(ROOT, "target", "fmu", "UavPlant.fmu"))
     parser.add_argument("--controller", default=os.path.join(ROOT, "target", "fmu", "TrackingController.fmu"))
     parser.add_argument("--params", default=None)

@@ -50,7 +50,7 @@ from typing import Any
 
 import numpy as np
 
-from cosim import CoSimulationError, Slave, connect_by_name, inclined_orbit
+from uav_track.master import CoSimulationError, Slave, connect_by_name, inclined_orbit
 
 METRICS = (
     "max_distance",

@@ -38,9 +38,10 @@ from typing import Any, Callable
 
 import cloudpickle
 
-HERE = os.path.dirname(os.path.abspath(__file__))
+HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # the uav_track folder
 #: The worker code, in import order (campaign_run imports cosim).
 MODULES = ("cosim", "campaign_run")
+FILES = {"cosim": "master.py", "campaign_run": os.path.join("campaign", "run.py")}
 
 
 def bundle(folder: str = HERE) -> dict[str, Any]:
@@ -48,7 +49,7 @@ def bundle(folder: str = HERE) -> dict[str, Any]:
     modules = []
     digest = hashlib.sha256()
     for name in MODULES:
-        with open(os.path.join(folder, f"{name}.py"), "rb") as f:
+        with open(os.path.join(folder, FILES[name]), "rb") as f:
             source = f.read()
         modules.append((name, source))
         digest.update(name.encode() + b"\0" + source + b"\0")

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from identify_experiments import G, Flight, IdentificationError, rate
+from uav_track.identify.experiments import G, Flight, IdentificationError, rate
 
 ONSET = 1e-4  # a channel has answered when it has moved by this fraction of its step
 #: a big step whose peak rate grew by less than this share of the step ratio hit a limit

@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 
-from cosim import inclined_orbit
+from uav_track.master import inclined_orbit
 
 __all__ = ["inclined_orbit", "orbit", "line", "racetrack", "figure_eight", "weave", "write_csv",
            "racetrack_lap_time", "survey_racetrack_waypoints"]

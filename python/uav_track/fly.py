@@ -28,10 +28,9 @@ import time as wallclock
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from cosim import ParameterSet, ParameterSetError, Slave, connect_by_name, inclined_orbit as reference, read_parameter_set, wind_vector  # noqa: E402
+from uav_track.master import ParameterSet, ParameterSetError, Slave, connect_by_name, inclined_orbit as reference, read_parameter_set, wind_vector
+from uav_track.paths import ROOT
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # The values of TrackingController's trajectory.kind.
 TRAJECTORY_KINDS = ["inclinedOrbit", "line", "racetrack", "figureEight", "file", "input"]
 ULTIMATE_BOUND = 10.0  # N/ell = (1 m/s) / (0.1 1/s), the paper's Section III-A
@@ -243,8 +242,8 @@ def _name_map(parser, path):
     return data
 
 
-def main(argv=None):
-    parser = _OneLineParser(description=__doc__.split("\n")[0])
+def main(argv=None, prog=None):
+    parser = _OneLineParser(prog=prog, description=__doc__.split("\n")[0])
     parser.add_argument("--step", type=_number("positive"), default=0.2, help="communication step in s (paper: 0.2)")
     parser.add_argument("--duration", type=_number("positive"), default=300.0, help="flight time in s (default 300)")
     parser.add_argument("--wind", type=_number("nonnegative"), default=None, help="steady wind speed in m/s (paper: 3)")

@@ -38,15 +38,14 @@ import sys
 import time
 from typing import Any, Callable
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import campaign_run  # noqa: E402
-import campaign_ship  # noqa: E402
-import campaign_spec  # noqa: E402
-from campaign_run import METRICS, FmuBlob  # noqa: E402
-from campaign_spec import Campaign, SpecError  # noqa: E402
-from fly_paper_scenario import _OneLineParser  # noqa: E402  (bad arguments: one line, exit 2)
+from uav_track.campaign import run as campaign_run
+from uav_track.campaign import ship as campaign_ship
+from uav_track.campaign import spec as campaign_spec
+from uav_track.campaign.run import METRICS, FmuBlob
+from uav_track.campaign.spec import Campaign, SpecError
+from uav_track.fly import _OneLineParser  # (bad arguments: one line, exit 2)
+from uav_track.paths import ROOT
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 HERE = os.path.dirname(os.path.abspath(__file__))
 HEAD = ["run", "seed", "status", "pass"]
 TAIL = ["reference", "message", "plant_guid", "controller_guid", "campaign"]
@@ -296,8 +295,8 @@ def _integer(minimum: int):
     return parse
 
 
-def main(argv=None) -> int:
-    parser = _OneLineParser(prog="campaign", description=__doc__.split("\n")[0])
+def main(argv=None, prog=None) -> int:
+    parser = _OneLineParser(prog=prog or "campaign", description=__doc__.split("\n")[0])
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_OneLineParser)
     run = sub.add_parser("run", help="fly a campaign")
     run.add_argument("spec", help="campaign spec (TOML)")
@@ -319,7 +318,7 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
 
     if args.command == "report":
-        import campaign_report
+        from uav_track.campaign import report as campaign_report
 
         try:
             html = campaign_report.write_report(args.results, args.out)

@@ -7,9 +7,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "benches"))
-import soak  # noqa: E402
+import soak
 
 
 def test_an_hour_in_turbulence_stays_finite_bounded_and_the_same_size(built_fmus, figures):
