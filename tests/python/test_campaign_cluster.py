@@ -1,6 +1,6 @@
 """Campaigns on a Dask cluster started the ordinary way: `dask scheduler` and two `dask worker`
-processes (default threads: one per core) on 127.0.0.1, none of which has the project's files on
-its path; a worker killed mid-run; runs that did not fly (not results, a non-zero exit, retried
+processes (default threads: one per core) on 127.0.0.1, the workers flying with the installed
+package and the scheduler importing none of it; a worker killed mid-run; runs that did not fly (not results, a non-zero exit, retried
 by --resume); several flights at once in one process (an FMU instance pair per thread)."""
 
 from __future__ import annotations
@@ -50,7 +50,7 @@ def _stop(process: subprocess.Popen) -> None:
 @pytest.fixture
 def dask_cluster(tmp_path, request):
     """`dask scheduler` + two `dask worker` processes on 127.0.0.1 (free ports), started in an
-    empty folder with a clean environment (no PYTHONPATH: the workers cannot import our code).
+    empty folder with a clean environment (no PYTHONPATH: the workers import the installed package).
     Returns (scheduler address, the two worker processes); every process is killed at the end."""
     home = tmp_path / "cluster-home"
     home.mkdir()
@@ -111,8 +111,15 @@ def test_a_dask_cluster_started_the_ordinary_way_flies_the_campaign_through_a_ki
     assert out.read_bytes() == local.read_bytes()
     rows = rows_of(out)
     assert sum(r["status"] == "failed" and "maxThrust" in r["message"] for r in rows) == N_SMALL // 2
-    # The code came as data into the surviving worker's scratch folder, not from our tree.
-    assert list((home / "w1").rglob("uav-campaign-code-*/campaign_run.py"))
+    # The surviving worker flew with the installed package; the scheduler never imported it.
+    from distributed import Client
+
+    from uav_track.campaign import run, ship
+
+    with Client(address, timeout="30s") as client:
+        flown_by = client.run(ship.ByValue(lambda: __import__("sys").modules["uav_track.campaign.run"].__file__))
+        assert list(flown_by.values()) == [run.__file__], flown_by
+        assert client.run_on_scheduler(ship.ByValue(lambda: "uav_track" in __import__("sys").modules)) is False
 
 
 def test_runs_that_did_not_fly_are_no_results_exit_non_zero_and_resume_flies_them(reference, tmp_path):
@@ -187,22 +194,14 @@ def test_threads_of_one_process_fly_at_once_each_with_its_own_instance_pair(plan
         campaign_run.forget()
 
 
-def test_the_shipped_code_imports_no_project_module_it_does_not_ship():
-    """Workers have only what campaign_ship.bundle() sends: a module of examples/ imported by
-    the shipped ones (at any depth of their code) must be shipped too."""
-    import ast
+def test_a_worker_whose_package_is_not_the_clients_flies_nothing():
+    """A task as the scheduler and a worker receive it (pickled by value) checks the client's
+    code version against the worker's installed package before it flies."""
+    import pickle
 
-    from uav_track.campaign import ship as campaign_ship
+    from uav_track.campaign import ship
 
-    examples = Path(campaign_ship.HERE)
-    code = campaign_ship.bundle()
-    assert [name for name, _ in code["modules"]] == list(campaign_ship.MODULES)
-    for name, source in code["modules"]:
-        imported = set()
-        for node in ast.walk(ast.parse(source)):
-            if isinstance(node, ast.Import):
-                imported |= {a.name.split(".")[0] for a in node.names}
-            elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
-                imported.add(node.module.split(".")[0])
-        ours = {m for m in imported if (examples / f"{m}.py").exists()}
-        assert ours <= set(campaign_ship.MODULES[:campaign_ship.MODULES.index(name)]), (name, ours)
+    fly = pickle.loads(pickle.dumps(ship.remote("fly")))
+    with pytest.raises(RuntimeError, match=r"this worker's uav_track \(.*\) is not the client's \(code 000000000000\)"):
+        fly("0" * 64, None, None, {})
+    assert len(ship.code_version()) == 64 and ship.code_version() == ship.code_version(ship.PACKAGE)

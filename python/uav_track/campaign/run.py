@@ -7,8 +7,8 @@ and each of its threads keeps its own plant and controller instance per FMU pair
 multi-threaded worker (``dask worker``'s default) flies one run per thread in parallel. After a
 failed run the thread's pair is freed and its next run instantiates again from the same
 extracted folders. A plant or controller made with PythonFMU (it runs Python in this
-interpreter) flies one run at a time per process. On a cluster this module arrives as data
-(``examples/campaign_ship.py``).
+interpreter) flies one run at a time per process. On a cluster the workers import it from the
+installed package; its tasks reach them by value (``uav_track.campaign.ship``).
 
 :func:`fly` measures a run from the plant's position and the trajectory's own formula (eq. (16),
 ``cosim.inclined_orbit``, with the controller's trajectory parameters), not from the controller's
@@ -96,7 +96,7 @@ class FmuBlob:
 
     def wire(self) -> tuple[str, str, str, bytes]:
         """The blob as plain data, for a task graph the Dask scheduler unpickles without this
-        module (``examples/campaign_ship.py``)."""
+        module (``uav_track.campaign.ship``)."""
         return (self.name, self.sha256, self.guid, self.data)
 
     @classmethod

@@ -8,8 +8,8 @@
 ``run`` reads a spec (TOML, see ``examples/campaign_spec.py`` and ``examples/campaign_winds.toml``),
 validates all of it against the FMUs' model descriptions before any run, and flies every run on a
 Dask cluster: by default a ``LocalCluster`` with one single-threaded worker process per core,
-started and stopped here; ``--scheduler ADDRESS`` uses an existing cluster instead (the FMUs and
-the worker code are sent to it: no shared file system is needed). Results are appended to a CSV
+started and stopped here; ``--scheduler ADDRESS`` uses an existing cluster instead (the FMUs are
+sent to it: no shared file system is needed). Results are appended to a CSV
 file (default ``out/campaign/<spec>.csv``) as they arrive, one row per run: run index, seed,
 status, pass, the inputs, the FMU parameters set, the metrics (``examples/campaign_run.py``), the
 failure message, the FMU GUIDs and the campaign's fingerprint. When every run is done the file
@@ -17,8 +17,8 @@ is rewritten in run order, so the same spec and seed give the same file. ``--res
 campaign that was killed: the runs already in the file are kept, the others flown. A run that
 never flew (a worker lost after the retries, a task the cluster could not deliver) is no row:
 ``run`` exits with status 3 naming how many and the first error, and ``--resume`` flies them.
-Any Dask cluster works: the worker code and the FMUs travel as data, and the scheduler imports
-none of our modules (``examples/campaign_ship.py``; ``docs/campaign-cluster.md``).
+Any Dask cluster works whose workers have the package installed: the FMUs travel as data, and
+the scheduler imports none of our modules (``uav_track.campaign.ship``; ``docs/campaign-cluster.md``).
 Beside it, ``<results>.json`` records the spec, factors, scenario and FMU paths for the report.
 
 ``check`` validates a spec and prints how many runs it has. ``report`` turns a results file into
@@ -188,11 +188,11 @@ def run_campaign(
         if progress:
             log(f"{summary['workers']} Dask workers; dashboard {client.dashboard_link} (if bokeh is installed)")
         flying = time.perf_counter()
-        # The worker code and the FMUs travel as data, each one future; the task functions by
-        # value: the scheduler and workers need none of our files (examples/campaign_ship.py).
-        code = campaign_ship.bundle()
+        # The FMUs travel as data, each one future; the task functions by value, so the
+        # scheduler needs none of our code; the workers fly with the installed package, the
+        # same code as this one (campaign/ship.py).
+        version = campaign_ship.code_version()
         hold = campaign_ship.hold()
-        code_future = client.submit(hold, code, key=f"code-{code['sha256']}", pure=False)
         futures_blobs = [client.submit(hold, b.wire(), key=f"fmu-{b.sha256}", pure=False) for b in blobs]
         fly = campaign_ship.remote("fly")
         base = {"scenario": campaign.scenario, "name_map": campaign.name_map}
@@ -203,7 +203,7 @@ def run_campaign(
             chunk = pending[start:start + SUBMIT_CHUNK]
             tasks = [{**base, "run": r.run, "plant": r.plant, "controller": r.controller} for r in chunk]
             n = len(chunk)
-            submitted = client.map(fly, [code_future] * n, [futures_blobs[0]] * n, [futures_blobs[1]] * n, tasks,
+            submitted = client.map(fly, [version] * n, [futures_blobs[0]] * n, [futures_blobs[1]] * n, tasks,
                                    key=[f"run-{fingerprint}-{r.run}" for r in chunk], pure=False)
             futures.update(zip(submitted, chunk))
         show(len(done), counts["failed"], counts["passed"])
