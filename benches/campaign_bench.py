@@ -7,7 +7,7 @@ per worker, and the speed-up over 1 worker.
     .venv/bin/python benches/campaign_bench.py --runs 100      # a quick check
 
 The runs are random winds (0..6 m/s from any direction) with light turbulence of a seed per
-run (Latin hypercube, seed 1), flown through examples/campaign.py's run_campaign exactly as the
+run (Latin hypercube, seed 1), flown through uav_track.campaign.runner's run_campaign exactly as the
 command does. "CPU per run" is the workers' process time per flight (what a run costs, whatever
 the load). "flying" is the time from the first task to the last result (the cluster is up);
 "total" includes starting and stopping the LocalCluster. On a machine shared with other work

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """fmpy-side benchmark: cost of one fmi2DoStep of each packaged FMU called through fmpy/ctypes,
-and the wall time of the paper's 300 s closed loop through the examples/cosim.py master.
+and the wall time of the paper's 300 s closed loop through the uav_track.master master.
 
     .venv/bin/python benches/fmpy_bench.py        (after cargo run --release -p fmu-build)
 
@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import os
 import statistics
-import sys
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -52,7 +51,7 @@ def main():
         c = per_step(CONTROLLER, step, {"position.north": 1.0, "position.east": 190.0})
         p = per_step(PLANT, step, {"environment.windEast": 3.0})
         print(f"  h = {step:5.2f} s   TrackingController {c:8.2f} us   UavPlant {p:8.2f} us")
-    print("paper scenario, 300 s of flight through examples/cosim.py (fmpy), wall time (median of 3):")
+    print("paper scenario, 300 s of flight through uav_track.master (fmpy), wall time (median of 3):")
     for step in (0.2, 0.02):
         print(f"  h = {step:5.2f} s   {closed_loop(step):6.2f} s")
 

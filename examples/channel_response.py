@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """How a plant's autopilot follows a sinusoidal command on one channel, at one frequency.
 
-Flies a plant FMU alone (through examples/cosim.py) from its trimmed start, holding two channels
+Flies a plant FMU alone (through uav_track.master) from its trimmed start, holding two channels
 at their trim commands and moving the third, ``--channel`` (airspeed, altitude or course), as
 ``trim + A sin(w t)``; after the transient it fits the response and prints the channel's gain
 and phase at w, the first-order lag T whose phase that is (tan(phase) = -w T) and the gain such
@@ -24,7 +24,8 @@ import sys
 
 import numpy as np
 
-from uav_track.master import FMICallException, ParameterSetError, Slave, read_parameter_set
+from uav_track.master import FMICallException, Slave
+from uav_track.parameter_sets import ParameterSetError, read_parameter_set
 
 CHANNELS = {"airspeed": "command.airspeed", "altitude": "command.altitude", "course": "command.course"}
 

@@ -3,7 +3,7 @@
 per master kind and per communication step, in one run.
 
 Two masters over the packaged FMUs (fmpy, FMI 2.0): Gauss-Seidel with the controller stepped
-first (as examples/cosim.py connect_by_name; told ``sameStep``) and parallel / Jacobi (both FMUs
+first (as uav_track.master connect_by_name; told ``sameStep``) and parallel / Jacobi (both FMUs
 step on the values exchanged at the same point, as libcosim does; told ``nextStep``). Each row
 flies the paper's scenario (3 m/s wind) or the plant's own parameter set, and prints max / RMS
 of |eta - eta_d| after two orbits, computed from the plant's position and eq. (16).
@@ -24,7 +24,8 @@ import sys
 
 import numpy as np
 
-from uav_track.master import Slave, _connections, inclined_orbit, read_parameter_set
+from uav_track.master import Slave, _connections, inclined_orbit
+from uav_track.parameter_sets import read_parameter_set
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PAPER_WIND = {"environment.windEast": 3.0}

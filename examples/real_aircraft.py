@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Issue 17's table on real aircraft: TrackingController.fmu flying JsbsimPlant.fmu (JSBSim's c172x
-under c172ap.xml, the c310 under c310ap.xml) through the fmpy master of examples/cosim.py.
+under c172ap.xml, the c310 under c310ap.xml) through the fmpy master of uav_track.master.
 
 For each aircraft, each wind (calm; 5 m/s from the west = environment.windEast 5) and each way of
 telling the controller about the autopilot (``untold``: the controller's defaults plus the
@@ -31,7 +31,8 @@ import time as wallclock
 
 import numpy as np
 
-from uav_track.master import ParameterSet, ParameterSetError, connect_by_name, read_parameter_set
+from uav_track.master import connect_by_name
+from uav_track.parameter_sets import ParameterSet, ParameterSetError, read_parameter_set
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 AIRCRAFT = ("c172x", "c310")

@@ -4,14 +4,13 @@
     .venv/bin/python examples/trajectory_gallery.py            # writes docs/trajectory_gallery.png
 
 UavPlant at 5 Hz in 3 m/s of wind from the west, 300 s; the true curves come from
-examples/trajectory_curves.py (written from the kinds' definitions, not from the controller);
+uav_track.trajectory_curves (written from the kinds' definitions, not from the controller);
 `input` is TrajectoryGenerator.fmu's figure-eight, stepped in the same master loop.
 """
 
 from __future__ import annotations
 
 import os
-import sys
 import tempfile
 
 import numpy as np

@@ -10,9 +10,10 @@
 
 from __future__ import annotations
 
-import argparse
 import importlib
 import sys
+
+from uav_track.arguments import OneLineParser
 
 #: command -> (module whose main(argv) runs it, one line of help)
 COMMANDS = {
@@ -23,16 +24,9 @@ COMMANDS = {
 }
 
 
-class _Parser(argparse.ArgumentParser):
-    """Bad arguments get one line on stderr and exit status 2, without the usage block."""
-
-    def error(self, message):
-        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
-
-
-def _parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="uav-track", description="The Python tooling of the UAV trajectory-tracking FMUs.",
-                     epilog="uav-track COMMAND --help lists the options of a command.")
+def _parser() -> OneLineParser:
+    parser = OneLineParser(prog="uav-track", description="The Python tooling of the UAV trajectory-tracking FMUs.",
+                          epilog="uav-track COMMAND --help lists the options of a command.")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name, (_, help) in COMMANDS.items():
         sub.add_parser(name, help=help, add_help=False)

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Fly the paper's scenario (Sun, Beard, Pack, Section III) with the packaged FMUs and draw Fig. 3.
 
-UavPlant.fmu and TrackingController.fmu are connected by name through fmpy (examples/cosim.py,
+UavPlant.fmu and TrackingController.fmu are connected by name through fmpy (uav_track.master,
 Gauss-Seidel, controller first) and flown from the paper's start, (-60, -40) m at 100 m heading
 north at 15 m/s, along the inclined orbit of eq. (16) in a 3 m/s wind from the west. Writes
 
@@ -13,13 +13,12 @@ north at 15 m/s, along the inclined orbit of eq. (16) in a 3 m/s wind from the w
 and prints the tracking figures beside the paper's. The distance to the reference is computed
 here from the plant's position and eq. (16), not read back from the controller.
 
-Run through ``scripts/fly-paper-scenario.sh`` (which builds the FMUs first), or directly once
-``target/fmu/*.fmu`` exist.
+Run through ``scripts/fly-paper-scenario.sh`` (which builds the FMUs first), or as
+``uav-track fly`` once ``target/fmu/*.fmu`` exist.
 """
 
 from __future__ import annotations
 
-import argparse
 import csv
 import math
 import os
@@ -28,7 +27,9 @@ import time as wallclock
 
 import numpy as np
 
-from uav_track.master import ParameterSet, ParameterSetError, Slave, connect_by_name, inclined_orbit as reference, read_parameter_set, wind_vector
+from uav_track.arguments import OneLineParser, number
+from uav_track.master import Slave, connect_by_name, inclined_orbit as reference, wind_vector
+from uav_track.parameter_sets import ParameterSet, ParameterSetError, read_parameter_set
 from uav_track.paths import ROOT
 
 # The values of TrackingController's trajectory.kind.
@@ -198,34 +199,6 @@ def general_aviation_lags(plant_fmu, plant_start):
     }
 
 
-def _number(kind):
-    """An argparse type: a finite float that is positive (``"positive"``) or >= 0 (``"nonnegative"``)
-    or any finite value (``"finite"``), so a bad value is one line from argparse, not a traceback."""
-
-    def parse(text):
-        try:
-            value = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-        if not math.isfinite(value):
-            raise argparse.ArgumentTypeError(f"{text!r} is not finite")
-        if kind == "positive" and value <= 0.0:
-            raise argparse.ArgumentTypeError(f"{text!r} must be > 0")
-        if kind == "nonnegative" and value < 0.0:
-            raise argparse.ArgumentTypeError(f"{text!r} must be >= 0")
-        return value
-
-    parse.__name__ = f"{kind} number"
-    return parse
-
-
-class _OneLineParser(argparse.ArgumentParser):
-    """Bad arguments get one line on stderr and exit status 2, without the usage block."""
-
-    def error(self, message):
-        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
-
-
 def _name_map(parser, path):
     """The --name-map file as a dict of strings (a bad file: one line from the parser)."""
     if path is None:
@@ -243,14 +216,14 @@ def _name_map(parser, path):
 
 
 def main(argv=None, prog=None):
-    parser = _OneLineParser(prog=prog, description=__doc__.split("\n")[0])
-    parser.add_argument("--step", type=_number("positive"), default=0.2, help="communication step in s (paper: 0.2)")
-    parser.add_argument("--duration", type=_number("positive"), default=300.0, help="flight time in s (default 300)")
-    parser.add_argument("--wind", type=_number("nonnegative"), default=None, help="steady wind speed in m/s (paper: 3)")
-    parser.add_argument("--wind-from", type=_number("finite"), default=None, help="direction the wind blows from, deg (paper: 270 = west)")
+    parser = OneLineParser(prog=prog, description=__doc__.split("\n")[0])
+    parser.add_argument("--step", type=number("positive"), default=0.2, help="communication step in s (paper: 0.2)")
+    parser.add_argument("--duration", type=number("positive"), default=300.0, help="flight time in s (default 300)")
+    parser.add_argument("--wind", type=number("nonnegative"), default=None, help="steady wind speed in m/s (paper: 3)")
+    parser.add_argument("--wind-from", type=number("finite"), default=None, help="direction the wind blows from, deg (paper: 270 = west)")
     parser.add_argument("--turbulence", action="store_true", help="add Dryden turbulence (light)")
-    parser.add_argument("--ell", type=_number("nonnegative"), default=None, help="override the controller gain ell")
-    parser.add_argument("--latency", type=_number("nonnegative"), default=None, metavar="S",
+    parser.add_argument("--ell", type=number("nonnegative"), default=None, help="override the controller gain ell")
+    parser.add_argument("--latency", type=number("nonnegative"), default=None, metavar="S",
                         help="transport delay of the commands in s, 0..5 (UavPlant link.latency); the controller "
                         "is told it and compensates (TrackingController link.latency) unless --no-compensation")
     parser.add_argument("--autopilot", choices=["fast", "general-aviation"], default=None,
@@ -267,7 +240,7 @@ def main(argv=None, prog=None):
                         help="do not tell the controller the latency, the link's hold or the autopilot's lags "
                         "(the paper's law)")
     parser.add_argument("--params", metavar="FILE", default=None,
-                        help="JSON parameter set for the two FMUs (examples/cosim.py, ParameterSet); "
+                        help="JSON parameter set for the two FMUs (uav_track.parameter_sets.ParameterSet); "
                         "the options above win over it")
     parser.add_argument("--plant", choices=sorted(PLANTS), default="point-mass",
                         help="the plant FMU: point-mass (UavPlant.fmu, the paper's), 6dof (UavPlant6Dof.fmu, "
@@ -292,7 +265,7 @@ def main(argv=None, prog=None):
                         help="the controller FMU (default: TrackingController.fmu in --fmu-dir)")
     parser.add_argument("--name-map", metavar="FILE", default=None,
                         help="JSON object: controller-side name -> plant variable, for a plant whose variables "
-                        "have other names (as examples/cosim.py's connect_by_name takes it)")
+                        "have other names (as uav_track.master's connect_by_name takes it)")
     args = parser.parse_args(argv)
     plant_fmu = args.plant_fmu or os.path.join(args.fmu_dir, PLANTS[args.plant])
     controller_fmu = args.controller_fmu or os.path.join(args.fmu_dir, "TrackingController.fmu")
@@ -378,7 +351,7 @@ def main(argv=None, prog=None):
         # Identified values in the parameter file win over the nominal ones.
         controller_start = {**nominal, **controller_start}
     if args.hold:
-        # This master steps the controller first (examples/cosim.py): the plant flies each
+        # This master steps the controller first (uav_track.master): the plant flies each
         # command over the step it was computed for, which the controller compensates.
         controller_start["link.hold"] = "sameStep"
     if args.no_compensation:

@@ -20,7 +20,8 @@ from uav_track.campaign import run as campaign_run
 from uav_track.campaign import runner as campaign
 from uav_track.campaign import spec as campaign_spec
 from uav_track.campaign.spec import SpecError
-from uav_track.master import inclined_orbit, read_parameter_set, wind_vector
+from uav_track.master import inclined_orbit, wind_vector
+from uav_track.parameter_sets import read_parameter_set
 
 ROOT = Path(__file__).resolve().parents[2]
 CLI = [sys.executable, "-m", "uav_track", "campaign"]

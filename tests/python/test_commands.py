@@ -45,7 +45,7 @@ def test_main_job_refuses_bad_arguments_in_one_line(arguments, says):
 
 
 def test_parameter_set_round_trips(tmp_path):
-    from uav_track.master import ParameterSet, read_parameter_set, write_parameter_set
+    from uav_track.parameter_sets import ParameterSet, read_parameter_set, write_parameter_set
 
     written = ParameterSet(
         controller={"ell": 0.2, "useVelocityInput": False},
@@ -68,7 +68,7 @@ def test_parameter_set_round_trips(tmp_path):
     ],
 )
 def test_bad_parameter_files_are_named(tmp_path, text, says):
-    from uav_track.master import ParameterSetError, read_parameter_set
+    from uav_track.parameter_sets import ParameterSetError, read_parameter_set
 
     path = tmp_path / "bad.json"
     path.write_text(text)
@@ -151,3 +151,12 @@ def test_the_console_script_refuses_bad_arguments_in_one_line(arguments, says):
     lines = run.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith(says), run.stderr
     assert run.stdout == ""
+
+
+def test_the_example_script_is_the_main_job():
+    script = os.path.join(ROOT, "examples", "fly_paper_scenario.py")
+    helped = subprocess.run([sys.executable, script, "--help"], capture_output=True, text=True, timeout=60)
+    flown = subprocess.run([*MAIN_JOB, "--help"], capture_output=True, text=True, timeout=60)
+    assert helped.returncode == 0 and helped.stdout.split("\n\n", 1)[1] == flown.stdout.split("\n\n", 1)[1]
+    bad = subprocess.run([sys.executable, script, "--step", "0"], capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 2 and bad.stderr == "fly_paper_scenario.py: error: argument --step: '0' must be > 0 (see --help)\n"

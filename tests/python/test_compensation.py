@@ -185,7 +185,7 @@ def test_a_general_aviation_autopilot_behind_a_latency_both_told(plant_fmu, cont
 
 
 def test_a_general_aviation_autopilot_led_with_the_identified_parameters(plant_fmu, controller_fmu, figures):
-    # The identify command (examples/identify_autopilot.py, shortened flights as in its own
+    # The identify command (uav_track.identify.autopilot, shortened flights as in its own
     # tests) on the same plant, then the paper's flight with what it found.
     from uav_track.identify import autopilot as ident
 

@@ -1,4 +1,4 @@
-"""The master library examples/cosim.py: connect_by_name's recording and ordering, its name map
+"""The master library uav_track.master: connect_by_name's recording and ordering, its name map
 for other plants, and the closed loop of the two FMUs it produces."""
 
 from __future__ import annotations

@@ -5,7 +5,7 @@ in a later garbage collection. The cause: PythonFMU 0.7.0 (the other-plant tests
 run Python inside this interpreter) releases a reference it does not own to its slave module's
 globals at each fmi2Instantiate, which frees them while the module is alive; the next full
 collection (likelier after a failure, whose traceback allocates) walks into the freed dict.
-examples/cosim.py now gives that reference back (``_PythonFmuGuard``). The flights run in a
+uav_track.master now gives that reference back (``_PythonFmuGuard``). The flights run in a
 child process, so a crash is seen as its exit code instead of taking this run down.
 """
 

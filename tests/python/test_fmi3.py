@@ -94,7 +94,7 @@ class Unit:
 
 
 def fly(plant_path: Path, controller_path: Path, step=0.2, duration=300.0):
-    """The Gauss-Seidel loop of examples/cosim.py connect_by_name, for either FMI version."""
+    """The Gauss-Seidel loop of uav_track.master connect_by_name, for either FMI version."""
     plant, controller = Unit(plant_path, "plant"), Unit(controller_path, "controller")
     n = int(round(duration / step))
     try:

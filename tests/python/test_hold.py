@@ -3,7 +3,7 @@ docs/autopilot-compensation.md section 4), per master kind and per FMI version.
 
 A master hands the command the controller outputs at t_k to the plant either for the coming step
 (parallel / Jacobi: libcosim, SSP runners, a real link -> `nextStep`) or for the step that ends
-at t_k (Gauss-Seidel with the controller stepped first, examples/cosim.py -> `sameStep`). The
+at t_k (Gauss-Seidel with the controller stepped first, uav_track.master -> `sameStep`). The
 paper's scenario in its 3 m/s wind; max |eta - eta_d| after two orbits, from the plant's position
 and eq. (16), never read from the controller (whose error.tracking a Jacobi master reads one
 step stale).

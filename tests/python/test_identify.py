@@ -1,4 +1,4 @@
-"""The identify command (examples/identify_autopilot.py) on the packaged UavPlant through fmpy:
+"""The identify command (``uav-track identify``, uav_track.identify.autopilot) on the packaged UavPlant through fmpy:
 it recovers the plant's link latency and the general-aviation autopilot's course time constant,
 tells the heading-rate form from the course form in wind, writes a parameter set the controller
 accepts, and refuses bad input with one line. Flights are shortened to keep CI cheap."""
@@ -8,11 +8,11 @@ from __future__ import annotations
 import math
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 
-from uav_track.master import Slave, read_parameter_set
+from uav_track.master import Slave
+from uav_track.parameter_sets import read_parameter_set
 
 from uav_track.identify import autopilot as ident
 

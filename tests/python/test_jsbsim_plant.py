@@ -18,7 +18,8 @@ import pythonfmu  # noqa: F401
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from uav_track.master import FMICallException, Slave, connect_by_name, read_parameter_set
+from uav_track.master import FMICallException, Slave, connect_by_name
+from uav_track.parameter_sets import read_parameter_set
 
 pytest.importorskip("jsbsim")
 

@@ -1,5 +1,5 @@
 """Property-based tests (Hypothesis) of the Python readers of files a user writes: the parameter
-sets of ``examples/cosim.py`` (JSON) and the campaign specs of ``examples/campaign_spec.py``
+sets of ``uav_track.parameter_sets`` (JSON) and the campaign specs of ``uav_track.campaign.spec``
 (TOML). Every input either reads into values that are finite numbers, booleans or strings, or is
 refused with the reader's one-line exception (ParameterSetError / SpecError) naming the file;
 never another exception, a hang (each input has 60 s) or a non-finite number. Written sets read
@@ -24,7 +24,7 @@ from hypothesis import strategies as st
 
 from uav_track.campaign import spec as campaign_spec
 from uav_track.campaign.spec import SpecError
-from uav_track.master import ParameterSet, ParameterSetError, read_parameter_set, write_parameter_set
+from uav_track.parameter_sets import ParameterSet, ParameterSetError, read_parameter_set, write_parameter_set
 
 EXAMPLES = 300
 FUZZ = settings(max_examples=EXAMPLES, derandomize=True, deadline=None, database=None,

@@ -1,7 +1,7 @@
 """UavPlant6Dof.fmu through fmpy: validation, the 60 s trim hold, the three step responses of
 issue 12 (course 90 deg, altitude +20 m, airspeed +5 m/s: rise time, overshoot, limits), the
 trim failures at initialization, and the controller configured for the Aerosonde
-(examples/aerosonde_6dof.json) flying its orbit through examples/cosim.py.
+(examples/aerosonde_6dof.json) flying its orbit through uav_track.master.
 
 The aircraft starts trimmed, level, heading north at 25 m/s and 100 m; commands are start
 values, so each response is a step at t = 0. Figures are printed in the pytest summary
@@ -17,7 +17,8 @@ import pytest
 from fmpy import simulate_fmu
 from fmpy.validation import validate_fmu
 
-from uav_track.master import connect_by_name, inclined_orbit, read_parameter_set
+from uav_track.master import connect_by_name, inclined_orbit
+from uav_track.parameter_sets import read_parameter_set
 from uav_track.master import Slave
 from support import expect_parameter_refused, wrap
 

@@ -27,7 +27,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from uav_track.master import connect_by_name, inclined_orbit, read_parameter_set
+from uav_track.master import connect_by_name, inclined_orbit
+from uav_track.parameter_sets import read_parameter_set
 
 ROOT = Path(__file__).resolve().parents[2]
 FMU_DIR = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "fmu"

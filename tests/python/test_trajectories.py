@@ -1,6 +1,6 @@
 """Every trajectory kind flown through the packaged FMUs (issue 9, section 5): UavPlant at 5 Hz
 in 3 m/s of wind from the west; after the approach (170 s) the aircraft stays within 3 m of
-the true curve, computed here from each curve's own formula (examples/trajectory_curves.py),
+the true curve, computed here from each curve's own formula (uav_track.trajectory_curves),
 never from the controller's outputs. Plus waypoint files and infeasible trajectories refused at
 fmi2ExitInitializationMode with messages naming what is wrong, and the `input` kind fed by
 TrajectoryGenerator.fmu in one master with the controller and the plant.

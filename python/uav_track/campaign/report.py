@@ -26,7 +26,7 @@ import shlex
 import numpy as np
 
 from uav_track.campaign.run import METRICS
-from uav_track.master import ParameterSet, write_parameter_set
+from uav_track.parameter_sets import ParameterSet, write_parameter_set
 from uav_track.paths import ROOT
 
 

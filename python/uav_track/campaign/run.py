@@ -3,7 +3,7 @@
 The FMUs travel as :class:`FmuBlob` (the ``.fmu`` bytes and their SHA-256), not as paths: no
 shared file system is assumed. Each worker process extracts each FMU once (keyed by its hash)
 and each of its threads keeps its own plant and controller instance per FMU pair, reset with
-``fmi2Reset`` between runs (``cosim.connect_by_name`` reuses :class:`cosim.Slave` objects), so a
+``fmi2Reset`` between runs (``master.connect_by_name`` reuses :class:`master.Slave` objects), so a
 multi-threaded worker (``dask worker``'s default) flies one run per thread in parallel. After a
 failed run the thread's pair is freed and its next run instantiates again from the same
 extracted folders. A plant or controller made with PythonFMU (it runs Python in this
@@ -11,7 +11,7 @@ interpreter) flies one run at a time per process. On a cluster the workers impor
 installed package; its tasks reach them by value (``uav_track.campaign.ship``).
 
 :func:`fly` measures a run from the plant's position and the trajectory's own formula (eq. (16),
-``cosim.inclined_orbit``, with the controller's trajectory parameters), not from the controller's
+``master.inclined_orbit``, with the controller's trajectory parameters), not from the controller's
 outputs; for another ``trajectory.kind`` it falls back to the controller's ``reference.*`` outputs
 and says so in the ``reference`` column. Metrics (:data:`METRICS`):
 
@@ -114,7 +114,7 @@ _folders: dict[str, str] = {}
 _local = threading.local()  # .pairs: {(plant sha, controller sha): (Slave, Slave)} of this thread
 _every_pair: list[tuple[Slave, Slave]] = []  # of all threads, for forget()
 #: FMUs that run Python in this interpreter (PythonFMU) fly one at a time per process: they hold
-#: the GIL anyway, and cosim's repair of PythonFMU's instantiate counts references of the slave
+#: the GIL anyway, and the master's repair of PythonFMU's instantiate counts references of the slave
 #: module, which another thread running that module would disturb.
 _python_fmu = threading.RLock()
 #: How often this process extracted an FMU and instantiated a pair (for the tests and benches).

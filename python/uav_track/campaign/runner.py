@@ -1,17 +1,17 @@
 #!/usr/bin/env python3
 """Robustness campaigns: many closed-loop flights of the packaged FMUs on Dask, and their report.
 
-    campaign.py run SPEC [--out FILE] [--workers N | --scheduler ADDRESS] [--resume] [--seed N]
-    campaign.py check SPEC
-    campaign.py report RESULTS [--out DIR]
+    uav-track campaign run SPEC [--out FILE] [--workers N | --scheduler ADDRESS] [--resume] [--seed N]
+    uav-track campaign check SPEC
+    uav-track campaign report RESULTS [--out DIR]
 
-``run`` reads a spec (TOML, see ``examples/campaign_spec.py`` and ``examples/campaign_winds.toml``),
+``run`` reads a spec (TOML, see ``uav_track.campaign.spec`` and ``examples/campaign_winds.toml``),
 validates all of it against the FMUs' model descriptions before any run, and flies every run on a
 Dask cluster: by default a ``LocalCluster`` with one single-threaded worker process per core,
 started and stopped here; ``--scheduler ADDRESS`` uses an existing cluster instead (the FMUs are
 sent to it: no shared file system is needed). Results are appended to a CSV
 file (default ``out/campaign/<spec>.csv``) as they arrive, one row per run: run index, seed,
-status, pass, the inputs, the FMU parameters set, the metrics (``examples/campaign_run.py``), the
+status, pass, the inputs, the FMU parameters set, the metrics (``uav_track.campaign.run``), the
 failure message, the FMU GUIDs and the campaign's fingerprint. When every run is done the file
 is rewritten in run order, so the same spec and seed give the same file. ``--resume`` continues a
 campaign that was killed: the runs already in the file are kept, the others flown. A run that
@@ -22,14 +22,13 @@ the scheduler imports none of our modules (``uav_track.campaign.ship``; ``docs/c
 Beside it, ``<results>.json`` records the spec, factors, scenario and FMU paths for the report.
 
 ``check`` validates a spec and prints how many runs it has. ``report`` turns a results file into
-``report.html`` and ``report.png`` (``examples/campaign_report.py``).
+``report.html`` and ``report.png`` (``uav_track.campaign.report``).
 
 Run through ``scripts/campaign.sh``, which builds the FMUs and the Python environment first.
 """
 
 from __future__ import annotations
 
-import argparse
 import csv
 import json
 import math
@@ -38,12 +37,12 @@ import sys
 import time
 from typing import Any, Callable
 
+from uav_track.arguments import OneLineParser, integer
 from uav_track.campaign import run as campaign_run
 from uav_track.campaign import ship as campaign_ship
 from uav_track.campaign import spec as campaign_spec
 from uav_track.campaign.run import METRICS, FmuBlob
 from uav_track.campaign.spec import Campaign, SpecError
-from uav_track.fly import _OneLineParser  # (bad arguments: one line, exit 2)
 from uav_track.paths import ROOT
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -279,39 +278,23 @@ def _sort(out: str) -> None:
 # ---- command line -------------------------------------------------------------------------------
 
 
-def _integer(minimum: int):
-    """An argparse type: an integer >= minimum (a bad one is one line from argparse)."""
-
-    def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-        if value < minimum:
-            raise argparse.ArgumentTypeError(f"{text!r} must be >= {minimum}")
-        return value
-
-    parse.__name__ = f"integer >= {minimum}"
-    return parse
-
-
 def main(argv=None, prog=None) -> int:
-    parser = _OneLineParser(prog=prog or "campaign", description=__doc__.split("\n")[0])
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_OneLineParser)
+    parser = OneLineParser(prog=prog or "campaign", description=__doc__.split("\n")[0])
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     run = sub.add_parser("run", help="fly a campaign")
     run.add_argument("spec", help="campaign spec (TOML)")
     run.add_argument("--out", help="results CSV (default out/campaign/<spec name>.csv)")
     group = run.add_mutually_exclusive_group()
-    group.add_argument("--workers", type=_integer(1), help="LocalCluster worker processes (default: one per core)")
+    group.add_argument("--workers", type=integer(1), help="LocalCluster worker processes (default: one per core)")
     group.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler, e.g. tcp://host:8786")
     again = run.add_mutually_exclusive_group()
     again.add_argument("--resume", action="store_true", help="continue the campaign in --out")
     again.add_argument("--overwrite", action="store_true", help="start again even if --out exists")
-    run.add_argument("--seed", type=_integer(0), help="override sampling.seed")
+    run.add_argument("--seed", type=integer(0), help="override sampling.seed")
     run.add_argument("--quiet", action="store_true", help="no progress line")
     check = sub.add_parser("check", help="validate a spec and count its runs")
     check.add_argument("spec")
-    check.add_argument("--seed", type=_integer(0))
+    check.add_argument("--seed", type=integer(0))
     report = sub.add_parser("report", help="HTML and PNG report of a results file")
     report.add_argument("results", help="results CSV of `campaign run`")
     report.add_argument("--out", help="report folder (default: <results without .csv>-report/)")

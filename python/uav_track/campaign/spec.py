@@ -61,7 +61,8 @@ from typing import Any
 import numpy as np
 from fmpy import read_model_description
 
-from uav_track.master import finite_number, read_bounded_text, wind_vector
+from uav_track.master import wind_vector
+from uav_track.parameter_sets import finite_number, read_bounded_text
 
 SECTIONS = ("fmus", "name_map", "scenario", "sampling", "fixed", "factors")
 SCENARIO_DEFAULTS = {"step": 0.2, "duration": 300.0, "settle": 170.0, "bound": 10.0}

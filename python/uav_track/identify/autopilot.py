@@ -3,10 +3,10 @@
 
 Takes any FMI 2.0 Co-Simulation plant with airspeed, course and altitude commands (names mapped
 like ``connect_by_name``'s ``name_map``, ``--map OURS=THEIRS``) and flies it through fmpy
-(examples/cosim.py). Every experiment starts from a fresh instance held on the commands of its
+(uav_track.master). Every experiment starts from a fresh instance held on the commands of its
 initial flight condition until it has **settled** (airspeed, course and altitude each within a
 tolerance over a 10 s window; at most 300 s, else refused naming the channel); the time it took
-is reported. Then (examples/identify_experiments.py flies, examples/identify_fits.py fits):
+is reported. Then (identify/experiments.py flies, identify/fits.py fits):
 
 * **limits**: a small and a big step on airspeed (2 m/s and 25 % of the trim airspeed V0) and
   altitude (5 and 60 m); for the course, two 30 s probes with the command held 90 and 150 deg
@@ -39,7 +39,7 @@ lag and 2 deg; a ramp lag that scatters by more than 30 %) is refused: one line,
 are written only inside the controller's declared ranges (read from ``--controller``'s model
 description): a time constant above the maximum is clipped to it with a note (a smaller lead is
 the safe side). What the aircraft can do becomes the design model's envelope and airframe
-(examples/identify_write.py: bank limit -> ``envelope.maxRoll``, roll rate ->
+(identify/write.py: bank limit -> ``envelope.maxRoll``, roll rate ->
 ``envelope.maxRollRate``, climb-rate limit -> ``envelope.maxFlightPathAngle`` at V0,
 acceleration limit -> ``airframe.maxThrust`` via the airframe's mass and drag, only reported unless
 ``--thrust-limit``: held to it the design model saturates on the JSBSim aircraft), each at 80 % of
@@ -48,9 +48,9 @@ set, whose plant section is also flown; else the controller's declared defaults)
 then tried on the controller (its fmi2ExitInitializationMode, in the plant's wind, must pass; a
 tightened envelope it refuses is dropped with a note, a set it still refuses is not written).
 
-Prints the fits and the controller parameters, writes them as a parameter set (examples/cosim.py,
+Prints the fits and the controller parameters, writes them as a parameter set (uav_track.parameter_sets,
 ``ParameterSet``: the controller section, and the plant parameters flown) that
-``fly_paper_scenario.py --params FILE`` and ``connect_by_name`` accept, and plots the fits.
+``uav-track fly --params FILE`` and ``connect_by_name`` accept, and plots the fits.
 
 A plant that does not settle, diverges or lacks a named variable gets one line and exit status 1;
 bad arguments one line and status 2. Run through ``scripts/identify-autopilot.sh``.
@@ -65,13 +65,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from uav_track.fly import _number, _OneLineParser
+from uav_track.arguments import OneLineParser, assignment, number
 from uav_track.identify import write as writing
-from uav_track.identify.experiments import (CHANNELS, G, OPTIONAL, REQUIRED, UNITS, Flight, IdentificationError,  # noqa: E402,F401
+from uav_track.identify.experiments import (CHANNELS, G, OPTIONAL, REQUIRED, UNITS, Flight, IdentificationError,  # noqa: F401
                                   Plant, delayed, rate, shown, steady_ramp, steady_turn, wrap)
-from uav_track.identify.fits import (CourseForm, FirstOrderFit, Limit, SecondOrderFit,   # noqa: E402,F401
+from uav_track.identify.fits import (CourseForm, FirstOrderFit, Limit, SecondOrderFit,   # noqa: F401
                            course_limit, fit_course_forms, fit_second_order, fit_step, limit, onset)
-from uav_track.master import ParameterSet, ParameterSetError, Slave, read_parameter_set, write_parameter_set
+from uav_track.master import Slave
+from uav_track.parameter_sets import ParameterSet, ParameterSetError, read_parameter_set, write_parameter_set
 from uav_track.paths import ROOT
 
 SMALL = {"airspeed": 2.0, "course": math.radians(20.0), "altitude": 5.0}
@@ -415,15 +416,6 @@ def plot(result: Identification, path: str) -> None:
     plt.close(fig)
 
 
-def _assignment(text: str) -> tuple[str, str]:
-    import argparse
-
-    name, sep, value = text.partition("=")
-    if not sep or not name or not value:
-        raise argparse.ArgumentTypeError(f"{text!r} is not NAME=VALUE")
-    return name, value
-
-
 def _rates(text: str) -> tuple[float, ...]:
     import argparse
 
@@ -471,12 +463,12 @@ def written_set(result: Identification, declared: "writing.Declared", base: Para
 
 
 def main(argv=None, prog=None) -> int:
-    parser = _OneLineParser(prog=prog, description=__doc__.split("\n")[0])
+    parser = OneLineParser(prog=prog, description=__doc__.split("\n")[0])
     parser.add_argument("--fmu", default=os.path.join(ROOT, "target", "fmu", "UavPlant.fmu"),
                         help="the plant FMU (default: target/fmu/UavPlant.fmu)")
-    parser.add_argument("--plant", type=_assignment, action="append", default=[], metavar="NAME=VALUE",
+    parser.add_argument("--plant", type=assignment, action="append", default=[], metavar="NAME=VALUE",
                         help="a plant parameter, e.g. link.latency=0.8, autopilot.kind=1, environment.windEast=3 (repeatable)")
-    parser.add_argument("--map", type=_assignment, action="append", default=[], metavar="OURS=THEIRS",
+    parser.add_argument("--map", type=assignment, action="append", default=[], metavar="OURS=THEIRS",
                         help="the plant's name for one of ours (" + ", ".join(REQUIRED + OPTIONAL) + "); repeatable")
     parser.add_argument("--params", metavar="FILE", default=None,
                         help="an aircraft's parameter set to start from: its plant section is flown (--plant wins), "
@@ -488,12 +480,12 @@ def main(argv=None, prog=None) -> int:
     parser.add_argument("--thrust-limit", action="store_true",
                         help="also write airframe.maxThrust from the acceleration limit (reported otherwise: a design "
                              "model held to the aircraft's own acceleration saturates on the JSBSim aircraft)")
-    parser.add_argument("--step", type=_number("positive"), default=0.02, help="communication step in s (default 0.02)")
+    parser.add_argument("--step", type=number("positive"), default=0.02, help="communication step in s (default 0.02)")
     parser.add_argument("--turn-rates", type=_rates, default=None, metavar="W1,W2,...",
                         help="turn rates of the steady turns, rad/s (default: 30, 50, 65 %% of the turn-rate limit found)")
-    parser.add_argument("--step-duration", type=_number("positive"), default=40.0,
+    parser.add_argument("--step-duration", type=number("positive"), default=40.0,
                         help="s flown at least after each step (on until settled, at most 300 s; default 40)")
-    parser.add_argument("--ramp-duration", type=_number("positive"), default=40.0,
+    parser.add_argument("--ramp-duration", type=number("positive"), default=40.0,
                         help="s of each ramp at least (longer for a slow channel: 5 x its T; default 40)")
     parser.add_argument("--out", default=os.path.join(ROOT, "out", "identified_autopilot.json"),
                         help="parameter set to write (default out/identified_autopilot.json)")
@@ -555,7 +547,7 @@ def main(argv=None, prog=None) -> int:
             os.makedirs(os.path.dirname(path), exist_ok=True)
     plant_desc = ", ".join(f"{k}={v}" for k, v in parameters.items()) or "its defaults"
     write_parameter_set(args.out, ParameterSet(
-        comment=f"identified by examples/identify_autopilot.py from {os.path.basename(args.fmu)} with {plant_desc}"
+        comment=f"identified by uav-track identify from {os.path.basename(args.fmu)} with {plant_desc}"
                 + (f" over {args.params}" if args.params else ""),
         controller=controller, plant=parameters))
     plot(result, args.plot)

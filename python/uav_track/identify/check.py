@@ -2,7 +2,7 @@
 """Fly a plant FMU with TrackingController under a parameter set and print the tracking error
 after two orbits -- to judge what the identify command wrote against nothing told.
 
-    .venv/bin/python examples/identify_check.py --fmu PLANT.fmu [--params FILE] [--plant NAME=VALUE]...
+    .venv/bin/uav-track identify-check --fmu PLANT.fmu [--params FILE] [--plant NAME=VALUE]...
         [--map OURS=THEIRS]... [--untold] [--duration 600] [--step 0.2]
 
 ``--params`` gives both sections (the identify command's output, or an aircraft's set);
@@ -21,9 +21,9 @@ import sys
 
 import numpy as np
 
-from uav_track.fly import _number, _OneLineParser
-from uav_track.identify.autopilot import _assignment
-from uav_track.master import ParameterSet, connect_by_name, read_parameter_set
+from uav_track.arguments import OneLineParser, assignment, number
+from uav_track.master import connect_by_name
+from uav_track.parameter_sets import ParameterSet, read_parameter_set
 from uav_track.paths import ROOT
 
 
@@ -32,17 +32,17 @@ def told(name: str) -> bool:
 
 
 def main(argv=None, prog=None) -> int:
-    parser = _OneLineParser(prog=prog, description=__doc__.split("\n")[0])
+    parser = OneLineParser(prog=prog, description=__doc__.split("\n")[0])
     parser.add_argument("--fmu", default=os.path.join(ROOT, "target", "fmu", "UavPlant.fmu"))
     parser.add_argument("--controller", default=os.path.join(ROOT, "target", "fmu", "TrackingController.fmu"))
     parser.add_argument("--params", default=None)
     parser.add_argument("--base", default=None)
-    parser.add_argument("--plant", type=_assignment, action="append", default=[])
-    parser.add_argument("--map", type=_assignment, action="append", default=[])
+    parser.add_argument("--plant", type=assignment, action="append", default=[])
+    parser.add_argument("--map", type=assignment, action="append", default=[])
     parser.add_argument("--untold", action="store_true")
-    parser.add_argument("--duration", type=_number("positive"), default=None)
-    parser.add_argument("--step", type=_number("positive"), default=0.2)
-    parser.add_argument("--from", dest="start", type=_number("nonnegative"), default=None,
+    parser.add_argument("--duration", type=number("positive"), default=None)
+    parser.add_argument("--step", type=number("positive"), default=0.2)
+    parser.add_argument("--from", dest="start", type=number("nonnegative"), default=None,
                         help="judge from this time on (default: two orbits)")
     args = parser.parse_args(argv)
     try:

@@ -1,4 +1,4 @@
-"""The identify command's flights (examples/identify_autopilot.py): the plant FMU behind a name
+"""The identify command's flights (``uav-track identify``, uav_track.identify.autopilot): the plant FMU behind a name
 map, the wait until it has settled, and the checks that an experiment reached a steady state.
 
 Every experiment starts from a fresh instance (fmi2Reset, then the plant's start values) flown on
@@ -11,8 +11,6 @@ experiment's commands begin.
 from __future__ import annotations
 
 import math
-import os
-import sys
 from dataclasses import dataclass, field
 
 import numpy as np

@@ -1,4 +1,4 @@
-"""The identify command's fits (examples/identify_autopilot.py): first order plus dead time to a
+"""The identify command's fits (``uav-track identify``, uav_track.identify.autopilot): first order plus dead time to a
 step, the limits a pair of steps shows (a rate that does not grow with the step is pinned at a
 limit; the course: two probes holding its error at 90 and 150 deg), a second-order
 bank-limited course loop fitted to the course step and the probes, and the

@@ -1,4 +1,4 @@
-"""The identify command's parameter set (examples/identify_autopilot.py): the controller's
+"""The identify command's parameter set (``uav-track identify``, uav_track.identify.autopilot): the controller's
 declared ranges read from its model description, the identified values clipped into them (with
 a message), what the aircraft with its autopilot can do mapped onto the design model's envelope
 and airframe, and the set tried on the controller (its fmi2ExitInitializationMode, in the plant's wind, must pass).
@@ -27,8 +27,6 @@ the trim airspeed:
 from __future__ import annotations
 
 import math
-import os
-import sys
 
 from uav_track.identify.experiments import G, IdentificationError
 

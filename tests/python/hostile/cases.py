@@ -21,9 +21,9 @@ import sys
 import threading
 from pathlib import Path
 
-import fmi  # noqa: E402
-import fmi3  # noqa: E402
-from fmi import (  # noqa: E402
+import fmi
+import fmi3
+from fmi import (
     CO_SIMULATION,
     CTRL_TO_PLANT,
     ERROR,

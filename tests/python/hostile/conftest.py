@@ -2,14 +2,13 @@
 a directory the child processes are pointed to ($HOSTILE_FMU_DIR)."""
 
 import os
-import sys
 import tempfile
 import zipfile
 from pathlib import Path
 
 import pytest
 
-from hostile_util import FMU_DIR, NAMES  # noqa: E402
+from hostile_util import FMU_DIR, NAMES
 
 
 @pytest.fixture(scope="session")

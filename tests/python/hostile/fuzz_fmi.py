@@ -29,7 +29,7 @@ import sys
 import time
 from pathlib import Path
 
-from fmi import CO_SIMULATION, ERROR, FATAL, NAMES, OK, Library, Log, description, make_callbacks, other_fmu  # noqa: E402
+from fmi import CO_SIMULATION, ERROR, FATAL, NAMES, OK, Library, Log, description, make_callbacks, other_fmu
 
 HEADER = 66
 

@@ -22,9 +22,9 @@ import math
 import sys
 from pathlib import Path
 
-import fmi3 as F  # noqa: E402
-from fmi import ERROR, NAMES, OK, other_fmu  # noqa: E402
-from fuzz_fmi import Failure, Fuzzer, Inst, main  # noqa: E402
+import fmi3 as F
+from fmi import ERROR, NAMES, OK, other_fmu
+from fuzz_fmi import Failure, Fuzzer, Inst, main
 
 DECLARED = ("Float64", "Int32", "Boolean", "String")
 OTHER_TYPES = [t for t in F.TYPES if t not in DECLARED]

@@ -26,7 +26,7 @@ itself did; the hourly figures are reported, not judged); the
 state sizes never changed. A day takes 30-60 s per FMI version here: a bench, not CI;
 tests/python/test_soak.py runs one hour of it per version in CI.
 
-usage: .venv/bin/python benches/soak.py [--fmi 2|3] [--hours 24] [--json FILE]
+usage: .venv/bin/python tests/python/hostile/soak.py [--fmi 2|3] [--hours 24] [--json FILE]
 (build the FMUs first: cargo run --release -p fmu-build)
 """
 

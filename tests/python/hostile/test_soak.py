@@ -1,11 +1,8 @@
-"""One hour of the soak (benches/soak.py) per FMI version: the paper's loop in light turbulence
+"""One hour of the soak (soak.py beside this file) per FMI version: the paper's loop in light turbulence
 through the FMUs' C API, in 10-minute segments. The day-long run is the bench; this keeps its
 properties in CI (about 1.5 s of flying per version)."""
 
 from __future__ import annotations
-
-import sys
-from pathlib import Path
 
 import soak
 

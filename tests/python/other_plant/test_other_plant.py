@@ -1,8 +1,7 @@
 """TrackingController.fmu with a plant that is not ours: PointMassPlant (PythonFMU, other variable
 names, first-order-lag "autopilot"), connected by an explicit name map through
-examples/cosim.py's connect_by_name; and fmpy's container FMU of our two FMUs."""
+uav_track.master's connect_by_name; and fmpy's container FMU of our two FMUs."""
 
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -66,7 +65,7 @@ def test_point_mass_plant_converges(other_plants, velocity):
 
 def test_container_fmu_matches_gauss_seidel(tmp_path):
     """fmpy's container FMU of UavPlant + TrackingController, simulated by fmpy.simulate_fmu, flies
-    the same orbit as examples/cosim.py's Gauss-Seidel master. Tolerance 3 m: the container
+    the same orbit as uav_track.master's Gauss-Seidel master. Tolerance 3 m: the container
     exchanges values in its own order (a command reaches the plant one communication step later
     than in the controller-first Gauss-Seidel master), and one step of delay at 15 m/s and
     h = 0.2 s is at most 3 m along the track (observed: about 1.8 m)."""
