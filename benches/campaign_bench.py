@@ -7,7 +7,7 @@ per worker, and the speed-up over 1 worker.
     .venv/bin/python benches/campaign_bench.py --runs 100      # a quick check
 
 The runs are random winds (0..6 m/s from any direction) with light turbulence of a seed per
-run (Latin hypercube, seed 1), flown through examples/campaign.py's run_campaign exactly as the
+run (Latin hypercube, seed 1), flown through uav_track.campaign.runner's run_campaign exactly as the
 command does. "CPU per run" is the workers' process time per flight (what a run costs, whatever
 the load). "flying" is the time from the first task to the last result (the cluster is up);
 "total" includes starting and stopping the LocalCluster. On a machine shared with other work
@@ -23,9 +23,8 @@ import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(ROOT, "examples"))
-import campaign  # noqa: E402
-import campaign_spec  # noqa: E402
+from uav_track.campaign import runner as campaign
+from uav_track.campaign import spec as campaign_spec
 
 SPEC = """\
 [fmus]

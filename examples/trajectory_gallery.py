@@ -4,21 +4,19 @@
     .venv/bin/python examples/trajectory_gallery.py            # writes docs/trajectory_gallery.png
 
 UavPlant at 5 Hz in 3 m/s of wind from the west, 300 s; the true curves come from
-examples/trajectory_curves.py (written from the kinds' definitions, not from the controller);
+uav_track.trajectory_curves (written from the kinds' definitions, not from the controller);
 `input` is TrajectoryGenerator.fmu's figure-eight, stepped in the same master loop.
 """
 
 from __future__ import annotations
 
 import os
-import sys
 import tempfile
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import trajectory_curves as curves  # noqa: E402
-from cosim import Slave, connect_by_name  # noqa: E402
+from uav_track import trajectory_curves as curves
+from uav_track.master import Slave, connect_by_name
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 FMU = os.path.join(ROOT, "target", "fmu")

@@ -15,7 +15,7 @@ from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave
 from fmpy.validation import validate_fmu
 
-from cosim import connect_by_name
+from uav_track.master import connect_by_name
 
 ROOT = Path(__file__).resolve().parents[2]
 FMU_DIR = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "fmu"
@@ -94,7 +94,7 @@ class Unit:
 
 
 def fly(plant_path: Path, controller_path: Path, step=0.2, duration=300.0):
-    """The Gauss-Seidel loop of examples/cosim.py connect_by_name, for either FMI version."""
+    """The Gauss-Seidel loop of uav_track.master connect_by_name, for either FMI version."""
     plant, controller = Unit(plant_path, "plant"), Unit(controller_path, "controller")
     n = int(round(duration / step))
     try:

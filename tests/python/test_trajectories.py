@@ -1,6 +1,6 @@
 """Every trajectory kind flown through the packaged FMUs (issue 9, section 5): UavPlant at 5 Hz
 in 3 m/s of wind from the west; after the approach (170 s) the aircraft stays within 3 m of
-the true curve, computed here from each curve's own formula (examples/trajectory_curves.py),
+the true curve, computed here from each curve's own formula (uav_track.trajectory_curves),
 never from the controller's outputs. Plus waypoint files and infeasible trajectories refused at
 fmi2ExitInitializationMode with messages naming what is wrong, and the `input` kind fed by
 TrajectoryGenerator.fmu in one master with the controller and the plant.
@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
 
-import trajectory_curves as curves
-from cosim import CoSimulationError, Slave, connect_by_name
+from uav_track import trajectory_curves as curves
+from uav_track.master import CoSimulationError, Slave, connect_by_name
 
 WIND = {"environment.windEast": 3.0}
 CONVERGED = 170.0

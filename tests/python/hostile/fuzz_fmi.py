@@ -29,8 +29,7 @@ import sys
 import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from fmi import CO_SIMULATION, ERROR, FATAL, NAMES, OK, Library, Log, description, make_callbacks, other_fmu  # noqa: E402
+from fmi import CO_SIMULATION, ERROR, FATAL, NAMES, OK, Library, Log, description, make_callbacks, other_fmu
 
 HEADER = 66
 

@@ -1,8 +1,7 @@
 """TrackingController.fmu with a plant that is not ours: PointMassPlant (PythonFMU, other variable
 names, first-order-lag "autopilot"), connected by an explicit name map through
-examples/cosim.py's connect_by_name; and fmpy's container FMU of our two FMUs."""
+uav_track.master's connect_by_name; and fmpy's container FMU of our two FMUs."""
 
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -10,9 +9,7 @@ import pytest
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[2]
-sys.path.insert(0, str(HERE))
-sys.path.insert(0, str(ROOT / "examples"))
-from cosim import inclined_orbit  # noqa: E402
+from uav_track.master import inclined_orbit
 
 PLANT_FMU = ROOT / "target" / "fmu" / "UavPlant.fmu"
 CONTROLLER_FMU = ROOT / "target" / "fmu" / "TrackingController.fmu"
@@ -29,13 +26,13 @@ NAME_MAP = {
 @pytest.fixture(scope="module")
 def other_plants(tmp_path_factory):
     pytest.importorskip("pythonfmu")
-    from build_plants import build
+    from .build_plants import build
 
     return build(tmp_path_factory.mktemp("other_plant"))
 
 
 def fly(plant_fmu, name_map, controller_start=None):
-    from cosim import connect_by_name
+    from uav_track.master import connect_by_name
 
     r = connect_by_name(str(plant_fmu), str(CONTROLLER_FMU), step=0.2, duration=300.0,
                         plant_start={"wind_east": 3.0},  # 3 m/s east wind; start (-60, -40) m,
@@ -68,12 +65,12 @@ def test_point_mass_plant_converges(other_plants, velocity):
 
 def test_container_fmu_matches_gauss_seidel(tmp_path):
     """fmpy's container FMU of UavPlant + TrackingController, simulated by fmpy.simulate_fmu, flies
-    the same orbit as examples/cosim.py's Gauss-Seidel master. Tolerance 3 m: the container
+    the same orbit as uav_track.master's Gauss-Seidel master. Tolerance 3 m: the container
     exchanges values in its own order (a command reaches the plant one communication step later
     than in the controller-first Gauss-Seidel master), and one step of delay at 15 m/s and
     h = 0.2 s is at most 3 m along the track (observed: about 1.8 m)."""
-    from container import create
-    from cosim import connect_by_name
+    from .container import create
+    from uav_track.master import connect_by_name
     from fmpy import simulate_fmu
 
     container = create(PLANT_FMU, CONTROLLER_FMU, tmp_path / "Container.fmu", step=0.2, wind_east=3.0)

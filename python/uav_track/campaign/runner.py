@@ -1,35 +1,34 @@
 #!/usr/bin/env python3
 """Robustness campaigns: many closed-loop flights of the packaged FMUs on Dask, and their report.
 
-    campaign.py run SPEC [--out FILE] [--workers N | --scheduler ADDRESS] [--resume] [--seed N]
-    campaign.py check SPEC
-    campaign.py report RESULTS [--out DIR]
+    uav-track campaign run SPEC [--out FILE] [--workers N | --scheduler ADDRESS] [--resume] [--seed N]
+    uav-track campaign check SPEC
+    uav-track campaign report RESULTS [--out DIR]
 
-``run`` reads a spec (TOML, see ``examples/campaign_spec.py`` and ``examples/campaign_winds.toml``),
+``run`` reads a spec (TOML, see ``uav_track.campaign.spec`` and ``examples/campaign_winds.toml``),
 validates all of it against the FMUs' model descriptions before any run, and flies every run on a
 Dask cluster: by default a ``LocalCluster`` with one single-threaded worker process per core,
-started and stopped here; ``--scheduler ADDRESS`` uses an existing cluster instead (the FMUs and
-the worker code are sent to it: no shared file system is needed). Results are appended to a CSV
+started and stopped here; ``--scheduler ADDRESS`` uses an existing cluster instead (the FMUs are
+sent to it: no shared file system is needed). Results are appended to a CSV
 file (default ``out/campaign/<spec>.csv``) as they arrive, one row per run: run index, seed,
-status, pass, the inputs, the FMU parameters set, the metrics (``examples/campaign_run.py``), the
+status, pass, the inputs, the FMU parameters set, the metrics (``uav_track.campaign.run``), the
 failure message, the FMU GUIDs and the campaign's fingerprint. When every run is done the file
 is rewritten in run order, so the same spec and seed give the same file. ``--resume`` continues a
 campaign that was killed: the runs already in the file are kept, the others flown. A run that
 never flew (a worker lost after the retries, a task the cluster could not deliver) is no row:
 ``run`` exits with status 3 naming how many and the first error, and ``--resume`` flies them.
-Any Dask cluster works: the worker code and the FMUs travel as data, and the scheduler imports
-none of our modules (``examples/campaign_ship.py``; ``docs/campaign-cluster.md``).
+Any Dask cluster works whose workers have the package installed: the FMUs travel as data, and
+the scheduler imports none of our modules (``uav_track.campaign.ship``; ``docs/campaign-cluster.md``).
 Beside it, ``<results>.json`` records the spec, factors, scenario and FMU paths for the report.
 
 ``check`` validates a spec and prints how many runs it has. ``report`` turns a results file into
-``report.html`` and ``report.png`` (``examples/campaign_report.py``).
+``report.html`` and ``report.png`` (``uav_track.campaign.report``).
 
 Run through ``scripts/campaign.sh``, which builds the FMUs and the Python environment first.
 """
 
 from __future__ import annotations
 
-import argparse
 import csv
 import json
 import math
@@ -38,15 +37,14 @@ import sys
 import time
 from typing import Any, Callable
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import campaign_run  # noqa: E402
-import campaign_ship  # noqa: E402
-import campaign_spec  # noqa: E402
-from campaign_run import METRICS, FmuBlob  # noqa: E402
-from campaign_spec import Campaign, SpecError  # noqa: E402
-from fly_paper_scenario import _OneLineParser  # noqa: E402  (bad arguments: one line, exit 2)
+from uav_track.arguments import OneLineParser, integer
+from uav_track.campaign import run as campaign_run
+from uav_track.campaign import ship as campaign_ship
+from uav_track.campaign import spec as campaign_spec
+from uav_track.campaign.run import METRICS, FmuBlob
+from uav_track.campaign.spec import Campaign, SpecError
+from uav_track.paths import ROOT
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 HERE = os.path.dirname(os.path.abspath(__file__))
 HEAD = ["run", "seed", "status", "pass"]
 TAIL = ["reference", "message", "plant_guid", "controller_guid", "campaign"]
@@ -189,11 +187,11 @@ def run_campaign(
         if progress:
             log(f"{summary['workers']} Dask workers; dashboard {client.dashboard_link} (if bokeh is installed)")
         flying = time.perf_counter()
-        # The worker code and the FMUs travel as data, each one future; the task functions by
-        # value: the scheduler and workers need none of our files (examples/campaign_ship.py).
-        code = campaign_ship.bundle()
+        # The FMUs travel as data, each one future; the task functions by value, so the
+        # scheduler needs none of our code; the workers fly with the installed package, the
+        # same code as this one (campaign/ship.py).
+        version = campaign_ship.code_version()
         hold = campaign_ship.hold()
-        code_future = client.submit(hold, code, key=f"code-{code['sha256']}", pure=False)
         futures_blobs = [client.submit(hold, b.wire(), key=f"fmu-{b.sha256}", pure=False) for b in blobs]
         fly = campaign_ship.remote("fly")
         base = {"scenario": campaign.scenario, "name_map": campaign.name_map}
@@ -204,7 +202,7 @@ def run_campaign(
             chunk = pending[start:start + SUBMIT_CHUNK]
             tasks = [{**base, "run": r.run, "plant": r.plant, "controller": r.controller} for r in chunk]
             n = len(chunk)
-            submitted = client.map(fly, [code_future] * n, [futures_blobs[0]] * n, [futures_blobs[1]] * n, tasks,
+            submitted = client.map(fly, [version] * n, [futures_blobs[0]] * n, [futures_blobs[1]] * n, tasks,
                                    key=[f"run-{fingerprint}-{r.run}" for r in chunk], pure=False)
             futures.update(zip(submitted, chunk))
         show(len(done), counts["failed"], counts["passed"])
@@ -280,46 +278,30 @@ def _sort(out: str) -> None:
 # ---- command line -------------------------------------------------------------------------------
 
 
-def _integer(minimum: int):
-    """An argparse type: an integer >= minimum (a bad one is one line from argparse)."""
-
-    def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-        if value < minimum:
-            raise argparse.ArgumentTypeError(f"{text!r} must be >= {minimum}")
-        return value
-
-    parse.__name__ = f"integer >= {minimum}"
-    return parse
-
-
-def main(argv=None) -> int:
-    parser = _OneLineParser(prog="campaign", description=__doc__.split("\n")[0])
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_OneLineParser)
+def main(argv=None, prog=None) -> int:
+    parser = OneLineParser(prog=prog or "campaign", description=__doc__.split("\n")[0])
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     run = sub.add_parser("run", help="fly a campaign")
     run.add_argument("spec", help="campaign spec (TOML)")
     run.add_argument("--out", help="results CSV (default out/campaign/<spec name>.csv)")
     group = run.add_mutually_exclusive_group()
-    group.add_argument("--workers", type=_integer(1), help="LocalCluster worker processes (default: one per core)")
+    group.add_argument("--workers", type=integer(1), help="LocalCluster worker processes (default: one per core)")
     group.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler, e.g. tcp://host:8786")
     again = run.add_mutually_exclusive_group()
     again.add_argument("--resume", action="store_true", help="continue the campaign in --out")
     again.add_argument("--overwrite", action="store_true", help="start again even if --out exists")
-    run.add_argument("--seed", type=_integer(0), help="override sampling.seed")
+    run.add_argument("--seed", type=integer(0), help="override sampling.seed")
     run.add_argument("--quiet", action="store_true", help="no progress line")
     check = sub.add_parser("check", help="validate a spec and count its runs")
     check.add_argument("spec")
-    check.add_argument("--seed", type=_integer(0))
+    check.add_argument("--seed", type=integer(0))
     report = sub.add_parser("report", help="HTML and PNG report of a results file")
     report.add_argument("results", help="results CSV of `campaign run`")
     report.add_argument("--out", help="report folder (default: <results without .csv>-report/)")
     args = parser.parse_args(argv)
 
     if args.command == "report":
-        import campaign_report
+        from uav_track.campaign import report as campaign_report
 
         try:
             html = campaign_report.write_report(args.results, args.out)

@@ -1,4 +1,4 @@
-"""The identify command's parameter set (examples/identify_autopilot.py): the controller's
+"""The identify command's parameter set (``uav-track identify``, uav_track.identify.autopilot): the controller's
 declared ranges read from its model description, the identified values clipped into them (with
 a message), what the aircraft with its autopilot can do mapped onto the design model's envelope
 and airframe, and the set tried on the controller (its fmi2ExitInitializationMode, in the plant's wind, must pass).
@@ -27,11 +27,8 @@ the trim airspeed:
 from __future__ import annotations
 
 import math
-import os
-import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from identify_experiments import G, IdentificationError  # noqa: E402
+from uav_track.identify.experiments import G, IdentificationError
 
 USABLE = 0.8
 
@@ -130,7 +127,7 @@ def try_on_controller(controller_fmu: str, controller: dict, wind: tuple[float, 
     """Initializes the controller with these start values and the wind the plant flew in on its
     wind.* inputs (the trajectory's feasibility is checked in that wind); None if its
     fmi2ExitInitializationMode passed, else the controller's message."""
-    from cosim import FMICallException, Slave
+    from uav_track.master import FMICallException, Slave
 
     c = Slave(controller_fmu, "controller")
     try:
