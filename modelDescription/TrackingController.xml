@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TrackingController" guid="{5ff048b4-97d7-9127-5d3f-7ed2cecd9eb4}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TrackingController" guid="{ce1dabf3-8c05-0772-d486-d5268baf3437}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TrackingController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -31,6 +31,9 @@
     </Unit>
     <Unit name="m/s3">
       <BaseUnit m="1" s="-3"/>
+    </Unit>
+    <Unit name="s2">
+      <BaseUnit s="2"/>
     </Unit>
     <Unit name="kg">
       <BaseUnit kg="1"/>
@@ -317,28 +320,40 @@
     <ScalarVariable name="saturation" valueReference="88" description="Which limits acted in the last step, a bit set (0 = none; saturated = saturation &gt; 0): 1 airspeed, 2 flightPathAngle, 4 roll, 8 rollRate, 16 loadFactor, 32 thrust, 64 singularity guard, 128 invalid input replaced, 256 a latency/lag compensation cut" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.mass" valueReference="89" description="Design-model mass m" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="autopilot.airspeedSecondOrderLead" valueReference="89" description="T2 of a second-order airspeed lead V_c = V_hat + T V_hat&apos; + T2 V_r&apos;&apos; (T = autopilot.airspeedTimeConstant or its estimate, V_r&apos;&apos; the tracked reference&apos;s airspeed acceleration): the inverse of 1/(1 + T s + T2 s^2), or of any channel at the orbit&apos;s frequency w when T and T2 match its response there; 0 = first order" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s2" min="-900.0" max="900.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="autopilot.courseSecondOrderLead" valueReference="90" description="T2 of a second-order course lead chi_c = chi_hat + (first-order lead) + T2 chi_r&apos;&apos; (the tracked reference&apos;s ground-track acceleration); 0 = first order" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s2" min="-900.0" max="900.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="autopilot.altitudeSecondOrderLead" valueReference="91" description="T2 of a second-order altitude lead h_c = h_hat + T h_hat&apos; + T2 h_r&apos;&apos; (h_r&apos;&apos; of the tracked reference); 0 = first order" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s2" min="-900.0" max="900.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="autopilot.altitudeFeedback" valueReference="92" description="Gain k of an outer loop around the autopilot&apos;s altitude hold: the altitude command is corrected by k (h_hat - h), the design model&apos;s altitude (as the aircraft flies it, link.latency ago) minus the measured one; 0 = none (the paper&apos;s open-loop altitude command)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0.0" max="10.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="airframe.mass" valueReference="93" description="Design-model mass m" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0.001" max="100000.0" start="1.56"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.wingArea" valueReference="90" description="Design-model wing area S" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.wingArea" valueReference="94" description="Design-model wing area S" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m2" min="0.0001" max="1000.0" start="0.2589"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.wingSpan" valueReference="91" description="Design-model wing span b" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.wingSpan" valueReference="95" description="Design-model wing span b" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.01" max="100.0" start="1.4224"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.airDensity" valueReference="92" description="Design-model air density rho" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.airDensity" valueReference="96" description="Design-model air density rho" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg/m3" min="0.001" max="10.0" start="1.2682"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.parasiticDrag" valueReference="93" description="Design-model parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.parasiticDrag" valueReference="97" description="Design-model parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.0" max="10.0" start="0.025"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.oswaldEfficiency" valueReference="94" description="Design-model Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.oswaldEfficiency" valueReference="98" description="Design-model Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.01" max="1.0" start="0.9"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.maxLiftCoefficient" valueReference="95" description="Design-model maximum lift coefficient (stall)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.maxLiftCoefficient" valueReference="99" description="Design-model maximum lift coefficient (stall)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.01" max="10.0" start="1.2"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.maxThrust" valueReference="96" description="Design-model thrust limit" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.maxThrust" valueReference="100" description="Design-model thrust limit" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" min="0.0" max="1000000.0" start="10.0"/>
     </ScalarVariable>
   </ModelVariables>

@@ -30,6 +30,13 @@ struct LagPlant {
     bank_lag: f64,
     bank_limit: f64,
     bank: f64,
+    /// T₂ > 0: the altitude channel is of second order, T₂ h″ + T_h h′ + h = h_c (a resonant
+    /// altitude hold), with the climb rate `climb_rate` its state.
+    altitude_t2: f64,
+    climb_rate: f64,
+    /// Sink rate per unit of (1 − cos bank), m/s: the lift an altitude hold loses in a turn
+    /// before it answers (JSBSim's c172x droops and drifts in a steady turn).
+    bank_sink: f64,
 }
 
 impl LagPlant {
@@ -46,6 +53,9 @@ impl LagPlant {
             bank_lag: 0.0,
             bank_limit: 1.0,
             bank: 0.0,
+            altitude_t2: 0.0,
+            climb_rate: 0.0,
+            bank_sink: 0.0,
         }
     }
 
@@ -74,6 +84,9 @@ impl LagPlant {
     }
 
     fn climb(&self, command: &Vector3<f64>) -> f64 {
+        if self.altitude_t2 > 0.0 {
+            return self.climb_rate;
+        }
         let [_, _, th] = self.lags;
         let c = if th > 0.0 {
             (command[2] - self.altitude) / th
@@ -110,6 +123,14 @@ impl LagPlant {
             self.north += v[0] * dt;
             self.east += v[1] * dt;
             self.altitude += climb * dt;
+            if self.altitude_t2 > 0.0 {
+                let [_, _, th] = self.lags;
+                let sink = self.bank_sink * (1.0 - self.bank.cos());
+                self.climb_rate += ((command[2] - self.altitude - th * self.climb_rate)
+                    / self.altitude_t2
+                    - sink / self.altitude_t2.sqrt())
+                    * dt;
+            }
             self.heading += heading_rate * dt;
             self.airspeed += (command[0] - self.airspeed) / tv * dt;
         }
@@ -126,6 +147,8 @@ impl LagPlant {
 
 struct Flight {
     max_error: f64,
+    /// Max |h − h_d| over the same time, m.
+    max_vertical: f64,
     time_constants: Vector3<f64>,
 }
 
@@ -141,6 +164,7 @@ fn fly(plant: LagPlant, delay: usize, told: Compensation, duration: f64, from: f
     let mut command = Vector3::new(plant.airspeed, plant.course(), plant.altitude);
     let mut in_flight = VecDeque::from(vec![command; delay]);
     let mut max_error: f64 = 0.0;
+    let mut max_vertical: f64 = 0.0;
     let steps = (duration / step).round() as usize;
     for k in 0..=steps {
         let t = k as f64 * step;
@@ -151,6 +175,7 @@ fn fly(plant: LagPlant, delay: usize, told: Compensation, duration: f64, from: f
         let o = controller.outputs(&measured);
         if t >= from {
             max_error = max_error.max(o.error_tracking);
+            max_vertical = max_vertical.max((plant.altitude + o.reference[2]).abs());
         }
         controller.advance(t, step, &measured);
         let o = controller.outputs(&measured);
@@ -164,6 +189,7 @@ fn fly(plant: LagPlant, delay: usize, told: Compensation, duration: f64, from: f
     }
     Flight {
         max_error,
+        max_vertical,
         time_constants: controller.time_constants(),
     }
 }
@@ -279,4 +305,59 @@ fn on_a_second_order_saturating_loop_with_a_slow_throttle_no_lead_is_worse_than_
     // better than nothing told.
     assert!(summed > 3.0 * all && summed < untold, "{summed} m");
     assert!(course_only < untold, "{course_only} m");
+}
+
+/// docs/autopilot-compensation.md §2c: the c172ap-like aircraft of the test above with an
+/// altitude hold of second order (T₂ h″ + T_h h′ + h = h_c, ω_n = 0.11 rad/s, ζ = 0.25: gain 1.6
+/// at −32° at the orbit's 0.075 rad/s) that also sinks in a bank before it answers. The second-order lead
+/// (C11) with the channel's own (T_h, T₂) inverts the altitude hold on the orbit; the outer loop
+/// (C12) with gain k divides what no lead reaches — the sink in the turn — by about 1 + k; neither
+/// is worse than the first-order lead, and that is not worse than nothing.
+#[test]
+fn a_second_order_altitude_hold_is_led_by_c11_and_its_sink_in_a_turn_reduced_by_c12() {
+    let lags = [20.0, 5.0, 4.5];
+    let plant = LagPlant {
+        altitude_t2: 82.6,
+        bank_sink: 20.0,
+        ..LagPlant::second_order(lags)
+    };
+    let first = told(0.0, lags, true);
+    let flights = [
+        ("untold", Compensation::default()),
+        ("first order", first),
+        (
+            "second order",
+            Compensation {
+                second_order: Vector3::new(0.0, 0.0, 82.6),
+                ..first
+            },
+        ),
+        (
+            "second order, k = 3",
+            Compensation {
+                second_order: Vector3::new(0.0, 0.0, 82.6),
+                altitude_feedback: 3.0,
+                ..first
+            },
+        ),
+    ];
+    let v: Vec<f64> = flights
+        .iter()
+        .map(|(name, c)| {
+            let f = fly(plant, 0, *c, 420.0, 300.0);
+            eprintln!(
+                "{name}: max {:.2} m, vertical {:.2} m",
+                f.max_error, f.max_vertical
+            );
+            f.max_vertical
+        })
+        .collect();
+    assert!(v[1] <= v[0], "first order {} m vs untold {} m", v[1], v[0]);
+    assert!(
+        v[2] < 0.5 * v[1],
+        "second order {} m vs first {} m",
+        v[2],
+        v[1]
+    );
+    assert!(v[3] < 0.5 * v[2], "k = 3: {} m vs {} m", v[3], v[2]);
 }

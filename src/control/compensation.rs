@@ -26,6 +26,10 @@ use std::f64::consts::FRAC_PI_2;
 pub const MAX_LATENCY: f64 = 5.0;
 /// Largest autopilot time constant, told or estimated, s.
 pub const MAX_TIME_CONSTANT: f64 = 30.0;
+/// Largest |T₂| of a second-order lead y_c = ŷ + T ŷ′ + T₂ ŷ″, s² (30 s squared).
+pub const MAX_SECOND_ORDER: f64 = MAX_TIME_CONSTANT * MAX_TIME_CONSTANT;
+/// Largest gain k of the altitude command's outer loop (`autopilot.altitudeFeedback`).
+pub const MAX_ALTITUDE_FEEDBACK: f64 = 10.0;
 /// Samples kept by a [`History`].
 pub const HISTORY_CAPACITY: usize = 16;
 /// Largest course lead |χ_c − χ̂|, rad: beyond a quarter turn the autopilot's wrapped course
@@ -108,6 +112,17 @@ pub struct Compensation {
     pub lag_fit: LagFit,
     /// When the plant flies a command (`link.hold`).
     pub hold: Hold,
+    /// T₂ of a second-order lead per channel (V, χ, h), s² (`autopilot.*SecondOrderLead`):
+    /// y_c = ŷ + T ŷ′ + T₂ ŷ″, the exact inverse of 1/(1 + T s + T₂ s²), and for any channel
+    /// the inverse at one frequency ω₀ when (T, T₂) are matched to its response there
+    /// (docs/autopilot-compensation.md §2c, (C11)). 0 = first order, today's lead bit for bit.
+    #[serde(default)]
+    pub second_order: Vector3<f64>,
+    /// k of the altitude command's outer loop h_c += k (ĥ(t − τ) − h), 1
+    /// (`autopilot.altitudeFeedback`; docs (C12)); 0 = none, the paper's open-loop altitude
+    /// command bit for bit.
+    #[serde(default)]
+    pub altitude_feedback: f64,
 }
 
 /// The regression [`LagEstimator`] fits per channel, with x = u − ȳ the lag behind the command,
@@ -138,6 +153,8 @@ impl Default for Compensation {
             estimate_lag: false,
             lag_fit: LagFit::default(),
             hold: Hold::Off,
+            second_order: Vector3::zeros(),
+            altitude_feedback: 0.0,
         }
     }
 }
@@ -180,6 +197,16 @@ impl Compensation {
                 ));
             }
         }
+        for (name, value) in ["airspeed", "course", "altitude"]
+            .iter()
+            .zip(self.second_order.iter())
+        {
+            if !(value.is_finite() && value.abs() <= MAX_SECOND_ORDER) {
+                return Err(format!(
+                    "autopilot.{name}SecondOrderLead must be in [-{MAX_SECOND_ORDER}, {MAX_SECOND_ORDER}] s2, got {value}"
+                ));
+            }
+        }
         Ok(())
     }
 
@@ -190,6 +217,11 @@ impl Compensation {
             self.course_time_constant,
             self.altitude_time_constant,
         )
+    }
+
+    /// True if any channel is led to second order (T₂ ≠ 0).
+    pub fn has_second_order(&self) -> bool {
+        self.second_order != Vector3::zeros()
     }
 
     /// True if the controller must keep histories (latency, a hold over the coming step, or
@@ -457,32 +489,49 @@ pub fn lead_rates<M: DesignModel>(
 /// The commands (V_c, χ_c, h_c) led by the exact inverse of first-order channels with time
 /// constants `lags` = (T_V, T_χ, T_h), y_c = ŷ + T ŷ′ with `rates` = ŷ′ from [`lead_rates`]
 /// ((C5)/(C6)), at the design-model state `x`. `plain` are the unled commands (V̂_a, χ̂, ĥ).
-/// A channel with T = 0 is returned unchanged (bit for bit). Limits: airspeed within the
-/// envelope, |course lead| ≤ [`MAX_COURSE_LEAD`], |altitude lead| ≤ T_h V̂_a sin γ_max;
-/// a cut lead is reported as [`Saturation::COMPENSATION`].
+/// With `second` = Some((T₂, ŷ″)) a channel with T₂ ≠ 0 is led to second order,
+/// y_c = ŷ + T ŷ′ + T₂ ŷ″ ((C11), ŷ″ the rates' derivative along the design model's flow).
+/// A channel with T = 0 and T₂ = 0 is returned unchanged (bit for bit). Limits: airspeed within
+/// the envelope, |course lead| ≤ [`MAX_COURSE_LEAD`], |altitude lead| ≤ (T_h + √|T₂|) V̂_a
+/// sin γ_max; a cut lead is reported as [`Saturation::COMPENSATION`].
 pub fn lead(
     envelope: &Envelope,
     x: &ModelState,
     rates: &Vector3<f64>,
     plain: &Vector3<f64>,
     lags: &Vector3<f64>,
+    second: Option<(&Vector3<f64>, &Vector3<f64>)>,
 ) -> (Vector3<f64>, Saturation) {
+    let (t2, accel) = second.map_or((Vector3::zeros(), Vector3::zeros()), |(t2, a)| (*t2, *a));
+    let led = |i: usize| {
+        let first = lags[i] * rates[i];
+        if t2[i] != 0.0 {
+            first + t2[i] * accel[i]
+        } else {
+            first
+        }
+    };
     let mut out = *plain;
     let mut cut = false;
-    if lags[0] > 0.0 {
-        let wanted = plain[0] + lags[0] * rates[0];
+    if lags[0] > 0.0 || t2[0] != 0.0 {
+        let wanted = plain[0] + led(0);
         out[0] = wanted.clamp(envelope.airspeed_min, envelope.airspeed_max);
         cut |= out[0] != wanted;
     }
-    if lags[1] > 0.0 {
-        let wanted = lags[1] * rates[1];
+    if lags[1] > 0.0 || t2[1] != 0.0 {
+        let wanted = led(1);
         let limited = wanted.clamp(-MAX_COURSE_LEAD, MAX_COURSE_LEAD);
         cut |= limited != wanted;
         out[1] = wrap(plain[1] + limited);
     }
-    if lags[2] > 0.0 {
-        let bound = lags[2] * x.xi[0].abs() * envelope.flight_path_max.sin();
-        let wanted = lags[2] * rates[2];
+    if lags[2] > 0.0 || t2[2] != 0.0 {
+        let span = if t2[2] != 0.0 {
+            lags[2] + t2[2].abs().sqrt()
+        } else {
+            lags[2]
+        };
+        let bound = span * x.xi[0].abs() * envelope.flight_path_max.sin();
+        let wanted = led(2);
         let limited = wanted.clamp(-bound, bound);
         cut |= limited != wanted;
         out[2] = plain[2] + limited;
@@ -490,6 +539,33 @@ pub fn lead(
     let mut saturation = Saturation::NONE;
     saturation.set_if(cut, Saturation::COMPENSATION);
     (out, saturation)
+}
+
+/// The second time derivatives of the commands (airspeed, course, altitude) on a reference
+/// point `r` flown in the horizontal wind `wind`, for the second-order lead (C11): with the air
+/// velocity a = η_r′ − w, b = η_r″, c = η_r‴, V = ‖a‖, V′ = a·b/V, V″ = (b·b + a·c − V′²)/V;
+/// the ground track χ = atan2(v_e, v_n) of v = η_r′, χ′ = N/G with N = v_n b_e − v_e b_n,
+/// G = v_n² + v_e², χ″ = (N′ G − N G′)/G²; h″ = −b₃. 0 where a speed vanishes.
+pub fn reference_accelerations(r: &RefPoint, wind: &Vector3<f64>) -> Vector3<f64> {
+    let (v, b, c) = (r.velocity, r.acceleration, r.jerk);
+    let a = v - wind;
+    let speed = a.norm();
+    let airspeed = if speed > 1e-3 {
+        let rate = a.dot(&b) / speed;
+        (b.dot(&b) + a.dot(&c) - rate * rate) / speed
+    } else {
+        0.0
+    };
+    let g = v[0] * v[0] + v[1] * v[1];
+    let course = if g > 1e-6 {
+        let n = v[0] * b[1] - v[1] * b[0];
+        let dn = v[0] * c[1] - v[1] * c[0];
+        let dg = 2.0 * (v[0] * b[0] + v[1] * b[1]);
+        (dn * g - n * dg) / (g * g)
+    } else {
+        0.0
+    };
+    Vector3::new(airspeed, course, -b[2])
 }
 
 /// The part of the design model's course rate that its heading produces,
@@ -1253,5 +1329,59 @@ mod tests {
         assert_eq!(est.estimate[2], MAX_TIME_CONSTANT);
         assert!(est.clipped[2] && !est.refused[2]);
         assert!(est.is_consistent());
+    }
+
+    #[test]
+    fn reference_accelerations_are_the_second_derivatives_of_the_commands_on_the_reference() {
+        use crate::control::InclinedOrbit;
+        let orbit = InclinedOrbit::default();
+        let wind = Vector3::new(1.0, 3.0, 0.0);
+        let commands = |t: f64| {
+            let r = orbit.at(t);
+            let a = r.velocity - wind;
+            Vector3::new(a.norm(), r.velocity[1].atan2(r.velocity[0]), -r.position[2])
+        };
+        for t in [3.0, 17.0, 40.0] {
+            let e = 1e-3;
+            let (m, c, p) = (commands(t - e), commands(t), commands(t + e));
+            let mut d2 = (p - 2.0 * c + m) / (e * e);
+            d2[1] = (wrap(p[1] - c[1]) - wrap(c[1] - m[1])) / (e * e);
+            let exact = reference_accelerations(&orbit.at(t), &wind);
+            for i in 0..3 {
+                assert!(
+                    (exact[i] - d2[i]).abs() < 1e-4 * (1.0 + d2[i].abs()),
+                    "t = {t}, channel {i}: {} vs finite difference {}",
+                    exact[i],
+                    d2[i]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_second_order_lead_adds_t2_times_the_acceleration_and_nothing_at_t2_zero() {
+        let envelope = Envelope::default();
+        let x = ModelState {
+            position: Vector3::zeros(),
+            xi: Vector3::new(15.0, 0.0, 0.0),
+            phi: 0.0,
+        };
+        let rates = Vector3::new(0.1, 0.02, 0.3);
+        let plain = Vector3::new(15.0, 0.5, 100.0);
+        let lags = Vector3::new(2.0, 5.0, 3.0);
+        let accel = Vector3::new(0.01, 0.001, 0.02);
+        let (first, _) = lead(&envelope, &x, &rates, &plain, &lags, None);
+        let zero = Vector3::zeros();
+        let (same, _) = lead(&envelope, &x, &rates, &plain, &lags, Some((&zero, &accel)));
+        assert_eq!(first, same);
+        let t2 = Vector3::new(100.0, 20.0, 80.0);
+        let (second, cut) = lead(&envelope, &x, &rates, &plain, &lags, Some((&t2, &accel)));
+        assert!(!cut.any());
+        for i in 0..3 {
+            assert_relative_eq!(second[i], first[i] + t2[i] * accel[i], epsilon = 1e-12);
+        }
+        // A channel with T = 0 is led by its T₂ alone.
+        let (only, _) = lead(&envelope, &x, &rates, &plain, &zero, Some((&t2, &accel)));
+        assert_relative_eq!(only[2], plain[2] + t2[2] * accel[2], epsilon = 1e-12);
     }
 }

@@ -7,8 +7,8 @@
 //! nothing allocates.
 
 use super::compensation::{
-    full_course_rate, lead, lead_rates, Ahead, Compensation, History, Hold, LagEstimator, Observed,
-    Sample,
+    full_course_rate, lead, lead_rates, reference_accelerations, Ahead, Compensation, History,
+    Hold, LagEstimator, Observed, Sample,
 };
 use super::design_model::{DesignModel, FixedWingUav};
 use super::envelope::{Envelope, Saturation};
@@ -428,7 +428,7 @@ impl TrackingController {
         self.step_saturation = saturation;
         if comp.needs_history() {
             self.record(None);
-        } else if self.time_constants() != Vector3::zeros() {
+        } else if self.leads() {
             // Only to see whether a lead is cut (the outputs lead the commands again).
             let (_, cut) = self.commands(&self.law_output());
             if cut.any() {
@@ -450,16 +450,17 @@ impl TrackingController {
         let law = self.law_output();
         let lags = self.time_constants();
         let estimating = self.config.compensation.estimate_lag;
-        let model_rate = if estimating || lags != Vector3::zeros() {
+        let model_rate = if estimating || self.leads() {
             self.lead_rates(&law)
         } else {
             Vector3::zeros()
         };
-        let (mut commands, cut) = if lags == Vector3::zeros() {
+        let (mut commands, cut) = if !self.leads() {
             (self.plain_commands(&law), Saturation::NONE)
         } else {
             self.led_commands(&law, &model_rate, &lags)
         };
+        commands[2] += self.altitude_feedback();
         if let Some(last) = self.compensator.history.newest() {
             commands[1] = last.command[1] + crate::angle::wrap_angle(commands[1] - last.command[1]);
         }
@@ -503,14 +504,41 @@ impl TrackingController {
         }
     }
 
+    /// True if any command is led (a time constant, told or estimated, or a told T₂).
+    fn leads(&self) -> bool {
+        self.time_constants() != Vector3::zeros() || self.config.compensation.has_second_order()
+    }
+
     /// The commands (V_c, χ_c, h_c) at the current time for a law evaluation `law` there, and
     /// whether a lead was cut.
     fn commands(&self, law: &LawOutput) -> (Vector3<f64>, Saturation) {
         let lags = self.time_constants();
-        if lags == Vector3::zeros() {
-            return (self.plain_commands(law), Saturation::NONE);
+        let (mut c, s) = if !self.leads() {
+            (self.plain_commands(law), Saturation::NONE)
+        } else {
+            self.led_commands(law, &self.lead_rates(law), &lags)
+        };
+        c[2] += self.altitude_feedback();
+        (c, s)
+    }
+
+    /// The altitude command's outer loop (C12), k (ĥ(t − τ) − h(t)) with h the held
+    /// measurement extrapolated to now and ĥ(t − τ) the design model as the aircraft flies it
+    /// (τ = 0: now); 0 with k = 0 (`autopilot.altitudeFeedback`).
+    fn altitude_feedback(&self) -> f64 {
+        let k = self.config.compensation.altitude_feedback;
+        if k == 0.0 {
+            return 0.0;
         }
-        self.led_commands(law, &self.lead_rates(law), &lags)
+        let h = &self.held;
+        let measured = -(h.position[2] + h.velocity[2] * (self.time - h.time));
+        let model = if self.latency() > 0.0 {
+            self.delayed_model(self.time)
+                .map_or(self.state.position[2], |d| d.position[2])
+        } else {
+            self.state.position[2]
+        };
+        k * (-model - measured)
     }
 
     /// The unled commands (V̂_a, χ̂, ĥ); with a hold over the step just taken, at its middle:
@@ -545,13 +573,25 @@ impl TrackingController {
         rates: &Vector3<f64>,
         lags: &Vector3<f64>,
     ) -> (Vector3<f64>, Saturation) {
+        let comp = &self.config.compensation;
+        let accel = comp.has_second_order().then(|| self.lead_accelerations());
         lead(
             &self.config.envelope,
             &self.state,
             rates,
             &self.plain_commands(law),
             lags,
+            accel.as_ref().map(|a| (&comp.second_order, a)),
         )
+    }
+
+    /// The second derivatives of the three commands on the tracked reference, y_r″ (airspeed
+    /// m/s³, course rad/s², altitude m/s²), for the second-order lead (C11): the design model
+    /// converges onto the reference (Lemma 1), so these are what its ŷ″ tends to, without the
+    /// observer's δ″ = ℓ (η″ − η̂″) — the aircraft's own acceleration, which a lead T₂ ŷ″ would
+    /// feed back into its command with the gain T₂ ℓ ([`reference_accelerations`]).
+    fn lead_accelerations(&self) -> Vector3<f64> {
+        reference_accelerations(&self.tracked_reference(self.time), &self.held.wind)
     }
 
     /// The design model's channel rates ŷ′ now ([`lead_rates`]).

@@ -420,6 +420,13 @@ pub const UNITS: &[Unit] = &[
         rad: 0,
     },
     Unit {
+        name: "s2",
+        kg: 0,
+        m: 0,
+        s: 2,
+        rad: 0,
+    },
+    Unit {
         name: "1/m",
         kg: 0,
         m: -1,

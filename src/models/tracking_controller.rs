@@ -6,7 +6,8 @@ use serde::{Deserialize, Serialize};
 
 use super::{airframe_from, airframe_range, check_substeps};
 use crate::control::compensation::{
-    Hold, COURSE_REFERENCE_AIRSPEED, MAX_LATENCY, MAX_TIME_CONSTANT,
+    Hold, COURSE_REFERENCE_AIRSPEED, MAX_ALTITUDE_FEEDBACK, MAX_LATENCY, MAX_SECOND_ORDER,
+    MAX_TIME_CONSTANT,
 };
 use crate::control::controller::horizontal;
 use crate::control::trajectory::{
@@ -194,6 +195,18 @@ variables_with_airframe! {
         SaturationBits = Variable::output("saturation", "",
             "Which limits acted in the last step, a bit set (0 = none; saturated = saturation > 0): 1 airspeed, 2 flightPathAngle, 4 roll, 8 rollRate, 16 loadFactor, 32 thrust, 64 singularity guard, 128 invalid input replaced, 256 a latency/lag compensation cut")
             .int32(),
+        AutopilotAirspeedSecondOrderLead = Variable::parameter("autopilot.airspeedSecondOrderLead", "s2", 0.0,
+            "T2 of a second-order airspeed lead V_c = V_hat + T V_hat' + T2 V_r'' (T = autopilot.airspeedTimeConstant or its estimate, V_r'' the tracked reference's airspeed acceleration): the inverse of 1/(1 + T s + T2 s^2), or of any channel at the orbit's frequency w when T and T2 match its response there; 0 = first order")
+            .range(-MAX_SECOND_ORDER, MAX_SECOND_ORDER),
+        AutopilotCourseSecondOrderLead = Variable::parameter("autopilot.courseSecondOrderLead", "s2", 0.0,
+            "T2 of a second-order course lead chi_c = chi_hat + (first-order lead) + T2 chi_r'' (the tracked reference's ground-track acceleration); 0 = first order")
+            .range(-MAX_SECOND_ORDER, MAX_SECOND_ORDER),
+        AutopilotAltitudeSecondOrderLead = Variable::parameter("autopilot.altitudeSecondOrderLead", "s2", 0.0,
+            "T2 of a second-order altitude lead h_c = h_hat + T h_hat' + T2 h_r'' (h_r'' of the tracked reference); 0 = first order")
+            .range(-MAX_SECOND_ORDER, MAX_SECOND_ORDER),
+        AutopilotAltitudeFeedback = Variable::parameter("autopilot.altitudeFeedback", "1", 0.0,
+            "Gain k of an outer loop around the autopilot's altitude hold: the altitude command is corrected by k (h_hat - h), the design model's altitude (as the aircraft flies it, link.latency ago) minus the measured one; 0 = none (the paper's open-loop altitude command)")
+            .range(0.0, MAX_ALTITUDE_FEEDBACK),
     }
 }
 
@@ -253,6 +266,12 @@ pub fn controller_config(values: &Values) -> ControllerConfig {
             course_reference_airspeed: values.get(AutopilotCourseReferenceAirspeed),
             estimate_lag: values.get_bool(AutopilotEstimateLag),
             hold: hold_from(values).unwrap_or_default(),
+            second_order: nalgebra::Vector3::new(
+                values.get(AutopilotAirspeedSecondOrderLead),
+                values.get(AutopilotCourseSecondOrderLead),
+                values.get(AutopilotAltitudeSecondOrderLead),
+            ),
+            altitude_feedback: values.get(AutopilotAltitudeFeedback),
             ..Compensation::default()
         },
     }
