@@ -17,7 +17,7 @@ same gain, is flagged WORSE.
     .venv/bin/python examples/compensation_table.py --identified out/identified
 
 --identified DIR reads DIR/<aircraft>_w<wind>.json, written by the identify command, e.g.
-``.venv/bin/python examples/identify_autopilot.py --fmu target/fmu/JsbsimPlant.fmu --params
+``.venv/bin/python -m uav_track identify --fmu target/fmu/JsbsimPlant.fmu --params
 examples/jsbsim_c172x.json --plant environment.windEast=5 --out DIR/c172x_w5.json``; without
 it the JSBSim rows have no ``told`` mode.
 """
@@ -28,10 +28,10 @@ import argparse
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import link_hold_table  # noqa: E402
-import real_aircraft  # noqa: E402
-from cosim import ParameterSet, read_parameter_set  # noqa: E402
+import link_hold_table
+import real_aircraft
+
+from uav_track.parameter_sets import ParameterSet, read_parameter_set
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 WIND = {"environment.windEast": 3.0}

@@ -21,8 +21,8 @@ import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from cosim import FMICallException, ParameterSetError, Slave, read_parameter_set  # noqa: E402
+from uav_track.master import FMICallException, Slave
+from uav_track.parameter_sets import ParameterSetError, read_parameter_set
 
 
 def number(text: str) -> float:
