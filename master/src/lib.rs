@@ -1,0 +1,13 @@
+//! A native FMI 2.0 / 3.0 Co-Simulation master for the closed loop of a plant FMU and a
+//! controller FMU: examples/cosim.py's `connect_by_name` and examples/campaign_run.py's `fly`
+//! (the flight and its metrics), without a Python call per FMI call, bit for bit the same
+//! results on our FMUs. `uav-track-master --serve` flies JSON-lines flight specs from stdin
+//! (examples/native_master.py drives it from the Dask workers).
+
+pub mod campaign;
+pub mod description;
+pub mod flight;
+pub mod fmi;
+pub mod metrics;
+pub mod serve;
+pub mod value;
