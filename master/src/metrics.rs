@@ -265,7 +265,9 @@ mod tests {
     #[test]
     fn pairwise_sum_follows_numpys_blocks() {
         // np.sum / np.mean of this array (numpy 2.4), which a left-to-right sum misses by 1 ulp.
-        let a: Vec<f64> = (0..1501).map(|i| ((i * 7919) % 1000) as f64 * 0.1 + 1e-3 / (i + 1) as f64).collect();
+        let a: Vec<f64> = (0..1501)
+            .map(|i| ((i * 7919) % 1000) as f64 * 0.1 + 1e-3 / (i + 1) as f64)
+            .collect();
         assert_eq!(np_sum(&a).to_bits(), 0x40f2_5110_2052_c51b);
         assert_eq!(np_mean(&a).to_bits(), 0x4048_fdde_671d_3118);
         let sequential: f64 = a.iter().fold(0.0, |s, x| s + x);
