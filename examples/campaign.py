@@ -123,10 +123,12 @@ def run_campaign(
     overwrite: bool = False,
     progress: bool = True,
     log: Callable[[str], None] = print,
+    master: str = "fmpy",
 ) -> dict[str, Any]:
     """Flies every run of ``campaign`` not yet in ``out``; returns a summary dict (runs, flown,
     failed, passed, wall time, the time from the cluster being up to the last result, workers,
-    the per-worker-process counters)."""
+    the per-worker-process counters). ``master="native"`` flies through the native master
+    (``examples/native_master.py``; its binary must exist on the workers' machines)."""
     from dask import config as dask_config
     from distributed import Client, LocalCluster, as_completed
 
@@ -197,6 +199,12 @@ def run_campaign(
         futures_blobs = [client.submit(hold, b.wire(), key=f"fmu-{b.sha256}", pure=False) for b in blobs]
         fly = campaign_ship.remote("fly")
         base = {"scenario": campaign.scenario, "name_map": campaign.name_map}
+        if master == "native":
+            import native_master
+
+            base.update(master="native", master_binary=native_master.binary())
+        elif master != "fmpy":
+            raise CampaignError(f"master must be 'fmpy' or 'native', got {master!r}")
         futures = {}
         # In graphs of SUBMIT_CHUNK runs: the callable (3.4 kB pickled) once per graph, not per
         # run, and no graph large enough for Dask's large-graph warning.
@@ -310,6 +318,8 @@ def main(argv=None) -> int:
     again.add_argument("--overwrite", action="store_true", help="start again even if --out exists")
     run.add_argument("--seed", type=_integer(0), help="override sampling.seed")
     run.add_argument("--quiet", action="store_true", help="no progress line")
+    run.add_argument("--master", choices=("fmpy", "native"), default="fmpy",
+                     help="the stepping loop: fmpy (default, the reference) or the native uav-track-master")
     check = sub.add_parser("check", help="validate a spec and count its runs")
     check.add_argument("spec")
     check.add_argument("--seed", type=_integer(0))
@@ -354,7 +364,7 @@ def main(argv=None) -> int:
         logging.getLogger(name).setLevel(logging.CRITICAL)
     try:
         summary = run_campaign(campaign, out, workers=args.workers, scheduler=args.scheduler, resume=args.resume,
-                               overwrite=args.overwrite, progress=not args.quiet)
+                               overwrite=args.overwrite, progress=not args.quiet, master=args.master)
     except CampaignError as e:
         print(f"campaign: {e}", file=sys.stderr)
         return 2

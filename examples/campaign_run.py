@@ -217,7 +217,10 @@ def fly(plant: FmuBlob | tuple, controller: FmuBlob | tuple, run: dict[str, Any]
     """Flies one run; returns ``{"run", "status", "message", "reference", <METRICS>}`` (and
     ``"_process"``: this process's counters, which the campaign does not write). The FMUs are
     :class:`FmuBlob` or their :meth:`FmuBlob.wire` tuples. Safe to call from several threads
-    at once (each flies its own instance pair)."""
+    at once (each flies its own instance pair). A run with ``"master": "native"`` flies through
+    the native master instead (``native_master.fly``: the same row, bit for bit)."""
+    if run.get("master") == "native":
+        return _fly_native(plant, controller, run)
     plant, controller = FmuBlob.received(plant), FmuBlob.received(controller)
     try:
         p, c = _pair(plant, controller)
@@ -228,6 +231,25 @@ def fly(plant: FmuBlob | tuple, controller: FmuBlob | tuple, run: dict[str, Any]
         with _python_fmu:
             return _fly(plant, controller, p, c, run)
     return _fly(plant, controller, p, c, run)
+
+
+def _fly_native(plant: FmuBlob | tuple, controller: FmuBlob | tuple, run: dict[str, Any]) -> dict[str, Any]:
+    """The run through this thread's ``uav-track-master --serve`` (``native_master``)."""
+    import native_master
+
+    cpu = time.process_time()
+    row: dict[str, Any] = {"run": run["run"], "status": "failed", "message": "", "reference": ""}
+    try:
+        folders = _folder(FmuBlob.received(plant)), _folder(FmuBlob.received(controller))
+        answer = native_master.flight(*folders, run)
+    except native_master.NativeMasterError as e:  # e.g. the FMU crashed the server
+        return _finish({**row, "message": str(e)}, cpu)
+    except Exception as e:  # e.g. the bytes received do not match their SHA-256
+        return _finish({**row, "message": f"{type(e).__name__}: {e}"}, cpu)
+    with _lock:
+        counters["runs"] += bool(answer.get("flew"))
+        counters["cpu"] += float(answer.get("cpu", 0.0))
+    return _finish(answer["row"], cpu)
 
 
 def _fly(plant: FmuBlob, controller: FmuBlob, p: Slave, c: Slave, run: dict[str, Any]) -> dict[str, Any]:

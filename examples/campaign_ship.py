@@ -39,8 +39,9 @@ from typing import Any, Callable
 import cloudpickle
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-#: The worker code, in import order (campaign_run imports cosim).
-MODULES = ("cosim", "campaign_run")
+#: The worker code, in import order (campaign_run imports cosim, and native_master for a run
+#: through the native master).
+MODULES = ("cosim", "native_master", "campaign_run")
 
 
 def bundle(folder: str = HERE) -> dict[str, Any]:

@@ -77,6 +77,8 @@ pub struct Flown {
     pub recorded: Option<Recorded>,
     /// The pair is to be freed (campaign_run drops it after a failed or non-finite run).
     pub drop_pair: bool,
+    /// The co-simulation ran to its end (campaign_run counts these as `runs`).
+    pub flew: bool,
 }
 
 fn values(o: &Option<Ordered>) -> Result<Vec<(String, Value)>, String> {
@@ -123,6 +125,7 @@ pub fn fly(pair: &mut Pair, run: &Run, keep_series: bool) -> Flown {
         row,
         recorded: None,
         drop_pair: false,
+        flew: false,
     };
     let message = match fly_measured(pair, run, &mut flown, keep_series) {
         Ok(()) => return finish(flown),
@@ -212,6 +215,7 @@ fn fly_measured(
             });
         }
     };
+    flown.flew = true;
     let t = result.time.clone();
     let eta: Vec<Vec<f64>> = positions
         .iter()

@@ -3,8 +3,8 @@
 //! Request: `{"plant": PATH, "controller": PATH, "run": RUN, "series": false}`, where a PATH is
 //! an extracted FMU folder or a `.fmu` archive (extracted once, removed at exit) and RUN is what
 //! campaign.py gives `campaign_run.fly` (`run`, `scenario`, `name_map`, `plant`, `controller`).
-//! Answer: `{"row": ROW, "cpu": SECONDS}` (plus `"series"` when asked), ROW with the keys of
-//! campaign_run.fly's result; `{"error": TEXT}` for a line that is not a request.
+//! Answer: `{"row": ROW, "cpu": SECONDS, "flew": BOOL}` (plus `"series"` when asked), ROW with
+//! the keys of campaign_run.fly's result, `flew` whether the co-simulation ran to its end; `{"error": TEXT}` for a line that is not a request.
 //!
 //! The instance pair of each (plant, controller) is kept between flights and reset, as a
 //! campaign worker keeps its pair; after a failed flight it is freed and the next flight
@@ -129,7 +129,8 @@ impl Server {
                 p.close();
             }
         }
-        let mut answer = json!({"row": Json::Object(flown.row), "cpu": process_cpu() - cpu});
+        let mut answer =
+            json!({"row": Json::Object(flown.row), "cpu": process_cpu() - cpu, "flew": flown.flew});
         if let Some(r) = &flown.recorded {
             answer["series"] = campaign::series_json(r);
         }
