@@ -89,6 +89,24 @@ impl<T: Copy, const N: usize> TransportDelay<T, N> {
         self.samples[(self.newest + 1 + N - self.delay) % N]
     }
 
+    /// Makes `other` this delay from now on, copying only the `d + 1` live samples and the
+    /// clock: afterwards `other` returns the same values for the same pushes, compares equal
+    /// and serializes the same. `other`'s other slots keep stale samples, which no push and no
+    /// reader ever sees (a push overwrites a slot before the delay can return it). The cheap
+    /// rollback copy of a plant's step: one sample without latency, not the whole ring.
+    pub fn copy_live_to(&self, other: &mut Self) {
+        other.newest = self.newest;
+        other.delay = self.delay;
+        let oldest = (self.newest + N - self.delay) % N;
+        if oldest <= self.newest {
+            other.samples[oldest..=self.newest]
+                .copy_from_slice(&self.samples[oldest..=self.newest]);
+        } else {
+            other.samples[oldest..].copy_from_slice(&self.samples[oldest..]);
+            other.samples[..=self.newest].copy_from_slice(&self.samples[..=self.newest]);
+        }
+    }
+
     /// The `d + 1` samples that can still be read, oldest first (the oldest is the one the
     /// last push returned, the newest the one it stored).
     pub fn live(&self) -> impl Iterator<Item = &T> + '_ {
@@ -251,6 +269,39 @@ mod tests {
         for bad in [0.08, -0.01, f64::NAN] {
             let e = Delay::samples_for("link.latency", bad, 0.01).unwrap_err();
             assert!(e.starts_with("link.latency"), "{e}");
+        }
+    }
+
+    #[test]
+    fn a_live_copy_behaves_as_the_original_from_then_on() {
+        for delay in [0, 1, 5, 7] {
+            let mut a = TransportDelay::<f64, 8>::new(delay, -1.0).unwrap();
+            // `other` starts as a delay of another length with other samples everywhere.
+            let mut other = TransportDelay::<f64, 8>::new(7 - delay, 99.0).unwrap();
+            for k in 0..13 {
+                other.push(1000.0 + k as f64);
+            }
+            for k in 0..11 {
+                a.push(k as f64);
+                let mut b = other;
+                a.copy_live_to(&mut b);
+                assert_eq!(b, a);
+                assert_eq!(b.delay(), delay);
+                if delay > 0 {
+                    // (With no delay the next push returns what it is given: nothing to read.)
+                    assert_eq!(b.next_out().to_bits(), a.next_out().to_bits());
+                }
+                let (mut a2, mut b2) = (a, b);
+                for j in 0..20 {
+                    let v = 50.0 + j as f64;
+                    assert_eq!(
+                        a2.push(v).to_bits(),
+                        b2.push(v).to_bits(),
+                        "delay {delay} after {k}, {j}"
+                    );
+                }
+                other = b2;
+            }
         }
     }
 

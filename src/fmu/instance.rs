@@ -100,6 +100,9 @@ pub struct Instance<M: Model> {
     pub(crate) core: Core<M>,
     /// Scratch copy of the values, so that a failed step can be undone without allocating.
     pub(crate) rollback_values: Values,
+    /// The model as it was before the current step ([`Model::copy_to`] before each step; made
+    /// at the first step), copied back if the step fails.
+    rollback_model: Option<M>,
 }
 
 /// What an operation gives the shell: a status, or the message of an error.
@@ -126,6 +129,7 @@ impl<M: Model> Instance<M> {
             guid,
             resources,
             rollback_values: core.values.clone(),
+            rollback_model: None,
             core,
         }
     }
@@ -456,7 +460,12 @@ impl<M: Model> Instance<M> {
                 self.api.prefix
             ));
         };
-        let saved_model = model.clone();
+        // The rollback copy, into a model kept between steps (Model::copy_to: the plants copy
+        // their command link's live samples only, not the whole ring).
+        match self.rollback_model.as_mut() {
+            Some(saved) => model.copy_to(saved),
+            None => self.rollback_model = Some(model.clone()),
+        }
         self.rollback_values.0.copy_from_slice(&self.core.values.0);
         let failure = match model.do_step(&self.core.values, current, step) {
             Err(e) => Some(format!("step from t = {current} s failed: {e}")),
@@ -468,7 +477,11 @@ impl<M: Model> Instance<M> {
             }
         };
         if let Some(message) = failure {
-            self.core.model = Some(saved_model);
+            if let (Some(saved), Some(model)) =
+                (self.rollback_model.as_ref(), self.core.model.as_mut())
+            {
+                saved.copy_to(model);
+            }
             self.core.values.0.copy_from_slice(&self.rollback_values.0);
             return Err(format!(
                 "{message}; the instance is left as it was before the step"

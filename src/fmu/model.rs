@@ -32,6 +32,15 @@ pub trait Model: Clone + Serialize + DeserializeOwned + 'static {
     /// An `Err` leaves the instance as it was before the call.
     fn do_step(&mut self, values: &Values, time: f64, step: f64) -> Result<(), String>;
 
+    /// Makes `other` (any model of this type) this model from now on: the same outputs and
+    /// steps for the same inputs, the same serialized state. The step's rollback copy: saved
+    /// with it before each `do_step` into a kept model and copied back if the step fails.
+    /// Default: a whole copy. A model that holds a long history overrides it to copy only what
+    /// can still be read (the plants' command link: the live samples, not the 512-sample ring).
+    fn copy_to(&self, other: &mut Self) {
+        other.clone_from(self);
+    }
+
     /// Writes every output into `values` for the model's current time. Must be a pure function
     /// of the model state and the inputs: it is called lazily whenever an input changed.
     fn calculate_outputs(&self, values: &mut Values);

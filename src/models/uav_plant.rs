@@ -131,6 +131,10 @@ impl Model for UavPlantFmu {
         self.plant.check_consistency()
     }
 
+    fn copy_to(&self, other: &mut Self) {
+        self.plant.copy_to(&mut other.plant);
+    }
+
     fn calculate_outputs(&self, values: &mut Values) {
         PlantVar::INTERFACE.set_outputs(values, &self.plant.outputs());
     }

@@ -194,6 +194,10 @@ impl Model for UavPlant6DofFmu {
         self.plant.check_consistency()
     }
 
+    fn copy_to(&self, other: &mut Self) {
+        self.plant.copy_to(&mut other.plant);
+    }
+
     fn calculate_outputs(&self, values: &mut Values) {
         use Plant6DofVar::*;
         let o = self.plant.outputs();

@@ -270,6 +270,24 @@ pub struct UavPlant {
 }
 
 impl UavPlant {
+    /// Makes `other` this plant from now on (the same outputs and steps, the same serialized
+    /// state), copying the command link's live samples, not its whole ring: the rollback copy
+    /// of `fmi2DoStep` / `fmi3DoStep` ([`crate::fmu::Model::copy_to`]).
+    pub fn copy_to(&self, other: &mut Self) {
+        let Self {
+            airframe,
+            dynamics,
+            autopilot,
+            state,
+            surroundings,
+        } = self;
+        other.airframe = *airframe;
+        other.dynamics = *dynamics;
+        other.autopilot.clone_from(autopilot);
+        other.state.clone_from(state);
+        surroundings.copy_to(&mut other.surroundings);
+    }
+
     /// Validates `config` and starts trimmed at its initial state, at time 0.
     pub fn new(config: &PlantConfig) -> Result<Self, String> {
         config.validate()?;

@@ -71,6 +71,23 @@ impl Surroundings {
         })
     }
 
+    /// Makes `other` these surroundings from now on, copying the command link's live samples
+    /// only ([`CommandLink::copy_live_to`]): the plants' cheap rollback copy.
+    pub fn copy_to(&self, other: &mut Self) {
+        let Self {
+            steady_wind,
+            turbulence,
+            link,
+            step,
+            time,
+        } = self;
+        other.steady_wind = *steady_wind;
+        other.turbulence.clone_from(turbulence);
+        link.copy_live_to(&mut other.link);
+        other.step = *step;
+        other.time = *time;
+    }
+
     /// Fills the link with `hold` again (a plant's trim commands, known once it exists).
     pub fn hold(&mut self, hold: Commands) -> Result<(), String> {
         self.link = CommandLink::new(self.link.delay(), hold)?;

@@ -694,3 +694,59 @@ fn a_plant_in_steady_wind_drifts_with_it() {
         );
     }
 }
+
+/// The rollback copy (`copy_to`, used before every FMU step) makes any other plant this one from
+/// then on: outputs and serialized state bit for bit, with the command link's live samples only
+/// copied -- with and without a link latency, and with turbulence.
+#[test]
+fn a_rollback_copy_flies_on_as_the_original() {
+    let turbulent = TurbulenceConfig {
+        seed: 7,
+        ..TurbulenceConfig::default()
+    };
+    for (latency, turbulence) in [
+        (0.0, None),
+        (1.6, None),
+        (0.37, Some(turbulent)),
+        (5.0, None),
+    ] {
+        let mut a = UavPlant::new(&PlantConfig {
+            link_latency: latency,
+            turbulence,
+            ..config(Vector3::new(0.0, 3.0, 0.0))
+        })
+        .unwrap();
+        // A stale copy of another plant (no latency, other wind), flown elsewhere first.
+        let mut stale = UavPlant::new(&config(Vector3::new(1.0, 0.0, 0.0))).unwrap();
+        let command = |t: f64| Commands {
+            airspeed: 14.0 + (t * 0.3).sin(),
+            course: 0.2 * t,
+            altitude: 100.0 + t,
+        };
+        fly(&mut stale, 3.0, command, |_, _| {});
+        for k in 0..40 {
+            let c = command(a.time());
+            a.advance(&c, COMM);
+            if k % 13 == 0 {
+                let mut b = stale.clone();
+                a.copy_to(&mut b);
+                assert_eq!(
+                    bincode::serialize(&b).unwrap(),
+                    bincode::serialize(&a).unwrap()
+                );
+                let mut a2 = a.clone();
+                for _ in 0..30 {
+                    let c = command(a2.time());
+                    a2.advance(&c, COMM);
+                    b.advance(&c, COMM);
+                    assert_eq!(format!("{:?}", a2.outputs()), format!("{:?}", b.outputs()));
+                }
+                assert_eq!(
+                    bincode::serialize(&b).unwrap(),
+                    bincode::serialize(&a2).unwrap()
+                );
+                stale = b;
+            }
+        }
+    }
+}

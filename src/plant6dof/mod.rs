@@ -180,6 +180,31 @@ pub struct Plant6Dof {
 }
 
 impl Plant6Dof {
+    /// Makes `other` this plant from now on, copying the command link's live samples, not its
+    /// whole ring: the rollback copy of a step ([`crate::fmu::Model::copy_to`]).
+    pub fn copy_to(&self, other: &mut Self) {
+        let Self {
+            airframe,
+            autopilot,
+            state,
+            surfaces,
+            wind_estimate,
+            wind_estimate_time_constant,
+            trim,
+            transfer_functions,
+            surroundings,
+        } = self;
+        other.airframe.clone_from(airframe);
+        other.autopilot.clone_from(autopilot);
+        other.state.clone_from(state);
+        other.surfaces.clone_from(surfaces);
+        other.wind_estimate = *wind_estimate;
+        other.wind_estimate_time_constant = *wind_estimate_time_constant;
+        other.trim.clone_from(trim);
+        other.transfer_functions.clone_from(transfer_functions);
+        surroundings.copy_to(&mut other.surroundings);
+    }
+
     /// Validates `config`, trims for level flight at the initial airspeed (an `Err` names the
     /// condition that prevents it), chooses the internal step and starts trimmed at time 0.
     pub fn new(config: &Plant6DofConfig) -> Result<Self, String> {

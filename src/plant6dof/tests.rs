@@ -335,3 +335,46 @@ fn a_restored_state_with_commands_in_the_link_that_are_not_finite_is_refused() {
     let e = poisoned.check_consistency().unwrap_err();
     assert!(e.contains("link"), "{e}");
 }
+
+/// The rollback copy (`copy_to`) of the 6-DOF plant: a stale plant made this one flies on
+/// bit for bit, with a link latency (only the live samples of the link are copied).
+#[test]
+fn a_rollback_copy_flies_on_as_the_original() {
+    let mut a = Plant6Dof::new(&Plant6DofConfig {
+        link_latency: 0.8,
+        ..Plant6DofConfig::aerosonde()
+    })
+    .unwrap();
+    let mut stale = aerosonde();
+    let command = |t: f64| Commands {
+        airspeed: 25.0,
+        course: 0.05 * t,
+        altitude: 100.0 + 0.5 * t,
+    };
+    for _ in 0..10 {
+        let c = command(stale.time());
+        stale.advance(&c, 0.2);
+    }
+    for _ in 0..25 {
+        let c = command(a.time());
+        a.advance(&c, 0.2);
+    }
+    a.copy_to(&mut stale);
+    assert_eq!(
+        bincode::serialize(&stale).unwrap(),
+        bincode::serialize(&a).unwrap()
+    );
+    for _ in 0..40 {
+        let c = command(a.time());
+        a.advance(&c, 0.2);
+        stale.advance(&c, 0.2);
+        assert_eq!(
+            format!("{:?}", a.outputs()),
+            format!("{:?}", stale.outputs())
+        );
+    }
+    assert_eq!(
+        bincode::serialize(&stale).unwrap(),
+        bincode::serialize(&a).unwrap()
+    );
+}
