@@ -12,7 +12,8 @@ Python build tool: the binary is built by ``cargo build --release`` with the res
 
 Opt in with ``"master": "native"`` in a run (``campaign.py run --master native``, or
 ``run_campaign(..., master="native")``); the fmpy master stays the default and the reference.
-The binary: the run's ``master_binary``, else ``$UAV_TRACK_MASTER_BIN``, else
+The binary: ``$UAV_TRACK_MASTER_BIN`` of the worker, else the run's ``master_binary`` (the path
+on the machine that started the campaign) where that file exists, else
 ``target/release/uav-track-master`` of this checkout (``$CARGO_TARGET_DIR`` honoured), else
 ``uav-track-master`` on ``PATH``.
 """
@@ -170,7 +171,8 @@ def flight(plant: str, controller: str, run: dict[str, Any], series: bool = Fals
     asked). ``plant`` and ``controller`` are extracted FMU folders or ``.fmu`` files; ``run`` is
     what ``campaign_run.fly`` takes (its ``master_binary`` chooses the executable). Raises
     :class:`NativeMasterError` if the server cannot start or dies (it is restarted next time)."""
-    path = run.get("master_binary") or binary()
+    given = run.get("master_binary")  # the runner's path: used where it exists (this machine)
+    path = os.environ.get("UAV_TRACK_MASTER_BIN") or (given if given and os.path.isfile(given) else binary())
     request = {k: v for k, v in run.items() if k not in ("master", "master_binary")}
     return _master(path).request(os.path.abspath(plant), os.path.abspath(controller), request, series)
 
