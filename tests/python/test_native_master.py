@@ -280,3 +280,25 @@ def test_bad_requests_are_refused_in_one_line(master):
     assert run.returncode == 2 and '"error"' in run.stdout and "not a flight request" in run.stdout
     run = subprocess.run([master, "--bogus"], capture_output=True, text=True)
     assert run.returncode == 2 and "usage" in run.stderr
+
+
+def test_a_campaign_with_master_native_writes_the_fmpy_table_byte_for_byte(master, tmp_path, plant_fmu, controller_fmu):
+    """The command with --master native on a 2-worker LocalCluster (the code shipped to the
+    workers, a server per worker thread): test_campaign's 48 runs, half of them refused by the
+    plant (their failure messages included), shortened to 60 s."""
+    import campaign
+    import campaign_spec
+    from test_campaign import CLI, SMALL, write_spec
+
+    spec = write_spec(tmp_path, plant_fmu, controller_fmu,
+                      SMALL.replace("duration = 120.0", "duration = 60.0").replace("settle = 90.0", "settle = 40.0"))
+    fmpy = tmp_path / "fmpy.csv"
+    campaign.run_campaign(campaign_spec.load(str(spec)), str(fmpy), workers=2, progress=False, log=lambda s: None)
+    native = tmp_path / "native.csv"
+    run = subprocess.run([*CLI, "run", str(spec), "--out", str(native), "--workers", "2", "--quiet",
+                          "--master", "native"], capture_output=True, text=True, timeout=600,
+                         env={**os.environ, "UAV_TRACK_MASTER_BIN": master})
+    assert run.returncode == 0, run.stderr
+    text = native.read_text()
+    assert text == fmpy.read_text()
+    assert text.count(",failed,") == 24 and text.count(",ok,") == 24
