@@ -53,6 +53,20 @@ def binary() -> str:
                             "or set UAV_TRACK_MASTER_BIN")
 
 
+def _environment() -> dict[str, str]:
+    """The server's environment: this interpreter's libpython and module path, for PythonFMU
+    FMUs (which run Python but expect the process to provide it)."""
+    import sys
+    import sysconfig
+
+    env = dict(os.environ)
+    library = os.path.join(sysconfig.get_config_var("LIBDIR") or "", sysconfig.get_config_var("LDLIBRARY") or "")
+    if os.path.isfile(library) and "UAV_TRACK_MASTER_LIBPYTHON" not in env:
+        env["UAV_TRACK_MASTER_LIBPYTHON"] = library
+        env["PYTHONPATH"] = os.pathsep.join(p for p in sys.path if p)
+    return env
+
+
 def _died(code: int | None) -> str:
     if code is None:
         return "stopped answering"
@@ -73,7 +87,7 @@ class Master:
         self._stderr = tempfile.TemporaryFile()
         try:
             self.process = subprocess.Popen([self.path, "--serve"], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                                            stderr=self._stderr, bufsize=0)
+                                            stderr=self._stderr, bufsize=0, env=_environment())
         except OSError as e:
             self._stderr.close()
             raise NativeMasterError(f"cannot start {self.path}: {e.strerror or e}") from None

@@ -279,6 +279,38 @@ fn platform(version: Version) -> (&'static str, &'static str) {
     (if version == Version::Fmi2 { fmi2 } else { fmi3 }, suffix)
 }
 
+/// A PythonFMU binary runs Python but does not link libpython: it expects a Python process.
+/// Here the interpreter's library is loaded once, with its symbols global, from
+/// `$UAV_TRACK_MASTER_LIBPYTHON` (examples/native_master.py sets it to its own interpreter's
+/// library, and `PYTHONPATH` to its `sys.path`); the FMU initializes the interpreter itself.
+fn load_python() -> Result<(), String> {
+    static LOADED: std::sync::OnceLock<Result<(), String>> = std::sync::OnceLock::new();
+    LOADED
+        .get_or_init(|| {
+            let path = std::env::var_os("UAV_TRACK_MASTER_LIBPYTHON").ok_or(
+                "a PythonFMU FMU needs libpython: set UAV_TRACK_MASTER_LIBPYTHON to its path \
+                 (examples/native_master.py does)",
+            )?;
+            #[cfg(unix)]
+            {
+                use libloading::os::unix::{Library, RTLD_GLOBAL, RTLD_NOW};
+                // SAFETY: loading the Python library runs no FMU code; it stays loaded.
+                let library = unsafe { Library::open(Some(&path), RTLD_NOW | RTLD_GLOBAL) }
+                    .map_err(|e| {
+                        format!("cannot load libpython {}: {e}", path.to_string_lossy())
+                    })?;
+                std::mem::forget(library);
+                Ok(())
+            }
+            #[cfg(not(unix))]
+            {
+                let _ = path;
+                Err("PythonFMU FMUs are run by this master on Unix only".to_string())
+            }
+        })
+        .clone()
+}
+
 /// `file://` URI of a folder, percent-encoded as Python's `pathlib.Path.as_uri` does.
 pub fn file_uri(path: &Path) -> String {
     let mut out = String::from("file://");
@@ -337,6 +369,9 @@ impl Unit {
                 folder.display(),
                 binary.display()
             ));
+        }
+        if description.generation_tool.starts_with("PythonFMU") {
+            load_python()?;
         }
         // SAFETY: loading a library runs its initialisers: an FMU's binary is trusted code here,
         // as it is for any master (crash isolation is the caller's process boundary).

@@ -302,3 +302,29 @@ def test_a_campaign_with_master_native_writes_the_fmpy_table_byte_for_byte(maste
     text = native.read_text()
     assert text == fmpy.read_text()
     assert text.count(",failed,") == 24 and text.count(",ok,") == 24
+
+
+def test_a_third_party_pythonfmu_plant_through_the_name_map_is_bit_identical(master, tmp_path, controller_fmu):
+    """A PythonFMU plant (tests/python/other_plant: other variable names, connected through the
+    name map; a binary that runs Python, which the server loads for it) flies the rows of the
+    fmpy master, twice on one server (fmi2Reset between)."""
+    pytest.importorskip("pythonfmu")
+    import sys
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent / "other_plant"))
+    try:
+        from build_plants import build
+        from test_other_plant import NAME_MAP
+    finally:
+        sys.path.pop(0)
+    plant = str(build(tmp_path)["point_mass_plant"])
+    try:
+        with native_master.Master(master) as server:
+            for number, wind in enumerate((0.0, 2.0)):
+                run = _run(20 + number, {"wind_east": wind} if wind else {}, {}, name_map=NAME_MAP)
+                expected = _fmpy_row(plant, controller_fmu, run)
+                assert expected["status"] == "ok", expected
+                row, _ = native_master.fly_paths(plant, controller_fmu, run, master=server)
+                assert row == expected
+    finally:
+        campaign_run.forget()
