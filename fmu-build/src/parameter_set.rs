@@ -10,7 +10,7 @@ use crate::ssp;
 pub type Section = Vec<(String, f64)>;
 
 /// The `controller` and `plant` sections of a parameter-set JSON text (the format of
-/// `examples/cosim.py`'s `read_parameter_set`): an object with `controller`, `plant` and
+/// `uav_track.master`'s `read_parameter_set`): an object with `controller`, `plant` and
 /// `comment`, each section an object of numbers and booleans (true = 1). Anything else (not
 /// JSON, another top level, an unknown section, a string or a number out of range) is refused
 /// naming `shown` and the problem; every value returned is finite.
@@ -57,7 +57,7 @@ pub fn parameter_sections(text: &str, shown: &str) -> Result<(Section, Section),
 }
 
 /// `Aerosonde6Dof.ssp` from the one parameter file of the 6-DOF closed loop,
-/// `examples/aerosonde_6dof.json` (a `ParameterSet` of `examples/cosim.py`: numbers and
+/// `examples/aerosonde_6dof.json` (a `ParameterSet` of `uav_track.master`: numbers and
 /// booleans by FMU variable name, in a `controller` and a `plant` section).
 pub fn aerosonde_6dof_system(root: &Path) -> Result<ssp::SystemStructure, String> {
     let path = root.join("examples").join("aerosonde_6dof.json");

@@ -477,7 +477,7 @@ pub fn light_turbulence_scenario() -> SystemStructure {
 pub const AEROSONDE_6DOF_DURATION: f64 = 400.0;
 
 impl ParameterSet {
-    /// A set whose values come from elsewhere (a JSON `ParameterSet` of `examples/cosim.py`):
+    /// A set whose values come from elsewhere (a JSON `ParameterSet` of `uav_track.master`):
     /// each name is resolved against the parameters `component` declares (the set then holds
     /// the declaration's names) and each value checked against its range; an unknown name or a
     /// bad value is refused, naming the set and the parameter.

@@ -66,7 +66,7 @@ pub enum Hold {
     /// SSP runners, and a real link. The model runs h/2 further ahead, an added latency (C8).
     NextStep,
     /// Held over the step that ends at t_k, [t_k − h, t_k]: Gauss–Seidel masters that step the
-    /// controller before the plant (`examples/cosim.py`). The commands are the model's outputs
+    /// controller before the plant (`uav_track.master`). The commands are the model's outputs
     /// at the middle of that step, ŷ(t_k − h/2) (C9).
     SameStep,
 }

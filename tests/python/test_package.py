@@ -17,7 +17,7 @@ LAYERS = {
     "uav_track": 0, "uav_track.paths": 0,
     "uav_track.arguments": 1, "uav_track.parameter_sets": 1,
     "uav_track.master": 2,
-    "uav_track.trajectory_curves": 3,
+    "uav_track.trajectory_curves": 3, "uav_track.native_master": 3,
     "uav_track.fly": 4,
     "uav_track.identify": 4, "uav_track.identify.experiments": 4, "uav_track.identify.fits": 5,
     "uav_track.identify.write": 5, "uav_track.identify.autopilot": 6, "uav_track.identify.check": 7,
