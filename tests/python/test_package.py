@@ -69,9 +69,10 @@ def test_the_command_modules_are_the_console_scripts():
 def test_no_file_of_the_repository_edits_the_import_path():
     """Code is found because it is installed (the package) or beside the script or test that
     imports it (pytest's default import mode puts a test's folder on the path). The one use of
-    ``sys.path`` left is not about our code: the master's guard around a PythonFMU FMU's
+    the import path left is not about our code: the master's guard around a PythonFMU FMU's
     instantiation imports the FMU's slave module from the FMU's own resources folder, exactly as
     PythonFMU's fmi2Instantiate does in the same process a moment later."""
+    needle = "sys" + ".path"  # spelled in two parts so that this file is not one of the hits
     files = subprocess.run(["git", "ls-files", "*.py"], cwd=ROOT, capture_output=True, text=True, check=True).stdout.split()
-    uses = {f: text.count("sys.path") for f in files if "sys.path" in (text := (ROOT / f).read_text(encoding="utf-8"))}
+    uses = {f: text.count(needle) for f in files if needle in (text := (ROOT / f).read_text(encoding="utf-8"))}
     assert uses == {"python/uav_track/master.py": 2}, uses
