@@ -4,6 +4,7 @@ ARCHITECTURE.md draws, and nothing in the repository edits the import path to fi
 from __future__ import annotations
 
 import ast
+import re
 import subprocess
 from pathlib import Path
 
@@ -68,11 +69,13 @@ def test_the_command_modules_are_the_console_scripts():
 
 def test_no_file_of_the_repository_edits_the_import_path():
     """Code is found because it is installed (the package) or beside the script or test that
-    imports it (pytest's default import mode puts a test's folder on the path). The one use of
+    imports it (pytest's default import mode puts a test's folder on the path). The one edit of
     the import path left is not about our code: the master's guard around a PythonFMU FMU's
     instantiation imports the FMU's slave module from the FMU's own resources folder, exactly as
     PythonFMU's fmi2Instantiate does in the same process a moment later."""
-    needle = "sys" + ".path"  # spelled in two parts so that this file is not one of the hits
+    # An edit of the import path: insert/append/extend/remove, an assignment or an item store
+    # (reading it, as the native master does to hand it to its server, is no edit).
+    edit = re.compile("sys" + r"\.path(\.(insert|append|extend|remove)\(|\s*\+?=[^=]|\[)")
     files = subprocess.run(["git", "ls-files", "*.py"], cwd=ROOT, capture_output=True, text=True, check=True).stdout.split()
-    uses = {f: text.count(needle) for f in files if needle in (text := (ROOT / f).read_text(encoding="utf-8"))}
-    assert uses == {"python/uav_track/master.py": 2}, uses
+    uses = {f: n for f in files if (n := len(edit.findall((ROOT / f).read_text(encoding="utf-8"))))}
+    assert uses == {"python/uav_track/master.py": 1}, uses
