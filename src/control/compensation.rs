@@ -876,6 +876,88 @@ mod tests {
     }
 
     #[test]
+    fn the_record_keeps_a_sample_a_spacing_and_restarts_when_time_goes_back() {
+        // span 14 s over 14 gaps: one sample a second.
+        let mut h = History::new((HISTORY_CAPACITY - 2) as f64);
+        assert!(h.is_empty() && h.newest().is_none());
+        h.push(sample(0.0));
+        assert!(!h.is_empty());
+        h.push(sample(0.5)); // closer than the spacing: not kept
+        h.push(sample(0.0)); // the same time again: not kept, and not a restart
+        assert_eq!((h.len(), h.newest().unwrap().time), (1, 0.0));
+        // Exactly the spacing, up to the 1e-9 tolerance the comparison allows: kept.
+        let t = 1.0 * (1.0 - 1e-9);
+        h.push(sample(t));
+        assert_eq!((h.len(), h.newest().unwrap().time), (2, t));
+        h.push(sample(t)); // equal time: ignored
+        assert_eq!(h.len(), 2);
+        for k in 2..40 {
+            h.push(sample(k as f64));
+        }
+        // Full: the newest 16, oldest first, in order.
+        assert_eq!(h.len(), HISTORY_CAPACITY);
+        let times: Vec<f64> = (0..h.len()).map(|i| h.get(i).time).collect();
+        let want: Vec<f64> = (24..40).map(f64::from).collect();
+        assert_eq!(times, want);
+        assert!(h.is_consistent());
+        // Time went back: a new record with only that sample.
+        h.push(sample(5.0));
+        assert_eq!((h.len(), h.get(0).time), (1, 5.0));
+    }
+
+    #[test]
+    fn a_record_that_push_could_not_have_made_is_inconsistent() {
+        let mut full = History::new(3.0);
+        for k in 0..40 {
+            full.push(sample(0.25 * k as f64));
+        }
+        assert_eq!(full.len(), HISTORY_CAPACITY);
+        assert!(full.is_consistent(), "a full record is consistent");
+        let broken: [(&str, fn(&mut History)); 9] = [
+            ("len beyond the capacity", |h| h.len = HISTORY_CAPACITY + 1),
+            ("newest beyond the capacity", |h| {
+                h.newest = HISTORY_CAPACITY
+            }),
+            ("spacing NaN", |h| h.spacing = f64::NAN),
+            ("spacing negative", |h| h.spacing = -1.0),
+            ("a time NaN", |h| h.samples[h.newest].time = f64::NAN),
+            ("a value infinite", |h| h.samples[0].value.x = f64::INFINITY),
+            ("a model rate NaN", |h| h.samples[3].model_rate.z = f64::NAN),
+            ("two samples at one time", |h| {
+                let i = (h.newest + HISTORY_CAPACITY - 1) % HISTORY_CAPACITY;
+                h.samples[h.newest].time = h.samples[i].time;
+            }),
+            ("time out of order", |h| {
+                let i = (h.newest + HISTORY_CAPACITY - 1) % HISTORY_CAPACITY;
+                h.samples[h.newest].time = h.samples[i].time - 1.0;
+            }),
+        ];
+        for (what, break_it) in broken {
+            let mut h = full;
+            break_it(&mut h);
+            assert!(!h.is_consistent(), "{what}: taken as consistent");
+        }
+    }
+
+    #[test]
+    fn the_course_reference_airspeed_must_be_positive_and_at_most_1000() {
+        for v in [0.0, -1.0, 1000.5, f64::NAN, f64::INFINITY] {
+            let c = Compensation {
+                course_reference_airspeed: v,
+                ..Compensation::default()
+            };
+            assert!(c.validate().is_err(), "{v} accepted");
+        }
+        for v in [1e-3, 15.0, 1000.0] {
+            let c = Compensation {
+                course_reference_airspeed: v,
+                ..Compensation::default()
+            };
+            assert!(c.validate().is_ok(), "{v} refused");
+        }
+    }
+
+    #[test]
     fn hermite_is_exact_for_cubics_and_extrapolates_before_the_record() {
         let mut h = History::new(3.0);
         for k in 0..40 {
