@@ -913,7 +913,8 @@ mod tests {
         }
         assert_eq!(full.len(), HISTORY_CAPACITY);
         assert!(full.is_consistent(), "a full record is consistent");
-        let broken: [(&str, fn(&mut History)); 9] = [
+        type Break = fn(&mut History);
+        let broken: [(&str, Break); 9] = [
             ("len beyond the capacity", |h| h.len = HISTORY_CAPACITY + 1),
             ("newest beyond the capacity", |h| {
                 h.newest = HISTORY_CAPACITY
