@@ -345,6 +345,56 @@ pub struct Unit {
 // what any master does with an FMU instance.
 unsafe impl Send for Unit {}
 
+/// A get of one value type through either version: FMI 2.0 takes (vr, nvr, values), FMI 3.0
+/// adds the number of values. SAFETY: as many values as value references (checked by callers).
+macro_rules! get_values {
+    ($self:ident, $vrs:ident, $out:ident, $v2:ident $n2:literal, $v3:ident $n3:literal) => {{
+        debug_assert_eq!($vrs.len(), $out.len());
+        let (name, s) = match &$self.api {
+            Api::V2(f) => ($n2, unsafe {
+                (f.$v2)(
+                    $self.component,
+                    $vrs.as_ptr(),
+                    $vrs.len(),
+                    $out.as_mut_ptr(),
+                )
+            }),
+            Api::V3(f) => ($n3, unsafe {
+                (f.$v3)(
+                    $self.component,
+                    $vrs.as_ptr(),
+                    $vrs.len(),
+                    $out.as_mut_ptr(),
+                    $out.len(),
+                )
+            }),
+        };
+        $self.check(name, s)
+    }};
+}
+
+/// A set of one value type through either version (see [`get_values`]).
+macro_rules! set_values {
+    ($self:ident, $vrs:ident, $values:ident, $v2:ident $n2:literal, $v3:ident $n3:literal) => {{
+        debug_assert_eq!($vrs.len(), $values.len());
+        let (name, s) = match &$self.api {
+            Api::V2(f) => ($n2, unsafe {
+                (f.$v2)($self.component, $vrs.as_ptr(), $vrs.len(), $values.as_ptr())
+            }),
+            Api::V3(f) => ($n3, unsafe {
+                (f.$v3)(
+                    $self.component,
+                    $vrs.as_ptr(),
+                    $vrs.len(),
+                    $values.as_ptr(),
+                    $values.len(),
+                )
+            }),
+        };
+        $self.check(name, s)
+    }};
+}
+
 macro_rules! symbol {
     ($lib:expr, $name:literal) => {
         // SAFETY: the FMI standard fixes the signature of each function; the pointer stays
@@ -662,80 +712,20 @@ impl Unit {
     }
 
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), FmiError> {
-        debug_assert_eq!(vrs.len(), out.len());
-        // SAFETY: as many values as value references.
-        let (name, s) = match &self.api {
-            Api::V2(f) => ("fmi2GetReal", unsafe {
-                (f.get_real)(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
-            }),
-            Api::V3(f) => ("fmi3GetFloat64", unsafe {
-                (f.get_float64)(
-                    self.component,
-                    vrs.as_ptr(),
-                    vrs.len(),
-                    out.as_mut_ptr(),
-                    out.len(),
-                )
-            }),
-        };
-        self.check(name, s)
+        get_values!(self, vrs, out, get_real "fmi2GetReal", get_float64 "fmi3GetFloat64")
     }
 
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), FmiError> {
-        // SAFETY: as many values as value references.
-        let (name, s) = match &self.api {
-            Api::V2(f) => ("fmi2SetReal", unsafe {
-                (f.set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr())
-            }),
-            Api::V3(f) => ("fmi3SetFloat64", unsafe {
-                (f.set_float64)(
-                    self.component,
-                    vrs.as_ptr(),
-                    vrs.len(),
-                    values.as_ptr(),
-                    values.len(),
-                )
-            }),
-        };
-        self.check(name, s)
+        set_values!(self, vrs, values, set_real "fmi2SetReal", set_float64 "fmi3SetFloat64")
     }
 
+    // c_int is i32 on every FMI platform.
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), FmiError> {
-        // SAFETY: as many values as value references (c_int is i32 on every FMI platform).
-        let (name, s) = match &self.api {
-            Api::V2(f) => ("fmi2GetInteger", unsafe {
-                (f.get_integer)(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
-            }),
-            Api::V3(f) => ("fmi3GetInt32", unsafe {
-                (f.get_int32)(
-                    self.component,
-                    vrs.as_ptr(),
-                    vrs.len(),
-                    out.as_mut_ptr(),
-                    out.len(),
-                )
-            }),
-        };
-        self.check(name, s)
+        get_values!(self, vrs, out, get_integer "fmi2GetInteger", get_int32 "fmi3GetInt32")
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), FmiError> {
-        // SAFETY: as many values as value references.
-        let (name, s) = match &self.api {
-            Api::V2(f) => ("fmi2SetInteger", unsafe {
-                (f.set_integer)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr())
-            }),
-            Api::V3(f) => ("fmi3SetInt32", unsafe {
-                (f.set_int32)(
-                    self.component,
-                    vrs.as_ptr(),
-                    vrs.len(),
-                    values.as_ptr(),
-                    values.len(),
-                )
-            }),
-        };
-        self.check(name, s)
+        set_values!(self, vrs, values, set_integer "fmi2SetInteger", set_int32 "fmi3SetInt32")
     }
 
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), FmiError> {
