@@ -52,6 +52,10 @@ def dask_cluster(tmp_path, request):
     """`dask scheduler` + two `dask worker` processes on 127.0.0.1 (free ports), started in an
     empty folder with a clean environment (no PYTHONPATH: the workers import the installed package).
     Returns (scheduler address, the two worker processes); every process is killed at the end."""
+    return _start_cluster(tmp_path, request, workers=2)
+
+
+def _start_cluster(tmp_path, request, workers: int):
     home = tmp_path / "cluster-home"
     home.mkdir()
     env = {k: v for k, v in os.environ.items() if not k.startswith(("PYTHON", "DASK_"))}
@@ -75,18 +79,36 @@ def dask_cluster(tmp_path, request):
         time.sleep(0.1)
     address = json.loads(scheduler_file.read_text())["address"]
     assert address.startswith("tcp://127.0.0.1:")
-    workers = [start("worker", "--scheduler-file", str(scheduler_file), "--host", "127.0.0.1", "--no-dashboard",
+    processes_of_workers = [start("worker", "--scheduler-file", str(scheduler_file), "--host", "127.0.0.1", "--no-dashboard",
                      "--death-timeout", "60", "--local-directory", str(home / f"w{k}"), log=f"worker{k}.log")
-               for k in range(2)]
+               for k in range(workers)]
     from distributed import Client
 
     with Client(address, timeout="30s") as client:
-        client.wait_for_workers(2, timeout=60)
+        if workers:
+            client.wait_for_workers(workers, timeout=60)
         threads = sorted(w["nthreads"] for w in client.scheduler_info()["workers"].values())
     from dask.system import CPU_COUNT
 
-    assert threads == [CPU_COUNT] * 2, threads  # dask worker's default: a thread per core
-    return address, workers, home
+    assert threads == [CPU_COUNT] * workers, threads  # dask worker's default: a thread per core
+    return address, processes_of_workers, home
+
+
+def test_a_scheduler_without_workers_is_refused_in_one_line_and_leaves_no_results(tmp_path, request, plant_fmu,
+                                                                                   controller_fmu):
+    """`dask scheduler` alone: the runner does not wait for ever; after --wait-for-workers it exits
+    with status 2 and one line that says what to start, and leaves no results file behind."""
+    address, _, _ = _start_cluster(tmp_path, request, workers=0)
+    spec = write_spec(tmp_path, plant_fmu, controller_fmu, SPEC)
+    out = tmp_path / "nobody.csv"
+    begin = time.monotonic()
+    done = subprocess.run(CLI + ["run", str(spec), "--out", str(out), "--scheduler", address, "--quiet",
+                                 "--wait-for-workers", "2"], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2, done.stderr
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and "has no worker after 2 s" in lines[0] and f"dask worker {address}" in lines[0], lines
+    assert time.monotonic() - begin < 60
+    assert not out.exists() and not Path(str(out) + ".json").exists()
 
 
 def test_a_dask_cluster_started_the_ordinary_way_flies_the_campaign_through_a_killed_worker(reference, dask_cluster):

@@ -37,7 +37,7 @@ import sys
 import time
 from typing import Any, Callable
 
-from uav_track.arguments import OneLineParser, integer
+from uav_track.arguments import OneLineParser, integer, number
 from uav_track.campaign import run as campaign_run
 from uav_track.campaign import ship as campaign_ship
 from uav_track.campaign import spec as campaign_spec
@@ -52,6 +52,10 @@ TAIL = ["reference", "message", "plant_guid", "controller_guid", "campaign"]
 EXIT_NOT_FLOWN = 3
 #: Runs per task graph sent to the scheduler.
 SUBMIT_CHUNK = 2000
+
+
+#: How long a campaign waits for the first worker of an existing scheduler, s.
+WAIT_FOR_WORKERS = 60.0
 
 
 class CampaignError(RuntimeError):
@@ -122,11 +126,14 @@ def run_campaign(
     progress: bool = True,
     log: Callable[[str], None] = print,
     master: str = "fmpy",
+    wait_for_workers: float = WAIT_FOR_WORKERS,
 ) -> dict[str, Any]:
     """Flies every run of ``campaign`` not yet in ``out``; returns a summary dict (runs, flown,
     failed, passed, wall time, the time from the cluster being up to the last result, workers,
     the per-worker-process counters). ``master="native"`` flies through the native master
-    (``uav_track.native_master``; its binary must exist on the workers' machines)."""
+    (``uav_track.native_master``; its binary must exist on the workers' machines). An existing
+    scheduler with no worker after ``wait_for_workers`` seconds is refused (nothing flown, exit
+    status 2), not waited on for ever."""
     from dask import config as dask_config
     from distributed import Client, LocalCluster, as_completed
 
@@ -179,6 +186,16 @@ def run_campaign(
                 if isinstance(e, OSError):
                     raise
                 raise CampaignError(f"--scheduler {scheduler}: {e}") from None
+            try:
+                client.wait_for_workers(1, timeout=wait_for_workers)
+            except TimeoutError:
+                client.close()
+                if not done:
+                    for path in (out, out + ".json"):
+                        os.remove(path)
+                raise CampaignError(f"--scheduler {scheduler} has no worker after {wait_for_workers:g} s: start one "
+                                    f"with `dask worker {scheduler}` in the project's environment "
+                                    "(docs/campaign-cluster.md), or wait longer with --wait-for-workers") from None
         else:
             n = workers or len(os.sched_getaffinity(0))
             cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
@@ -295,6 +312,8 @@ def main(argv=None, prog=None) -> int:
     group = run.add_mutually_exclusive_group()
     group.add_argument("--workers", type=integer(1), help="LocalCluster worker processes (default: one per core)")
     group.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler, e.g. tcp://host:8786")
+    run.add_argument("--wait-for-workers", type=number("positive"), default=WAIT_FOR_WORKERS, metavar="SECONDS",
+                     help=f"with --scheduler: how long to wait for its first worker (default {WAIT_FOR_WORKERS:g})")
     again = run.add_mutually_exclusive_group()
     again.add_argument("--resume", action="store_true", help="continue the campaign in --out")
     again.add_argument("--overwrite", action="store_true", help="start again even if --out exists")
@@ -346,7 +365,8 @@ def main(argv=None, prog=None) -> int:
         logging.getLogger(name).setLevel(logging.CRITICAL)
     try:
         summary = run_campaign(campaign, out, workers=args.workers, scheduler=args.scheduler, resume=args.resume,
-                               overwrite=args.overwrite, progress=not args.quiet, master=args.master)
+                               overwrite=args.overwrite, progress=not args.quiet, master=args.master,
+                               wait_for_workers=args.wait_for_workers)
     except CampaignError as e:
         print(f"campaign: {e}", file=sys.stderr)
         return 2
