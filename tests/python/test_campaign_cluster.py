@@ -52,7 +52,7 @@ def dask_cluster(tmp_path, request):
     """`dask scheduler` + two `dask worker` processes on 127.0.0.1 (free ports), started in an
     empty folder with a clean environment (no PYTHONPATH: the workers import the installed package).
     Returns (scheduler address, the two worker processes); every process is killed at the end."""
-    return _start_cluster(tmp_path, request, workers=2)
+    return _start_cluster(tmp_path, request, workers=2)[:3]
 
 
 def _start_cluster(tmp_path, request, workers: int):
@@ -91,14 +91,14 @@ def _start_cluster(tmp_path, request, workers: int):
     from dask.system import CPU_COUNT
 
     assert threads == [CPU_COUNT] * workers, threads  # dask worker's default: a thread per core
-    return address, processes_of_workers, home
+    return address, processes_of_workers, home, processes[0]
 
 
 def test_a_scheduler_without_workers_is_refused_in_one_line_and_leaves_no_results(tmp_path, request, plant_fmu,
                                                                                    controller_fmu):
     """`dask scheduler` alone: the runner does not wait for ever; after --wait-for-workers it exits
     with status 2 and one line that says what to start, and leaves no results file behind."""
-    address, _, _ = _start_cluster(tmp_path, request, workers=0)
+    address = _start_cluster(tmp_path, request, workers=0)[0]
     spec = write_spec(tmp_path, plant_fmu, controller_fmu, SPEC)
     out = tmp_path / "nobody.csv"
     begin = time.monotonic()
@@ -227,3 +227,34 @@ def test_a_worker_whose_package_is_not_the_clients_flies_nothing():
     with pytest.raises(RuntimeError, match=r"this worker's uav_track \(.*\) is not the client's \(code 000000000000\)"):
         fly("0" * 64, None, None, {})
     assert len(ship.code_version()) == 64 and ship.code_version() == ship.code_version(ship.PACKAGE)
+
+
+def test_a_killed_scheduler_stops_the_campaign_non_zero_and_resume_flies_the_rest(reference, tmp_path, request):
+    """The scheduler dies mid-run: the runner stops with a non-zero status instead of waiting for
+    ever, every row it wrote is a whole result, and --resume on another cluster flies the rest to
+    the LocalCluster's table."""
+    spec, local = reference
+    address, _, _, scheduler = _start_cluster(tmp_path, request, workers=2)
+    out = tmp_path / "cut.csv"
+    process = subprocess.Popen(CLI + ["run", str(spec), "--out", str(out), "--scheduler", address, "--quiet"],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        written = _wait_for_rows(out, 4, process, timeout=60)
+        os.killpg(scheduler.pid, signal.SIGKILL)
+        stdout, stderr = process.communicate(timeout=240)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.communicate()
+    # Exit 3 and one line: how many did not fly and why (the lost scheduler), as for any run
+    # that never flew.
+    assert process.returncode == 3, stderr
+    lines = stderr.strip().splitlines()
+    assert len(lines) == 1 and "did not fly" in lines[0] and "scheduler" in lines[0], lines
+    kept = rows_of(out)
+    assert written <= len(kept) < N_SMALL
+    done = subprocess.run(CLI + ["run", str(spec), "--out", str(out), "--resume", "--workers", "2", "--quiet"],
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    by_run = lambda rows: sorted(rows, key=lambda r: int(r["run"]))  # noqa: E731
+    assert by_run(rows_of(out)) == by_run(rows_of(local))
