@@ -907,11 +907,13 @@ mod tests {
 
     #[test]
     fn a_record_that_push_could_not_have_made_is_inconsistent() {
+        // 33 samples: the ring wrapped twice and the newest is at index 0, so a `newest` of
+        // exactly the capacity would read the same samples — only the bound refuses it.
         let mut full = History::new(3.0);
-        for k in 0..40 {
+        for k in 0..33 {
             full.push(sample(0.25 * k as f64));
         }
-        assert_eq!(full.len(), HISTORY_CAPACITY);
+        assert_eq!((full.len(), full.newest), (HISTORY_CAPACITY, 0));
         assert!(full.is_consistent(), "a full record is consistent");
         type Break = fn(&mut History);
         let broken: [(&str, Break); 9] = [
