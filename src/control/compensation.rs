@@ -1020,6 +1020,24 @@ mod tests {
             assert_eq!(back.hermite(t), h.hermite(t));
             assert_eq!(back.linear(t), h.linear(t));
         }
+        // The restored record keeps its spacing, so it goes on reaching back `span`: at 0.2 s
+        // steps a 5 s record keeps every second sample, before and after a restore alike.
+        let mut long = History::new(5.0);
+        for k in 0..10 {
+            long.push(sample(0.2 * k as f64));
+        }
+        let mut restored: History =
+            bincode::deserialize(&bincode::serialize(&long).unwrap()).unwrap();
+        for k in 10..60 {
+            long.push(sample(0.2 * k as f64));
+            restored.push(sample(0.2 * k as f64));
+        }
+        let times = |h: &History| (0..h.len()).map(|i| h.get(i).time).collect::<Vec<_>>();
+        assert_eq!(times(&restored), times(&long));
+        assert!(
+            long.get(0).time <= 11.8 - 5.0,
+            "the record reaches back the span"
+        );
         let empty = bincode::serialize(&History::new(0.0)).unwrap();
         assert!(empty.len() <= 16, "{} bytes", empty.len());
         // More samples than the capacity: refused, not truncated.
