@@ -119,6 +119,11 @@ fn test_only_files(files: &[PathBuf]) -> BTreeSet<PathBuf> {
     set
 }
 
+/// `file` as `src/…`, the way a reader finds it.
+fn shown(src: &Path, file: &Path) -> String {
+    format!("src/{}", file.strip_prefix(src).unwrap_or(file).display())
+}
+
 fn top_module(src: &Path, file: &Path) -> String {
     let relative = file.strip_prefix(src).unwrap();
     let first = relative.components().next().unwrap().as_os_str();
@@ -171,7 +176,7 @@ fn no_module_uses_one_above_its_floor() {
         let Some(may_use) = allowed.get(module.as_str()) else {
             problems.push(format!(
                 "{}: module `{module}` has no floor in tests/layers.rs",
-                file.display()
+                shown(&src, file)
             ));
             continue;
         };
@@ -187,7 +192,7 @@ fn no_module_uses_one_above_its_floor() {
             if !may_use.contains(used.as_str()) {
                 problems.push(format!(
                     "{}: `{module}` uses `{used}` (crate::{name}), which is not below it",
-                    file.relative_to_src(&src)
+                    shown(&src, file)
                 ));
             }
         }
@@ -221,15 +226,5 @@ fn the_floors_have_no_circle() {
                 "`{module}` may use `{used}`, which is not listed before it"
             );
         }
-    }
-}
-
-trait RelativeToSrc {
-    fn relative_to_src(&self, src: &Path) -> String;
-}
-
-impl RelativeToSrc for PathBuf {
-    fn relative_to_src(&self, src: &Path) -> String {
-        format!("src/{}", self.strip_prefix(src).unwrap_or(self).display())
     }
 }

@@ -173,6 +173,14 @@ def run_campaign(
     started = time.perf_counter()
     show = _progress_printer(len(campaign.runs)) if progress else (lambda *a, **k: None)
     cluster = None
+
+    def forget_new_results() -> None:
+        """Nothing flown on a cluster that is not there: no results file to --resume or
+        --overwrite next time."""
+        if not done:
+            for path in (out, out + ".json"):
+                os.remove(path)
+
     # A run is retried after up to two worker deaths; after the third it did not fly (not a
     # result: --resume flies it). An existing cluster applies its own allowed-failures.
     with dask_config.set({"distributed.scheduler.allowed-failures": 2}):
@@ -180,9 +188,7 @@ def run_campaign(
             try:
                 client = Client(scheduler, timeout="20s")
             except (ValueError, TypeError, OSError) as e:  # an unknown address scheme, no scheduler there
-                if not done:  # nothing flown: no results file to --resume or --overwrite next time
-                    for path in (out, out + ".json"):
-                        os.remove(path)
+                forget_new_results()
                 if isinstance(e, OSError):
                     raise
                 raise CampaignError(f"--scheduler {scheduler}: {e}") from None
@@ -190,9 +196,7 @@ def run_campaign(
                 client.wait_for_workers(1, timeout=wait_for_workers)
             except TimeoutError:
                 client.close()
-                if not done:
-                    for path in (out, out + ".json"):
-                        os.remove(path)
+                forget_new_results()
                 raise CampaignError(f"--scheduler {scheduler} has no worker after {wait_for_workers:g} s: start one "
                                     f"with `dask worker {scheduler}` in the project's environment "
                                     "(docs/campaign-cluster.md), or wait longer with --wait-for-workers") from None
