@@ -38,6 +38,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 AIRCRAFT = ("c172x", "c310")
 MODES = {"untold": {}, "estimateLag": {"autopilot.estimateLag": True}}
 JUDGE_AFTER = {"c172x": 300.0}  # the figure; others: two orbit periods
+FAST = 30.0  # s: the breakdown's "fast vertical" part has periods shorter than this
 
 
 def parameter_file(aircraft: str) -> str:
@@ -123,7 +124,14 @@ def breakdown(result, after, ell):
                             v * np.sin(psi) * np.cos(gam) + p["wind.east"], -v * np.sin(gam)])
     velocity = np.column_stack([p[f"velocity.{a}"] for a in ("north", "east", "down")])
     n = np.linalg.norm(velocity - f1_w, axis=1)
+    # The vertical error's fast part (periods under FAST s, e.g. an altitude loop's limit cycle):
+    # its spectrum above 1/FAST Hz, back in time, peak to peak.
+    vertical = e[later, 2] - np.mean(e[later, 2])
+    spectrum = np.fft.rfft(vertical)
+    spectrum[np.fft.rfftfreq(len(vertical), t[1] - t[0]) < 1.0 / FAST] = 0.0
+    fast = np.fft.irfft(spectrum, len(vertical))
     return {"along": float(along[later].max()), "cross": float(cross[later].max()),
+            "fast_vertical": float(np.ptp(fast)),
             "vertical": float(np.abs(e[later, 2]).max()), "N": float(n[later].max()),
             "bound": float(n[later].max() / ell), "observer": float(c["error.observer"][later].max())}
 
@@ -211,7 +219,8 @@ def main(argv=None) -> int:
                     ell = float(read_parameter_set(parameter_file(a)).controller.get("ell", 0.1))
                     b = breakdown(flown[a, wind, mode], after, ell)
                     print(f"{'':9s} max along {b['along']:.1f} m, cross {b['cross']:.1f} m, vertical "
-                          f"{b['vertical']:.1f} m; N = {b['N']:.2f} m/s, N/ell = {b['bound']:.1f} m "
+                          f"{b['vertical']:.1f} m ({b['fast_vertical']:.1f} m peak to peak of it faster than "
+                          f"{FAST:g} s); N = {b['N']:.2f} m/s, N/ell = {b['bound']:.1f} m "
                           f"against max |eta - eta_hat| {b['observer']:.1f} m", flush=True)
     if args.plot:
         draw(flown, aircraft, winds, modes, args.plot)

@@ -75,6 +75,8 @@ def test_the_command_writes_a_parameter_set_the_controller_accepts_and_a_plot(pl
     # controller's defaults (45 deg bank, 15 deg flight path).
     extra = set(params.controller) - lags
     assert extra == {"envelope.maxRoll", "envelope.maxFlightPathAngle"}, done.stdout
+    # Its altitude hold holds in the orbit's turn: no outer loop (C12), which would only cost margin.
+    assert "no outer loop" in done.stdout and "autopilot.altitudeFeedback" not in params.controller
     bank = math.radians(45.0 if kind == 0 else 30.0)
     assert params.controller["envelope.maxRoll"] == pytest.approx(math.atan(0.8 * math.tan(bank)), abs=0.01)
     climb = 2.0 if kind == 1 else 3.89  # the general-aviation autopilot's maxClimbRate; kind 0 measured

@@ -34,6 +34,13 @@ is reported. Then (identify/experiments.py flies, identify/fits.py fits):
   T (g/V0) atan(V_a psi'/g)); the better one is used (``autopilot.headingRateForm``, with
   ``autopilot.courseReferenceAirspeed`` = V0).
 
+Last, the **altitude outer loop** (``autopilot.altitudeFeedback``, (C12);
+identify/altitude_loop.py): a steady turn at the orbit's rate (the base set's ground speed over
+its radius) with constant airspeed and altitude commands measures what the altitude hold does by
+itself; where it wanders by more than 2 m, the gain k of h_c += k (h_r - h) is sized from the
+altitude step's fit with a gain margin of 3 and checked on the aircraft by a step with the loop
+closed (``--drift-duration 0``: not flown).
+
 A fit whose residual says it does not describe the plant (steady-turn residual above 30 % of the
 lag and 2 deg; a ramp lag that scatters by more than 30 %) is refused: one line, exit 1. Values
 are written only inside the controller's declared ranges (read from ``--controller``'s model
@@ -67,6 +74,7 @@ import numpy as np
 
 from uav_track.arguments import OneLineParser, assignment, number
 from uav_track.identify import write as writing
+from uav_track.identify.altitude_loop import DRIFT_DURATION, GAIN_NAME, AltitudeLoop, identify_loop
 from uav_track.identify.experiments import (CHANNELS, G, OPTIONAL, REQUIRED, UNITS, Flight, IdentificationError,  # noqa: F401
                                   Plant, delayed, rate, shown, steady_ramp, steady_turn, wrap)
 from uav_track.identify.fits import (CourseForm, FirstOrderFit, Limit, SecondOrderFit,   # noqa: F401
@@ -112,6 +120,7 @@ class Identification:
     step_sizes: dict[str, float] = field(default_factory=dict)
     #: per turn kept: (time since the turn began, course lag, course rate, heading rate or None)
     turns: dict[str, tuple] = field(default_factory=dict)
+    altitude_loop: AltitudeLoop | None = None  # the drift in the orbit's turn and the (C12) gain
 
     def controller_parameters(self, declared: "writing.Declared | None" = None, notes: list | None = None,
                               ell: float = 0.1) -> dict:
@@ -139,9 +148,11 @@ class Identification:
                 values[f"autopilot.{c}TimeConstant"] = max(ramp, 0.0)
         if form is not None and math.isfinite(form.time_constant):
             values["autopilot.courseTimeConstant"] = max(form.time_constant, 0.0)
+        if self.altitude_loop is not None and self.altitude_loop.gain > 0.0:
+            values[GAIN_NAME] = self.altitude_loop.gain
         parameters = {name: round(clip(name, v), 3) for name, v in values.items()}
         order = ["link.latency", "autopilot.airspeedTimeConstant", "autopilot.courseTimeConstant",
-                 "autopilot.altitudeTimeConstant"]
+                 "autopilot.altitudeTimeConstant", GAIN_NAME]
         parameters = {n: parameters[n] for n in order if n in parameters}
         if form is not None:
             parameters["autopilot.headingRateForm"] = bool(self.heading_rate_form)
@@ -175,8 +186,11 @@ def _held_course_error(e):
 
 def identify(path: str, name_map: dict[str, str], parameters: dict, step: float = 0.02,
              turn_rates=None, step_duration: float = 40.0, ramp_duration: float = 40.0,
-             progress=None) -> Identification:
-    """Flies the experiments and fits them (see the module docstring)."""
+             progress=None, orbit_rate: float | None = None, largest_gain: float = 10.0,
+             drift_duration: float = DRIFT_DURATION) -> Identification:
+    """Flies the experiments and fits them (see the module docstring). ``orbit_rate`` (rad/s):
+    the turn rate of the altitude-drift experiment (uav_track.identify.altitude_loop; None: not
+    flown); ``largest_gain``: the controller's largest altitudeFeedback."""
     say = progress or (lambda _m: None)
     plant = Plant(path, name_map, parameters, step)
     try:
@@ -308,11 +322,17 @@ def identify(path: str, name_map: dict[str, str], parameters: dict, step: float 
             refuse_poor_turn_fit(forms["heading-rate" if heading_rate else "course"])
         else:
             dropped.append("no steady turn left: no course lead written")
+        loop = None
+        if orbit_rate is not None:
+            chosen = forms.get("heading-rate" if heading_rate else "course")
+            lead = (chosen.time_constant if chosen is not None and math.isfinite(chosen.time_constant)
+                    else fits["course"].time_constant) + latency
+            loop = identify_loop(plant, fits["altitude"], lead, orbit_rate, largest_gain, say, drift_duration)
         return Identification(latency=latency, steps=fits, onsets=onsets, ramp_time_constants=ramp_t,
                               course_forms=forms, heading_rate_form=heading_rate, calm=calm,
                               trim_airspeed=v0, limits=limits, second_order=second,
                               settle_times=list(plant.settle_times), dropped=dropped, ramp_rates=ramp_rates,
-                              turn_rates=rates, flights=flights, step_sizes=sizes, turns=turns,
+                              turn_rates=rates, flights=flights, step_sizes=sizes, turns=turns, altitude_loop=loop,
                               wind=tuple(float(np.mean(small["course"].output.get(f"wind.{a}", [0.0])))
                                          for a in ("north", "east")))
     finally:
@@ -363,6 +383,8 @@ def report(result: Identification, parameters: dict | None = None, notes=()) -> 
         if ramp_t is not None and abs(step_t - ramp_t) > 0.3 * max(step_t, 0.1):
             lines.append(f"  note: {c} answers a step with T = {step_t:.2f} s but follows a ramp with {ramp_t:.2f} s "
                          "(not first order; integral action?): the controller leads steady rates, so it gets the ramp's")
+    if result.altitude_loop is not None:
+        lines.append(f"altitude outer loop ({GAIN_NAME}, (C12)): {result.altitude_loop.why}")
     for d in result.dropped:
         lines.append(f"left out: {d}")
     for n in notes:
@@ -487,6 +509,9 @@ def main(argv=None, prog=None) -> int:
                         help="s flown at least after each step (on until settled, at most 300 s; default 40)")
     parser.add_argument("--ramp-duration", type=number("positive"), default=40.0,
                         help="s of each ramp at least (longer for a slow channel: 5 x its T; default 40)")
+    parser.add_argument("--drift-duration", type=number("nonnegative"), default=DRIFT_DURATION,
+                        help="s of the steady turn at the orbit's rate that measures the altitude hold's drift and "
+                             f"sizes {GAIN_NAME} (default {DRIFT_DURATION:g}; 0: not flown, no outer loop)")
     parser.add_argument("--out", default=os.path.join(ROOT, "out", "identified_autopilot.json"),
                         help="parameter set to write (default out/identified_autopilot.json)")
     parser.add_argument("--plot", default=os.path.join(ROOT, "out", "identified_autopilot.png"),
@@ -522,8 +547,13 @@ def main(argv=None, prog=None) -> int:
     except (ValueError, IdentificationError) as e:
         parser.error(str(e))
     try:
+        orbit = {n: float(base.controller.get(n, declared.start(n)))
+                 for n in ("trajectory.groundSpeed", "trajectory.radius")}
         result = identify(args.fmu, name_map, parameters, args.step, args.turn_rates, args.step_duration,
-                          args.ramp_duration, progress=lambda m: print(f"flying: {m}", file=sys.stderr))
+                          args.ramp_duration, progress=lambda m: print(f"flying: {m}", file=sys.stderr),
+                          orbit_rate=(orbit["trajectory.groundSpeed"] / orbit["trajectory.radius"]
+                                      if args.drift_duration > 0 else None),
+                          largest_gain=declared.largest(GAIN_NAME), drift_duration=args.drift_duration)
         notes = []
         controller, lags, limits = written_set(result, declared, base, notes, args.thrust_limit)
         wind = result.wind

@@ -54,6 +54,11 @@ class Declared:
     def start(self, name):
         return self._number(name, "start")
 
+    def largest(self, name):
+        """The declared maximum of ``name`` (inf without one)."""
+        hi = self._number(name, "max")
+        return math.inf if hi is None else hi
+
     def clip(self, name: str, value: float, notes: list[str]) -> float:
         """``value`` inside the declared [min, max] of ``name``; a note says when it was cut."""
         if name not in self.variables:
