@@ -15,7 +15,8 @@
 //! - [`fmi3`]: the FMI 3.0 Co-Simulation shell on the same core (`export_fmi3!`);
 //! - [`param_file`]: every file a parameter names, read bounded (regular files only, no
 //!   blocking open, a size limit);
-//! - [`link`]: a fixed-capacity transport delay (the radio link's latency, any model's history);
+//! - [`ring`]: the fixed-capacity ring of samples under the link and the controller's history;
+//! - [`link`]: a fixed-capacity transport delay (the radio link's latency) and its limit;
 //! - [`models`]: the FMUs, each a variable declaration plus a thin adapter onto the layer.
 
 pub mod airframe;
@@ -29,5 +30,6 @@ pub mod models;
 pub mod param_file;
 pub mod plant;
 pub mod plant6dof;
+pub mod ring;
 pub mod scenario;
 pub mod steps;

@@ -1,8 +1,8 @@
 //! A transport delay of fixed capacity: the radio link between a ground station and an
 //! autopilot (the paper's Fig. 1), or any history a model must look back into.
 //!
-//! [`TransportDelay`] is a ring of `N` samples held inline (no heap: cloning it is a copy, and
-//! pushing a sample never allocates). It is sampled on a fixed clock chosen by its owner (the
+//! [`TransportDelay`] is a [`Ring`] of `N` samples held inline (no heap: cloning it is a copy,
+//! and pushing a sample never allocates). It is sampled on a fixed clock chosen by its owner (the
 //! plant samples it once per internal step): [`TransportDelay::push`] stores the newest sample
 //! and returns the one pushed `d` samples earlier, so a value entering at sample k leaves at
 //! sample k + d. A delay of `d = 0` returns the pushed value itself, bit for bit.
@@ -15,18 +15,23 @@
 //! restoring it gives a delay that returns exactly the same values from then on. Equality
 //! compares the same live samples.
 
+use crate::ring::Ring;
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::ser::{SerializeStruct, SerializeTuple, Serializer};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::marker::PhantomData;
 
+/// Largest latency of the link τ, s: the declared maximum of `link.latency` for the plant that
+/// delays its commands (within its `LINK_CAPACITY` at the default 0.01 s internal step) and the
+/// controller that compensates the delay.
+pub const MAX_LATENCY: f64 = 5.0;
+
 /// A delay of `d` samples, `d` ≤ `N − 1`, over values of type `T`.
 #[derive(Debug, Clone, Copy)]
 pub struct TransportDelay<T: Copy, const N: usize> {
-    samples: [T; N],
-    /// Slot of the newest sample.
-    newest: usize,
+    /// Always holds a sample in every slot (`initial` until pushed over).
+    ring: Ring<T, N>,
     /// The delay, in samples.
     delay: usize,
 }
@@ -46,8 +51,7 @@ impl<T: Copy, const N: usize> TransportDelay<T, N> {
             ));
         }
         Ok(Self {
-            samples: [initial; N],
-            newest: 0,
+            ring: Ring::full(initial),
             delay,
         })
     }
@@ -79,14 +83,13 @@ impl<T: Copy, const N: usize> TransportDelay<T, N> {
     /// Stores `value` as the newest sample and returns the sample pushed `d` samples earlier
     /// (`value` itself when `d = 0`).
     pub fn push(&mut self, value: T) -> T {
-        self.newest = (self.newest + 1) % N;
-        self.samples[self.newest] = value;
-        self.samples[(self.newest + N - self.delay) % N]
+        self.ring.push(value);
+        *self.ring.back(self.delay)
     }
 
     /// The sample that the next [`Self::push`] will return (it has already entered the delay).
     pub fn next_out(&self) -> T {
-        self.samples[(self.newest + 1 + N - self.delay) % N]
+        *self.ring.back((self.delay + N - 1) % N)
     }
 
     /// Makes `other` this delay from now on, copying only the `d + 1` live samples and the
@@ -95,22 +98,14 @@ impl<T: Copy, const N: usize> TransportDelay<T, N> {
     /// reader ever sees (a push overwrites a slot before the delay can return it). The cheap
     /// rollback copy of a plant's step: one sample without latency, not the whole ring.
     pub fn copy_live_to(&self, other: &mut Self) {
-        other.newest = self.newest;
         other.delay = self.delay;
-        let oldest = (self.newest + N - self.delay) % N;
-        if oldest <= self.newest {
-            other.samples[oldest..=self.newest]
-                .copy_from_slice(&self.samples[oldest..=self.newest]);
-        } else {
-            other.samples[oldest..].copy_from_slice(&self.samples[oldest..]);
-            other.samples[..=self.newest].copy_from_slice(&self.samples[..=self.newest]);
-        }
+        self.ring.copy_latest_to(self.delay + 1, &mut other.ring);
     }
 
     /// The `d + 1` samples that can still be read, oldest first (the oldest is the one the
     /// last push returned, the newest the one it stored).
     pub fn live(&self) -> impl Iterator<Item = &T> + '_ {
-        (0..=self.delay).map(move |k| &self.samples[(self.newest + N - self.delay + k) % N])
+        self.ring.latest(self.delay + 1)
     }
 }
 
@@ -174,8 +169,7 @@ impl<'de, T: Copy + Deserialize<'de>, const N: usize> Deserialize<'de> for Trans
                     .next_element_seed(LiveSeed(delay, PhantomData))?
                     .ok_or_else(|| de::Error::invalid_length(1, &self))?;
                 Ok(TransportDelay {
-                    samples: samples.0,
-                    newest: delay,
+                    ring: Ring::restored(samples.0, delay + 1),
                     delay,
                 })
             }

@@ -98,7 +98,7 @@ macro_rules! plant_variables {
                 "Initial heading (0 = north)")
                 .range(-1e3, 1e3),
             LinkLatency = $crate::fmu::Variable::parameter("link.latency", "s", 0.0, $latency)
-                .range(0.0, $crate::plant::MAX_LINK_LATENCY),
+                .range(0.0, $crate::link::MAX_LATENCY),
             $($parameters)*
         } }
 

@@ -75,7 +75,7 @@ fn latency_is_counted_in_internal_steps_rounded_to_the_nearest() {
     assert_eq!(steps(0.8), 80);
     assert_eq!(steps(0.804), 80);
     assert_eq!(steps(0.806), 81);
-    assert_eq!(steps(MAX_LINK_LATENCY), 500);
+    assert_eq!(steps(MAX_LATENCY), 500);
 }
 
 #[test]

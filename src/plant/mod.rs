@@ -22,7 +22,7 @@ pub mod shared;
 pub mod turbulence;
 
 use crate::airframe::Airframe;
-use crate::link::TransportDelay;
+use crate::link::{TransportDelay, MAX_LATENCY};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -41,8 +41,6 @@ pub const MAX_WIND: f64 = 50.0;
 pub const MAX_STEP: f64 = 0.05;
 /// Samples the command link holds: a latency of up to 511 internal steps (5.11 s at 100 Hz).
 pub const LINK_CAPACITY: usize = 512;
-/// Declared maximum of `link.latency`, s (within [`LINK_CAPACITY`] at the default 0.01 s step).
-pub const MAX_LINK_LATENCY: f64 = 5.0;
 
 /// The command link: a transport delay of the three commands, one sample per internal step.
 pub type CommandLink = TransportDelay<Commands, LINK_CAPACITY>;
@@ -122,11 +120,11 @@ pub fn validate_steady_wind(wind: &Vector3<f64>) -> Result<(), String> {
     Ok(())
 }
 
-/// Checks a command-link latency τ (s): finite, in [0, [`MAX_LINK_LATENCY`]].
+/// Checks a command-link latency τ (s): finite, in [0, [`MAX_LATENCY`]].
 pub fn validate_link_latency(latency: f64) -> Result<(), String> {
-    if !(latency.is_finite() && (0.0..=MAX_LINK_LATENCY).contains(&latency)) {
+    if !(latency.is_finite() && (0.0..=MAX_LATENCY).contains(&latency)) {
         return Err(format!(
-            "link.latency must be in [0, {MAX_LINK_LATENCY}] s, got {latency}"
+            "link.latency must be in [0, {MAX_LATENCY}] s, got {latency}"
         ));
     }
     Ok(())
