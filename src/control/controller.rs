@@ -6,13 +6,10 @@
 //! controller is plain data (a waypoint spline is shared, not copied): cloning is the FMU state,
 //! nothing allocates.
 
-use super::compensation::{
-    full_course_rate, lead, lead_rates, reference_accelerations, Ahead, Compensation, History,
-    Hold, LagEstimator, Observed, Sample,
-};
+use super::compensation::{At, Compensation, Compensator, Hold, Observed};
 use super::design_model::{DesignModel, FixedWingUav};
 use super::envelope::{Envelope, Saturation};
-use super::law::{evaluate, integrate_step, DelayedModel, Gains, Held, LawOutput, ModelState};
+use super::law::{integrate_step, Gains, Held, LawOutput, ModelState};
 use super::reference::{Blend, Blended, RefPoint, Reference};
 use super::trajectory::{InputHold, Trajectory};
 use crate::airframe::Airframe;
@@ -179,43 +176,6 @@ pub struct ControllerOutputs {
     pub time_constants: Vector3<f64>,
 }
 
-/// Warnings a controller reports once per instance (bit set).
-const WARN_COMPENSATION_CUT: u8 = 1 << 0;
-const WARN_DELAY_MARGIN: u8 = 1 << 1;
-const WARN_ESTIMATE_CLIPPED: u8 = 1 << 2;
-const WARNINGS: [(u8, &str); 3] = [
-    (
-        WARN_COMPENSATION_CUT,
-        "a latency/autopilot-lag compensation hit a limit (airspeed envelope, course lead of \
-         90 deg or the altitude lead's climb limit): the commands are not fully led and \
-         'saturated' is true while it lasts",
-    ),
-    (
-        WARN_DELAY_MARGIN,
-        "ell * link.latency > 1/e: the observer bound N/ell of Theorem 1 no longer holds with \
-         this latency (the error loop oscillates; unstable at pi/2), see \
-         docs/autopilot-compensation.md (C4)",
-    ),
-    (
-        WARN_ESTIMATE_CLIPPED,
-        "autopilot.estimateLag: a fitted channel time constant exceeds 30 s and is clipped \
-         (the commands are led with 30 s; 'saturated' is true while it lasts): the lag model \
-         does not fit this autopilot, see docs/autopilot-compensation.md section 3",
-    ),
-];
-
-/// What the controller keeps for latency and lag compensation (all unused at the defaults).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-struct Compensator {
-    /// (η̂, η̂′) and the commands sent at past communication points, for η̂(t − τ) and the
-    /// estimator.
-    history: History,
-    estimator: LagEstimator,
-    /// Warnings raised and not yet reported, and those reported.
-    pending: u8,
-    reported: u8,
-}
-
 /// Finite-difference velocity estimate (used with [`VelocitySource::FiniteDifference`]).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 struct VelocityEstimate {
@@ -289,7 +249,6 @@ impl TrackingController {
         };
         let projected = model.project(&mut state.xi, &mut state.phi);
         let velocity = model.f1(&state.xi) + horizontal(&m.wind);
-        let comp = self.config.compensation;
         let tau = self.latency();
         if tau > 0.0 {
             // The model runs τ ahead (C1): it starts where the aircraft will be when the first
@@ -313,28 +272,9 @@ impl TrackingController {
         };
         self.held = self.hold(time, &m);
         self.step_saturation = bad | projected;
-        let c = &mut self.compensator;
-        let reported = c.reported;
-        *c = Compensator::default();
-        c.reported = reported;
-        if comp.needs_history() {
-            c.history = History::new(tau);
-            c.estimator = LagEstimator::new(&comp.time_constants());
-            c.estimator.restart(Observed::new(
-                time,
-                &m.position,
-                &m.velocity,
-                &horizontal(&m.wind),
-            ));
-            // Until the first command arrives the aircraft flies straight (f1 + w, no δ).
-            self.record(Some(velocity));
-            if tau > 0.0 {
-                self.held.delayed_model = self.delayed_model(time);
-            }
-        }
-        if self.config.gains.ell * tau > (-1.0f64).exp() {
-            self.compensator.pending |= WARN_DELAY_MARGIN;
-        }
+        let observed = Observed::new(time, &m.position, &m.velocity, &horizontal(&m.wind));
+        let (at, compensator) = self.split();
+        self.held.delayed_model = compensator.start(&at, observed, velocity);
     }
 
     /// Integrates the augmented design model over [time, time + duration] with the measurement
@@ -370,55 +310,21 @@ impl TrackingController {
         if self.config.velocity_source == VelocitySource::FiniteDifference {
             self.update_estimate(time, &m.position);
         }
-        let comp = self.config.compensation;
-        if comp.estimate_lag {
-            // The step that just ended was flown on the commands sent τ before its middle (with
-            // a hold over the same step: the commands sent at its end, τ before).
-            let previous = self.held.time;
-            let flown = match comp.hold {
-                Hold::SameStep => time,
-                Hold::Off | Hold::NextStep => 0.5 * (previous + time),
-            };
-            let (command, model_rate) = self
-                .compensator
-                .history
-                .linear(flown - self.latency())
-                .unwrap_or_default();
-            let now = Observed::new(time, &m.position, &m.velocity, &horizontal(&m.wind));
-            self.compensator.estimator.update(
-                now,
-                &command,
-                &model_rate,
-                comp.heading_rate_airspeed(),
-                comp.lag_fit,
-            );
-            if self.compensator.estimator.clipped.iter().any(|&c| c) {
-                saturation.set_if(true, Saturation::COMPENSATION);
-                self.compensator.pending |= WARN_ESTIMATE_CLIPPED;
-            }
-        }
+        let (at, compensator) = self.split();
+        let observe = || Observed::new(time, &m.position, &m.velocity, &horizontal(&m.wind));
+        let (delayed_model, estimated) = compensator.measured(&at, time, observe);
+        saturation |= estimated;
         let mut held = self.hold(time, &m);
-        if self.latency() > 0.0 {
-            held.delayed_model = self.delayed_model(time);
-        }
-        let model = self.model();
-        let gains = self.config.gains;
+        held.delayed_model = delayed_model;
         let n = crate::steps::substep_count(duration, self.config.step);
         let h = duration / n;
         let mut x = self.state;
-        let blend = self.blend;
-        let blended = Blended {
-            base: &self.config.trajectory,
-            blend: &blend,
-        };
-        let reference = Ahead {
-            base: &blended,
-            by: self.latency(),
-        };
+        let now = self.at();
+        let reference = now.ahead();
         // Count steps in integers so that t stays exact.
         for i in 0..(n as u64) {
             let t = time + i as f64 * h;
-            let (next, s) = integrate_step(&model, &gains, t, h, &x, &reference, &held);
+            let (next, s) = integrate_step(&now.model, now.gains, t, h, &x, &reference, &held);
             x = next;
             saturation |= s;
         }
@@ -426,66 +332,14 @@ impl TrackingController {
         self.time = time + duration;
         self.held = held;
         self.step_saturation = saturation;
-        if comp.needs_history() {
-            self.record(None);
-        } else if self.leads() {
-            // Only to see whether a lead is cut (the outputs lead the commands again).
-            let (_, cut) = self.commands(&self.law_output());
-            if cut.any() {
-                self.compensator.pending |= WARN_COMPENSATION_CUT;
-            }
-        }
+        let (at, compensator) = self.split();
+        compensator.sent(&at);
     }
 
-    /// η̂(t − τ), η̂′(t − τ) from the history (C2).
-    fn delayed_model(&self, t: f64) -> Option<DelayedModel> {
-        let (position, velocity) = self.compensator.history.hermite(t - self.latency())?;
-        Some(DelayedModel { position, velocity })
-    }
-
-    /// Stores the design model's position and velocity η̂′ now (`velocity`, or the law's) and
-    /// the commands sent now (the course unwrapped against the previous one); raises the
-    /// warning if a lead was cut.
-    fn record(&mut self, velocity: Option<Vector3<f64>>) {
-        let law = self.law_output();
-        let lags = self.time_constants();
-        let estimating = self.config.compensation.estimate_lag;
-        let model_rate = if estimating || self.leads() {
-            self.lead_rates(&law)
-        } else {
-            Vector3::zeros()
-        };
-        let (mut commands, cut) = if !self.leads() {
-            (self.plain_commands(&law), Saturation::NONE)
-        } else {
-            self.led_commands(&law, &model_rate, &lags)
-        };
-        commands[2] += self.altitude_feedback();
-        if let Some(last) = self.compensator.history.newest() {
-            commands[1] = last.command[1] + crate::angle::wrap_angle(commands[1] - last.command[1]);
-        }
-        self.compensator.history.push(Sample {
-            time: self.time,
-            value: self.state.position,
-            rate: velocity.unwrap_or(law.position_dot),
-            command: commands,
-            model_rate,
-        });
-        if cut.any() {
-            self.compensator.pending |= WARN_COMPENSATION_CUT;
-        }
-    }
-
-    /// τ: how far the design model runs ahead and the observer looks back, s — the told
-    /// `link.latency`, plus h/2 with a hold over the coming step (`link.hold = nextStep`,
-    /// docs (C8)) once the first [`Self::advance`] has told h (it restarts the model then, so
-    /// that the model runs ahead by the whole τ from the start; later steps keep that h).
+    /// τ, s ([`Compensation::tau`]): h is known once the first [`Self::advance`] tells it (it
+    /// restarts the model then, so that it runs ahead by the whole τ; later steps keep that h).
     pub fn latency(&self) -> f64 {
-        let comp = &self.config.compensation;
-        match comp.hold {
-            Hold::NextStep => comp.latency + 0.5 * self.communication_step,
-            Hold::Off | Hold::SameStep => comp.latency,
-        }
+        self.config.compensation.tau(self.communication_step)
     }
 
     /// Changes `link.hold` of a running controller (tests compare holds from one state).
@@ -496,125 +350,12 @@ impl TrackingController {
 
     /// The time constants the commands are led with now (told, or estimated), s.
     pub fn time_constants(&self) -> Vector3<f64> {
-        let comp = &self.config.compensation;
-        if comp.estimate_lag {
-            self.compensator.estimator.time_constants()
-        } else {
-            comp.time_constants()
-        }
-    }
-
-    /// True if any command is led (a time constant, told or estimated, or a told T₂).
-    fn leads(&self) -> bool {
-        self.time_constants() != Vector3::zeros() || self.config.compensation.has_second_order()
-    }
-
-    /// The commands (V_c, χ_c, h_c) at the current time for a law evaluation `law` there, and
-    /// whether a lead was cut.
-    fn commands(&self, law: &LawOutput) -> (Vector3<f64>, Saturation) {
-        let lags = self.time_constants();
-        let (mut c, s) = if !self.leads() {
-            (self.plain_commands(law), Saturation::NONE)
-        } else {
-            self.led_commands(law, &self.lead_rates(law), &lags)
-        };
-        c[2] += self.altitude_feedback();
-        (c, s)
-    }
-
-    /// The altitude command's outer loop (C12), k (ĥ(t − τ) − h(t)) with h the held
-    /// measurement extrapolated to now and ĥ(t − τ) the design model as the aircraft flies it
-    /// (τ = 0: now); 0 with k = 0 (`autopilot.altitudeFeedback`).
-    fn altitude_feedback(&self) -> f64 {
-        let k = self.config.compensation.altitude_feedback;
-        if k == 0.0 {
-            return 0.0;
-        }
-        let h = &self.held;
-        let measured = -(h.position[2] + h.velocity[2] * (self.time - h.time));
-        let model = if self.latency() > 0.0 {
-            self.delayed_model(self.time)
-                .map_or(self.state.position[2], |d| d.position[2])
-        } else {
-            self.state.position[2]
-        };
-        k * (-model - measured)
-    }
-
-    /// The unled commands (V̂_a, χ̂, ĥ); with a hold over the step just taken, at its middle:
-    /// ŷ − (h/2) ŷ′ with the full rates ŷ′ (C9).
-    fn plain_commands(&self, law: &LawOutput) -> Vector3<f64> {
-        let x = &self.state;
-        let (v, gam, psi) = (x.xi[0], x.xi[1], x.xi[2]);
-        let w = self.held.wind;
-        let course = (v * psi.sin() * gam.cos() + w[1]).atan2(v * psi.cos() * gam.cos() + w[0]);
-        let plain = Vector3::new(v, course, -x.position[2]);
-        let h = self.time - self.held.time;
-        if self.config.compensation.hold != Hold::SameStep || h.is_nan() || h <= 0.0 {
-            return plain;
-        }
-        let rates = Vector3::new(
-            law.xi_dot[0],
-            full_course_rate(&self.model(), x, law, &w),
-            -law.position_dot[2],
-        );
-        let mut shifted = plain - 0.5 * h * rates;
-        // The model's airspeed at mid-step was inside the envelope; its first-order estimate
-        // can step past it (JSBSim c172x: 55.01 m/s for 55): clamped, as the true value is.
-        let env = &self.config.envelope;
-        shifted[0] = shifted[0].clamp(env.airspeed_min, env.airspeed_max);
-        shifted
-    }
-
-    /// The commands led with `lags` at the model rates `rates`, and whether a lead was cut.
-    fn led_commands(
-        &self,
-        law: &LawOutput,
-        rates: &Vector3<f64>,
-        lags: &Vector3<f64>,
-    ) -> (Vector3<f64>, Saturation) {
-        let comp = &self.config.compensation;
-        let accel = comp.has_second_order().then(|| self.lead_accelerations());
-        lead(
-            &self.config.envelope,
-            &self.state,
-            rates,
-            &self.plain_commands(law),
-            lags,
-            accel.as_ref().map(|a| (&comp.second_order, a)),
-        )
-    }
-
-    /// The second derivatives of the three commands on the tracked reference, y_r″ (airspeed
-    /// m/s³, course rad/s², altitude m/s²), for the second-order lead (C11): the design model
-    /// converges onto the reference (Lemma 1), so these are what its ŷ″ tends to, without the
-    /// observer's δ″ = ℓ (η″ − η̂″) — the aircraft's own acceleration, which a lead T₂ ŷ″ would
-    /// feed back into its command with the gain T₂ ℓ ([`reference_accelerations`]).
-    fn lead_accelerations(&self) -> Vector3<f64> {
-        reference_accelerations(&self.tracked_reference(self.time), &self.held.wind)
-    }
-
-    /// The design model's channel rates ŷ′ now ([`lead_rates`]).
-    fn lead_rates(&self, law: &LawOutput) -> Vector3<f64> {
-        lead_rates(
-            &self.model(),
-            &self.state,
-            law,
-            &self.held.wind,
-            self.config.compensation.heading_rate_airspeed(),
-        )
+        self.compensator.time_constants(&self.config.compensation)
     }
 
     /// A warning raised since the last call, once per instance (for the master's logger).
     pub fn take_warning(&mut self) -> Option<&'static str> {
-        let c = &mut self.compensator;
-        let new = c.pending & !c.reported;
-        c.pending = 0;
-        let (flag, message) = WARNINGS.iter().find(|(flag, _)| new & flag != 0)?;
-        c.reported |= flag;
-        // Any other new warning stays pending for the next call.
-        c.pending = new & !flag;
-        Some(message)
+        self.compensator.take_warning()
     }
 
     /// Outputs at the controller's current time.
@@ -630,21 +371,19 @@ impl TrackingController {
             return started.outputs(measured);
         }
         let (m, bad) = self.sanitize(measured);
-        let law = self.law_output();
+        let at = self.at();
+        let law = at.law();
         let x = &self.state;
         let (v, gam, psi) = (x.xi[0], x.xi[1], x.xi[2]);
-        let (commands, cut) = self.commands(&law);
-        let tau = self.latency();
+        let (commands, cut) = self.compensator.commands(&at, &law);
         let eta_d = self.config.trajectory.at(self.time).position;
         // With a latency the model tracks η_d(t + τ) and the aircraft flies η̂(t − τ).
-        let (model_target, compared) = if tau > 0.0 {
-            let delayed = self
-                .delayed_model(self.time)
-                .map_or(x.position, |d| d.position);
-            (self.config.trajectory.at(self.time + tau).position, delayed)
+        let model_target = if at.latency > 0.0 {
+            self.config.trajectory.at(self.time + at.latency).position
         } else {
-            (eta_d, x.position)
+            eta_d
         };
+        let compared = self.compensator.flown_position(&at);
         let saturation = law.saturation | self.step_saturation | bad | cut;
         ControllerOutputs {
             command_airspeed: commands[0],
@@ -672,14 +411,7 @@ impl TrackingController {
 
     /// The full law evaluation at the current time with the held measurement (diagnostics).
     pub fn law_output(&self) -> LawOutput {
-        evaluate(
-            &self.model(),
-            &self.config.gains,
-            self.time,
-            &self.state,
-            &self.tracked_reference(self.time),
-            &self.held,
-        )
+        self.at().law()
     }
 
     /// The measurement held over the last step.
@@ -733,11 +465,7 @@ impl TrackingController {
                 "design-model state is not finite or not physical: {st:?}"
             ));
         }
-        let c = &self.compensator;
-        let delayed_finite = h
-            .delayed_model
-            .is_none_or(|d| d.position.iter().chain(&d.velocity).all(|x| x.is_finite()));
-        if !(delayed_finite && c.history.is_consistent() && c.estimator.is_consistent()) {
+        if !self.compensator.is_consistent(h) {
             return Err("latency/lag compensation state is not finite or not ordered".into());
         }
         Ok(())
@@ -763,9 +491,7 @@ impl TrackingController {
 
     /// The tracked reference η_r(t) (η_d with the initial offset faded out) and its derivatives.
     pub fn tracked_reference(&self, t: f64) -> RefPoint {
-        let model_time = t + self.latency();
-        self.blend
-            .apply(model_time, self.config.trajectory.at(model_time))
+        self.at().tracked(t)
     }
 
     /// The velocity estimate in use with [`VelocitySource::FiniteDifference`], m/s.
@@ -775,6 +501,19 @@ impl TrackingController {
 
     fn model(&self) -> FixedWingUav {
         FixedWingUav::new(self.config.airframe, self.config.envelope)
+    }
+
+    /// The controller now, as the compensation reads it.
+    fn at(&self) -> At<'_, Blended<'_, Trajectory>> {
+        let (c, b, s, h) = (&self.config, &self.blend, &self.state, &self.held);
+        at(c, b, s, h, self.time, self.communication_step)
+    }
+
+    /// [`Self::at`] beside the compensator, for the pipeline's calls that change it.
+    fn split(&mut self) -> (At<'_, Blended<'_, Trajectory>>, &mut Compensator) {
+        let (c, b, s, h) = (&self.config, &self.blend, &self.state, &self.held);
+        let now = at(c, b, s, h, self.time, self.communication_step);
+        (now, &mut self.compensator)
     }
 
     fn hold(&self, time: f64, m: &Measurement) -> Held {
@@ -832,5 +571,29 @@ impl TrackingController {
             e.time = time;
             e.position = *position;
         }
+    }
+}
+
+/// The controller's parts the compensation reads ([`TrackingController::at`]).
+fn at<'a>(
+    config: &'a ControllerConfig,
+    blend: &'a Blend,
+    state: &'a ModelState,
+    held: &'a Held,
+    time: f64,
+    communication_step: f64,
+) -> At<'a, Blended<'a, Trajectory>> {
+    At {
+        config: &config.compensation,
+        model: FixedWingUav::new(config.airframe, config.envelope),
+        gains: &config.gains,
+        time,
+        latency: config.compensation.tau(communication_step),
+        state,
+        held,
+        reference: Blended {
+            base: &config.trajectory,
+            blend,
+        },
     }
 }

@@ -6,8 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{airframe_from, airframe_range, check_substeps};
 use crate::control::compensation::{
-    Hold, COURSE_REFERENCE_AIRSPEED, MAX_ALTITUDE_FEEDBACK, MAX_LATENCY, MAX_SECOND_ORDER,
-    MAX_TIME_CONSTANT,
+    Hold, COURSE_REFERENCE_AIRSPEED, MAX_ALTITUDE_FEEDBACK, MAX_SECOND_ORDER, MAX_TIME_CONSTANT,
 };
 use crate::control::controller::horizontal;
 use crate::control::trajectory::{
@@ -18,6 +17,7 @@ use crate::control::{
     TrackingController, Trajectory, VelocitySource,
 };
 use crate::fmu::{Context, Model, Values, Variable, Vector3Vars};
+use crate::link::MAX_LATENCY;
 
 /// Inputs a master may leave unconnected start as a UAV in level flight at 15 m/s.
 const POSITION: [u32; 3] = [

@@ -1,0 +1,614 @@
+//! Link latency and autopilot lag, compensated inside the controller
+//! (derivation: `docs/autopilot-compensation.md`, equations (C1)–(C12)).
+//!
+//! - latency τ: the design model runs τ ahead of the wall clock (it tracks η_r(t + τ), (C1)), and
+//!   the observer compares η(t) with the model as it was τ ago, η̂(t − τ), read from a
+//!   fixed-capacity [`History`] ((C2), (C3); [`history`]);
+//! - first-order autopilot channels: each command is led by the exact inverse of its lag,
+//!   y_c = ŷ + T ŷ′ with ŷ′ from the design model ((C5); for a heading-rate course hold
+//!   χ_c = χ̂ + T ψ̂′, (C6)), to second order with T₂ ŷ″ (C11), see [`lead()`];
+//! - the channel time constants can be estimated while flying ([`LagEstimator`], an
+//!   instrumental-variable fit against the design model's own rates, (C7); [`estimator`]);
+//! - [`Compensator`]: the whole pipeline, what the controller calls at its start, at both ends
+//!   of a step and for its outputs.
+//!
+//! Everything here is plain `Copy` data: the FMU state stays a clone, nothing allocates.
+
+pub mod estimator;
+pub mod history;
+pub mod lead;
+
+pub use estimator::{LagEstimator, Observed};
+pub use history::{History, Sample};
+pub use lead::{course_rate, full_course_rate, lead, lead_rates, reference_accelerations};
+
+use super::design_model::FixedWingUav;
+use super::envelope::Saturation;
+use super::law::{evaluate, DelayedModel, Gains, Held, LawOutput, ModelState};
+use super::reference::{RefPoint, Reference};
+use crate::link::MAX_LATENCY;
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::FRAC_PI_2;
+
+/// Largest autopilot time constant, told or estimated, s.
+pub const MAX_TIME_CONSTANT: f64 = 30.0;
+/// Largest |T₂| of a second-order lead y_c = ŷ + T ŷ′ + T₂ ŷ″, s² (30 s squared).
+pub const MAX_SECOND_ORDER: f64 = MAX_TIME_CONSTANT * MAX_TIME_CONSTANT;
+/// Largest gain k of the altitude command's outer loop (`autopilot.altitudeFeedback`).
+pub const MAX_ALTITUDE_FEEDBACK: f64 = 10.0;
+/// Samples kept by a [`History`].
+pub const HISTORY_CAPACITY: usize = 16;
+/// Largest course lead |χ_c − χ̂|, rad: beyond a quarter turn the autopilot's wrapped course
+/// error would turn the aircraft the other way round.
+pub const MAX_COURSE_LEAD: f64 = FRAC_PI_2;
+/// Memory (time constant of the exponential forgetting) of the lag estimator, s.
+pub const ESTIMATOR_MEMORY: f64 = 60.0;
+/// Flying time before the first estimate is used, s.
+pub const ESTIMATOR_SETTLING: f64 = 20.0;
+/// Smallest RMS channel rate y′ per channel (airspeed m/s², course rad/s, altitude m/s) over
+/// the estimator's memory for an estimate to be formed: below, the data cannot tell the lag
+/// (the lag is seen only while the channel moves).
+pub const ESTIMATOR_MIN_EXCITATION: [f64; 3] = [0.02, 0.005, 0.05];
+/// Smallest ratio of an estimate to its standard error for it to be used: a lag the fit cannot
+/// tell from 0 is not led.
+pub const ESTIMATOR_MIN_CONFIDENCE: f64 = 3.0;
+/// Smallest correlation Σrz/√(Σr² Σz²) of the measured channel rate r with the design model's
+/// z for the instrumental fit: below, the aircraft does not follow the model's rate closely
+/// enough for z to be an instrument (and |T̂| ≤ RMS(x)/(ρ RMS(r)) loosens).
+pub const ESTIMATOR_MIN_CORRELATION: f64 = 0.3;
+
+/// Default airspeed at which a heading-rate course time constant is given, m/s.
+pub const COURSE_REFERENCE_AIRSPEED: f64 = 15.0;
+
+/// When the plant flies the command the controller outputs at a communication point t_k, for
+/// the compensation of the link's sample-and-hold (`link.hold`; docs/autopilot-compensation.md
+/// §4, (C8)). The FMU cannot see the master's order, so it is told.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Hold {
+    /// No compensation: the commands are the design model's outputs at t_k (the paper's law).
+    #[default]
+    Off,
+    /// Held over the coming step [t_k, t_k + h]: parallel (Jacobi) masters such as libcosim and
+    /// SSP runners, and a real link. The model runs h/2 further ahead, an added latency (C8).
+    NextStep,
+    /// Held over the step that ends at t_k, [t_k − h, t_k]: Gauss–Seidel masters that step the
+    /// controller before the plant (`uav_track.master`). The commands are the model's outputs
+    /// at the middle of that step, ŷ(t_k − h/2) (C9).
+    SameStep,
+}
+
+impl Hold {
+    /// The `link.hold` spellings, in [`Hold`] order.
+    pub const NAMES: [&'static str; 3] = ["off", "nextStep", "sameStep"];
+
+    /// The hold a `link.hold` value names.
+    pub fn parse(name: &str) -> Option<Self> {
+        match name {
+            "off" => Some(Self::Off),
+            "nextStep" => Some(Self::NextStep),
+            "sameStep" => Some(Self::SameStep),
+            _ => None,
+        }
+    }
+}
+
+/// What the controller is told about the link and the autopilot (all 0/false = the law as in
+/// the paper, bit for bit).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Compensation {
+    /// τ, s (`link.latency`).
+    pub latency: f64,
+    /// T_V, s (`autopilot.airspeedTimeConstant`).
+    pub airspeed_time_constant: f64,
+    /// T_χ, s (`autopilot.courseTimeConstant`).
+    pub course_time_constant: f64,
+    /// T_h, s (`autopilot.altitudeTimeConstant`).
+    pub altitude_time_constant: f64,
+    /// The course lag acts on the heading (`autopilot.headingRateForm`): the autopilot banks in
+    /// proportion to the course error, φ_c = K (χ_c − χ), and turns at ψ′ = (g/V_a) tan φ, with
+    /// K = V_ref/(g T_χ) (docs (C6)).
+    pub heading_rate_form: bool,
+    /// V_ref, the airspeed at which T_χ holds in heading-rate form, m/s
+    /// (`autopilot.courseReferenceAirspeed`).
+    pub course_reference_airspeed: f64,
+    /// Estimate T_V, T_χ, T_h online (`autopilot.estimateLag`).
+    pub estimate_lag: bool,
+    /// How the online estimate is fitted (not an FMU parameter: the earlier fits are kept for
+    /// the comparison in `examples/lag_estimator_turbulence.rs`).
+    pub lag_fit: LagFit,
+    /// When the plant flies a command (`link.hold`).
+    pub hold: Hold,
+    /// T₂ of a second-order lead per channel (V, χ, h), s² (`autopilot.*SecondOrderLead`):
+    /// y_c = ŷ + T ŷ′ + T₂ ŷ″, the exact inverse of 1/(1 + T s + T₂ s²), and for any channel
+    /// the inverse at one frequency ω₀ when (T, T₂) are matched to its response there
+    /// (docs/autopilot-compensation.md §2c, (C11)). 0 = first order, today's lead bit for bit.
+    #[serde(default)]
+    pub second_order: Vector3<f64>,
+    /// k of the altitude command's outer loop h_c += k (ĥ(t − τ) − h), 1
+    /// (`autopilot.altitudeFeedback`; docs (C12)); 0 = none, the paper's open-loop altitude
+    /// command bit for bit.
+    #[serde(default)]
+    pub altitude_feedback: f64,
+}
+
+/// The regression [`LagEstimator`] fits per channel, with x = u − ȳ the lag behind the command,
+/// r the measured channel rate and z the design model's own rate (docs §3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum LagFit {
+    /// T̂ = Σxz/Σrz: r instrumented by z, which the gusts do not reach (docs (C7)).
+    #[default]
+    Instrumental,
+    /// T̂ = Σxz/Σz²: x regressed on z directly.
+    ModelRate,
+    /// T̂ = Σxr/Σr² (issue 8's final fit): biased towards 0 by noise in r (turbulence).
+    LeastSquares,
+    /// T̂ = Σx²/Σxr, 1/â of r ≈ â x (issue 8's first fit): runs away on loops with integral
+    /// action.
+    InverseRate,
+}
+
+impl Default for Compensation {
+    fn default() -> Self {
+        Self {
+            latency: 0.0,
+            airspeed_time_constant: 0.0,
+            course_time_constant: 0.0,
+            altitude_time_constant: 0.0,
+            heading_rate_form: false,
+            course_reference_airspeed: COURSE_REFERENCE_AIRSPEED,
+            estimate_lag: false,
+            lag_fit: LagFit::default(),
+            hold: Hold::Off,
+            second_order: Vector3::zeros(),
+            altitude_feedback: 0.0,
+        }
+    }
+}
+
+impl Compensation {
+    /// V_ref in heading-rate form, `None` in course form.
+    pub fn heading_rate_airspeed(&self) -> Option<f64> {
+        self.heading_rate_form
+            .then_some(self.course_reference_airspeed)
+    }
+
+    /// Checks every value; the message names the FMU parameter.
+    pub fn validate(&self) -> Result<(), String> {
+        let v = self.course_reference_airspeed;
+        if !(v.is_finite() && v > 0.0 && v <= 1e3) {
+            return Err(format!(
+                "autopilot.courseReferenceAirspeed must be in (0, 1000] m/s, got {v}"
+            ));
+        }
+        if !(self.latency.is_finite() && (0.0..=MAX_LATENCY).contains(&self.latency)) {
+            return Err(format!(
+                "link.latency must be in [0, {MAX_LATENCY}] s, got {}",
+                self.latency
+            ));
+        }
+        for (name, value) in [
+            (
+                "autopilot.airspeedTimeConstant",
+                self.airspeed_time_constant,
+            ),
+            ("autopilot.courseTimeConstant", self.course_time_constant),
+            (
+                "autopilot.altitudeTimeConstant",
+                self.altitude_time_constant,
+            ),
+        ] {
+            if !(value.is_finite() && (0.0..=MAX_TIME_CONSTANT).contains(&value)) {
+                return Err(format!(
+                    "{name} must be in [0, {MAX_TIME_CONSTANT}] s, got {value}"
+                ));
+            }
+        }
+        for (name, value) in ["airspeed", "course", "altitude"]
+            .iter()
+            .zip(self.second_order.iter())
+        {
+            if !(value.is_finite() && value.abs() <= MAX_SECOND_ORDER) {
+                return Err(format!(
+                    "autopilot.{name}SecondOrderLead must be in [-{MAX_SECOND_ORDER}, {MAX_SECOND_ORDER}] s2, got {value}"
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The told time constants (T_V, T_χ, T_h), s.
+    pub fn time_constants(&self) -> Vector3<f64> {
+        Vector3::new(
+            self.airspeed_time_constant,
+            self.course_time_constant,
+            self.altitude_time_constant,
+        )
+    }
+
+    /// True if any channel is led to second order (T₂ ≠ 0).
+    pub fn has_second_order(&self) -> bool {
+        self.second_order != Vector3::zeros()
+    }
+
+    /// True if the controller must keep histories (latency, a hold over the coming step, or
+    /// estimation).
+    pub fn needs_history(&self) -> bool {
+        self.latency > 0.0 || self.estimate_lag || self.hold == Hold::NextStep
+    }
+
+    /// τ: how far the design model runs ahead and the observer looks back, s — the told
+    /// `link.latency`, plus h/2 of the `communication_step` h with a hold over the coming step
+    /// (`link.hold = nextStep`, docs (C8)).
+    pub fn tau(&self, communication_step: f64) -> f64 {
+        match self.hold {
+            Hold::NextStep => self.latency + 0.5 * communication_step,
+            Hold::Off | Hold::SameStep => self.latency,
+        }
+    }
+}
+
+/// A reference evaluated τ ahead: η_r(t + τ) (C1).
+pub struct Ahead<'a, R: Reference> {
+    /// The reference in model time.
+    pub base: &'a R,
+    /// τ, s.
+    pub by: f64,
+}
+
+impl<R: Reference> Reference for Ahead<'_, R> {
+    fn at(&self, t: f64) -> RefPoint {
+        self.base.at(t + self.by)
+    }
+}
+
+/// The controller at one instant, as the compensation reads it.
+pub struct At<'a, R: Reference> {
+    /// What the controller is told.
+    pub config: &'a Compensation,
+    /// The design model (its envelope bounds the leads).
+    pub model: FixedWingUav,
+    /// k1, k2, k3, ℓ of the law.
+    pub gains: &'a Gains,
+    /// t, s.
+    pub time: f64,
+    /// τ, s ([`Compensation::tau`]).
+    pub latency: f64,
+    /// (η̂, ξ̂, φ̂) at t.
+    pub state: &'a ModelState,
+    /// The measurement held over the last step.
+    pub held: &'a Held,
+    /// η_r in model time (η_d with the initial offset faded out).
+    pub reference: R,
+}
+
+impl<R: Reference> At<'_, R> {
+    /// The tracked reference, τ ahead: η_r(t + τ) (C1).
+    pub fn ahead(&self) -> Ahead<'_, R> {
+        Ahead {
+            base: &self.reference,
+            by: self.latency,
+        }
+    }
+
+    /// η_r(t + τ) and its derivatives.
+    pub fn tracked(&self, t: f64) -> RefPoint {
+        self.ahead().at(t)
+    }
+
+    /// The law's evaluation now with the held measurement.
+    pub fn law(&self) -> LawOutput {
+        evaluate(
+            &self.model,
+            self.gains,
+            self.time,
+            self.state,
+            &self.tracked(self.time),
+            self.held,
+        )
+    }
+}
+
+/// Warnings a controller reports once per instance (bit set).
+const WARN_COMPENSATION_CUT: u8 = 1 << 0;
+const WARN_DELAY_MARGIN: u8 = 1 << 1;
+const WARN_ESTIMATE_CLIPPED: u8 = 1 << 2;
+const WARNINGS: [(u8, &str); 3] = [
+    (
+        WARN_COMPENSATION_CUT,
+        "a latency/autopilot-lag compensation hit a limit (airspeed envelope, course lead of \
+         90 deg or the altitude lead's climb limit): the commands are not fully led and \
+         'saturated' is true while it lasts",
+    ),
+    (
+        WARN_DELAY_MARGIN,
+        "ell * link.latency > 1/e: the observer bound N/ell of Theorem 1 no longer holds with \
+         this latency (the error loop oscillates; unstable at pi/2), see \
+         docs/autopilot-compensation.md (C4)",
+    ),
+    (
+        WARN_ESTIMATE_CLIPPED,
+        "autopilot.estimateLag: a fitted channel time constant exceeds 30 s and is clipped \
+         (the commands are led with 30 s; 'saturated' is true while it lasts): the lag model \
+         does not fit this autopilot, see docs/autopilot-compensation.md section 3",
+    ),
+];
+
+/// The latency and lag compensation of one controller: what it keeps (all unused at the
+/// defaults) and the whole pipeline. The controller calls it at its start ([`Self::start`]),
+/// at both ends of each step ([`Self::measured`] before integrating, [`Self::sent`] after)
+/// and for its outputs ([`Self::commands`], [`Self::delayed_model`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Compensator {
+    /// (η̂, η̂′) and the commands sent at past communication points, for η̂(t − τ) and the
+    /// estimator.
+    history: History,
+    estimator: LagEstimator,
+    /// Warnings raised and not yet reported, and those reported.
+    pending: u8,
+    reported: u8,
+}
+
+impl Compensator {
+    /// Starts afresh at `at` (warnings reported stay reported): a history reaching back τ, the
+    /// estimator from the told lags at `observed`, and a first sample with the model flying
+    /// `velocity` (until the first command arrives the aircraft flies straight: f1 + w, no δ).
+    /// Returns η̂(t − τ) for the held measurement.
+    pub fn start<R: Reference>(
+        &mut self,
+        at: &At<R>,
+        observed: Observed,
+        velocity: Vector3<f64>,
+    ) -> Option<DelayedModel> {
+        *self = Self {
+            reported: self.reported,
+            ..Self::default()
+        };
+        let comp = at.config;
+        if comp.needs_history() {
+            self.history = History::new(at.latency);
+            self.estimator = LagEstimator::new(&comp.time_constants());
+            self.estimator.restart(observed);
+            self.record(at, Some(velocity));
+        }
+        if at.gains.ell * at.latency > (-1.0f64).exp() {
+            self.pending |= WARN_DELAY_MARGIN;
+        }
+        self.delayed_model(at.time, at.latency)
+    }
+
+    /// The step from the held measurement's time to `time` has been flown (`at` is the
+    /// controller before its next step): the estimator fits the commands the aircraft flew
+    /// during it against `observe()`, the aircraft at `time` (C7). Returns η̂(time − τ) for the
+    /// next held measurement, and whether an estimate is clipped.
+    pub fn measured<R: Reference>(
+        &mut self,
+        at: &At<R>,
+        time: f64,
+        observe: impl FnOnce() -> Observed,
+    ) -> (Option<DelayedModel>, Saturation) {
+        let comp = at.config;
+        let mut saturation = Saturation::NONE;
+        if comp.estimate_lag {
+            // Flown on the commands sent τ before the step's middle (with a hold over the same
+            // step: τ before its end).
+            let flown = match comp.hold {
+                Hold::SameStep => time,
+                Hold::Off | Hold::NextStep => 0.5 * (at.held.time + time),
+            };
+            let (command, model_rate) = self.history.linear(flown - at.latency).unwrap_or_default();
+            self.estimator.update(
+                observe(),
+                &command,
+                &model_rate,
+                comp.heading_rate_airspeed(),
+                comp.lag_fit,
+            );
+            if self.estimator.clipped.iter().any(|&c| c) {
+                saturation.set_if(true, Saturation::COMPENSATION);
+                self.pending |= WARN_ESTIMATE_CLIPPED;
+            }
+        }
+        (self.delayed_model(time, at.latency), saturation)
+    }
+
+    /// The model has been integrated to `at`: records it and the commands sent now (with a
+    /// history), or only whether a lead is cut (the outputs lead the commands again).
+    pub fn sent<R: Reference>(&mut self, at: &At<R>) {
+        if at.config.needs_history() {
+            self.record(at, None);
+        } else if self.leads(at.config) {
+            let (_, cut) = self.commands(at, &at.law());
+            if cut.any() {
+                self.pending |= WARN_COMPENSATION_CUT;
+            }
+        }
+    }
+
+    /// Stores the design model's position and velocity η̂′ (`velocity`, or the law's) and the
+    /// commands sent at `at` (the course unwrapped against the previous one); raises the
+    /// warning if a lead was cut.
+    fn record<R: Reference>(&mut self, at: &At<R>, velocity: Option<Vector3<f64>>) {
+        let law = at.law();
+        let model_rate = if at.config.estimate_lag || self.leads(at.config) {
+            at.lead_rates(&law)
+        } else {
+            Vector3::zeros()
+        };
+        let (mut commands, cut) = self.commands_at(at, &law, &model_rate);
+        if let Some(last) = self.history.newest() {
+            commands[1] = last.command[1] + crate::angle::wrap_angle(commands[1] - last.command[1]);
+        }
+        self.history.push(Sample {
+            time: at.time,
+            value: at.state.position,
+            rate: velocity.unwrap_or(law.position_dot),
+            command: commands,
+            model_rate,
+        });
+        if cut.any() {
+            self.pending |= WARN_COMPENSATION_CUT;
+        }
+    }
+
+    /// The commands (V_c, χ_c, h_c) at `at` for its law evaluation `law`, and whether a lead
+    /// was cut.
+    pub fn commands<R: Reference>(
+        &self,
+        at: &At<R>,
+        law: &LawOutput,
+    ) -> (Vector3<f64>, Saturation) {
+        let rates = if self.leads(at.config) {
+            at.lead_rates(law)
+        } else {
+            Vector3::zeros()
+        };
+        self.commands_at(at, law, &rates)
+    }
+
+    /// [`Self::commands`] led at the model rates `rates` ([`lead_rates`]), plus the altitude
+    /// command's outer loop (C12).
+    fn commands_at<R: Reference>(
+        &self,
+        at: &At<R>,
+        law: &LawOutput,
+        rates: &Vector3<f64>,
+    ) -> (Vector3<f64>, Saturation) {
+        let (mut c, s) = if self.leads(at.config) {
+            at.led_commands(law, rates, &self.time_constants(at.config))
+        } else {
+            (at.plain_commands(law), Saturation::NONE)
+        };
+        c[2] += self.altitude_feedback(at);
+        (c, s)
+    }
+
+    /// The altitude command's outer loop (C12), k (ĥ(t − τ) − h(t)) with h the held
+    /// measurement extrapolated to now and ĥ(t − τ) the design model as the aircraft flies it
+    /// (τ = 0: now); 0 with k = 0 (`autopilot.altitudeFeedback`).
+    fn altitude_feedback<R: Reference>(&self, at: &At<R>) -> f64 {
+        let k = at.config.altitude_feedback;
+        if k == 0.0 {
+            return 0.0;
+        }
+        let h = at.held;
+        let measured = -(h.position[2] + h.velocity[2] * (at.time - h.time));
+        k * (-self.flown_position(at)[2] - measured)
+    }
+
+    /// The design model as the aircraft flies it now: η̂(t − τ), or η̂ without a latency.
+    pub fn flown_position<R: Reference>(&self, at: &At<R>) -> Vector3<f64> {
+        self.delayed_model(at.time, at.latency)
+            .map_or(at.state.position, |d| d.position)
+    }
+
+    /// η̂(t − τ), η̂′(t − τ) from the history (C2); `None` without a latency τ.
+    pub fn delayed_model(&self, t: f64, latency: f64) -> Option<DelayedModel> {
+        if latency <= 0.0 {
+            return None;
+        }
+        let (position, velocity) = self.history.hermite(t - latency)?;
+        Some(DelayedModel { position, velocity })
+    }
+
+    /// The time constants the commands are led with now (told, or estimated), s.
+    pub fn time_constants(&self, comp: &Compensation) -> Vector3<f64> {
+        if comp.estimate_lag {
+            self.estimator.time_constants()
+        } else {
+            comp.time_constants()
+        }
+    }
+
+    /// True if any command is led (a time constant, told or estimated, or a told T₂).
+    fn leads(&self, comp: &Compensation) -> bool {
+        self.time_constants(comp) != Vector3::zeros() || comp.has_second_order()
+    }
+
+    /// A warning raised since the last call, once per instance (for the master's logger).
+    pub fn take_warning(&mut self) -> Option<&'static str> {
+        let new = self.pending & !self.reported;
+        self.pending = 0;
+        let (flag, message) = WARNINGS.iter().find(|(flag, _)| new & flag != 0)?;
+        self.reported |= flag;
+        // Any other new warning stays pending for the next call.
+        self.pending = new & !flag;
+        Some(message)
+    }
+
+    /// True if the history, the estimator and η̂(t − τ) in the `held` measurement could have
+    /// come from flying (a check for deserialized FMU states).
+    pub fn is_consistent(&self, held: &Held) -> bool {
+        let delayed_finite = held
+            .delayed_model
+            .is_none_or(|d| d.position.iter().chain(&d.velocity).all(|x| x.is_finite()));
+        delayed_finite && self.history.is_consistent() && self.estimator.is_consistent()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_course_reference_airspeed_must_be_positive_and_at_most_1000() {
+        for v in [0.0, -1.0, 1000.5, f64::NAN, f64::INFINITY] {
+            let c = Compensation {
+                course_reference_airspeed: v,
+                ..Compensation::default()
+            };
+            assert!(c.validate().is_err(), "{v} accepted");
+        }
+        for v in [1e-3, 15.0, 1000.0] {
+            let c = Compensation {
+                course_reference_airspeed: v,
+                ..Compensation::default()
+            };
+            assert!(c.validate().is_ok(), "{v} refused");
+        }
+    }
+
+    #[test]
+    fn every_hold_name_parses_to_its_own_hold_and_nothing_else_does() {
+        let holds = [Hold::Off, Hold::NextStep, Hold::SameStep];
+        for (name, hold) in Hold::NAMES.iter().zip(holds) {
+            assert_eq!(Hold::parse(name), Some(hold), "{name}");
+        }
+        for other in ["", "Off", "nextstep", "same_step", "everyStep", " off"] {
+            assert_eq!(Hold::parse(other), None, "{other:?}");
+        }
+        // Only a hold over the coming step adds a latency, so only it needs the histories.
+        let told = |hold| Compensation {
+            hold,
+            ..Compensation::default()
+        };
+        assert!(told(Hold::NextStep).needs_history());
+        assert!(!told(Hold::SameStep).needs_history() && !told(Hold::Off).needs_history());
+    }
+
+    #[test]
+    fn validation_names_the_parameter() {
+        assert_eq!(Compensation::default().validate(), Ok(()));
+        let c = Compensation {
+            latency: 5.5,
+            ..Compensation::default()
+        };
+        assert!(c.validate().unwrap_err().contains("link.latency"));
+        let c = Compensation {
+            course_time_constant: f64::NAN,
+            ..Compensation::default()
+        };
+        assert!(c
+            .validate()
+            .unwrap_err()
+            .contains("autopilot.courseTimeConstant"));
+        let c = Compensation {
+            altitude_time_constant: -1.0,
+            ..Compensation::default()
+        };
+        assert!(c
+            .validate()
+            .unwrap_err()
+            .contains("autopilot.altitudeTimeConstant"));
+    }
+}
