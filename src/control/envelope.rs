@@ -132,7 +132,7 @@ impl Saturation {
     /// A measured input was not finite and was replaced.
     pub const INVALID_INPUT: Self = Self(1 << 7);
     /// A latency or autopilot-lag compensation was cut by a limit
-    /// ([`crate::control::compensation::lead`]).
+    /// ([`crate::control::compensation::lead()`]).
     pub const COMPENSATION: Self = Self(1 << 8);
 
     const NAMES: [(Self, &'static str); 9] = [

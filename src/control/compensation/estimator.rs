@@ -97,7 +97,8 @@ impl LagEstimator {
     }
 
     /// Adds the step from the previous observation to `now`, during which the aircraft was
-    /// flying `command` = (V_c, χ_c, h_c) led at the model rates `model_rate` ([`lead_rates`]).
+    /// flying `command` = (V_c, χ_c, h_c) led at the model rates `model_rate`
+    /// ([`super::lead_rates`]).
     pub fn update(
         &mut self,
         now: Observed,
