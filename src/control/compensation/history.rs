@@ -345,6 +345,8 @@ mod tests {
             h.push(sample(0.2 * k as f64));
         }
         let bytes = bincode::serialize(&h).unwrap();
+        // The spacing, the sample count and the live samples (13 numbers each), nothing else.
+        assert_eq!(bytes.len(), 8 + 8 + h.len() * 13 * 8);
         let back: History = bincode::deserialize(&bytes).unwrap();
         assert!(back.is_consistent());
         for t in [8.0, 8.55, 9.3, 9.8] {
