@@ -227,6 +227,15 @@ mod tests {
         }
     }
 
+    /// A history of `span` s offered `n` samples `step` s apart from t = 0.
+    fn flown(span: f64, step: f64, n: usize) -> History {
+        let mut h = History::new(span);
+        for k in 0..n {
+            h.push(sample(step * k as f64));
+        }
+        h
+    }
+
     #[test]
     fn the_record_keeps_a_sample_a_spacing_and_restarts_when_time_goes_back() {
         // span 14 s over 14 gaps: one sample a second.
@@ -260,10 +269,7 @@ mod tests {
     #[test]
     fn a_record_that_push_could_not_have_made_is_inconsistent() {
         // 33 samples: the ring wrapped twice (its bounds are the ring's own, tested there).
-        let mut full = History::new(3.0);
-        for k in 0..33 {
-            full.push(sample(0.25 * k as f64));
-        }
+        let full = flown(3.0, 0.25, 33);
         assert_eq!(full.len(), HISTORY_CAPACITY);
         assert!(full.is_consistent(), "a full record is consistent");
         type Break = fn(&mut History);
@@ -293,10 +299,7 @@ mod tests {
 
     #[test]
     fn hermite_is_exact_for_cubics_and_extrapolates_before_the_record() {
-        let mut h = History::new(3.0);
-        for k in 0..40 {
-            h.push(sample(0.2 * k as f64));
-        }
+        let h = flown(3.0, 0.2, 40);
         assert_eq!(h.len(), HISTORY_CAPACITY);
         let newest = h.newest().unwrap().time;
         for t in [newest - 3.0, newest - 1.37, newest - 0.05, newest] {
@@ -340,10 +343,7 @@ mod tests {
 
     #[test]
     fn serialization_keeps_the_live_samples_only_and_restores_the_same_reads() {
-        let mut h = History::new(1.6);
-        for k in 0..50 {
-            h.push(sample(0.2 * k as f64));
-        }
+        let h = flown(1.6, 0.2, 50);
         let bytes = bincode::serialize(&h).unwrap();
         // The spacing, the sample count and the live samples (13 numbers each), nothing else.
         assert_eq!(bytes.len(), 8 + 8 + h.len() * 13 * 8);
@@ -355,10 +355,7 @@ mod tests {
         }
         // The restored record keeps its spacing, so it goes on reaching back `span`: at 0.2 s
         // steps a 5 s record keeps every second sample, before and after a restore alike.
-        let mut long = History::new(5.0);
-        for k in 0..10 {
-            long.push(sample(0.2 * k as f64));
-        }
+        let mut long = flown(5.0, 0.2, 10);
         let mut restored: History =
             bincode::deserialize(&bincode::serialize(&long).unwrap()).unwrap();
         for k in 10..60 {
