@@ -17,7 +17,10 @@ PACKAGE = Path(uav_track.__file__).resolve().parent
 LAYERS = {
     "uav_track": 0, "uav_track.paths": 0,
     "uav_track.arguments": 1, "uav_track.parameter_sets": 1,
-    "uav_track.master": 2,
+    # the master, a package on floor 2 with floors of its own (its __init__ re-exports, on top)
+    "uav_track.master.log": 2.1, "uav_track.master.kinds": 2.1, "uav_track.master.pythonfmu": 2.1,
+    "uav_track.master.reference": 2.1, "uav_track.master.fmi2": 2.2, "uav_track.master.fmi3": 2.2,
+    "uav_track.master.slave": 2.3, "uav_track.master.connect": 2.4, "uav_track.master": 2.5,
     "uav_track.trajectory_curves": 3, "uav_track.native_master": 3,
     "uav_track.fly": 4,
     "uav_track.identify": 4, "uav_track.identify.experiments": 4, "uav_track.identify.fits": 5,
@@ -78,4 +81,4 @@ def test_no_file_of_the_repository_edits_the_import_path():
     edit = re.compile("sys" + r"\.path(\.(insert|append|extend|remove)\(|\s*\+?=[^=]|\[)")
     files = subprocess.run(["git", "ls-files", "*.py"], cwd=ROOT, capture_output=True, text=True, check=True).stdout.split()
     uses = {f: n for f in files if (n := len(edit.findall((ROOT / f).read_text(encoding="utf-8"))))}
-    assert uses == {"python/uav_track/master.py": 1}, uses
+    assert uses == {"python/uav_track/master/pythonfmu.py": 1}, uses
