@@ -258,7 +258,7 @@ def main(argv=None, prog=None):
     parser.add_argument("--out", default=os.path.join(ROOT, "out"), help="output folder (default out/)")
     parser.add_argument("--fmu-dir", default=os.path.join(ROOT, "target", "fmu"), help="folder of the .fmu files")
     parser.add_argument("--plant-fmu", metavar="PATH", default=None,
-                        help="fly this FMI 2.0 Co-Simulation plant instead of --plant's (e.g. a campaign's, a "
+                        help="fly this FMI 2.0 or 3.0 Co-Simulation plant instead of --plant's (e.g. a campaign's, a "
                         "third-party plant through --name-map); the paper's wind is set only if it declares "
                         "environment.windNorth/East")
     parser.add_argument("--controller-fmu", metavar="PATH", default=None,

@@ -8,7 +8,6 @@ the next flight starts a new one."""
 from __future__ import annotations
 
 import os
-import shutil
 import signal
 import subprocess
 import threading
@@ -16,15 +15,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from fmpy import extract, read_model_description
-from fmpy.fmi3 import FMU3Slave
 
 from uav_track import native_master
 from uav_track.campaign import run as campaign_run
 from uav_track.campaign import runner as campaign
 from uav_track.campaign import spec as campaign_spec
-from uav_track.campaign.run import AXES, COMMANDS, FmuBlob, measure
-from uav_track.master import connect_by_name, inclined_orbit
+from uav_track.campaign.run import AXES, COMMANDS, FmuBlob
+from uav_track.master import connect_by_name
 
 ROOT = Path(__file__).resolve().parents[2]
 TARGET = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
@@ -58,17 +55,18 @@ def _fmpy_row(plant: str, controller: str, run: dict) -> dict:
     return row
 
 
-# ---- FMI 2.0: the campaign's fmpy master (campaign_run.fly over cosim.connect_by_name) -------
+# ---- FMI 2.0 and 3.0: the campaign's fmpy master (campaign_run.fly over connect_by_name) ----
 
 
+@pytest.mark.parametrize("folder", [".", "fmi3"], ids=["fmi2", "fmi3"])
 @pytest.mark.parametrize("plant_name", ["UavPlant", "UavPlant6Dof"])
-def test_fmi2_rows_and_series_are_bit_identical(master, plant_name):
-    plant, controller = str(FMU_DIR / f"{plant_name}.fmu"), str(FMU_DIR / "TrackingController.fmu")
+def test_rows_and_series_are_bit_identical(master, plant_name, folder):
+    plant, controller = str(FMU_DIR / folder / f"{plant_name}.fmu"), str(FMU_DIR / folder / "TrackingController.fmu")
     plant_start = PLANT if plant_name == "UavPlant" else {"environment.windEast": 3.0}
     runs = [_run(1, plant_start), _run(2, {**plant_start, "environment.windEast": -2.0}, {"k1": 0.3})]
     try:
         with native_master.Master(master) as server:
-            for run in runs:  # the second flight reuses the server's pair (fmi2Reset), as fmpy's
+            for run in runs:  # the second flight reuses the server's pair (fmi2Reset/fmi3Reset), as fmpy's
                 expected = _fmpy_row(plant, controller, run)
                 assert expected["status"] == "ok", expected
                 row, series = native_master.fly_paths(plant, controller, run, series=True, master=server)
@@ -101,113 +99,6 @@ def test_campaign_run_hook_flies_native_with_the_same_rows(master, plant_fmu, co
     finally:
         campaign_run.forget()
         native_master.forget()
-
-
-# ---- FMI 3.0: the same Gauss-Seidel loop through fmpy's FMU3Slave ---------------------------
-
-
-class _Unit3:
-    """An FMI 3.0 instance with cosim.Slave's grouping of gets and sets by type."""
-
-    def __init__(self, path: str, name: str):
-        self.md = read_model_description(path)
-        self.dir = extract(path)
-        self.vars = {v.name: v for v in self.md.modelVariables}
-        self.fmu = FMU3Slave(guid=self.md.instantiationToken, unzipDirectory=self.dir,
-                             modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
-        self.fmu.instantiate(logMessage=lambda *a: None)
-
-    def _groups(self, names):
-        groups = {}
-        for i, n in enumerate(names):
-            groups.setdefault(self.vars[n].type, []).append((i, n))
-        return groups
-
-    def set(self, values: dict) -> None:
-        for kind, entries in self._groups(list(values)).items():
-            vrs = [self.vars[n].valueReference for _, n in entries]
-            if kind == "Float64":
-                self.fmu.setFloat64(vrs, [float(values[n]) for _, n in entries])
-            elif kind == "Int32":
-                self.fmu.setInt32(vrs, [int(values[n]) for _, n in entries])
-            else:
-                self.fmu.setBoolean(vrs, [bool(values[n]) for _, n in entries])
-
-    def get(self, names: list) -> list:
-        out = [None] * len(names)
-        for kind, entries in self._groups(names).items():
-            vrs = [self.vars[n].valueReference for _, n in entries]
-            got = {"Float64": self.fmu.getFloat64, "Int32": self.fmu.getInt32, "Boolean": self.fmu.getBoolean}[kind](vrs)
-            for (i, _), v in zip(entries, got):
-                out[i] = v
-        return out
-
-    def close(self) -> None:
-        self.fmu.terminate()
-        self.fmu.freeInstance()
-        shutil.rmtree(self.dir, ignore_errors=True)
-
-
-def _fmpy3_row(plant_path: str, controller_path: str, run: dict) -> tuple[dict, dict]:
-    """campaign_run.fly's flight and measure, for an FMI 3.0 pair (cosim.py runs FMI 2.0 only)."""
-    s = run["scenario"]
-    step, n = s["step"], int(round(s["duration"] / s["step"]))
-    plant, controller = _Unit3(plant_path, "plant"), _Unit3(controller_path, "controller")
-    try:
-        measured = [v.name for v in controller.md.modelVariables
-                    if v.causality == "input" and v.name.startswith(("position.", "velocity.", "wind."))
-                    and v.name in plant.vars and plant.vars[v.name].causality == "output"]
-        commands = [v.name for v in controller.md.modelVariables
-                    if v.causality == "output" and v.name.startswith("command.") and v.name in plant.vars]
-        positions = [f"position.{a}" for a in AXES]
-        wanted = [*COMMANDS, "saturated"]
-        plant.set(run["plant"])
-        plant.fmu.enterInitializationMode(startTime=0.0, stopTime=n * step)
-        plant.fmu.exitInitializationMode()
-        controller.set(run["controller"])
-        controller.fmu.enterInitializationMode(startTime=0.0, stopTime=n * step)
-        controller.set(dict(zip(measured, plant.get(measured))))
-        controller.fmu.exitInitializationMode()
-        plant.set(dict(zip(commands, controller.get(commands))))
-        times, p_rows, c_rows = [0.0], [plant.get(positions)], [controller.get(wanted)]
-        t = 0.0
-        for k in range(n):
-            controller.fmu.doStep(t, step)
-            plant.set(dict(zip(commands, controller.get(commands))))
-            plant.fmu.doStep(t, step)
-            t = t + step
-            controller.set(dict(zip(measured, plant.get(measured))))
-            times.append((k + 1) * step)
-            p_rows.append(plant.get(positions))
-            c_rows.append(controller.get(wanted))
-        t = np.asarray(times)
-        eta = np.asarray(p_rows, dtype=float)
-        signals = {name: np.asarray([r[i] for r in c_rows], dtype=bool if name == "saturated" else float)
-                   for i, name in enumerate(wanted)}
-        start = {name: float(controller.vars[name].start) for name in campaign_run.ORBIT}
-        start.update({k: float(v) for k, v in run["controller"].items() if k in start})
-        eta_d = inclined_orbit(t, **{arg: start[name] for name, arg in campaign_run.ORBIT.items()})
-        eta_d[:, 0] += float(controller.vars["trajectory.centerNorth"].start) or 0.0
-        eta_d[:, 1] += float(controller.vars["trajectory.centerEast"].start) or 0.0
-        row = {"run": run["run"], "status": "ok", "message": "", "reference": "eq16", **measure(t, eta, eta_d, signals, s)}
-        return row, {"time": t, "plant": dict(zip(positions, eta.T)), "controller": signals}
-    finally:
-        plant.close()
-        controller.close()
-
-
-@pytest.mark.parametrize("plant_name", ["UavPlant", "UavPlant6Dof"])
-def test_fmi3_rows_and_series_are_bit_identical(master, plant_name):
-    plant, controller = str(FMU_DIR / "fmi3" / f"{plant_name}.fmu"), str(FMU_DIR / "fmi3" / "TrackingController.fmu")
-    run = _run(3, PLANT if plant_name == "UavPlant" else {"environment.windEast": 3.0})
-    expected, reference = _fmpy3_row(plant, controller, run)
-    row, series = native_master.fly_paths(plant, controller, run, series=True, master=native_master.Master(master))
-    assert {k: row[k] for k in expected} == expected
-    assert set(row) == set(METRIC_KEYS)
-    assert np.array_equal(np.asarray(series["time"]), reference["time"])
-    for side in ("plant", "controller"):
-        for name, want in reference[side].items():
-            assert np.array_equal(np.asarray(series[side][name], dtype=want.dtype), want), name
 
 
 def test_fmi3_controller_with_fmi2_plant_is_the_fmi2_flight(master, plant_fmu, controller_fmu):

@@ -207,10 +207,7 @@ def _runs_python(slave: Slave) -> bool:
 def _effective(slave: Slave, given: dict[str, Any], name: str) -> Any:
     if name in given:
         return given[name]
-    v = slave.variables.get(name)
-    if v is None or v.start is None:
-        return None
-    return {"Real": float, "Integer": int}.get(v.type, str)(v.start)
+    return slave.start(name) if name in slave.variables else None
 
 
 def fly(plant: FmuBlob | tuple, controller: FmuBlob | tuple, run: dict[str, Any]) -> dict[str, Any]:
@@ -224,7 +221,7 @@ def fly(plant: FmuBlob | tuple, controller: FmuBlob | tuple, run: dict[str, Any]
     plant, controller = FmuBlob.received(plant), FmuBlob.received(controller)
     try:
         p, c = _pair(plant, controller)
-    except Exception as e:  # e.g. not an FMI 2.0 Co-Simulation FMU: this run's failure
+    except Exception as e:  # e.g. not an FMI 2.0 or 3.0 Co-Simulation FMU: this run's failure
         return _finish({"run": run["run"], "status": "failed", "reference": "", "message": f"{type(e).__name__}: {e}"},
                        time.process_time())
     if _runs_python(p) or _runs_python(c):

@@ -114,6 +114,15 @@ class Slave:
             raise TypeError(f"{name} is of type {v.type}{shape}, which this master does not handle")
         return v.type
 
+    def start(self, name: str) -> Any:
+        """The declared start value of ``name`` as a value of its type (None: none declared)."""
+        kind, start = self.type_of(name), self.variables[name].start
+        if start is None:
+            return None
+        if kind == "Boolean":
+            return start in ("true", "1")
+        return self._calls.TYPES[kind].to_fmu(start)
+
     def dtype_of(self, name: str):
         """The numpy type a recorded column of ``name`` has."""
         return self._calls.TYPES[self.type_of(name)].dtype
