@@ -34,9 +34,9 @@ def fmus(built_fmus) -> dict[tuple[str, str], str]:
     return files
 
 
-def paper(fmus, plant_version, controller_version, **kw):
+def paper(fmus, plant_version, controller_version, duration=300.0, plant_start=PAPER_WIND, **kw):
     return connect_by_name(fmus[plant_version, "UavPlant"], fmus[controller_version, "TrackingController"],
-                           step=0.2, duration=kw.pop("duration", 300.0), plant_start=kw.pop("plant_start", PAPER_WIND), **kw)
+                           step=0.2, duration=duration, plant_start=plant_start, **kw)
 
 
 @pytest.fixture(scope="module")
@@ -60,7 +60,8 @@ def assert_same_flight(a, b):
 def error_figures(result) -> dict[str, float]:
     """The figures the README and docs/closed-loop-bounds.md give for the paper's flight."""
     t, p = result.time, result.plant
-    d = np.linalg.norm(np.column_stack([p[f"position.{a}"] for a in ("north", "east", "down")]) - inclined_orbit(t), axis=1)
+    eta = np.column_stack([p[f"position.{a}"] for a in ("north", "east", "down")])
+    d = np.linalg.norm(eta - inclined_orbit(t), axis=1)
     after = t >= 170.0
     return {
         "max |eta - eta_d| 170-300 s": d[after].max(),
@@ -145,18 +146,26 @@ def test_boolean_int32_and_string_variables_of_an_fmi3_instance(fmus):
         assert [plant.type_of(n) for n in ("environment.turbulence", "environment.turbulenceSeed", "airspeed")] == \
             ["Boolean", "Int32", "Float64"]
         assert controller.type_of("link.hold") == "String"
+        # The declared start values, as values of their types.
+        assert [plant.start(n) for n in ("environment.turbulence", "environment.turbulenceSeed", "autopilot.kind")] == \
+            [False, 1, 0]
+        assert (controller.start("link.hold"), controller.start("useVelocityInput")) == ("off", True)
+        assert controller.start("saturated") is None  # an output: calculated, no start
         for s in (plant, controller):
             s.instantiate()
             s.setup_experiment(0.0, 10.0)
         # Set in the instantiated state, read in initialization mode (the units refuse reads before).
-        plant.set_many({"environment.turbulence": True, "environment.turbulenceSeed": 12345, "environment.windEast": 3.0})
+        plant.set_many({"environment.turbulence": True, "environment.turbulenceSeed": 12345,
+                        "environment.windEast": 3.0})
         controller.set_many({"link.hold": "nextStep", "trajectory.clockwise": True})
         for s in (plant, controller):
             s.enter_initialization_mode()
-        assert plant.get_many(["environment.turbulenceSeed", "environment.windEast", "environment.turbulence"]) == [12345, 3.0, True]
+        seed_wind_turbulence = ["environment.turbulenceSeed", "environment.windEast", "environment.turbulence"]
+        assert plant.get_many(seed_wind_turbulence) == [12345, 3.0, True]
         assert plant.get("autopilot.kind") == 0
         assert controller.get_dict(["link.hold", "trajectory.kind", "trajectory.clockwise", "useVelocityInput"]) == {
-            "link.hold": "nextStep", "trajectory.kind": "inclinedOrbit", "trajectory.clockwise": True, "useVelocityInput": True}
+            "link.hold": "nextStep", "trajectory.kind": "inclinedOrbit", "trajectory.clockwise": True,
+            "useVelocityInput": True}
         controller.set("link.hold", "sameStep")
         assert controller.get("link.hold") == "sameStep"
         with pytest.raises(KeyError, match="no variable 'nope'"):

@@ -80,6 +80,16 @@ class CoSimulationError(RuntimeError):
         self.controller_log = controller_log
 
 
+def _partners(names, prefixes, plant: Slave, causality: str, name_map: Mapping[str, str]):
+    """(controller name, its plant variable of the given causality or None) for each of the
+    controller's ``names`` that starts with ``prefixes``."""
+    for name in names:
+        if name.startswith(prefixes):
+            partner = name_map.get(name, name)
+            v = plant.variables.get(partner)
+            yield name, (partner if v is not None and v.causality == causality else None)
+
+
 def _connections(
     plant: Slave, controller: Slave, name_map: Mapping[str, str]
 ) -> tuple[list[tuple[str, str]], list[tuple[str, str]], list[str]]:
@@ -87,23 +97,14 @@ def _connections(
     for ours, theirs in name_map.items():
         if theirs not in plant.variables:
             raise KeyError(f"name_map maps {ours!r} to {theirs!r}, which {plant.model_identifier} does not have")
-    to_controller, to_plant, unconnected = [], [], []
-    for name in controller.names("input"):
-        if not name.startswith(CONNECTED_PREFIXES):
-            continue
-        source = name_map.get(name, name)
-        v = plant.variables.get(source)
-        if v is not None and v.causality == "output":
+    to_controller, unconnected = [], []
+    for name, source in _partners(controller.names("input"), CONNECTED_PREFIXES, plant, "output", name_map):
+        if source is not None:
             to_controller.append((source, name))
         else:
             unconnected.append(name)
-    for name in controller.names("output"):
-        if not name.startswith(COMMAND_PREFIX):
-            continue
-        target = name_map.get(name, name)
-        v = plant.variables.get(target)
-        if v is not None and v.causality == "input":
-            to_plant.append((name, target))
+    commands = _partners(controller.names("output"), COMMAND_PREFIX, plant, "input", name_map)
+    to_plant = [(name, target) for name, target in commands if target is not None]
     if not to_plant:
         raise ValueError(f"no controller command.* output matches an input of {plant.model_identifier}")
     if not to_controller:
@@ -189,14 +190,7 @@ def connect_by_name(
                     reused.reset()
                     del reused.log[:]
             plant.initialize(plant_start, start_time, stop_time)
-            if not controller._instantiated:
-                controller.instantiate()
-            controller.setup_experiment(start_time, stop_time)
-            if controller_start:
-                controller.set_many(controller_start)
-            controller.enter_initialization_mode()
-            controller.set_many(measured())
-            controller.exit_initialization_mode()
+            controller.initialize(controller_start, start_time, stop_time, init_values=measured())
             plant.set_many(commanded())
 
             plant_rec = _Recorder(plant, _signals(plant) if plant_signals is None else plant_signals)
