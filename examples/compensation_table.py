@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""Every plant, every way of telling the controller, with and without the altitude command's
-outer loop (`autopilot.altitudeFeedback`, docs/autopilot-compensation.md (C12)), in one run.
+"""Every plant, every way of telling the controller, with and without an altitude outer loop (the
+proportional `autopilot.altitudeFeedback`, docs/autopilot-compensation.md (C12), or with
+``--loop integral`` the integral `autopilot.altitudeIntegralGain`, (C13)), in one run.
 
 Rows (5 Hz, controller stepped first, `link.hold` off; max / RMS of |eta - eta_d| after the
 judging time): UavPlant kind 0 (the paper's scenario, 3 m/s wind) and kind 1 (the
@@ -15,6 +16,7 @@ same gain, is flagged WORSE.
     .venv/bin/python examples/compensation_table.py                       # every row
     .venv/bin/python examples/compensation_table.py --rows c172x-0 c310-5 --gains 0 5
     .venv/bin/python examples/compensation_table.py --identified out/identified
+    .venv/bin/python examples/compensation_table.py --loop integral --gains 0 0.02 0.04
 
 --identified DIR reads DIR/<aircraft>_w<wind>.json, written by the identify command, e.g.
 ``.venv/bin/python -m uav_track identify --fmu target/fmu/JsbsimPlant.fmu --params
@@ -63,21 +65,24 @@ def jsbsim_rows():
     return {f"{a}-{w:g}": (a, w) for a in real_aircraft.AIRCRAFT for w in (0.0, 5.0)}
 
 
-def fly_uav(fmu_dir, row, controller, gain):
+LOOPS = {"proportional": "autopilot.altitudeFeedback", "integral": "autopilot.altitudeIntegralGain"}
+
+
+def fly_uav(fmu_dir, row, controller, gain, loop):
     plant_fmu, plant_start, _, duration, after = row
-    start = {**controller, "autopilot.altitudeFeedback": gain} if gain else controller
+    start = {**controller, LOOPS[loop]: gain} if gain else controller
     return link_hold_table.fly(fmu_dir, plant_fmu, plant_start, start, 0.2, "controller-first", "off",
                                duration, after)
 
 
-def fly_jsbsim(fmu_dir, aircraft, wind, mode, identified, gain):
+def fly_jsbsim(fmu_dir, aircraft, wind, mode, identified, gain, loop):
     told = ParameterSet()
     if mode == "told":
         told.controller.update(identified.controller)
     elif mode == "estimateLag":
         told.controller.update(ESTIMATE)
     if gain:
-        told.controller["autopilot.altitudeFeedback"] = gain
+        told.controller[LOOPS[loop]] = gain
     worst, rms, *_ = real_aircraft.fly(aircraft, wind, "told", fmu_dir=fmu_dir, told=told)
     return worst, rms
 
@@ -88,8 +93,10 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--rows", nargs="+", choices=names, default=names, metavar="ROW",
                         help=f"rows to fly (default all: {', '.join(names)})")
+    parser.add_argument("--loop", choices=sorted(LOOPS), default="proportional",
+                        help="which outer loop --gains sets: " + ", ".join(f"{k} = {v}" for k, v in LOOPS.items()))
     parser.add_argument("--gains", nargs="+", type=float, default=[0.0, 2.0, 5.0],
-                        help="autopilot.altitudeFeedback values to fly (default 0 2 5)")
+                        help="gains of the --loop to fly (default 0 2 5)")
     parser.add_argument("--identified", metavar="DIR", default=None,
                         help="folder of the identify command's sets <aircraft>_w<wind>.json (JSBSim told rows)")
     parser.add_argument("--fmu-dir", default=os.path.join(ROOT, "target", "fmu"))
@@ -104,7 +111,7 @@ def main(argv=None) -> int:
                 print(f"{name:11} skipped: {row[0]} is not in {args.fmu_dir}")
                 continue
             modes = row[2]
-            flights = {(m, k): fly_uav(args.fmu_dir, row, c, k) for m, c in modes.items() for k in args.gains}
+            flights = {(m, k): fly_uav(args.fmu_dir, row, c, k, args.loop) for m, c in modes.items() for k in args.gains}
         else:
             aircraft, wind = jsb[name]
             if not os.path.isfile(os.path.join(args.fmu_dir, "JsbsimPlant.fmu")):
@@ -117,7 +124,7 @@ def main(argv=None) -> int:
                 if os.path.isfile(path):
                     identified = read_parameter_set(path)
                     modes.append("told")
-            flights = {(m, k): fly_jsbsim(args.fmu_dir, aircraft, wind, m, identified, k)
+            flights = {(m, k): fly_jsbsim(args.fmu_dir, aircraft, wind, m, identified, k, args.loop)
                        for m in modes for k in args.gains}
         for m in (modes if isinstance(modes, list) else list(modes)):
             cells = []

@@ -7,7 +7,9 @@ use std::collections::VecDeque;
 use nalgebra::Vector3;
 use uav_track_fmu::airframe::GRAVITY;
 use uav_track_fmu::angle::wrap_angle as wrap;
-use uav_track_fmu::control::compensation::COURSE_REFERENCE_AIRSPEED;
+use uav_track_fmu::control::compensation::{
+    COURSE_REFERENCE_AIRSPEED, MAX_ALTITUDE_INTEGRAL_CORRECTION, MAX_ALTITUDE_INTEGRAL_GAIN,
+};
 use uav_track_fmu::control::{Compensation, ControllerConfig, Measurement, TrackingController};
 
 /// A kinematic aircraft: V′ = (V_c − V)/T_V; course channel ψ′ = (g/V) tan(K(χ_c − χ)) with
@@ -37,6 +39,11 @@ struct LagPlant {
     /// Sink rate per unit of (1 − cos bank), m/s: the lift an altitude hold loses in a turn
     /// before it answers (JSBSim's c172x droops and drifts in a steady turn).
     bank_sink: f64,
+    /// A first-order altitude hold that holds h_c + b(t), b = `hold_wander` sin(2π t / 450 s):
+    /// the slow wander of JSBSim's c172ap under constant commands (its climb-rate loop's weak
+    /// integrator), m; `time` its clock.
+    hold_wander: f64,
+    time: f64,
 }
 
 impl LagPlant {
@@ -56,6 +63,8 @@ impl LagPlant {
             altitude_t2: 0.0,
             climb_rate: 0.0,
             bank_sink: 0.0,
+            hold_wander: 0.0,
+            time: 0.0,
         }
     }
 
@@ -88,8 +97,9 @@ impl LagPlant {
             return self.climb_rate;
         }
         let [_, _, th] = self.lags;
+        let wander = self.hold_wander * (std::f64::consts::TAU * self.time / 450.0).sin();
         let c = if th > 0.0 {
-            (command[2] - self.altitude) / th
+            (command[2] + wander - self.altitude) / th
         } else {
             0.0
         };
@@ -133,6 +143,7 @@ impl LagPlant {
             }
             self.heading += heading_rate * dt;
             self.airspeed += (command[0] - self.airspeed) / tv * dt;
+            self.time += dt;
         }
     }
 
@@ -360,4 +371,82 @@ fn a_second_order_altitude_hold_is_led_by_c11_and_its_sink_in_a_turn_reduced_by_
         v[1]
     );
     assert!(v[3] < 0.5 * v[2], "k = 3: {} m vs {} m", v[3], v[2]);
+}
+
+/// docs/autopilot-compensation.md (C13): the integral outer loop h_c += k_I ∫ (ĥ − h) dt. On an
+/// aircraft whose altitude hold wanders by itself like the c172ap's (±15 m over 450 s, which no
+/// lead reaches: it is not a response to the command) it divides the wander by about
+/// |1 + k_I/(jω)|; on one whose altitude hold holds, it changes the flight by less than a
+/// centimetre.
+#[test]
+fn the_integral_outer_loop_removes_a_slow_wander_and_leaves_a_good_hold_alone() {
+    let lags = [2.0, 2.0, 4.5];
+    let wandering = LagPlant {
+        hold_wander: 15.0,
+        ..LagPlant::new(lags, false)
+    };
+    let led = told(0.0, lags, false);
+    let integral = Compensation {
+        altitude_integral_gain: 0.05,
+        ..led
+    };
+    let without = fly(wandering, 0, led, 900.0, 300.0).max_vertical;
+    let with = fly(wandering, 0, integral, 900.0, 300.0).max_vertical;
+    eprintln!("wandering hold: vertical {without:.2} m without, {with:.2} m with k_I = 0.05");
+    // |jω/(jω + k_I)| = 0.27 at ω = 2π/450 s: 15 m -> about 4 m.
+    assert!(
+        without > 12.0 && with < 0.4 * without,
+        "{with} m vs {without} m"
+    );
+
+    let holding = LagPlant::new(lags, false);
+    let a = fly(holding, 0, led, 300.0, 170.0);
+    let b = fly(holding, 0, integral, 300.0, 170.0);
+    eprintln!(
+        "holding hold: {:.4} m without, {:.4} m with",
+        a.max_error, b.max_error
+    );
+    assert!((b.max_error - a.max_error).abs() < 0.01 && b.max_vertical < a.max_vertical + 0.01);
+}
+
+/// (C13)'s anti-windup: an aircraft that cannot climb at all (its altitude hold is stuck) winds
+/// the integral up to its limit and no further: the altitude command stays within
+/// MAX_ALTITUDE_INTEGRAL_CORRECTION of the design model's altitude, and `saturated` says so.
+#[test]
+fn the_integral_outer_loop_is_held_at_its_limit() {
+    let mut stuck = LagPlant::new([2.0, 2.0, 0.0], false); // T_h = 0: the plant never climbs
+    stuck.altitude = 40.0; // 60 m below the orbit
+    let config = ControllerConfig {
+        compensation: Compensation {
+            altitude_integral_gain: MAX_ALTITUDE_INTEGRAL_GAIN,
+            ..Compensation::default()
+        },
+        ..ControllerConfig::default()
+    };
+    let mut controller = TrackingController::new(&config).unwrap();
+    let mut command = Vector3::new(stuck.airspeed, stuck.course(), stuck.altitude);
+    let mut largest: f64 = 0.0;
+    let mut saturated_at_end = false;
+    for k in 0..1500 {
+        let t = k as f64 * 0.2;
+        let measured = stuck.measurement(&command);
+        if k == 0 {
+            controller.start(t, &measured);
+        }
+        controller.advance(t, 0.2, &measured);
+        let o = controller.outputs(&measured);
+        largest = largest.max((o.command_altitude + o.model_position[2]).abs());
+        saturated_at_end = o.saturated;
+        command = Vector3::new(o.command_airspeed, o.command_course, o.command_altitude);
+        stuck.advance(&command, 0.2);
+    }
+    assert!(
+        largest <= MAX_ALTITUDE_INTEGRAL_CORRECTION + 1e-9,
+        "{largest} m"
+    );
+    assert!(
+        largest > 0.99 * MAX_ALTITUDE_INTEGRAL_CORRECTION,
+        "{largest} m"
+    );
+    assert!(saturated_at_end);
 }

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="TrackingController" instantiationToken="{ce1dabf3-8c05-0772-d486-d5268baf3437}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="TrackingController" instantiationToken="{52119312-0b4a-9bfd-2f2c-365d7d6791bc}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="TrackingController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -53,7 +53,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="300.0" stepSize="0.2"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="101" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="time" valueReference="102" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
     <Float64 name="position.north" valueReference="0" description="Measured UAV position eta, north" causality="input" variability="continuous" unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     <Float64 name="position.east" valueReference="1" description="Measured UAV position eta, east" causality="input" variability="continuous" unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     <Float64 name="position.down" valueReference="2" description="Measured UAV position eta, down" causality="input" variability="continuous" unit="m" min="-10000000.0" max="10000000.0" start="-100.0"/>
@@ -153,14 +153,15 @@
     <Float64 name="autopilot.courseSecondOrderLead" valueReference="90" description="T2 of a second-order course lead chi_c = chi_hat + (first-order lead) + T2 chi_r&apos;&apos; (the tracked reference&apos;s ground-track acceleration); 0 = first order" causality="parameter" variability="fixed" initial="exact" unit="s2" min="-900.0" max="900.0" start="0.0"/>
     <Float64 name="autopilot.altitudeSecondOrderLead" valueReference="91" description="T2 of a second-order altitude lead h_c = h_hat + T h_hat&apos; + T2 h_r&apos;&apos; (h_r&apos;&apos; of the tracked reference); 0 = first order" causality="parameter" variability="fixed" initial="exact" unit="s2" min="-900.0" max="900.0" start="0.0"/>
     <Float64 name="autopilot.altitudeFeedback" valueReference="92" description="Gain k of an outer loop around the autopilot&apos;s altitude hold: the altitude command is corrected by k (h_hat - h), the design model&apos;s altitude (as the aircraft flies it, link.latency ago) minus the measured one; 0 = none (the paper&apos;s open-loop altitude command)" causality="parameter" variability="fixed" initial="exact" unit="1" min="0.0" max="10.0" start="0.0"/>
-    <Float64 name="airframe.mass" valueReference="93" description="Design-model mass m" causality="parameter" variability="fixed" initial="exact" unit="kg" min="0.001" max="100000.0" start="1.56"/>
-    <Float64 name="airframe.wingArea" valueReference="94" description="Design-model wing area S" causality="parameter" variability="fixed" initial="exact" unit="m2" min="0.0001" max="1000.0" start="0.2589"/>
-    <Float64 name="airframe.wingSpan" valueReference="95" description="Design-model wing span b" causality="parameter" variability="fixed" initial="exact" unit="m" min="0.01" max="100.0" start="1.4224"/>
-    <Float64 name="airframe.airDensity" valueReference="96" description="Design-model air density rho" causality="parameter" variability="fixed" initial="exact" unit="kg/m3" min="0.001" max="10.0" start="1.2682"/>
-    <Float64 name="airframe.parasiticDrag" valueReference="97" description="Design-model parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact" unit="1" min="0.0" max="10.0" start="0.025"/>
-    <Float64 name="airframe.oswaldEfficiency" valueReference="98" description="Design-model Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)" causality="parameter" variability="fixed" initial="exact" unit="1" min="0.01" max="1.0" start="0.9"/>
-    <Float64 name="airframe.maxLiftCoefficient" valueReference="99" description="Design-model maximum lift coefficient (stall)" causality="parameter" variability="fixed" initial="exact" unit="1" min="0.01" max="10.0" start="1.2"/>
-    <Float64 name="airframe.maxThrust" valueReference="100" description="Design-model thrust limit" causality="parameter" variability="fixed" initial="exact" unit="N" min="0.0" max="1000000.0" start="10.0"/>
+    <Float64 name="autopilot.altitudeIntegralGain" valueReference="93" description="Gain k_I of an integral outer loop around the autopilot&apos;s altitude hold: the altitude command is corrected by k_I times the integral of (h_hat - h), held within +-50 m; for an altitude hold that drifts by itself (docs/autopilot-compensation.md (C13)); 0 = none" causality="parameter" variability="fixed" initial="exact" unit="1/s" min="0.0" max="0.1" start="0.0"/>
+    <Float64 name="airframe.mass" valueReference="94" description="Design-model mass m" causality="parameter" variability="fixed" initial="exact" unit="kg" min="0.001" max="100000.0" start="1.56"/>
+    <Float64 name="airframe.wingArea" valueReference="95" description="Design-model wing area S" causality="parameter" variability="fixed" initial="exact" unit="m2" min="0.0001" max="1000.0" start="0.2589"/>
+    <Float64 name="airframe.wingSpan" valueReference="96" description="Design-model wing span b" causality="parameter" variability="fixed" initial="exact" unit="m" min="0.01" max="100.0" start="1.4224"/>
+    <Float64 name="airframe.airDensity" valueReference="97" description="Design-model air density rho" causality="parameter" variability="fixed" initial="exact" unit="kg/m3" min="0.001" max="10.0" start="1.2682"/>
+    <Float64 name="airframe.parasiticDrag" valueReference="98" description="Design-model parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact" unit="1" min="0.0" max="10.0" start="0.025"/>
+    <Float64 name="airframe.oswaldEfficiency" valueReference="99" description="Design-model Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)" causality="parameter" variability="fixed" initial="exact" unit="1" min="0.01" max="1.0" start="0.9"/>
+    <Float64 name="airframe.maxLiftCoefficient" valueReference="100" description="Design-model maximum lift coefficient (stall)" causality="parameter" variability="fixed" initial="exact" unit="1" min="0.01" max="10.0" start="1.2"/>
+    <Float64 name="airframe.maxThrust" valueReference="101" description="Design-model thrust limit" causality="parameter" variability="fixed" initial="exact" unit="N" min="0.0" max="1000000.0" start="10.0"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="9" dependencies=""/>

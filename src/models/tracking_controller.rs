@@ -6,7 +6,8 @@ use serde::{Deserialize, Serialize};
 
 use super::{airframe_from, airframe_range, check_substeps};
 use crate::control::compensation::{
-    Hold, COURSE_REFERENCE_AIRSPEED, MAX_ALTITUDE_FEEDBACK, MAX_SECOND_ORDER, MAX_TIME_CONSTANT,
+    Hold, COURSE_REFERENCE_AIRSPEED, MAX_ALTITUDE_FEEDBACK, MAX_ALTITUDE_INTEGRAL_GAIN,
+    MAX_SECOND_ORDER, MAX_TIME_CONSTANT,
 };
 use crate::control::controller::horizontal;
 use crate::control::trajectory::{
@@ -207,6 +208,9 @@ variables_with_airframe! {
         AutopilotAltitudeFeedback = Variable::parameter("autopilot.altitudeFeedback", "1", 0.0,
             "Gain k of an outer loop around the autopilot's altitude hold: the altitude command is corrected by k (h_hat - h), the design model's altitude (as the aircraft flies it, link.latency ago) minus the measured one; 0 = none (the paper's open-loop altitude command)")
             .range(0.0, MAX_ALTITUDE_FEEDBACK),
+        AutopilotAltitudeIntegralGain = Variable::parameter("autopilot.altitudeIntegralGain", "1/s", 0.0,
+            "Gain k_I of an integral outer loop around the autopilot's altitude hold: the altitude command is corrected by k_I times the integral of (h_hat - h), held within +-50 m; for an altitude hold that drifts by itself (docs/autopilot-compensation.md (C13)); 0 = none")
+            .range(0.0, MAX_ALTITUDE_INTEGRAL_GAIN),
     }
 }
 
@@ -272,6 +276,7 @@ pub fn controller_config(values: &Values) -> ControllerConfig {
                 values.get(AutopilotAltitudeSecondOrderLead),
             ),
             altitude_feedback: values.get(AutopilotAltitudeFeedback),
+            altitude_integral_gain: values.get(AutopilotAltitudeIntegralGain),
             ..Compensation::default()
         },
     }

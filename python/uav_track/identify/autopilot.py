@@ -34,12 +34,12 @@ is reported. Then (identify/experiments.py flies, identify/fits.py fits):
   T (g/V0) atan(V_a psi'/g)); the better one is used (``autopilot.headingRateForm``, with
   ``autopilot.courseReferenceAirspeed`` = V0).
 
-Last, the **altitude outer loop** (``autopilot.altitudeFeedback``, (C12);
+Last, the **altitude outer loop** (``autopilot.altitudeIntegralGain``, (C13);
 identify/altitude_loop.py): a steady turn at the orbit's rate (the base set's ground speed over
 its radius) with constant airspeed and altitude commands measures what the altitude hold does by
-itself; where it wanders by more than 2 m, the gain k of h_c += k (h_r - h) is sized from the
-altitude step's fit with a gain margin of 3 and checked on the aircraft by a step with the loop
-closed (``--drift-duration 0``: not flown).
+itself; where it wanders by more than 2 m, integral gains k_I are tried with the loop closed
+around the aircraft (a 5 m step no worse damped than the aircraft's own, and the same turn's
+wander cut to 70 %), the first that passes written (``--drift-duration 0``: not flown).
 
 A fit whose residual says it does not describe the plant (steady-turn residual above 30 % of the
 lag and 2 deg; a ramp lag that scatters by more than 30 %) is refused: one line, exit 1. Values
@@ -74,7 +74,8 @@ import numpy as np
 
 from uav_track.arguments import OneLineParser, assignment, number
 from uav_track.identify import write as writing
-from uav_track.identify.altitude_loop import DRIFT_DURATION, GAIN_NAME, AltitudeLoop, identify_loop
+from uav_track.identify.altitude_loop import (DRIFT_DURATION, GAIN_NAME, AltitudeLoop, confirm, controller_trial,
+                                              identify_loop)
 from uav_track.identify.experiments import (CHANNELS, G, OPTIONAL, REQUIRED, UNITS, Flight, IdentificationError,  # noqa: F401
                                   Plant, delayed, rate, shown, steady_ramp, steady_turn, wrap)
 from uav_track.identify.fits import (CourseForm, FirstOrderFit, Limit, SecondOrderFit,   # noqa: F401
@@ -120,7 +121,7 @@ class Identification:
     step_sizes: dict[str, float] = field(default_factory=dict)
     #: per turn kept: (time since the turn began, course lag, course rate, heading rate or None)
     turns: dict[str, tuple] = field(default_factory=dict)
-    altitude_loop: AltitudeLoop | None = None  # the drift in the orbit's turn and the (C12) gain
+    altitude_loop: AltitudeLoop | None = None  # the drift in the orbit's turn and the (C13) gain
 
     def controller_parameters(self, declared: "writing.Declared | None" = None, notes: list | None = None,
                               ell: float = 0.1) -> dict:
@@ -148,8 +149,8 @@ class Identification:
                 values[f"autopilot.{c}TimeConstant"] = max(ramp, 0.0)
         if form is not None and math.isfinite(form.time_constant):
             values["autopilot.courseTimeConstant"] = max(form.time_constant, 0.0)
-        if self.altitude_loop is not None and self.altitude_loop.gain > 0.0:
-            values[GAIN_NAME] = self.altitude_loop.gain
+        if self.altitude_loop is not None and self.altitude_loop.integral_gain > 0.0:
+            values[GAIN_NAME] = self.altitude_loop.integral_gain
         parameters = {name: round(clip(name, v), 3) for name, v in values.items()}
         order = ["link.latency", "autopilot.airspeedTimeConstant", "autopilot.courseTimeConstant",
                  "autopilot.altitudeTimeConstant", GAIN_NAME]
@@ -190,7 +191,7 @@ def identify(path: str, name_map: dict[str, str], parameters: dict, step: float 
              drift_duration: float = DRIFT_DURATION) -> Identification:
     """Flies the experiments and fits them (see the module docstring). ``orbit_rate`` (rad/s):
     the turn rate of the altitude-drift experiment (uav_track.identify.altitude_loop; None: not
-    flown); ``largest_gain``: the controller's largest altitudeFeedback."""
+    flown); ``largest_gain``: the controller's largest altitudeIntegralGain."""
     say = progress or (lambda _m: None)
     plant = Plant(path, name_map, parameters, step)
     try:
@@ -384,7 +385,7 @@ def report(result: Identification, parameters: dict | None = None, notes=()) -> 
             lines.append(f"  note: {c} answers a step with T = {step_t:.2f} s but follows a ramp with {ramp_t:.2f} s "
                          "(not first order; integral action?): the controller leads steady rates, so it gets the ramp's")
     if result.altitude_loop is not None:
-        lines.append(f"altitude outer loop ({GAIN_NAME}, (C12)): {result.altitude_loop.why}")
+        lines.append(f"altitude outer loop ({GAIN_NAME}, (C13)): {result.altitude_loop.why}")
     for d in result.dropped:
         lines.append(f"left out: {d}")
     for n in notes:
@@ -557,6 +558,14 @@ def main(argv=None, prog=None) -> int:
         notes = []
         controller, lags, limits = written_set(result, declared, base, notes, args.thrust_limit)
         wind = result.wind
+        loop = result.altitude_loop
+        if loop is not None and loop.candidate > 0.0:
+            orbit_period = 2.0 * math.pi * orbit["trajectory.radius"] / orbit["trajectory.groundSpeed"]
+            confirm(loop, controller_trial(args.fmu, args.controller, name_map, parameters, controller,
+                                           2.0 * orbit_period, 4.0 * orbit_period),
+                    lambda m: print(f"flying: {m}", file=sys.stderr))
+            if loop.integral_gain > 0.0:
+                controller[GAIN_NAME] = lags[GAIN_NAME] = round(declared.clip(GAIN_NAME, loop.integral_gain, notes), 3)
         refused = writing.try_on_controller(args.controller, controller, wind)
         if refused is not None and limits:
             # The tighter envelope makes the base's trajectory infeasible: keep the base's.

@@ -37,6 +37,12 @@ pub const MAX_TIME_CONSTANT: f64 = 30.0;
 pub const MAX_SECOND_ORDER: f64 = MAX_TIME_CONSTANT * MAX_TIME_CONSTANT;
 /// Largest gain k of the altitude command's outer loop (`autopilot.altitudeFeedback`).
 pub const MAX_ALTITUDE_FEEDBACK: f64 = 10.0;
+/// Largest k_I of the altitude command's integral outer loop (`autopilot.altitudeIntegralGain`),
+/// 1/s: a crossover near 0.1 rad/s, well below where a light aircraft's altitude hold rings.
+pub const MAX_ALTITUDE_INTEGRAL_GAIN: f64 = 0.1;
+/// Largest correction k_I ∫ (ĥ − h) dt of the integral outer loop, m: beyond it the integral
+/// is held (anti-windup) and `saturated` reports it.
+pub const MAX_ALTITUDE_INTEGRAL_CORRECTION: f64 = 50.0;
 /// Samples kept by a [`History`].
 pub const HISTORY_CAPACITY: usize = 16;
 /// Largest course lead |χ_c − χ̂|, rad: beyond a quarter turn the autopilot's wrapped course
@@ -130,6 +136,12 @@ pub struct Compensation {
     /// command bit for bit.
     #[serde(default)]
     pub altitude_feedback: f64,
+    /// k_I of the altitude command's integral outer loop h_c += k_I ∫ (ĥ(t − τ) − h) dt, 1/s
+    /// (`autopilot.altitudeIntegralGain`; docs (C13)): removes what a slow, drifting altitude
+    /// hold does by itself under constant commands, below the frequencies where a gain k of
+    /// (C12) would ring. 0 = none, bit for bit.
+    #[serde(default)]
+    pub altitude_integral_gain: f64,
 }
 
 /// The regression [`LagEstimator`] fits per channel, with x = u − ȳ the lag behind the command,
@@ -162,6 +174,7 @@ impl Default for Compensation {
             hold: Hold::Off,
             second_order: Vector3::zeros(),
             altitude_feedback: 0.0,
+            altitude_integral_gain: 0.0,
         }
     }
 }
@@ -344,6 +357,9 @@ pub struct Compensator {
     /// estimator.
     history: History,
     estimator: LagEstimator,
+    /// ∫ (ĥ(t − τ) − h) dt of the integral outer loop (C13), m s; k_I times it stays within
+    /// ±[`MAX_ALTITUDE_INTEGRAL_CORRECTION`].
+    altitude_integral: f64,
     /// Warnings raised and not yet reported, and those reported.
     pending: u8,
     reported: u8,
@@ -389,7 +405,11 @@ impl Compensator {
     ) -> (Option<DelayedModel>, Saturation) {
         let comp = at.config;
         let mut saturation = Saturation::NONE;
-        if comp.estimate_lag {
+        let observed = (comp.estimate_lag || comp.altitude_integral_gain > 0.0).then(observe);
+        if let Some(o) = observed.filter(|_| comp.altitude_integral_gain > 0.0) {
+            saturation |= self.integrate_altitude(at, time, o.altitude);
+        }
+        if let Some(o) = observed.filter(|_| comp.estimate_lag) {
             // Flown on the commands sent τ before the step's middle (with a hold over the same
             // step: τ before its end).
             let flown = match comp.hold {
@@ -398,7 +418,7 @@ impl Compensator {
             };
             let (command, model_rate) = self.history.linear(flown - at.latency).unwrap_or_default();
             self.estimator.update(
-                observe(),
+                o,
                 &command,
                 &model_rate,
                 comp.heading_rate_airspeed(),
@@ -467,7 +487,7 @@ impl Compensator {
     }
 
     /// [`Self::commands`] led at the model rates `rates` ([`lead_rates`]), plus the altitude
-    /// command's outer loop (C12).
+    /// command's outer loops (C12) and (C13).
     fn commands_at<R: Reference>(
         &self,
         at: &At<R>,
@@ -479,7 +499,8 @@ impl Compensator {
         } else {
             (at.plain_commands(law), Saturation::NONE)
         };
-        c[2] += self.altitude_feedback(at);
+        c[2] +=
+            self.altitude_feedback(at) + at.config.altitude_integral_gain * self.altitude_integral;
         (c, s)
     }
 
@@ -494,6 +515,27 @@ impl Compensator {
         let h = at.held;
         let measured = -(h.position[2] + h.velocity[2] * (at.time - h.time));
         k * (-self.flown_position(at)[2] - measured)
+    }
+
+    /// The integral outer loop (C13) over the step just flown, from the held measurement's
+    /// time to `time` where the aircraft is at `altitude`: ∫ += (ĥ(time − τ) − h) Δt, held
+    /// within the correction limit (then `COMPENSATION` is reported saturated).
+    fn integrate_altitude<R: Reference>(
+        &mut self,
+        at: &At<R>,
+        time: f64,
+        altitude: f64,
+    ) -> Saturation {
+        let model = self
+            .delayed_model(time, at.latency)
+            .map_or(at.state.position, |d| d.position);
+        let step = (time - at.held.time).max(0.0);
+        let limit = MAX_ALTITUDE_INTEGRAL_CORRECTION / at.config.altitude_integral_gain;
+        let integral = self.altitude_integral + (-model[2] - altitude) * step;
+        self.altitude_integral = integral.clamp(-limit, limit);
+        let mut saturation = Saturation::NONE;
+        saturation.set_if(integral.abs() > limit, Saturation::COMPENSATION);
+        saturation
     }
 
     /// The design model as the aircraft flies it now: η̂(t − τ), or η̂ without a latency.
@@ -542,7 +584,10 @@ impl Compensator {
         let delayed_finite = held
             .delayed_model
             .is_none_or(|d| d.position.iter().chain(&d.velocity).all(|x| x.is_finite()));
-        delayed_finite && self.history.is_consistent() && self.estimator.is_consistent()
+        delayed_finite
+            && self.altitude_integral.is_finite()
+            && self.history.is_consistent()
+            && self.estimator.is_consistent()
     }
 }
 
