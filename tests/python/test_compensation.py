@@ -92,6 +92,7 @@ def test_a_lead_cut_by_a_limit_is_saturated_and_warned_once(plant_fmu, controlle
     ("link.latency", 5.5), ("link.latency", -0.1),
     ("autopilot.courseTimeConstant", 31.0), ("autopilot.airspeedTimeConstant", -1.0),
     ("autopilot.altitudeTimeConstant", 1e9),
+    ("autopilot.altitudeIntegralGain", 0.5), ("autopilot.altitudeIntegralGain", -0.01),
 ])
 def test_out_of_range_compensation_parameters_are_refused_naming_them(controller_fmu, name, value):
     with Slave(controller_fmu) as s:
@@ -100,8 +101,10 @@ def test_out_of_range_compensation_parameters_are_refused_naming_them(controller
 
 
 def test_a_compensating_controller_restores_its_state_bit_for_bit(plant_fmu, controller_fmu):
+    # The integral outer loop (C13) too: its integral is part of the state.
     start = {"link.latency": 1.6, "autopilot.courseTimeConstant": 5.0,
-             "autopilot.headingRateForm": True, "autopilot.estimateLag": True}
+             "autopilot.headingRateForm": True, "autopilot.estimateLag": True,
+             "autopilot.altitudeIntegralGain": 0.05}
 
     def drive(s: Slave, k: int) -> list:
         t = 0.2 * k
