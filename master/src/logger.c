@@ -1,5 +1,5 @@
 /* The FMI 2.0 logger callback: formats the FMU's printf-style message with vsnprintf and hands
- * the text to the Rust side (uav_master_log_text in src/fmi.rs). Variadic functions cannot be
+ * the text to the Rust side (uav_master_log_text in src/fmi/log.rs). Variadic functions cannot be
  * defined in stable Rust, so this one function is C. */
 #include <stdarg.h>
 #include <stdio.h>
