@@ -37,7 +37,12 @@ pub trait Integrable: Copy {
 /// One classical fourth-order Runge–Kutta step of `h` s of x' = `f`(x): x + h/6 k1 + h/3 k2 +
 /// h/3 k3 + h/6 k4, summed in that order (both plants integrate through it).
 pub fn rk4<S: Integrable>(x: &S, h: f64, f: impl Fn(&S) -> S) -> S {
-    let k1 = f(x);
+    rk4_from(x, f(x), h, f)
+}
+
+/// [`rk4`] with its first stage k1 = `f`(x) already evaluated.
+#[inline]
+pub fn rk4_from<S: Integrable>(x: &S, k1: S, h: f64, f: impl Fn(&S) -> S) -> S {
     let k2 = f(&x.add_scaled(&k1, 0.5 * h));
     let k3 = f(&x.add_scaled(&k2, 0.5 * h));
     let k4 = f(&x.add_scaled(&k3, h));

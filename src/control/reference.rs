@@ -90,7 +90,7 @@ impl Reference for InclinedOrbit {
     fn at(&self, t: f64) -> RefPoint {
         let w = self.angular_rate();
         // Reduce the phase first so that large t keeps full precision in sin/cos.
-        let th = (w * t).rem_euclid(std::f64::consts::TAU);
+        let th = crate::angle::rem_euclid_tau(w * t);
         let (s, c) = th.sin_cos();
         let (r, h) = (self.radius, self.altitude_amplitude);
         let (w2, w3) = (w * w, w * w * w);

@@ -10,7 +10,8 @@
 //! disturbance `N(t)` of the paper's Theorem 1).
 
 use crate::airframe::{Airframe, GRAVITY};
-use crate::steps::{rk4, Integrable};
+use crate::angle::SinCos;
+use crate::steps::{rk4_from, Integrable};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -119,8 +120,14 @@ impl AirframeState {
 
     /// Velocity relative to the air mass, NED, m/s: the V_a terms of eqs. (17)–(19).
     pub fn air_velocity(&self) -> Vector3<f64> {
-        let (sg, cg) = self.flight_path_angle.sin_cos();
-        let (sp, cp) = self.heading.sin_cos();
+        self.air_velocity_with(&StateTrig::of(self))
+    }
+
+    /// [`Self::air_velocity`] from the state's sines and cosines, already computed.
+    #[inline]
+    pub fn air_velocity_with(&self, trig: &StateTrig) -> Vector3<f64> {
+        let (sg, cg) = (trig.flight_path.sin, trig.flight_path.cos);
+        let (sp, cp) = (trig.heading.sin, trig.heading.cos);
         self.airspeed * Vector3::new(cp * cg, sp * cg, -sg)
     }
 
@@ -130,6 +137,26 @@ impl AirframeState {
         self.load_factor
             .min(airframe.max_load_factor(self.airspeed))
             .max(-airframe.max_load_factor(self.airspeed))
+    }
+}
+
+/// sin and cos of a state's three angles (γ_a, ψ, φ), computed once: the autopilot's
+/// measurements and the first RK4 stage of a substep read the same state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StateTrig {
+    pub flight_path: SinCos,
+    pub heading: SinCos,
+    pub roll: SinCos,
+}
+
+impl StateTrig {
+    #[inline]
+    pub fn of(state: &AirframeState) -> Self {
+        Self {
+            flight_path: SinCos::of(state.flight_path_angle),
+            heading: SinCos::of(state.heading),
+            roll: SinCos::of(state.roll),
+        }
     }
 }
 
@@ -151,13 +178,26 @@ pub fn derivative(
     commands: &ActuatorCommands,
     wind: &Vector3<f64>,
 ) -> AirframeState {
+    derivative_with(airframe, config, state, &StateTrig::of(state), commands, wind)
+}
+
+/// [`derivative`] with the state's sines and cosines already computed (`trig` of `state`).
+#[inline]
+pub fn derivative_with(
+    airframe: &Airframe,
+    config: &DynamicsConfig,
+    state: &AirframeState,
+    trig: &StateTrig,
+    commands: &ActuatorCommands,
+    wind: &Vector3<f64>,
+) -> AirframeState {
     let v = state.airspeed.max(MIN_AIRSPEED_FOR_DIVISION);
     let n = state.effective_load_factor(airframe);
-    let (sg, cg) = state.flight_path_angle.sin_cos();
-    let (sf, cf) = state.roll.sin_cos();
+    let (sg, cg) = (trig.flight_path.sin, trig.flight_path.cos);
+    let (sf, cf) = (trig.roll.sin, trig.roll.cos);
     let drag = airframe.drag(v, n);
     AirframeState {
-        position: state.air_velocity() + wind,
+        position: state.air_velocity_with(trig) + wind,
         airspeed: (state.thrust - drag) / airframe.mass - GRAVITY * sg,
         flight_path_angle: GRAVITY / v * (n * cf - cg),
         heading: GRAVITY * n * sf / (v * cg.max(MIN_COS_FLIGHT_PATH)),
@@ -193,7 +233,23 @@ pub fn rk4_step(
     wind: &Vector3<f64>,
     h: f64,
 ) -> AirframeState {
-    let mut next = rk4(state, h, |s| {
+    rk4_step_with(airframe, config, state, &StateTrig::of(state), commands, wind, h)
+}
+
+/// [`rk4_step`] with the sines and cosines of `state` already computed (`trig`): the first
+/// stage reuses them.
+#[inline]
+pub fn rk4_step_with(
+    airframe: &Airframe,
+    config: &DynamicsConfig,
+    state: &AirframeState,
+    trig: &StateTrig,
+    commands: &ActuatorCommands,
+    wind: &Vector3<f64>,
+    h: f64,
+) -> AirframeState {
+    let first = derivative_with(airframe, config, state, trig, commands, wind);
+    let mut next = rk4_from(state, first, h, |s| {
         derivative(airframe, config, s, commands, wind)
     });
     next.heading = super::wrap_angle(next.heading);

@@ -27,7 +27,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 pub use autopilot::{Autopilot, AutopilotConfig, Measurements};
-pub use dynamics::{ActuatorCommands, AirframeState, DynamicsConfig};
+pub use dynamics::{ActuatorCommands, AirframeState, DynamicsConfig, StateTrig};
 pub use shared::{validate_shared, Substep, Surroundings};
 pub use turbulence::{DrydenTurbulence, TurbulenceConfig};
 
@@ -345,8 +345,8 @@ impl UavPlant {
         self.surroundings.wind_at(self.state.heading)
     }
 
-    fn measurements(&self, wind: &Vector3<f64>) -> Measurements {
-        let v = self.state.air_velocity() + wind;
+    fn measurements(&self, wind: &Vector3<f64>, trig: &StateTrig) -> Measurements {
+        let v = self.state.air_velocity_with(trig) + wind;
         Measurements {
             airspeed: self.state.airspeed,
             course: v.y.atan2(v.x),
@@ -354,6 +354,8 @@ impl UavPlant {
             flight_path_angle: self.state.flight_path_angle,
             roll: self.state.roll,
             load_factor: self.state.effective_load_factor(&self.airframe),
+            flight_path_trig: trig.flight_path,
+            roll_trig: trig.roll,
         }
     }
 
@@ -430,14 +432,17 @@ impl Substep for UavPlant {
 
     fn substep(&mut self, commands: &Commands, h: f64) {
         let wind = self.wind_at_aircraft();
-        let measured = self.measurements(&wind);
+        // The sines and cosines of the state, once for the measurements and the first stage.
+        let trig = StateTrig::of(&self.state);
+        let measured = self.measurements(&wind, &trig);
         let actuators = self
             .autopilot
             .update(&self.airframe, commands, &measured, h);
-        self.state = dynamics::rk4_step(
+        self.state = dynamics::rk4_step_with(
             &self.airframe,
             &self.dynamics,
             &self.state,
+            &trig,
             &actuators,
             &wind,
             h,

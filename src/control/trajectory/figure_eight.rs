@@ -72,7 +72,7 @@ impl FigureEight {
 impl Reference for FigureEight {
     fn at(&self, t: f64) -> RefPoint {
         let w = self.angular_rate();
-        let phi = (w * t).rem_euclid(std::f64::consts::TAU);
+        let phi = crate::angle::rem_euclid_tau(w * t);
         let (s4, c4) = (4.0 * phi).sin_cos();
         let e = TIME_WARP;
         let th = phi - 0.25 * e * s4;

@@ -84,10 +84,10 @@ impl ProportionalAirspeedHold {
         command: f64,
         airspeed: f64,
         load_factor: f64,
-        flight_path_angle: f64,
+        sin_flight_path: f64,
     ) -> f64 {
-        let feed_forward = airframe.drag(airspeed, load_factor)
-            + airframe.mass * GRAVITY * flight_path_angle.sin();
+        let feed_forward =
+            airframe.drag(airspeed, load_factor) + airframe.mass * GRAVITY * sin_flight_path;
         (feed_forward + airframe.mass * self.airspeed_gain * (command - airspeed))
             .clamp(0.0, airframe.max_thrust)
     }

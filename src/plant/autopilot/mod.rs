@@ -29,6 +29,7 @@
 //! are kept 3–5× faster than the loops they serve.
 
 use crate::airframe::Airframe;
+use crate::angle::SinCos;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -237,6 +238,10 @@ pub struct Measurements {
     pub roll: f64,
     /// Load factor u_n (accelerometer), 1.
     pub load_factor: f64,
+    /// sin and cos of γ_a (computed once with the plant's state).
+    pub flight_path_trig: SinCos,
+    /// sin and cos of φ.
+    pub roll_trig: SinCos,
 }
 
 /// The autopilot: its parameters, the three integrators and the wind estimate.
@@ -302,7 +307,7 @@ impl Autopilot {
             commands.airspeed,
             m.airspeed,
             m.load_factor,
-            m.flight_path_angle,
+            m.flight_path_trig.sin,
             &mut self.airspeed_integrator,
             h,
         );
@@ -331,7 +336,8 @@ impl Autopilot {
             gamma_c,
             m.airspeed,
             m.flight_path_angle,
-            m.roll,
+            m.flight_path_trig,
+            m.roll_trig,
             roll_rate,
         );
         ActuatorCommands {
@@ -360,7 +366,7 @@ impl Autopilot {
             airspeed_command,
             m.airspeed,
             m.load_factor,
-            m.flight_path_angle,
+            m.flight_path_trig.sin,
         );
         let altitude_command = commands.altitude.clamp(
             c.altitude.min_altitude_command,
@@ -384,7 +390,8 @@ impl Autopilot {
             gamma_c,
             m.airspeed,
             m.flight_path_angle,
-            m.roll,
+            m.flight_path_trig,
+            m.roll_trig,
             roll_rate,
         );
         ActuatorCommands {

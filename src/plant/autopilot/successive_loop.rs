@@ -42,13 +42,13 @@ impl AirspeedHold {
         command: f64,
         airspeed: f64,
         load_factor: f64,
-        flight_path_angle: f64,
+        sin_flight_path: f64,
         integrator: &mut f64,
         h: f64,
     ) -> f64 {
         let command = command.clamp(self.min_airspeed_command, self.max_airspeed_command);
-        let feed_forward = airframe.drag(airspeed, load_factor)
-            + airframe.mass * GRAVITY * flight_path_angle.sin();
+        let feed_forward =
+            airframe.drag(airspeed, load_factor) + airframe.mass * GRAVITY * sin_flight_path;
         pi_step(
             self.kp,
             self.ki,
@@ -219,15 +219,16 @@ impl FlightPathHold {
         command: f64,
         airspeed: f64,
         flight_path_angle: f64,
-        roll: f64,
+        flight_path: SinCos,
+        roll: SinCos,
         roll_rate: f64,
     ) -> f64 {
-        let cos_roll = roll.cos().max(MIN_COS_ROLL);
-        let level = (flight_path_angle.cos()
+        let cos_roll = roll.cos.max(MIN_COS_ROLL);
+        let level = (flight_path.cos
             + airspeed / GRAVITY * self.k_gamma * (command - flight_path_angle))
             / cos_roll;
         // ∂/∂φ (N / cosφ) = (N / cosφ) tanφ.
-        let lead = self.roll_lead_time * level * roll.sin() / cos_roll * roll_rate;
+        let lead = self.roll_lead_time * level * roll.sin / cos_roll * roll_rate;
         let n = level + lead;
         let upper = self.max_load_factor.min(airframe.max_load_factor(airspeed));
         n.clamp(0.0, upper.max(0.0))
