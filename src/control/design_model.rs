@@ -17,7 +17,6 @@ use super::dual::{clamp_flag, dot, mat_mul, mat_vec, Real};
 use super::envelope::{Envelope, Saturation};
 use crate::airframe::{Airframe, GRAVITY};
 use nalgebra::{Matrix3, Vector3};
-use serde::{Deserialize, Serialize};
 
 /// Denominator guards: values below these are treated as these (and reported as singular).
 pub const AIRSPEED_EPS: f64 = 0.5;
@@ -25,6 +24,45 @@ pub const AIRSPEED_EPS: f64 = 0.5;
 pub const COS_EPS: f64 = 1e-3;
 /// Smallest load factor used in a division.
 pub const LOAD_FACTOR_EPS: f64 = 1e-3;
+
+/// sin and cos of ξ̂₂, ξ̂₃ and φ̂ (for the UAV γ̂, ψ̂ and φ̂) at the state of one law evaluation,
+/// each as (sin, cos): computed once in `f64` ([`Trig::of`]) and carried into the dual pass with
+/// the same values ([`Trig::carried`]), instead of again in every function that needs them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Trig<S> {
+    /// (sin ξ̂₂, cos ξ̂₂).
+    pub xi2: (S, S),
+    /// (sin ξ̂₃, cos ξ̂₃).
+    pub xi3: (S, S),
+    /// (sin φ̂, cos φ̂).
+    pub phi: (S, S),
+}
+
+impl<S: Real> Trig<S> {
+    /// The sines and cosines of a state.
+    #[inline]
+    pub fn of(xi: &Vector3<S>, phi: S) -> Self {
+        Self {
+            xi2: (xi[1].sin(), xi[1].cos()),
+            xi3: (xi[2].sin(), xi[2].cos()),
+            phi: (phi.sin(), phi.cos()),
+        }
+    }
+}
+
+impl Trig<f64> {
+    /// The same sines and cosines in a scalar whose real parts are this state's angles (the
+    /// dual pass), bit for bit what [`Trig::of`] would compute there.
+    #[inline]
+    pub fn carried<S: Real>(&self, xi: &Vector3<S>, phi: S) -> Trig<S> {
+        let both = |x: S, sin_cos: (f64, f64)| (x.sin_given(sin_cos), x.cos_given(sin_cos));
+        Trig {
+            xi2: both(xi[1], self.xi2),
+            xi3: both(xi[2], self.xi3),
+            phi: both(phi, self.phi),
+        }
+    }
+}
 
 /// A design model in the form of Lemma 1, eqs. (1)–(3).
 ///
@@ -64,6 +102,50 @@ pub trait DesignModel {
         phi: S,
         a: &Vector3<S>,
     ) -> (Vector3<S>, Saturation);
+    /// The same functions with the state's sines and cosines given (`trig`, of the state they
+    /// are called at); the law calls these. The defaults do not use them.
+    fn f1_with<S: Real>(&self, xi: &Vector3<S>, _trig: &Trig<S>) -> Vector3<S> {
+        self.f1(xi)
+    }
+    /// [`Self::df1`] with the sines and cosines given.
+    fn df1_with<S: Real>(&self, xi: &Vector3<S>, _trig: &Trig<S>) -> Matrix3<S> {
+        self.df1(xi)
+    }
+    /// [`Self::f2`] with the sines and cosines given.
+    fn f2_with<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>, _trig: &Trig<S>) -> Vector3<S> {
+        self.f2(xi, phi, uc)
+    }
+    /// [`Self::g`] with the sines and cosines given.
+    fn g_with<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>, _trig: &Trig<S>) -> Matrix3<S> {
+        self.g(xi, phi, uc)
+    }
+    /// [`Self::sigma`] with the sines and cosines given.
+    fn sigma_with<S: Real>(&self, phi: S, _trig: &Trig<S>) -> S {
+        self.sigma(phi)
+    }
+    /// [`Self::dsigma`] with the sines and cosines given.
+    fn dsigma_with<S: Real>(&self, phi: S, _trig: &Trig<S>) -> S {
+        self.dsigma(phi)
+    }
+    /// [`Self::solve_alpha`] with the sines and cosines given.
+    fn solve_alpha_with<S: Real>(
+        &self,
+        xi: &Vector3<S>,
+        phi: S,
+        a: &Vector3<S>,
+        _trig: &Trig<S>,
+    ) -> (Vector3<S>, Saturation) {
+        self.solve_alpha(xi, phi, a)
+    }
+    /// [`Self::lie_g_f1`] with the sines and cosines given.
+    fn lie_g_f1_with<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>, trig: &Trig<S>) -> Matrix3<S> {
+        mat_mul(&self.df1_with(xi, trig), &self.g_with(xi, phi, uc, trig))
+    }
+    /// [`Self::xi_dot`] with the sines and cosines given.
+    fn xi_dot_with<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>, trig: &Trig<S>) -> Vector3<S> {
+        self.f2_with(xi, phi, uc, trig) + mat_vec(&self.g_with(xi, phi, uc, trig), uc)
+    }
+
     /// Limits the attitude input û3 (default: none).
     fn limit_attitude_rate(&self, _xi: &Vector3<f64>, _phi: f64, u3: f64) -> (f64, Saturation) {
         (u3, Saturation::NONE)
@@ -144,32 +226,54 @@ pub fn solve_alpha_affine<M: DesignModel, S: Real>(
 /// share is what is given up (V̂_a floats with the energy available, within the airspeed
 /// governor). The correction −tanγ (V'_real − V'_wanted)/V vanishes when no limit acts, so
 /// Lemma 1 is untouched (the drag at the corrected load factor comes from one fixed-point pass).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FixedWingUav {
     /// Mass, drag polar, stall limit, thrust limit.
-    pub airframe: Airframe,
+    airframe: Airframe,
     /// Flight envelope of the design model.
-    pub envelope: Envelope,
+    envelope: Envelope,
+    /// What the law needs of them, computed once ([`Self::new`]): D(1, 0), D(1, 1) − D(1, 0),
+    /// the stall load factor at 1 m/s and cos φ_max.
+    parasitic: f64,
+    induced: f64,
+    stall_per_v2: f64,
+    cos_roll_max: f64,
 }
 
 impl FixedWingUav {
     /// The UAV with the given airframe and envelope.
     pub fn new(airframe: Airframe, envelope: Envelope) -> Self {
-        Self { airframe, envelope }
+        let parasitic = airframe.drag(1.0, 0.0);
+        Self {
+            airframe,
+            envelope,
+            parasitic,
+            induced: airframe.drag(1.0, 1.0) - parasitic,
+            stall_per_v2: airframe.max_load_factor(1.0),
+            cos_roll_max: envelope.roll_max.cos(),
+        }
+    }
+
+    /// The airframe.
+    pub fn airframe(&self) -> &Airframe {
+        &self.airframe
+    }
+
+    /// The flight envelope.
+    pub fn envelope(&self) -> &Envelope {
+        &self.envelope
     }
 
     /// Drag D(V_a, u_n), N, from [`Airframe::drag`] (see the type's documentation).
     pub fn drag<S: Real>(&self, airspeed: S, load_factor: S) -> S {
-        let parasitic = self.airframe.drag(1.0, 0.0);
-        let induced = self.airframe.drag(1.0, 1.0) - parasitic;
         let v2 = airspeed * airspeed;
-        v2 * S::cst(parasitic) + load_factor * load_factor / v2 * S::cst(induced)
+        v2 * S::cst(self.parasitic) + load_factor * load_factor / v2 * S::cst(self.induced)
     }
 
     /// Stall limit on the load factor at airspeed V_a, from [`Airframe::max_load_factor`]
     /// (which is ∝ V²).
     pub fn stall_load_factor<S: Real>(&self, airspeed: S) -> S {
-        airspeed * airspeed * S::cst(self.airframe.max_load_factor(1.0))
+        airspeed * airspeed * S::cst(self.stall_per_v2)
     }
 
     /// Upper load-factor bound at V_a: min(n_max, stall), never below n_min.
@@ -183,14 +287,48 @@ impl FixedWingUav {
 
 impl DesignModel for FixedWingUav {
     fn f1<S: Real>(&self, xi: &Vector3<S>) -> Vector3<S> {
-        let (v, gam, psi) = (xi[0], xi[1], xi[2]);
-        let vc = v * gam.cos();
-        Vector3::new(vc * psi.cos(), vc * psi.sin(), -(v * gam.sin()))
+        self.f1_with(xi, &Trig::of(xi, S::cst(0.0)))
     }
 
     fn df1<S: Real>(&self, xi: &Vector3<S>) -> Matrix3<S> {
-        let (v, gam, psi) = (xi[0], xi[1], xi[2]);
-        let (sg, cg, sp, cp) = (gam.sin(), gam.cos(), psi.sin(), psi.cos());
+        self.df1_with(xi, &Trig::of(xi, S::cst(0.0)))
+    }
+
+    fn f2<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Vector3<S> {
+        self.f2_with(xi, phi, uc, &Trig::of(xi, phi))
+    }
+
+    fn g<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Matrix3<S> {
+        self.g_with(xi, phi, uc, &Trig::of(xi, phi))
+    }
+
+    fn sigma<S: Real>(&self, phi: S) -> S {
+        phi.sin()
+    }
+
+    fn dsigma<S: Real>(&self, phi: S) -> S {
+        phi.cos()
+    }
+
+    fn solve_alpha<S: Real>(
+        &self,
+        xi: &Vector3<S>,
+        phi: S,
+        a: &Vector3<S>,
+    ) -> (Vector3<S>, Saturation) {
+        self.solve_alpha_with(xi, phi, a, &Trig::of(xi, phi))
+    }
+
+    fn f1_with<S: Real>(&self, xi: &Vector3<S>, trig: &Trig<S>) -> Vector3<S> {
+        let v = xi[0];
+        let ((sg, cg), (sp, cp)) = (trig.xi2, trig.xi3);
+        let vc = v * cg;
+        Vector3::new(vc * cp, vc * sp, -(v * sg))
+    }
+
+    fn df1_with<S: Real>(&self, xi: &Vector3<S>, trig: &Trig<S>) -> Matrix3<S> {
+        let v = xi[0];
+        let ((sg, cg), (sp, cp)) = (trig.xi2, trig.xi3);
         let zero = S::cst(0.0);
         Matrix3::new(
             cp * cg,
@@ -205,19 +343,20 @@ impl DesignModel for FixedWingUav {
         )
     }
 
-    fn f2<S: Real>(&self, xi: &Vector3<S>, _phi: S, uc: &Vector3<S>) -> Vector3<S> {
-        let (v, gam) = (xi[0].max(S::cst(AIRSPEED_EPS)), xi[1]);
+    fn f2_with<S: Real>(&self, xi: &Vector3<S>, _phi: S, uc: &Vector3<S>, trig: &Trig<S>) -> Vector3<S> {
+        let v = xi[0].max(S::cst(AIRSPEED_EPS));
+        let (sg, cg) = trig.xi2;
         let gc = S::cst(GRAVITY);
         Vector3::new(
-            -(self.drag(v, uc[1]) / S::cst(self.airframe.mass)) - gc * gam.sin(),
-            -(gc / v * gam.cos()),
+            -(self.drag(v, uc[1]) / S::cst(self.airframe.mass)) - gc * sg,
+            -(gc / v * cg),
             S::cst(0.0),
         )
     }
 
-    fn g<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Matrix3<S> {
+    fn g_with<S: Real>(&self, xi: &Vector3<S>, _phi: S, uc: &Vector3<S>, trig: &Trig<S>) -> Matrix3<S> {
         let v = xi[0].max(S::cst(AIRSPEED_EPS));
-        let cg = xi[1].cos().max(S::cst(COS_EPS));
+        let cg = trig.xi2.1.max(S::cst(COS_EPS));
         let gc = S::cst(GRAVITY);
         let zero = S::cst(0.0);
         // L/(m V cosγ) with L = m g_c u_n.
@@ -227,7 +366,7 @@ impl DesignModel for FixedWingUav {
             zero,
             zero,
             zero,
-            gc / v * phi.cos(),
+            gc / v * trig.phi.1,
             zero,
             zero,
             zero,
@@ -235,31 +374,32 @@ impl DesignModel for FixedWingUav {
         )
     }
 
-    fn sigma<S: Real>(&self, phi: S) -> S {
-        phi.sin()
+    fn sigma_with<S: Real>(&self, _phi: S, trig: &Trig<S>) -> S {
+        trig.phi.0
     }
 
-    fn dsigma<S: Real>(&self, phi: S) -> S {
-        phi.cos()
+    fn dsigma_with<S: Real>(&self, _phi: S, trig: &Trig<S>) -> S {
+        trig.phi.1
     }
 
     /// Closed form of eq. (4): ∂f1/∂ξ = R diag(1, V, V cosγ) with R orthonormal
     /// (e_V, e_γ, e_ψ), so the wanted ξ̂' is (e_V·a, e_γ·a/V, e_ψ·a/(V cosγ)); then the rows of
     /// (2) are solved in the order u_n (γ-row), sinφ (ψ-row, divides by L ∝ u_n), u_τ (V-row,
     /// drag at u_n). Envelope layers 1–2 act here.
-    fn solve_alpha<S: Real>(
+    fn solve_alpha_with<S: Real>(
         &self,
         xi: &Vector3<S>,
-        phi: S,
+        _phi: S,
         a: &Vector3<S>,
+        trig: &Trig<S>,
     ) -> (Vector3<S>, Saturation) {
         let env = &self.envelope;
         let c = S::cst;
         let mut sat = Saturation::NONE;
-        let (v, gam, psi) = (xi[0], xi[1], xi[2]);
+        let (v, gam) = (xi[0], xi[1]);
         sat.set_if(v.re() < AIRSPEED_EPS, Saturation::SINGULAR);
         let v_s = v.max(c(AIRSPEED_EPS));
-        let (sg, cg, sp, cp) = (gam.sin(), gam.cos(), psi.sin(), psi.cos());
+        let ((sg, cg), (sp, cp)) = (trig.xi2, trig.xi3);
         sat.set_if(cg.re() < COS_EPS, Saturation::SINGULAR);
         let cg_s = cg.max(c(COS_EPS));
 
@@ -281,19 +421,20 @@ impl DesignModel for FixedWingUav {
 
         let gc = c(GRAVITY);
         let m = c(self.airframe.mass);
-        let cphi = phi.cos();
+        let cphi = trig.phi.1;
         sat.set_if(cphi.re() < COS_EPS, Saturation::SINGULAR);
         let cphi_s = cphi.max(c(COS_EPS));
         let n_hi = self.load_factor_ceiling(v_s);
         let lg = c(env.flight_path_recovery_rate);
         // Layer 2: load factor from the γ-row, γ' = (g_c/V)(u_n cosφ − cosγ), after the γ̂ rate
-        // governor of layer 1.
+        // governor of layer 1. What does not depend on the load factor is computed once here
+        // (the same operations, in the same order, as inline).
+        let (gam_dot_lo, gam_dot_hi) = (
+            lg * (c(-env.flight_path_max) - gam),
+            lg * (c(env.flight_path_max) - gam),
+        );
         let load_factor = |gam_dot: S| {
-            let (gam_dot, hit_g) = clamp_flag(
-                gam_dot,
-                lg * (c(-env.flight_path_max) - gam),
-                lg * (c(env.flight_path_max) - gam),
-            );
+            let (gam_dot, hit_g) = clamp_flag(gam_dot, gam_dot_lo, gam_dot_hi);
             let (n, hit_n) = clamp_flag(
                 (v_s * gam_dot / gc + cg) / cphi_s,
                 c(env.load_factor_min),
@@ -301,9 +442,14 @@ impl DesignModel for FixedWingUav {
             );
             (n, hit_g, hit_n)
         };
-        let thrust_for = |n: S| {
+        // self.drag(v_s, n) with V² and its parasitic term once.
+        let v2 = v_s * v_s;
+        let parasitic = v2 * c(self.parasitic);
+        let drag = |n: S| parasitic + n * n / v2 * c(self.induced);
+        let weight_and_rate = m * (v_dot_gov + gc * sg);
+        let thrust_for = |drag: S| {
             clamp_flag(
-                m * (v_dot_gov + gc * sg) + self.drag(v_s, n),
+                weight_and_rate + drag,
                 c(0.0),
                 c(self.airframe.max_thrust),
             )
@@ -317,10 +463,12 @@ impl DesignModel for FixedWingUav {
         // Zero whenever neither the airspeed governor nor the thrust limit acts.
         // The drag depends on the load factor and so on the corrected γ': one more pass makes
         // the vertical share exact to ~1e-4 m/s² (the first alone leaves ~5e-3).
+        let (weight, tan_gam) = (gc * sg, sg / cg_s);
         let corrected = |n: S| {
-            let (thrust, _) = thrust_for(n);
-            let v_real = (thrust - self.drag(v_s, n)) / m - gc * sg;
-            gam_dot - sg / cg_s * (v_real - v_dot) / v_s
+            let drag = drag(n);
+            let (thrust, _) = thrust_for(drag);
+            let v_real = (thrust - drag) / m - weight;
+            gam_dot - tan_gam * (v_real - v_dot) / v_s
         };
         let (n0, _, _) = load_factor(gam_dot);
         let (n1, _, _) = load_factor(corrected(n0));
@@ -334,13 +482,13 @@ impl DesignModel for FixedWingUav {
         // Wanted sinφ from the ψ-row, ψ' = g_c u_n sinφ/(V cosγ). The bank limit is the
         // smaller of roll_max and the bank at which a level turn reaches the load-factor ceiling.
         let sin_wanted = v_s * cg_s * psi_dot / (gc * n_s);
-        let (cos_lim, _) = clamp_flag(cg / n_hi, c(env.roll_max.cos()), c(1.0));
+        let (cos_lim, _) = clamp_flag(cg / n_hi, c(self.cos_roll_max), c(1.0));
         let sin_lim = (c(1.0) - cos_lim * cos_lim).sqrt();
         let (sin_phi, hit) = clamp_flag(sin_wanted, -sin_lim, sin_lim);
         sat.set_if(hit, Saturation::ROLL);
 
         // Thrust from the V-row, V' = (u_τ − D)/m − g_c sinγ.
-        let (thrust, hit) = thrust_for(n);
+        let (thrust, hit) = thrust_for(drag(n));
         sat.set_if(hit, Saturation::THRUST);
         (Vector3::new(thrust, n, sin_phi), sat)
     }

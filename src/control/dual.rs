@@ -32,6 +32,11 @@ pub trait Real:
     fn sqrt(self) -> Self;
     /// atan2(self, x); derivative 0 at the origin.
     fn atan2(self, x: Self) -> Self;
+    /// sin x from `sin_cos` = (sin, cos) of its real part, computed before: bit for bit
+    /// [`Real::sin`] when they are `re().sin()` and `re().cos()`.
+    fn sin_given(self, sin_cos: (f64, f64)) -> Self;
+    /// cos x from (sin, cos) of its real part: bit for bit [`Real::cos`], as `sin_given`.
+    fn cos_given(self, sin_cos: (f64, f64)) -> Self;
     /// The larger of two values, by real part.
     fn max(self, other: Self) -> Self {
         if self.re() >= other.re() {
@@ -68,6 +73,12 @@ impl Real for f64 {
     }
     fn atan2(self, x: Self) -> Self {
         f64::atan2(self, x)
+    }
+    fn sin_given(self, sin_cos: (f64, f64)) -> Self {
+        sin_cos.0
+    }
+    fn cos_given(self, sin_cos: (f64, f64)) -> Self {
+        sin_cos.1
     }
 }
 
@@ -205,6 +216,12 @@ impl<const N: usize> Real for Dual<N> {
     }
     fn cos(self) -> Self {
         self.chain(self.re.cos(), -self.re.sin())
+    }
+    fn sin_given(self, (sin, cos): (f64, f64)) -> Self {
+        self.chain(sin, cos)
+    }
+    fn cos_given(self, (sin, cos): (f64, f64)) -> Self {
+        self.chain(cos, -sin)
     }
     fn sqrt(self) -> Self {
         if self.re > 0.0 {

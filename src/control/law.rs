@@ -28,7 +28,7 @@
 //!   trajectory, so δ'' enters α̂₃' without a finite difference. The UAV's real acceleration
 //!   only shows up as a jump of δ, δ' at the next sample (of size ℓ|η''|Δt²/2 and ℓ|η''|Δt).
 
-use super::design_model::DesignModel;
+use super::design_model::{DesignModel, Trig};
 use super::dual::{cst3, dot, Dual, Real};
 use super::envelope::Saturation;
 use super::reference::RefPoint;
@@ -174,6 +174,7 @@ fn chain<S: Real, M: DesignModel>(
     r: &[Vector3<S>; 3],
     held: &Held,
     cancel_delta_dot: bool,
+    trig: &Trig<S>,
 ) -> Chain<S> {
     let c = S::cst;
     let ell = c(gains.ell);
@@ -185,7 +186,7 @@ fn chain<S: Real, M: DesignModel>(
         Some(d) => cst3::<S>(&d.position) + cst3::<S>(&d.velocity) * (t - c(held.time)),
     };
     let delta = (measured - compared) * ell;
-    let position_dot = model.f1(xi) + cst3(&held.wind) + delta;
+    let position_dot = model.f1_with(xi, trig) + cst3(&held.wind) + delta;
     let e = *eta - r[0];
     let e_dot = position_dot - r[1];
     let delta_dot = match &held.delayed_model {
@@ -196,7 +197,7 @@ fn chain<S: Real, M: DesignModel>(
     if cancel_delta_dot {
         a -= delta_dot; // ν of eq. (13)
     }
-    let (alpha, saturation) = model.solve_alpha(xi, phi, &a);
+    let (alpha, saturation) = model.solve_alpha_with(xi, phi, &a, trig);
     Chain {
         alpha,
         e,
@@ -236,6 +237,8 @@ pub(crate) fn evaluate_with<M: DesignModel>(
         reference.velocity,
         reference.acceleration,
     ];
+    // The state's sines and cosines, once for both passes.
+    let trig = Trig::of(&x.xi, x.phi);
     let ch = chain(
         model,
         gains,
@@ -246,10 +249,11 @@ pub(crate) fn evaluate_with<M: DesignModel>(
         &rp,
         held,
         cancel_delta_dot,
+        &trig,
     );
     let mut saturation = ch.saturation;
-    let uc = Vector3::new(ch.alpha[0], ch.alpha[1], model.sigma(x.phi));
-    let xi_dot = model.xi_dot(&x.xi, x.phi, &uc);
+    let uc = Vector3::new(ch.alpha[0], ch.alpha[1], model.sigma_with(x.phi, &trig));
+    let xi_dot = model.xi_dot_with(&x.xi, x.phi, &uc, &trig);
 
     // Dual pass: direction 0 = along (1, η̂', ξ̂', φ̂' = 0), direction 1 = ∂/∂φ̂.
     type D = Dual<2>;
@@ -259,24 +263,29 @@ pub(crate) fn evaluate_with<M: DesignModel>(
         dv(&reference.velocity, &reference.acceleration),
         dv(&reference.acceleration, &reference.jerk),
     ];
+    let (xi_d, phi_d) = (dv(&x.xi, &xi_dot), D::seeded(x.phi, 1, 1.0));
     let chd = chain(
         model,
         gains,
         D::seeded(t, 0, 1.0),
         &dv(&x.position, &ch.position_dot),
-        &dv(&x.xi, &xi_dot),
-        D::seeded(x.phi, 1, 1.0),
+        &xi_d,
+        phi_d,
         &rd,
         held,
         cancel_delta_dot,
+        &trig.carried(&xi_d, phi_d),
     );
     let (a_part, b_part) = (chd.alpha[2].du[0], chd.alpha[2].du[1]);
 
     let k = gains;
     let z = -(ch.e_dot + ch.e * k.k1);
     let z_phi = uc[2] - ch.alpha[2];
-    let lgf1_i3 = model.lie_g_f1(&x.xi, x.phi, &uc).column(2).into_owned();
-    let mut den = model.dsigma(x.phi) - b_part;
+    let lgf1_i3 = model
+        .lie_g_f1_with(&x.xi, x.phi, &uc, &trig)
+        .column(2)
+        .into_owned();
+    let mut den = model.dsigma_with(x.phi, &trig) - b_part;
     if den.abs() < 1e-3 {
         den = if den < 0.0 { -1e-3 } else { 1e-3 };
         saturation |= Saturation::SINGULAR;
