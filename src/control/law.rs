@@ -295,7 +295,7 @@ pub(crate) fn evaluate_with<M: DesignModel>(
     saturation |= s;
 
     let norm2 = |v: &Vector3<f64>| v.norm_squared();
-    let out = LawOutput {
+    let mut out = LawOutput {
         position_dot: ch.position_dot,
         xi_dot,
         phi_dot: u3,
@@ -312,31 +312,32 @@ pub(crate) fn evaluate_with<M: DesignModel>(
         lyapunov_dot: -k.k1 * norm2(&ch.e) - k.k2 * norm2(&z) - k.k3 * z_phi * z_phi,
         saturation,
     };
-    if is_finite(&out) {
-        out
-    } else {
+    if !is_finite(&out) {
         // Last line of defence (never reached with finite inputs inside the guards): hold still.
-        LawOutput {
+        out = LawOutput {
             position_dot: model.f1(&x.xi) + held.wind,
             saturation: saturation | Saturation::SINGULAR,
             ..LawOutput::default()
-        }
+        };
     }
+    out
 }
 
+/// Whether every number of `o` is finite, without a branch a number: x · 0 is ±0 for a finite
+/// x and NaN for ±∞ and NaN, so the sum of them all is 0 exactly when every one is finite.
 fn is_finite(o: &LawOutput) -> bool {
-    let v = |x: &Vector3<f64>| x.iter().all(|c| c.is_finite());
-    v(&o.position_dot)
-        && v(&o.xi_dot)
-        && v(&o.inputs)
-        && v(&o.alpha)
-        && v(&o.e)
-        && v(&o.z)
-        && v(&o.delta)
-        && v(&o.delta_dot)
-        && [o.phi_dot, o.alpha3_dot, o.z_phi, o.lyapunov, o.lyapunov_dot]
-            .iter()
-            .all(|c| c.is_finite())
+    let v = |x: &Vector3<f64>| x[0] * 0.0 + x[1] * 0.0 + x[2] * 0.0;
+    let scalars = [o.phi_dot, o.alpha3_dot, o.z_phi, o.lyapunov, o.lyapunov_dot];
+    let sum = v(&o.position_dot)
+        + v(&o.xi_dot)
+        + v(&o.inputs)
+        + v(&o.alpha)
+        + v(&o.e)
+        + v(&o.z)
+        + v(&o.delta)
+        + v(&o.delta_dot)
+        + scalars.iter().map(|c| c * 0.0).sum::<f64>();
+    sum == 0.0
 }
 
 /// x + h·ẋ, with ẋ taken from a law evaluation.
@@ -375,13 +376,16 @@ pub(crate) fn integrate_step_with<M: DesignModel, R: super::reference::Reference
     held: &Held,
     cancel_delta_dot: bool,
 ) -> (ModelState, Saturation) {
-    let f = |t: f64, x: &ModelState| {
-        evaluate_with(model, gains, t, x, &reference.at(t), held, cancel_delta_dot)
+    let f = |t: f64, x: &ModelState, r: &RefPoint| {
+        evaluate_with(model, gains, t, x, r, held, cancel_delta_dot)
     };
-    let d1 = f(t, x);
-    let d2 = f(t + 0.5 * h, &displaced(x, 0.5 * h, &d1));
-    let d3 = f(t + 0.5 * h, &displaced(x, 0.5 * h, &d2));
-    let d4 = f(t + h, &displaced(x, h, &d3));
+    // The reference at the middle once for the two middle stages.
+    let middle = t + 0.5 * h;
+    let r_middle = reference.at(middle);
+    let d1 = f(t, x, &reference.at(t));
+    let d2 = f(middle, &displaced(x, 0.5 * h, &d1), &r_middle);
+    let d3 = f(middle, &displaced(x, 0.5 * h, &d2), &r_middle);
+    let d4 = f(t + h, &displaced(x, h, &d3), &reference.at(t + h));
     let w = h / 6.0;
     let mut next = ModelState {
         position: x.position
