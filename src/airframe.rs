@@ -56,21 +56,29 @@ impl Airframe {
 
     /// Dynamic pressure times wing area, q S = ½ ρ V² S, N.
     pub fn dynamic_pressure_area(&self, airspeed: f64) -> f64 {
-        0.5 * self.air_density * airspeed * airspeed * self.wing_area
+        self.polar().dynamic_pressure_area(airspeed)
     }
 
     /// Drag D, N, at airspeed V_a (m/s) and load factor n = L/(m g_c) (1), from the drag polar
     /// with C_L = n m g_c / (q S).
     pub fn drag(&self, airspeed: f64, load_factor: f64) -> f64 {
-        let qs = self.dynamic_pressure_area(airspeed);
-        let lift = load_factor * self.mass * GRAVITY;
-        // D = qS C_D0 + K L²/(qS): the polar written without dividing by C_L.
-        qs * self.parasitic_drag + self.induced_drag_factor() * lift * lift / qs
+        self.polar().drag(airspeed, load_factor)
     }
 
     /// Largest load factor the wing can produce at airspeed V_a before stalling, 1.
     pub fn max_load_factor(&self, airspeed: f64) -> f64 {
-        self.max_lift_coefficient * self.dynamic_pressure_area(airspeed) / (self.mass * GRAVITY)
+        self.polar().max_load_factor(airspeed)
+    }
+
+    /// The airframe with its polar's constants computed, for many drag evaluations.
+    #[inline]
+    pub fn polar(&self) -> Polar {
+        Polar {
+            airframe: *self,
+            half_density: 0.5 * self.air_density,
+            induced_drag_factor: self.induced_drag_factor(),
+            weight: self.mass * GRAVITY,
+        }
     }
 
     /// Names the first parameter that is not physically meaningful.
@@ -98,6 +106,50 @@ impl Airframe {
             ));
         }
         Ok(())
+    }
+}
+
+/// An airframe with the constants of its drag polar and stall limit computed once (½ ρ,
+/// K = 1/(π e AR), m g_c): [`Polar::drag`], [`Polar::max_load_factor`] and
+/// [`Polar::dynamic_pressure_area`] are what [`Airframe`]'s methods of the same names compute
+/// (they compute through these), without the constants again at every call; the plant makes one
+/// a substep. Dereferences to the airframe.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Polar {
+    airframe: Airframe,
+    half_density: f64,
+    induced_drag_factor: f64,
+    weight: f64,
+}
+
+impl Polar {
+    /// q S = ½ ρ V² S, N.
+    #[inline]
+    pub fn dynamic_pressure_area(&self, airspeed: f64) -> f64 {
+        self.half_density * airspeed * airspeed * self.airframe.wing_area
+    }
+
+    /// [`Airframe::drag`].
+    #[inline]
+    pub fn drag(&self, airspeed: f64, load_factor: f64) -> f64 {
+        let a = &self.airframe;
+        let qs = self.dynamic_pressure_area(airspeed);
+        let lift = load_factor * a.mass * GRAVITY;
+        // D = qS C_D0 + K L²/(qS): the polar written without dividing by C_L.
+        qs * a.parasitic_drag + self.induced_drag_factor * lift * lift / qs
+    }
+
+    /// [`Airframe::max_load_factor`].
+    #[inline]
+    pub fn max_load_factor(&self, airspeed: f64) -> f64 {
+        self.airframe.max_lift_coefficient * self.dynamic_pressure_area(airspeed) / self.weight
+    }
+}
+
+impl std::ops::Deref for Polar {
+    type Target = Airframe;
+    fn deref(&self) -> &Airframe {
+        &self.airframe
     }
 }
 

@@ -9,7 +9,7 @@
 //! rate, so that the design model is a good but imperfect description of this plant (the
 //! disturbance `N(t)` of the paper's Theorem 1).
 
-use crate::airframe::{Airframe, GRAVITY};
+use crate::airframe::{Airframe, Polar, GRAVITY};
 use crate::angle::SinCos;
 use crate::steps::{rk4_from, Integrable};
 use nalgebra::Vector3;
@@ -133,7 +133,7 @@ impl AirframeState {
 
     /// Load factor the wing actually delivers: the lagged u_n, capped at the stall limit
     /// C_L,max q S/(m g_c) (lift cannot exceed what the wing can make at this airspeed).
-    pub fn effective_load_factor(&self, airframe: &Airframe) -> f64 {
+    pub fn effective_load_factor(&self, airframe: &Polar) -> f64 {
         self.load_factor
             .min(airframe.max_load_factor(self.airspeed))
             .max(-airframe.max_load_factor(self.airspeed))
@@ -178,13 +178,14 @@ pub fn derivative(
     commands: &ActuatorCommands,
     wind: &Vector3<f64>,
 ) -> AirframeState {
-    derivative_with(airframe, config, state, &StateTrig::of(state), commands, wind)
+    let trig = StateTrig::of(state);
+    derivative_with(&airframe.polar(), config, state, &trig, commands, wind)
 }
 
 /// [`derivative`] with the state's sines and cosines already computed (`trig` of `state`).
 #[inline]
 pub fn derivative_with(
-    airframe: &Airframe,
+    airframe: &Polar,
     config: &DynamicsConfig,
     state: &AirframeState,
     trig: &StateTrig,
@@ -233,14 +234,15 @@ pub fn rk4_step(
     wind: &Vector3<f64>,
     h: f64,
 ) -> AirframeState {
-    rk4_step_with(airframe, config, state, &StateTrig::of(state), commands, wind, h)
+    let trig = StateTrig::of(state);
+    rk4_step_with(&airframe.polar(), config, state, &trig, commands, wind, h)
 }
 
 /// [`rk4_step`] with the sines and cosines of `state` already computed (`trig`): the first
 /// stage reuses them.
 #[inline]
 pub fn rk4_step_with(
-    airframe: &Airframe,
+    airframe: &Polar,
     config: &DynamicsConfig,
     state: &AirframeState,
     trig: &StateTrig,
@@ -249,8 +251,23 @@ pub fn rk4_step_with(
     h: f64,
 ) -> AirframeState {
     let first = derivative_with(airframe, config, state, trig, commands, wind);
+    // The roll rate is the (clamped) command, the same in every stage, so the two middle
+    // stages have the same roll: its sine and cosine are taken again only when it changed.
+    let last_roll = std::cell::Cell::new((state.roll, trig.roll));
     let mut next = rk4_from(state, first, h, |s| {
-        derivative(airframe, config, s, commands, wind)
+        let (roll, roll_trig) = last_roll.get();
+        let roll_trig = if s.roll.to_bits() == roll.to_bits() {
+            roll_trig
+        } else {
+            SinCos::of(s.roll)
+        };
+        last_roll.set((s.roll, roll_trig));
+        let trig = StateTrig {
+            flight_path: SinCos::of(s.flight_path_angle),
+            heading: SinCos::of(s.heading),
+            roll: roll_trig,
+        };
+        derivative_with(airframe, config, s, &trig, commands, wind)
     });
     next.heading = super::wrap_angle(next.heading);
     next
@@ -333,7 +350,7 @@ mod tests {
         let none = Vector3::zeros();
         let energy = |s: &AirframeState| 0.5 * s.airspeed.powi(2) - GRAVITY * s.position.z;
         let power = |s: &AirframeState| {
-            (s.thrust - a.drag(s.airspeed, s.effective_load_factor(&a))) * s.airspeed / a.mass
+            (s.thrust - a.drag(s.airspeed, s.effective_load_factor(&a.polar()))) * s.airspeed / a.mass
         };
         let s0 = AirframeState::trimmed(&a, Vector3::new(0.0, 0.0, -100.0), 15.0, 0.0);
         let mut s = s0;

@@ -21,7 +21,7 @@ pub mod responses;
 pub mod shared;
 pub mod turbulence;
 
-use crate::airframe::Airframe;
+use crate::airframe::{Airframe, Polar};
 use crate::link::TransportDelay;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -345,7 +345,7 @@ impl UavPlant {
         self.surroundings.wind_at(self.state.heading)
     }
 
-    fn measurements(&self, wind: &Vector3<f64>, trig: &StateTrig) -> Measurements {
+    fn measurements(&self, polar: &Polar, wind: &Vector3<f64>, trig: &StateTrig) -> Measurements {
         let v = self.state.air_velocity_with(trig) + wind;
         Measurements {
             airspeed: self.state.airspeed,
@@ -353,7 +353,7 @@ impl UavPlant {
             altitude: -self.state.position.z,
             flight_path_angle: self.state.flight_path_angle,
             roll: self.state.roll,
-            load_factor: self.state.effective_load_factor(&self.airframe),
+            load_factor: self.state.effective_load_factor(polar),
             flight_path_trig: trig.flight_path,
             roll_trig: trig.roll,
         }
@@ -374,7 +374,7 @@ impl UavPlant {
             roll: s.roll,
             altitude: -s.position.z,
             thrust: s.thrust,
-            load_factor: s.effective_load_factor(&self.airframe),
+            load_factor: s.effective_load_factor(&self.airframe.polar()),
         }
     }
 
@@ -430,16 +430,21 @@ impl Substep for UavPlant {
         &mut self.surroundings
     }
 
-    fn substep(&mut self, commands: &Commands, h: f64) {
+    /// The airframe's polar constants (for the autopilot and the four RK4 stages) and the wind
+    /// estimate's gain 1 − e^(−h/τ_w), once a communication step.
+    type Shared = (Polar, f64);
+    fn shared(&self, h: f64) -> (Polar, f64) {
+        (self.airframe.polar(), self.autopilot.wind_estimate_gain(h))
+    }
+
+    fn substep(&mut self, commands: &Commands, h: f64, &(polar, wind_gain): &(Polar, f64)) {
         let wind = self.wind_at_aircraft();
         // The sines and cosines of the state, once for the measurements and the first stage.
         let trig = StateTrig::of(&self.state);
-        let measured = self.measurements(&wind, &trig);
-        let actuators = self
-            .autopilot
-            .update(&self.airframe, commands, &measured, h);
+        let measured = self.measurements(&polar, &wind, &trig);
+        let actuators = self.autopilot.update(&polar, commands, &measured, h);
         self.state = dynamics::rk4_step_with(
-            &self.airframe,
+            &polar,
             &self.dynamics,
             &self.state,
             &trig,
@@ -450,7 +455,7 @@ impl Substep for UavPlant {
         self.surroundings
             .step_gusts(self.state.airspeed, -self.state.position.z, h);
         let wind = self.wind_at_aircraft();
-        self.autopilot.update_wind_estimate(&wind, h);
+        self.autopilot.update_wind_estimate_with_gain(&wind, wind_gain);
     }
 }
 

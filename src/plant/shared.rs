@@ -218,8 +218,14 @@ impl Surroundings {
 pub trait Substep {
     fn surroundings_mut(&mut self) -> &mut Surroundings;
 
-    /// One internal step of `h` s: the autopilot flies `commands` (already through the link).
-    fn substep(&mut self, commands: &Commands, h: f64);
+    /// What the internal steps of one communication step share, computed once from their
+    /// length `h` (constants of the airframe, filter gains of the step).
+    type Shared;
+    fn shared(&self, h: f64) -> Self::Shared;
+
+    /// One internal step of `h` s: the autopilot flies `commands` (already through the link);
+    /// `shared` is [`Substep::shared`] of `h`.
+    fn substep(&mut self, commands: &Commands, h: f64, shared: &Self::Shared);
 }
 
 /// Advances `plant` by `duration` (s) with `commands` held: n = ⌈duration/h⌉ equal internal
@@ -230,9 +236,10 @@ pub fn advance<P: Substep>(plant: &mut P, commands: &Commands, duration: f64) {
         return;
     };
     let h = duration / n;
+    let shared = plant.shared(h);
     for _ in 0..n as u64 {
         let flown = plant.surroundings_mut().through_link(commands);
-        plant.substep(&flown, h);
+        plant.substep(&flown, h, &shared);
     }
     plant.surroundings_mut().elapse(duration);
 }

@@ -436,7 +436,10 @@ impl Substep for Plant6Dof {
         &mut self.surroundings
     }
 
-    fn substep(&mut self, commands: &Commands, h: f64) {
+    type Shared = ();
+    fn shared(&self, _h: f64) {}
+
+    fn substep(&mut self, commands: &Commands, h: f64, _shared: &()) {
         let wind = self.wind_at_aircraft();
         let measured = self.measured(&wind);
         self.surfaces = self

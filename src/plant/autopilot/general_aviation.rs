@@ -1,7 +1,7 @@
 //! The general-aviation autopilot (`autopilot.kind` = 1): proportional course hold with a bank
 //! limit, climb-rate altitude hold, proportional airspeed hold.
 
-use crate::airframe::{Airframe, GRAVITY};
+use crate::airframe::{Polar, GRAVITY};
 use serde::{Deserialize, Serialize};
 
 use super::*;
@@ -80,7 +80,7 @@ impl ProportionalAirspeedHold {
     /// Thrust command, N, for an airspeed `command` already clamped to the envelope.
     pub fn update(
         &self,
-        airframe: &Airframe,
+        airframe: &Polar,
         command: f64,
         airspeed: f64,
         load_factor: f64,

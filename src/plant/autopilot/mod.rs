@@ -28,7 +28,7 @@
 //! damping ζ for each loop's dominant second-order model and solve for k_p, k_i; the inner loops
 //! are kept 3–5× faster than the loops they serve.
 
-use crate::airframe::Airframe;
+use crate::airframe::{Airframe, Polar};
 use crate::angle::SinCos;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -293,7 +293,7 @@ impl Autopilot {
     /// One control update over a step of `h` seconds; returns the airframe inputs to hold.
     pub fn update(
         &mut self,
-        airframe: &Airframe,
+        airframe: &Polar,
         commands: &super::Commands,
         m: &Measurements,
         h: f64,
@@ -351,7 +351,7 @@ impl Autopilot {
     /// shared inner loops. Stateless (no integrators).
     fn update_general_aviation(
         &self,
-        airframe: &Airframe,
+        airframe: &Polar,
         commands: &super::Commands,
         m: &Measurements,
     ) -> ActuatorCommands {
@@ -404,7 +404,16 @@ impl Autopilot {
     /// First-order low-pass of the wind at the aircraft, exact for a wind held over `h`:
     /// ŵ ← ŵ + (1 − e^(−h/τ_w)) (w − ŵ). A constant wind equal to ŵ leaves ŵ bit-for-bit unchanged.
     pub fn update_wind_estimate(&mut self, wind: &Vector3<f64>, h: f64) {
-        let alpha = 1.0 - (-h / self.config.wind_estimate_time_constant).exp();
+        self.update_wind_estimate_with_gain(wind, self.wind_estimate_gain(h));
+    }
+
+    /// The gain 1 − e^(−h/τ_w) of [`Self::update_wind_estimate`] for a step of `h` s.
+    pub fn wind_estimate_gain(&self, h: f64) -> f64 {
+        1.0 - (-h / self.config.wind_estimate_time_constant).exp()
+    }
+
+    /// [`Self::update_wind_estimate`] with its gain for the step computed before.
+    pub fn update_wind_estimate_with_gain(&mut self, wind: &Vector3<f64>, alpha: f64) {
         self.wind_estimate += (wind - self.wind_estimate) * alpha;
     }
 }

@@ -2,7 +2,7 @@
 //! airspeed, altitude (with its speed protection), flight path, course, roll. Each is its gains
 //! and limits as plain data; the integrators live in [`Autopilot`].
 
-use crate::airframe::{Airframe, GRAVITY};
+use crate::airframe::{Polar, GRAVITY};
 use serde::{Deserialize, Serialize};
 
 use super::*;
@@ -38,7 +38,7 @@ impl AirspeedHold {
     #[allow(clippy::too_many_arguments)]
     pub fn update(
         &self,
-        airframe: &Airframe,
+        airframe: &Polar,
         command: f64,
         airspeed: f64,
         load_factor: f64,
@@ -146,7 +146,7 @@ impl AltitudeHold {
     /// ΔV > 0 the band always contains the flight path of steady flight at the command.
     pub fn speed_protection(
         &self,
-        airframe: &Airframe,
+        airframe: &Polar,
         airspeed_command: f64,
         airspeed: f64,
         load_factor: f64,
@@ -215,7 +215,7 @@ impl FlightPathHold {
     /// command `roll_rate` (rad/s) of the roll loop for the lead term.
     pub fn update(
         &self,
-        airframe: &Airframe,
+        airframe: &Polar,
         command: f64,
         airspeed: f64,
         flight_path_angle: f64,
