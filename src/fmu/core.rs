@@ -73,6 +73,11 @@ impl<M: Model> Core<M> {
     }
 
     pub fn first_non_finite_output(&self) -> Option<&'static str> {
+        // Every value finite (the rule after every step): no output to name, known without a
+        // branch a value (x · 0 is ±0 for a finite x, NaN otherwise).
+        if self.values.0.iter().fold(0.0, |sum, x| sum + x * 0.0) == 0.0 {
+            return None;
+        }
         M::VARIABLES
             .iter()
             .zip(&self.values.0)
