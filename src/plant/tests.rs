@@ -583,7 +583,7 @@ fn descent_at_idle_does_not_overspeed() {
 fn speed_protection_band() {
     let a = Airframe::ZAGI;
     let hold = AutopilotConfig::default().altitude;
-    let at = |v: f64| hold.speed_protection(&a, 15.0, v, 1.0);
+    let at = |v: f64| hold.speed_protection(&a.polar(), 15.0, v, 1.0);
     let trim = at(15.0);
     assert!(
         trim.lower < -3f64.to_radians() && trim.upper > 15f64.to_radians(),
@@ -596,7 +596,7 @@ fn speed_protection_band() {
         ..hold
     };
     assert_eq!(
-        off.speed_protection(&a, 15.0, 30.0, 1.0),
+        off.speed_protection(&a.polar(), 15.0, 30.0, 1.0),
         SpeedProtection::NONE
     );
 }
