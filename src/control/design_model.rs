@@ -112,11 +112,23 @@ pub trait DesignModel {
         self.df1(xi)
     }
     /// [`Self::f2`] with the sines and cosines given.
-    fn f2_with<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>, _trig: &Trig<S>) -> Vector3<S> {
+    fn f2_with<S: Real>(
+        &self,
+        xi: &Vector3<S>,
+        phi: S,
+        uc: &Vector3<S>,
+        _trig: &Trig<S>,
+    ) -> Vector3<S> {
         self.f2(xi, phi, uc)
     }
     /// [`Self::g`] with the sines and cosines given.
-    fn g_with<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>, _trig: &Trig<S>) -> Matrix3<S> {
+    fn g_with<S: Real>(
+        &self,
+        xi: &Vector3<S>,
+        phi: S,
+        uc: &Vector3<S>,
+        _trig: &Trig<S>,
+    ) -> Matrix3<S> {
         self.g(xi, phi, uc)
     }
     /// [`Self::sigma`] with the sines and cosines given.
@@ -138,11 +150,23 @@ pub trait DesignModel {
         self.solve_alpha(xi, phi, a)
     }
     /// [`Self::lie_g_f1`] with the sines and cosines given.
-    fn lie_g_f1_with<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>, trig: &Trig<S>) -> Matrix3<S> {
+    fn lie_g_f1_with<S: Real>(
+        &self,
+        xi: &Vector3<S>,
+        phi: S,
+        uc: &Vector3<S>,
+        trig: &Trig<S>,
+    ) -> Matrix3<S> {
         mat_mul(&self.df1_with(xi, trig), &self.g_with(xi, phi, uc, trig))
     }
     /// [`Self::xi_dot`] with the sines and cosines given.
-    fn xi_dot_with<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>, trig: &Trig<S>) -> Vector3<S> {
+    fn xi_dot_with<S: Real>(
+        &self,
+        xi: &Vector3<S>,
+        phi: S,
+        uc: &Vector3<S>,
+        trig: &Trig<S>,
+    ) -> Vector3<S> {
         self.f2_with(xi, phi, uc, trig) + mat_vec(&self.g_with(xi, phi, uc, trig), uc)
     }
 
@@ -343,7 +367,13 @@ impl DesignModel for FixedWingUav {
         )
     }
 
-    fn f2_with<S: Real>(&self, xi: &Vector3<S>, _phi: S, uc: &Vector3<S>, trig: &Trig<S>) -> Vector3<S> {
+    fn f2_with<S: Real>(
+        &self,
+        xi: &Vector3<S>,
+        _phi: S,
+        uc: &Vector3<S>,
+        trig: &Trig<S>,
+    ) -> Vector3<S> {
         let v = xi[0].max(S::cst(AIRSPEED_EPS));
         let (sg, cg) = trig.xi2;
         let gc = S::cst(GRAVITY);
@@ -354,7 +384,13 @@ impl DesignModel for FixedWingUav {
         )
     }
 
-    fn g_with<S: Real>(&self, xi: &Vector3<S>, _phi: S, uc: &Vector3<S>, trig: &Trig<S>) -> Matrix3<S> {
+    fn g_with<S: Real>(
+        &self,
+        xi: &Vector3<S>,
+        _phi: S,
+        uc: &Vector3<S>,
+        trig: &Trig<S>,
+    ) -> Matrix3<S> {
         let v = xi[0].max(S::cst(AIRSPEED_EPS));
         let cg = trig.xi2.1.max(S::cst(COS_EPS));
         let gc = S::cst(GRAVITY);
@@ -447,13 +483,8 @@ impl DesignModel for FixedWingUav {
         let parasitic = v2 * c(self.parasitic);
         let drag = |n: S| parasitic + n * n / v2 * c(self.induced);
         let weight_and_rate = m * (v_dot_gov + gc * sg);
-        let thrust_for = |drag: S| {
-            clamp_flag(
-                weight_and_rate + drag,
-                c(0.0),
-                c(self.airframe.max_thrust),
-            )
-        };
+        let thrust_for =
+            |drag: S| clamp_flag(weight_and_rate + drag, c(0.0), c(self.airframe.max_thrust));
 
         // Priority when the V-row cannot do what is wanted (see the type's documentation): the
         // V̂_a' that will really happen is v_real; the part of `a` lost along e_V,

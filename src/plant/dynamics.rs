@@ -350,7 +350,8 @@ mod tests {
         let none = Vector3::zeros();
         let energy = |s: &AirframeState| 0.5 * s.airspeed.powi(2) - GRAVITY * s.position.z;
         let power = |s: &AirframeState| {
-            (s.thrust - a.drag(s.airspeed, s.effective_load_factor(&a.polar()))) * s.airspeed / a.mass
+            (s.thrust - a.drag(s.airspeed, s.effective_load_factor(&a.polar()))) * s.airspeed
+                / a.mass
         };
         let s0 = AirframeState::trimmed(&a, Vector3::new(0.0, 0.0, -100.0), 15.0, 0.0);
         let mut s = s0;

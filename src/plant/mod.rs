@@ -455,7 +455,8 @@ impl Substep for UavPlant {
         self.surroundings
             .step_gusts(self.state.airspeed, -self.state.position.z, h);
         let wind = self.wind_at_aircraft();
-        self.autopilot.update_wind_estimate_with_gain(&wind, wind_gain);
+        self.autopilot
+            .update_wind_estimate_with_gain(&wind, wind_gain);
     }
 }
 

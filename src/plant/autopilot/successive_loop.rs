@@ -213,6 +213,7 @@ pub struct FlightPathHold {
 impl FlightPathHold {
     /// Load-factor command n_c, 1, in [0, min(n_max, C_L,max q S/(m g))], given the roll-rate
     /// command `roll_rate` (rad/s) of the roll loop for the lead term.
+    #[allow(clippy::too_many_arguments)]
     pub fn update(
         &self,
         airframe: &Polar,

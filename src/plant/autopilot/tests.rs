@@ -38,14 +38,22 @@ fn commands_outside_the_envelope_are_clamped() {
     let c = AutopilotConfig::default();
     let mut i1 = 0.0;
     let mut i2 = 0.0;
-    let t1 = c.airspeed.update(&a.polar(), 1000.0, 15.0, 1.0, 0.0, &mut i1, 0.01);
-    let t2 = c.airspeed.update(&a.polar(), 25.0, 15.0, 1.0, 0.0, &mut i2, 0.01);
+    let t1 = c
+        .airspeed
+        .update(&a.polar(), 1000.0, 15.0, 1.0, 0.0, &mut i1, 0.01);
+    let t2 = c
+        .airspeed
+        .update(&a.polar(), 25.0, 15.0, 1.0, 0.0, &mut i2, 0.01);
     assert_eq!(t1, t2);
     assert!(t1 <= a.max_thrust);
     let level = crate::angle::SinCos::of(0.0);
-    let n = c.flight_path.update(&a.polar(), 1.0, 12.0, 0.0, level, level, 0.0);
+    let n = c
+        .flight_path
+        .update(&a.polar(), 1.0, 12.0, 0.0, level, level, 0.0);
     assert!(n <= a.max_load_factor(12.0).min(c.flight_path.max_load_factor));
-    let n = c.flight_path.update(&a.polar(), -1.0, 15.0, 0.0, level, level, 0.0);
+    let n = c
+        .flight_path
+        .update(&a.polar(), -1.0, 15.0, 0.0, level, level, 0.0);
     assert_eq!(n, 0.0);
 }
 
