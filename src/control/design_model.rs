@@ -465,26 +465,18 @@ impl DesignModel for FixedWingUav {
         // Layer 2: load factor from the γ-row, γ' = (g_c/V)(u_n cosφ − cosγ), after the γ̂ rate
         // governor of layer 1. What does not depend on the load factor is computed once here
         // (the same operations, in the same order, as inline).
-        let (gam_dot_lo, gam_dot_hi) = (
-            lg * (c(-env.flight_path_max) - gam),
-            lg * (c(env.flight_path_max) - gam),
-        );
-        let load_factor = |gam_dot: S| {
-            let (gam_dot, hit_g) = clamp_flag(gam_dot, gam_dot_lo, gam_dot_hi);
-            let (n, hit_n) = clamp_flag(
-                (v_s * gam_dot / gc + cg) / cphi_s,
-                c(env.load_factor_min),
-                n_hi,
-            );
-            (n, hit_g, hit_n)
+        let gamma_row = GammaRow {
+            gam_dot_lo: lg * (c(-env.flight_path_max) - gam),
+            gam_dot_hi: lg * (c(env.flight_path_max) - gam),
+            v_s,
+            gc,
+            cg,
+            cphi_s,
+            n_lo: c(env.load_factor_min),
+            n_hi,
         };
         // self.drag(v_s, n) with V² and its parasitic term once.
         let v2 = v_s * v_s;
-        let parasitic = v2 * c(self.parasitic);
-        let drag = |n: S| parasitic + n * n / v2 * c(self.induced);
-        let weight_and_rate = m * (v_dot_gov + gc * sg);
-        let thrust_for =
-            |drag: S| clamp_flag(weight_and_rate + drag, c(0.0), c(self.airframe.max_thrust));
 
         // Priority when the V-row cannot do what is wanted (see the type's documentation): the
         // V̂_a' that will really happen is v_real; the part of `a` lost along e_V,
@@ -494,18 +486,24 @@ impl DesignModel for FixedWingUav {
         // Zero whenever neither the airspeed governor nor the thrust limit acts.
         // The drag depends on the load factor and so on the corrected γ': one more pass makes
         // the vertical share exact to ~1e-4 m/s² (the first alone leaves ~5e-3).
-        let (weight, tan_gam) = (gc * sg, sg / cg_s);
-        let corrected = |n: S| {
-            let drag = drag(n);
-            let (thrust, _) = thrust_for(drag);
-            let v_real = (thrust - drag) / m - weight;
-            gam_dot - tan_gam * (v_real - v_dot) / v_s
+        let row = VRow {
+            v_s,
+            v2,
+            parasitic: v2 * c(self.parasitic),
+            induced: c(self.induced),
+            weight_and_rate: m * (v_dot_gov + gc * sg),
+            max_thrust: c(self.airframe.max_thrust),
+            m,
+            weight: gc * sg,
+            tan_gam: sg / cg_s,
+            v_dot,
+            gam_dot,
         };
-        let (n0, _, _) = load_factor(gam_dot);
-        let (n1, _, _) = load_factor(corrected(n0));
-        let gam_dot = corrected(n1);
+        let (n0, _, _) = gamma_row.load_factor(gam_dot);
+        let (n1, _, _) = gamma_row.load_factor(row.corrected(n0));
+        let gam_dot = row.corrected(n1);
 
-        let (n, hit_g, hit_n) = load_factor(gam_dot);
+        let (n, hit_g, hit_n) = gamma_row.load_factor(gam_dot);
         sat.set_if(hit_g, Saturation::FLIGHT_PATH);
         sat.set_if(hit_n, Saturation::LOAD_FACTOR);
         let n_s = n.max(c(LOAD_FACTOR_EPS));
@@ -519,7 +517,7 @@ impl DesignModel for FixedWingUav {
         sat.set_if(hit, Saturation::ROLL);
 
         // Thrust from the V-row, V' = (u_τ − D)/m − g_c sinγ.
-        let (thrust, hit) = thrust_for(drag(n));
+        let (thrust, hit) = row.thrust(row.drag(n));
         sat.set_if(hit, Saturation::THRUST);
         (Vector3::new(thrust, n, sin_phi), sat)
     }
@@ -551,6 +549,80 @@ impl DesignModel for FixedWingUav {
         *xi = Vector3::new(v, gam, wrap_angle(xi[2]));
         *phi = p;
         sat
+    }
+}
+
+/// The γ-row of [`FixedWingUav::solve_alpha_with`] at one state: the load factor for a wanted
+/// γ̂', after the γ̂ rate governor (layer 1) and within the load-factor limits (layer 2); a
+/// method, so that it is inlined in the dual pass too.
+struct GammaRow<S> {
+    gam_dot_lo: S,
+    gam_dot_hi: S,
+    v_s: S,
+    gc: S,
+    cg: S,
+    cphi_s: S,
+    n_lo: S,
+    n_hi: S,
+}
+
+impl<S: Real> GammaRow<S> {
+    /// (u_n, whether the γ̂ governor acted, whether a load-factor limit acted).
+    #[inline(always)]
+    fn load_factor(&self, gam_dot: S) -> (S, bool, bool) {
+        let (gam_dot, hit_g) = clamp_flag(gam_dot, self.gam_dot_lo, self.gam_dot_hi);
+        let (n, hit_n) = clamp_flag(
+            (self.v_s * gam_dot / self.gc + self.cg) / self.cphi_s,
+            self.n_lo,
+            self.n_hi,
+        );
+        (n, hit_g, hit_n)
+    }
+}
+
+/// The V-row of [`FixedWingUav::solve_alpha_with`] at one state, as functions of the load
+/// factor (methods rather than closures, so that they are inlined in the dual pass too): what
+/// does not depend on the load factor is computed once, the same operations in the same order.
+struct VRow<S> {
+    v_s: S,
+    /// V², and its parasitic drag V² D(1, 0).
+    v2: S,
+    parasitic: S,
+    /// D(1, 1) − D(1, 0).
+    induced: S,
+    /// m (V̂_a'_governed + g_c sinγ).
+    weight_and_rate: S,
+    max_thrust: S,
+    m: S,
+    /// g_c sinγ.
+    weight: S,
+    /// sinγ / cosγ (cosγ guarded).
+    tan_gam: S,
+    v_dot: S,
+    gam_dot: S,
+}
+
+impl<S: Real> VRow<S> {
+    /// [`FixedWingUav::drag`] at V̂_a and load factor `n`.
+    #[inline(always)]
+    fn drag(&self, n: S) -> S {
+        self.parasitic + n * n / self.v2 * self.induced
+    }
+
+    /// The thrust that realises the governed V̂_a' with this drag, limited to [0, max].
+    #[inline(always)]
+    fn thrust(&self, drag: S) -> (S, bool) {
+        clamp_flag(self.weight_and_rate + drag, S::cst(0.0), self.max_thrust)
+    }
+
+    /// γ̂' corrected for the V̂_a' that really happens at load factor `n` (see the type's
+    /// documentation of [`FixedWingUav`]).
+    #[inline(always)]
+    fn corrected(&self, n: S) -> S {
+        let drag = self.drag(n);
+        let (thrust, _) = self.thrust(drag);
+        let v_real = (thrust - drag) / self.m - self.weight;
+        self.gam_dot - self.tan_gam * (v_real - self.v_dot) / self.v_s
     }
 }
 
