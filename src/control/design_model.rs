@@ -66,90 +66,84 @@ impl Trig<f64> {
 
 /// A design model in the form of Lemma 1, eqs. (1)–(3).
 ///
-/// Implementations supply f1, ∂f1/∂ξ, f2, g, σ, ∂σ/∂φ and the solution α̂ of eq. (4);
-/// envelope hooks default to "no limits".
+/// Implementations supply f1, ∂f1/∂ξ, f2, g, σ, ∂σ/∂φ and the solution α̂ of eq. (4), each
+/// given the sines and cosines of the state it is called at ([`Trig`], computed once an
+/// evaluation by the law; a model that needs none ignores them); the same functions without
+/// them compute them. Envelope hooks default to "no limits".
 pub trait DesignModel {
     /// f1(ξ̂) of eq. (1): the ground velocity without wind.
-    fn f1<S: Real>(&self, xi: &Vector3<S>) -> Vector3<S>;
+    fn f1_with<S: Real>(&self, xi: &Vector3<S>, trig: &Trig<S>) -> Vector3<S>;
     /// The Jacobian ∂f1/∂ξ̂.
-    fn df1<S: Real>(&self, xi: &Vector3<S>) -> Matrix3<S>;
+    fn df1_with<S: Real>(&self, xi: &Vector3<S>, trig: &Trig<S>) -> Matrix3<S>;
     /// f2(ξ̂, φ̂) of eq. (2), evaluated at the applied intermediate input û_c.
-    fn f2<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Vector3<S>;
-    /// g(ξ̂, φ̂) of eq. (2), evaluated at the applied intermediate input û_c.
-    fn g<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Matrix3<S>;
-    /// σ(φ̂), the attitude map of û_c₃.
-    fn sigma<S: Real>(&self, phi: S) -> S;
-    /// ∂σ/∂φ̂ (∇σ of Lemma 1).
-    fn dsigma<S: Real>(&self, phi: S) -> S;
-
-    /// L_g f1 = (∂f1/∂ξ) g.
-    fn lie_g_f1<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Matrix3<S> {
-        mat_mul(&self.df1(xi), &self.g(xi, phi, uc))
-    }
-    /// L_f2 f1 = (∂f1/∂ξ) f2.
-    fn lie_f2_f1<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Vector3<S> {
-        mat_vec(&self.df1(xi), &self.f2(xi, phi, uc))
-    }
-    /// ξ̂' of eq. (2).
-    fn xi_dot<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Vector3<S> {
-        self.f2(xi, phi, uc) + mat_vec(&self.g(xi, phi, uc), uc)
-    }
-    /// α̂ of eq. (4): the û_c with L_f2 f1 + L_g f1 û_c = `a`, where `a` is the wanted
-    /// d/dt f1. Envelope limits (if any) act here and are reported.
-    fn solve_alpha<S: Real>(
-        &self,
-        xi: &Vector3<S>,
-        phi: S,
-        a: &Vector3<S>,
-    ) -> (Vector3<S>, Saturation);
-    /// The same functions with the state's sines and cosines given (`trig`, of the state they
-    /// are called at); the law calls these. The defaults do not use them.
-    fn f1_with<S: Real>(&self, xi: &Vector3<S>, _trig: &Trig<S>) -> Vector3<S> {
-        self.f1(xi)
-    }
-    /// [`Self::df1`] with the sines and cosines given.
-    fn df1_with<S: Real>(&self, xi: &Vector3<S>, _trig: &Trig<S>) -> Matrix3<S> {
-        self.df1(xi)
-    }
-    /// [`Self::f2`] with the sines and cosines given.
     fn f2_with<S: Real>(
         &self,
         xi: &Vector3<S>,
         phi: S,
         uc: &Vector3<S>,
-        _trig: &Trig<S>,
-    ) -> Vector3<S> {
-        self.f2(xi, phi, uc)
-    }
-    /// [`Self::g`] with the sines and cosines given.
+        trig: &Trig<S>,
+    ) -> Vector3<S>;
+    /// g(ξ̂, φ̂) of eq. (2), evaluated at the applied intermediate input û_c.
     fn g_with<S: Real>(
         &self,
         xi: &Vector3<S>,
         phi: S,
         uc: &Vector3<S>,
-        _trig: &Trig<S>,
-    ) -> Matrix3<S> {
-        self.g(xi, phi, uc)
-    }
-    /// [`Self::sigma`] with the sines and cosines given.
-    fn sigma_with<S: Real>(&self, phi: S, _trig: &Trig<S>) -> S {
-        self.sigma(phi)
-    }
-    /// [`Self::dsigma`] with the sines and cosines given.
-    fn dsigma_with<S: Real>(&self, phi: S, _trig: &Trig<S>) -> S {
-        self.dsigma(phi)
-    }
-    /// [`Self::solve_alpha`] with the sines and cosines given.
+        trig: &Trig<S>,
+    ) -> Matrix3<S>;
+    /// σ(φ̂), the attitude map of û_c₃.
+    fn sigma_with<S: Real>(&self, phi: S, trig: &Trig<S>) -> S;
+    /// ∂σ/∂φ̂ (∇σ of Lemma 1).
+    fn dsigma_with<S: Real>(&self, phi: S, trig: &Trig<S>) -> S;
+    /// α̂ of eq. (4): the û_c with L_f2 f1 + L_g f1 û_c = `a`, where `a` is the wanted
+    /// d/dt f1. Envelope limits (if any) act here and are reported.
     fn solve_alpha_with<S: Real>(
         &self,
         xi: &Vector3<S>,
         phi: S,
         a: &Vector3<S>,
-        _trig: &Trig<S>,
-    ) -> (Vector3<S>, Saturation) {
-        self.solve_alpha(xi, phi, a)
+        trig: &Trig<S>,
+    ) -> (Vector3<S>, Saturation);
+
+    /// f1 (its sines and cosines computed; f1 and ∂f1/∂ξ̂ read only those of ξ̂).
+    fn f1<S: Real>(&self, xi: &Vector3<S>) -> Vector3<S> {
+        self.f1_with(xi, &Trig::of(xi, S::cst(0.0)))
     }
-    /// [`Self::lie_g_f1`] with the sines and cosines given.
+    /// ∂f1/∂ξ̂.
+    fn df1<S: Real>(&self, xi: &Vector3<S>) -> Matrix3<S> {
+        self.df1_with(xi, &Trig::of(xi, S::cst(0.0)))
+    }
+    /// f2.
+    fn f2<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Vector3<S> {
+        self.f2_with(xi, phi, uc, &Trig::of(xi, phi))
+    }
+    /// g.
+    fn g<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Matrix3<S> {
+        self.g_with(xi, phi, uc, &Trig::of(xi, phi))
+    }
+    /// σ.
+    fn sigma<S: Real>(&self, phi: S) -> S {
+        self.sigma_with(phi, &Trig::of(&Vector3::repeat(S::cst(0.0)), phi))
+    }
+    /// ∂σ/∂φ̂.
+    fn dsigma<S: Real>(&self, phi: S) -> S {
+        self.dsigma_with(phi, &Trig::of(&Vector3::repeat(S::cst(0.0)), phi))
+    }
+    /// α̂ of eq. (4).
+    fn solve_alpha<S: Real>(
+        &self,
+        xi: &Vector3<S>,
+        phi: S,
+        a: &Vector3<S>,
+    ) -> (Vector3<S>, Saturation) {
+        self.solve_alpha_with(xi, phi, a, &Trig::of(xi, phi))
+    }
+
+    /// L_g f1 = (∂f1/∂ξ) g.
+    fn lie_g_f1<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Matrix3<S> {
+        self.lie_g_f1_with(xi, phi, uc, &Trig::of(xi, phi))
+    }
+    /// L_g f1 with the sines and cosines given.
     fn lie_g_f1_with<S: Real>(
         &self,
         xi: &Vector3<S>,
@@ -159,7 +153,16 @@ pub trait DesignModel {
     ) -> Matrix3<S> {
         mat_mul(&self.df1_with(xi, trig), &self.g_with(xi, phi, uc, trig))
     }
-    /// [`Self::xi_dot`] with the sines and cosines given.
+    /// L_f2 f1 = (∂f1/∂ξ) f2.
+    fn lie_f2_f1<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Vector3<S> {
+        let trig = Trig::of(xi, phi);
+        mat_vec(&self.df1_with(xi, &trig), &self.f2_with(xi, phi, uc, &trig))
+    }
+    /// ξ̂' of eq. (2).
+    fn xi_dot<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Vector3<S> {
+        self.xi_dot_with(xi, phi, uc, &Trig::of(xi, phi))
+    }
+    /// ξ̂' with the sines and cosines given.
     fn xi_dot_with<S: Real>(
         &self,
         xi: &Vector3<S>,
@@ -310,39 +313,6 @@ impl FixedWingUav {
 }
 
 impl DesignModel for FixedWingUav {
-    fn f1<S: Real>(&self, xi: &Vector3<S>) -> Vector3<S> {
-        self.f1_with(xi, &Trig::of(xi, S::cst(0.0)))
-    }
-
-    fn df1<S: Real>(&self, xi: &Vector3<S>) -> Matrix3<S> {
-        self.df1_with(xi, &Trig::of(xi, S::cst(0.0)))
-    }
-
-    fn f2<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Vector3<S> {
-        self.f2_with(xi, phi, uc, &Trig::of(xi, phi))
-    }
-
-    fn g<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Matrix3<S> {
-        self.g_with(xi, phi, uc, &Trig::of(xi, phi))
-    }
-
-    fn sigma<S: Real>(&self, phi: S) -> S {
-        phi.sin()
-    }
-
-    fn dsigma<S: Real>(&self, phi: S) -> S {
-        phi.cos()
-    }
-
-    fn solve_alpha<S: Real>(
-        &self,
-        xi: &Vector3<S>,
-        phi: S,
-        a: &Vector3<S>,
-    ) -> (Vector3<S>, Saturation) {
-        self.solve_alpha_with(xi, phi, a, &Trig::of(xi, phi))
-    }
-
     fn f1_with<S: Real>(&self, xi: &Vector3<S>, trig: &Trig<S>) -> Vector3<S> {
         let v = xi[0];
         let ((sg, cg), (sp, cp)) = (trig.xi2, trig.xi3);
@@ -640,31 +610,38 @@ pub(crate) mod tests {
     pub(crate) struct PointMass;
 
     impl DesignModel for PointMass {
-        fn f1<S: Real>(&self, xi: &Vector3<S>) -> Vector3<S> {
+        fn f1_with<S: Real>(&self, xi: &Vector3<S>, _: &Trig<S>) -> Vector3<S> {
             *xi
         }
-        fn df1<S: Real>(&self, _xi: &Vector3<S>) -> Matrix3<S> {
+        fn df1_with<S: Real>(&self, _xi: &Vector3<S>, _: &Trig<S>) -> Matrix3<S> {
             let (o, z) = (S::cst(1.0), S::cst(0.0));
             Matrix3::new(o, z, z, z, o, z, z, z, o)
         }
-        fn f2<S: Real>(&self, xi: &Vector3<S>, _phi: S, _uc: &Vector3<S>) -> Vector3<S> {
+        fn f2_with<S: Real>(
+            &self,
+            xi: &Vector3<S>,
+            _: S,
+            _: &Vector3<S>,
+            _: &Trig<S>,
+        ) -> Vector3<S> {
             *xi * S::cst(-0.1)
         }
-        fn g<S: Real>(&self, _xi: &Vector3<S>, _phi: S, _uc: &Vector3<S>) -> Matrix3<S> {
+        fn g_with<S: Real>(&self, _: &Vector3<S>, _: S, _: &Vector3<S>, _: &Trig<S>) -> Matrix3<S> {
             let (o, z) = (S::cst(2.0), S::cst(0.0));
             Matrix3::new(o, z, z, z, o, z, z, z, S::cst(0.5))
         }
-        fn sigma<S: Real>(&self, phi: S) -> S {
+        fn sigma_with<S: Real>(&self, phi: S, _: &Trig<S>) -> S {
             phi + phi * phi * phi / S::cst(3.0)
         }
-        fn dsigma<S: Real>(&self, phi: S) -> S {
+        fn dsigma_with<S: Real>(&self, phi: S, _: &Trig<S>) -> S {
             S::cst(1.0) + phi * phi
         }
-        fn solve_alpha<S: Real>(
+        fn solve_alpha_with<S: Real>(
             &self,
             xi: &Vector3<S>,
             phi: S,
             a: &Vector3<S>,
+            _: &Trig<S>,
         ) -> (Vector3<S>, Saturation) {
             solve_alpha_affine(self, xi, phi, a)
         }

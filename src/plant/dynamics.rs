@@ -178,20 +178,34 @@ pub fn derivative(
     commands: &ActuatorCommands,
     wind: &Vector3<f64>,
 ) -> AirframeState {
-    let trig = StateTrig::of(state);
-    derivative_with(&airframe.polar(), config, state, &trig, commands, wind)
+    let held = Held {
+        airframe: airframe.polar(),
+        config: *config,
+        commands: *commands,
+        wind: *wind,
+    };
+    derivative_with(&held, state, &StateTrig::of(state))
+}
+
+/// What the airframe holds over one internal step: its polar, its limits, the autopilot's
+/// commands and the wind.
+#[derive(Debug, Clone, Copy)]
+pub struct Held {
+    pub airframe: Polar,
+    pub config: DynamicsConfig,
+    pub commands: ActuatorCommands,
+    pub wind: Vector3<f64>,
 }
 
 /// [`derivative`] with the state's sines and cosines already computed (`trig` of `state`).
 #[inline]
-pub fn derivative_with(
-    airframe: &Polar,
-    config: &DynamicsConfig,
-    state: &AirframeState,
-    trig: &StateTrig,
-    commands: &ActuatorCommands,
-    wind: &Vector3<f64>,
-) -> AirframeState {
+pub fn derivative_with(held: &Held, state: &AirframeState, trig: &StateTrig) -> AirframeState {
+    let Held {
+        airframe,
+        config,
+        commands,
+        wind,
+    } = held;
     let v = state.airspeed.max(MIN_AIRSPEED_FOR_DIVISION);
     let n = state.effective_load_factor(airframe);
     let (sg, cg) = (trig.flight_path.sin, trig.flight_path.cos);
@@ -234,23 +248,25 @@ pub fn rk4_step(
     wind: &Vector3<f64>,
     h: f64,
 ) -> AirframeState {
-    let trig = StateTrig::of(state);
-    rk4_step_with(&airframe.polar(), config, state, &trig, commands, wind, h)
+    let held = Held {
+        airframe: airframe.polar(),
+        config: *config,
+        commands: *commands,
+        wind: *wind,
+    };
+    rk4_step_with(&held, state, &StateTrig::of(state), h)
 }
 
 /// [`rk4_step`] with the sines and cosines of `state` already computed (`trig`): the first
 /// stage reuses them.
 #[inline]
 pub fn rk4_step_with(
-    airframe: &Polar,
-    config: &DynamicsConfig,
+    held: &Held,
     state: &AirframeState,
     trig: &StateTrig,
-    commands: &ActuatorCommands,
-    wind: &Vector3<f64>,
     h: f64,
 ) -> AirframeState {
-    let first = derivative_with(airframe, config, state, trig, commands, wind);
+    let first = derivative_with(held, state, trig);
     // The roll rate is the (clamped) command, the same in every stage, so the two middle
     // stages have the same roll: its sine and cosine are taken again only when it changed.
     let last_roll = std::cell::Cell::new((state.roll, trig.roll));
@@ -267,7 +283,7 @@ pub fn rk4_step_with(
             heading: SinCos::of(s.heading),
             roll: roll_trig,
         };
-        derivative_with(airframe, config, s, &trig, commands, wind)
+        derivative_with(held, s, &trig)
     });
     next.heading = super::wrap_angle(next.heading);
     next

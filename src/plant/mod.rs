@@ -443,15 +443,13 @@ impl Substep for UavPlant {
         let trig = StateTrig::of(&self.state);
         let measured = self.measurements(&polar, &wind, &trig);
         let actuators = self.autopilot.update(&polar, commands, &measured, h);
-        self.state = dynamics::rk4_step_with(
-            &polar,
-            &self.dynamics,
-            &self.state,
-            &trig,
-            &actuators,
-            &wind,
-            h,
-        );
+        let held = dynamics::Held {
+            airframe: polar,
+            config: self.dynamics,
+            commands: actuators,
+            wind,
+        };
+        self.state = dynamics::rk4_step_with(&held, &self.state, &trig, h);
         self.surroundings
             .step_gusts(self.state.airspeed, -self.state.position.z, h);
         let wind = self.wind_at_aircraft();
