@@ -21,7 +21,7 @@ pub mod responses;
 pub mod shared;
 pub mod turbulence;
 
-use crate::airframe::{Airframe, Polar};
+use crate::airframe::Airframe;
 use crate::link::TransportDelay;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -345,7 +345,12 @@ impl UavPlant {
         self.surroundings.wind_at(self.state.heading)
     }
 
-    fn measurements(&self, polar: &Polar, wind: &Vector3<f64>, trig: &StateTrig) -> Measurements {
+    fn measurements(
+        &self,
+        polar: &crate::airframe::Polar,
+        wind: &Vector3<f64>,
+        trig: &StateTrig,
+    ) -> Measurements {
         let v = self.state.air_velocity_with(trig) + wind;
         Measurements {
             airspeed: self.state.airspeed,
@@ -432,12 +437,12 @@ impl Substep for UavPlant {
 
     /// The airframe's polar constants (for the autopilot and the four RK4 stages) and the wind
     /// estimate's gain 1 − e^(−h/τ_w), once a communication step.
-    type Shared = (Polar, f64);
-    fn shared(&self, h: f64) -> (Polar, f64) {
+    type Shared = (crate::airframe::Polar, f64);
+    fn shared(&self, h: f64) -> (crate::airframe::Polar, f64) {
         (self.airframe.polar(), self.autopilot.wind_estimate_gain(h))
     }
 
-    fn substep(&mut self, commands: &Commands, h: f64, &(polar, wind_gain): &(Polar, f64)) {
+    fn substep(&mut self, commands: &Commands, h: f64, &(polar, wind_gain): &Self::Shared) {
         let wind = self.wind_at_aircraft();
         // The sines and cosines of the state, once for the measurements and the first stage.
         let trig = StateTrig::of(&self.state);
