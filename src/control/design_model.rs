@@ -255,10 +255,11 @@ pub fn solve_alpha_affine<M: DesignModel, S: Real>(
 /// Lemma 1 is untouched (the drag at the corrected load factor comes from one fixed-point pass).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FixedWingUav {
-    /// Mass, drag polar, stall limit, thrust limit.
-    airframe: Airframe,
-    /// Flight envelope of the design model.
-    envelope: Envelope,
+    /// Mass, drag polar, stall limit, thrust limit (to read: a model is made by [`Self::new`],
+    /// which derives the constants below from them).
+    pub airframe: Airframe,
+    /// Flight envelope of the design model (to read, as the airframe).
+    pub envelope: Envelope,
     /// What the law needs of them, computed once ([`Self::new`]): D(1, 0), D(1, 1) − D(1, 0),
     /// the stall load factor at 1 m/s and cos φ_max.
     parasitic: f64,
@@ -279,16 +280,6 @@ impl FixedWingUav {
             stall_per_v2: airframe.max_load_factor(1.0),
             cos_roll_max: envelope.roll_max.cos(),
         }
-    }
-
-    /// The airframe.
-    pub fn airframe(&self) -> &Airframe {
-        &self.airframe
-    }
-
-    /// The flight envelope.
-    pub fn envelope(&self) -> &Envelope {
-        &self.envelope
     }
 
     /// Drag D(V_a, u_n), N, from [`Airframe::drag`] (see the type's documentation).
