@@ -17,7 +17,6 @@ use super::dual::{clamp_flag, dot, mat_mul, mat_vec, Real};
 use super::envelope::{Envelope, Saturation};
 use crate::airframe::{Airframe, GRAVITY};
 use nalgebra::{Matrix3, Vector3};
-use serde::{Deserialize, Serialize};
 
 /// Denominator guards: values below these are treated as these (and reported as singular).
 pub const AIRSPEED_EPS: f64 = 0.5;
@@ -26,44 +25,154 @@ pub const COS_EPS: f64 = 1e-3;
 /// Smallest load factor used in a division.
 pub const LOAD_FACTOR_EPS: f64 = 1e-3;
 
+/// sin and cos of ξ̂₂, ξ̂₃ and φ̂ (for the UAV γ̂, ψ̂ and φ̂) at the state of one law evaluation,
+/// each as (sin, cos): computed once in `f64` ([`Trig::of`]) and carried into the dual pass with
+/// the same values ([`Trig::carried`]), instead of again in every function that needs them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Trig<S> {
+    /// (sin ξ̂₂, cos ξ̂₂).
+    pub xi2: (S, S),
+    /// (sin ξ̂₃, cos ξ̂₃).
+    pub xi3: (S, S),
+    /// (sin φ̂, cos φ̂).
+    pub phi: (S, S),
+}
+
+impl<S: Real> Trig<S> {
+    /// The sines and cosines of a state.
+    #[inline]
+    pub fn of(xi: &Vector3<S>, phi: S) -> Self {
+        Self {
+            xi2: (xi[1].sin(), xi[1].cos()),
+            xi3: (xi[2].sin(), xi[2].cos()),
+            phi: (phi.sin(), phi.cos()),
+        }
+    }
+}
+
+impl Trig<f64> {
+    /// The same sines and cosines in a scalar whose real parts are this state's angles (the
+    /// dual pass), bit for bit what [`Trig::of`] would compute there.
+    #[inline]
+    pub fn carried<S: Real>(&self, xi: &Vector3<S>, phi: S) -> Trig<S> {
+        let both = |x: S, sin_cos: (f64, f64)| (x.sin_given(sin_cos), x.cos_given(sin_cos));
+        Trig {
+            xi2: both(xi[1], self.xi2),
+            xi3: both(xi[2], self.xi3),
+            phi: both(phi, self.phi),
+        }
+    }
+}
+
 /// A design model in the form of Lemma 1, eqs. (1)–(3).
 ///
-/// Implementations supply f1, ∂f1/∂ξ, f2, g, σ, ∂σ/∂φ and the solution α̂ of eq. (4);
-/// envelope hooks default to "no limits".
+/// Implementations supply f1, ∂f1/∂ξ, f2, g, σ, ∂σ/∂φ and the solution α̂ of eq. (4), each
+/// given the sines and cosines of the state it is called at ([`Trig`], computed once an
+/// evaluation by the law; a model that needs none ignores them); the same functions without
+/// them compute them. Envelope hooks default to "no limits".
 pub trait DesignModel {
     /// f1(ξ̂) of eq. (1): the ground velocity without wind.
-    fn f1<S: Real>(&self, xi: &Vector3<S>) -> Vector3<S>;
+    fn f1_with<S: Real>(&self, xi: &Vector3<S>, trig: &Trig<S>) -> Vector3<S>;
     /// The Jacobian ∂f1/∂ξ̂.
-    fn df1<S: Real>(&self, xi: &Vector3<S>) -> Matrix3<S>;
+    fn df1_with<S: Real>(&self, xi: &Vector3<S>, trig: &Trig<S>) -> Matrix3<S>;
     /// f2(ξ̂, φ̂) of eq. (2), evaluated at the applied intermediate input û_c.
-    fn f2<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Vector3<S>;
+    fn f2_with<S: Real>(
+        &self,
+        xi: &Vector3<S>,
+        phi: S,
+        uc: &Vector3<S>,
+        trig: &Trig<S>,
+    ) -> Vector3<S>;
     /// g(ξ̂, φ̂) of eq. (2), evaluated at the applied intermediate input û_c.
-    fn g<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Matrix3<S>;
+    fn g_with<S: Real>(
+        &self,
+        xi: &Vector3<S>,
+        phi: S,
+        uc: &Vector3<S>,
+        trig: &Trig<S>,
+    ) -> Matrix3<S>;
     /// σ(φ̂), the attitude map of û_c₃.
-    fn sigma<S: Real>(&self, phi: S) -> S;
+    fn sigma_with<S: Real>(&self, phi: S, trig: &Trig<S>) -> S;
     /// ∂σ/∂φ̂ (∇σ of Lemma 1).
-    fn dsigma<S: Real>(&self, phi: S) -> S;
-
-    /// L_g f1 = (∂f1/∂ξ) g.
-    fn lie_g_f1<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Matrix3<S> {
-        mat_mul(&self.df1(xi), &self.g(xi, phi, uc))
-    }
-    /// L_f2 f1 = (∂f1/∂ξ) f2.
-    fn lie_f2_f1<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Vector3<S> {
-        mat_vec(&self.df1(xi), &self.f2(xi, phi, uc))
-    }
-    /// ξ̂' of eq. (2).
-    fn xi_dot<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Vector3<S> {
-        self.f2(xi, phi, uc) + mat_vec(&self.g(xi, phi, uc), uc)
-    }
+    fn dsigma_with<S: Real>(&self, phi: S, trig: &Trig<S>) -> S;
     /// α̂ of eq. (4): the û_c with L_f2 f1 + L_g f1 û_c = `a`, where `a` is the wanted
     /// d/dt f1. Envelope limits (if any) act here and are reported.
+    fn solve_alpha_with<S: Real>(
+        &self,
+        xi: &Vector3<S>,
+        phi: S,
+        a: &Vector3<S>,
+        trig: &Trig<S>,
+    ) -> (Vector3<S>, Saturation);
+
+    /// f1 (its sines and cosines computed; f1 and ∂f1/∂ξ̂ read only those of ξ̂).
+    fn f1<S: Real>(&self, xi: &Vector3<S>) -> Vector3<S> {
+        self.f1_with(xi, &Trig::of(xi, S::cst(0.0)))
+    }
+    /// ∂f1/∂ξ̂.
+    fn df1<S: Real>(&self, xi: &Vector3<S>) -> Matrix3<S> {
+        self.df1_with(xi, &Trig::of(xi, S::cst(0.0)))
+    }
+    /// f2.
+    fn f2<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Vector3<S> {
+        self.f2_with(xi, phi, uc, &Trig::of(xi, phi))
+    }
+    /// g.
+    fn g<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Matrix3<S> {
+        self.g_with(xi, phi, uc, &Trig::of(xi, phi))
+    }
+    /// σ.
+    fn sigma<S: Real>(&self, phi: S) -> S {
+        self.sigma_with(phi, &Trig::of(&Vector3::repeat(S::cst(0.0)), phi))
+    }
+    /// ∂σ/∂φ̂.
+    fn dsigma<S: Real>(&self, phi: S) -> S {
+        self.dsigma_with(phi, &Trig::of(&Vector3::repeat(S::cst(0.0)), phi))
+    }
+    /// α̂ of eq. (4).
     fn solve_alpha<S: Real>(
         &self,
         xi: &Vector3<S>,
         phi: S,
         a: &Vector3<S>,
-    ) -> (Vector3<S>, Saturation);
+    ) -> (Vector3<S>, Saturation) {
+        self.solve_alpha_with(xi, phi, a, &Trig::of(xi, phi))
+    }
+
+    /// L_g f1 = (∂f1/∂ξ) g.
+    fn lie_g_f1<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Matrix3<S> {
+        self.lie_g_f1_with(xi, phi, uc, &Trig::of(xi, phi))
+    }
+    /// L_g f1 with the sines and cosines given.
+    fn lie_g_f1_with<S: Real>(
+        &self,
+        xi: &Vector3<S>,
+        phi: S,
+        uc: &Vector3<S>,
+        trig: &Trig<S>,
+    ) -> Matrix3<S> {
+        mat_mul(&self.df1_with(xi, trig), &self.g_with(xi, phi, uc, trig))
+    }
+    /// L_f2 f1 = (∂f1/∂ξ) f2.
+    fn lie_f2_f1<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Vector3<S> {
+        let trig = Trig::of(xi, phi);
+        mat_vec(&self.df1_with(xi, &trig), &self.f2_with(xi, phi, uc, &trig))
+    }
+    /// ξ̂' of eq. (2).
+    fn xi_dot<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Vector3<S> {
+        self.xi_dot_with(xi, phi, uc, &Trig::of(xi, phi))
+    }
+    /// ξ̂' with the sines and cosines given.
+    fn xi_dot_with<S: Real>(
+        &self,
+        xi: &Vector3<S>,
+        phi: S,
+        uc: &Vector3<S>,
+        trig: &Trig<S>,
+    ) -> Vector3<S> {
+        self.f2_with(xi, phi, uc, trig) + mat_vec(&self.g_with(xi, phi, uc, trig), uc)
+    }
+
     /// Limits the attitude input û3 (default: none).
     fn limit_attitude_rate(&self, _xi: &Vector3<f64>, _phi: f64, u3: f64) -> (f64, Saturation) {
         (u3, Saturation::NONE)
@@ -144,32 +253,45 @@ pub fn solve_alpha_affine<M: DesignModel, S: Real>(
 /// share is what is given up (V̂_a floats with the energy available, within the airspeed
 /// governor). The correction −tanγ (V'_real − V'_wanted)/V vanishes when no limit acts, so
 /// Lemma 1 is untouched (the drag at the corrected load factor comes from one fixed-point pass).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FixedWingUav {
-    /// Mass, drag polar, stall limit, thrust limit.
+    /// Mass, drag polar, stall limit, thrust limit (to read: a model is made by [`Self::new`],
+    /// which derives the constants below from them).
     pub airframe: Airframe,
-    /// Flight envelope of the design model.
+    /// Flight envelope of the design model (to read, as the airframe).
     pub envelope: Envelope,
+    /// What the law needs of them, computed once ([`Self::new`]): D(1, 0), D(1, 1) − D(1, 0),
+    /// the stall load factor at 1 m/s and cos φ_max.
+    parasitic: f64,
+    induced: f64,
+    stall_per_v2: f64,
+    cos_roll_max: f64,
 }
 
 impl FixedWingUav {
     /// The UAV with the given airframe and envelope.
     pub fn new(airframe: Airframe, envelope: Envelope) -> Self {
-        Self { airframe, envelope }
+        let parasitic = airframe.drag(1.0, 0.0);
+        Self {
+            airframe,
+            envelope,
+            parasitic,
+            induced: airframe.drag(1.0, 1.0) - parasitic,
+            stall_per_v2: airframe.max_load_factor(1.0),
+            cos_roll_max: envelope.roll_max.cos(),
+        }
     }
 
     /// Drag D(V_a, u_n), N, from [`Airframe::drag`] (see the type's documentation).
     pub fn drag<S: Real>(&self, airspeed: S, load_factor: S) -> S {
-        let parasitic = self.airframe.drag(1.0, 0.0);
-        let induced = self.airframe.drag(1.0, 1.0) - parasitic;
         let v2 = airspeed * airspeed;
-        v2 * S::cst(parasitic) + load_factor * load_factor / v2 * S::cst(induced)
+        v2 * S::cst(self.parasitic) + load_factor * load_factor / v2 * S::cst(self.induced)
     }
 
     /// Stall limit on the load factor at airspeed V_a, from [`Airframe::max_load_factor`]
     /// (which is ∝ V²).
     pub fn stall_load_factor<S: Real>(&self, airspeed: S) -> S {
-        airspeed * airspeed * S::cst(self.airframe.max_load_factor(1.0))
+        airspeed * airspeed * S::cst(self.stall_per_v2)
     }
 
     /// Upper load-factor bound at V_a: min(n_max, stall), never below n_min.
@@ -182,15 +304,16 @@ impl FixedWingUav {
 }
 
 impl DesignModel for FixedWingUav {
-    fn f1<S: Real>(&self, xi: &Vector3<S>) -> Vector3<S> {
-        let (v, gam, psi) = (xi[0], xi[1], xi[2]);
-        let vc = v * gam.cos();
-        Vector3::new(vc * psi.cos(), vc * psi.sin(), -(v * gam.sin()))
+    fn f1_with<S: Real>(&self, xi: &Vector3<S>, trig: &Trig<S>) -> Vector3<S> {
+        let v = xi[0];
+        let ((sg, cg), (sp, cp)) = (trig.xi2, trig.xi3);
+        let vc = v * cg;
+        Vector3::new(vc * cp, vc * sp, -(v * sg))
     }
 
-    fn df1<S: Real>(&self, xi: &Vector3<S>) -> Matrix3<S> {
-        let (v, gam, psi) = (xi[0], xi[1], xi[2]);
-        let (sg, cg, sp, cp) = (gam.sin(), gam.cos(), psi.sin(), psi.cos());
+    fn df1_with<S: Real>(&self, xi: &Vector3<S>, trig: &Trig<S>) -> Matrix3<S> {
+        let v = xi[0];
+        let ((sg, cg), (sp, cp)) = (trig.xi2, trig.xi3);
         let zero = S::cst(0.0);
         Matrix3::new(
             cp * cg,
@@ -205,19 +328,32 @@ impl DesignModel for FixedWingUav {
         )
     }
 
-    fn f2<S: Real>(&self, xi: &Vector3<S>, _phi: S, uc: &Vector3<S>) -> Vector3<S> {
-        let (v, gam) = (xi[0].max(S::cst(AIRSPEED_EPS)), xi[1]);
+    fn f2_with<S: Real>(
+        &self,
+        xi: &Vector3<S>,
+        _phi: S,
+        uc: &Vector3<S>,
+        trig: &Trig<S>,
+    ) -> Vector3<S> {
+        let v = xi[0].max(S::cst(AIRSPEED_EPS));
+        let (sg, cg) = trig.xi2;
         let gc = S::cst(GRAVITY);
         Vector3::new(
-            -(self.drag(v, uc[1]) / S::cst(self.airframe.mass)) - gc * gam.sin(),
-            -(gc / v * gam.cos()),
+            -(self.drag(v, uc[1]) / S::cst(self.airframe.mass)) - gc * sg,
+            -(gc / v * cg),
             S::cst(0.0),
         )
     }
 
-    fn g<S: Real>(&self, xi: &Vector3<S>, phi: S, uc: &Vector3<S>) -> Matrix3<S> {
+    fn g_with<S: Real>(
+        &self,
+        xi: &Vector3<S>,
+        _phi: S,
+        uc: &Vector3<S>,
+        trig: &Trig<S>,
+    ) -> Matrix3<S> {
         let v = xi[0].max(S::cst(AIRSPEED_EPS));
-        let cg = xi[1].cos().max(S::cst(COS_EPS));
+        let cg = trig.xi2.1.max(S::cst(COS_EPS));
         let gc = S::cst(GRAVITY);
         let zero = S::cst(0.0);
         // L/(m V cosγ) with L = m g_c u_n.
@@ -227,7 +363,7 @@ impl DesignModel for FixedWingUav {
             zero,
             zero,
             zero,
-            gc / v * phi.cos(),
+            gc / v * trig.phi.1,
             zero,
             zero,
             zero,
@@ -235,31 +371,32 @@ impl DesignModel for FixedWingUav {
         )
     }
 
-    fn sigma<S: Real>(&self, phi: S) -> S {
-        phi.sin()
+    fn sigma_with<S: Real>(&self, _phi: S, trig: &Trig<S>) -> S {
+        trig.phi.0
     }
 
-    fn dsigma<S: Real>(&self, phi: S) -> S {
-        phi.cos()
+    fn dsigma_with<S: Real>(&self, _phi: S, trig: &Trig<S>) -> S {
+        trig.phi.1
     }
 
     /// Closed form of eq. (4): ∂f1/∂ξ = R diag(1, V, V cosγ) with R orthonormal
     /// (e_V, e_γ, e_ψ), so the wanted ξ̂' is (e_V·a, e_γ·a/V, e_ψ·a/(V cosγ)); then the rows of
     /// (2) are solved in the order u_n (γ-row), sinφ (ψ-row, divides by L ∝ u_n), u_τ (V-row,
     /// drag at u_n). Envelope layers 1–2 act here.
-    fn solve_alpha<S: Real>(
+    fn solve_alpha_with<S: Real>(
         &self,
         xi: &Vector3<S>,
-        phi: S,
+        _phi: S,
         a: &Vector3<S>,
+        trig: &Trig<S>,
     ) -> (Vector3<S>, Saturation) {
         let env = &self.envelope;
         let c = S::cst;
         let mut sat = Saturation::NONE;
-        let (v, gam, psi) = (xi[0], xi[1], xi[2]);
+        let (v, gam) = (xi[0], xi[1]);
         sat.set_if(v.re() < AIRSPEED_EPS, Saturation::SINGULAR);
         let v_s = v.max(c(AIRSPEED_EPS));
-        let (sg, cg, sp, cp) = (gam.sin(), gam.cos(), psi.sin(), psi.cos());
+        let ((sg, cg), (sp, cp)) = (trig.xi2, trig.xi3);
         sat.set_if(cg.re() < COS_EPS, Saturation::SINGULAR);
         let cg_s = cg.max(c(COS_EPS));
 
@@ -281,33 +418,26 @@ impl DesignModel for FixedWingUav {
 
         let gc = c(GRAVITY);
         let m = c(self.airframe.mass);
-        let cphi = phi.cos();
+        let cphi = trig.phi.1;
         sat.set_if(cphi.re() < COS_EPS, Saturation::SINGULAR);
         let cphi_s = cphi.max(c(COS_EPS));
         let n_hi = self.load_factor_ceiling(v_s);
         let lg = c(env.flight_path_recovery_rate);
         // Layer 2: load factor from the γ-row, γ' = (g_c/V)(u_n cosφ − cosγ), after the γ̂ rate
-        // governor of layer 1.
-        let load_factor = |gam_dot: S| {
-            let (gam_dot, hit_g) = clamp_flag(
-                gam_dot,
-                lg * (c(-env.flight_path_max) - gam),
-                lg * (c(env.flight_path_max) - gam),
-            );
-            let (n, hit_n) = clamp_flag(
-                (v_s * gam_dot / gc + cg) / cphi_s,
-                c(env.load_factor_min),
-                n_hi,
-            );
-            (n, hit_g, hit_n)
+        // governor of layer 1. What does not depend on the load factor is computed once here
+        // (the same operations, in the same order, as inline).
+        let gamma_row = GammaRow {
+            gam_dot_lo: lg * (c(-env.flight_path_max) - gam),
+            gam_dot_hi: lg * (c(env.flight_path_max) - gam),
+            v_s,
+            gc,
+            cg,
+            cphi_s,
+            n_lo: c(env.load_factor_min),
+            n_hi,
         };
-        let thrust_for = |n: S| {
-            clamp_flag(
-                m * (v_dot_gov + gc * sg) + self.drag(v_s, n),
-                c(0.0),
-                c(self.airframe.max_thrust),
-            )
-        };
+        // self.drag(v_s, n) with V² and its parasitic term once.
+        let v2 = v_s * v_s;
 
         // Priority when the V-row cannot do what is wanted (see the type's documentation): the
         // V̂_a' that will really happen is v_real; the part of `a` lost along e_V,
@@ -317,16 +447,24 @@ impl DesignModel for FixedWingUav {
         // Zero whenever neither the airspeed governor nor the thrust limit acts.
         // The drag depends on the load factor and so on the corrected γ': one more pass makes
         // the vertical share exact to ~1e-4 m/s² (the first alone leaves ~5e-3).
-        let corrected = |n: S| {
-            let (thrust, _) = thrust_for(n);
-            let v_real = (thrust - self.drag(v_s, n)) / m - gc * sg;
-            gam_dot - sg / cg_s * (v_real - v_dot) / v_s
+        let row = VRow {
+            v_s,
+            v2,
+            parasitic: v2 * c(self.parasitic),
+            induced: c(self.induced),
+            weight_and_rate: m * (v_dot_gov + gc * sg),
+            max_thrust: c(self.airframe.max_thrust),
+            m,
+            weight: gc * sg,
+            tan_gam: sg / cg_s,
+            v_dot,
+            gam_dot,
         };
-        let (n0, _, _) = load_factor(gam_dot);
-        let (n1, _, _) = load_factor(corrected(n0));
-        let gam_dot = corrected(n1);
+        let (n0, _, _) = gamma_row.load_factor(gam_dot);
+        let (n1, _, _) = gamma_row.load_factor(row.corrected(n0));
+        let gam_dot = row.corrected(n1);
 
-        let (n, hit_g, hit_n) = load_factor(gam_dot);
+        let (n, hit_g, hit_n) = gamma_row.load_factor(gam_dot);
         sat.set_if(hit_g, Saturation::FLIGHT_PATH);
         sat.set_if(hit_n, Saturation::LOAD_FACTOR);
         let n_s = n.max(c(LOAD_FACTOR_EPS));
@@ -334,13 +472,13 @@ impl DesignModel for FixedWingUav {
         // Wanted sinφ from the ψ-row, ψ' = g_c u_n sinφ/(V cosγ). The bank limit is the
         // smaller of roll_max and the bank at which a level turn reaches the load-factor ceiling.
         let sin_wanted = v_s * cg_s * psi_dot / (gc * n_s);
-        let (cos_lim, _) = clamp_flag(cg / n_hi, c(env.roll_max.cos()), c(1.0));
+        let (cos_lim, _) = clamp_flag(cg / n_hi, c(self.cos_roll_max), c(1.0));
         let sin_lim = (c(1.0) - cos_lim * cos_lim).sqrt();
         let (sin_phi, hit) = clamp_flag(sin_wanted, -sin_lim, sin_lim);
         sat.set_if(hit, Saturation::ROLL);
 
         // Thrust from the V-row, V' = (u_τ − D)/m − g_c sinγ.
-        let (thrust, hit) = thrust_for(n);
+        let (thrust, hit) = row.thrust(row.drag(n));
         sat.set_if(hit, Saturation::THRUST);
         (Vector3::new(thrust, n, sin_phi), sat)
     }
@@ -375,6 +513,80 @@ impl DesignModel for FixedWingUav {
     }
 }
 
+/// The γ-row of [`FixedWingUav::solve_alpha_with`] at one state: the load factor for a wanted
+/// γ̂', after the γ̂ rate governor (layer 1) and within the load-factor limits (layer 2); a
+/// method, so that it is inlined in the dual pass too.
+struct GammaRow<S> {
+    gam_dot_lo: S,
+    gam_dot_hi: S,
+    v_s: S,
+    gc: S,
+    cg: S,
+    cphi_s: S,
+    n_lo: S,
+    n_hi: S,
+}
+
+impl<S: Real> GammaRow<S> {
+    /// (u_n, whether the γ̂ governor acted, whether a load-factor limit acted).
+    #[inline(always)]
+    fn load_factor(&self, gam_dot: S) -> (S, bool, bool) {
+        let (gam_dot, hit_g) = clamp_flag(gam_dot, self.gam_dot_lo, self.gam_dot_hi);
+        let (n, hit_n) = clamp_flag(
+            (self.v_s * gam_dot / self.gc + self.cg) / self.cphi_s,
+            self.n_lo,
+            self.n_hi,
+        );
+        (n, hit_g, hit_n)
+    }
+}
+
+/// The V-row of [`FixedWingUav::solve_alpha_with`] at one state, as functions of the load
+/// factor (methods rather than closures, so that they are inlined in the dual pass too): what
+/// does not depend on the load factor is computed once, the same operations in the same order.
+struct VRow<S> {
+    v_s: S,
+    /// V², and its parasitic drag V² D(1, 0).
+    v2: S,
+    parasitic: S,
+    /// D(1, 1) − D(1, 0).
+    induced: S,
+    /// m (V̂_a'_governed + g_c sinγ).
+    weight_and_rate: S,
+    max_thrust: S,
+    m: S,
+    /// g_c sinγ.
+    weight: S,
+    /// sinγ / cosγ (cosγ guarded).
+    tan_gam: S,
+    v_dot: S,
+    gam_dot: S,
+}
+
+impl<S: Real> VRow<S> {
+    /// [`FixedWingUav::drag`] at V̂_a and load factor `n`.
+    #[inline(always)]
+    fn drag(&self, n: S) -> S {
+        self.parasitic + n * n / self.v2 * self.induced
+    }
+
+    /// The thrust that realises the governed V̂_a' with this drag, limited to [0, max].
+    #[inline(always)]
+    fn thrust(&self, drag: S) -> (S, bool) {
+        clamp_flag(self.weight_and_rate + drag, S::cst(0.0), self.max_thrust)
+    }
+
+    /// γ̂' corrected for the V̂_a' that really happens at load factor `n` (see the type's
+    /// documentation of [`FixedWingUav`]).
+    #[inline(always)]
+    fn corrected(&self, n: S) -> S {
+        let drag = self.drag(n);
+        let (thrust, _) = self.thrust(drag);
+        let v_real = (thrust - drag) / self.m - self.weight;
+        self.gam_dot - self.tan_gam * (v_real - self.v_dot) / self.v_s
+    }
+}
+
 pub use crate::angle::wrap_angle;
 
 #[cfg(test)]
@@ -389,31 +601,38 @@ pub(crate) mod tests {
     pub(crate) struct PointMass;
 
     impl DesignModel for PointMass {
-        fn f1<S: Real>(&self, xi: &Vector3<S>) -> Vector3<S> {
+        fn f1_with<S: Real>(&self, xi: &Vector3<S>, _: &Trig<S>) -> Vector3<S> {
             *xi
         }
-        fn df1<S: Real>(&self, _xi: &Vector3<S>) -> Matrix3<S> {
+        fn df1_with<S: Real>(&self, _xi: &Vector3<S>, _: &Trig<S>) -> Matrix3<S> {
             let (o, z) = (S::cst(1.0), S::cst(0.0));
             Matrix3::new(o, z, z, z, o, z, z, z, o)
         }
-        fn f2<S: Real>(&self, xi: &Vector3<S>, _phi: S, _uc: &Vector3<S>) -> Vector3<S> {
+        fn f2_with<S: Real>(
+            &self,
+            xi: &Vector3<S>,
+            _: S,
+            _: &Vector3<S>,
+            _: &Trig<S>,
+        ) -> Vector3<S> {
             *xi * S::cst(-0.1)
         }
-        fn g<S: Real>(&self, _xi: &Vector3<S>, _phi: S, _uc: &Vector3<S>) -> Matrix3<S> {
+        fn g_with<S: Real>(&self, _: &Vector3<S>, _: S, _: &Vector3<S>, _: &Trig<S>) -> Matrix3<S> {
             let (o, z) = (S::cst(2.0), S::cst(0.0));
             Matrix3::new(o, z, z, z, o, z, z, z, S::cst(0.5))
         }
-        fn sigma<S: Real>(&self, phi: S) -> S {
+        fn sigma_with<S: Real>(&self, phi: S, _: &Trig<S>) -> S {
             phi + phi * phi * phi / S::cst(3.0)
         }
-        fn dsigma<S: Real>(&self, phi: S) -> S {
+        fn dsigma_with<S: Real>(&self, phi: S, _: &Trig<S>) -> S {
             S::cst(1.0) + phi * phi
         }
-        fn solve_alpha<S: Real>(
+        fn solve_alpha_with<S: Real>(
             &self,
             xi: &Vector3<S>,
             phi: S,
             a: &Vector3<S>,
+            _: &Trig<S>,
         ) -> (Vector3<S>, Saturation) {
             solve_alpha_affine(self, xi, phi, a)
         }

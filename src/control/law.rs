@@ -28,7 +28,7 @@
 //!   trajectory, so δ'' enters α̂₃' without a finite difference. The UAV's real acceleration
 //!   only shows up as a jump of δ, δ' at the next sample (of size ℓ|η''|Δt²/2 and ℓ|η''|Δt).
 
-use super::design_model::DesignModel;
+use super::design_model::{DesignModel, Trig};
 use super::dual::{cst3, dot, Dual, Real};
 use super::envelope::Saturation;
 use super::reference::RefPoint;
@@ -174,6 +174,7 @@ fn chain<S: Real, M: DesignModel>(
     r: &[Vector3<S>; 3],
     held: &Held,
     cancel_delta_dot: bool,
+    trig: &Trig<S>,
 ) -> Chain<S> {
     let c = S::cst;
     let ell = c(gains.ell);
@@ -185,7 +186,7 @@ fn chain<S: Real, M: DesignModel>(
         Some(d) => cst3::<S>(&d.position) + cst3::<S>(&d.velocity) * (t - c(held.time)),
     };
     let delta = (measured - compared) * ell;
-    let position_dot = model.f1(xi) + cst3(&held.wind) + delta;
+    let position_dot = model.f1_with(xi, trig) + cst3(&held.wind) + delta;
     let e = *eta - r[0];
     let e_dot = position_dot - r[1];
     let delta_dot = match &held.delayed_model {
@@ -196,7 +197,7 @@ fn chain<S: Real, M: DesignModel>(
     if cancel_delta_dot {
         a -= delta_dot; // ν of eq. (13)
     }
-    let (alpha, saturation) = model.solve_alpha(xi, phi, &a);
+    let (alpha, saturation) = model.solve_alpha_with(xi, phi, &a, trig);
     Chain {
         alpha,
         e,
@@ -236,6 +237,8 @@ pub(crate) fn evaluate_with<M: DesignModel>(
         reference.velocity,
         reference.acceleration,
     ];
+    // The state's sines and cosines, once for both passes.
+    let trig = Trig::of(&x.xi, x.phi);
     let ch = chain(
         model,
         gains,
@@ -246,10 +249,11 @@ pub(crate) fn evaluate_with<M: DesignModel>(
         &rp,
         held,
         cancel_delta_dot,
+        &trig,
     );
     let mut saturation = ch.saturation;
-    let uc = Vector3::new(ch.alpha[0], ch.alpha[1], model.sigma(x.phi));
-    let xi_dot = model.xi_dot(&x.xi, x.phi, &uc);
+    let uc = Vector3::new(ch.alpha[0], ch.alpha[1], model.sigma_with(x.phi, &trig));
+    let xi_dot = model.xi_dot_with(&x.xi, x.phi, &uc, &trig);
 
     // Dual pass: direction 0 = along (1, η̂', ξ̂', φ̂' = 0), direction 1 = ∂/∂φ̂.
     type D = Dual<2>;
@@ -259,24 +263,29 @@ pub(crate) fn evaluate_with<M: DesignModel>(
         dv(&reference.velocity, &reference.acceleration),
         dv(&reference.acceleration, &reference.jerk),
     ];
+    let (xi_d, phi_d) = (dv(&x.xi, &xi_dot), D::seeded(x.phi, 1, 1.0));
     let chd = chain(
         model,
         gains,
         D::seeded(t, 0, 1.0),
         &dv(&x.position, &ch.position_dot),
-        &dv(&x.xi, &xi_dot),
-        D::seeded(x.phi, 1, 1.0),
+        &xi_d,
+        phi_d,
         &rd,
         held,
         cancel_delta_dot,
+        &trig.carried(&xi_d, phi_d),
     );
     let (a_part, b_part) = (chd.alpha[2].du[0], chd.alpha[2].du[1]);
 
     let k = gains;
     let z = -(ch.e_dot + ch.e * k.k1);
     let z_phi = uc[2] - ch.alpha[2];
-    let lgf1_i3 = model.lie_g_f1(&x.xi, x.phi, &uc).column(2).into_owned();
-    let mut den = model.dsigma(x.phi) - b_part;
+    let lgf1_i3 = model
+        .lie_g_f1_with(&x.xi, x.phi, &uc, &trig)
+        .column(2)
+        .into_owned();
+    let mut den = model.dsigma_with(x.phi, &trig) - b_part;
     if den.abs() < 1e-3 {
         den = if den < 0.0 { -1e-3 } else { 1e-3 };
         saturation |= Saturation::SINGULAR;
@@ -286,7 +295,7 @@ pub(crate) fn evaluate_with<M: DesignModel>(
     saturation |= s;
 
     let norm2 = |v: &Vector3<f64>| v.norm_squared();
-    let out = LawOutput {
+    let mut out = LawOutput {
         position_dot: ch.position_dot,
         xi_dot,
         phi_dot: u3,
@@ -303,31 +312,32 @@ pub(crate) fn evaluate_with<M: DesignModel>(
         lyapunov_dot: -k.k1 * norm2(&ch.e) - k.k2 * norm2(&z) - k.k3 * z_phi * z_phi,
         saturation,
     };
-    if is_finite(&out) {
-        out
-    } else {
+    if !is_finite(&out) {
         // Last line of defence (never reached with finite inputs inside the guards): hold still.
-        LawOutput {
+        out = LawOutput {
             position_dot: model.f1(&x.xi) + held.wind,
             saturation: saturation | Saturation::SINGULAR,
             ..LawOutput::default()
-        }
+        };
     }
+    out
 }
 
+/// Whether every number of `o` is finite, without a branch a number: x · 0 is ±0 for a finite
+/// x and NaN for ±∞ and NaN, so the sum of them all is 0 exactly when every one is finite.
 fn is_finite(o: &LawOutput) -> bool {
-    let v = |x: &Vector3<f64>| x.iter().all(|c| c.is_finite());
-    v(&o.position_dot)
-        && v(&o.xi_dot)
-        && v(&o.inputs)
-        && v(&o.alpha)
-        && v(&o.e)
-        && v(&o.z)
-        && v(&o.delta)
-        && v(&o.delta_dot)
-        && [o.phi_dot, o.alpha3_dot, o.z_phi, o.lyapunov, o.lyapunov_dot]
-            .iter()
-            .all(|c| c.is_finite())
+    let v = |x: &Vector3<f64>| x[0] * 0.0 + x[1] * 0.0 + x[2] * 0.0;
+    let scalars = [o.phi_dot, o.alpha3_dot, o.z_phi, o.lyapunov, o.lyapunov_dot];
+    let sum = v(&o.position_dot)
+        + v(&o.xi_dot)
+        + v(&o.inputs)
+        + v(&o.alpha)
+        + v(&o.e)
+        + v(&o.z)
+        + v(&o.delta)
+        + v(&o.delta_dot)
+        + scalars.iter().map(|c| c * 0.0).sum::<f64>();
+    sum == 0.0
 }
 
 /// x + h·ẋ, with ẋ taken from a law evaluation.
@@ -366,13 +376,16 @@ pub(crate) fn integrate_step_with<M: DesignModel, R: super::reference::Reference
     held: &Held,
     cancel_delta_dot: bool,
 ) -> (ModelState, Saturation) {
-    let f = |t: f64, x: &ModelState| {
-        evaluate_with(model, gains, t, x, &reference.at(t), held, cancel_delta_dot)
+    let f = |t: f64, x: &ModelState, r: &RefPoint| {
+        evaluate_with(model, gains, t, x, r, held, cancel_delta_dot)
     };
-    let d1 = f(t, x);
-    let d2 = f(t + 0.5 * h, &displaced(x, 0.5 * h, &d1));
-    let d3 = f(t + 0.5 * h, &displaced(x, 0.5 * h, &d2));
-    let d4 = f(t + h, &displaced(x, h, &d3));
+    // The reference at the middle once for the two middle stages.
+    let middle = t + 0.5 * h;
+    let r_middle = reference.at(middle);
+    let d1 = f(t, x, &reference.at(t));
+    let d2 = f(middle, &displaced(x, 0.5 * h, &d1), &r_middle);
+    let d3 = f(middle, &displaced(x, 0.5 * h, &d2), &r_middle);
+    let d4 = f(t + h, &displaced(x, h, &d3), &reference.at(t + h));
     let w = h / 6.0;
     let mut next = ModelState {
         position: x.position

@@ -9,8 +9,9 @@
 //! rate, so that the design model is a good but imperfect description of this plant (the
 //! disturbance `N(t)` of the paper's Theorem 1).
 
-use crate::airframe::{Airframe, GRAVITY};
-use crate::steps::{rk4, Integrable};
+use crate::airframe::{Airframe, Polar, GRAVITY};
+use crate::angle::SinCos;
+use crate::steps::{rk4_from, Integrable};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -119,17 +120,43 @@ impl AirframeState {
 
     /// Velocity relative to the air mass, NED, m/s: the V_a terms of eqs. (17)–(19).
     pub fn air_velocity(&self) -> Vector3<f64> {
-        let (sg, cg) = self.flight_path_angle.sin_cos();
-        let (sp, cp) = self.heading.sin_cos();
+        self.air_velocity_with(&StateTrig::of(self))
+    }
+
+    /// [`Self::air_velocity`] from the state's sines and cosines, already computed.
+    #[inline]
+    pub fn air_velocity_with(&self, trig: &StateTrig) -> Vector3<f64> {
+        let (sg, cg) = (trig.flight_path.sin, trig.flight_path.cos);
+        let (sp, cp) = (trig.heading.sin, trig.heading.cos);
         self.airspeed * Vector3::new(cp * cg, sp * cg, -sg)
     }
 
     /// Load factor the wing actually delivers: the lagged u_n, capped at the stall limit
     /// C_L,max q S/(m g_c) (lift cannot exceed what the wing can make at this airspeed).
-    pub fn effective_load_factor(&self, airframe: &Airframe) -> f64 {
+    pub fn effective_load_factor(&self, airframe: &Polar) -> f64 {
         self.load_factor
             .min(airframe.max_load_factor(self.airspeed))
             .max(-airframe.max_load_factor(self.airspeed))
+    }
+}
+
+/// sin and cos of a state's three angles (γ_a, ψ, φ), computed once: the autopilot's
+/// measurements and the first RK4 stage of a substep read the same state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StateTrig {
+    pub flight_path: SinCos,
+    pub heading: SinCos,
+    pub roll: SinCos,
+}
+
+impl StateTrig {
+    #[inline]
+    pub fn of(state: &AirframeState) -> Self {
+        Self {
+            flight_path: SinCos::of(state.flight_path_angle),
+            heading: SinCos::of(state.heading),
+            roll: SinCos::of(state.roll),
+        }
     }
 }
 
@@ -151,13 +178,41 @@ pub fn derivative(
     commands: &ActuatorCommands,
     wind: &Vector3<f64>,
 ) -> AirframeState {
+    let held = Held {
+        airframe: airframe.polar(),
+        config: *config,
+        commands: *commands,
+        wind: *wind,
+    };
+    derivative_with(&held, state, &StateTrig::of(state))
+}
+
+/// What the airframe holds over one internal step: its polar, its limits, the autopilot's
+/// commands and the wind.
+#[derive(Debug, Clone, Copy)]
+pub struct Held {
+    pub airframe: Polar,
+    pub config: DynamicsConfig,
+    pub commands: ActuatorCommands,
+    pub wind: Vector3<f64>,
+}
+
+/// [`derivative`] with the state's sines and cosines already computed (`trig` of `state`).
+#[inline]
+pub fn derivative_with(held: &Held, state: &AirframeState, trig: &StateTrig) -> AirframeState {
+    let Held {
+        airframe,
+        config,
+        commands,
+        wind,
+    } = held;
     let v = state.airspeed.max(MIN_AIRSPEED_FOR_DIVISION);
     let n = state.effective_load_factor(airframe);
-    let (sg, cg) = state.flight_path_angle.sin_cos();
-    let (sf, cf) = state.roll.sin_cos();
+    let (sg, cg) = (trig.flight_path.sin, trig.flight_path.cos);
+    let (sf, cf) = (trig.roll.sin, trig.roll.cos);
     let drag = airframe.drag(v, n);
     AirframeState {
-        position: state.air_velocity() + wind,
+        position: state.air_velocity_with(trig) + wind,
         airspeed: (state.thrust - drag) / airframe.mass - GRAVITY * sg,
         flight_path_angle: GRAVITY / v * (n * cf - cg),
         heading: GRAVITY * n * sf / (v * cg.max(MIN_COS_FLIGHT_PATH)),
@@ -193,8 +248,42 @@ pub fn rk4_step(
     wind: &Vector3<f64>,
     h: f64,
 ) -> AirframeState {
-    let mut next = rk4(state, h, |s| {
-        derivative(airframe, config, s, commands, wind)
+    let held = Held {
+        airframe: airframe.polar(),
+        config: *config,
+        commands: *commands,
+        wind: *wind,
+    };
+    rk4_step_with(&held, state, &StateTrig::of(state), h)
+}
+
+/// [`rk4_step`] with the sines and cosines of `state` already computed (`trig`): the first
+/// stage reuses them.
+#[inline]
+pub fn rk4_step_with(
+    held: &Held,
+    state: &AirframeState,
+    trig: &StateTrig,
+    h: f64,
+) -> AirframeState {
+    let first = derivative_with(held, state, trig);
+    // The roll rate is the (clamped) command, the same in every stage, so the two middle
+    // stages have the same roll: its sine and cosine are taken again only when it changed.
+    let last_roll = std::cell::Cell::new((state.roll, trig.roll));
+    let mut next = rk4_from(state, first, h, |s| {
+        let (roll, roll_trig) = last_roll.get();
+        let roll_trig = if s.roll.to_bits() == roll.to_bits() {
+            roll_trig
+        } else {
+            SinCos::of(s.roll)
+        };
+        last_roll.set((s.roll, roll_trig));
+        let trig = StateTrig {
+            flight_path: SinCos::of(s.flight_path_angle),
+            heading: SinCos::of(s.heading),
+            roll: roll_trig,
+        };
+        derivative_with(held, s, &trig)
     });
     next.heading = super::wrap_angle(next.heading);
     next
@@ -277,7 +366,8 @@ mod tests {
         let none = Vector3::zeros();
         let energy = |s: &AirframeState| 0.5 * s.airspeed.powi(2) - GRAVITY * s.position.z;
         let power = |s: &AirframeState| {
-            (s.thrust - a.drag(s.airspeed, s.effective_load_factor(&a))) * s.airspeed / a.mass
+            (s.thrust - a.drag(s.airspeed, s.effective_load_factor(&a.polar()))) * s.airspeed
+                / a.mass
         };
         let s0 = AirframeState::trimmed(&a, Vector3::new(0.0, 0.0, -100.0), 15.0, 0.0);
         let mut s = s0;

@@ -27,7 +27,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 pub use autopilot::{Autopilot, AutopilotConfig, Measurements};
-pub use dynamics::{ActuatorCommands, AirframeState, DynamicsConfig};
+pub use dynamics::{ActuatorCommands, AirframeState, DynamicsConfig, StateTrig};
 pub use shared::{validate_shared, Substep, Surroundings};
 pub use turbulence::{DrydenTurbulence, TurbulenceConfig};
 
@@ -343,15 +343,22 @@ impl UavPlant {
         self.surroundings.wind_at(self.state.heading)
     }
 
-    fn measurements(&self, wind: &Vector3<f64>) -> Measurements {
-        let v = self.state.air_velocity() + wind;
+    fn measurements(
+        &self,
+        polar: &crate::airframe::Polar,
+        wind: &Vector3<f64>,
+        trig: &StateTrig,
+    ) -> Measurements {
+        let v = self.state.air_velocity_with(trig) + wind;
         Measurements {
             airspeed: self.state.airspeed,
             course: v.y.atan2(v.x),
             altitude: -self.state.position.z,
             flight_path_angle: self.state.flight_path_angle,
             roll: self.state.roll,
-            load_factor: self.state.effective_load_factor(&self.airframe),
+            load_factor: self.state.effective_load_factor(polar),
+            flight_path_trig: trig.flight_path,
+            roll_trig: trig.roll,
         }
     }
 
@@ -370,7 +377,7 @@ impl UavPlant {
             roll: s.roll,
             altitude: -s.position.z,
             thrust: s.thrust,
-            load_factor: s.effective_load_factor(&self.airframe),
+            load_factor: s.effective_load_factor(&self.airframe.polar()),
         }
     }
 
@@ -426,24 +433,31 @@ impl Substep for UavPlant {
         &mut self.surroundings
     }
 
-    fn substep(&mut self, commands: &Commands, h: f64) {
+    /// The airframe's polar constants (for the autopilot and the four RK4 stages) and the wind
+    /// estimate's gain 1 − e^(−h/τ_w), once a communication step.
+    type Shared = (crate::airframe::Polar, f64);
+    fn shared(&self, h: f64) -> (crate::airframe::Polar, f64) {
+        (self.airframe.polar(), self.autopilot.wind_estimate_gain(h))
+    }
+
+    fn substep(&mut self, commands: &Commands, h: f64, &(polar, wind_gain): &Self::Shared) {
         let wind = self.wind_at_aircraft();
-        let measured = self.measurements(&wind);
-        let actuators = self
-            .autopilot
-            .update(&self.airframe, commands, &measured, h);
-        self.state = dynamics::rk4_step(
-            &self.airframe,
-            &self.dynamics,
-            &self.state,
-            &actuators,
-            &wind,
-            h,
-        );
+        // The sines and cosines of the state, once for the measurements and the first stage.
+        let trig = StateTrig::of(&self.state);
+        let measured = self.measurements(&polar, &wind, &trig);
+        let actuators = self.autopilot.update(&polar, commands, &measured, h);
+        let held = dynamics::Held {
+            airframe: polar,
+            config: self.dynamics,
+            commands: actuators,
+            wind,
+        };
+        self.state = dynamics::rk4_step_with(&held, &self.state, &trig, h);
         self.surroundings
             .step_gusts(self.state.airspeed, -self.state.position.z, h);
         let wind = self.wind_at_aircraft();
-        self.autopilot.update_wind_estimate(&wind, h);
+        self.autopilot
+            .update_wind_estimate_with_gain(&wind, wind_gain);
     }
 }
 

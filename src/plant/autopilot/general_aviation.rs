@@ -1,7 +1,7 @@
 //! The general-aviation autopilot (`autopilot.kind` = 1): proportional course hold with a bank
 //! limit, climb-rate altitude hold, proportional airspeed hold.
 
-use crate::airframe::{Airframe, GRAVITY};
+use crate::airframe::{Polar, GRAVITY};
 use serde::{Deserialize, Serialize};
 
 use super::*;
@@ -80,14 +80,14 @@ impl ProportionalAirspeedHold {
     /// Thrust command, N, for an airspeed `command` already clamped to the envelope.
     pub fn update(
         &self,
-        airframe: &Airframe,
+        airframe: &Polar,
         command: f64,
         airspeed: f64,
         load_factor: f64,
-        flight_path_angle: f64,
+        sin_flight_path: f64,
     ) -> f64 {
-        let feed_forward = airframe.drag(airspeed, load_factor)
-            + airframe.mass * GRAVITY * flight_path_angle.sin();
+        let feed_forward =
+            airframe.drag(airspeed, load_factor) + airframe.mass * GRAVITY * sin_flight_path;
         (feed_forward + airframe.mass * self.airspeed_gain * (command - airspeed))
             .clamp(0.0, airframe.max_thrust)
     }

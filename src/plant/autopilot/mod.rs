@@ -28,7 +28,8 @@
 //! damping ζ for each loop's dominant second-order model and solve for k_p, k_i; the inner loops
 //! are kept 3–5× faster than the loops they serve.
 
-use crate::airframe::Airframe;
+use crate::airframe::{Airframe, Polar};
+use crate::angle::SinCos;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -237,6 +238,10 @@ pub struct Measurements {
     pub roll: f64,
     /// Load factor u_n (accelerometer), 1.
     pub load_factor: f64,
+    /// sin and cos of γ_a (computed once with the plant's state).
+    pub flight_path_trig: SinCos,
+    /// sin and cos of φ.
+    pub roll_trig: SinCos,
 }
 
 /// The autopilot: its parameters, the three integrators and the wind estimate.
@@ -288,7 +293,7 @@ impl Autopilot {
     /// One control update over a step of `h` seconds; returns the airframe inputs to hold.
     pub fn update(
         &mut self,
-        airframe: &Airframe,
+        airframe: &Polar,
         commands: &super::Commands,
         m: &Measurements,
         h: f64,
@@ -302,7 +307,7 @@ impl Autopilot {
             commands.airspeed,
             m.airspeed,
             m.load_factor,
-            m.flight_path_angle,
+            m.flight_path_trig.sin,
             &mut self.airspeed_integrator,
             h,
         );
@@ -331,7 +336,8 @@ impl Autopilot {
             gamma_c,
             m.airspeed,
             m.flight_path_angle,
-            m.roll,
+            m.flight_path_trig,
+            m.roll_trig,
             roll_rate,
         );
         ActuatorCommands {
@@ -345,7 +351,7 @@ impl Autopilot {
     /// shared inner loops. Stateless (no integrators).
     fn update_general_aviation(
         &self,
-        airframe: &Airframe,
+        airframe: &Polar,
         commands: &super::Commands,
         m: &Measurements,
     ) -> ActuatorCommands {
@@ -360,7 +366,7 @@ impl Autopilot {
             airspeed_command,
             m.airspeed,
             m.load_factor,
-            m.flight_path_angle,
+            m.flight_path_trig.sin,
         );
         let altitude_command = commands.altitude.clamp(
             c.altitude.min_altitude_command,
@@ -384,7 +390,8 @@ impl Autopilot {
             gamma_c,
             m.airspeed,
             m.flight_path_angle,
-            m.roll,
+            m.flight_path_trig,
+            m.roll_trig,
             roll_rate,
         );
         ActuatorCommands {
@@ -397,7 +404,16 @@ impl Autopilot {
     /// First-order low-pass of the wind at the aircraft, exact for a wind held over `h`:
     /// ŵ ← ŵ + (1 − e^(−h/τ_w)) (w − ŵ). A constant wind equal to ŵ leaves ŵ bit-for-bit unchanged.
     pub fn update_wind_estimate(&mut self, wind: &Vector3<f64>, h: f64) {
-        let alpha = 1.0 - (-h / self.config.wind_estimate_time_constant).exp();
+        self.update_wind_estimate_with_gain(wind, self.wind_estimate_gain(h));
+    }
+
+    /// The gain 1 − e^(−h/τ_w) of [`Self::update_wind_estimate`] for a step of `h` s.
+    pub fn wind_estimate_gain(&self, h: f64) -> f64 {
+        1.0 - (-h / self.config.wind_estimate_time_constant).exp()
+    }
+
+    /// [`Self::update_wind_estimate`] with its gain for the step computed before.
+    pub fn update_wind_estimate_with_gain(&mut self, wind: &Vector3<f64>, alpha: f64) {
         self.wind_estimate += (wind - self.wind_estimate) * alpha;
     }
 }

@@ -2,7 +2,7 @@
 //! airspeed, altitude (with its speed protection), flight path, course, roll. Each is its gains
 //! and limits as plain data; the integrators live in [`Autopilot`].
 
-use crate::airframe::{Airframe, GRAVITY};
+use crate::airframe::{Polar, GRAVITY};
 use serde::{Deserialize, Serialize};
 
 use super::*;
@@ -38,17 +38,17 @@ impl AirspeedHold {
     #[allow(clippy::too_many_arguments)]
     pub fn update(
         &self,
-        airframe: &Airframe,
+        airframe: &Polar,
         command: f64,
         airspeed: f64,
         load_factor: f64,
-        flight_path_angle: f64,
+        sin_flight_path: f64,
         integrator: &mut f64,
         h: f64,
     ) -> f64 {
         let command = command.clamp(self.min_airspeed_command, self.max_airspeed_command);
-        let feed_forward = airframe.drag(airspeed, load_factor)
-            + airframe.mass * GRAVITY * flight_path_angle.sin();
+        let feed_forward =
+            airframe.drag(airspeed, load_factor) + airframe.mass * GRAVITY * sin_flight_path;
         pi_step(
             self.kp,
             self.ki,
@@ -146,7 +146,7 @@ impl AltitudeHold {
     /// ΔV > 0 the band always contains the flight path of steady flight at the command.
     pub fn speed_protection(
         &self,
-        airframe: &Airframe,
+        airframe: &Polar,
         airspeed_command: f64,
         airspeed: f64,
         load_factor: f64,
@@ -213,21 +213,23 @@ pub struct FlightPathHold {
 impl FlightPathHold {
     /// Load-factor command n_c, 1, in [0, min(n_max, C_L,max q S/(m g))], given the roll-rate
     /// command `roll_rate` (rad/s) of the roll loop for the lead term.
+    #[allow(clippy::too_many_arguments)]
     pub fn update(
         &self,
-        airframe: &Airframe,
+        airframe: &Polar,
         command: f64,
         airspeed: f64,
         flight_path_angle: f64,
-        roll: f64,
+        flight_path: SinCos,
+        roll: SinCos,
         roll_rate: f64,
     ) -> f64 {
-        let cos_roll = roll.cos().max(MIN_COS_ROLL);
-        let level = (flight_path_angle.cos()
+        let cos_roll = roll.cos.max(MIN_COS_ROLL);
+        let level = (flight_path.cos
             + airspeed / GRAVITY * self.k_gamma * (command - flight_path_angle))
             / cos_roll;
         // ∂/∂φ (N / cosφ) = (N / cosφ) tanφ.
-        let lead = self.roll_lead_time * level * roll.sin() / cos_roll * roll_rate;
+        let lead = self.roll_lead_time * level * roll.sin / cos_roll * roll_rate;
         let n = level + lead;
         let upper = self.max_load_factor.min(airframe.max_load_factor(airspeed));
         n.clamp(0.0, upper.max(0.0))
