@@ -266,6 +266,21 @@ mod tests {
         }
     }
 
+    /// A duration too long for the ring is refused with the longest one it holds, in samples
+    /// and in seconds: (N − 1) samples of the clock's period (here 7 × 0.5 s = 3.5 s).
+    #[test]
+    fn a_too_long_duration_is_refused_naming_the_longest_the_ring_holds() {
+        for period in [0.5, 0.25, 2.0] {
+            let longest = (Delay::CAPACITY - 1) as f64 * period;
+            assert_eq!(Delay::samples_for("link.latency", longest, period), Ok(7));
+            let e = Delay::samples_for("link.latency", longest + period, period).unwrap_err();
+            assert!(
+                e.contains("more than the 7 samples") && e.contains(&format!("({longest} s)")),
+                "{e}"
+            );
+        }
+    }
+
     #[test]
     fn a_live_copy_behaves_as_the_original_from_then_on() {
         for delay in [0, 1, 5, 7] {

@@ -1033,3 +1033,33 @@ fn next_step_hold_adds_half_the_first_step_to_the_latency() {
         }
     }
 }
+
+/// The held measurement is extrapolated with its own velocity, η(t) = η_k + v_k (t − t_k):
+/// `Held::position_at` is that line (η_k at t_k, slope v_k, before and after t_k), and δ of the
+/// law is ℓ(η(t) − η̂) with that η(t) — δ' = ℓ(v_k − η̂') then differentiates the same δ.
+#[test]
+fn the_held_measurement_is_extrapolated_on_its_own_velocity_line() {
+    let hold = Held {
+        time: 7.5,
+        position: Vector3::new(-60.0, 40.0, -100.0),
+        velocity: Vector3::new(12.0, -5.0, 1.5),
+        wind: Vector3::new(0.0, 3.0, 0.0),
+        delayed_model: None,
+    };
+    assert_eq!(hold.position_at(hold.time), hold.position);
+    for t in [0.0, 7.0, 8.25, 30.0] {
+        let expected = hold.position + hold.velocity * (t - hold.time);
+        assert!((hold.position_at(t) - expected).norm() < 1e-12, "t = {t}");
+        // The slope is the held velocity (a central difference of the line is exact).
+        let d = (hold.position_at(t + 0.5) - hold.position_at(t - 0.5)) / 1.0;
+        assert!((d - hold.velocity).norm() < 1e-12, "t = {t}: {d:?}");
+    }
+    let orbit = InclinedOrbit::default();
+    let g = gains(0.1);
+    let x = near_orbit(&orbit, 9.0, 2.0, 1.0, hold.wind, &gains(0.0));
+    for t in [7.5, 9.0, 10.3] {
+        let o = evaluate(&uav(), &g, t, &x, &orbit.at(t), &hold);
+        let want = (hold.position_at(t) - x.position) * g.ell;
+        assert!((o.delta - want).norm() < 1e-12, "t = {t}: {:?}", o.delta);
+    }
+}
