@@ -6,7 +6,7 @@ use super::law::{
     evaluate, evaluate_with, integrate_step, integrate_step_with, Gains, Held, LawOutput,
     ModelState,
 };
-use super::reference::{InclinedOrbit, Reference};
+use super::reference::{InclinedOrbit, RefPoint, Reference};
 use super::*;
 use crate::airframe::Airframe;
 use nalgebra::Vector3;
@@ -1062,4 +1062,131 @@ fn the_held_measurement_is_extrapolated_on_its_own_velocity_line() {
         let want = (hold.position_at(t) - x.position) * g.ell;
         assert!((o.delta - want).norm() < 1e-12, "t = {t}: {:?}", o.delta);
     }
+}
+
+/// The roll singularity of eq. (7): û3 = N/(∇σ − ∂α̂₃/∂φ̂) divides by ∇σ − B = cos(φ̂ − φ_w)/cos φ_w
+/// (φ_w the wanted bank), which vanishes at φ̂ = φ_w − 90°. The guard bounds the denominator
+/// away from 0 (and reports SINGULAR) only inside a narrow band, keeping its sign: on either side
+/// the roll rate commanded inside the band has the sign of the one just outside it and joins the
+/// one at the band's edge continuously; outside the band nothing is reported.
+#[test]
+fn the_roll_singularity_guard_keeps_the_sign_of_the_roll_rate() {
+    // A level turn wanted at φ_w = 45° (lateral acceleration g_c tan φ_w, e = e' = 0, ℓ = 0),
+    // the roll and roll-rate limits out of the way.
+    let m = FixedWingUav::new(
+        Airframe::ZAGI,
+        Envelope {
+            roll_max: 60f64.to_radians(),
+            roll_rate_max: 1e9,
+            roll_recovery_rate: 1e9,
+            ..Envelope::default()
+        },
+    );
+    let g = gains(0.0);
+    let phi_w = 45f64.to_radians();
+    let xi: Vector3<f64> = Vector3::new(18.0, 0.0, 0.4);
+    let lateral = Vector3::new(-xi[2].sin(), xi[2].cos(), 0.0);
+    let reference = RefPoint {
+        position: Vector3::new(-60.0, -40.0, -100.0),
+        velocity: m.f1(&xi),
+        acceleration: lateral * (crate::airframe::GRAVITY * phi_w.tan()),
+        jerk: Vector3::zeros(),
+    };
+    let hold = held(Vector3::zeros());
+    let at = |phi: f64| {
+        let x = ModelState {
+            position: reference.position,
+            xi,
+            phi,
+        };
+        evaluate(&m, &g, 0.0, &x, &reference, &hold)
+    };
+    // The denominator, ∇σ − ∂α̂₃/∂φ̂ by a central difference (checks the construction).
+    let den = |phi: f64| {
+        let d = 1e-6;
+        phi.cos() - (at(phi + d).alpha[2] - at(phi - d).alpha[2]) / (2.0 * d)
+    };
+    let singular = phi_w - std::f64::consts::FRAC_PI_2;
+    let scale = phi_w.cos();
+    for side in [1.0, -1.0] {
+        // Inside the band (|den| ≈ 3e-4), at its edge (≈ 1.02e-3) and outside (≈ 3e-3).
+        let [inside, edge, outside] =
+            [3e-4, 1.02e-3, 3e-3].map(|d: f64| singular + side * d * scale);
+        for (phi, want) in [(inside, 3e-4), (edge, 1.02e-3), (outside, 3e-3)] {
+            let got = den(phi);
+            assert!(
+                (got - side * want).abs() < 0.02 * want,
+                "side {side}: den({phi}) = {got}, not {}",
+                side * want
+            );
+        }
+        let (o_in, o_edge, o_out) = (at(inside), at(edge), at(outside));
+        assert!(
+            o_in.saturation.contains(Saturation::SINGULAR),
+            "side {side}"
+        );
+        for o in [&o_edge, &o_out] {
+            assert!(!o.saturation.any(), "side {side}: {:?}", o.saturation);
+        }
+        let (u_in, u_edge, u_out) = (o_in.phi_dot, o_edge.phi_dot, o_out.phi_dot);
+        assert!(
+            u_in.is_finite() && u_in.abs() > 1.0,
+            "side {side}: û3 {u_in}"
+        );
+        assert!(
+            u_in.signum() == u_out.signum() && u_in.signum() == u_edge.signum(),
+            "side {side}: û3 {u_in} inside the band, {u_edge} at its edge, {u_out} outside"
+        );
+        assert!(
+            (u_in - u_edge).abs() < 0.05 * u_edge.abs(),
+            "side {side}: û3 {u_in} inside the band, {u_edge} at its edge"
+        );
+    }
+}
+
+/// A limit that acts at the start of an integration step is reported by that step, whatever
+/// happens later in it: along a flight from far off the orbit, with limits engaging and
+/// releasing (here within steps, h = 0.05 s), the step's report always contains the report of
+/// the law evaluated at the step's start (the first RK4 stage).
+#[test]
+fn every_limit_acting_at_the_start_of_a_step_is_reported_by_the_step() {
+    let orbit = InclinedOrbit::default();
+    let m = uav();
+    let g = Gains::default();
+    let wind = Vector3::new(1.0, 3.0, 0.0);
+    let hold = Held {
+        time: 0.0,
+        position: Vector3::new(-40.0, 150.0, -95.0),
+        velocity: Vector3::new(14.0, 4.0, 0.0),
+        wind,
+        delayed_model: None,
+    };
+    let mut x = ModelState {
+        position: Vector3::new(-40.0, 150.0, -95.0),
+        xi: Vector3::new(13.0, 0.1, 0.2),
+        phi: 0.5,
+    };
+    let h = 0.05;
+    let (mut engaged, mut released) = (0, 0);
+    let mut before = Saturation::NONE;
+    for k in 0..1200 {
+        let t = k as f64 * h;
+        let start = evaluate(&m, &g, t, &x, &orbit.at(t), &hold).saturation;
+        let (next, s) = integrate_step(&m, &g, t, h, &x, &orbit, &hold);
+        assert!(
+            s.contains(start),
+            "t = {t}: the step reports {:?}, its start {:?}",
+            s.names().collect::<Vec<_>>(),
+            start.names().collect::<Vec<_>>()
+        );
+        engaged += (start.0 & !before.0).count_ones();
+        released += (before.0 & !start.0).count_ones();
+        before = start;
+        x = next;
+    }
+    // The flight exercised the property: limits engaged and released many times.
+    assert!(
+        engaged >= 5 && released >= 5,
+        "engaged {engaged}, released {released}"
+    );
 }
