@@ -215,6 +215,123 @@ mod tests {
         assert!(e.validate().unwrap_err().contains("envelope.minLoadFactor"));
     }
 
+    /// Every parameter's admissible range, at and beyond its edges: a value outside is refused
+    /// with a message naming the parameter, a value just inside is accepted.
+    #[test]
+    fn each_bound_is_refused_at_its_edge_and_accepted_just_inside() {
+        let half_pi = std::f64::consts::FRAC_PI_2;
+        let d = Envelope::default();
+        type Set = fn(&mut Envelope, f64);
+        let check = |name: &str, set: Set, refused: &[f64], accepted: &[f64]| {
+            for &v in refused {
+                let mut e = d;
+                set(&mut e, v);
+                let msg = e.validate().expect_err(&format!("{name} = {v} accepted"));
+                assert!(msg.starts_with(name), "{name} = {v}: {msg}");
+            }
+            for &v in accepted {
+                let mut e = d;
+                set(&mut e, v);
+                assert_eq!(e.validate(), Ok(()), "{name} = {v}");
+            }
+        };
+        let not_finite = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
+        let positive: [(&str, Set); 6] = [
+            ("envelope.minAirspeed", |e, v| e.airspeed_min = v),
+            ("envelope.minLoadFactor", |e, v| e.load_factor_min = v),
+            ("envelope.maxRollRate", |e, v| e.roll_rate_max = v),
+            ("envelope.airspeedRecoveryRate", |e, v| {
+                e.airspeed_recovery_rate = v
+            }),
+            ("envelope.flightPathRecoveryRate", |e, v| {
+                e.flight_path_recovery_rate = v
+            }),
+            ("envelope.rollRecoveryRate", |e, v| e.roll_recovery_rate = v),
+        ];
+        for (name, set) in positive {
+            check(name, set, &[0.0, -0.0, -1.0], &[1e-9, 0.3]);
+            check(name, set, &not_finite, &[]);
+        }
+        let angles: [(&str, Set); 2] = [
+            ("envelope.maxRoll", |e, v| e.roll_max = v),
+            ("envelope.maxFlightPathAngle", |e, v| e.flight_path_max = v),
+        ];
+        for (name, set) in angles {
+            check(
+                name,
+                set,
+                &[0.0, -0.1, half_pi, 2.0],
+                &[1e-9, half_pi - 1e-9],
+            );
+            check(name, set, &not_finite, &[]);
+        }
+        // The upper bounds: finite and above the lower bound (equal is refused).
+        let (v0, n0) = (d.airspeed_min, d.load_factor_min);
+        check(
+            "envelope.maxAirspeed",
+            |e, v| e.airspeed_max = v,
+            &[v0, v0 - 1.0],
+            &[v0 + 1e-9, 1e6],
+        );
+        check(
+            "envelope.maxAirspeed",
+            |e, v| e.airspeed_max = v,
+            &not_finite,
+            &[],
+        );
+        check(
+            "envelope.maxLoadFactor",
+            |e, v| e.load_factor_max = v,
+            &[n0, n0 - 0.1],
+            &[n0 + 1e-9, 50.0],
+        );
+        check(
+            "envelope.maxLoadFactor",
+            |e, v| e.load_factor_max = v,
+            &not_finite,
+            &[],
+        );
+    }
+
+    /// `|` and `|=` are the union of two sets of limits (overlapping sets included), `contains`
+    /// is inclusion, `set_if` adds only when told, and the names come in the fixed order.
+    #[test]
+    fn saturation_is_a_set_of_limits() {
+        let all = Saturation::NAMES.map(|(flag, _)| flag);
+        for (i, &a) in all.iter().enumerate() {
+            assert!(a.any() && a.contains(a) && a.contains(Saturation::NONE));
+            assert_eq!(a | a, a);
+            assert!(!Saturation::NONE.contains(a));
+            for &b in &all[i + 1..] {
+                assert!(!a.contains(b) && !b.contains(a));
+                let ab = a | b;
+                assert!(ab.contains(a) && ab.contains(b) && ab.contains(a | b));
+                assert!(!a.contains(ab));
+                // Overlapping sets: (a ∪ b) ∪ (b) = a ∪ b, and |= is the same union.
+                assert_eq!(ab | b, ab);
+                let mut c = ab;
+                c |= b;
+                assert_eq!(c, ab);
+                c |= a;
+                assert_eq!(c, ab);
+                let mut d = a;
+                d.set_if(false, b);
+                assert_eq!(d, a);
+                d.set_if(true, b);
+                assert_eq!(d, ab);
+                d.set_if(true, b);
+                assert_eq!(d, ab);
+                assert_eq!(ab.first_name(), Saturation::NAMES[i].1);
+                assert_eq!(ab.names().count(), 2);
+            }
+        }
+        let every = all.iter().fold(Saturation::NONE, |s, &f| s | f);
+        let names: Vec<_> = every.names().collect();
+        assert_eq!(names, Saturation::NAMES.map(|(_, n)| n));
+        assert!(!Saturation::NONE.any());
+        assert_eq!(Saturation::NONE.names().count(), 0);
+    }
+
     #[test]
     fn saturation_names() {
         let s = Saturation::ROLL | Saturation::THRUST;
