@@ -1190,3 +1190,84 @@ fn every_limit_acting_at_the_start_of_a_step_is_reported_by_the_step() {
         "engaged {engaged}, released {released}"
     );
 }
+
+/// The law's last line of defence holds for any design model, whichever single output goes
+/// non-finite: a model whose state rate ξ̂' is NaN (everything else it supplies finite, its α̂ a
+/// constant, so δ, e, z, z_φ, V3, û and α̂₃' all stay finite) gets the fallback — the model
+/// flies on at f1(ξ̂) + w_c, every input zero, SINGULAR set — never the NaN.
+#[test]
+fn a_single_non_finite_output_of_any_design_model_is_never_passed_on() {
+    use super::dual::Real;
+    use nalgebra::Matrix3;
+    /// A point mass (f1 = ξ, L_g f1 = I) whose ξ̂' is NaN.
+    struct NanRate;
+    impl DesignModel for NanRate {
+        fn f1<S: Real>(&self, xi: &Vector3<S>) -> Vector3<S> {
+            *xi
+        }
+        fn df1<S: Real>(&self, _xi: &Vector3<S>) -> Matrix3<S> {
+            let (o, z) = (S::cst(1.0), S::cst(0.0));
+            Matrix3::new(o, z, z, z, o, z, z, z, o)
+        }
+        fn f2<S: Real>(&self, _xi: &Vector3<S>, _phi: S, _uc: &Vector3<S>) -> Vector3<S> {
+            Vector3::new(S::cst(0.0), S::cst(0.0), S::cst(0.0))
+        }
+        fn g<S: Real>(&self, xi: &Vector3<S>, _phi: S, _uc: &Vector3<S>) -> Matrix3<S> {
+            self.df1(xi)
+        }
+        fn sigma<S: Real>(&self, phi: S) -> S {
+            phi
+        }
+        fn dsigma<S: Real>(&self, _phi: S) -> S {
+            S::cst(1.0)
+        }
+        fn xi_dot<S: Real>(&self, _xi: &Vector3<S>, _phi: S, _uc: &Vector3<S>) -> Vector3<S> {
+            Vector3::new(S::cst(f64::NAN), S::cst(0.0), S::cst(0.0))
+        }
+        fn solve_alpha<S: Real>(
+            &self,
+            _xi: &Vector3<S>,
+            _phi: S,
+            _a: &Vector3<S>,
+        ) -> (Vector3<S>, Saturation) {
+            (
+                Vector3::new(S::cst(0.5), S::cst(-0.2), S::cst(0.1)),
+                Saturation::NONE,
+            )
+        }
+    }
+    let orbit = InclinedOrbit::default();
+    let wind = Vector3::new(0.0, 3.0, 0.0);
+    let hold = Held {
+        time: 0.0,
+        position: Vector3::new(-58.0, -41.0, -99.0),
+        velocity: Vector3::new(14.0, 1.0, 0.0),
+        wind,
+        delayed_model: None,
+    };
+    let x = ModelState {
+        position: Vector3::new(-60.0, -40.0, -100.0),
+        xi: Vector3::new(14.0, 2.0, -0.5),
+        phi: 0.2,
+    };
+    let o = evaluate(&NanRate, &gains(0.1), 1.0, &x, &orbit.at(1.0), &hold);
+    let fields = [
+        o.position_dot,
+        o.xi_dot,
+        o.inputs,
+        o.alpha,
+        o.e,
+        o.z,
+        o.delta,
+        o.delta_dot,
+    ];
+    let scalars = [o.phi_dot, o.alpha3_dot, o.z_phi, o.lyapunov, o.lyapunov_dot];
+    assert!(
+        fields.iter().all(|f| f.iter().all(|c| c.is_finite()))
+            && scalars.iter().all(|c| c.is_finite()),
+        "{o:?}"
+    );
+    assert!((o.position_dot - (x.xi + wind)).norm() < 1e-12, "{o:?}");
+    assert!(o.saturation.contains(Saturation::SINGULAR), "{o:?}");
+    assert_eq!(o.inputs, Vector3::zeros());
+}
