@@ -314,6 +314,33 @@ mod tests {
         }
     }
 
+    /// `next_out` is what the next push returns, for every delay d ≥ 1 of rings whose capacity is
+    /// not a power of two (where index arithmetic that wraps around `usize` would show).
+    #[test]
+    fn next_out_is_what_the_next_push_returns_at_any_capacity() {
+        fn check<const N: usize>() {
+            for d in 0..N {
+                let mut line = TransportDelay::<f64, N>::new(d, -1.0).unwrap();
+                for k in 0..3 * N + 2 {
+                    let expected = line.next_out();
+                    let x = k as f64;
+                    let got = line.push(x);
+                    // (With no delay the next push returns what it is given: nothing to read.)
+                    if d > 0 {
+                        assert_eq!(got.to_bits(), expected.to_bits(), "N = {N}, d = {d}, {k}");
+                    }
+                    let want = if k >= d { (k - d) as f64 } else { -1.0 };
+                    assert_eq!(got, want, "N = {N}, d = {d}, push {k}");
+                }
+            }
+        }
+        check::<1>();
+        check::<3>();
+        check::<5>();
+        check::<7>();
+        check::<12>();
+    }
+
     #[test]
     fn next_out_is_what_the_next_push_returns() {
         let mut line = Delay::new(3, 9.0).unwrap();
