@@ -341,6 +341,39 @@ mod tests {
         check::<12>();
     }
 
+    /// Equality compares the delay and the d + 1 live samples: delays of different length, or of
+    /// the same length with one live sample different, compare unequal (and return different
+    /// values from then on, but for the oldest live sample, which the last push returned); a
+    /// difference only in the stale slots does not count.
+    #[test]
+    fn delays_that_would_return_different_values_compare_unequal() {
+        let filled = |d: usize, f: &dyn Fn(usize) -> f64| {
+            let mut line = Delay::new(d, 0.0).unwrap();
+            for k in 0..11 {
+                line.push(f(k));
+            }
+            line
+        };
+        let a = filled(3, &|k| k as f64);
+        assert_eq!(a, filled(3, &|k| k as f64));
+        assert_ne!(a, filled(2, &|k| k as f64));
+        assert_ne!(a, filled(4, &|k| k as f64));
+        // The live samples are those of pushes 7..=10: change one of them.
+        for changed in 7..=10 {
+            let b = filled(3, &|k| k as f64 + if k == changed { 0.5 } else { 0.0 });
+            assert_ne!(a, b, "push {changed} differs");
+            let (mut a2, mut b2) = (a, b);
+            let outs: Vec<_> = (0..4)
+                .map(|j| (a2.push(j as f64), b2.push(j as f64)))
+                .collect();
+            // (Push 7 is the one the last push returned: live, but not returned again.)
+            assert_eq!(outs.iter().any(|(x, y)| x != y), changed > 7, "{outs:?}");
+        }
+        // A push older than the live window differs: still equal, and the same from now on.
+        let b = filled(3, &|k| k as f64 + if k == 6 { 0.5 } else { 0.0 });
+        assert_eq!(a, b);
+    }
+
     #[test]
     fn next_out_is_what_the_next_push_returns() {
         let mut line = Delay::new(3, 9.0).unwrap();
