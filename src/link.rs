@@ -424,6 +424,26 @@ mod tests {
             .is_err());
     }
 
+    /// A record of the wrong shape is refused with a message that says what was expected: a
+    /// delay of at most N − 1 samples, then its d + 1 live samples.
+    #[test]
+    fn a_malformed_record_is_refused_saying_what_was_expected() {
+        use serde::de::value::{Error, SeqDeserializer, U64Deserializer};
+        use serde::de::IntoDeserializer;
+        let wrong: U64Deserializer<Error> = 5u64.into_deserializer();
+        let e = Delay::deserialize(wrong).unwrap_err().to_string();
+        assert!(e.contains("a transport delay of at most 7 samples"), "{e}");
+        let only_delay = SeqDeserializer::<_, Error>::new([2u64].into_iter());
+        let e = Delay::deserialize(only_delay).unwrap_err().to_string();
+        assert!(e.contains("a transport delay of at most 7 samples"), "{e}");
+        // The live samples given as a number: three of them were expected (d = 2).
+        let number_for_samples = SeqDeserializer::<_, Error>::new([2u64, 7].into_iter());
+        let e = Delay::deserialize(number_for_samples)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("3 live samples"), "{e}");
+    }
+
     #[test]
     fn generic_over_copy_values() {
         #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
