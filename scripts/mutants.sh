@@ -38,7 +38,12 @@ eval "extra=(${MUTANTS_ARGS:-})"
 if [ -n "${MUTANTS_LIST:-}" ]; then
   exec cargo mutants --list "${files[@]}" "${extra[@]}"
 fi
+# The test selection goes to every cargo invocation (--cargo-arg), the build included: otherwise
+# cargo-mutants builds each mutant with `cargo test --no-run` for every target (all integration
+# tests and examples relinked per mutant, 3-10x the build time of the selected tests alone).
 read -r -a tests <<< "${MUTANTS_TESTS:---lib}"
-exec cargo mutants "${files[@]}" "${extra[@]}" --no-shuffle --timeout "${MUTANTS_TIMEOUT:-60}" \
-  --build-timeout "${MUTANTS_BUILD_TIMEOUT:-600}" --profile "${MUTANTS_PROFILE:-mutants}" \
-  --output "$root" -- "${tests[@]}"
+selection=()
+for t in "${tests[@]}"; do selection+=("--cargo-arg=$t"); done
+exec cargo mutants "${files[@]}" "${extra[@]}" "${selection[@]}" --no-shuffle \
+  --timeout "${MUTANTS_TIMEOUT:-120}" --build-timeout "${MUTANTS_BUILD_TIMEOUT:-600}" \
+  --profile "${MUTANTS_PROFILE:-mutants}" --output "$root"
