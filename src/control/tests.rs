@@ -1197,38 +1197,58 @@ fn every_limit_acting_at_the_start_of_a_step_is_reported_by_the_step() {
 /// flies on at f1(ξ̂) + w_c, every input zero, SINGULAR set — never the NaN.
 #[test]
 fn a_single_non_finite_output_of_any_design_model_is_never_passed_on() {
+    use super::design_model::Trig;
     use super::dual::Real;
     use nalgebra::Matrix3;
     /// A point mass (f1 = ξ, L_g f1 = I) whose ξ̂' is NaN.
     struct NanRate;
     impl DesignModel for NanRate {
-        fn f1<S: Real>(&self, xi: &Vector3<S>) -> Vector3<S> {
+        fn f1_with<S: Real>(&self, xi: &Vector3<S>, _: &Trig<S>) -> Vector3<S> {
             *xi
         }
-        fn df1<S: Real>(&self, _xi: &Vector3<S>) -> Matrix3<S> {
+        fn df1_with<S: Real>(&self, _xi: &Vector3<S>, _: &Trig<S>) -> Matrix3<S> {
             let (o, z) = (S::cst(1.0), S::cst(0.0));
             Matrix3::new(o, z, z, z, o, z, z, z, o)
         }
-        fn f2<S: Real>(&self, _xi: &Vector3<S>, _phi: S, _uc: &Vector3<S>) -> Vector3<S> {
+        fn f2_with<S: Real>(
+            &self,
+            _: &Vector3<S>,
+            _: S,
+            _: &Vector3<S>,
+            _: &Trig<S>,
+        ) -> Vector3<S> {
             Vector3::new(S::cst(0.0), S::cst(0.0), S::cst(0.0))
         }
-        fn g<S: Real>(&self, xi: &Vector3<S>, _phi: S, _uc: &Vector3<S>) -> Matrix3<S> {
-            self.df1(xi)
+        fn g_with<S: Real>(
+            &self,
+            xi: &Vector3<S>,
+            _: S,
+            _: &Vector3<S>,
+            t: &Trig<S>,
+        ) -> Matrix3<S> {
+            self.df1_with(xi, t)
         }
-        fn sigma<S: Real>(&self, phi: S) -> S {
+        fn sigma_with<S: Real>(&self, phi: S, _: &Trig<S>) -> S {
             phi
         }
-        fn dsigma<S: Real>(&self, _phi: S) -> S {
+        fn dsigma_with<S: Real>(&self, _phi: S, _: &Trig<S>) -> S {
             S::cst(1.0)
         }
-        fn xi_dot<S: Real>(&self, _xi: &Vector3<S>, _phi: S, _uc: &Vector3<S>) -> Vector3<S> {
+        fn xi_dot_with<S: Real>(
+            &self,
+            _: &Vector3<S>,
+            _: S,
+            _: &Vector3<S>,
+            _: &Trig<S>,
+        ) -> Vector3<S> {
             Vector3::new(S::cst(f64::NAN), S::cst(0.0), S::cst(0.0))
         }
-        fn solve_alpha<S: Real>(
+        fn solve_alpha_with<S: Real>(
             &self,
-            _xi: &Vector3<S>,
-            _phi: S,
-            _a: &Vector3<S>,
+            _: &Vector3<S>,
+            _: S,
+            _: &Vector3<S>,
+            _: &Trig<S>,
         ) -> (Vector3<S>, Saturation) {
             (
                 Vector3::new(S::cst(0.5), S::cst(-0.2), S::cst(0.1)),
