@@ -40,6 +40,7 @@ import numpy as np
 
 from uav_track.identify.experiments import IdentificationError
 from uav_track.identify.fits import FirstOrderFit
+from uav_track.master import connect_by_name
 
 DRIFT_DURATION = 600.0  # s of steady turn judged (the c172ap's altitude wanders with a ~450 s period)
 DRIFT_FLOOR = 2.0  # m: an altitude hold within this of its command in a turn is left alone
@@ -215,7 +216,6 @@ def controller_trial(plant_fmu: str, controller_fmu: str, name_map: dict, plant_
     """``trial(k_I)`` for :func:`confirm`: the plant and the controller with ``controller_start``
     (and k_I) through connect_by_name at CONTROL_STEP for ``duration`` s; the largest
     error.tracking from ``judged_after`` on."""
-    from uav_track.master import connect_by_name
 
     def trial(k_i: float) -> float:
         start = {**controller_start, GAIN_NAME: k_i} if k_i else dict(controller_start)
