@@ -330,21 +330,7 @@ impl Autopilot {
         let roll_c = c
             .course
             .update(commands.course, m.course, &mut self.course_integrator, h);
-        let roll_rate = c.roll.update(roll_c, m.roll);
-        let load_factor = c.flight_path.update(
-            airframe,
-            gamma_c,
-            m.airspeed,
-            m.flight_path_angle,
-            m.flight_path_trig,
-            m.roll_trig,
-            roll_rate,
-        );
-        ActuatorCommands {
-            thrust,
-            load_factor,
-            roll_rate,
-        }
+        self.inner_loops(airframe, m, thrust, gamma_c, roll_c)
     }
 
     /// [`Self::update`] of [`AutopilotKind::GeneralAviation`]: its three outer loops, then the
@@ -384,6 +370,21 @@ impl Autopilot {
             .asin()
             .clamp(lower, upper);
         let roll_c = ga.course.update(commands.course, m.course);
+        self.inner_loops(airframe, m, thrust, gamma_c, roll_c)
+    }
+
+    /// The inner loops both autopilots share: the roll loop on the outer loops' bank `roll_c`,
+    /// then the flight-path loop's load factor for `gamma_c` at that roll rate; `thrust` as the
+    /// airspeed loop chose it.
+    fn inner_loops(
+        &self,
+        airframe: &Polar,
+        m: &Measurements,
+        thrust: f64,
+        gamma_c: f64,
+        roll_c: f64,
+    ) -> ActuatorCommands {
+        let c = &self.config;
         let roll_rate = c.roll.update(roll_c, m.roll);
         let load_factor = c.flight_path.update(
             airframe,
