@@ -8,7 +8,8 @@ use nalgebra::Vector3;
 use uav_track_fmu::airframe::GRAVITY;
 use uav_track_fmu::angle::wrap_angle as wrap;
 use uav_track_fmu::control::compensation::{
-    COURSE_REFERENCE_AIRSPEED, MAX_ALTITUDE_INTEGRAL_CORRECTION, MAX_ALTITUDE_INTEGRAL_GAIN,
+    CrossCoupling, COURSE_REFERENCE_AIRSPEED, MAX_ALTITUDE_INTEGRAL_CORRECTION,
+    MAX_ALTITUDE_INTEGRAL_GAIN,
 };
 use uav_track_fmu::control::{Compensation, ControllerConfig, Measurement, TrackingController};
 
@@ -43,6 +44,12 @@ struct LagPlant {
     /// the slow wander of JSBSim's c172ap under constant commands (its climb-rate loop's weak
     /// integrator), m; `time` its clock.
     hold_wander: f64,
+    /// The altitude hold holds h_c + C(s) V_c, C = G_p 2ζω s/(s² + 2ζω s + ω²) with
+    /// (G_p, ω, ζ) = `airspeed_coupling` (G_p = 0: none): an aircraft that climbs as its
+    /// airspeed command rises (docs (C14)); `coupling_state` = (y, y′) of y″ + 2ζω y′ + ω² y =
+    /// V_c − 15 m/s.
+    airspeed_coupling: CrossCoupling,
+    coupling_state: [f64; 2],
     time: f64,
 }
 
@@ -64,8 +71,16 @@ impl LagPlant {
             climb_rate: 0.0,
             bank_sink: 0.0,
             hold_wander: 0.0,
+            airspeed_coupling: CrossCoupling::NONE,
+            coupling_state: [0.0; 2],
             time: 0.0,
         }
+    }
+
+    /// C(s) V_c now, m.
+    fn coupled(&self) -> f64 {
+        let c = &self.airspeed_coupling;
+        c.gain * 2.0 * c.damping * c.frequency * self.coupling_state[1]
     }
 
     /// The c172ap-like aircraft: bank clipped to ±30° behind a 2 s lag, and a slow throttle.
@@ -99,7 +114,7 @@ impl LagPlant {
         let [_, _, th] = self.lags;
         let wander = self.hold_wander * (std::f64::consts::TAU * self.time / 450.0).sin();
         let c = if th > 0.0 {
-            (command[2] + wander - self.altitude) / th
+            (command[2] + wander + self.coupled() - self.altitude) / th
         } else {
             0.0
         };
@@ -143,6 +158,10 @@ impl LagPlant {
             }
             self.heading += heading_rate * dt;
             self.airspeed += (command[0] - self.airspeed) / tv * dt;
+            let (c, [y, y_dot]) = (&self.airspeed_coupling, self.coupling_state);
+            let y_ddot =
+                command[0] - 15.0 - 2.0 * c.damping * c.frequency * y_dot - c.frequency.powi(2) * y;
+            self.coupling_state = [y + (y_dot + y_ddot * dt) * dt, y_dot + y_ddot * dt];
             self.time += dt;
         }
     }
@@ -449,4 +468,51 @@ fn the_integral_outer_loop_is_held_at_its_limit() {
         "{largest} m"
     );
     assert!(saturated_at_end);
+}
+
+/// docs/autopilot-compensation.md (C14): an aircraft whose altitude hold also answers the
+/// airspeed command, h = hold(h_c + C(s) V_c), flown on the paper's orbit in a 3 m/s wind (the
+/// airspeed command swings by ±3 m/s around it): told C, the controller takes C(s) V_c out of
+/// its altitude command and flies as on the same aircraft without the coupling; told nothing of
+/// it, the coupling is in the vertical error. Told half of it, half of it is left.
+#[test]
+fn the_airspeed_coupling_is_taken_out_of_the_altitude_command() {
+    let lags = [2.0, 2.0, 3.0];
+    let coupling = CrossCoupling {
+        gain: 5.0,
+        frequency: 0.1,
+        damping: 0.5,
+    };
+    let coupled = LagPlant {
+        airspeed_coupling: coupling,
+        ..LagPlant::new(lags, false)
+    };
+    let led = told(0.0, lags, false);
+    let decoupled = Compensation {
+        airspeed_to_altitude: coupling,
+        ..led
+    };
+    let half = Compensation {
+        airspeed_to_altitude: CrossCoupling {
+            gain: 0.5 * coupling.gain,
+            ..coupling
+        },
+        ..led
+    };
+    let clean = fly(LagPlant::new(lags, false), 0, led, 300.0, 170.0);
+    let untold = fly(coupled, 0, led, 300.0, 170.0);
+    let with = fly(coupled, 0, decoupled, 300.0, 170.0);
+    let with_half = fly(coupled, 0, half, 300.0, 170.0);
+    eprintln!(
+        "vertical: uncoupled {:.3} m; coupled untold {:.3} m, told {:.3} m, told half {:.3} m",
+        clean.max_vertical, untold.max_vertical, with.max_vertical, with_half.max_vertical
+    );
+    assert!(untold.max_vertical > 5.0 * clean.max_vertical + 1.0);
+    assert!(with.max_vertical < clean.max_vertical + 0.05 * untold.max_vertical);
+    let left = with_half.max_vertical - clean.max_vertical;
+    let all = untold.max_vertical - clean.max_vertical;
+    assert!(
+        (0.3 * all..0.7 * all).contains(&left),
+        "{left} m of {all} m"
+    );
 }

@@ -5,9 +5,12 @@
 use serde::{Deserialize, Serialize};
 
 use super::{airframe_from, airframe_range, check_substeps};
+use crate::control::compensation::cross::{
+    CROSS_DAMPING_RANGE, CROSS_FREQUENCY_RANGE, MAX_CROSS_GAIN,
+};
 use crate::control::compensation::{
-    Hold, COURSE_REFERENCE_AIRSPEED, MAX_ALTITUDE_FEEDBACK, MAX_ALTITUDE_INTEGRAL_GAIN,
-    MAX_SECOND_ORDER, MAX_TIME_CONSTANT,
+    CrossCoupling, Hold, COURSE_REFERENCE_AIRSPEED, MAX_ALTITUDE_FEEDBACK,
+    MAX_ALTITUDE_INTEGRAL_GAIN, MAX_SECOND_ORDER, MAX_TIME_CONSTANT,
 };
 use crate::control::controller::horizontal;
 use crate::control::trajectory::{
@@ -211,6 +214,17 @@ variables_with_airframe! {
         AutopilotAltitudeIntegralGain = Variable::parameter("autopilot.altitudeIntegralGain", "1/s", 0.0,
             "Gain k_I of an integral outer loop around the autopilot's altitude hold: the altitude command is corrected by k_I times the integral of (h_hat - h), held within +-50 m; for an altitude hold that drifts by itself (docs/autopilot-compensation.md (C13)); 0 = none")
             .range(0.0, MAX_ALTITUDE_INTEGRAL_GAIN),
+        AutopilotAirspeedToAltitudeGain = Variable::parameter("autopilot.airspeedToAltitudeGain", "s", 0.0,
+            "Peak gain G_p (m of altitude per m/s of airspeed command) of the airspeed command's effect on the altitude, C(s) = G_p 2 zeta w s/(s^2 + 2 zeta w s + w^2) (the aircraft climbs as its airspeed command rises: throttle against a weak altitude hold); the altitude command is corrected by -C(s) V_c, held within +-50 m (docs/autopilot-compensation.md (C14)); 0 = none")
+            .range(-MAX_CROSS_GAIN, MAX_CROSS_GAIN),
+        AutopilotAirspeedToAltitudeFrequency = Variable::parameter("autopilot.airspeedToAltitudeFrequency", "rad/s",
+            CrossCoupling::NONE.frequency,
+            "Natural frequency w of C(s), where its gain is G_p")
+            .range(CROSS_FREQUENCY_RANGE.0, CROSS_FREQUENCY_RANGE.1),
+        AutopilotAirspeedToAltitudeDamping = Variable::parameter("autopilot.airspeedToAltitudeDamping", "1",
+            CrossCoupling::NONE.damping,
+            "Damping ratio zeta of C(s)")
+            .range(CROSS_DAMPING_RANGE.0, CROSS_DAMPING_RANGE.1),
     }
 }
 
@@ -277,6 +291,11 @@ pub fn controller_config(values: &Values) -> ControllerConfig {
             ),
             altitude_feedback: values.get(AutopilotAltitudeFeedback),
             altitude_integral_gain: values.get(AutopilotAltitudeIntegralGain),
+            airspeed_to_altitude: CrossCoupling {
+                gain: values.get(AutopilotAirspeedToAltitudeGain),
+                frequency: values.get(AutopilotAirspeedToAltitudeFrequency),
+                damping: values.get(AutopilotAirspeedToAltitudeDamping),
+            },
             ..Compensation::default()
         },
     }

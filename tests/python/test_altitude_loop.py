@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from uav_track.identify.altitude_loop import (CONFIRM_SHARE, DRIFT_FLOOR, INTEGRAL_GAINS, KEEP_SHARE,
+from uav_track.identify.altitude_loop import (CONFIRM_SHARE, DRIFT_FLOOR, GAIN_NAME, INTEGRAL_GAINS, KEEP_SHARE,
                                               MAX_CORRECTION, closed_loop_command, confirm, gain_bound,
                                               identify_loop)
 from uav_track.identify.experiments import CHANNELS, Flight, IdentificationError
@@ -139,7 +139,8 @@ def test_a_candidate_is_written_only_if_the_controller_flies_better_with_it(with
                          duration=600.0)
     flown = []
 
-    def trial(k_i):
+    def trial(values):
+        k_i = values.get(GAIN_NAME, 0.0)
         flown.append(k_i)
         return with_loop if k_i else without
 
@@ -153,5 +154,5 @@ def test_a_candidate_is_written_only_if_the_controller_flies_better_with_it(with
 def test_no_candidate_flies_nothing_with_the_controller():
     loop = identify_loop(SimulatedHold(drift=0.5), FirstOrderFit(1.0, 5.0, 0.3, 0.0), 4.0, 0.056, 0.1, quiet,
                          duration=600.0)
-    confirm(loop, lambda k_i: pytest.fail("flown"), quiet)
+    confirm(loop, lambda values: pytest.fail("flown"), quiet)
     assert loop.integral_gain == 0.0

@@ -195,14 +195,14 @@ def identify_loop(plant, altitude_fit: FirstOrderFit, course_lag: float, turn_ra
 
 
 def confirm(loop: AltitudeLoop, trial, say) -> None:
-    """Flies ``loop.candidate`` with the controller: ``trial(k_I)`` is the largest tracking error
-    of the closed loop with that k_I (0: without); the candidate becomes ``loop.integral_gain``
+    """Flies ``loop.candidate`` with the controller: ``trial(values)`` is the largest tracking
+    error of the closed loop with the controller values ``values`` ({}: without); the candidate becomes ``loop.integral_gain``
     only if it brings it to at most CONFIRM_SHARE of the flight without, and ``loop.why`` says
     what was flown."""
     if loop.candidate <= 0.0:
         return
     say("the closed loop with the controller, without and with the integral loop")
-    without, with_loop = trial(0.0), trial(loop.candidate)
+    without, with_loop = trial({}), trial({GAIN_NAME: loop.candidate})
     flown = f"with the controller the largest tracking error goes {without:.3g} -> {with_loop:.3g} m"
     if with_loop <= CONFIRM_SHARE * without:
         loop.integral_gain = loop.candidate
@@ -213,15 +213,14 @@ def confirm(loop: AltitudeLoop, trial, say) -> None:
 
 def controller_trial(plant_fmu: str, controller_fmu: str, name_map: dict, plant_start: dict,
                      controller_start: dict, judged_after: float, duration: float):
-    """``trial(k_I)`` for :func:`confirm`: the plant and the controller with ``controller_start``
-    (and k_I) through connect_by_name at CONTROL_STEP for ``duration`` s; the largest
-    error.tracking from ``judged_after`` on."""
+    """``trial(values)`` for :func:`confirm` (and the coupling's): the plant and the controller
+    with ``controller_start`` and ``values`` on top through connect_by_name at CONTROL_STEP for
+    ``duration`` s; the largest error.tracking from ``judged_after`` on."""
 
-    def trial(k_i: float) -> float:
-        start = {**controller_start, GAIN_NAME: k_i} if k_i else dict(controller_start)
+    def trial(values: dict) -> float:
         r = connect_by_name(plant_fmu, controller_fmu, step=CONTROL_STEP, duration=duration,
-                            plant_start=plant_start, controller_start=start, name_map=name_map,
-                            plant_signals=[], controller_signals=["error.tracking"])
+                            plant_start=plant_start, controller_start={**controller_start, **values},
+                            name_map=name_map, plant_signals=[], controller_signals=["error.tracking"])
         return float(np.max(r.controller["error.tracking"][r.time >= judged_after - 1e-9]))
 
     return trial

@@ -40,6 +40,12 @@ its radius) with constant airspeed and altitude commands measures what the altit
 itself; where it wanders by more than 2 m, integral gains k_I are tried with the loop closed
 around the aircraft (a 5 m step no worse damped than the aircraft's own, and the same turn's
 wander cut to 70 %), the first that passes written (``--drift-duration 0``: not flown).
+Then the **airspeed-to-altitude coupling** (``autopilot.airspeedToAltitude*``, (C14);
+identify/coupling.py): in the same turn, the airspeed command and then the altitude command
+swung at the orbit's rate and at half of it; a band-pass fitted to how the altitude answers the
+one against the other, where it answers by 1 m per m/s or more (``--no-coupling``: not flown).
+Both are written only if the controller, flown with them on the identified set, tracks better
+(largest error after two orbits at most 0.9 x the flight without).
 
 A fit whose residual says it does not describe the plant (steady-turn residual above 30 % of the
 lag and 2 deg; a ramp lag that scatters by more than 30 %) is refused: one line, exit 1. Values
@@ -76,6 +82,7 @@ from uav_track.arguments import OneLineParser, assignment, number
 from uav_track.identify import write as writing
 from uav_track.identify.altitude_loop import (DRIFT_DURATION, GAIN_NAME, AltitudeLoop, confirm, controller_trial,
                                               identify_loop)
+from uav_track.identify import coupling as cross
 from uav_track.identify.experiments import (CHANNELS, G, OPTIONAL, REQUIRED, UNITS, Flight, IdentificationError,  # noqa: F401
                                   Plant, delayed, rate, shown, steady_ramp, steady_turn, wrap)
 from uav_track.identify.fits import (CourseForm, FirstOrderFit, Limit, SecondOrderFit,   # noqa: F401
@@ -122,6 +129,7 @@ class Identification:
     #: per turn kept: (time since the turn began, course lag, course rate, heading rate or None)
     turns: dict[str, tuple] = field(default_factory=dict)
     altitude_loop: AltitudeLoop | None = None  # the drift in the orbit's turn and the (C13) gain
+    coupling: "cross.Coupling | None" = None  # the airspeed command's effect on the altitude (C14)
 
     def controller_parameters(self, declared: "writing.Declared | None" = None, notes: list | None = None,
                               ell: float = 0.1) -> dict:
@@ -188,10 +196,11 @@ def _held_course_error(e):
 def identify(path: str, name_map: dict[str, str], parameters: dict, step: float = 0.02,
              turn_rates=None, step_duration: float = 40.0, ramp_duration: float = 40.0,
              progress=None, orbit_rate: float | None = None, largest_gain: float = 10.0,
-             drift_duration: float = DRIFT_DURATION) -> Identification:
+             drift_duration: float = DRIFT_DURATION, coupling: bool = True) -> Identification:
     """Flies the experiments and fits them (see the module docstring). ``orbit_rate`` (rad/s):
-    the turn rate of the altitude-drift experiment (uav_track.identify.altitude_loop; None: not
-    flown); ``largest_gain``: the controller's largest altitudeIntegralGain."""
+    the turn rate of the altitude-drift experiment (uav_track.identify.altitude_loop) and of the
+    airspeed-to-altitude coupling's (uav_track.identify.coupling; flown with ``coupling``); None:
+    neither flown. ``largest_gain``: the controller's largest altitudeIntegralGain."""
     say = progress or (lambda _m: None)
     plant = Plant(path, name_map, parameters, step)
     try:
@@ -323,17 +332,20 @@ def identify(path: str, name_map: dict[str, str], parameters: dict, step: float 
             refuse_poor_turn_fit(forms["heading-rate" if heading_rate else "course"])
         else:
             dropped.append("no steady turn left: no course lead written")
-        loop = None
+        loop = found_coupling = None
         if orbit_rate is not None:
             chosen = forms.get("heading-rate" if heading_rate else "course")
             lead = (chosen.time_constant if chosen is not None and math.isfinite(chosen.time_constant)
                     else fits["course"].time_constant) + latency
-            loop = identify_loop(plant, fits["altitude"], lead, orbit_rate, largest_gain, say, drift_duration)
+            if drift_duration > 0:
+                loop = identify_loop(plant, fits["altitude"], lead, orbit_rate, largest_gain, say, drift_duration)
+            if coupling:
+                found_coupling = cross.identify_coupling(plant, orbit_rate, lead, say)
         return Identification(latency=latency, steps=fits, onsets=onsets, ramp_time_constants=ramp_t,
                               course_forms=forms, heading_rate_form=heading_rate, calm=calm,
                               trim_airspeed=v0, limits=limits, second_order=second,
                               settle_times=list(plant.settle_times), dropped=dropped, ramp_rates=ramp_rates,
-                              turn_rates=rates, flights=flights, step_sizes=sizes, turns=turns, altitude_loop=loop,
+                              turn_rates=rates, flights=flights, step_sizes=sizes, turns=turns, altitude_loop=loop, coupling=found_coupling,
                               wind=tuple(float(np.mean(small["course"].output.get(f"wind.{a}", [0.0])))
                                          for a in ("north", "east")))
     finally:
@@ -386,6 +398,8 @@ def report(result: Identification, parameters: dict | None = None, notes=()) -> 
                          "(not first order; integral action?): the controller leads steady rates, so it gets the ramp's")
     if result.altitude_loop is not None:
         lines.append(f"altitude outer loop ({GAIN_NAME}, (C13)): {result.altitude_loop.why}")
+    if result.coupling is not None:
+        lines.append(f"airspeed-to-altitude coupling (autopilot.airspeedToAltitude*, (C14)): {result.coupling.why}")
     for d in result.dropped:
         lines.append(f"left out: {d}")
     for n in notes:
@@ -513,6 +527,9 @@ def main(argv=None, prog=None) -> int:
     parser.add_argument("--drift-duration", type=number("nonnegative"), default=DRIFT_DURATION,
                         help="s of the steady turn at the orbit's rate that measures the altitude hold's drift and "
                              f"sizes {GAIN_NAME} (default {DRIFT_DURATION:g}; 0: not flown, no outer loop)")
+    parser.add_argument("--no-coupling", action="store_true",
+                        help="do not fly the airspeed-to-altitude coupling's sines in the orbit's turn (nor write "
+                             "autopilot.airspeedToAltitude*)")
     parser.add_argument("--out", default=os.path.join(ROOT, "out", "identified_autopilot.json"),
                         help="parameter set to write (default out/identified_autopilot.json)")
     parser.add_argument("--plot", default=os.path.join(ROOT, "out", "identified_autopilot.png"),
@@ -553,19 +570,27 @@ def main(argv=None, prog=None) -> int:
         result = identify(args.fmu, name_map, parameters, args.step, args.turn_rates, args.step_duration,
                           args.ramp_duration, progress=lambda m: print(f"flying: {m}", file=sys.stderr),
                           orbit_rate=(orbit["trajectory.groundSpeed"] / orbit["trajectory.radius"]
-                                      if args.drift_duration > 0 else None),
-                          largest_gain=declared.largest(GAIN_NAME), drift_duration=args.drift_duration)
+                                      if args.drift_duration > 0 or not args.no_coupling else None),
+                          largest_gain=declared.largest(GAIN_NAME), drift_duration=args.drift_duration,
+                          coupling=not args.no_coupling)
         notes = []
         controller, lags, limits = written_set(result, declared, base, notes, args.thrust_limit)
         wind = result.wind
-        loop = result.altitude_loop
+        loop, coupling = result.altitude_loop, result.coupling
+        orbit_period = 2.0 * math.pi * orbit["trajectory.radius"] / orbit["trajectory.groundSpeed"]
+
+        def trial():  # on the set as written so far
+            return controller_trial(args.fmu, args.controller, name_map, parameters, dict(controller),
+                                    2.0 * orbit_period, 4.0 * orbit_period)
+
         if loop is not None and loop.candidate > 0.0:
-            orbit_period = 2.0 * math.pi * orbit["trajectory.radius"] / orbit["trajectory.groundSpeed"]
-            confirm(loop, controller_trial(args.fmu, args.controller, name_map, parameters, controller,
-                                           2.0 * orbit_period, 4.0 * orbit_period),
-                    lambda m: print(f"flying: {m}", file=sys.stderr))
+            confirm(loop, trial(), lambda m: print(f"flying: {m}", file=sys.stderr))
             if loop.integral_gain > 0.0:
                 controller[GAIN_NAME] = lags[GAIN_NAME] = round(declared.clip(GAIN_NAME, loop.integral_gain, notes), 3)
+        if coupling is not None and coupling.candidate:
+            cross.confirm(coupling, trial(), lambda m: print(f"flying: {m}", file=sys.stderr))
+            for name, value in coupling.written.items():
+                controller[name] = lags[name] = round(declared.clip(name, value, notes), 4)
         refused = writing.try_on_controller(args.controller, controller, wind)
         if refused is not None and limits:
             # The tighter envelope makes the base's trajectory infeasible: keep the base's.

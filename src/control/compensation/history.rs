@@ -16,7 +16,8 @@ pub struct Sample {
     pub value: Vector3<f64>,
     /// η̂′, m/s.
     pub rate: Vector3<f64>,
-    /// (V_c, χ_c unwrapped, h_c) sent (read by [`History::linear`]).
+    /// (V_c, χ_c unwrapped, h_c) sent, h_c before the airspeed coupling is taken out of it
+    /// ((C14); read by [`History::linear`]).
     pub command: Vector3<f64>,
     /// The design model's channel rates the commands were led with, [`super::lead_rates`] (read by
     /// [`History::linear`]; the lag estimator's instrument).

@@ -1,5 +1,5 @@
 //! Link latency and autopilot lag, compensated inside the controller
-//! (derivation: `docs/autopilot-compensation.md`, equations (C1)–(C12)).
+//! (derivation: `docs/autopilot-compensation.md`, equations (C1)–(C14)).
 //!
 //! - latency τ: the design model runs τ ahead of the wall clock (it tracks η_r(t + τ), (C1)), and
 //!   the observer compares η(t) with the model as it was τ ago, η̂(t − τ), read from a
@@ -9,15 +9,19 @@
 //!   χ_c = χ̂ + T ψ̂′, (C6)), to second order with T₂ ŷ″ (C11), see [`lead()`];
 //! - the channel time constants can be estimated while flying ([`LagEstimator`], an
 //!   instrumental-variable fit against the design model's own rates, (C7); [`estimator`]);
+//! - an airspeed command's effect on the altitude, cancelled in the altitude command ((C14),
+//!   [`cross`]);
 //! - [`Compensator`]: the whole pipeline, what the controller calls at its start, at both ends
 //!   of a step and for its outputs.
 //!
 //! Everything here is plain `Copy` data: the FMU state stays a clone, nothing allocates.
 
+pub mod cross;
 pub mod estimator;
 pub mod history;
 pub mod lead;
 
+pub use cross::{CrossCoupling, CrossState};
 pub use estimator::{LagEstimator, Observed};
 pub use history::{History, Sample};
 pub use lead::{course_rate, full_course_rate, lead, lead_rates, reference_accelerations};
@@ -27,6 +31,7 @@ use super::envelope::Saturation;
 use super::law::{evaluate, DelayedModel, Gains, Held, LawOutput, ModelState};
 use super::reference::{RefPoint, Reference};
 use crate::link::MAX_LATENCY;
+use cross::MAX_CROSS_CORRECTION;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::FRAC_PI_2;
@@ -142,6 +147,10 @@ pub struct Compensation {
     /// (C12) would ring. 0 = none, bit for bit.
     #[serde(default)]
     pub altitude_integral_gain: f64,
+    /// C(s), the airspeed command's effect on the altitude, subtracted from the altitude command
+    /// (`autopilot.airspeedToAltitude*`; docs (C14)); gain 0 = none, bit for bit.
+    #[serde(default)]
+    pub airspeed_to_altitude: CrossCoupling,
 }
 
 /// The regression [`LagEstimator`] fits per channel, with x = u − ȳ the lag behind the command,
@@ -175,6 +184,7 @@ impl Default for Compensation {
             second_order: Vector3::zeros(),
             altitude_feedback: 0.0,
             altitude_integral_gain: 0.0,
+            airspeed_to_altitude: CrossCoupling::default(),
         }
     }
 }
@@ -226,6 +236,12 @@ impl Compensation {
                     "autopilot.{name}SecondOrderLead must be in [-{MAX_SECOND_ORDER}, {MAX_SECOND_ORDER}] s2, got {value}"
                 ));
             }
+        }
+        if let Some(field) = self.airspeed_to_altitude.invalid_field() {
+            return Err(format!(
+                "the airspeed-to-altitude coupling's {field} is out of range: {:?}",
+                self.airspeed_to_altitude
+            ));
         }
         Ok(())
     }
@@ -360,6 +376,9 @@ pub struct Compensator {
     /// ∫ (ĥ(t − τ) − h) dt of the integral outer loop (C13), m s; k_I times it stays within
     /// ±[`MAX_ALTITUDE_INTEGRAL_CORRECTION`].
     altitude_integral: f64,
+    /// C(s)'s state, driven by the airspeed commands sent (C14).
+    #[serde(default)]
+    cross: CrossState,
     /// Warnings raised and not yet reported, and those reported.
     pending: u8,
     reported: u8,
@@ -386,6 +405,11 @@ impl Compensator {
             self.estimator = LagEstimator::new(&comp.time_constants());
             self.estimator.restart(observed);
             self.record(at, Some(velocity));
+        }
+        let cross = &comp.airspeed_to_altitude;
+        if cross.is_active() {
+            let airspeed = self.commands(at, &at.law()).0[0];
+            self.cross = CrossState::at_rest(cross, airspeed);
         }
         if at.gains.ell * at.latency > (-1.0f64).exp() {
             self.pending |= WARN_DELAY_MARGIN;
@@ -435,6 +459,14 @@ impl Compensator {
     /// The model has been integrated to `at`: records it and the commands sent now (with a
     /// history), or only whether a lead is cut (the outputs lead the commands again).
     pub fn sent<R: Reference>(&mut self, at: &At<R>) {
+        let cross = &at.config.airspeed_to_altitude;
+        if cross.is_active() {
+            // C(s) flies the airspeed command sent now over the step just integrated (the
+            // Gauss–Seidel hold; with a hold over the coming step it is h early, a phase of
+            // ω_n h, 0.01 rad at 0.05 rad/s and 5 Hz).
+            let airspeed = self.commands(at, &at.law()).0[0];
+            self.cross.advance(cross, airspeed, at.time - at.held.time);
+        }
         if at.config.needs_history() {
             self.record(at, None);
         } else if self.leads(at.config) {
@@ -483,11 +515,12 @@ impl Compensator {
         } else {
             Vector3::zeros()
         };
-        self.commands_at(at, law, &rates)
+        self.decoupled(at.config, self.commands_at(at, law, &rates))
     }
 
     /// [`Self::commands`] led at the model rates `rates` ([`lead_rates`]), plus the altitude
-    /// command's outer loops (C12) and (C13).
+    /// command's outer loops (C12) and (C13): the commands the lag estimator compares the
+    /// aircraft with (what the channels are asked once (C14) has removed the coupling).
     fn commands_at<R: Reference>(
         &self,
         at: &At<R>,
@@ -501,6 +534,25 @@ impl Compensator {
         };
         c[2] +=
             self.altitude_feedback(at) + at.config.altitude_integral_gain * self.altitude_integral;
+        (c, s)
+    }
+
+    /// The altitude command less the airspeed command's effect on the altitude, C(s) V_c (C14),
+    /// the correction held within ±[`MAX_CROSS_CORRECTION`] (beyond, `COMPENSATION` is set).
+    fn decoupled(
+        &self,
+        config: &Compensation,
+        (mut c, mut s): (Vector3<f64>, Saturation),
+    ) -> (Vector3<f64>, Saturation) {
+        let cross = &config.airspeed_to_altitude;
+        if cross.is_active() {
+            let correction = self.cross.correction(cross);
+            c[2] -= correction.clamp(-MAX_CROSS_CORRECTION, MAX_CROSS_CORRECTION);
+            s.set_if(
+                correction.abs() > MAX_CROSS_CORRECTION,
+                Saturation::COMPENSATION,
+            );
+        }
         (c, s)
     }
 
@@ -586,6 +638,7 @@ impl Compensator {
             .is_none_or(|d| d.position.iter().chain(&d.velocity).all(|x| x.is_finite()));
         delayed_finite
             && self.altitude_integral.is_finite()
+            && self.cross.is_finite()
             && self.history.is_consistent()
             && self.estimator.is_consistent()
     }
