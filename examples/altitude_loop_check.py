@@ -9,7 +9,7 @@ turn at --turn-rate (commands held, the course led by --course-lag s) open and w
 closed, printing the altitude's largest excursion from the trim.
 
     .venv/bin/python examples/altitude_loop_check.py --fmu target/fmu/JsbsimPlant.fmu \\
-        --params examples/jsbsim_c172x.json --gains 1 5 --integral-gains 0.01 0.02 0.04 \\
+        --params scenarios/jsbsim_c172x.json --gains 1 5 --integral-gains 0.01 0.02 0.04 \\
         --turn-rate 0.05625 --course-lag 4.44
     .venv/bin/python examples/altitude_loop_check.py --gains 1 5       # UavPlant, its defaults
 """

@@ -9,7 +9,7 @@ a lag would have, and how far the two other channels move (cross-coupling). A fi
 (docs/autopilot-compensation.md (C5)) inverts the channel at w only if the two gains agree.
 
     .venv/bin/python examples/channel_response.py --fmu target/fmu/JsbsimPlant.fmu \\
-        --params examples/jsbsim_c172x.json --channel airspeed --amplitude 5 --omega 0.056
+        --params scenarios/jsbsim_c172x.json --channel airspeed --amplitude 5 --omega 0.056
 
 The default w is a turn rate's frequency: an orbit of radius R at ground speed V repeats at V/R.
 Bad arguments get one line and exit status 2; a plant that fails, one line and status 1.

@@ -6,7 +6,7 @@ proportional `autopilot.altitudeFeedback`, docs/autopilot-compensation.md (C12),
 Rows (5 Hz, controller stepped first, `link.hold` off; max / RMS of |eta - eta_d| after the
 judging time): UavPlant kind 0 (the paper's scenario, 3 m/s wind) and kind 1 (the
 general-aviation autopilot), with and without a 1.6 s link, UavPlant6Dof with
-examples/aerosonde_6dof.json, and the JSBSim aircraft of examples/real_aircraft.py calm and in
+scenarios/aerosonde_6dof.json, and the JSBSim aircraft of examples/real_aircraft.py calm and in
 5 m/s wind. Modes: ``untold`` (the plant's parameter set only), ``estimateLag``, and ``told``
 (the lags the plant has: UavPlant's general-aviation values, the told link; for a JSBSim
 aircraft the identify command's set from --identified). Each mode is flown once per gain of
@@ -20,7 +20,7 @@ same gain, is flagged WORSE.
 
 --identified DIR reads DIR/<aircraft>_w<wind>.json, written by the identify command, e.g.
 ``.venv/bin/python -m uav_track identify --fmu target/fmu/JsbsimPlant.fmu --params
-examples/jsbsim_c172x.json --plant environment.windEast=5 --out DIR/c172x_w5.json``; without
+scenarios/jsbsim_c172x.json --plant environment.windEast=5 --out DIR/c172x_w5.json``; without
 it the JSBSim rows have no ``told`` mode.
 """
 
@@ -33,7 +33,7 @@ import sys
 import link_hold_table
 import real_aircraft
 
-from uav_track.parameter_sets import ParameterSet, read_parameter_set
+from uav_track.parameter_sets import ParameterSet, read_parameter_set, scenario_file
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 WIND = {"environment.windEast": 3.0}
@@ -45,7 +45,7 @@ ESTIMATE = {"autopilot.estimateLag": True}
 
 def uav_rows():
     """name -> (plant FMU, plant start, {mode: controller start}, duration, judged after)."""
-    six = read_parameter_set(os.path.join(ROOT, "examples", "aerosonde_6dof.json"))
+    six = read_parameter_set(scenario_file("aerosonde_6dof"))
     return {
         "paper": ("UavPlant.fmu", WIND, {"untold": {}, "estimateLag": ESTIMATE}, 300.0, 170.0),
         "paper-link": ("UavPlant.fmu", {**WIND, **LINK},

@@ -25,7 +25,8 @@ import sys
 import numpy as np
 
 from uav_track.master import Slave, _connections, inclined_orbit
-from uav_track.parameter_sets import read_parameter_set
+from uav_track.fly import orbit_of
+from uav_track.parameter_sets import read_parameter_set, scenario_file
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PAPER_WIND = {"environment.windEast": 3.0}
@@ -34,14 +35,11 @@ GA_LAGS = {"autopilot.airspeedTimeConstant": 2.0, "autopilot.courseTimeConstant"
 
 
 def _params(name):
-    return read_parameter_set(os.path.join(ROOT, "examples", name))
+    return read_parameter_set(scenario_file(name))
 
 
 def _orbit(controller):
-    keys = {"radius": 200.0, "groundSpeed": 15.0, "altitude": 100.0, "altitudeAmplitude": 5.0}
-    v = {k: float(controller.get(f"trajectory.{k}", d)) for k, d in keys.items()}
-    return dict(radius=v["radius"], ground_speed=v["groundSpeed"], altitude=v["altitude"],
-                amplitude=v["altitudeAmplitude"])
+    return orbit_of(controller)[0]
 
 
 def rows():
@@ -54,12 +52,12 @@ def rows():
         "ga-told": ("UavPlant.fmu", {**PAPER_WIND, "autopilot.kind": 1}, GA_LAGS, 300.0, 170.0),
         "ga-untold": ("UavPlant.fmu", {**PAPER_WIND, "autopilot.kind": 1}, {}, 300.0, 170.0),
     }
-    six = _params("aerosonde_6dof.json")
+    six = _params("aerosonde_6dof")
     table["6dof"] = ("UavPlant6Dof.fmu", {**PAPER_WIND, **six.plant}, six.controller, 400.0, 200.0)
     table["6dof-estimate"] = ("UavPlant6Dof.fmu", {**PAPER_WIND, **six.plant},
                               {**six.controller, "autopilot.estimateLag": True}, 400.0, 200.0)
     for aircraft in ("c172x", "c310"):
-        path = os.path.join(ROOT, "examples", f"jsbsim_{aircraft}.json")
+        path = scenario_file(f"jsbsim_{aircraft}")
         if os.path.isfile(path):
             p = read_parameter_set(path)
             orbit = _orbit(p.controller)

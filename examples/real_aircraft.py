@@ -4,7 +4,7 @@ under c172ap.xml, the c310 under c310ap.xml) through the fmpy master of uav_trac
 
 For each aircraft, each wind (calm; 5 m/s from the west = environment.windEast 5) and each way of
 telling the controller about the autopilot (``untold``: the controller's defaults plus the
-aircraft's parameter set examples/jsbsim_<aircraft>.json; ``estimateLag``: the same plus
+aircraft's parameter set scenarios/jsbsim_<aircraft>.json; ``estimateLag``: the same plus
 ``autopilot.estimateLag = true``), flies --duration s at a --step s communication step and prints
 the max and RMS of the controller's ``error.tracking`` after the judging time (the c172x: 300 s,
 the issue's; the others: two orbit periods 4 pi R / V_g).
@@ -32,7 +32,7 @@ import time as wallclock
 import numpy as np
 
 from uav_track.master import connect_by_name
-from uav_track.parameter_sets import ParameterSet, ParameterSetError, read_parameter_set
+from uav_track.parameter_sets import ParameterSet, ParameterSetError, read_parameter_set, scenario_file
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 AIRCRAFT = ("c172x", "c310")
@@ -42,7 +42,7 @@ FAST = 30.0  # s: the breakdown's "fast vertical" part has periods shorter than 
 
 
 def parameter_file(aircraft: str) -> str:
-    return os.path.join(ROOT, "examples", f"jsbsim_{aircraft}.json")
+    return scenario_file(f"jsbsim_{aircraft}")
 
 
 def judging_time(aircraft: str, controller: dict) -> float:

@@ -4,7 +4,7 @@ commands, the course command turning at a constant rate (led by --course-lag, so
 aircraft turns at that rate), and how far the altitude and the airspeed wander.
 
     .venv/bin/python examples/steady_turn.py --fmu target/fmu/JsbsimPlant.fmu \\
-        --params examples/jsbsim_c172x.json --turn-rate 0.05625 --course-lag 4.5
+        --params scenarios/jsbsim_c172x.json --turn-rate 0.05625 --course-lag 4.5
 
 Prints the altitude and airspeed every --every s, and their mean and peak to peak after
 --settle s. With --turn-rate 0 the aircraft flies straight (the same commands). This is the

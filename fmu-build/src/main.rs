@@ -4,7 +4,8 @@
 //! writes `target/fmu/<modelIdentifier>.fmu` for each FMU with
 //! `modelDescription.xml`, `binaries/<platform>/<modelIdentifier>.<ext>`,
 //! `documentation/index.html` and the files of `fmus/<crate>/resources/` in `resources/`, then `target/ssp/PaperScenario.ssp`, `LightTurbulence.ssp` and
-//! `Aerosonde6Dof.ssp` (the closed loops with both FMUs inside, [`fmu_build::ssp`]), and
+//! `Aerosonde6Dof.ssp` (the closed loops with both FMUs inside, [`fmu_build::ssp`], their
+//! parameter values from `scenarios/*.json`), and
 //! `JsbsimPlant.fmu` (Python, `fmus/jsbsim-plant/build.py`) when `.venv` exists. The
 //! model descriptions come from the variable declarations in the library, and are checked against
 //! the copies kept in `modelDescription/<id>.xml` (FMI 2.0) and `modelDescription/fmi3/<id>.xml`
@@ -15,7 +16,9 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
-use fmu_build::parameter_set::aerosonde_6dof_system;
+use clap::Parser;
+
+use fmu_build::parameter_set::project_systems;
 use fmu_build::readme::readme_with_variable_table;
 use fmu_build::ssp;
 use uav_track_fmu::fmi2::model_description::{
@@ -75,42 +78,48 @@ fn platform() -> (&'static str, &'static str, &'static str) {
     }
 }
 
+/// The packaging step: builds the FMU libraries and writes the `.fmu` and `.ssp` archives.
+#[derive(Parser)]
+#[command(name = "fmu-build", about, long_about = None)]
 struct Options {
+    /// cargo profile the FMU libraries are built with (by default this binary's)
+    #[arg(long, value_name = "release|dev", default_value = default_profile())]
     profile: String,
+    /// folder of the .fmu files (default: target/fmu), the .ssp files in DIR/ssp
+    #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
-    update_descriptions: bool,
+    /// package the libraries already built, without running cargo build
+    #[arg(long)]
     skip_build: bool,
+    /// rewrite the kept model descriptions and docs/variables.md tables
+    #[arg(long = "update-model-descriptions")]
+    update_descriptions: bool,
 }
 
-fn parse_args() -> Result<Options, String> {
-    let mut options = Options {
-        profile: if cfg!(debug_assertions) {
-            "dev".into()
-        } else {
-            "release".into()
-        },
-        out: None,
-        update_descriptions: false,
-        skip_build: false,
-    };
-    let mut args = std::env::args().skip(1);
-    while let Some(arg) = args.next() {
-        match arg.as_str() {
-            "--profile" => options.profile = args.next().ok_or("--profile needs a value")?,
-            "--out" => options.out = Some(args.next().ok_or("--out needs a folder")?.into()),
-            "--update-model-descriptions" => options.update_descriptions = true,
-            "--skip-build" => options.skip_build = true,
-            "-h" | "--help" => {
-                println!(
-                    "usage: fmu-build [--profile release|dev] [--out DIR] [--skip-build] \
-                     [--update-model-descriptions]"
-                );
-                std::process::exit(0);
-            }
-            other => return Err(format!("unknown argument {other:?} (see --help)")),
-        }
+fn default_profile() -> &'static str {
+    if cfg!(debug_assertions) {
+        "dev"
+    } else {
+        "release"
     }
-    Ok(options)
+}
+
+/// The options, or the process ended: `--help` printed (exit 0), or a bad argument as one line
+/// on stderr (exit 2).
+fn parse_args() -> Options {
+    Options::try_parse().unwrap_or_else(|e| {
+        if !e.use_stderr() {
+            let _ = e.print();
+            std::process::exit(0);
+        }
+        let text = e.to_string();
+        let first = text.lines().next().unwrap_or_default();
+        eprintln!(
+            "fmu-build: {} (see --help)",
+            first.strip_prefix("error: ").unwrap_or(first)
+        );
+        std::process::exit(2);
+    })
 }
 
 /// Where the workspace and its target folder are, found at run time (never compiled in: a copy
@@ -336,7 +345,7 @@ fn check_kept_description(root: &Path, spec: &FmuSpec, update: bool) -> Result<b
 }
 
 fn run() -> Result<(), String> {
-    let options = parse_args()?;
+    let options = parse_args();
     let Workspace { root, target } = workspace()?;
     let specs = fmus();
     if !options.skip_build {
@@ -396,12 +405,7 @@ fn run() -> Result<(), String> {
         .as_ref()
         .map(|o| o.join("ssp"))
         .unwrap_or_else(|| target.join("ssp"));
-    let aerosonde = aerosonde_6dof_system(&root)?;
-    for system in [
-        ssp::paper_scenario(),
-        ssp::light_turbulence_scenario(),
-        aerosonde,
-    ] {
+    for system in project_systems(&root)? {
         let path = ssp_dir.join(format!("{}.ssp", system.name));
         write_ssp(&path, &system, &out)?;
         println!("wrote {}", path.display());

@@ -1,20 +1,33 @@
-//! The parameter-set JSON files (`examples/*.json`): read into the `controller` and `plant`
-//! sections of an SSV parameter set, every value finite or the file refused with a message.
+//! The scenario files (`scenarios/*.json`, the project's one parameter-set format): read into
+//! the `controller` and `plant` sections of the SSV parameter sets, every value finite or the
+//! file refused with a message. A file may extend another (`"extends": "paper.json"`, a path
+//! relative to its folder): the named file's values first, its own on top.
 
 use std::fs;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::ssp;
 
-/// One section of a parameter set: (variable name, value).
+/// One section of a parameter set: (variable name, value), in the file's order.
 pub type Section = Vec<(String, f64)>;
 
+/// The folder of the scenario files, below the workspace root.
+pub const SCENARIOS: &str = "scenarios";
+
+/// How many files a chain of `extends` may name: a cycle is refused, not followed.
+const MAX_EXTENDS: usize = 8;
+
 /// The `controller` and `plant` sections of a parameter-set JSON text (the format of
-/// `uav_track.master`'s `read_parameter_set`): an object with `controller`, `plant` and
-/// `comment`, each section an object of numbers and booleans (true = 1). Anything else (not
-/// JSON, another top level, an unknown section, a string or a number out of range) is refused
-/// naming `shown` and the problem; every value returned is finite.
+/// `uav_track.parameter_sets`): an object with `controller`, `plant`, `comment` and `extends`,
+/// each section an object of numbers and booleans (true = 1). Anything else (not JSON, another
+/// top level, an unknown section, a string or a number out of range) is refused naming `shown`
+/// and the problem; every value returned is finite.
 pub fn parameter_sections(text: &str, shown: &str) -> Result<(Section, Section), String> {
+    parsed(text, shown).map(|(_, controller, plant)| (controller, plant))
+}
+
+/// [`parameter_sections`] and the file the text extends, if it names one.
+fn parsed(text: &str, shown: &str) -> Result<(Option<String>, Section, Section), String> {
     let json: serde_json::Value =
         serde_json::from_str(text).map_err(|e| format!("{shown}: not JSON: {e}"))?;
     let top = json.as_object().ok_or_else(|| {
@@ -22,14 +35,16 @@ pub fn parameter_sections(text: &str, shown: &str) -> Result<(Section, Section),
     })?;
     if let Some(unknown) = top
         .keys()
-        .find(|k| !matches!(k.as_str(), "controller" | "plant" | "comment"))
+        .find(|k| !matches!(k.as_str(), "controller" | "plant" | "comment" | "extends"))
     {
         return Err(format!(
-            "{shown}: unknown section {unknown:?} (sections: controller, plant, comment)"
+            "{shown}: unknown section {unknown:?} (sections: controller, plant, comment, extends)"
         ));
     }
-    if top.get("comment").is_some_and(|c| !c.is_string()) {
-        return Err(format!("{shown}: \"comment\" must be a string"));
+    for key in ["comment", "extends"] {
+        if top.get(key).is_some_and(|c| !c.is_string()) {
+            return Err(format!("{shown}: {key:?} must be a string"));
+        }
     }
     let section = |key: &str| -> Result<Section, String> {
         let Some(map) = top.get(key) else {
@@ -53,19 +68,71 @@ pub fn parameter_sections(text: &str, shown: &str) -> Result<(Section, Section),
             })
             .collect()
     };
-    Ok((section("controller")?, section("plant")?))
+    let extends = top
+        .get("extends")
+        .and_then(|e| e.as_str())
+        .map(String::from);
+    Ok((extends, section("controller")?, section("plant")?))
 }
 
-/// `Aerosonde6Dof.ssp` from the one parameter file of the 6-DOF closed loop,
-/// `examples/aerosonde_6dof.json` (a `ParameterSet` of `uav_track.master`: numbers and
-/// booleans by FMU variable name, in a `controller` and a `plant` section).
-pub fn aerosonde_6dof_system(root: &Path) -> Result<ssp::SystemStructure, String> {
-    let path = root.join("examples").join("aerosonde_6dof.json");
-    let text =
-        fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    let shown = path.display().to_string();
-    let (controller, plant) = parameter_sections(&text, &shown)?;
-    ssp::aerosonde_6dof_scenario(controller, plant).map_err(|e| format!("{shown}: {e}"))
+/// `base` with `top`'s values on top: a name in both keeps its place in `base`.
+fn merged(mut base: Section, top: Section) -> Section {
+    for (name, value) in top {
+        match base.iter_mut().find(|(n, _)| *n == name) {
+            Some(kept) => kept.1 = value,
+            None => base.push((name, value)),
+        }
+    }
+    base
+}
+
+/// The `controller` and `plant` sections of the scenario file `path`, the files it extends
+/// read first.
+pub fn read_scenario(path: &Path) -> Result<(Section, Section), String> {
+    let mut chain: Vec<PathBuf> = vec![path.to_path_buf()];
+    let mut sections = Vec::new();
+    loop {
+        let file = chain.last().expect("the chain starts with path");
+        let text =
+            fs::read_to_string(file).map_err(|e| format!("cannot read {}: {e}", file.display()))?;
+        let (extends, controller, plant) = parsed(&text, &file.display().to_string())?;
+        sections.push((controller, plant));
+        let Some(base) = extends else { break };
+        let next = file.parent().unwrap_or(Path::new(".")).join(base);
+        if chain.len() >= MAX_EXTENDS || chain.contains(&next) {
+            return Err(format!(
+                "{}: extends {} in a chain of more than {MAX_EXTENDS} files or a cycle",
+                path.display(),
+                next.display()
+            ));
+        }
+        chain.push(next);
+    }
+    Ok(sections
+        .into_iter()
+        .rev()
+        .reduce(|(bc, bp), (c, p)| (merged(bc, c), merged(bp, p)))
+        .expect("at least the file itself"))
+}
+
+/// The systems fmu-build writes as SSP archives, each from its scenario file in `scenarios/`:
+/// `PaperScenario.ssp` (`paper.json`), `LightTurbulence.ssp` (`light_turbulence.json`) and
+/// `Aerosonde6Dof.ssp` (`aerosonde_6dof.json`).
+pub fn project_systems(root: &Path) -> Result<Vec<ssp::SystemStructure>, String> {
+    type Build = fn(Section, Section) -> Result<ssp::SystemStructure, String>;
+    let systems: [(&str, Build); 3] = [
+        ("paper.json", ssp::paper_scenario),
+        ("light_turbulence.json", ssp::light_turbulence_scenario),
+        ("aerosonde_6dof.json", ssp::aerosonde_6dof_scenario),
+    ];
+    systems
+        .into_iter()
+        .map(|(file, build)| {
+            let path = root.join(SCENARIOS).join(file);
+            let (controller, plant) = read_scenario(&path)?;
+            build(controller, plant).map_err(|e| format!("{}: {e}", path.display()))
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -259,7 +326,8 @@ mod tests {
     #[test]
     fn the_shipped_set_is_read_and_refusals_name_the_problem() {
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-        aerosonde_6dof_system(&root).expect("examples/aerosonde_6dof.json");
+        let systems = project_systems(&root).expect("scenarios/*.json");
+        assert_eq!(systems.len(), 3);
         for (text, needle) in [
             ("[1, 2]", "expected a JSON object"),
             ("{\"controlr\": {}}", "unknown section \"controlr\""),
@@ -270,6 +338,7 @@ mod tests {
             ("{\"plant\": {\"x\": 1e400}}", "not JSON"),
             ("{\"plant\": {\"x\": NaN}}", "not JSON"),
             ("{\"comment\": 3}", "\"comment\" must be a string"),
+            ("{\"extends\": 3}", "\"extends\" must be a string"),
             ("{\"plant\": []}", "\"plant\" is not an object"),
         ] {
             let e = parameter_sections(text, "set.json").unwrap_err();

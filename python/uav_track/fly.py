@@ -3,7 +3,9 @@
 
 UavPlant.fmu and TrackingController.fmu are connected by name through fmpy (uav_track.master,
 Gauss-Seidel, controller first) and flown from the paper's start, (-60, -40) m at 100 m heading
-north at 15 m/s, along the inclined orbit of eq. (16) in a 3 m/s wind from the west. Writes
+north at 15 m/s, along the inclined orbit of eq. (16) in a 3 m/s wind from the west: the values
+of ``scenarios/paper.json``, the parameter set flown unless ``--params`` (or ``--plant``) names
+another. Writes
 
 * ``<out>/paper_scenario.csv``: every signal of both FMUs at every communication point;
 * ``<out>/paper_scenario.png``: the panels of the paper's Fig. 3 -- top-down view, side view,
@@ -29,7 +31,7 @@ import numpy as np
 
 from uav_track.arguments import OneLineParser, number
 from uav_track.master import Slave, connect_by_name, inclined_orbit as reference, wind_vector
-from uav_track.parameter_sets import ParameterSet, ParameterSetError, read_parameter_set
+from uav_track.parameter_sets import ParameterSet, ParameterSetError, read_parameter_set, scenario_file
 from uav_track.paths import ROOT
 
 # The values of TrackingController's trajectory.kind.
@@ -42,8 +44,23 @@ PLANTS = {"point-mass": "UavPlant.fmu", "6dof": "UavPlant6Dof.fmu", "jsbsim": "J
 
 
 def jsbsim_parameter_file(aircraft):
-    """The controller's parameter set for a JSBSim aircraft (examples/jsbsim_<aircraft>.json)."""
-    return os.path.join(ROOT, "examples", f"jsbsim_{aircraft}.json")
+    """The controller's parameter set for a JSBSim aircraft (scenarios/jsbsim_<aircraft>.json)."""
+    return scenario_file(f"jsbsim_{aircraft}")
+
+
+def paper_scenario() -> ParameterSet:
+    """The paper's scenario, ``scenarios/paper.json``: its gains, orbit, wind and start."""
+    return read_parameter_set(scenario_file("paper"))
+
+
+def wind_of(plant_start):
+    """(speed m/s, from deg) of the steady wind a plant parameter set gives, or None if it gives
+    none (the paper's: (3.0, 270.0))."""
+    given = [plant_start.get(f"environment.wind{c}") for c in ("North", "East")]
+    if all(w is None for w in given):
+        return None
+    wn, we = (float(w or 0.0) for w in given)
+    return math.hypot(wn, we), math.degrees(math.atan2(-we, -wn)) % 360.0
 
 
 class _LoggingSlave(Slave):
@@ -55,14 +72,17 @@ class _LoggingSlave(Slave):
 
 
 def orbit_of(controller_start):
-    """The inclined orbit the controller flies (its trajectory.* parameters, eq. 16 defaults
-    otherwise) and the time of two orbits, s (the paper's 170 s for its orbit)."""
-    names = {"radius": 200.0, "groundSpeed": 15.0, "altitude": 100.0, "altitudeAmplitude": 5.0}
-    v = {k: float(controller_start.get(f"trajectory.{k}", d)) for k, d in names.items()}
+    """The inclined orbit the controller flies (its trajectory.* parameters, the paper's of
+    scenarios/paper.json otherwise: the controller's defaults) and the time of two orbits, s (the
+    paper's 170 s for its orbit)."""
+    names = ("radius", "groundSpeed", "altitude", "altitudeAmplitude")
+    paper = {k: float(paper_scenario().controller[f"trajectory.{k}"]) for k in names}
+    v = {k: float(controller_start.get(f"trajectory.{k}", paper[k])) for k in names}
     orbit = dict(radius=v["radius"], ground_speed=v["groundSpeed"], altitude=v["altitude"],
                  amplitude=v["altitudeAmplitude"])
     two = 4 * math.pi * v["radius"] / v["groundSpeed"]
-    return orbit, (TWO_ORBITS if v["radius"] == 200.0 and v["groundSpeed"] == 15.0 else two)
+    same = v["radius"] == paper["radius"] and v["groundSpeed"] == paper["groundSpeed"]
+    return orbit, (TWO_ORBITS if same else two)
 
 
 def summary(t, position, model_position, saturated, step, orbit=None, two_orbits=TWO_ORBITS, eta_d=None):
@@ -240,15 +260,15 @@ def main(argv=None, prog=None):
                         help="do not tell the controller the latency, the link's hold or the autopilot's lags "
                         "(the paper's law)")
     parser.add_argument("--params", metavar="FILE", default=None,
-                        help="JSON parameter set for the two FMUs (uav_track.parameter_sets.ParameterSet); "
-                        "the options above win over it")
+                        help="JSON parameter set for the two FMUs (uav_track.parameter_sets.ParameterSet; default "
+                        "scenarios/paper.json, the paper's scenario); the options above win over it")
     parser.add_argument("--plant", choices=sorted(PLANTS), default="point-mass",
                         help="the plant FMU: point-mass (UavPlant.fmu, the paper's), 6dof (UavPlant6Dof.fmu, "
-                        "the Aerosonde; --params defaults to examples/aerosonde_6dof.json then) or jsbsim "
+                        "the Aerosonde; --params defaults to scenarios/aerosonde_6dof.json then) or jsbsim "
                         "(JsbsimPlant.fmu, a JSBSim aircraft under its own autopilot; see --aircraft)")
     parser.add_argument("--aircraft", default=None, metavar="NAME",
                         help="--plant jsbsim: the JSBSim aircraft (jsbsim.aircraft; default c172x); --params "
-                        "defaults to examples/jsbsim_NAME.json (c172x, c310)")
+                        "defaults to scenarios/jsbsim_NAME.json (c172x, c310)")
     parser.add_argument("--trajectory", choices=TRAJECTORY_KINDS, default=None,
                         help="trajectory.kind to fly (default: the paper's inclinedOrbit); its "
                              "trajectory.* parameters come from --params")
@@ -259,8 +279,8 @@ def main(argv=None, prog=None):
     parser.add_argument("--fmu-dir", default=os.path.join(ROOT, "target", "fmu"), help="folder of the .fmu files")
     parser.add_argument("--plant-fmu", metavar="PATH", default=None,
                         help="fly this FMI 2.0 or 3.0 Co-Simulation plant instead of --plant's (e.g. a campaign's, a "
-                        "third-party plant through --name-map); the paper's wind is set only if it declares "
-                        "environment.windNorth/East")
+                        "third-party plant through --name-map; --params has no default then); the paper's wind is "
+                        "set only if it declares environment.windNorth/East")
     parser.add_argument("--controller-fmu", metavar="PATH", default=None,
                         help="the controller FMU (default: TrackingController.fmu in --fmu-dir)")
     parser.add_argument("--name-map", metavar="FILE", default=None,
@@ -307,26 +327,29 @@ def main(argv=None, prog=None):
 
     if args.plant == "6dof" and args.params is None:
         # The controller configured for the Aerosonde and its orbit, unless a file is given.
-        args.params = os.path.join(ROOT, "examples", "aerosonde_6dof.json")
+        args.params = scenario_file("aerosonde_6dof")
         print(f"--plant 6dof: parameters from {os.path.relpath(args.params)}")
     if args.plant == "jsbsim" and args.params is None:
         args.params = jsbsim_parameter_file(args.aircraft)
         print(f"--plant jsbsim --aircraft {args.aircraft}: parameters from {os.path.relpath(args.params)}")
+    if args.params is None and args.plant_fmu is None:
+        args.params = scenario_file("paper")
+        print(f"parameters from {os.path.relpath(args.params)}")
     try:
         from_file = read_parameter_set(args.params) if args.params else ParameterSet()
+        paper_wind = wind_of(paper_scenario().plant)
     except ParameterSetError as error:
         parser.error(str(error))
     # The paper's wind unless the parameter file sets one; --wind / --wind-from win over both.
-    file_wind = [from_file.plant.get(f"environment.wind{c}") for c in ("North", "East")]
-    if args.wind is None and args.wind_from is None and any(w is not None for w in file_wind):
-        wn, we = (float(w or 0.0) for w in file_wind)
-        args.wind, args.wind_from = math.hypot(wn, we), math.degrees(math.atan2(-we, -wn)) % 360.0
-    args.wind = 3.0 if args.wind is None else args.wind
-    args.wind_from = 270.0 if args.wind_from is None else args.wind_from
+    file_wind = wind_of(from_file.plant)
+    if args.wind is None and args.wind_from is None and file_wind is not None:
+        args.wind, args.wind_from = file_wind
+    args.wind = paper_wind[0] if args.wind is None else args.wind
+    args.wind_from = paper_wind[1] if args.wind_from is None else args.wind_from
     wn, we = wind_vector(args.wind, args.wind_from)
     plant_start = {"environment.windNorth": wn, "environment.windEast": we}
     if not {"environment.windNorth", "environment.windEast"} <= plant_names:
-        if args.wind != 3.0 or args.wind_from != 270.0:
+        if (args.wind, args.wind_from) != paper_wind:
             parser.error(f"{os.path.basename(plant_fmu)} has no environment.windNorth/East: set its wind in --params")
         plant_start = {}  # another plant: its own wind, or what --params sets
     if args.turbulence:

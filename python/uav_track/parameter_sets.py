@@ -1,9 +1,11 @@
 """Parameter sets: start values for the two FMUs of a closed loop, by variable name, as JSON.
 
-:class:`ParameterSet` is what ``uav-track fly --params FILE``, the identify command's output, the
-campaign report's replay sets and the tests pass around; :func:`read_parameter_set` reads one
-the way the FMUs read a file a parameter names (:func:`read_bounded_text`, also used for the
-campaign specs) and refuses anything else in one line (:class:`ParameterSetError`).
+The project's one parameter-set format: the scenario files in ``scenarios/`` (the paper's, each
+aircraft's; fmu-build reads the same files for the SSP archives), ``uav-track fly --params FILE``,
+the identify command's output, a campaign spec's ``[scenario] parameters`` and the campaign
+report's replay sets. :class:`ParameterSet` is what they pass around; :func:`read_parameter_set`
+reads one the way the FMUs read a file a parameter names (:func:`read_bounded_text`, also used
+for the campaign specs) and refuses anything else in one line (:class:`ParameterSetError`).
 """
 
 from __future__ import annotations
@@ -15,11 +17,27 @@ from typing import Any
 
 import numpy as np
 
+from uav_track.paths import ROOT
+
+#: The folder of the scenario files (one parameter set each).
+SCENARIOS = os.path.join(ROOT, "scenarios")
+#: How many files a chain of ``extends`` may name (a cycle is refused, not followed); as
+#: fmu-build's ``MAX_EXTENDS``.
+MAX_EXTENDS = 8
+
+
+def scenario_file(name: str) -> str:
+    """The path of ``scenarios/<name>.json`` (``paper``, ``light_turbulence``, ``aerosonde_6dof``,
+    ``jsbsim_c172x``, ...)."""
+    return os.path.join(SCENARIOS, f"{name}.json")
+
 __all__ = [
     "ParameterSet",
     "ParameterSetError",
     "read_parameter_set",
     "write_parameter_set",
+    "scenario_file",
+    "SCENARIOS",
     "read_bounded_text",
     "finite_number",
     "MAX_FILE_BYTES",
@@ -34,12 +52,14 @@ class ParameterSet:
 
         {
           "comment": "what these values are for, where they came from",
+          "extends": "paper.json",
           "controller": {"link.latency": 1.6, "ell": 0.1},
           "plant": {"environment.windEast": 3.0}
         }
 
     ``controller`` and ``plant`` map variable names (as in ``docs`` / the model descriptions) to
-    numbers, booleans or strings; both are optional. ``uav-track fly --params FILE`` and
+    numbers, booleans or strings; both are optional. ``extends`` (optional) names another set,
+    relative to this file's folder, whose values are read first: this file's win. ``uav-track fly --params FILE`` and
     ``connect_by_name(**parameter_set.start_values())`` take it. Values given on the command line
     win over the file.
     """
@@ -136,9 +156,29 @@ def _short(value: Any) -> str:
 
 
 def read_parameter_set(path: str) -> ParameterSet:
-    """Reads a :class:`ParameterSet` JSON file; raises :class:`ParameterSetError` naming the file
-    and the problem (missing, not a regular file, over :data:`MAX_FILE_BYTES`, not UTF-8, not
-    JSON, unknown section, a value that is not a finite number, a boolean or a string)."""
+    """Reads a :class:`ParameterSet` JSON file, and the files it extends; raises
+    :class:`ParameterSetError` naming the file and the problem (missing, not a regular file, over
+    :data:`MAX_FILE_BYTES`, not UTF-8, not JSON, unknown section, a value that is not a finite
+    number, a boolean or a string, a chain of ``extends`` that is too long or a cycle)."""
+    chain = [os.path.abspath(path)]
+    own, base = _read_one(path)
+    sets = [own]
+    while base is not None:
+        file = os.path.join(os.path.dirname(chain[-1]), base)
+        if len(chain) >= MAX_EXTENDS or os.path.abspath(file) in chain:
+            raise ParameterSetError(f"{path}: extends {file} in a chain of more than {MAX_EXTENDS} files or a cycle")
+        chain.append(os.path.abspath(file))
+        parent, base = _read_one(file)
+        sets.append(parent)
+    result = sets.pop()
+    while sets:
+        result = result.merged(sets.pop())
+    result.comment = own.comment
+    return result
+
+
+def _read_one(path: str) -> tuple[ParameterSet, str | None]:
+    """One parameter-set file and the file it extends (None: none)."""
     import json
 
     text = read_bounded_text(path, ParameterSetError)
@@ -152,9 +192,10 @@ def read_parameter_set(path: str) -> ParameterSet:
         raise ParameterSetError(f"{path}: not JSON this reader takes: {str(e).splitlines()[0]}") from None
     if not isinstance(data, dict):
         raise ParameterSetError(f"{path}: expected a JSON object with 'controller' and/or 'plant'")
-    unknown = sorted(set(data) - {"controller", "plant", "comment"})
+    unknown = sorted(set(data) - {"controller", "plant", "comment", "extends"})
     if unknown:
-        raise ParameterSetError(f"{path}: unknown section {unknown[0]!r} (sections: controller, plant, comment)")
+        raise ParameterSetError(f"{path}: unknown section {unknown[0]!r} (sections: controller, plant, comment, "
+                                "extends)")
     sections = {}
     for section in ("controller", "plant"):
         values = data.get(section, {})
@@ -165,10 +206,10 @@ def read_parameter_set(path: str) -> ParameterSet:
                 raise ParameterSetError(f"{path}: {section}.{_name(name)} = {_short(value)} is not a finite number, "
                                         "a boolean or a string")
         sections[section] = dict(values)
-    comment = data.get("comment", "")
-    if not isinstance(comment, str):
-        raise ParameterSetError(f"{path}: 'comment' must be a string")
-    return ParameterSet(comment=comment, **sections)
+    for key in ("comment", "extends"):
+        if not isinstance(data.get(key, ""), str):
+            raise ParameterSetError(f"{path}: '{key}' must be a string")
+    return ParameterSet(comment=data.get("comment", ""), **sections), data.get("extends")
 
 
 def write_parameter_set(path: str, parameters: ParameterSet) -> None:

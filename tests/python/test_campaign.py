@@ -414,7 +414,7 @@ plant = "{plant}"
 controller = "{controller}"
 {name_map}
 [scenario]
-step = 0.2
+{parameters}step = 0.2
 duration = 60.0
 settle = 30.0
 bound = 10.0
@@ -428,14 +428,6 @@ seed = 4
 [factors]
 {factors}
 """
-
-
-def _aerosonde_fixed() -> str:
-    import json
-
-    with open(ROOT / "examples" / "aerosonde_6dof.json") as f:
-        p = json.load(f)
-    return "".join(f'"{side}.{k}" = {v!r}\n' for side in ("controller", "plant") for k, v in p[side].items())
 
 
 @pytest.fixture(scope="module")
@@ -457,12 +449,14 @@ def test_every_replay_command_flies_the_campaigns_plant_and_reproduces_its_figur
     from uav_track.campaign import report as campaign_report
     from uav_track.fly import orbit_of
 
-    name_map = {}
+    name_map, parameters = {}, ""
     if plant == "point-mass":
         fmu, fixed = plant_fmu, '"plant.environment.turbulence" = true\n'
         factors = '"wind.speed" = [2, 5]\n"wind.from" = [135]\n'
     elif plant == "6dof":
-        fmu, fixed = plant_6dof_fmu, _aerosonde_fixed()
+        # The Aerosonde's scenario file, its wind replaced by the factors'.
+        fmu, fixed = plant_6dof_fmu, ""
+        parameters = f'parameters = "{ROOT / "scenarios" / "aerosonde_6dof.json"}"\n'
         factors = '"wind.speed" = [1, 4]\n"wind.from" = [90]\n'
     else:
         pytest.importorskip("pythonfmu")
@@ -473,7 +467,8 @@ def test_every_replay_command_flies_the_campaigns_plant_and_reproduces_its_figur
         factors = '"plant.wind_east" = [1.0, 3.0]\n"plant.wind_north" = [-2.0]\n'
     table = "[name_map]\n" + "".join(f'"{k}" = "{v}"\n' for k, v in name_map.items()) if name_map else ""
     spec = tmp_path / "spec.toml"
-    spec.write_text(REPLAY_SPEC.format(plant=fmu, controller=controller_fmu, name_map=table, fixed=fixed, factors=factors))
+    spec.write_text(REPLAY_SPEC.format(plant=fmu, controller=controller_fmu, name_map=table, fixed=fixed, factors=factors,
+                                        parameters=parameters))
     out = tmp_path / "results.csv"
     c = campaign_spec.load(str(spec))
     summary = campaign.run_campaign(c, str(out), scheduler=one_worker, progress=False, log=lambda s: None)

@@ -100,7 +100,7 @@ def test_main_job_flies_the_6dof_plant_with_its_parameter_set(tmp_path, built_fm
         capture_output=True, text=True, timeout=120,
     )
     assert run.returncode == 0, run.stderr
-    assert "parameters from examples/aerosonde_6dof.json" in run.stdout
+    assert "parameters from scenarios/aerosonde_6dof.json" in run.stdout
     header = (tmp_path / "paper_scenario.csv").read_text().splitlines()[0]
     # The 6-DOF plant's own outputs were recorded.
     assert "angleOfAttack" in header and "surface.elevator" in header, header

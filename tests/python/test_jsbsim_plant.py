@@ -201,7 +201,7 @@ def test_another_autopilot_file_is_flown(jsbsim_fmu, tmp_path):
 
 def test_closed_loop_with_the_tracking_controller_converges_on_the_c172(jsbsim_fmu, controller_fmu):
     # The c172x parameter set, nothing told about the autopilot, from 1.7 km off the reference.
-    parameters = read_parameter_set(str(ROOT / "examples" / "jsbsim_c172x.json"))
+    parameters = read_parameter_set(str(ROOT / "scenarios" / "jsbsim_c172x.json"))
     plant = {**parameters.plant, "initial.north": -1000.0, "initial.east": -600.0}
     result = connect_by_name(jsbsim_fmu, controller_fmu, step=0.2, duration=250.0,
                              plant_start=plant, controller_start=parameters.controller,
@@ -238,7 +238,7 @@ TABLE = [str(ROOT / "examples" / "real_aircraft.py")]
 
 @pytest.mark.parametrize("command, arguments, says", [
     (MAIN_JOB, ["--aircraft", "c172x"], "--aircraft names a JSBSim aircraft: use it with --plant jsbsim"),
-    (MAIN_JOB, ["--plant", "jsbsim", "--aircraft", "c999"], "no parameter set examples/jsbsim_c999.json"),
+    (MAIN_JOB, ["--plant", "jsbsim", "--aircraft", "c999"], "no parameter set scenarios/jsbsim_c999.json"),
     (MAIN_JOB, ["--plant", "jsbsim", "--turbulence"], "no --turbulence or --latency"),
     (MAIN_JOB, ["--plant", "jsbsim", "--autopilot", "fast"], "the jsbsim plant has its own"),
     (TABLE, ["--aircraft", "c999"], "invalid choice: 'c999'"),
@@ -260,7 +260,7 @@ def test_the_main_job_flies_the_c310(jsbsim_fmu, controller_fmu, tmp_path):
                           "--fmu-dir", str(fmus), "--out", str(tmp_path / "out")],
                          capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stderr
-    assert "parameters from examples/jsbsim_c310.json" in run.stdout
+    assert "parameters from scenarios/jsbsim_c310.json" in run.stdout
     assert "all signals finite: True" in run.stdout
     assert (tmp_path / "out" / "paper_scenario.csv").is_file()
 
@@ -272,7 +272,7 @@ def test_a_flight_that_cannot_trim_says_why_in_one_line(jsbsim_fmu, controller_f
     shutil.copy(controller_fmu, fmus)
     # The c310 with the c172's parameter set starts at 45 m/s, where JSBSim does not trim it.
     run = subprocess.run([sys.executable, *MAIN_JOB, "--plant", "jsbsim", "--aircraft", "c310", "--duration", "5",
-                          "--params", str(ROOT / "examples" / "jsbsim_c172x.json"),
+                          "--params", str(ROOT / "scenarios" / "jsbsim_c172x.json"),
                           "--fmu-dir", str(fmus), "--out", str(tmp_path / "out")],
                          capture_output=True, text=True, timeout=300)
     assert run.returncode == 1
@@ -287,7 +287,7 @@ def test_libcosim_flies_it_with_the_controller(jsbsim_fmu, controller_fmu):
 
     from test_libcosim import Execution
 
-    parameters = read_parameter_set(str(ROOT / "examples" / "jsbsim_c172x.json"))
+    parameters = read_parameter_set(str(ROOT / "scenarios" / "jsbsim_c172x.json"))
     ex = Execution()
     try:
         ex.add(jsbsim_fmu, "plant")

@@ -1,7 +1,7 @@
 """UavPlant6Dof.fmu through fmpy: validation, the 60 s trim hold, the three step responses of
 issue 12 (course 90 deg, altitude +20 m, airspeed +5 m/s: rise time, overshoot, limits), the
 trim failures at initialization, and the controller configured for the Aerosonde
-(examples/aerosonde_6dof.json) flying its orbit through uav_track.master.
+(scenarios/aerosonde_6dof.json) flying its orbit through uav_track.master.
 
 The aircraft starts trimmed, level, heading north at 25 m/s and 100 m; commands are start
 values, so each response is a step at t = 0. Figures are printed in the pytest summary
@@ -138,9 +138,9 @@ def test_no_trim_is_an_error_naming_the_condition(plant_6dof_fmu, airspeed, cond
 
 def test_the_controller_configured_for_the_aerosonde_flies_its_orbit(plant_6dof_fmu, controller_fmu,
                                                                        figures):
-    # examples/aerosonde_6dof.json: R = 400 m at 25 m/s, a start 320 m outside the orbit, 3 m/s
+    # scenarios/aerosonde_6dof.json: R = 400 m at 25 m/s, a start 320 m outside the orbit, 3 m/s
     # of wind from the west, the paper's 5 Hz link; uncompensated (the controller's defaults).
-    params = read_parameter_set(str(ROOT / "examples" / "aerosonde_6dof.json"))
+    params = read_parameter_set(str(ROOT / "scenarios" / "aerosonde_6dof.json"))
     plant_start = {**params.plant, "environment.windEast": 3.0}
     r = connect_by_name(plant_6dof_fmu, controller_fmu, step=0.2, duration=400.0,
                         plant_start=plant_start, controller_start=params.controller)
@@ -162,7 +162,7 @@ def test_the_controller_configured_for_the_aerosonde_flies_its_orbit(plant_6dof_
 def orbit_flight(plant_6dof_fmu, controller_fmu, plant_extra, controller_extra):
     """The Aerosonde parameter set's orbit: the result, and which samples are after two orbits
     with their distance to the orbit."""
-    params = read_parameter_set(str(ROOT / "examples" / "aerosonde_6dof.json"))
+    params = read_parameter_set(str(ROOT / "scenarios" / "aerosonde_6dof.json"))
     c = {**params.controller, **controller_extra}
     r = connect_by_name(plant_6dof_fmu, controller_fmu, step=0.2, duration=400.0,
                         plant_start={**params.plant, "environment.windEast": 3.0, **plant_extra},
@@ -213,7 +213,7 @@ def test_estimating_the_lags_online_leaves_the_type_2_loops_unled(plant_6dof_fmu
     # Issue 8c: the course and altitude loops integrate their error (no steady lag behind a ramp).
     # The estimator once ran the altitude constant to its 30 s limit (237 m max / 164 m RMS); it
     # must find no lag there and fly close to the uncompensated orbit (1.65 m).
-    params = read_parameter_set(str(ROOT / "examples" / "aerosonde_6dof.json"))
+    params = read_parameter_set(str(ROOT / "scenarios" / "aerosonde_6dof.json"))
     c = {**params.controller, "autopilot.estimateLag": True}
     r = connect_by_name(plant_6dof_fmu, controller_fmu, step=0.2, duration=400.0,
                         plant_start={**params.plant, "environment.windEast": 3.0}, controller_start=c)

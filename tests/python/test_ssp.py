@@ -36,7 +36,7 @@ SSP_DIR = FMU_DIR.parent / "ssp"
 PAPER = SSP_DIR / "PaperScenario.ssp"
 TURBULENCE = SSP_DIR / "LightTurbulence.ssp"
 AEROSONDE = SSP_DIR / "Aerosonde6Dof.ssp"
-AEROSONDE_PARAMS = ROOT / "examples" / "aerosonde_6dof.json"
+AEROSONDE_PARAMS = ROOT / "scenarios" / "aerosonde_6dof.json"
 NS = 1_000_000_000
 TWO_ORBITS = 170.0
 NSD = {
@@ -207,7 +207,7 @@ def aerosonde_main_job_figure(plant_6dof_fmu, controller_fmu) -> tuple[float, fl
 
 
 def aerosonde_distance(t, north, east, down):
-    """Distance to the orbit of examples/aerosonde_6dof.json (eq. 16 with its R, V_g, h, h_c)."""
+    """Distance to the orbit of scenarios/aerosonde_6dof.json (eq. 16 with its R, V_g, h, h_c)."""
     c = read_parameter_set(str(AEROSONDE_PARAMS)).controller
     eta_d = inclined_orbit(t, radius=c["trajectory.radius"], ground_speed=c["trajectory.groundSpeed"],
                            altitude=c["trajectory.altitude"], amplitude=c["trajectory.altitudeAmplitude"])

@@ -16,7 +16,8 @@
 //!
 //! `components.rs` the FMUs of a system and their connections by name, `ssv.rs` parameter
 //! sets and their `.ssv` documents, `ssd.rs` the system and its `SystemStructure.ssd`,
-//! `xml.rs` what both documents share (units, escaping), `scenarios.rs` the project's systems.
+//! `xml.rs` what both documents share (units, escaping), `scenarios.rs` the project's systems
+//! (their values from the scenario files, `scenarios/*.json`).
 
 mod components;
 mod scenarios;
@@ -26,8 +27,7 @@ mod xml;
 
 pub use components::{connections_by_name, Component, Connection};
 pub use scenarios::{
-    aerosonde_6dof_scenario, closed_loop, closed_loop_of, light_turbulence_plant_parameters,
-    light_turbulence_scenario, paper_controller_parameters, paper_plant_parameters, paper_scenario,
+    aerosonde_6dof_scenario, closed_loop_of, light_turbulence_scenario, paper_scenario,
     AEROSONDE_6DOF_DURATION,
 };
 pub use ssd::SystemStructure;

@@ -1,11 +1,39 @@
+use std::path::Path;
+
 use uav_track_fmu::fmu::{Model, Variable};
 use uav_track_fmu::models::{TrackingControllerFmu, UavPlantFmu};
 
 use super::*;
+use crate::parameter_set::{read_scenario, SCENARIOS};
+
+/// The system `build` makes of `scenarios/<file>`.
+fn from_file(
+    file: &str,
+    build: fn(
+        crate::parameter_set::Section,
+        crate::parameter_set::Section,
+    ) -> Result<SystemStructure, String>,
+) -> SystemStructure {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join(SCENARIOS)
+        .join(file);
+    let (controller, plant) = read_scenario(&path).unwrap();
+    build(controller, plant).unwrap()
+}
+
+fn paper() -> SystemStructure {
+    from_file("paper.json", paper_scenario)
+}
+
+/// The parameter set bound first to `component`.
+fn set_of(s: &SystemStructure, component: &str) -> ParameterSet {
+    s.bindings.iter().find(|(c, _)| *c == component).unwrap().1[0].clone()
+}
 
 #[test]
 fn the_closed_loop_has_the_twelve_connections_by_name() {
-    let s = paper_scenario();
+    let s = paper();
     assert_eq!(s.connections.len(), 12);
     for g in ["position", "velocity", "wind"] {
         for a in ["north", "east", "down"] {
@@ -36,39 +64,56 @@ fn paper_sets_are_the_fmu_defaults_but_for_the_wind() {
             assert_eq!(v.start == value, !differs.contains(&name), "{name}");
         }
     };
+    let s = paper();
     check(
-        &paper_controller_parameters(),
+        &set_of(&s, "controller"),
         TrackingControllerFmu::VARIABLES,
         &[],
     );
     check(
-        &paper_plant_parameters(),
+        &set_of(&s, "plant"),
         UavPlantFmu::VARIABLES,
         &["environment.windEast"],
+    );
+    // light_turbulence.json extends paper.json: the paper's values, then the turbulence.
+    let t = from_file("light_turbulence.json", light_turbulence_scenario);
+    let (paper_plant, turbulent) = (set_of(&s, "plant"), set_of(&t, "plant"));
+    assert_eq!(
+        turbulent.values[..paper_plant.values.len()],
+        paper_plant.values
+    );
+    assert_eq!(turbulent.values.len(), paper_plant.values.len() + 3);
+    assert_eq!(
+        set_of(&t, "controller").values,
+        set_of(&s, "controller").values
     );
 }
 
 #[test]
 fn parameter_sets_are_typed_by_the_declaration_and_checked() {
     let plant = Component::of::<UavPlantFmu>("plant");
-    let ssv = light_turbulence_plant_parameters().to_ssv(&plant).unwrap();
+    let turbulent = set_of(
+        &from_file("light_turbulence.json", light_turbulence_scenario),
+        "plant",
+    );
+    let ssv = turbulent.to_ssv(&plant).unwrap();
     assert!(ssv
         .contains("<ssv:Parameter name=\"environment.turbulence\"><ssv:Boolean value=\"true\"/>"));
     assert!(ssv.contains("<ssv:Integer value=\"1\"/>"));
     assert!(ssv.contains("<ssv:Real value=\"3.0\" unit=\"m/s\"/>"));
     assert!(ssv.contains("<ssc:Unit name=\"m/s\"><ssc:BaseUnit m=\"1\" s=\"-1\"/>"));
-    let mut bad = paper_plant_parameters();
+    let mut bad = set_of(&paper(), "plant");
     bad.values.push(("k1", 0.2));
     let e = bad.to_ssv(&plant).unwrap_err();
     assert!(e.contains("plant has no parameter \"k1\""), "{e}");
-    let mut bad = paper_plant_parameters();
+    let mut bad = set_of(&paper(), "plant");
     bad.values[1].1 = 1e9;
     let e = bad.to_ssv(&plant).unwrap_err();
     assert!(
         e.contains("environment.windEast") && e.contains("outside"),
         "{e}"
     );
-    let mut s = paper_scenario();
+    let mut s = paper();
     s.connections[0].end_connector = "command.airspeed";
     assert!(s.to_ssd().unwrap_err().contains("does not join"));
 }
@@ -79,14 +124,16 @@ fn the_6dof_scenario_joins_the_aerosonde_by_the_same_twelve_names() {
         ("trajectory.radius".to_string(), 400.0),
         ("trajectory.groundSpeed".to_string(), 25.0),
     ];
-    let plant = vec![("initial.north".to_string(), -600.0)];
+    let plant = vec![
+        ("environment.windEast".to_string(), 3.0),
+        ("initial.north".to_string(), -600.0),
+    ];
     let s = aerosonde_6dof_scenario(controller.clone(), plant).unwrap();
     assert_eq!(s.connections.len(), 12);
     assert_eq!(s.components[0].source, "resources/UavPlant6Dof.fmu");
     assert_eq!(s.experiment, (0.0, 400.0, 0.2));
     let docs = s.documents().unwrap();
     let ssv = |name: &str| &docs.iter().find(|(p, _)| p.ends_with(name)).unwrap().1;
-    // The main job's wind is added when the file sets none.
     let plant_ssv = ssv("AerosondePlant.ssv");
     assert!(plant_ssv.contains(
         "<ssv:Parameter name=\"environment.windEast\"><ssv:Real value=\"3.0\" unit=\"m/s\"/>"

@@ -9,6 +9,7 @@ A spec is a TOML file (``examples/campaign_winds.toml`` is the documented exampl
     [name_map]                    # optional: controller-side name = plant-side name (connect_by_name)
 
     [scenario]
+    parameters = "../scenarios/paper.json"   # optional: the parameter set every run starts from
     step = 0.2                    # communication step h (s)
     duration = 300.0              # flight time (s)
     settle = 170.0                # the metrics look at t >= settle (s)
@@ -20,7 +21,7 @@ A spec is a TOML file (``examples/campaign_winds.toml`` is the documented exampl
     runs = 200                    # random / lhs only
     seed_to = ["plant.environment.turbulenceSeed"]   # optional: parameters given each run's seed
 
-    [fixed]                       # the same start value in every run
+    [fixed]                       # the same start value in every run (over the scenario file's)
     "plant.environment.turbulence" = true
 
     [factors]                     # what varies
@@ -28,6 +29,10 @@ A spec is a TOML file (``examples/campaign_winds.toml`` is the documented exampl
     "wind.from" = { range = [0, 315], step = 45 }               # a range: step, count, or integers
     "controller.ell" = { distribution = "uniform", low = 0.05, high = 0.2 }   # random / lhs
 
+``scenario.parameters`` names a parameter-set file (``scenarios/*.json``, relative to the spec;
+the format of :mod:`uav_track.parameter_sets`): its values are every run's start values, under
+``[fixed]`` and the factors, which win over them (a wind or mismatch factor over the file's
+``environment.wind*`` or ``airframe.*`` of the plant).
 Parameter names are ``plant.<variable>`` or ``controller.<variable>`` (the variable names of the
 model descriptions, ``docs/interface.md``, "Parameter files and campaigns"); values are typed by each variable's
 declared type (Real, Integer, Boolean, String) and checked against its declared min and max.
@@ -62,7 +67,7 @@ import numpy as np
 from fmpy import read_model_description
 
 from uav_track.master import wind_vector
-from uav_track.parameter_sets import finite_number, read_bounded_text
+from uav_track.parameter_sets import ParameterSetError, finite_number, read_bounded_text, read_parameter_set
 
 SECTIONS = ("fmus", "name_map", "scenario", "sampling", "fixed", "factors")
 SCENARIO_DEFAULTS = {"step": 0.2, "duration": 300.0, "settle": 170.0, "bound": 10.0}
@@ -77,6 +82,12 @@ DERIVED = {
     "mismatch.drag": ("1", "plant airframe.parasiticDrag / controller airframe.parasiticDrag"),
 }
 _MISMATCH = {"mismatch.mass": "airframe.mass", "mismatch.drag": "airframe.parasiticDrag"}
+#: Derived factor -> the parameters it sets.
+_SETS = {
+    "wind.speed": ("plant.environment.windNorth", "plant.environment.windEast"),
+    "wind.from": ("plant.environment.windNorth", "plant.environment.windEast"),
+    **{derived: (f"plant.{variable}",) for derived, variable in _MISMATCH.items()},
+}
 #: Most runs a campaign may have, and so most levels of one factor: a typo such as step = 1e-9
 #: is refused at once instead of enumerating 10^9 levels (at ~8 runs/s a worker, 100 000 runs
 #: are 3.5 h on one worker).
@@ -124,6 +135,8 @@ class Campaign:
     runs: list[Run]
     plant_vars: dict = field(repr=False, default_factory=dict)
     controller_vars: dict = field(repr=False, default_factory=dict)
+    #: The scenario file every run starts from (``scenario.parameters``), None without one.
+    parameters: str | None = None
 
     @property
     def factor_names(self) -> list[str]:
@@ -318,9 +331,13 @@ def load(path: str, seed: int | None = None) -> Campaign:
             raise SpecError(f"{at('name_map', ours)}: name_map maps {ours!r} to {theirs!r}, which the plant FMU does not have")
 
     scenario = dict(SCENARIO_DEFAULTS)
+    parameters = data.get("scenario", {}).get("parameters")
     for key, value in data.get("scenario", {}).items():
+        if key == "parameters":
+            continue
         if key not in SCENARIO_DEFAULTS:
-            raise SpecError(f"{at('scenario', key)}: unknown key scenario.{key} ({', '.join(SCENARIO_DEFAULTS)})")
+            raise SpecError(f"{at('scenario', key)}: unknown key scenario.{key} "
+                            f"({', '.join(SCENARIO_DEFAULTS)}, parameters)")
         if not finite_number(value):
             raise SpecError(f"{at('scenario', key)}: scenario.{key} must be a finite number, got {value!r}")
         scenario[key] = float(value)
@@ -373,6 +390,21 @@ def load(path: str, seed: int | None = None) -> Campaign:
         if v is None or v.type != "Integer":
             raise SpecError(f"{at('sampling', 'seed_to')}: seed_to names Integer parameters; {name} is not one")
 
+    base = {}
+    if parameters is not None:
+        where = at("scenario", "parameters")
+        if not isinstance(parameters, str):
+            raise SpecError(f"{where}: scenario.parameters must be a path in quotes")
+        parameters = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(path)), parameters))
+        try:
+            from_file = read_parameter_set(parameters)
+        except ParameterSetError as e:
+            raise SpecError(f"{where}: {e}") from None
+        for side in ("plant", "controller"):
+            for variable, value in getattr(from_file, side).items():
+                name = f"{side}.{variable}"
+                base[name] = typed(value, target(name, f"{where}: {parameters}"), f"{where}: {parameters}")
+
     fixed = {}
     for name, value in _flatten(data.get("fixed", {})).items():
         where = at("fixed", name)
@@ -391,9 +423,7 @@ def load(path: str, seed: int | None = None) -> Campaign:
 
     # Derived factors may not fight the parameters they set.
     given = set(fixed) | {f.name for f in factors}
-    for derived, sets in (("wind.speed", ["plant.environment.windNorth", "plant.environment.windEast"]),
-                          ("wind.from", ["plant.environment.windNorth", "plant.environment.windEast"]),
-                          ("mismatch.mass", ["plant.airframe.mass"]), ("mismatch.drag", ["plant.airframe.parasiticDrag"])):
+    for derived, sets in _SETS.items():
         if derived in given:
             for name in sets:
                 if name in given:
@@ -402,6 +432,11 @@ def load(path: str, seed: int | None = None) -> Campaign:
                     raise SpecError(f"{at('factors', derived) if derived not in fixed else at('fixed', derived)}: {derived} sets {name}, which the plant FMU does not have")
             if derived.startswith("mismatch.") and _MISMATCH[derived] not in cvars:
                 raise SpecError(f"{at('factors', derived)}: {derived} needs controller.{_MISMATCH[derived]}, which the controller FMU does not have")
+    # The scenario file's values the derived factors set instead.
+    for derived, sets in _SETS.items():
+        if derived in given:
+            for name in sets:
+                base.pop(name, None)
     if ("wind.speed" in given) != ("wind.from" in given):
         missing = "wind.from" if "wind.speed" in given else "wind.speed"
         where = at("factors", "wind.speed" if "wind.speed" in given else "wind.from")
@@ -416,7 +451,7 @@ def load(path: str, seed: int | None = None) -> Campaign:
     runs = []
     for index, inputs in enumerate(samples):
         run_seed = int(np.random.SeedSequence([campaign_seed, index]).generate_state(1)[0]) % 2147483647
-        values = {**fixed, **inputs}
+        values = {**base, **fixed, **inputs}
         plant, controller = {}, {}
         for name, value in values.items():
             if name in DERIVED:
@@ -443,7 +478,7 @@ def load(path: str, seed: int | None = None) -> Campaign:
                 chosen[variable] = typed(value, sides[side][variable], f"{where}: run {index}")
         runs.append(Run(index, run_seed, dict(inputs), plant, controller))
     return Campaign(path, plant_fmu, controller_fmu, dict(name_map), scenario, method, campaign_seed,
-                    factors, fixed, runs, pvars, cvars)
+                    factors, fixed, runs, pvars, cvars, parameters)
 
 
 def _derived_value(name: str, value: Any, where: str) -> float:
