@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import base64
 import csv
-import html
 import json
 import math
 import os
@@ -336,59 +335,15 @@ def write_report(results: str, out: str | None = None) -> str:
     passed = sum(r["pass"] == "true" for r in rows)
     worst = _worst(rows)
     shown, fixed = inputs_shown(rows, meta)
-    e = html.escape
-    parts = [
-        "<!doctype html><meta charset='utf-8'><title>campaign report</title>",
-        "<style>body{font-family:sans-serif;margin:2em;max-width:80em}table{border-collapse:collapse;font-size:12px}"
-        "td,th{border:1px solid #ccc;padding:2px 5px;text-align:right}th{font-weight:normal;background:#f4f4f4;"
-        "max-width:9em;overflow-wrap:anywhere}td.text{text-align:left;max-width:40em;overflow-wrap:anywhere}"
-        "code{font-size:12px;overflow-wrap:anywhere}.wide{overflow-x:auto}</style>",
-        f"<h1>Campaign {e(os.path.basename(meta['spec']))}</h1>",
-        f"<p>{len(rows)} runs ({e(meta['method'])}, seed {meta['seed']}), {scenario['duration']:g} s at h = {scenario['step']:g} s; "
-        f"{len(rows) - len(ok)} failed; <b>pass rate {100.0 * passed / len(rows):.1f} %</b> "
-        f"(max distance after {scenario['settle']:g} s &le; {scenario['bound']:g} m). "
-        f"Results: <code>{e(os.path.abspath(results))}</code>; campaign {e(meta['fingerprint'])}.</p>",
-    ]
-    if fixed:
-        parts.append("<p>Set in every run: " + ", ".join(f"<code>{e(c)} = {e(_cell_text(v))}</code>" for c, v in fixed.items())
-                     + ".</p>")
-    changed = _changed_fmus(rows, meta)
-    if changed:
-        parts.append("<p><b>Warning:</b> " + ", ".join(f"<code>{e(c)}</code>" for c in changed)
-                     + " changed since the campaign (another GUID): the replays below may not reproduce it.</p>")
-    if len(d):
-        q = np.percentile(d, [50, 90, 99, 100])
-        parts.append(f"<p>max distance over the runs that flew: median {_distance(q[0])} m, 90 % {_distance(q[1])} m, "
-                     f"99 % {_distance(q[2])} m, largest {_distance(q[3])} m.</p>")
     wind = wind_map(rows, meta)
     if wind is not None:
         speeds, directions, runs, n_passed = wind
-        parts.append("<h3>pass rate by wind speed and direction</h3><table><tr><th>speed (m/s) \\ from (deg)</th>"
-                     + "".join(f"<th>{e(x)}</th>" for x in directions) + "</tr>")
-        for i, speed in enumerate(speeds):
-            cells = []
-            for j in range(len(directions)):
-                if runs[i, j]:
-                    rate = n_passed[i, j] / runs[i, j]
-                    cells.append(f"<td style='background:hsl({120 * rate:.0f},60%,78%)' title='{n_passed[i, j]} of "
-                                 f"{runs[i, j]}'>{100 * rate:.0f} %</td>")
-                else:
-                    cells.append("<td></td>")
-            parts.append(f"<tr><th>{e(speed)}</th>{''.join(cells)}</tr>")
-        parts.append("</table>")
-    for name, table in by_factor(rows, meta).items():
-        parts.append(f"<h3>by {e(name)}</h3><table><tr><th>{e(name)}</th><th>runs</th><th>passed</th>"
-                     "<th>median max distance (m)</th><th>largest (m)</th></tr>")
-        for level, n, p, med, mx in table:
-            parts.append(f"<tr><td>{e(level)}</td><td>{n}</td><td>{p} ({100.0 * p / n:.0f} %)</td><td>{_distance(med)}</td>"
-                         f"<td>{_distance(mx)}</td></tr>")
-        parts.append("</table>")
-    with open(png, "rb") as f:
-        parts.append(f"<img alt='report' style='max-width:100%' src='data:image/png;base64,{base64.b64encode(f.read()).decode()}'>")
-    parts.append("<h2>The ten worst runs that flew</h2><div class='wide'><table><tr><th>run</th><th>max distance (m)</th>"
-                 "<th>RMS (m)</th><th>inside the bound from (s)</th><th>saturated (s)</th><th>airspeed command (m/s)</th>"
-                 + "".join(f"<th>{e(c)}</th>" for c in shown) + "</tr>")
-    commands = []
+        wind = {"directions": directions, "rows": [
+            (speed, [{"hue": f"{120 * n_passed[i, j] / runs[i, j]:.0f}", "passed": n_passed[i, j], "runs": runs[i, j],
+                      "percent": f"{100 * n_passed[i, j] / runs[i, j]:.0f}"} if runs[i, j] else None
+                     for j in range(len(directions))])
+            for i, speed in enumerate(speeds)]}
+    commands, worst_rows = [], []
     declared = _declared(meta["plant_fmu"]), _declared(meta["controller_fmu"])
     for r in worst:
         path, command = _replay(r, meta, os.path.join(out, "replay"), scenario, declared)
@@ -396,29 +351,40 @@ def write_report(results: str, out: str | None = None) -> str:
         enter = _number(r["time_to_bound"])
         saturated = _number(r["saturation_time"])
         lo, hi = _number(r["airspeed_command_min"]), _number(r["airspeed_command_max"])
-        parts.append(f"<tr><td>{r['run']}</td><td>{_distance(_number(r['max_distance']))}</td>"
-                     f"<td>{_distance(_number(r['rms_distance']))}</td>"
-                     f"<td>{'never' if math.isnan(enter) else f'{enter:.1f}'}</td>"
-                     f"<td>{'-' if math.isnan(saturated) else f'{saturated:.1f}'}</td>"
-                     f"<td>{'-' if math.isnan(lo) else f'{lo:.1f}&ndash;{hi:.1f}'}</td>"
-                     + "".join(f"<td>{e(_cell_text(r.get(c, '')))}</td>" for c in shown) + "</tr>")
-    parts.append("</table></div><h2>Replaying one run alone (the main job: its Fig. 3 panels and CSV; from the repository root)</h2><ul>")
-    for run, command in commands:
-        parts.append(f"<li>run {run}: <code>{e(command)}</code></li>")
-    parts.append("</ul><p>Each command flies the campaign's plant and controller FMUs (<code>--plant-fmu</code>, "
-                 "<code>--controller-fmu</code>) through its name map (<code>--name-map</code>) at its step and "
-                 "duration; the parameter files hold every parameter the campaign set for that run, the plant's "
-                 "wind and the controller's <code>link.hold</code>.</p>")
+        worst_rows.append({"run": r["run"], "max_distance": _distance(_number(r["max_distance"])),
+                           "rms": _distance(_number(r["rms_distance"])),
+                           "enter": "never" if math.isnan(enter) else f"{enter:.1f}",
+                           "saturated": "-" if math.isnan(saturated) else f"{saturated:.1f}",
+                           "airspeed": None if math.isnan(lo) else (f"{lo:.1f}", f"{hi:.1f}"),
+                           "cells": [_cell_text(r.get(c, "")) for c in shown]})
     failed = [r for r in rows if r["status"] != "ok"]
-    if failed:
-        parts.append(f"<h2>Failures ({len(failed)} runs{', the first 30 shown' if len(failed) > 30 else ''})</h2>"
-                     "<div class='wide'><table><tr><th>run</th>" + "".join(f"<th>{e(c)}</th>" for c in shown)
-                     + "<th>message</th></tr>")
-        for r in failed[:30]:
-            parts.append(f"<tr><td>{r['run']}</td>" + "".join(f"<td>{e(_cell_text(r.get(c, '')))}</td>" for c in shown)
-                         + f"<td class='text'>{e(r['message'])}</td></tr>")
-        parts.append("</table></div>")
+    with open(png, "rb") as f:
+        image = base64.b64encode(f.read()).decode()
+    context = {
+        "spec": os.path.basename(meta["spec"]), "runs": len(rows), "method": meta["method"], "seed": meta["seed"],
+        "duration": f"{scenario['duration']:g}", "step": f"{scenario['step']:g}", "failed": len(rows) - len(ok),
+        "pass_rate": f"{100.0 * passed / len(rows):.1f}", "settle": f"{scenario['settle']:g}",
+        "bound": f"{scenario['bound']:g}", "results": os.path.abspath(results), "fingerprint": meta["fingerprint"],
+        "fixed": [(c, _cell_text(v)) for c, v in fixed.items()], "changed": _changed_fmus(rows, meta),
+        "quantiles": [_distance(q) for q in np.percentile(d, [50, 90, 99, 100])] if len(d) else None,
+        "wind": wind,
+        "factors": [(name, [(level, n, p, f"{100.0 * p / n:.0f}", _distance(med), _distance(mx))
+                            for level, n, p, med, mx in table]) for name, table in by_factor(rows, meta).items()],
+        "png": image, "shown": shown, "worst": worst_rows, "commands": commands,
+        "failures": {"count": len(failed), "rows": [{"run": r["run"], "cells": [_cell_text(r.get(c, "")) for c in shown],
+                                                     "message": r["message"]} for r in failed[:30]]} if failed else None,
+    }
     page = os.path.join(out, "report.html")
     with open(page, "w", encoding="utf-8") as f:
-        f.write("\n".join(parts) + "\n")
+        f.write(_template().render(context))
     return page
+
+
+def _template():
+    """``templates/report.html.j2`` (Jinja2, every value escaped)."""
+    import jinja2
+
+    environment = jinja2.Environment(loader=jinja2.PackageLoader("uav_track.campaign", "templates"),
+                                     autoescape=True, trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True,
+                                     undefined=jinja2.StrictUndefined)
+    return environment.get_template("report.html.j2")

@@ -93,26 +93,46 @@ def read_rows(path: str) -> tuple[list[str], list[dict[str, str]]]:
     return header, rows
 
 
+#: The progress line: a 30-character bar of '#' and '.', runs done of all, failures and pass rate
+#: (tqdm's postfix), runs per second.
+PROGRESS_FORMAT = "[{bar:30}] {n_fmt}/{total_fmt} runs{postfix}, {rate_fmt}"
+
+
 def _progress_printer(total: int, stream=None) -> Callable[[int, int, int, bool], None]:
+    """A progress line for ``total`` runs (tqdm): redrawn at most every 0.2 s on a terminal,
+    written as a line of its own every 10 s (and at the end) in a log."""
+    from tqdm import tqdm
+
     stream = stream or sys.stdout
-    tty = stream.isatty()
+    options = dict(total=total, unit=" runs", bar_format=PROGRESS_FORMAT, ascii=".#")
+
+    def postfix(done: int, failed: int, passed: int) -> str:
+        rate = f"{100.0 * passed / done:5.1f} %" if done else "  -  "
+        return f"{failed} failed, pass rate {rate}"
+
+    if stream.isatty():
+        bar = tqdm(file=stream, mininterval=0.2, postfix=postfix(0, 0, 0), **options)
+
+        def show(done: int, failed: int, passed: int, final: bool = False) -> None:
+            bar.set_postfix_str(postfix(done, failed, passed), refresh=False)
+            bar.update(done - bar.n)
+            if final:
+                bar.close()
+
+        return show
     last = [0.0]
     started = time.perf_counter()
 
-    def show(done: int, failed: int, passed: int, final: bool = False) -> None:
+    def log(done: int, failed: int, passed: int, final: bool = False) -> None:
         now = time.perf_counter()
-        if not (final or (tty and now - last[0] > 0.2) or (not tty and now - last[0] > 10.0)):
+        if not (final or now - last[0] > 10.0):
             return
         last[0] = now
-        rate = f"{100.0 * passed / done:5.1f} %" if done else "  -  "
-        width = 30
-        filled = int(width * done / total) if total else width
-        line = (f"[{'#' * filled}{'.' * (width - filled)}] {done}/{total} runs, {failed} failed, "
-                f"pass rate {rate}, {done / max(now - started, 1e-9):.1f} runs/s")
-        stream.write(("\r" + line + ("\n" if final else "")) if tty else line + "\n")
+        stream.write(tqdm.format_meter(done, elapsed=now - started, postfix=postfix(done, failed, passed), **options)
+                     + "\n")
         stream.flush()
 
-    return show
+    return log
 
 
 def run_campaign(
