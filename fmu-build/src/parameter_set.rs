@@ -324,6 +324,36 @@ mod tests {
     }
 
     #[test]
+    fn a_file_extends_another_and_a_cycle_is_refused() {
+        let dir = std::env::temp_dir().join(format!("fmu-build-extends-{}", std::process::id()));
+        fs::create_dir_all(&dir).unwrap();
+        let write = |name: &str, text: &str| fs::write(dir.join(name), text).unwrap();
+        write(
+            "base.json",
+            r#"{"plant": {"a": 1, "b": 2}, "controller": {"k1": 0.2}}"#,
+        );
+        write(
+            "top.json",
+            r#"{"extends": "base.json", "plant": {"b": 3, "c": true}}"#,
+        );
+        let (controller, plant) = read_scenario(&dir.join("top.json")).unwrap();
+        assert_eq!(controller, vec![("k1".to_string(), 0.2)]);
+        let names = |s: &[(&str, f64)]| {
+            s.iter()
+                .map(|(n, x)| (n.to_string(), *x))
+                .collect::<Section>()
+        };
+        assert_eq!(plant, names(&[("a", 1.0), ("b", 3.0), ("c", 1.0)]));
+        write("loop.json", r#"{"extends": "loop.json"}"#);
+        let e = read_scenario(&dir.join("loop.json")).unwrap_err();
+        assert!(e.contains("a cycle") && !e.contains('\n'), "{e}");
+        write("lost.json", r#"{"extends": "nowhere.json"}"#);
+        let e = read_scenario(&dir.join("lost.json")).unwrap_err();
+        assert!(e.contains("nowhere.json"), "{e}");
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
     fn the_shipped_set_is_read_and_refusals_name_the_problem() {
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
         let systems = project_systems(&root).expect("scenarios/*.json");

@@ -18,9 +18,10 @@ import pytest
 
 from uav_track.master import CoSimulationError, connect_by_name, inclined_orbit, wind_vector
 
+from support import PAPER_WIND  # scenarios/paper.json
+
 TWO_ORBITS = 170.0
 ULTIMATE_BOUND = 10.0  # N/ell with N = 1 m/s, ell = 0.1 1/s (paper, Section III-A)
-PAPER_WIND = {"environment.windEast": 3.0}
 
 
 def distance(t, north, east, down):

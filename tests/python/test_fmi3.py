@@ -17,13 +17,14 @@ from fmpy.validation import validate_fmu
 
 from uav_track.master import connect_by_name
 
+from support import PAPER_WIND  # scenarios/paper.json
+
 ROOT = Path(__file__).resolve().parents[2]
 FMU_DIR = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "fmu"
 FMI3_DIR = FMU_DIR / "fmi3"
 NAMES = ("UavPlant", "TrackingController", "UavPlant6Dof")
 MEASURED = [f"{g}.{a}" for g in ("position", "velocity", "wind") for a in ("north", "east", "down")]
 COMMANDS = ["command.airspeed", "command.course", "command.altitude"]
-PAPER_WIND = {"environment.windEast": 3.0}
 
 
 @pytest.fixture(scope="module")

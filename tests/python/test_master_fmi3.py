@@ -14,9 +14,10 @@ import pytest
 
 from uav_track.master import CoSimulationError, FMICallException, Slave, StepResult, connect_by_name, inclined_orbit
 
+from support import PAPER_WIND  # scenarios/paper.json
+
 ROOT = Path(__file__).resolve().parents[2]
 FMU_DIR = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "fmu"
-PAPER_WIND = {"environment.windEast": 3.0}
 FMI3_ERROR = 3
 
 pytestmark = pytest.mark.slow  # several 300 s paper flights (about a second each)

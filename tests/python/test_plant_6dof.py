@@ -141,7 +141,7 @@ def test_the_controller_configured_for_the_aerosonde_flies_its_orbit(plant_6dof_
     # scenarios/aerosonde_6dof.json: R = 400 m at 25 m/s, a start 320 m outside the orbit, 3 m/s
     # of wind from the west, the paper's 5 Hz link; uncompensated (the controller's defaults).
     params = read_parameter_set(str(ROOT / "scenarios" / "aerosonde_6dof.json"))
-    plant_start = {**params.plant, "environment.windEast": 3.0}
+    plant_start = params.plant  # with the paper's wind
     r = connect_by_name(plant_6dof_fmu, controller_fmu, step=0.2, duration=400.0,
                         plant_start=plant_start, controller_start=params.controller)
     c = params.controller
@@ -165,7 +165,7 @@ def orbit_flight(plant_6dof_fmu, controller_fmu, plant_extra, controller_extra):
     params = read_parameter_set(str(ROOT / "scenarios" / "aerosonde_6dof.json"))
     c = {**params.controller, **controller_extra}
     r = connect_by_name(plant_6dof_fmu, controller_fmu, step=0.2, duration=400.0,
-                        plant_start={**params.plant, "environment.windEast": 3.0, **plant_extra},
+                        plant_start={**params.plant, **plant_extra},
                         controller_start=c)
     eta_d = inclined_orbit(r.time, radius=c["trajectory.radius"], ground_speed=c["trajectory.groundSpeed"],
                            altitude=c["trajectory.altitude"], amplitude=c["trajectory.altitudeAmplitude"])
@@ -216,7 +216,7 @@ def test_estimating_the_lags_online_leaves_the_type_2_loops_unled(plant_6dof_fmu
     params = read_parameter_set(str(ROOT / "scenarios" / "aerosonde_6dof.json"))
     c = {**params.controller, "autopilot.estimateLag": True}
     r = connect_by_name(plant_6dof_fmu, controller_fmu, step=0.2, duration=400.0,
-                        plant_start={**params.plant, "environment.windEast": 3.0}, controller_start=c)
+                        plant_start=params.plant, controller_start=c)
     eta_d = inclined_orbit(r.time, radius=c["trajectory.radius"], ground_speed=c["trajectory.groundSpeed"],
                            altitude=c["trajectory.altitude"], amplitude=c["trajectory.altitudeAmplitude"])
     eta = np.column_stack([r.plant["position.north"], r.plant["position.east"], r.plant["position.down"]])

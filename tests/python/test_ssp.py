@@ -30,6 +30,8 @@ import pytest
 from uav_track.master import connect_by_name, inclined_orbit
 from uav_track.parameter_sets import read_parameter_set
 
+from support import PAPER  # scenarios/paper.json
+
 ROOT = Path(__file__).resolve().parents[2]
 FMU_DIR = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "fmu"
 SSP_DIR = FMU_DIR.parent / "ssp"
@@ -73,8 +75,8 @@ def distance(t, north, east, down):
 @pytest.fixture(scope="module")
 def main_job_figure(plant_fmu, controller_fmu) -> float:
     """The main job's fmpy figure: max |eta - eta_d| after 170 s, paper wind, 0.2 s."""
-    r = connect_by_name(plant_fmu, controller_fmu, step=0.2, duration=300.0,
-                        plant_start={"environment.windEast": 3.0})
+    r = connect_by_name(plant_fmu, controller_fmu, step=0.2, duration=300.0, plant_start=PAPER.plant,
+                        controller_start=PAPER.controller)
     p = r.plant
     d = distance(r.time, p["position.north"], p["position.east"], p["position.down"])
     return float(d[r.time >= TWO_ORBITS].max())
@@ -199,7 +201,7 @@ def aerosonde_main_job_figure(plant_6dof_fmu, controller_fmu) -> tuple[float, fl
     after two orbits of its R = 400 m orbit, and the time of two orbits."""
     params = read_parameter_set(str(AEROSONDE_PARAMS))
     r = connect_by_name(plant_6dof_fmu, controller_fmu, step=0.2, duration=400.0,
-                        plant_start={**params.plant, "environment.windNorth": 0.0, "environment.windEast": 3.0},
+                        plant_start=params.plant,
                         controller_start=params.controller)
     d, two_orbits = aerosonde_distance(r.time, r.plant["position.north"], r.plant["position.east"],
                                        r.plant["position.down"])
@@ -231,13 +233,12 @@ def test_the_6dof_archive_holds_the_aerosonde_loop_and_its_parameter_file(ssp_fi
     assert ("plant", "velocity.down", "controller", "velocity.down") in pairs
     assert ("controller", "command.course", "plant", "command.course") in pairs
     assert default_experiment(AEROSONDE) == (400.0, 0.2)
-    # The sets are the parameter file, value for value, plus the main job's wind.
+    # The sets are the parameter file, value for value (the paper's wind included).
     params = read_parameter_set(str(AEROSONDE_PARAMS))
     bound = {c.name: {p.name: float(p.value) for b in c.parameterBindings for s in b.parameterValues
                       for p in s.parameters} for c in ssd.system.elements}
     assert bound["controller"] == {k: float(v) for k, v in params.controller.items()}
-    assert bound["plant"] == {**{k: float(v) for k, v in params.plant.items()},
-                              "environment.windNorth": 0.0, "environment.windEast": 3.0}
+    assert bound["plant"] == {k: float(v) for k, v in params.plant.items()}
 
 
 def test_libcosim_and_fmpy_fly_the_6dof_orbit_from_the_archive(ssp_files, aerosonde_main_job_figure, figures,
@@ -277,7 +278,7 @@ def jacobi_figure(plant_fmu: str, controller_fmu: str) -> float:
     commands = ["command.airspeed", "command.course", "command.altitude"]
     h, n = 0.2, 2000
     with Slave(plant_fmu, "plant") as plant, Slave(controller_fmu, "controller") as controller:
-        plant.initialize({**params.plant, "environment.windNorth": 0.0, "environment.windEast": 3.0}, 0.0, n * h)
+        plant.initialize(params.plant, 0.0, n * h)
         controller.instantiate()
         controller.setup_experiment(0.0, n * h)
         controller.set_many(params.controller)

@@ -18,7 +18,8 @@ from fmpy.fmi1 import FMICallException
 from uav_track import trajectory_curves as curves
 from uav_track.master import CoSimulationError, Slave, connect_by_name
 
-WIND = {"environment.windEast": 3.0}
+from support import PAPER_WIND as WIND  # scenarios/paper.json
+
 CONVERGED = 170.0
 DURATION = 300.0
 STEP = 0.2
