@@ -33,10 +33,10 @@ import sys
 import link_hold_table
 import real_aircraft
 
-from uav_track.parameter_sets import ParameterSet, read_parameter_set, scenario_file
+from uav_track.parameter_sets import ParameterSet, paper_scenario, read_parameter_set, scenario_file
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-WIND = {"environment.windEast": 3.0}
+WIND = paper_scenario().wind()  # 3 m/s from the west
 GA = {"autopilot.kind": 1}
 GA_LAGS = link_hold_table.GA_LAGS
 LINK = {"link.latency": 1.6}

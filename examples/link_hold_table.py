@@ -26,10 +26,10 @@ import numpy as np
 
 from uav_track.master import Slave, _connections, inclined_orbit
 from uav_track.fly import orbit_of
-from uav_track.parameter_sets import read_parameter_set, scenario_file
+from uav_track.parameter_sets import paper_scenario, read_parameter_set, scenario_file
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-PAPER_WIND = {"environment.windEast": 3.0}
+PAPER_WIND = paper_scenario().wind()  # 3 m/s from the west
 GA_LAGS = {"autopilot.airspeedTimeConstant": 2.0, "autopilot.courseTimeConstant": 5.0,
            "autopilot.altitudeTimeConstant": 5.0, "autopilot.headingRateForm": True}
 

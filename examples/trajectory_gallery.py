@@ -17,10 +17,11 @@ import numpy as np
 
 from uav_track import trajectory_curves as curves
 from uav_track.master import Slave, connect_by_name
+from uav_track.parameter_sets import paper_scenario
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 FMU = os.path.join(ROOT, "target", "fmu")
-WIND = {"environment.windEast": 3.0}
+WIND = paper_scenario().wind()  # 3 m/s from the west
 STEP, DURATION = 0.2, 300.0
 POSITION = ["position.north", "position.east", "position.down"]
 

@@ -31,7 +31,7 @@ import numpy as np
 
 from uav_track.arguments import OneLineParser, number
 from uav_track.master import Slave, connect_by_name, inclined_orbit as reference, wind_vector
-from uav_track.parameter_sets import ParameterSet, ParameterSetError, read_parameter_set, scenario_file
+from uav_track.parameter_sets import ParameterSet, ParameterSetError, paper_scenario, read_parameter_set, scenario_file
 from uav_track.paths import ROOT
 
 # The values of TrackingController's trajectory.kind.
@@ -46,11 +46,6 @@ PLANTS = {"point-mass": "UavPlant.fmu", "6dof": "UavPlant6Dof.fmu", "jsbsim": "J
 def jsbsim_parameter_file(aircraft):
     """The controller's parameter set for a JSBSim aircraft (scenarios/jsbsim_<aircraft>.json)."""
     return scenario_file(f"jsbsim_{aircraft}")
-
-
-def paper_scenario() -> ParameterSet:
-    """The paper's scenario, ``scenarios/paper.json``: its gains, orbit, wind and start."""
-    return read_parameter_set(scenario_file("paper"))
 
 
 def wind_of(plant_start):

@@ -37,6 +37,7 @@ __all__ = [
     "read_parameter_set",
     "write_parameter_set",
     "scenario_file",
+    "paper_scenario",
     "SCENARIOS",
     "read_bounded_text",
     "finite_number",
@@ -71,6 +72,11 @@ class ParameterSet:
     def start_values(self) -> dict[str, dict[str, Any]]:
         """``plant_start`` and ``controller_start`` for :func:`connect_by_name`."""
         return {"plant_start": dict(self.plant), "controller_start": dict(self.controller)}
+
+    def wind(self) -> dict[str, Any]:
+        """The plant's steady wind, its ``environment.wind*`` values (the paper's:
+        ``{"environment.windNorth": 0.0, "environment.windEast": 3.0, "environment.windDown": 0.0}``)."""
+        return {name: value for name, value in self.plant.items() if name.startswith("environment.wind")}
 
     def merged(self, other: "ParameterSet") -> "ParameterSet":
         """This set with ``other``'s values on top."""
@@ -210,6 +216,12 @@ def _read_one(path: str) -> tuple[ParameterSet, str | None]:
         if not isinstance(data.get(key, ""), str):
             raise ParameterSetError(f"{path}: '{key}' must be a string")
     return ParameterSet(comment=data.get("comment", ""), **sections), data.get("extends")
+
+
+def paper_scenario() -> ParameterSet:
+    """The paper's scenario, ``scenarios/paper.json``: its gains, orbit, wind and start (the
+    FMUs' start values, spelled once)."""
+    return read_parameter_set(scenario_file("paper"))
 
 
 def write_parameter_set(path: str, parameters: ParameterSet) -> None:

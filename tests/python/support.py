@@ -10,12 +10,12 @@ import numpy as np
 import pytest
 
 from uav_track.master import FMICallException, Slave
-from uav_track.parameter_sets import read_parameter_set, scenario_file
+from uav_track.parameter_sets import paper_scenario
 
 #: The paper's scenario (scenarios/paper.json): its gains, orbit, wind and start.
-PAPER = read_parameter_set(scenario_file("paper"))
+PAPER = paper_scenario()
 #: The paper's steady wind, 3 m/s from the west, as the plant's start values.
-PAPER_WIND = {name: value for name, value in PAPER.plant.items() if name.startswith("environment.wind")}
+PAPER_WIND = PAPER.wind()
 
 FMI2_ERROR = 3
 

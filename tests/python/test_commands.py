@@ -65,6 +65,7 @@ def test_parameter_set_round_trips(tmp_path):
         ('{"plant": [1, 2]}', "'plant' must be an object"),
         ('{"plant": {"environment.windEast": NaN}}', "plant.environment.windEast = nan is not a finite number"),
         ('{"controller": {"ell": null}}', "controller.ell = None is not a finite number"),
+        ('{"extends": 3}', "'extends' must be a string"),
     ],
 )
 def test_bad_parameter_files_are_named(tmp_path, text, says):
@@ -79,6 +80,25 @@ def test_bad_parameter_files_are_named(tmp_path, text, says):
     run = subprocess.run([*MAIN_JOB, "--params", str(path)], capture_output=True, text=True, timeout=60)
     assert run.returncode == 2 and "Traceback" not in run.stderr
     assert len(run.stderr.strip().splitlines()) == 1 and says in run.stderr
+
+
+def test_a_parameter_file_extends_another_and_a_cycle_is_named(tmp_path):
+    from uav_track.parameter_sets import ParameterSetError, paper_scenario, read_parameter_set, scenario_file
+
+    turbulent = read_parameter_set(scenario_file("light_turbulence"))
+    paper = paper_scenario()
+    assert turbulent.controller == paper.controller
+    assert turbulent.plant == {**paper.plant, "environment.turbulence": True, "environment.turbulenceSeed": 1,
+                               "environment.turbulenceW20": 7.716}
+    assert "turbulence" in turbulent.comment and paper.wind() == {
+        "environment.windNorth": 0.0, "environment.windEast": 3.0, "environment.windDown": 0.0}
+    (tmp_path / "a.json").write_text('{"extends": "b.json"}')
+    (tmp_path / "b.json").write_text('{"extends": "a.json"}')
+    with pytest.raises(ParameterSetError, match="a cycle"):
+        read_parameter_set(str(tmp_path / "a.json"))
+    (tmp_path / "c.json").write_text('{"extends": "nowhere.json"}')
+    with pytest.raises(ParameterSetError, match="nowhere.json: cannot read"):
+        read_parameter_set(str(tmp_path / "c.json"))
 
 
 def test_main_job_flies_a_parameter_file(tmp_path, built_fmus):

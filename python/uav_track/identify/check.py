@@ -23,7 +23,7 @@ import numpy as np
 
 from uav_track.arguments import OneLineParser, assignment, number
 from uav_track.master import connect_by_name
-from uav_track.parameter_sets import ParameterSet, read_parameter_set
+from uav_track.parameter_sets import ParameterSet, paper_scenario, read_parameter_set
 from uav_track.paths import ROOT
 
 
@@ -59,8 +59,9 @@ def main(argv=None, prog=None) -> int:
         base = read_parameter_set(args.base).controller if args.base else {}
         controller = {n: v for n, v in controller.items() if not told(n) and not (
             n.startswith(("envelope.", "airframe.")) and base.get(n) != v)}
-    radius = float(controller.get("trajectory.radius", 200.0))
-    speed = float(controller.get("trajectory.groundSpeed", 15.0))
+    paper = paper_scenario().controller  # the controller's defaults
+    radius = float(controller.get("trajectory.radius", paper["trajectory.radius"]))
+    speed = float(controller.get("trajectory.groundSpeed", paper["trajectory.groundSpeed"]))
     two = 4.0 * math.pi * radius / speed
     duration = args.duration or max(300.0, two + 130.0)
     if (two if args.start is None else args.start) >= duration:
