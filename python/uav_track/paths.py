@@ -2,7 +2,7 @@
 
 The package is installed from ``python/`` of a checkout in editable mode
 (``scripts/python-env.sh``), so its defaults -- the FMUs in ``target/fmu``, the output folder
-``out/``, the parameter sets in ``examples/`` -- are that checkout's files.
+``out/``, the parameter sets in ``scenarios/`` -- are that checkout's files.
 """
 
 import os

@@ -30,7 +30,7 @@ import pytest
 from uav_track.master import connect_by_name, inclined_orbit
 from uav_track.parameter_sets import read_parameter_set
 
-from support import PAPER  # scenarios/paper.json
+from support import PAPER as PAPER_SET  # scenarios/paper.json
 
 ROOT = Path(__file__).resolve().parents[2]
 FMU_DIR = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "fmu"
@@ -50,9 +50,10 @@ NSD = {
 
 @pytest.fixture(scope="module")
 def ssp_files(built_fmus) -> tuple[Path, Path]:
-    """Both archives, rewritten by fmu-build when older than the FMUs they contain."""
+    """Both archives, rewritten by fmu-build when older than the FMUs they contain or the
+    scenario files their parameter sets come from."""
     newest_fmu = max(Path(p).stat().st_mtime for p in built_fmus)
-    newest_input = max(newest_fmu, AEROSONDE_PARAMS.stat().st_mtime)
+    newest_input = max(newest_fmu, *(p.stat().st_mtime for p in (ROOT / "scenarios").glob("*.json")))
     if not all(p.exists() and p.stat().st_mtime >= newest_input for p in (PAPER, TURBULENCE, AEROSONDE)):
         subprocess.run(["cargo", "run", "--release", "-q", "-p", "fmu-build", "--", "--skip-build"],
                        cwd=ROOT, check=True, capture_output=True)
@@ -75,8 +76,8 @@ def distance(t, north, east, down):
 @pytest.fixture(scope="module")
 def main_job_figure(plant_fmu, controller_fmu) -> float:
     """The main job's fmpy figure: max |eta - eta_d| after 170 s, paper wind, 0.2 s."""
-    r = connect_by_name(plant_fmu, controller_fmu, step=0.2, duration=300.0, plant_start=PAPER.plant,
-                        controller_start=PAPER.controller)
+    r = connect_by_name(plant_fmu, controller_fmu, step=0.2, duration=300.0, plant_start=PAPER_SET.plant,
+                        controller_start=PAPER_SET.controller)
     p = r.plant
     d = distance(r.time, p["position.north"], p["position.east"], p["position.down"])
     return float(d[r.time >= TWO_ORBITS].max())
