@@ -30,13 +30,15 @@ import pytest
 from uav_track.master import connect_by_name, inclined_orbit
 from uav_track.parameter_sets import read_parameter_set
 
+from support import PAPER as PAPER_SET  # scenarios/paper.json
+
 ROOT = Path(__file__).resolve().parents[2]
 FMU_DIR = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "fmu"
 SSP_DIR = FMU_DIR.parent / "ssp"
 PAPER = SSP_DIR / "PaperScenario.ssp"
 TURBULENCE = SSP_DIR / "LightTurbulence.ssp"
 AEROSONDE = SSP_DIR / "Aerosonde6Dof.ssp"
-AEROSONDE_PARAMS = ROOT / "examples" / "aerosonde_6dof.json"
+AEROSONDE_PARAMS = ROOT / "scenarios" / "aerosonde_6dof.json"
 NS = 1_000_000_000
 TWO_ORBITS = 170.0
 NSD = {
@@ -48,9 +50,10 @@ NSD = {
 
 @pytest.fixture(scope="module")
 def ssp_files(built_fmus) -> tuple[Path, Path]:
-    """Both archives, rewritten by fmu-build when older than the FMUs they contain."""
+    """Both archives, rewritten by fmu-build when older than the FMUs they contain or the
+    scenario files their parameter sets come from."""
     newest_fmu = max(Path(p).stat().st_mtime for p in built_fmus)
-    newest_input = max(newest_fmu, AEROSONDE_PARAMS.stat().st_mtime)
+    newest_input = max(newest_fmu, *(p.stat().st_mtime for p in (ROOT / "scenarios").glob("*.json")))
     if not all(p.exists() and p.stat().st_mtime >= newest_input for p in (PAPER, TURBULENCE, AEROSONDE)):
         subprocess.run(["cargo", "run", "--release", "-q", "-p", "fmu-build", "--", "--skip-build"],
                        cwd=ROOT, check=True, capture_output=True)
@@ -73,8 +76,8 @@ def distance(t, north, east, down):
 @pytest.fixture(scope="module")
 def main_job_figure(plant_fmu, controller_fmu) -> float:
     """The main job's fmpy figure: max |eta - eta_d| after 170 s, paper wind, 0.2 s."""
-    r = connect_by_name(plant_fmu, controller_fmu, step=0.2, duration=300.0,
-                        plant_start={"environment.windEast": 3.0})
+    r = connect_by_name(plant_fmu, controller_fmu, step=0.2, duration=300.0, plant_start=PAPER_SET.plant,
+                        controller_start=PAPER_SET.controller)
     p = r.plant
     d = distance(r.time, p["position.north"], p["position.east"], p["position.down"])
     return float(d[r.time >= TWO_ORBITS].max())
@@ -199,7 +202,7 @@ def aerosonde_main_job_figure(plant_6dof_fmu, controller_fmu) -> tuple[float, fl
     after two orbits of its R = 400 m orbit, and the time of two orbits."""
     params = read_parameter_set(str(AEROSONDE_PARAMS))
     r = connect_by_name(plant_6dof_fmu, controller_fmu, step=0.2, duration=400.0,
-                        plant_start={**params.plant, "environment.windNorth": 0.0, "environment.windEast": 3.0},
+                        plant_start=params.plant,
                         controller_start=params.controller)
     d, two_orbits = aerosonde_distance(r.time, r.plant["position.north"], r.plant["position.east"],
                                        r.plant["position.down"])
@@ -207,7 +210,7 @@ def aerosonde_main_job_figure(plant_6dof_fmu, controller_fmu) -> tuple[float, fl
 
 
 def aerosonde_distance(t, north, east, down):
-    """Distance to the orbit of examples/aerosonde_6dof.json (eq. 16 with its R, V_g, h, h_c)."""
+    """Distance to the orbit of scenarios/aerosonde_6dof.json (eq. 16 with its R, V_g, h, h_c)."""
     c = read_parameter_set(str(AEROSONDE_PARAMS)).controller
     eta_d = inclined_orbit(t, radius=c["trajectory.radius"], ground_speed=c["trajectory.groundSpeed"],
                            altitude=c["trajectory.altitude"], amplitude=c["trajectory.altitudeAmplitude"])
@@ -231,13 +234,12 @@ def test_the_6dof_archive_holds_the_aerosonde_loop_and_its_parameter_file(ssp_fi
     assert ("plant", "velocity.down", "controller", "velocity.down") in pairs
     assert ("controller", "command.course", "plant", "command.course") in pairs
     assert default_experiment(AEROSONDE) == (400.0, 0.2)
-    # The sets are the parameter file, value for value, plus the main job's wind.
+    # The sets are the parameter file, value for value (the paper's wind included).
     params = read_parameter_set(str(AEROSONDE_PARAMS))
     bound = {c.name: {p.name: float(p.value) for b in c.parameterBindings for s in b.parameterValues
                       for p in s.parameters} for c in ssd.system.elements}
     assert bound["controller"] == {k: float(v) for k, v in params.controller.items()}
-    assert bound["plant"] == {**{k: float(v) for k, v in params.plant.items()},
-                              "environment.windNorth": 0.0, "environment.windEast": 3.0}
+    assert bound["plant"] == {k: float(v) for k, v in params.plant.items()}
 
 
 def test_libcosim_and_fmpy_fly_the_6dof_orbit_from_the_archive(ssp_files, aerosonde_main_job_figure, figures,
@@ -277,7 +279,7 @@ def jacobi_figure(plant_fmu: str, controller_fmu: str) -> float:
     commands = ["command.airspeed", "command.course", "command.altitude"]
     h, n = 0.2, 2000
     with Slave(plant_fmu, "plant") as plant, Slave(controller_fmu, "controller") as controller:
-        plant.initialize({**params.plant, "environment.windNorth": 0.0, "environment.windEast": 3.0}, 0.0, n * h)
+        plant.initialize(params.plant, 0.0, n * h)
         controller.instantiate()
         controller.setup_experiment(0.0, n * h)
         controller.set_many(params.controller)
