@@ -130,7 +130,15 @@ def breakdown(result, after, ell):
     spectrum = np.fft.rfft(vertical)
     spectrum[np.fft.rfftfreq(len(vertical), t[1] - t[0]) < 1.0 / FAST] = 0.0
     fast = np.fft.irfft(spectrum, len(vertical))
+    # How far the vertical error follows the airspeed command (docs (C14)): the largest
+    # correlation of (h - h_d)(t + lag) with V_c(t) over lags of 0..60 s.
+    airspeed = c["command.airspeed"][later] - np.mean(c["command.airspeed"][later])
+    lags = range(0, int(round(60.0 / (t[1] - t[0]))) + 1)
+    follows = [(float(np.corrcoef(-vertical[k:], airspeed[:len(airspeed) - k])[0, 1]), k * (t[1] - t[0]))
+               for k in lags if np.std(airspeed[:len(airspeed) - k]) > 0]
+    best = max(follows, default=(0.0, 0.0))
     return {"along": float(along[later].max()), "cross": float(cross[later].max()),
+            "follows_airspeed": best,
             "fast_vertical": float(np.ptp(fast)),
             "vertical": float(np.abs(e[later, 2]).max()), "N": float(n[later].max()),
             "bound": float(n[later].max() / ell), "observer": float(c["error.observer"][later].max())}
@@ -221,7 +229,9 @@ def main(argv=None) -> int:
                     print(f"{'':9s} max along {b['along']:.1f} m, cross {b['cross']:.1f} m, vertical "
                           f"{b['vertical']:.1f} m ({b['fast_vertical']:.1f} m peak to peak of it faster than "
                           f"{FAST:g} s); N = {b['N']:.2f} m/s, N/ell = {b['bound']:.1f} m "
-                          f"against max |eta - eta_hat| {b['observer']:.1f} m", flush=True)
+                          f"against max |eta - eta_hat| {b['observer']:.1f} m; the altitude follows the airspeed "
+                          f"command {b['follows_airspeed'][1]:.0f} s later with correlation "
+                          f"{b['follows_airspeed'][0]:.2f}", flush=True)
     if args.plot:
         draw(flown, aircraft, winds, modes, args.plot)
         print(f"wrote {args.plot}")

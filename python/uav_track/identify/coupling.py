@@ -34,7 +34,7 @@ import numpy as np
 from uav_track.identify.altitude_loop import CONFIRM_SHARE
 
 AIRSPEED_AMPLITUDE = 2.0  # m/s of the airspeed command's sine
-ALTITUDE_AMPLITUDE = 5.0  # m of the altitude command's sine
+ALTITUDE_AMPLITUDE = 15.0  # m of the altitude command's sine: above the c172x's +-21 m wander in wind (5 m: buried, h/h_c 0.49 for 1.0)
 FREQUENCY_SHARES = (1.0, 0.5)  # of the orbit's rate
 PERIODS = 3  # periods of each sine judged
 SETTLE = 60.0  # s at least (one period at least) before the judged periods
