@@ -79,3 +79,15 @@ def expect_parameter_refused(slave: Slave, name: str, value: float) -> str:
                            match=rf"fmi2ExitInitializationMode: .*{pattern}{reason}")
     expect_error(slave, slave.do_step, 0.0, 0.2, match="illegal call sequence")
     return message
+
+
+def simulated_flight(step: float, commands: list, altitudes: list, trim: dict):
+    """What uav_track.identify.experiments.Plant.fly returns, for a simulated aircraft settled at
+    once: ``commands`` one row per step in CHANNELS order, ``altitudes`` read after each step."""
+    from uav_track.identify.experiments import CHANNELS, Flight
+
+    t = np.arange(1, len(commands) + 1) * step
+    u = np.asarray(commands)
+    sent = {c: u[:, i] for i, c in enumerate(CHANNELS)}
+    return Flight(t=t, command=sent, output={**sent, "altitude": np.asarray(altitudes)}, t0=0.0,
+                  trim=trim, settled=dict(trim))

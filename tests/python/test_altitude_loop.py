@@ -14,8 +14,9 @@ import pytest
 from uav_track.identify.altitude_loop import (CONFIRM_SHARE, DRIFT_FLOOR, GAIN_NAME, INTEGRAL_GAINS, KEEP_SHARE,
                                               MAX_CORRECTION, closed_loop_command, confirm, gain_bound,
                                               identify_loop)
-from uav_track.identify.experiments import CHANNELS, Flight, IdentificationError
+from uav_track.identify.experiments import CHANNELS, IdentificationError
 from uav_track.identify.fits import FirstOrderFit
+from support import simulated_flight
 
 
 @pytest.mark.parametrize("t, delay", [(1.0, 1.6), (5.0, 0.3), (0.5, 0.05), (20.0, 1.0)])
@@ -71,12 +72,7 @@ class SimulatedHold:
             y = {**u, "altitude": h + (b if self.measured_wander else 0.0)}
             rows_u.append([u[c] for c in CHANNELS])
             rows_h.append(y["altitude"])
-        t = np.arange(1, n + 1) * self.step
-        u = np.asarray(rows_u)
-        out = {c: u[:, i] for i, c in enumerate(CHANNELS)}
-        out["altitude"] = np.asarray(rows_h)
-        return Flight(t=t, command={c: u[:, i] for i, c in enumerate(CHANNELS)}, output=out, t0=0.0,
-                      trim=trim, settled=dict(trim))
+        return simulated_flight(self.step, rows_u, rows_h, trim)
 
 
 def fit_of(hold):

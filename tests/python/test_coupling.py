@@ -11,7 +11,8 @@ import pytest
 
 from uav_track.identify import coupling as cross
 from uav_track.identify.altitude_loop import CONFIRM_SHARE
-from uav_track.identify.experiments import CHANNELS, Flight
+from uav_track.identify.experiments import CHANNELS
+from support import simulated_flight
 
 
 class CoupledAircraft:
@@ -50,12 +51,7 @@ class CoupledAircraft:
             y = {**u, "altitude": h}
             rows_u.append([u[ch] for ch in CHANNELS])
             rows_h.append(h)
-        t = np.arange(1, n + 1) * dt
-        u = np.asarray(rows_u)
-        out = {ch: u[:, i] for i, ch in enumerate(CHANNELS)}
-        out["altitude"] = np.asarray(rows_h)
-        return Flight(t=t, command={ch: u[:, i] for i, ch in enumerate(CHANNELS)}, output=out, t0=0.0,
-                      trim=trim, settled=dict(trim))
+        return simulated_flight(dt, rows_u, rows_h, trim)
 
 
 def quiet(_message):
