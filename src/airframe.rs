@@ -5,6 +5,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::invalid::Invalid;
+
 /// Standard gravity g_c, m/s² (the paper's "gravitational constant at Earth sea level").
 pub const GRAVITY: f64 = 9.806_65;
 
@@ -81,32 +83,48 @@ impl Airframe {
         }
     }
 
-    /// Names the first parameter that is not physically meaningful.
-    pub fn validate(&self) -> Result<(), String> {
+    /// The first field that is not physically meaningful (each > 0 but the parasitic drag,
+    /// which is >= 0: a zero mass, area, density or thrust limit divides by zero).
+    pub fn validate(&self) -> Result<(), Invalid<AirframeField>> {
+        use AirframeField::*;
         let checks = [
-            ("mass", self.mass),
-            ("wingArea", self.wing_area),
-            ("wingSpan", self.wing_span),
-            ("airDensity", self.air_density),
-            ("oswaldEfficiency", self.oswald_efficiency),
-            ("maxLiftCoefficient", self.max_lift_coefficient),
-            ("maxThrust", self.max_thrust),
+            (Mass, self.mass),
+            (WingArea, self.wing_area),
+            (WingSpan, self.wing_span),
+            (AirDensity, self.air_density),
+            (OswaldEfficiency, self.oswald_efficiency),
+            (MaxLiftCoefficient, self.max_lift_coefficient),
+            (MaxThrust, self.max_thrust),
         ];
-        for (name, value) in checks {
+        for (field, value) in checks {
             if !(value.is_finite() && value > 0.0) {
-                return Err(format!(
-                    "airframe.{name} must be finite and > 0, got {value}"
+                return Err(Invalid::new(
+                    field,
+                    format!(" must be finite and > 0, got {value}"),
                 ));
             }
         }
         if !(self.parasitic_drag.is_finite() && self.parasitic_drag >= 0.0) {
-            return Err(format!(
-                "airframe.parasiticDrag must be finite and >= 0, got {}",
-                self.parasitic_drag
+            return Err(Invalid::new(
+                ParasiticDrag,
+                format!(" must be finite and >= 0, got {}", self.parasitic_drag),
             ));
         }
         Ok(())
     }
+}
+
+/// A field of [`Airframe`], for [`Airframe::validate`]'s message.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AirframeField {
+    Mass,
+    WingArea,
+    WingSpan,
+    AirDensity,
+    ParasiticDrag,
+    OswaldEfficiency,
+    MaxLiftCoefficient,
+    MaxThrust,
 }
 
 /// An airframe with the constants of its drag polar and stall limit computed once (½ ρ,

@@ -25,6 +25,7 @@ pub mod control;
 pub mod fmi2;
 pub mod fmi3;
 pub mod fmu;
+pub mod invalid;
 pub mod link;
 pub mod models;
 pub mod param_file;
@@ -33,3 +34,5 @@ pub mod plant6dof;
 pub mod ring;
 pub mod scenario;
 pub mod steps;
+#[cfg(test)]
+mod test_names;

@@ -15,6 +15,7 @@
 //! restoring it gives a delay that returns exactly the same values from then on. Equality
 //! compares the same live samples.
 
+use crate::invalid::Invalid;
 use crate::ring::Ring;
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::ser::{SerializeStruct, SerializeTuple, Serializer};
@@ -57,19 +58,25 @@ impl<T: Copy, const N: usize> TransportDelay<T, N> {
     }
 
     /// The number of samples of a `duration` (s) on a clock of `period` (s), rounded to the
-    /// nearest whole sample; `Err` names `name` when the duration is not finite, negative, or
-    /// longer than the `N − 1` samples this delay holds.
-    pub fn samples_for(name: &str, duration: f64, period: f64) -> Result<usize, String> {
+    /// nearest whole sample; `Err` is about `field` (the owner's, that set the duration) when
+    /// the duration is not finite, negative, or longer than the `N − 1` samples this delay holds.
+    pub fn samples_for<F: Copy>(field: F, duration: f64, period: f64) -> Result<usize, Invalid<F>> {
         let longest = N.saturating_sub(1) as f64 * period;
         if !(duration.is_finite() && duration >= 0.0) {
-            return Err(format!("{name} must be finite and >= 0 s, got {duration}"));
+            return Err(Invalid::new(
+                field,
+                format!(" must be finite and >= 0 s, got {duration}"),
+            ));
         }
         let d = (duration / period).round();
         if d > N.saturating_sub(1) as f64 {
-            return Err(format!(
-                "{name} = {duration} s is {d} samples of {period} s, more than the {} samples \
-                 ({longest} s) the link holds",
-                N.saturating_sub(1)
+            return Err(Invalid::new(
+                field,
+                format!(
+                    " = {duration} s is {d} samples of {period} s, more than the {} samples \
+                     ({longest} s) the link holds",
+                    N.saturating_sub(1)
+                ),
             ));
         }
         Ok(d as usize)
@@ -221,6 +228,7 @@ impl<'de, T: Copy + Deserialize<'de>, const N: usize> Visitor<'de> for LiveSeed<
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_names::Named;
     use bincode::Options;
 
     type Delay = TransportDelay<f64, 8>;
@@ -254,14 +262,16 @@ mod tests {
     #[test]
     fn capacity_is_refused_with_a_message() {
         assert!(Delay::new(7, 0.0).is_ok());
-        let e = Delay::new(8, 0.0).unwrap_err();
+        let e = Delay::new(8, 0.0).unwrap_err().n();
         assert!(e.contains("8 samples") && e.contains("at most 7"), "{e}");
         assert_eq!(Delay::samples_for("link.latency", 0.07, 0.01), Ok(7));
         // Not a multiple: the nearest whole sample.
         assert_eq!(Delay::samples_for("link.latency", 0.034, 0.01), Ok(3));
         assert_eq!(Delay::samples_for("link.latency", 0.036, 0.01), Ok(4));
         for bad in [0.08, -0.01, f64::NAN] {
-            let e = Delay::samples_for("link.latency", bad, 0.01).unwrap_err();
+            let e = Delay::samples_for("link.latency", bad, 0.01)
+                .unwrap_err()
+                .n();
             assert!(e.starts_with("link.latency"), "{e}");
         }
     }
@@ -273,7 +283,9 @@ mod tests {
         for period in [0.5, 0.25, 2.0] {
             let longest = (Delay::CAPACITY - 1) as f64 * period;
             assert_eq!(Delay::samples_for("link.latency", longest, period), Ok(7));
-            let e = Delay::samples_for("link.latency", longest + period, period).unwrap_err();
+            let e = Delay::samples_for("link.latency", longest + period, period)
+                .unwrap_err()
+                .n();
             assert!(
                 e.contains("more than the 7 samples") && e.contains(&format!("({longest} s)")),
                 "{e}"

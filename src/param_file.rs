@@ -16,6 +16,7 @@
 //! - relative names are looked up in the FMU's `resources/` folder (`fmuResourceLocation`)
 //!   first, then in the working directory, by [`resolve`]; whichever is found is read as above.
 
+use crate::invalid::Invalid;
 use std::fs::{File, Metadata, OpenOptions};
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -78,13 +79,21 @@ pub fn percent_decode(text: &str) -> Option<String> {
 /// path is taken as it is; a relative path is looked up in `resources` (the FMU's `resources/`
 /// folder) first, then in the working directory. Nothing is opened here (`exists` is a `stat`,
 /// which does not block on a FIFO).
-pub fn resolve(parameter: &str, name: &str, resources: Option<&Path>) -> Result<PathBuf, String> {
+pub fn resolve<F: Copy>(
+    parameter: F,
+    name: &str,
+    resources: Option<&Path>,
+) -> Result<PathBuf, Invalid<F>> {
     if name.trim().is_empty() {
-        return Err(format!("{parameter} is empty: it must name a file"));
+        return Err(Invalid::new(parameter, " is empty: it must name a file"));
     }
     if name.starts_with("file:") {
-        return resource_folder(name)
-            .ok_or_else(|| format!("{parameter} {name:?} is not a local file URI (file:///path)"));
+        return resource_folder(name).ok_or_else(|| {
+            Invalid::new(
+                parameter,
+                format!(" {name:?} is not a local file URI (file:///path)"),
+            )
+        });
     }
     let path = Path::new(name);
     if path.is_absolute() {
@@ -98,15 +107,16 @@ pub fn resolve(parameter: &str, name: &str, resources: Option<&Path>) -> Result<
         }
         looked.push(candidate.display().to_string());
     }
-    let cwd = std::env::current_dir().map_err(|e| format!("no working directory: {e}"))?;
+    let cwd = std::env::current_dir()
+        .map_err(|e| Invalid::new(parameter, format!(" {name:?}: no working directory: {e}")))?;
     let candidate = cwd.join(path);
     if candidate.exists() {
         return Ok(candidate);
     }
     looked.push(candidate.display().to_string());
-    Err(format!(
-        "{parameter} {name:?} not found: looked for {}",
-        looked.join(" and ")
+    Err(Invalid::new(
+        parameter,
+        format!(" {name:?} not found: looked for {}", looked.join(" and ")),
     ))
 }
 
@@ -139,19 +149,24 @@ fn not_regular(meta: &Metadata) -> Option<&'static str> {
     Some("not a regular file")
 }
 
-fn refuse_kind(parameter: &str, shown: &std::path::Display, meta: &Metadata) -> Result<(), String> {
+fn refuse_kind<F: Copy>(
+    parameter: F,
+    shown: &std::path::Display,
+    meta: &Metadata,
+) -> Result<(), Invalid<F>> {
     match not_regular(meta) {
         None => Ok(()),
-        Some(what) => Err(format!(
-            "{parameter} {shown}: is {what}, not a regular file; only regular files are read"
+        Some(what) => Err(Invalid::new(
+            parameter,
+            format!(" {shown}: is {what}, not a regular file; only regular files are read"),
         )),
     }
 }
 
-fn open_error(parameter: &str, shown: &std::path::Display, e: std::io::Error) -> String {
+fn open_error<F: Copy>(parameter: F, shown: &std::path::Display, e: std::io::Error) -> Invalid<F> {
     match e.kind() {
-        std::io::ErrorKind::NotFound => format!("{parameter} {shown}: not found"),
-        _ => format!("{parameter} {shown}: cannot be read: {e}"),
+        std::io::ErrorKind::NotFound => Invalid::new(parameter, format!(" {shown}: not found")),
+        _ => Invalid::new(parameter, format!(" {shown}: cannot be read: {e}")),
     }
 }
 
@@ -169,21 +184,24 @@ fn open_nonblocking(path: &Path) -> std::io::Result<File> {
 
 /// At most `limit` bytes of `reader`; more than that is refused (read through
 /// `take(limit + 1)`, so an endless or growing source stops one byte past the limit).
-pub fn read_capped(
+pub fn read_capped<F: Copy>(
     reader: impl Read,
     limit: u64,
-    parameter: &str,
+    parameter: F,
     shown: &str,
-) -> Result<Vec<u8>, String> {
+) -> Result<Vec<u8>, Invalid<F>> {
     let mut bytes = Vec::new();
     reader
         .take(limit.saturating_add(1))
         .read_to_end(&mut bytes)
-        .map_err(|e| format!("{parameter} {shown}: cannot be read: {e}"))?;
+        .map_err(|e| Invalid::new(parameter, format!(" {shown}: cannot be read: {e}")))?;
     if bytes.len() as u64 > limit {
-        return Err(format!(
-            "{parameter} {shown}: grew past the {} limit while it was read",
-            limit_text(limit)
+        return Err(Invalid::new(
+            parameter,
+            format!(
+                " {shown}: grew past the {} limit while it was read",
+                limit_text(limit)
+            ),
         ));
     }
     Ok(bytes)
@@ -200,7 +218,7 @@ fn limit_text(limit: u64) -> String {
 
 /// The bytes of the regular file at `path`, which `parameter` named, at most `limit` bytes
 /// (see the module's documentation for every bound).
-pub fn read_bounded(parameter: &str, path: &Path, limit: u64) -> Result<Vec<u8>, String> {
+pub fn read_bounded<F: Copy>(parameter: F, path: &Path, limit: u64) -> Result<Vec<u8>, Invalid<F>> {
     let shown = path.display();
     // stat first: a socket cannot even be opened, and nothing else need be.
     let meta = std::fs::metadata(path).map_err(|e| open_error(parameter, &shown, e))?;
@@ -212,24 +230,29 @@ pub fn read_bounded(parameter: &str, path: &Path, limit: u64) -> Result<Vec<u8>,
         .map_err(|e| open_error(parameter, &shown, e))?;
     refuse_kind(parameter, &shown, &meta)?;
     if meta.len() > limit {
-        return Err(format!(
-            "{parameter} {shown}: {} bytes is larger than the {} limit for a file a \
-             parameter names",
-            meta.len(),
-            limit_text(limit)
+        return Err(Invalid::new(
+            parameter,
+            format!(
+                " {shown}: {} bytes is larger than the {} limit for a file a parameter names",
+                meta.len(),
+                limit_text(limit)
+            ),
         ));
     }
     read_capped(file, limit, parameter, &shown.to_string())
 }
 
 /// [`read_bounded`], as UTF-8 text (a byte-order mark is left for the parser).
-pub fn read_text(parameter: &str, path: &Path, limit: u64) -> Result<String, String> {
+pub fn read_text<F: Copy>(parameter: F, path: &Path, limit: u64) -> Result<String, Invalid<F>> {
     let bytes = read_bounded(parameter, path, limit)?;
     String::from_utf8(bytes).map_err(|e| {
-        format!(
-            "{parameter} {}: unreadable: not UTF-8 text (byte {})",
-            path.display(),
-            e.utf8_error().valid_up_to()
+        Invalid::new(
+            parameter,
+            format!(
+                " {}: unreadable: not UTF-8 text (byte {})",
+                path.display(),
+                e.utf8_error().valid_up_to()
+            ),
         )
     })
 }
@@ -248,7 +271,9 @@ mod tests {
     #[test]
     fn an_endless_source_stops_one_byte_past_the_limit() {
         // std::io::repeat never ends, like /dev/zero or a file growing under us.
-        let e = read_capped(std::io::repeat(b'1'), 1000, "p.file", "src").unwrap_err();
+        let e = read_capped(std::io::repeat(b'1'), 1000, "p.file", "src")
+            .unwrap_err()
+            .named(|f| f);
         assert!(e.contains("grew past the 1000-byte limit"), "{e}");
         let ok = read_capped(&b"abc"[..], 3, "p.file", "src").unwrap();
         assert_eq!(ok, b"abc");
@@ -261,41 +286,49 @@ mod tests {
         let good = d.join("good.csv");
         std::fs::write(&good, b"hello").unwrap();
         assert_eq!(read_bounded("p.file", &good, 5).unwrap(), b"hello");
-        let e = read_bounded("p.file", &good, 4).unwrap_err();
+        let e = read_bounded("p.file", &good, 4).unwrap_err().named(|f| f);
         assert!(
             e.starts_with("p.file ") && e.contains("5 bytes is larger than the 4-byte limit"),
             "{e}"
         );
-        let e = read_bounded("p.file", &d, 100).unwrap_err();
+        let e = read_bounded("p.file", &d, 100).unwrap_err().named(|f| f);
         assert!(e.contains("is a directory, not a regular file"), "{e}");
-        let e = read_bounded("p.file", &d.join("missing"), 100).unwrap_err();
+        let e = read_bounded("p.file", &d.join("missing"), 100)
+            .unwrap_err()
+            .named(|f| f);
         assert!(e.ends_with(": not found"), "{e}");
         let big = d.join("big");
         File::create(&big)
             .unwrap()
             .set_len(MAX_PARAMETER_FILE_BYTES + 1)
             .unwrap();
-        let e = read_bounded("p.file", &big, MAX_PARAMETER_FILE_BYTES).unwrap_err();
+        let e = read_bounded("p.file", &big, MAX_PARAMETER_FILE_BYTES)
+            .unwrap_err()
+            .named(|f| f);
         assert!(
             e.contains("1048577 bytes is larger than the 1048576-byte (1 MiB) limit"),
             "{e}"
         );
         #[cfg(unix)]
         {
-            let e = read_bounded("p.file", Path::new("/dev/zero"), 100).unwrap_err();
+            let e = read_bounded("p.file", Path::new("/dev/zero"), 100)
+                .unwrap_err()
+                .named(|f| f);
             assert!(e.contains("/dev/zero: is a character device"), "{e}");
             let fifo = d.join("fifo");
             let c = std::ffi::CString::new(fifo.to_str().unwrap()).unwrap();
             assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
             // Nobody writes it: refused at once, never opened for a blocking read.
-            let e = read_bounded("p.file", &fifo, 100).unwrap_err();
+            let e = read_bounded("p.file", &fifo, 100).unwrap_err().named(|f| f);
             assert!(e.contains("is a FIFO (named pipe)"), "{e}");
             // Opening it as read_bounded would (if the stat had been raced) does not block.
             let f = open_nonblocking(&fifo).unwrap();
             assert!(not_regular(&f.metadata().unwrap()).is_some());
             let socket = d.join("sock");
             let _listener = std::os::unix::net::UnixListener::bind(&socket).unwrap();
-            let e = read_bounded("p.file", &socket, 100).unwrap_err();
+            let e = read_bounded("p.file", &socket, 100)
+                .unwrap_err()
+                .named(|f| f);
             assert!(e.contains("is a socket"), "{e}");
         }
         let _ = std::fs::remove_dir_all(&d);
@@ -309,13 +342,16 @@ mod tests {
             resolve("p.file", "a.csv", Some(&d)).unwrap(),
             d.join("a.csv")
         );
-        let e = resolve("p.file", "b.csv", Some(&d)).unwrap_err();
+        let e = resolve("p.file", "b.csv", Some(&d))
+            .unwrap_err()
+            .named(|f| f);
         assert!(
             e.starts_with("p.file \"b.csv\" not found: looked for"),
             "{e}"
         );
         assert!(resolve("p.file", " ", None)
             .unwrap_err()
+            .named(|f| f)
             .contains("p.file is empty"));
         assert!(resolve("p.file", "http://x/y", None).is_err());
         let _ = std::fs::remove_dir_all(&d);

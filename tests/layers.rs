@@ -11,20 +11,29 @@ use std::path::{Path, PathBuf};
 /// Each top-level module of `src/` and the modules it may use. Physics and law at the bottom,
 /// the FMI core above them, the version shells above the core, the FMU adapters on top.
 const ALLOWED: &[(&str, &[&str])] = &[
+    ("invalid", &[]),
     ("angle", &[]),
-    ("airframe", &[]),
+    ("airframe", &["invalid"]),
     ("steps", &[]),
     ("ring", &[]),
-    ("link", &["ring"]),
-    ("param_file", &[]),
-    ("plant", &["angle", "airframe", "steps", "link"]),
+    ("link", &["ring", "invalid"]),
+    ("param_file", &["invalid"]),
+    ("plant", &["invalid", "angle", "airframe", "steps", "link"]),
     (
         "plant6dof",
-        &["angle", "airframe", "steps", "link", "plant"],
+        &["invalid", "angle", "airframe", "steps", "link", "plant"],
     ),
     (
         "control",
-        &["angle", "airframe", "steps", "ring", "link", "param_file"],
+        &[
+            "invalid",
+            "angle",
+            "airframe",
+            "steps",
+            "ring",
+            "link",
+            "param_file",
+        ],
     ),
     ("scenario", &["control", "plant"]),
     ("fmu", &[]),
@@ -33,6 +42,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
     (
         "models",
         &[
+            "invalid",
             "angle",
             "airframe",
             "steps",

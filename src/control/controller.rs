@@ -12,6 +12,7 @@ use super::envelope::{Envelope, Saturation};
 use super::law::{integrate_step, Gains, Held, LawOutput, ModelState};
 use super::reference::{Blend, Blended, RefPoint, Reference};
 use super::trajectory::{InputHold, Trajectory};
+use super::{Field, Invalid};
 use crate::airframe::Airframe;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -97,23 +98,25 @@ impl Default for ControllerConfig {
 }
 
 impl ControllerConfig {
-    /// Checks every parameter; the message names the FMU parameter.
-    pub fn validate(&self) -> Result<(), String> {
+    /// Checks every field; the error names the first that is not usable.
+    pub fn validate(&self) -> Result<(), Invalid> {
         self.gains.validate()?;
         self.trajectory.validate()?;
-        self.airframe.validate()?;
+        self.airframe
+            .validate()
+            .map_err(|e| e.map(Field::Airframe))?;
         self.envelope.validate()?;
         self.compensation.validate()?;
         if !(self.blend_time.is_finite() && self.blend_time >= 0.0) {
-            return Err(format!(
-                "trajectory.blendTime must be >= 0, got {}",
-                self.blend_time
+            return Err(Invalid::new(
+                Field::BlendTime,
+                format!(" must be >= 0, got {}", self.blend_time),
             ));
         }
         if !(self.step.is_finite() && self.step > 0.0 && self.step <= 1.0) {
-            return Err(format!(
-                "integration.step must be in (0, 1], got {}",
-                self.step
+            return Err(Invalid::new(
+                Field::Step,
+                format!(" must be in (0, 1], got {}", self.step),
             ));
         }
         Ok(())

@@ -22,6 +22,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::{Field, Invalid};
+
 /// Flight-envelope parameters of the design model (angles in rad).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Envelope {
@@ -65,44 +67,58 @@ impl Default for Envelope {
 }
 
 impl Envelope {
-    /// Names the first parameter that is not usable.
-    pub fn validate(&self) -> Result<(), String> {
+    /// The first field that is not usable: the rates and lower limits > 0, the angle limits in
+    /// (0, π/2) (at π/2 the law divides by cos φ̂ or cos γ̂ = 0), each upper limit above its
+    /// lower one.
+    pub fn validate(&self) -> Result<(), Invalid> {
+        use Field::*;
         let positive = [
-            ("envelope.minAirspeed", self.airspeed_min),
-            ("envelope.minLoadFactor", self.load_factor_min),
-            ("envelope.maxRollRate", self.roll_rate_max),
-            ("envelope.airspeedRecoveryRate", self.airspeed_recovery_rate),
-            (
-                "envelope.flightPathRecoveryRate",
-                self.flight_path_recovery_rate,
-            ),
-            ("envelope.rollRecoveryRate", self.roll_recovery_rate),
+            (MinAirspeed, self.airspeed_min),
+            (MinLoadFactor, self.load_factor_min),
+            (MaxRollRate, self.roll_rate_max),
+            (AirspeedRecoveryRate, self.airspeed_recovery_rate),
+            (FlightPathRecoveryRate, self.flight_path_recovery_rate),
+            (RollRecoveryRate, self.roll_recovery_rate),
         ];
-        for (name, value) in positive {
+        for (field, value) in positive {
             if !(value.is_finite() && value > 0.0) {
-                return Err(format!("{name} must be finite and > 0, got {value}"));
+                return Err(Invalid::new(
+                    field,
+                    format!(" must be finite and > 0, got {value}"),
+                ));
             }
         }
         let half_pi = std::f64::consts::FRAC_PI_2;
-        for (name, value) in [
-            ("envelope.maxRoll", self.roll_max),
-            ("envelope.maxFlightPathAngle", self.flight_path_max),
+        for (field, value) in [
+            (MaxRoll, self.roll_max),
+            (MaxFlightPathAngle, self.flight_path_max),
         ] {
             if !(value.is_finite() && value > 0.0 && value < half_pi) {
-                return Err(format!("{name} must be in (0, pi/2), got {value}"));
+                return Err(Invalid::new(
+                    field,
+                    format!(" must be in (0, pi/2), got {value}"),
+                ));
             }
         }
-        if !(self.airspeed_max.is_finite() && self.airspeed_max > self.airspeed_min) {
-            return Err(format!(
-                "envelope.maxAirspeed must be finite and > envelope.minAirspeed, got {}",
-                self.airspeed_max
-            ));
-        }
-        if !(self.load_factor_max.is_finite() && self.load_factor_max > self.load_factor_min) {
-            return Err(format!(
-                "envelope.maxLoadFactor must be finite and > envelope.minLoadFactor, got {}",
-                self.load_factor_max
-            ));
+        for (high, value, low, bound) in [
+            (
+                MaxAirspeed,
+                self.airspeed_max,
+                MinAirspeed,
+                self.airspeed_min,
+            ),
+            (
+                MaxLoadFactor,
+                self.load_factor_max,
+                MinLoadFactor,
+                self.load_factor_min,
+            ),
+        ] {
+            if !(value.is_finite() && value > bound) {
+                return Err(Invalid::new(high, " must be finite and > ")
+                    .field(low)
+                    .text(format!(", got {value}")));
+            }
         }
         Ok(())
     }
@@ -136,15 +152,15 @@ impl Saturation {
     pub const COMPENSATION: Self = Self(1 << 8);
 
     const NAMES: [(Self, &'static str); 9] = [
-        (Self::AIRSPEED, "airspeed"),
-        (Self::FLIGHT_PATH, "flightPathAngle"),
-        (Self::ROLL, "roll"),
-        (Self::ROLL_RATE, "rollRate"),
-        (Self::LOAD_FACTOR, "loadFactor"),
-        (Self::THRUST, "thrust"),
-        (Self::SINGULAR, "singularity"),
-        (Self::INVALID_INPUT, "invalidInput"),
-        (Self::COMPENSATION, "compensation"),
+        (Self::AIRSPEED, "AIRSPEED"),
+        (Self::FLIGHT_PATH, "FLIGHT_PATH"),
+        (Self::ROLL, "ROLL"),
+        (Self::ROLL_RATE, "ROLL_RATE"),
+        (Self::LOAD_FACTOR, "LOAD_FACTOR"),
+        (Self::THRUST, "THRUST"),
+        (Self::SINGULAR, "SINGULAR"),
+        (Self::INVALID_INPUT, "INVALID_INPUT"),
+        (Self::COMPENSATION, "COMPENSATION"),
     ];
 
     /// True if any limit acted.
@@ -164,7 +180,7 @@ impl Saturation {
         }
     }
 
-    /// Names of the limits that acted, in a fixed order.
+    /// Names of the limits that acted (their constants' names), in a fixed order.
     pub fn names(self) -> impl Iterator<Item = &'static str> {
         Self::NAMES
             .into_iter()
@@ -194,6 +210,7 @@ impl std::ops::BitOrAssign for Saturation {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use Field::*;
 
     #[test]
     fn defaults_are_valid_and_bad_values_are_named() {
@@ -202,17 +219,17 @@ mod tests {
             airspeed_max: 5.0,
             ..Envelope::default()
         };
-        assert!(e.validate().unwrap_err().contains("envelope.maxAirspeed"));
+        assert_eq!(e.validate().unwrap_err().subject(), Field::MaxAirspeed);
         let e = Envelope {
             roll_max: f64::NAN,
             ..Envelope::default()
         };
-        assert!(e.validate().unwrap_err().contains("envelope.maxRoll"));
+        assert_eq!(e.validate().unwrap_err().subject(), Field::MaxRoll);
         let e = Envelope {
             load_factor_min: 0.0,
             ..Envelope::default()
         };
-        assert!(e.validate().unwrap_err().contains("envelope.minLoadFactor"));
+        assert_eq!(e.validate().unwrap_err().subject(), Field::MinLoadFactor);
     }
 
     /// Every parameter's admissible range, at and beyond its edges: a value outside is refused
@@ -222,39 +239,37 @@ mod tests {
         let half_pi = std::f64::consts::FRAC_PI_2;
         let d = Envelope::default();
         type Set = fn(&mut Envelope, f64);
-        let check = |name: &str, set: Set, refused: &[f64], accepted: &[f64]| {
+        let check = |name: Field, set: Set, refused: &[f64], accepted: &[f64]| {
             for &v in refused {
                 let mut e = d;
                 set(&mut e, v);
-                let msg = e.validate().expect_err(&format!("{name} = {v} accepted"));
-                assert!(msg.starts_with(name), "{name} = {v}: {msg}");
+                let msg = e.validate().expect_err(&format!("{name:?} = {v} accepted"));
+                assert_eq!(msg.subject(), name, "{name:?} = {v}: {msg}");
             }
             for &v in accepted {
                 let mut e = d;
                 set(&mut e, v);
-                assert_eq!(e.validate(), Ok(()), "{name} = {v}");
+                assert_eq!(e.validate(), Ok(()), "{name:?} = {v}");
             }
         };
         let not_finite = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
-        let positive: [(&str, Set); 6] = [
-            ("envelope.minAirspeed", |e, v| e.airspeed_min = v),
-            ("envelope.minLoadFactor", |e, v| e.load_factor_min = v),
-            ("envelope.maxRollRate", |e, v| e.roll_rate_max = v),
-            ("envelope.airspeedRecoveryRate", |e, v| {
-                e.airspeed_recovery_rate = v
-            }),
-            ("envelope.flightPathRecoveryRate", |e, v| {
+        let positive: [(Field, Set); 6] = [
+            (MinAirspeed, |e, v| e.airspeed_min = v),
+            (MinLoadFactor, |e, v| e.load_factor_min = v),
+            (MaxRollRate, |e, v| e.roll_rate_max = v),
+            (AirspeedRecoveryRate, |e, v| e.airspeed_recovery_rate = v),
+            (FlightPathRecoveryRate, |e, v| {
                 e.flight_path_recovery_rate = v
             }),
-            ("envelope.rollRecoveryRate", |e, v| e.roll_recovery_rate = v),
+            (RollRecoveryRate, |e, v| e.roll_recovery_rate = v),
         ];
         for (name, set) in positive {
             check(name, set, &[0.0, -0.0, -1.0], &[1e-9, 0.3]);
             check(name, set, &not_finite, &[]);
         }
-        let angles: [(&str, Set); 2] = [
-            ("envelope.maxRoll", |e, v| e.roll_max = v),
-            ("envelope.maxFlightPathAngle", |e, v| e.flight_path_max = v),
+        let angles: [(Field, Set); 2] = [
+            (MaxRoll, |e, v| e.roll_max = v),
+            (MaxFlightPathAngle, |e, v| e.flight_path_max = v),
         ];
         for (name, set) in angles {
             check(
@@ -268,25 +283,20 @@ mod tests {
         // The upper bounds: finite and above the lower bound (equal is refused).
         let (v0, n0) = (d.airspeed_min, d.load_factor_min);
         check(
-            "envelope.maxAirspeed",
+            MaxAirspeed,
             |e, v| e.airspeed_max = v,
             &[v0, v0 - 1.0],
             &[v0 + 1e-9, 1e6],
         );
+        check(MaxAirspeed, |e, v| e.airspeed_max = v, &not_finite, &[]);
         check(
-            "envelope.maxAirspeed",
-            |e, v| e.airspeed_max = v,
-            &not_finite,
-            &[],
-        );
-        check(
-            "envelope.maxLoadFactor",
+            MaxLoadFactor,
             |e, v| e.load_factor_max = v,
             &[n0, n0 - 0.1],
             &[n0 + 1e-9, 50.0],
         );
         check(
-            "envelope.maxLoadFactor",
+            MaxLoadFactor,
             |e, v| e.load_factor_max = v,
             &not_finite,
             &[],
@@ -336,8 +346,8 @@ mod tests {
     fn saturation_names() {
         let s = Saturation::ROLL | Saturation::THRUST;
         assert!(s.any() && s.contains(Saturation::ROLL) && !s.contains(Saturation::AIRSPEED));
-        assert_eq!(s.names().collect::<Vec<_>>(), ["roll", "thrust"]);
-        assert_eq!(s.first_name(), "roll");
+        assert_eq!(s.names().collect::<Vec<_>>(), ["ROLL", "THRUST"]);
+        assert_eq!(s.first_name(), "ROLL");
         assert_eq!(Saturation::NONE.first_name(), "");
     }
 }

@@ -61,11 +61,15 @@ impl Default for Gains {
 }
 
 impl Gains {
-    /// Names the first gain that is not usable.
-    pub fn validate(&self) -> Result<(), String> {
-        super::require_positive(&[("k1", self.k1), ("k2", self.k2), ("k3", self.k3)])?;
+    /// The first gain that is not usable.
+    pub fn validate(&self) -> Result<(), super::Invalid> {
+        use super::Field::*;
+        crate::invalid::require_positive(&[(K1, self.k1), (K2, self.k2), (K3, self.k3)])?;
         if !(self.ell.is_finite() && self.ell >= 0.0) {
-            return Err(format!("ell must be >= 0, got {}", self.ell));
+            return Err(super::Invalid::new(
+                Ell,
+                format!(" must be >= 0, got {}", self.ell),
+            ));
         }
         Ok(())
     }

@@ -26,21 +26,63 @@ pub mod trajectory;
 #[cfg(test)]
 mod tests;
 
-/// The first of `values` (FMU name, value) that is not a finite number > 0, as a message.
-pub(crate) fn require_positive(values: &[(&str, f64)]) -> Result<(), String> {
-    match values.iter().find(|(_, v)| !(v.is_finite() && *v > 0.0)) {
-        Some((name, value)) => Err(format!("{name} must be > 0, got {value}")),
-        None => Ok(()),
-    }
+/// A field of [`ControllerConfig`] (flattened: the gains, the trajectory's, the envelope's,
+/// the compensation's, the airframe's), as the controller's checks report it
+/// ([`Invalid`](crate::invalid::Invalid)); the FMU adapter names each by its variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Field {
+    /// [`Gains`]: k1, k2, k3, ℓ.
+    K1,
+    K2,
+    K3,
+    Ell,
+    /// The trajectory as a whole (which kind, a restored sample or spline).
+    TrajectoryKind,
+    /// The trajectory kinds' parameters ([`trajectory`]).
+    Radius,
+    GroundSpeed,
+    Altitude,
+    AltitudeAmplitude,
+    CenterNorth,
+    CenterEast,
+    Course,
+    ClimbRate,
+    Length,
+    Width,
+    Period,
+    /// The waypoint file ([`trajectory::Waypoints`]) and whether it is flown in a loop.
+    File,
+    Loop,
+    /// [`ControllerConfig::blend_time`].
+    BlendTime,
+    /// [`ControllerConfig::step`].
+    Step,
+    /// [`Envelope`]'s fields.
+    MinAirspeed,
+    MaxAirspeed,
+    MaxRoll,
+    MaxFlightPathAngle,
+    MinLoadFactor,
+    MaxLoadFactor,
+    MaxRollRate,
+    AirspeedRecoveryRate,
+    FlightPathRecoveryRate,
+    RollRecoveryRate,
+    /// [`Compensation`]'s fields.
+    CourseReferenceAirspeed,
+    Latency,
+    AirspeedTimeConstant,
+    CourseTimeConstant,
+    AltitudeTimeConstant,
+    AirspeedSecondOrderLead,
+    CourseSecondOrderLead,
+    AltitudeSecondOrderLead,
+    /// [`ControllerConfig::airframe`]'s fields.
+    Airframe(crate::airframe::AirframeField),
 }
 
-/// The first of `values` (FMU name, value) that is not finite, as a message.
-pub(crate) fn require_finite(values: &[(&str, f64)]) -> Result<(), String> {
-    match values.iter().find(|(_, v)| !v.is_finite()) {
-        Some((name, value)) => Err(format!("{name} must be finite, got {value}")),
-        None => Ok(()),
-    }
-}
+/// What the controller's checks return.
+pub type Invalid = crate::invalid::Invalid<Field>;
 
 pub use compensation::Compensation;
 pub use controller::{

@@ -71,17 +71,18 @@ impl InclinedOrbit {
         }
     }
 
-    /// Names the first parameter that is not usable (FMU names).
-    pub fn validate(&self) -> Result<(), String> {
-        super::require_positive(&[
-            ("trajectory.radius", self.radius),
-            ("trajectory.groundSpeed", self.ground_speed),
+    /// The first field that is not usable.
+    pub fn validate(&self) -> Result<(), super::Invalid> {
+        use super::Field::*;
+        crate::invalid::require_positive(&[
+            (Radius, self.radius),
+            (GroundSpeed, self.ground_speed),
         ])?;
-        super::require_finite(&[
-            ("trajectory.altitude", self.altitude),
-            ("trajectory.altitudeAmplitude", self.altitude_amplitude),
-            ("trajectory.centerNorth", self.center_north),
-            ("trajectory.centerEast", self.center_east),
+        crate::invalid::require_finite(&[
+            (Altitude, self.altitude),
+            (AltitudeAmplitude, self.altitude_amplitude),
+            (CenterNorth, self.center_north),
+            (CenterEast, self.center_east),
         ])
     }
 }

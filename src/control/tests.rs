@@ -9,6 +9,7 @@ use super::law::{
 use super::reference::{InclinedOrbit, RefPoint, Reference};
 use super::*;
 use crate::airframe::Airframe;
+use crate::test_names::Named;
 use nalgebra::Vector3;
 
 fn uav() -> FixedWingUav {
@@ -811,7 +812,7 @@ fn validate_refuses_bad_parameters() {
     let with = |f: &dyn Fn(&mut ControllerConfig)| {
         let mut c = ok.clone();
         f(&mut c);
-        c.validate().unwrap_err()
+        c.validate().unwrap_err().n()
     };
     assert_eq!(with(&|c| c.gains.k1 = -1.0), "k1 must be > 0, got -1");
     assert!(with(&|c| c.gains.k2 = 0.0).starts_with("k2 must be > 0"));

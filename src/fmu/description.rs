@@ -10,7 +10,8 @@ use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 
 use super::model::{Model, LOG_CATEGORIES};
-use super::variables::{format_float, unit, Kind, Variable};
+use super::units::unit;
+use super::variables::{format_float, Kind, Variable};
 
 /// The `generationTool` of both model descriptions.
 pub const GENERATION_TOOL: &str = concat!("uav-track-fmu ", env!("CARGO_PKG_VERSION"));
@@ -48,7 +49,7 @@ pub fn root_attributes<'a, M: Model>(
     ]
 }
 
-/// `UnitDefinitions` of `units` (each in [`UNITS`](super::variables::UNITS)), in that order,
+/// `UnitDefinitions` of `units` (each in [`UNITS`](super::units::UNITS)), in that order,
 /// each by its SI base-unit exponents.
 pub fn write_unit_definitions(w: &mut XmlWriter, units: &[&'static str]) -> io::Result<()> {
     w.create_element("UnitDefinitions")

@@ -4,7 +4,7 @@
 //! states, rollback, lazy outputs, in-memory snapshots and the serialized-state format.
 //!
 //! Dependencies run one way, each file only importing those before it (this file only declares and re-exports):
-//! `hash` → `variables` → `model`; `status`, `state` → `core` (the instance core) → `serialize`,
+//! `hash`, `units` → `variables` → `model`; `status`, `state` → `core` (the instance core) → `serialize`,
 //! `snapshot` → `instance` → `c_api` (what both shells' C bodies share) → the version shells
 //! `fmi2::abi` and `fmi3::abi` → their exports.
 
@@ -18,6 +18,7 @@ pub mod serialize;
 pub mod snapshot;
 pub mod state;
 pub mod status;
+pub mod units;
 pub mod variables;
 
 pub use instance::Instance;

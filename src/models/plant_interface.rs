@@ -237,6 +237,24 @@ impl<I: VariableId> PlantInterfaceVars<I> {
         values.get(self.link_latency)
     }
 
+    /// The variable that sets a field every plant has (`None` for the others).
+    pub fn of(&self, field: crate::plant::Field) -> Option<I> {
+        use crate::plant::Field::*;
+        Some(match field {
+            InitialNorth => self.initial_north,
+            InitialEast => self.initial_east,
+            InitialAltitude => self.initial_altitude,
+            InitialAirspeed => self.initial_airspeed,
+            InitialHeading => self.initial_heading,
+            WindNorth => self.steady_wind.0[0],
+            WindEast => self.steady_wind.0[1],
+            WindDown => self.steady_wind.0[2],
+            TurbulenceW20 => self.turbulence_w20,
+            LinkLatency => self.link_latency,
+            _ => return None,
+        })
+    }
+
     /// Writes the shared outputs.
     pub fn set_outputs(&self, values: &mut Values, o: &PlantOutputs) {
         values.set3(&self.position, &o.position);

@@ -14,8 +14,8 @@ use crate::control::trajectory::{
     check_feasibility, feasibility, FigureEight, InputHold, Line, Racetrack, Waypoints, KINDS,
 };
 use crate::control::{
-    Compensation, ControllerConfig, Envelope, Gains, InclinedOrbit, Measurement, RefPoint,
-    TrackingController, Trajectory, VelocitySource,
+    Compensation, ControllerConfig, Envelope, Field, Gains, InclinedOrbit, Invalid, Measurement,
+    RefPoint, TrackingController, Trajectory, VelocitySource,
 };
 use crate::fmu::{Context, Model, Values, Variable, Vector3Vars};
 use crate::link::MAX_LATENCY;
@@ -282,6 +282,58 @@ pub fn controller_config(values: &Values) -> ControllerConfig {
     }
 }
 
+/// The variable that sets `field`, `None` for the fields no variable sets (the envelope's
+/// recovery rates keep their built-in values).
+fn variable(field: Field) -> Option<CtrlVar> {
+    use CtrlVar::*;
+    Some(match field {
+        Field::K1 => K1,
+        Field::K2 => K2,
+        Field::K3 => K3,
+        Field::Ell => Ell,
+        Field::TrajectoryKind => TrajectoryKind,
+        Field::Radius => TrajectoryRadius,
+        Field::GroundSpeed => TrajectoryGroundSpeed,
+        Field::Altitude => TrajectoryAltitude,
+        Field::AltitudeAmplitude => TrajectoryAltitudeAmplitude,
+        Field::CenterNorth => TrajectoryCenterNorth,
+        Field::CenterEast => TrajectoryCenterEast,
+        Field::Course => TrajectoryCourse,
+        Field::ClimbRate => TrajectoryClimbRate,
+        Field::Length => TrajectoryLength,
+        Field::Width => TrajectoryWidth,
+        Field::Period => TrajectoryPeriod,
+        Field::File => TrajectoryFile,
+        Field::Loop => TrajectoryLoop,
+        Field::BlendTime => TrajectoryBlendTime,
+        Field::Step => IntegrationStep,
+        Field::MinAirspeed => EnvelopeMinAirspeed,
+        Field::MaxAirspeed => EnvelopeMaxAirspeed,
+        Field::MaxRoll => EnvelopeMaxRoll,
+        Field::MaxFlightPathAngle => EnvelopeMaxFlightPathAngle,
+        Field::MinLoadFactor => EnvelopeMinLoadFactor,
+        Field::MaxLoadFactor => EnvelopeMaxLoadFactor,
+        Field::MaxRollRate => EnvelopeMaxRollRate,
+        Field::AirspeedRecoveryRate | Field::FlightPathRecoveryRate | Field::RollRecoveryRate => {
+            return None
+        }
+        Field::CourseReferenceAirspeed => AutopilotCourseReferenceAirspeed,
+        Field::Latency => LinkLatency,
+        Field::AirspeedTimeConstant => AutopilotAirspeedTimeConstant,
+        Field::CourseTimeConstant => AutopilotCourseTimeConstant,
+        Field::AltitudeTimeConstant => AutopilotAltitudeTimeConstant,
+        Field::AirspeedSecondOrderLead => AutopilotAirspeedSecondOrderLead,
+        Field::CourseSecondOrderLead => AutopilotCourseSecondOrderLead,
+        Field::AltitudeSecondOrderLead => AutopilotAltitudeSecondOrderLead,
+        Field::Airframe(f) => CtrlVar::AIRFRAME.of(f),
+    })
+}
+
+/// The controller's message with each field named by its variable.
+pub fn message(e: &Invalid) -> String {
+    super::named(e, CONTROLLER_VARIABLES, variable)
+}
+
 /// The `link.hold` the parameter names; an unknown name is refused naming the ones that exist.
 fn hold_from(values: &Values) -> Result<Hold, String> {
     let name = values.string(CtrlVar::LinkHold);
@@ -328,16 +380,19 @@ pub fn trajectory_from(
             ground_speed: speed,
             climb_rate: values.get(TrajectoryClimbRate),
         }),
-        "racetrack" => Trajectory::Racetrack(Racetrack::new(
-            values.get(TrajectoryLength),
-            values.get(TrajectoryWidth),
-            speed,
-            altitude,
-            north,
-            east,
-            course,
-            clockwise,
-        )?),
+        "racetrack" => Trajectory::Racetrack(
+            Racetrack::new(
+                values.get(TrajectoryLength),
+                values.get(TrajectoryWidth),
+                speed,
+                altitude,
+                north,
+                east,
+                course,
+                clockwise,
+            )
+            .map_err(|e| message(&e))?,
+        ),
         "figureEight" => Trajectory::FigureEight(FigureEight {
             length: values.get(TrajectoryLength),
             width: values.get(TrajectoryWidth),
@@ -349,11 +404,14 @@ pub fn trajectory_from(
             course,
             clockwise,
         }),
-        "file" => Trajectory::File(Waypoints::load(
-            values.string(TrajectoryFile),
-            resources,
-            values.get_bool(TrajectoryLoop),
-        )?),
+        "file" => Trajectory::File(
+            Waypoints::load(
+                values.string(TrajectoryFile),
+                resources,
+                values.get_bool(TrajectoryLoop),
+            )
+            .map_err(|e| message(&e))?,
+        ),
         "input" => Trajectory::Input(InputHold::default()),
         other => {
             return Err(format!(
@@ -410,6 +468,7 @@ impl Model for TrackingControllerFmu {
         let mut config = controller_config(values);
         config.compensation.hold = hold_from(values)?;
         config.trajectory = trajectory_from(values, context.resources)?;
+        config.validate().map_err(|e| message(&e))?;
         let mut controller = TrackingController::new(&config)?;
         let measured = measurement(values);
         controller.hold_trajectory_input(start_time, &trajectory_input(values));

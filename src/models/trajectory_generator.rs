@@ -5,7 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::control::trajectory::FigureEight;
-use crate::control::Reference;
+use crate::control::{Field, Reference};
 use crate::fmu::{Model, Values, Variable};
 use crate::fmu_variables;
 
@@ -66,9 +66,21 @@ impl Model for TrajectoryGeneratorFmu {
             course: values.get(Course),
             clockwise: values.get_bool(Clockwise),
         };
-        curve
-            .validate()
-            .map_err(|e| e.replace("trajectory.", "figureEight."))?;
+        curve.validate().map_err(|e| {
+            super::named(&e, GENERATOR_VARIABLES, |f| {
+                Some(match f {
+                    Field::Length => Length,
+                    Field::Width => Width,
+                    Field::Period => Period,
+                    Field::Altitude => Altitude,
+                    Field::AltitudeAmplitude => AltitudeAmplitude,
+                    Field::CenterNorth => CenterNorth,
+                    Field::CenterEast => CenterEast,
+                    Field::Course => Course,
+                    _ => return None,
+                })
+            })
+        })?;
         Ok(TrajectoryGeneratorFmu {
             curve,
             time: start_time,

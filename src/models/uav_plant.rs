@@ -10,7 +10,7 @@ use crate::plant::autopilot::{
     ProportionalCourseHold,
 };
 use crate::plant::AutopilotConfig;
-use crate::plant::{PlantConfig, UavPlant, INITIAL_AIRSPEED_RANGE};
+use crate::plant::{Field, Invalid, PlantConfig, UavPlant, INITIAL_AIRSPEED_RANGE};
 
 plant_variables! {
     /// The variables of `UavPlant.fmu`, in value-reference order: the interface every plant
@@ -106,6 +106,26 @@ pub fn plant_config(values: &Values) -> PlantConfig {
     }
 }
 
+/// The variable that sets `field`, `None` for the fields no variable sets (the
+/// successive-loop autopilot's gains and the lags keep their built-in values).
+fn variable(field: Field) -> Option<PlantVar> {
+    use PlantVar::*;
+    Some(match field {
+        Field::BankPerCourseError => GaBankPerCourseError,
+        Field::MaxBank => GaMaxBank,
+        Field::ClimbRatePerAltitudeError => GaClimbRatePerAltitudeError,
+        Field::MaxClimbRate => GaMaxClimbRate,
+        Field::AirspeedGain => GaAirspeedGain,
+        Field::Airframe(f) => PlantVar::AIRFRAME.of(f),
+        shared => return PlantVar::INTERFACE.of(shared),
+    })
+}
+
+/// The plant's message with each field named by its variable.
+pub fn message(e: &Invalid) -> String {
+    super::named(e, PLANT_VARIABLES, variable)
+}
+
 impl Model for UavPlantFmu {
     const MODEL_IDENTIFIER: &'static str = "UavPlant";
     const DESCRIPTION: &'static str = "Fixed-wing UAV (Zagi-class point mass, coordinated flight, \
@@ -114,8 +134,10 @@ impl Model for UavPlantFmu {
     const DEFAULT_EXPERIMENT: (f64, f64, f64) = (0.0, 300.0, 0.2);
 
     fn new(values: &Values, _start_time: f64) -> Result<Self, String> {
+        let config = plant_config(values);
+        config.validate().map_err(|e| message(&e))?;
         Ok(UavPlantFmu {
-            plant: UavPlant::new(&plant_config(values))?,
+            plant: UavPlant::new(&config)?,
         })
     }
 

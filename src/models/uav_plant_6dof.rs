@@ -13,7 +13,7 @@ use crate::plant6dof::autopilot::{
     YawDamper,
 };
 use crate::plant6dof::{
-    AutopilotGains, Plant6Dof, Plant6DofConfig, RigidAirframe, DEFAULT_GAINS,
+    AutopilotGains, Field, Invalid, Plant6Dof, Plant6DofConfig, RigidAirframe, DEFAULT_GAINS,
     INITIAL_AIRSPEED_RANGE,
 };
 
@@ -168,6 +168,37 @@ pub fn plant_6dof_config(values: &Values) -> Plant6DofConfig {
     }
 }
 
+/// The variable that sets `field`, `None` for the fields no variable sets (the Aerosonde's
+/// data, the wind estimate's time constant).
+fn variable(field: Field) -> Option<Plant6DofVar> {
+    use Plant6DofVar::*;
+    Some(match field {
+        Field::Shared(f) => return Plant6DofVar::INTERFACE.of(f),
+        Field::RollKp => RollKp,
+        Field::RollKd => RollKd,
+        Field::CourseKp => CourseKp,
+        Field::CourseKi => CourseKi,
+        Field::YawDamperKr => YawDamperKr,
+        Field::YawDamperWashout => YawDamperWashout,
+        Field::PitchKp => PitchKp,
+        Field::PitchKd => PitchKd,
+        Field::AltitudeKp => AltitudeKp,
+        Field::AltitudeKi => AltitudeKi,
+        Field::AirspeedKp => AirspeedKp,
+        Field::AirspeedKi => AirspeedKi,
+        Field::MaxRoll => MaxRoll,
+        Field::MaxPitch => MaxPitch,
+        Field::MinAirspeedCommand => MinAirspeedCommand,
+        Field::MaxAirspeedCommand => MaxAirspeedCommand,
+        Field::WindEstimateTimeConstant | Field::RigidAirframe => return None,
+    })
+}
+
+/// The plant's message with each field named by its variable.
+pub fn message(e: &Invalid) -> String {
+    super::named(e, PLANT_6DOF_VARIABLES, variable)
+}
+
 impl Model for UavPlant6DofFmu {
     const MODEL_IDENTIFIER: &'static str = "UavPlant6Dof";
     const DESCRIPTION: &'static str = "Aerosonde UAV as a rigid-body 6-DOF aircraft (quaternion \
@@ -177,8 +208,10 @@ impl Model for UavPlant6DofFmu {
     const DEFAULT_EXPERIMENT: (f64, f64, f64) = (0.0, 300.0, 0.2);
 
     fn new(values: &Values, _start_time: f64) -> Result<Self, String> {
+        let config = plant_6dof_config(values);
+        config.validate().map_err(|e| message(&e))?;
         Ok(UavPlant6DofFmu {
-            plant: Plant6Dof::new(&plant_6dof_config(values))?,
+            plant: Plant6Dof::new(&config)?,
         })
     }
 

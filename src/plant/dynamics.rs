@@ -38,23 +38,19 @@ impl Default for DynamicsConfig {
 
 impl DynamicsConfig {
     /// Names the first parameter that is not physically meaningful.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), super::Invalid> {
+        use super::Field::*;
         let checks = [
-            (
-                "dynamics.thrustTimeConstant",
-                self.thrust_time_constant,
-                "s",
-            ),
-            (
-                "dynamics.loadFactorTimeConstant",
-                self.load_factor_time_constant,
-                "s",
-            ),
-            ("dynamics.maxRollRate", self.max_roll_rate, "rad/s"),
+            (ThrustTimeConstant, self.thrust_time_constant, "s"),
+            (LoadFactorTimeConstant, self.load_factor_time_constant, "s"),
+            (DynamicsMaxRollRate, self.max_roll_rate, "rad/s"),
         ];
-        for (name, value, unit) in checks {
+        for (field, value, unit) in checks {
             if !(value.is_finite() && value > 0.0 && value <= 100.0) {
-                return Err(format!("{name} must be in (0, 100] {unit}, got {value}"));
+                return Err(super::Invalid::new(
+                    field,
+                    format!(" must be in (0, 100] {unit}, got {value}"),
+                ));
             }
         }
         Ok(())

@@ -6,6 +6,7 @@ use super::autopilot::{AutopilotKind, GeneralAviation, GENERAL_AVIATION_COURSE_T
 use super::responses::{self, measure, Responses};
 use super::*;
 use crate::airframe::GRAVITY;
+use crate::test_names::Named;
 
 fn general_aviation() -> PlantConfig {
     let mut c = PlantConfig::default();
@@ -145,6 +146,7 @@ fn kind_values_and_general_aviation_parameters_are_checked_by_name() {
     for bad in [2.0, -1.0, 0.5, f64::NAN] {
         assert!(AutopilotKind::from_value(bad)
             .unwrap_err()
+            .n()
             .starts_with("autopilot.kind"));
     }
     type Mutation = fn(&mut GeneralAviation);
@@ -164,7 +166,7 @@ fn kind_values_and_general_aviation_parameters_are_checked_by_name() {
     for (mutate, name) in cases {
         let mut c = general_aviation();
         mutate(&mut c.autopilot.general_aviation);
-        let e = c.validate().unwrap_err();
+        let e = c.validate().unwrap_err().n();
         assert!(
             e.starts_with(&format!("autopilot.generalAviation.{name}")),
             "{e}"

@@ -2,6 +2,7 @@
 //! a plain value (clone, serialize) and the zero-latency plant unchanged.
 
 use super::*;
+use crate::test_names::Named;
 use bincode::Options;
 
 const COMM: f64 = 0.2;
@@ -93,7 +94,7 @@ fn zero_latency_is_the_plant_without_a_link_bit_for_bit() {
 #[test]
 fn out_of_range_latencies_are_refused_naming_the_parameter() {
     for bad in [-0.1, 5.01, 1e9, f64::NAN, f64::INFINITY] {
-        let e = with_latency(bad).validate().unwrap_err();
+        let e = with_latency(bad).validate().unwrap_err().n();
         assert!(e.starts_with("link.latency"), "{bad}: {e}");
         assert!(UavPlant::new(&with_latency(bad)).is_err());
     }
@@ -102,7 +103,7 @@ fn out_of_range_latencies_are_refused_naming_the_parameter() {
         step: 0.005,
         ..with_latency(4.0)
     };
-    let e = c.validate().unwrap_err();
+    let e = c.validate().unwrap_err().n();
     assert!(e.contains("link.latency = 4 s is 800 samples"), "{e}");
 }
 
@@ -113,7 +114,7 @@ fn with_a_latency_the_step_must_be_a_multiple_of_the_internal_step() {
         assert_eq!(p.check_step(ok), Ok(()), "{ok}");
     }
     for bad in [0.215, 0.005, 0.015] {
-        let e = p.check_step(bad).unwrap_err();
+        let e = p.check_step(bad).unwrap_err().n();
         assert!(e.contains("link.latency") && e.contains("multiple"), "{e}");
     }
     let q = UavPlant::new(&with_latency(0.0)).unwrap();

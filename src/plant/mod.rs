@@ -27,6 +27,60 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 pub use autopilot::{Autopilot, AutopilotConfig, Measurements};
+
+/// A field of a plant's configuration ([`PlantConfig`], and what the 6-DOF plant shares with
+/// it), as the plant's checks report it ([`Invalid`](crate::invalid::Invalid)); the FMU
+/// adapters name each by its variable, and no variable sets some of them (the point-mass
+/// autopilot's loop gains and the lags keep their built-in values).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Field {
+    /// [`InitialState`].
+    InitialNorth,
+    InitialEast,
+    InitialAltitude,
+    InitialAirspeed,
+    InitialHeading,
+    /// The steady wind (w_n, w_e, w_d) and the Dryden gusts' w20.
+    WindNorth,
+    WindEast,
+    WindDown,
+    TurbulenceW20,
+    /// [`PlantConfig::link_latency`], [`PlantConfig::step`].
+    LinkLatency,
+    Step,
+    /// [`DynamicsConfig`].
+    ThrustTimeConstant,
+    LoadFactorTimeConstant,
+    DynamicsMaxRollRate,
+    /// [`AutopilotConfig`]'s successive loops.
+    AirspeedKp,
+    AirspeedKi,
+    AltitudeKp,
+    AltitudeKi,
+    CourseKp,
+    CourseKi,
+    RollLeadTime,
+    FlightPathGain,
+    RollKp,
+    RollMaxRollRate,
+    FlightPathMaxLoadFactor,
+    WindEstimateTimeConstant,
+    AltitudeMaxFlightPathAngle,
+    CourseMaxRoll,
+    AirspeedCommandLimits,
+    AltitudeCommandLimits,
+    /// [`autopilot::GeneralAviation`].
+    BankPerCourseError,
+    MaxBank,
+    ClimbRatePerAltitudeError,
+    MaxClimbRate,
+    AirspeedGain,
+    /// [`PlantConfig::airframe`].
+    Airframe(crate::airframe::AirframeField),
+}
+
+/// What the plants' checks return.
+pub type Invalid = crate::invalid::Invalid<Field>;
 pub use dynamics::{ActuatorCommands, AirframeState, DynamicsConfig, StateTrig};
 pub use shared::{validate_shared, Substep, Surroundings};
 pub use turbulence::{DrydenTurbulence, TurbulenceConfig};
@@ -79,23 +133,24 @@ impl InitialState {
     /// Checks the position (|coordinate| ≤ [`MAX_POSITION`]) and the heading (|ψ| ≤ 1000 rad);
     /// each plant checks the airspeed against its own airframe. The message names the
     /// `initial.*` parameter.
-    pub fn validate_position_and_heading(&self) -> Result<(), String> {
+    pub fn validate_position_and_heading(&self) -> Result<(), Invalid> {
         let position = [
-            ("initial.north", self.north),
-            ("initial.east", self.east),
-            ("initial.altitude", self.altitude),
+            (Field::InitialNorth, self.north),
+            (Field::InitialEast, self.east),
+            (Field::InitialAltitude, self.altitude),
         ];
-        for (name, value) in position {
+        for (field, value) in position {
             if !(value.is_finite() && value.abs() <= MAX_POSITION) {
-                return Err(format!(
-                    "{name} must be in [-{MAX_POSITION:e}, {MAX_POSITION:e}] m, got {value}"
+                return Err(Invalid::new(
+                    field,
+                    format!(" must be in [-{MAX_POSITION:e}, {MAX_POSITION:e}] m, got {value}"),
                 ));
             }
         }
         if !(self.heading.is_finite() && self.heading.abs() <= 1e3) {
-            return Err(format!(
-                "initial.heading must be in [-1000, 1000] rad, got {}",
-                self.heading
+            return Err(Invalid::new(
+                Field::InitialHeading,
+                format!(" must be in [-1000, 1000] rad, got {}", self.heading),
             ));
         }
         Ok(())
@@ -104,16 +159,17 @@ impl InitialState {
 
 /// Checks a steady wind (w_n, w_e, w_d), NED, m/s: each component finite and within
 /// ±[`MAX_WIND`]; the message names the `environment.wind*` parameter.
-pub fn validate_steady_wind(wind: &Vector3<f64>) -> Result<(), String> {
+pub fn validate_steady_wind(wind: &Vector3<f64>) -> Result<(), Invalid> {
     let components = [
-        ("environment.windNorth", wind.x),
-        ("environment.windEast", wind.y),
-        ("environment.windDown", wind.z),
+        (Field::WindNorth, wind.x),
+        (Field::WindEast, wind.y),
+        (Field::WindDown, wind.z),
     ];
-    for (name, value) in components {
+    for (field, value) in components {
         if !(value.is_finite() && value.abs() <= MAX_WIND) {
-            return Err(format!(
-                "{name} must be in [-{MAX_WIND}, {MAX_WIND}] m/s, got {value}"
+            return Err(Invalid::new(
+                field,
+                format!(" must be in [-{MAX_WIND}, {MAX_WIND}] m/s, got {value}"),
             ));
         }
     }
@@ -121,10 +177,11 @@ pub fn validate_steady_wind(wind: &Vector3<f64>) -> Result<(), String> {
 }
 
 /// Checks a command-link latency τ (s): finite, in [0, [`MAX_LATENCY`]].
-pub fn validate_link_latency(latency: f64) -> Result<(), String> {
+pub fn validate_link_latency(latency: f64) -> Result<(), Invalid> {
     if !(latency.is_finite() && (0.0..=MAX_LATENCY).contains(&latency)) {
-        return Err(format!(
-            "link.latency must be in [0, {MAX_LATENCY}] s, got {latency}"
+        return Err(Invalid::new(
+            Field::LinkLatency,
+            format!(" must be in [0, {MAX_LATENCY}] s, got {latency}"),
         ));
     }
     Ok(())
@@ -180,9 +237,11 @@ impl Default for PlantConfig {
 }
 
 impl PlantConfig {
-    /// Checks every parameter; the message names the offending one by its FMU name.
-    pub fn validate(&self) -> Result<(), String> {
-        self.airframe.validate()?;
+    /// Checks every field; the error names the first that is not usable.
+    pub fn validate(&self) -> Result<(), Invalid> {
+        self.airframe
+            .validate()
+            .map_err(|e| e.map(Field::Airframe))?;
         self.dynamics.validate()?;
         self.autopilot.validate()?;
         validate_shared(
@@ -194,26 +253,33 @@ impl PlantConfig {
         )?;
         let i = &self.initial;
         if self.airframe.max_load_factor(i.airspeed) < 1.0 {
-            return Err(format!(
-                "initial.airspeed = {} m/s is below the stall speed of the airframe",
-                i.airspeed
+            return Err(Invalid::new(
+                Field::InitialAirspeed,
+                format!(
+                    " = {} m/s is below the stall speed of the airframe",
+                    i.airspeed
+                ),
             ));
         }
         let trim_thrust = self.airframe.drag(i.airspeed, 1.0);
         if trim_thrust > self.airframe.max_thrust {
-            return Err(format!(
-                "initial.airspeed = {} m/s needs {trim_thrust:.2} N of thrust, more than \
-                 airframe.maxThrust = {} N",
-                i.airspeed, self.airframe.max_thrust
-            ));
+            return Err(Invalid::new(
+                Field::InitialAirspeed,
+                format!(
+                    " = {} m/s needs {trim_thrust:.2} N of thrust, more than ",
+                    i.airspeed
+                ),
+            )
+            .field(Field::Airframe(crate::airframe::AirframeField::MaxThrust))
+            .text(format!(" = {} N", self.airframe.max_thrust)));
         }
         if !(self.step.is_finite() && self.step > 0.0 && self.step <= MAX_STEP) {
-            return Err(format!(
-                "step must be in (0, {MAX_STEP}] s, got {}",
-                self.step
+            return Err(Invalid::new(
+                Field::Step,
+                format!(" must be in (0, {MAX_STEP}] s, got {}", self.step),
             ));
         }
-        CommandLink::samples_for("link.latency", self.link_latency, self.step)?;
+        CommandLink::samples_for(Field::LinkLatency, self.link_latency, self.step)?;
         Ok(())
     }
 }

@@ -11,7 +11,10 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use super::turbulence::{DrydenTurbulence, TurbulenceConfig};
-use super::{validate_link_latency, validate_steady_wind, CommandLink, Commands, InitialState};
+use super::{
+    validate_link_latency, validate_steady_wind, CommandLink, Commands, Field, InitialState,
+    Invalid,
+};
 
 /// Checks the parameters every plant has; the message names the FMU parameter. The initial
 /// airspeed is checked against the plant's own `airspeed_range` (m/s); whether the airframe can
@@ -22,7 +25,7 @@ pub fn validate_shared(
     initial: &InitialState,
     airspeed_range: (f64, f64),
     link_latency: f64,
-) -> Result<(), String> {
+) -> Result<(), Invalid> {
     validate_steady_wind(steady_wind)?;
     if let Some(t) = turbulence {
         t.validate()?;
@@ -30,9 +33,9 @@ pub fn validate_shared(
     initial.validate_position_and_heading()?;
     let (vmin, vmax) = airspeed_range;
     if !(initial.airspeed.is_finite() && (vmin..=vmax).contains(&initial.airspeed)) {
-        return Err(format!(
-            "initial.airspeed must be in [{vmin}, {vmax}] m/s, got {}",
-            initial.airspeed
+        return Err(Invalid::new(
+            Field::InitialAirspeed,
+            format!(" must be in [{vmin}, {vmax}] m/s, got {}", initial.airspeed),
         ));
     }
     validate_link_latency(link_latency)
@@ -61,7 +64,7 @@ impl Surroundings {
         link_latency: f64,
         hold: Commands,
     ) -> Result<Self, String> {
-        let delay = CommandLink::samples_for("link.latency", link_latency, step)?;
+        let delay = CommandLink::samples_for(Field::LinkLatency, link_latency, step)?;
         Ok(Self {
             steady_wind,
             turbulence: turbulence.map(DrydenTurbulence::new),
@@ -247,6 +250,7 @@ pub fn advance<P: Substep>(plant: &mut P, commands: &Commands, duration: f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_names::Named;
 
     fn commands(course: f64) -> Commands {
         Commands {
@@ -265,7 +269,7 @@ mod tests {
             .collect();
         assert_eq!(flown, [-1.0, -1.0, -1.0, 0.0, 1.0]);
         assert!(s.check_step(0.2, "plant").is_ok());
-        let e = s.check_step(0.015, "toy plant").unwrap_err();
+        let e = s.check_step(0.015, "toy plant").unwrap_err().n();
         assert!(e.contains("toy plant's internal step 0.01 s"), "{e}");
         // Without latency the link is bypassed and any step is accepted.
         let mut s = Surroundings::new(Vector3::zeros(), None, 0.01, 0.0, commands(-1.0)).unwrap();
@@ -293,11 +297,17 @@ mod tests {
         );
         let i = InitialState::default();
         assert!(validate_shared(&steady, Some(&gusts), &i, (8.0, 40.0), 0.0).is_ok());
-        let e = validate_shared(&steady, None, &i, (20.0, 40.0), 0.0).unwrap_err();
+        let e = validate_shared(&steady, None, &i, (20.0, 40.0), 0.0)
+            .unwrap_err()
+            .n();
         assert!(e.contains("initial.airspeed must be in [20, 40]"), "{e}");
-        let e = validate_shared(&(steady * 100.0), None, &i, (8.0, 40.0), 0.0).unwrap_err();
+        let e = validate_shared(&(steady * 100.0), None, &i, (8.0, 40.0), 0.0)
+            .unwrap_err()
+            .n();
         assert!(e.contains("environment.windEast"), "{e}");
-        let e = validate_shared(&steady, None, &i, (8.0, 40.0), 9.0).unwrap_err();
+        let e = validate_shared(&steady, None, &i, (8.0, 40.0), 9.0)
+            .unwrap_err()
+            .n();
         assert!(e.contains("link.latency"), "{e}");
         assert!(s.substeps(0.2) == Some(20.0) && s.substeps(-1.0).is_none());
         assert!(s.substeps(1e300).is_none() && s.substeps(f64::NAN).is_none());

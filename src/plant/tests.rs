@@ -3,6 +3,7 @@
 
 use super::autopilot::{AltitudeHold, SpeedProtection};
 use super::*;
+use crate::test_names::Named;
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// The master's communication step, s.
@@ -485,24 +486,24 @@ fn validate_rejects_bad_values_naming_the_parameter() {
         (|c| c.initial.altitude = f64::NAN, "initial.altitude"),
         (|c| c.initial.heading = f64::NEG_INFINITY, "initial.heading"),
         (|c| c.steady_wind.y = f64::NAN, "environment.windEast"),
-        (|c| c.step = 0.0, "step"),
+        (|c| c.step = 0.0, "the built-in Step"),
         (|c| c.airframe.mass = -1.0, "airframe.mass"),
         (
             |c| c.turbulence = Some(TurbulenceConfig { seed: 0, w20: -1.0 }),
-            "turbulence.w20",
+            "environment.turbulenceW20",
         ),
     ];
     for (mutate, name) in cases {
         let mut c = PlantConfig::default();
         mutate(&mut c);
-        let e = c.validate().expect_err(name);
+        let e = c.validate().expect_err(name).n();
         assert!(e.starts_with(name), "{name}: {e}");
         assert!(UavPlant::new(&c).is_err());
     }
     let mut c = PlantConfig::default();
     c.initial.airspeed = 2.0;
     assert_eq!(
-        c.validate().unwrap_err(),
+        c.validate().unwrap_err().n(),
         "initial.airspeed must be in [8, 40] m/s, got 2"
     );
 }

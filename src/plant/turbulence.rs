@@ -60,13 +60,12 @@ impl Default for TurbulenceConfig {
 
 impl TurbulenceConfig {
     /// Names the first parameter that is not physically meaningful.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), super::Invalid> {
         // 100 kt at 20 ft is far beyond "severe" (the spec's severe level is 45 kt).
         if !(self.w20.is_finite() && (0.0..=100.0 * KNOT).contains(&self.w20)) {
-            return Err(format!(
-                "turbulence.w20 must be in [0, {:.1}] m/s, got {}",
-                100.0 * KNOT,
-                self.w20
+            return Err(super::Invalid::new(
+                super::Field::TurbulenceW20,
+                format!(" must be in [0, {:.1}] m/s, got {}", 100.0 * KNOT, self.w20),
             ));
         }
         Ok(())

@@ -239,13 +239,11 @@ impl RigidAirframe {
         ];
         for (name, value) in positive {
             if !(value.is_finite() && value > 0.0) {
-                return Err(format!(
-                    "airframe.{name} must be finite and > 0, got {value}"
-                ));
+                return Err(format!("{name} must be finite and > 0, got {value}"));
             }
         }
         if self.jx * self.jz <= self.jxz * self.jxz {
-            return Err("airframe inertia is not positive definite (J_x J_z <= J_xz^2)".into());
+            return Err("inertia is not positive definite (J_x J_z <= J_xz^2)".into());
         }
         Ok(())
     }

@@ -197,43 +197,44 @@ impl AutopilotDesign {
 }
 
 impl AutopilotGains {
-    /// Names the first gain or limit that is not usable, by its FMU name.
-    pub fn validate(&self) -> Result<(), String> {
+    /// The first gain or limit that is not usable.
+    pub fn validate(&self) -> Result<(), super::Invalid> {
+        use super::{Field::*, Invalid};
         let finite = [
-            ("autopilot.roll.kp", self.roll_from_aileron.kp),
-            ("autopilot.roll.kd", self.roll_from_aileron.kd),
-            ("autopilot.course.kp", self.course_from_roll.kp),
-            ("autopilot.course.ki", self.course_from_roll.ki),
-            ("autopilot.yawDamper.kr", self.yaw_damper.kr),
-            ("autopilot.pitch.kp", self.pitch_from_elevator.kp),
-            ("autopilot.pitch.kd", self.pitch_from_elevator.kd),
-            ("autopilot.altitude.kp", self.altitude_from_pitch.kp),
-            ("autopilot.altitude.ki", self.altitude_from_pitch.ki),
-            ("autopilot.airspeed.kp", self.airspeed_from_throttle.kp),
-            ("autopilot.airspeed.ki", self.airspeed_from_throttle.ki),
+            (RollKp, self.roll_from_aileron.kp),
+            (RollKd, self.roll_from_aileron.kd),
+            (CourseKp, self.course_from_roll.kp),
+            (CourseKi, self.course_from_roll.ki),
+            (YawDamperKr, self.yaw_damper.kr),
+            (PitchKp, self.pitch_from_elevator.kp),
+            (PitchKd, self.pitch_from_elevator.kd),
+            (AltitudeKp, self.altitude_from_pitch.kp),
+            (AltitudeKi, self.altitude_from_pitch.ki),
+            (AirspeedKp, self.airspeed_from_throttle.kp),
+            (AirspeedKi, self.airspeed_from_throttle.ki),
         ];
-        for (name, value) in finite {
-            if !value.is_finite() {
-                return Err(format!("{name} must be finite, got {value}"));
-            }
-        }
+        crate::invalid::require_finite(&finite)?;
         let positive = [
-            ("autopilot.yawDamper.washout", self.yaw_damper.washout),
-            ("autopilot.maxRoll", self.course_from_roll.max_roll),
-            ("autopilot.maxPitch", self.altitude_from_pitch.max_pitch),
+            (YawDamperWashout, self.yaw_damper.washout),
+            (MaxRoll, self.course_from_roll.max_roll),
+            (MaxPitch, self.altitude_from_pitch.max_pitch),
         ];
-        for (name, value) in positive {
+        for (field, value) in positive {
             if !(value.is_finite() && value > 0.0) {
-                return Err(format!("{name} must be finite and > 0, got {value}"));
+                return Err(Invalid::new(
+                    field,
+                    format!(" must be finite and > 0, got {value}"),
+                ));
             }
         }
         let s = &self.airspeed_from_throttle;
         if !(s.min_airspeed_command > 0.0 && s.min_airspeed_command <= s.max_airspeed_command) {
-            return Err(format!(
-                "autopilot.minAirspeedCommand must be in (0, autopilot.maxAirspeedCommand = {}], \
-                 got {}",
-                s.max_airspeed_command, s.min_airspeed_command
-            ));
+            return Err(Invalid::new(MinAirspeedCommand, " must be in (0, ")
+                .field(MaxAirspeedCommand)
+                .text(format!(
+                    " = {}], got {}",
+                    s.max_airspeed_command, s.min_airspeed_command
+                )));
         }
         Ok(())
     }

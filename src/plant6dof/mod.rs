@@ -27,6 +27,38 @@ pub mod autopilot;
 pub mod dynamics;
 pub mod trim;
 
+/// A field of [`Plant6DofConfig`], as its checks report it ([`Invalid`](crate::invalid::Invalid));
+/// the FMU adapter names each by its variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Field {
+    /// What every plant has ([`crate::plant::Field`]: initial state, wind, link).
+    Shared(crate::plant::Field),
+    /// [`AutopilotGains`]' loops, in mavsim's names.
+    RollKp,
+    RollKd,
+    CourseKp,
+    CourseKi,
+    YawDamperKr,
+    YawDamperWashout,
+    PitchKp,
+    PitchKd,
+    AltitudeKp,
+    AltitudeKi,
+    AirspeedKp,
+    AirspeedKi,
+    MaxRoll,
+    MaxPitch,
+    MinAirspeedCommand,
+    MaxAirspeedCommand,
+    /// [`Plant6DofConfig::wind_estimate_time_constant`].
+    WindEstimateTimeConstant,
+    /// The rigid airframe as a whole (its own message says which of its data).
+    RigidAirframe,
+}
+
+/// What the 6-DOF plant's checks return.
+pub type Invalid = crate::invalid::Invalid<Field>;
+
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -93,10 +125,12 @@ impl Plant6DofConfig {
         }
     }
 
-    /// Checks every parameter; the message names the offending one by its FMU name. The trim
-    /// is checked by [`Plant6Dof::new`].
-    pub fn validate(&self) -> Result<(), String> {
-        self.airframe.validate()?;
+    /// Checks every field; the error names the first that is not usable. The trim is checked
+    /// by [`Plant6Dof::new`].
+    pub fn validate(&self) -> Result<(), Invalid> {
+        self.airframe
+            .validate()
+            .map_err(|why| Invalid::new(Field::RigidAirframe, format!(": {why}")))?;
         self.autopilot.validate()?;
         validate_shared(
             &self.steady_wind,
@@ -104,11 +138,13 @@ impl Plant6DofConfig {
             &self.initial,
             INITIAL_AIRSPEED_RANGE,
             self.link_latency,
-        )?;
+        )
+        .map_err(|e| e.map(Field::Shared))?;
         let tau = self.wind_estimate_time_constant;
         if !(tau.is_finite() && tau > 0.0) {
-            return Err(format!(
-                "windEstimateTimeConstant must be finite and > 0, got {tau}"
+            return Err(Invalid::new(
+                Field::WindEstimateTimeConstant,
+                format!(" must be finite and > 0, got {tau}"),
             ));
         }
         Ok(())
@@ -409,7 +445,9 @@ impl Plant6Dof {
     /// Checks a plant restored from a serialized state: valid configuration, finite states, a
     /// unit quaternion, a usable step.
     pub fn check_consistency(&self) -> Result<(), String> {
-        self.airframe.validate()?;
+        self.airframe
+            .validate()
+            .map_err(|why| format!("RigidAirframe: {why}"))?;
         self.autopilot.check_consistency()?;
         self.surroundings.check_consistency(MAX_STEP)?;
         let s = &self.state;

@@ -129,7 +129,9 @@ pub fn stall_speed(airframe: &RigidAirframe) -> f64 {
 /// prevents it: below the stall speed, a surface or the throttle beyond its limit, or no
 /// convergence.
 pub fn trim_level(airframe: &RigidAirframe, airspeed: f64) -> Result<Trim, String> {
-    airframe.validate()?;
+    airframe
+        .validate()
+        .map_err(|why| format!("RigidAirframe: {why}"))?;
     let inertia = Inertia::of(airframe);
     let v_stall = stall_speed(airframe);
     if !(airspeed.is_finite() && airspeed > v_stall) {

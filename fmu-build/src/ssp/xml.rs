@@ -18,7 +18,7 @@ pub(super) fn units_xml<'a>(prefix: &str, variables: impl Iterator<Item = &'a Va
     }
     let mut xml = format!("  <{prefix}:Units>\n");
     for name in names {
-        let Some(u) = uav_track_fmu::fmu::variables::unit(name) else {
+        let Some(u) = uav_track_fmu::fmu::units::unit(name) else {
             continue;
         };
         let mut base = String::new();

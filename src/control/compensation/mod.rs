@@ -26,6 +26,7 @@ use super::design_model::FixedWingUav;
 use super::envelope::Saturation;
 use super::law::{evaluate, DelayedModel, Gains, Held, LawOutput, ModelState};
 use super::reference::{RefPoint, Reference};
+use super::{Field, Invalid};
 use crate::link::MAX_LATENCY;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -186,44 +187,48 @@ impl Compensation {
             .then_some(self.course_reference_airspeed)
     }
 
-    /// Checks every value; the message names the FMU parameter.
-    pub fn validate(&self) -> Result<(), String> {
+    /// Checks every field; the error names the first that is not usable.
+    pub fn validate(&self) -> Result<(), Invalid> {
+        use Field::*;
         let v = self.course_reference_airspeed;
         if !(v.is_finite() && v > 0.0 && v <= 1e3) {
-            return Err(format!(
-                "autopilot.courseReferenceAirspeed must be in (0, 1000] m/s, got {v}"
+            return Err(Invalid::new(
+                CourseReferenceAirspeed,
+                format!(" must be in (0, 1000] m/s, got {v}"),
             ));
         }
         if !(self.latency.is_finite() && (0.0..=MAX_LATENCY).contains(&self.latency)) {
-            return Err(format!(
-                "link.latency must be in [0, {MAX_LATENCY}] s, got {}",
-                self.latency
+            return Err(Invalid::new(
+                Latency,
+                format!(" must be in [0, {MAX_LATENCY}] s, got {}", self.latency),
             ));
         }
-        for (name, value) in [
-            (
-                "autopilot.airspeedTimeConstant",
-                self.airspeed_time_constant,
-            ),
-            ("autopilot.courseTimeConstant", self.course_time_constant),
-            (
-                "autopilot.altitudeTimeConstant",
-                self.altitude_time_constant,
-            ),
+        for (field, value) in [
+            (AirspeedTimeConstant, self.airspeed_time_constant),
+            (CourseTimeConstant, self.course_time_constant),
+            (AltitudeTimeConstant, self.altitude_time_constant),
         ] {
             if !(value.is_finite() && (0.0..=MAX_TIME_CONSTANT).contains(&value)) {
-                return Err(format!(
-                    "{name} must be in [0, {MAX_TIME_CONSTANT}] s, got {value}"
+                return Err(Invalid::new(
+                    field,
+                    format!(" must be in [0, {MAX_TIME_CONSTANT}] s, got {value}"),
                 ));
             }
         }
-        for (name, value) in ["airspeed", "course", "altitude"]
-            .iter()
-            .zip(self.second_order.iter())
+        for (field, value) in [
+            AirspeedSecondOrderLead,
+            CourseSecondOrderLead,
+            AltitudeSecondOrderLead,
+        ]
+        .into_iter()
+        .zip(self.second_order.iter())
         {
             if !(value.is_finite() && value.abs() <= MAX_SECOND_ORDER) {
-                return Err(format!(
-                    "autopilot.{name}SecondOrderLead must be in [-{MAX_SECOND_ORDER}, {MAX_SECOND_ORDER}] s2, got {value}"
+                return Err(Invalid::new(
+                    field,
+                    format!(
+                        " must be in [-{MAX_SECOND_ORDER}, {MAX_SECOND_ORDER}] s2, got {value}"
+                    ),
                 ));
             }
         }
@@ -594,6 +599,7 @@ impl Compensator {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_names::Named;
 
     #[test]
     fn the_course_reference_airspeed_must_be_positive_and_at_most_1000() {
@@ -638,7 +644,7 @@ mod tests {
             latency: 5.5,
             ..Compensation::default()
         };
-        assert!(c.validate().unwrap_err().contains("link.latency"));
+        assert!(c.validate().unwrap_err().n().contains("link.latency"));
         let c = Compensation {
             course_time_constant: f64::NAN,
             ..Compensation::default()
@@ -646,6 +652,7 @@ mod tests {
         assert!(c
             .validate()
             .unwrap_err()
+            .n()
             .contains("autopilot.courseTimeConstant"));
         let c = Compensation {
             altitude_time_constant: -1.0,
@@ -654,6 +661,7 @@ mod tests {
         assert!(c
             .validate()
             .unwrap_err()
+            .n()
             .contains("autopilot.altitudeTimeConstant"));
     }
 }

@@ -52,19 +52,20 @@ impl FigureEight {
         std::f64::consts::TAU / self.period
     }
 
-    /// Names the first parameter that is not usable (FMU names).
-    pub fn validate(&self) -> Result<(), String> {
-        crate::control::require_positive(&[
-            ("trajectory.length", self.length),
-            ("trajectory.width", self.width),
-            ("trajectory.period", self.period),
+    /// The first field that is not usable.
+    pub fn validate(&self) -> Result<(), crate::control::Invalid> {
+        use crate::control::Field::*;
+        crate::invalid::require_positive(&[
+            (Length, self.length),
+            (Width, self.width),
+            (Period, self.period),
         ])?;
-        crate::control::require_finite(&[
-            ("trajectory.altitude", self.altitude),
-            ("trajectory.altitudeAmplitude", self.altitude_amplitude),
-            ("trajectory.centerNorth", self.center_north),
-            ("trajectory.centerEast", self.center_east),
-            ("trajectory.course", self.course),
+        crate::invalid::require_finite(&[
+            (Altitude, self.altitude),
+            (AltitudeAmplitude, self.altitude_amplitude),
+            (CenterNorth, self.center_north),
+            (CenterEast, self.center_east),
+            (Course, self.course),
         ])
     }
 }

@@ -5,6 +5,7 @@
 //! number of cases per property, so that CI runs the same inputs every time (a few seconds in
 //! release); `cargo test --release --lib trajectory::fuzz -- --nocapture` prints the counts.
 
+use crate::control::Field;
 use std::cell::Cell;
 
 use proptest::prelude::*;
@@ -115,8 +116,12 @@ fn check_parse(text: &str) -> Result<(), TestCaseError> {
             check_spline(&rows)?;
         }
         Err(e) => {
-            prop_assert!(e.starts_with("trajectory.file f.csv: "), "{e}");
-            prop_assert!(!e.contains('\n'), "a message of more than one line: {e:?}");
+            prop_assert!(e.subject() == Field::File, "{e}");
+            prop_assert!(e.to_string().starts_with("File f.csv: "), "{e}");
+            prop_assert!(
+                !e.to_string().contains('\n'),
+                "a message of more than one line: {e:?}"
+            );
         }
     }
     Ok(())
@@ -139,7 +144,7 @@ fn check_spline(rows: &[[f64; 4]]) -> Result<(), TestCaseError> {
                     );
                 }
             }
-            Err(e) => prop_assert!(e.starts_with("trajectory.file f.csv: "), "{e}"),
+            Err(e) => prop_assert!(e.to_string().starts_with("File f.csv: "), "{e}"),
         }
     }
     Ok(())
@@ -204,7 +209,8 @@ fn written_rows_read_back_exactly() {
     // f64's Display is the shortest text that reads back to the same number, so a file written
     // with it (as examples/trajectory_curves.py writes one) round-trips bit for bit.
     fuzz("waypoint CSV round trip", 3, CASES, rows(), |rows| {
-        let back = parse(&written(&rows), "f.csv").map_err(TestCaseError::fail)?;
+        let back =
+            parse(&written(&rows), "f.csv").map_err(|e| TestCaseError::fail(e.to_string()))?;
         prop_assert_eq!(&back, &rows);
         check_spline(&rows)
     });
@@ -240,7 +246,7 @@ fn any_name_resolves_or_is_refused_with_a_message() {
     fuzz("trajectory.file names", 4, CASES, name, |name| {
         match resolve(&name, Some(std::path::Path::new("/nonexistent-resources"))) {
             Ok(_) => {}
-            Err(e) => prop_assert!(e.starts_with("trajectory.file"), "{e}"),
+            Err(e) => prop_assert!(e.subject() == Field::File, "{e}"),
         }
         Ok(())
     });

@@ -34,15 +34,16 @@ impl Line {
         )
     }
 
-    /// Names the first parameter that is not usable (FMU names).
-    pub fn validate(&self) -> Result<(), String> {
-        crate::control::require_positive(&[("trajectory.groundSpeed", self.ground_speed)])?;
-        crate::control::require_finite(&[
-            ("trajectory.centerNorth", self.center_north),
-            ("trajectory.centerEast", self.center_east),
-            ("trajectory.altitude", self.altitude),
-            ("trajectory.course", self.course),
-            ("trajectory.climbRate", self.climb_rate),
+    /// The first field that is not usable.
+    pub fn validate(&self) -> Result<(), crate::control::Invalid> {
+        use crate::control::Field::*;
+        crate::invalid::require_positive(&[(GroundSpeed, self.ground_speed)])?;
+        crate::invalid::require_finite(&[
+            (CenterNorth, self.center_north),
+            (CenterEast, self.center_east),
+            (Altitude, self.altitude),
+            (Course, self.course),
+            (ClimbRate, self.climb_rate),
         ])
     }
 }

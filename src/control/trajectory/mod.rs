@@ -109,8 +109,8 @@ impl Trajectory {
         }]
     }
 
-    /// Names the first parameter that is not usable (FMU names).
-    pub fn validate(&self) -> Result<(), String> {
+    /// The first field that is not usable.
+    pub fn validate(&self) -> Result<(), crate::control::Invalid> {
         match self {
             Trajectory::InclinedOrbit(o) => o.validate(),
             Trajectory::Line(l) => l.validate(),
@@ -126,7 +126,10 @@ impl Trajectory {
                 if finite {
                     Ok(())
                 } else {
-                    Err(format!("trajectory input sample is not finite: {h:?}"))
+                    Err(crate::control::Invalid::new(
+                        crate::control::Field::TrajectoryKind,
+                        format!(" input: the held sample is not finite: {h:?}"),
+                    ))
                 }
             }
         }

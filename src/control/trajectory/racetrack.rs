@@ -5,6 +5,7 @@ use nalgebra::{Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::control::reference::{RefPoint, Reference};
+use crate::control::Invalid;
 
 /// Heading turned while the curvature ramps in (and again while it ramps out), rad: each half
 /// turn is 30° of ramp, 120° of constant radius, 30° of ramp.
@@ -104,7 +105,7 @@ impl Racetrack {
         center_east: f64,
         course: f64,
         clockwise: bool,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, Invalid> {
         let mut r = Racetrack {
             length,
             width,
@@ -226,22 +227,26 @@ impl Racetrack {
         (p, chi)
     }
 
-    /// Names the first parameter that is not usable (FMU names).
-    pub fn validate(&self) -> Result<(), String> {
-        crate::control::require_positive(&[
-            ("trajectory.length", self.length),
-            ("trajectory.width", self.width),
-            ("trajectory.groundSpeed", self.ground_speed),
+    /// The first field that is not usable.
+    pub fn validate(&self) -> Result<(), Invalid> {
+        use crate::control::Field::*;
+        crate::invalid::require_positive(&[
+            (Length, self.length),
+            (Width, self.width),
+            (GroundSpeed, self.ground_speed),
         ])?;
-        crate::control::require_finite(&[
-            ("trajectory.altitude", self.altitude),
-            ("trajectory.centerNorth", self.center_north),
-            ("trajectory.centerEast", self.center_east),
-            ("trajectory.course", self.course),
+        crate::invalid::require_finite(&[
+            (Altitude, self.altitude),
+            (CenterNorth, self.center_north),
+            (CenterEast, self.center_east),
+            (Course, self.course),
         ])?;
         let g = &self.geometry;
         if !(g.kappa_max.is_finite() && g.kappa_max > 0.0) {
-            return Err(format!("racetrack geometry is not finite: {g:?}"));
+            return Err(Invalid::new(
+                TrajectoryKind,
+                format!(" racetrack: its geometry is not finite: {g:?}"),
+            ));
         }
         Ok(())
     }

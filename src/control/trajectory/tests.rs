@@ -1,3 +1,4 @@
+use crate::test_names::Named;
 use std::io::Write as _;
 
 use approx::assert_relative_eq;
@@ -321,7 +322,7 @@ fn spline_continues_as_a_straight_line_and_loops_periodically() {
     // Not closed: refused with the distance.
     let mut open = closed;
     open[4][1] = 5.0;
-    let e = Waypoints::from_rows(&open, true, "x.csv").unwrap_err();
+    let e = Waypoints::from_rows(&open, true, "x.csv").unwrap_err().n();
     assert!(e.contains("x.csv") && e.contains("5.000 m away"), "{e}");
 }
 
@@ -392,7 +393,7 @@ fn every_bad_file_is_refused_naming_the_file_the_line_and_the_problem() {
             "line 3: 1 value, expected 4",
         ),
     ] {
-        let e = parse(text, "f.csv").unwrap_err();
+        let e = parse(text, "f.csv").unwrap_err().n();
         assert!(e.contains(expected), "{text:?}: {e}");
         assert!(e.starts_with("trajectory.file f.csv"), "{e}");
     }
@@ -405,25 +406,33 @@ fn every_bad_file_is_refused_naming_the_file_the_line_and_the_problem() {
     assert_eq!(rows[1], [1.0, 15.0, 0.0, 100.0]);
 
     // Through the file system: missing, a directory, not UTF-8.
-    let missing = Waypoints::load("no-such-waypoints.csv", None, false).unwrap_err();
+    let missing = Waypoints::load("no-such-waypoints.csv", None, false)
+        .unwrap_err()
+        .n();
     assert!(
         missing.contains("trajectory.file \"no-such-waypoints.csv\" not found: looked for"),
         "{missing}"
     );
     let dir = temp_file("x", b"").parent().unwrap().to_path_buf();
-    let e = Waypoints::load(dir.to_str().unwrap(), None, false).unwrap_err();
+    let e = Waypoints::load(dir.to_str().unwrap(), None, false)
+        .unwrap_err()
+        .n();
     assert!(e.contains("is a directory"), "{e}");
     let latin1 = temp_file(
         "latin1.csv",
         b"time,north,east,altitude\n0,0,0,100\n1,15,0,\xe9\n",
     );
-    let e = Waypoints::load(latin1.to_str().unwrap(), None, false).unwrap_err();
+    let e = Waypoints::load(latin1.to_str().unwrap(), None, false)
+        .unwrap_err()
+        .n();
     assert!(e.contains("latin1.csv") && e.contains("not UTF-8"), "{e}");
     let bad = temp_file(
         "bad row.csv",
         b"time,north,east,altitude\n0,0,0,100\n1,x,0,100\n",
     );
-    let e = Waypoints::load(bad.to_str().unwrap(), None, false).unwrap_err();
+    let e = Waypoints::load(bad.to_str().unwrap(), None, false)
+        .unwrap_err()
+        .n();
     assert!(
         e.contains("bad row.csv: line 3: north = \"x\" is not a number"),
         "{e}"
@@ -435,7 +444,9 @@ fn every_bad_file_is_refused_naming_the_file_the_line_and_the_problem() {
         std::fs::set_permissions(&locked, std::fs::Permissions::from_mode(0o000)).unwrap();
         // Root reads anything: only check the message when the read really fails.
         if std::fs::read(&locked).is_err() {
-            let e = Waypoints::load(locked.to_str().unwrap(), None, false).unwrap_err();
+            let e = Waypoints::load(locked.to_str().unwrap(), None, false)
+                .unwrap_err()
+                .n();
             assert!(e.contains("locked.csv: cannot be read"), "{e}");
         }
     }
@@ -455,13 +466,14 @@ fn relative_files_are_looked_up_in_resources_first_then_the_working_directory() 
     assert!(resolve("Cargo.toml", Some(resources))
         .unwrap()
         .ends_with("Cargo.toml"));
-    let e = resolve("nowhere.csv", Some(resources)).unwrap_err();
+    let e = resolve("nowhere.csv", Some(resources)).unwrap_err().n();
     assert!(
         e.contains(&resources.join("nowhere.csv").display().to_string()),
         "{e}"
     );
     assert!(resolve("", None)
         .unwrap_err()
+        .n()
         .contains("trajectory.file is empty"));
 }
 

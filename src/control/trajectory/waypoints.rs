@@ -7,6 +7,8 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::control::reference::{RefPoint, Reference};
+use crate::control::Field::{File, Loop, TrajectoryKind};
+use crate::control::Invalid;
 
 /// The header a waypoint file must start with (s, m, m, m; altitude = −down).
 pub const HEADER: &str = "time,north,east,altitude";
@@ -15,8 +17,6 @@ pub const HEADER: &str = "time,north,east,altitude";
 pub const MAX_ROWS: usize = 5000;
 /// Largest waypoint file read, bytes: the limit for every file a parameter names.
 pub const MAX_FILE_BYTES: u64 = crate::param_file::MAX_PARAMETER_FILE_BYTES;
-/// The parameter that names the file, for messages.
-const PARAMETER: &str = "trajectory.file";
 /// With `trajectory.loop`, how far the last row may be from the first, m.
 pub const LOOP_CLOSURE: f64 = 1e-3;
 /// Largest |north| and |east| of a row, m (the range of `trajectory.centerNorth`/`centerEast`).
@@ -36,16 +36,17 @@ pub const MIN_SPACING: f64 = 1e-6;
 
 /// Why a row is outside the bounds above (None when it is inside).
 fn out_of_bounds(row: &[f64; 4]) -> Option<String> {
+    // The columns of the header, in its order.
     let limits = [
-        ("time", MAX_TIME, "s"),
-        ("north", MAX_HORIZONTAL, "m"),
-        ("east", MAX_HORIZONTAL, "m"),
-        ("altitude", MAX_ALTITUDE, "m"),
+        (MAX_TIME, "s"),
+        (MAX_HORIZONTAL, "m"),
+        (MAX_HORIZONTAL, "m"),
+        (MAX_ALTITUDE, "m"),
     ];
     row.iter()
-        .zip(limits)
-        .find(|(x, (_, limit, _))| x.abs() > *limit)
-        .map(|(x, (name, limit, unit))| {
+        .zip(HEADER.split(',').zip(limits))
+        .find(|(x, (_, (limit, _)))| x.abs() > *limit)
+        .map(|(x, (name, (limit, unit)))| {
             format!("{name} = {x:e} is outside [-{limit:e}, {limit:e}] {unit}")
         })
 }
@@ -108,7 +109,7 @@ pub struct Waypoints {
 
 impl Waypoints {
     /// Reads `name` (looked up as [`resolve`] says) and builds the spline.
-    pub fn load(name: &str, resources: Option<&Path>, looped: bool) -> Result<Self, String> {
+    pub fn load(name: &str, resources: Option<&Path>, looped: bool) -> Result<Self, Invalid> {
         let path = resolve(name, resources)?;
         let text = read_text(&path)?;
         let shown = path.display().to_string();
@@ -117,19 +118,24 @@ impl Waypoints {
     }
 
     /// The spline through `rows` = (t, north, east, altitude); `what` names them in messages.
-    pub fn from_rows(rows: &[[f64; 4]], looped: bool, what: &str) -> Result<Self, String> {
+    pub fn from_rows(rows: &[[f64; 4]], looped: bool, what: &str) -> Result<Self, Invalid> {
         let need = if looped { 3 } else { 2 };
         if rows.len() < need {
-            return Err(format!(
-                "trajectory.file {what}: {} data row{}; at least {need} are needed{}",
-                rows.len(),
-                if rows.len() == 1 { "" } else { "s" },
-                if looped {
-                    " with trajectory.loop = true (the last returns to the first)"
-                } else {
-                    ""
-                }
-            ));
+            let e = Invalid::new(
+                File,
+                format!(
+                    " {what}: {} data row{}; at least {need} are needed",
+                    rows.len(),
+                    if rows.len() == 1 { "" } else { "s" },
+                ),
+            );
+            return Err(if looped {
+                e.text(" with ")
+                    .field(Loop)
+                    .text(" = true (the last returns to the first)")
+            } else {
+                e
+            });
         }
         for (i, row) in rows.iter().enumerate() {
             let problem = if row.iter().any(|x| !x.is_finite()) {
@@ -141,9 +147,9 @@ impl Waypoints {
                 })
             };
             if let Some(problem) = problem {
-                return Err(format!(
-                    "trajectory.file {what}: data row {}: {problem}",
-                    i + 1
+                return Err(Invalid::new(
+                    File,
+                    format!(" {what}: data row {}: {problem}", i + 1),
                 ));
             }
         }
@@ -154,10 +160,12 @@ impl Waypoints {
         if looped {
             let gap = (points[points.len() - 1].1 - points[0].1).norm();
             if gap > LOOP_CLOSURE {
-                return Err(format!(
-                    "trajectory.file {what}: with trajectory.loop = true the last row must \
-                     return to the first point, but it is {gap:.3} m away from it"
-                ));
+                return Err(Invalid::new(File, format!(" {what}: with "))
+                    .field(Loop)
+                    .text(format!(
+                        " = true the last row must return to the first point, but it is \
+                         {gap:.3} m away from it"
+                    )));
             }
         }
         let knots = if looped {
@@ -169,9 +177,12 @@ impl Waypoints {
             .iter()
             .any(|k| k.p.iter().chain(&k.v).chain(&k.a).any(|x| !x.is_finite()))
         {
-            return Err(format!(
-                "trajectory.file {what}: the spline through the points is not finite \
-                 (times too close together for the distances?)"
+            return Err(Invalid::new(
+                File,
+                format!(
+                    " {what}: the spline through the points is not finite (times too close \
+                     together for the distances?)"
+                ),
             ));
         }
         Ok(Waypoints {
@@ -192,7 +203,7 @@ impl Waypoints {
     }
 
     /// Checks a spline that did not come from [`Self::load`] (a deserialized FMU state).
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), Invalid> {
         // The bounds of a file's rows too: a restored state is no more trusted than a file.
         let ok = self.knots.len() >= 2
             && self
@@ -207,7 +218,10 @@ impl Waypoints {
         if ok {
             Ok(())
         } else {
-            Err(format!("waypoint spline of {} is not valid", self.name))
+            Err(Invalid::new(
+                File,
+                format!(" {}: the waypoint spline is not valid", self.name),
+            ))
         }
     }
 }
@@ -230,28 +244,29 @@ mod shared_knots {
 /// Where `trajectory.file` = `name` is read from: a `file:` URI names its file; an absolute path
 /// is taken as it is; a relative path is looked up in the FMU's `resources/` folder first,
 /// then in the working directory ([`crate::param_file::resolve`]).
-pub fn resolve(name: &str, resources: Option<&Path>) -> Result<PathBuf, String> {
+pub fn resolve(name: &str, resources: Option<&Path>) -> Result<PathBuf, Invalid> {
     if name.trim().is_empty() {
-        return Err(
-            "trajectory.file is empty: with trajectory.kind = \"file\" it must name a CSV file \
-             (header time,north,east,altitude)"
-                .into(),
-        );
+        return Err(Invalid::new(File, " is empty: with ")
+            .field(TrajectoryKind)
+            .text(format!(
+                " = \"file\" it must name a CSV file (header {HEADER})"
+            )));
     }
-    crate::param_file::resolve(PARAMETER, name, resources)
+    crate::param_file::resolve(File, name, resources)
 }
 
 /// The file's text, read with the bounds of every parameter file ([`crate::param_file`]):
 /// a regular file only, opened without blocking, at most [`MAX_FILE_BYTES`].
-fn read_text(path: &Path) -> Result<String, String> {
-    crate::param_file::read_text(PARAMETER, path, MAX_FILE_BYTES)
+fn read_text(path: &Path) -> Result<String, Invalid> {
+    crate::param_file::read_text(File, path, MAX_FILE_BYTES)
 }
 
 /// The data rows of a waypoint CSV, every problem named with its line: header, column count,
 /// numbers, finiteness, strictly increasing time, row count. Blank lines are skipped.
-pub fn parse(text: &str, shown: &str) -> Result<Vec<[f64; 4]>, String> {
-    let at =
-        |line: usize, problem: String| format!("trajectory.file {shown}: line {line}: {problem}");
+pub fn parse(text: &str, shown: &str) -> Result<Vec<[f64; 4]>, Invalid> {
+    let at = |line: usize, problem: String| {
+        Invalid::new(File, format!(" {shown}: line {line}: {problem}"))
+    };
     let mut lines = text
         .strip_prefix('\u{feff}')
         .unwrap_or(text)
@@ -260,8 +275,9 @@ pub fn parse(text: &str, shown: &str) -> Result<Vec<[f64; 4]>, String> {
         .map(|(i, l)| (i + 1, l.trim()))
         .filter(|(_, l)| !l.is_empty());
     let Some((n, header)) = lines.next() else {
-        return Err(format!(
-            "trajectory.file {shown}: is empty; expected the header {HEADER} and at least 2 rows"
+        return Err(Invalid::new(
+            File,
+            format!(" {shown}: is empty; expected the header {HEADER} and at least 2 rows"),
         ));
     };
     let fields: Vec<&str> = header.split(',').map(str::trim).collect();
@@ -271,7 +287,7 @@ pub fn parse(text: &str, shown: &str) -> Result<Vec<[f64; 4]>, String> {
             format!("the header is {header:?}, expected {HEADER:?}"),
         ));
     }
-    let names = ["time", "north", "east", "altitude"];
+    let names: Vec<&str> = HEADER.split(',').collect();
     let mut rows: Vec<[f64; 4]> = Vec::new();
     let mut previous_line = 0;
     for (n, line) in lines {
@@ -321,10 +337,13 @@ pub fn parse(text: &str, shown: &str) -> Result<Vec<[f64; 4]>, String> {
         previous_line = n;
     }
     if rows.len() < 2 {
-        return Err(format!(
-            "trajectory.file {shown}: {} data row{}; at least 2 are needed",
-            rows.len(),
-            if rows.len() == 1 { "" } else { "s" }
+        return Err(Invalid::new(
+            File,
+            format!(
+                " {shown}: {} data row{}; at least 2 are needed",
+                rows.len(),
+                if rows.len() == 1 { "" } else { "s" }
+            ),
         ));
     }
     Ok(rows)
@@ -552,6 +571,7 @@ impl Reference for Waypoints {
 #[cfg(test)]
 mod bounds_tests {
     use super::*;
+    use crate::test_names::Named;
 
     #[test]
     fn a_restored_spline_is_held_to_the_bounds_of_a_file() {
@@ -573,7 +593,8 @@ mod bounds_tests {
         assert!(with(|k| k.t = 2e9).validate().is_err());
         // A file with the same rows is refused with the row and the bound.
         let e = Waypoints::from_rows(&[rows[0], [10.0, 1e306, 0.0, 100.0]], false, "f.csv")
-            .unwrap_err();
+            .unwrap_err()
+            .n();
         assert!(
             e.contains("data row 2: north = 1e306 is outside [-1e7, 1e7] m"),
             "{e}"
@@ -582,7 +603,8 @@ mod bounds_tests {
             "time,north,east,altitude\n0,0,0,100\n0.0000001,1,0,100\n",
             "f.csv",
         )
-        .unwrap_err();
+        .unwrap_err()
+        .n();
         assert!(
             e.contains("line 3: time 0.0000001 s is only 1e-7 s after 0 s"),
             "{e}"

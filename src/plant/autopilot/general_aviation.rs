@@ -129,43 +129,30 @@ impl GeneralAviation {
     };
 
     /// Names the first parameter that is not meaningful.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), crate::plant::Invalid> {
+        use crate::plant::Field::*;
         let checks = [
             (
-                "autopilot.generalAviation.bankPerCourseError",
+                BankPerCourseError,
                 self.course.bank_per_course_error,
                 100.0,
                 "",
             ),
+            (MaxBank, self.course.max_bank, 60f64.to_radians(), " rad"),
             (
-                "autopilot.generalAviation.maxBank",
-                self.course.max_bank,
-                60f64.to_radians(),
-                " rad",
-            ),
-            (
-                "autopilot.generalAviation.climbRatePerAltitudeError",
+                ClimbRatePerAltitudeError,
                 self.altitude.climb_rate_per_altitude_error,
                 100.0,
                 " 1/s",
             ),
-            (
-                "autopilot.generalAviation.maxClimbRate",
-                self.altitude.max_climb_rate,
-                50.0,
-                " m/s",
-            ),
-            (
-                "autopilot.generalAviation.airspeedGain",
-                self.airspeed.airspeed_gain,
-                100.0,
-                " 1/s",
-            ),
+            (MaxClimbRate, self.altitude.max_climb_rate, 50.0, " m/s"),
+            (AirspeedGain, self.airspeed.airspeed_gain, 100.0, " 1/s"),
         ];
-        for (name, value, max, unit) in checks {
+        for (field, value, max, unit) in checks {
             if !(value.is_finite() && value > 0.0 && value <= max) {
-                return Err(format!(
-                    "{name} must be in (0, {max:.4}]{unit}, got {value}"
+                return Err(crate::plant::Invalid::new(
+                    field,
+                    format!(" must be in (0, {max:.4}]{unit}, got {value}"),
                 ));
             }
         }

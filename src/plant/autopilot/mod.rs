@@ -141,81 +141,85 @@ impl Default for AutopilotConfig {
 }
 
 impl AutopilotConfig {
-    /// Names the first parameter that is not meaningful.
-    pub fn validate(&self) -> Result<(), String> {
+    /// The first field that is not meaningful.
+    pub fn validate(&self) -> Result<(), crate::plant::Invalid> {
+        use crate::plant::{Field::*, Invalid};
         self.general_aviation.validate()?;
         let non_negative = [
-            ("autopilot.airspeed.kp", self.airspeed.kp),
-            ("autopilot.airspeed.ki", self.airspeed.ki),
-            ("autopilot.altitude.kp", self.altitude.kp),
-            ("autopilot.altitude.ki", self.altitude.ki),
-            ("autopilot.course.kp", self.course.kp),
-            ("autopilot.course.ki", self.course.ki),
-            (
-                "autopilot.flightPath.rollLeadTime",
-                self.flight_path.roll_lead_time,
-            ),
+            (AirspeedKp, self.airspeed.kp),
+            (AirspeedKi, self.airspeed.ki),
+            (AltitudeKp, self.altitude.kp),
+            (AltitudeKi, self.altitude.ki),
+            (CourseKp, self.course.kp),
+            (CourseKi, self.course.ki),
+            (RollLeadTime, self.flight_path.roll_lead_time),
         ];
-        for (name, value) in non_negative {
+        for (field, value) in non_negative {
             if !(value.is_finite() && (0.0..=1e3).contains(&value)) {
-                return Err(format!("{name} must be in [0, 1000], got {value}"));
+                return Err(Invalid::new(
+                    field,
+                    format!(" must be in [0, 1000], got {value}"),
+                ));
             }
         }
         let positive = [
-            ("autopilot.flightPath.kGamma", self.flight_path.k_gamma, 1e3),
-            ("autopilot.roll.kp", self.roll.kp, 1e3),
-            ("autopilot.roll.maxRollRate", self.roll.max_roll_rate, 100.0),
+            (FlightPathGain, self.flight_path.k_gamma, 1e3),
+            (RollKp, self.roll.kp, 1e3),
+            (RollMaxRollRate, self.roll.max_roll_rate, 100.0),
             (
-                "autopilot.flightPath.maxLoadFactor",
+                FlightPathMaxLoadFactor,
                 self.flight_path.max_load_factor,
                 20.0,
             ),
             (
-                "autopilot.windEstimateTimeConstant",
+                WindEstimateTimeConstant,
                 self.wind_estimate_time_constant,
                 1e4,
             ),
         ];
-        for (name, value, max) in positive {
+        for (field, value, max) in positive {
             if !(value.is_finite() && value > 0.0 && value <= max) {
-                return Err(format!("{name} must be in (0, {max}], got {value}"));
+                return Err(Invalid::new(
+                    field,
+                    format!(" must be in (0, {max}], got {value}"),
+                ));
             }
         }
         let angles = [
             (
-                "autopilot.altitude.maxFlightPathAngle",
+                AltitudeMaxFlightPathAngle,
                 self.altitude.max_flight_path_angle,
                 std::f64::consts::FRAC_PI_4,
             ),
-            (
-                "autopilot.course.maxRoll",
-                self.course.max_roll,
-                60f64.to_radians(),
-            ),
+            (CourseMaxRoll, self.course.max_roll, 60f64.to_radians()),
         ];
-        for (name, value, max) in angles {
+        for (field, value, max) in angles {
             if !(value.is_finite() && value > 0.0 && value <= max) {
-                return Err(format!("{name} must be in (0, {max:.4}] rad, got {value}"));
+                return Err(Invalid::new(
+                    field,
+                    format!(" must be in (0, {max:.4}] rad, got {value}"),
+                ));
             }
         }
         let ranges = [
             (
-                "autopilot.airspeed",
+                AirspeedCommandLimits,
                 self.airspeed.min_airspeed_command,
                 self.airspeed.max_airspeed_command,
                 (1.0, 100.0),
             ),
             (
-                "autopilot.altitude",
+                AltitudeCommandLimits,
                 self.altitude.min_altitude_command,
                 self.altitude.max_altitude_command,
                 (-1e6, 1e6),
             ),
         ];
-        for (name, lo, hi, (min, max)) in ranges {
+        for (field, lo, hi, (min, max)) in ranges {
             if !(lo.is_finite() && hi.is_finite() && min <= lo && lo < hi && hi <= max) {
-                return Err(format!(
-                    "{name} command limits must satisfy {min} <= min < max <= {max}, got [{lo}, {hi}]"
+                return Err(Invalid::new(
+                    field,
+                    format!(" must satisfy {min} <= min < max <= {max}, got [{lo}, {hi}]"),
                 ));
             }
         }

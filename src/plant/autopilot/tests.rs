@@ -62,12 +62,17 @@ fn default_config_is_valid_and_validation_names_the_parameter() {
     assert_eq!(AutopilotConfig::default().validate(), Ok(()));
     let mut c = AutopilotConfig::default();
     c.course.ki = f64::NAN;
+    // No variable of UavPlant sets the successive-loop gains: the error names the field.
     let e = c.validate().unwrap_err();
-    assert!(e.contains("autopilot.course.ki"), "{e}");
+    assert_eq!(e.subject(), crate::plant::Field::CourseKi, "{e}");
     let c = AutopilotConfig {
         wind_estimate_time_constant: 0.0,
         ..AutopilotConfig::default()
     };
     let e = c.validate().unwrap_err();
-    assert!(e.contains("autopilot.windEstimateTimeConstant"), "{e}");
+    assert_eq!(
+        e.subject(),
+        crate::plant::Field::WindEstimateTimeConstant,
+        "{e}"
+    );
 }
