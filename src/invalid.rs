@@ -30,6 +30,13 @@ impl<F: Copy> Invalid<F> {
         }
     }
 
+    /// `text` followed by `field` (e.g. `"trajectory needs 31 m/s airspeed; "`, then the limit).
+    pub fn starting(text: impl Into<String>, field: F) -> Self {
+        Self {
+            pieces: vec![Piece::Text(text.into()), Piece::Field(field)],
+        }
+    }
+
     /// The message continued by another field's name.
     pub fn field(mut self, field: F) -> Self {
         self.pieces.push(Piece::Field(field));
@@ -39,6 +46,12 @@ impl<F: Copy> Invalid<F> {
     /// The message continued by text.
     pub fn text(mut self, text: impl Into<String>) -> Self {
         self.pieces.push(Piece::Text(text.into()));
+        self
+    }
+
+    /// The message continued by another message.
+    pub fn then(mut self, other: Self) -> Self {
+        self.pieces.extend(other.pieces);
         self
     }
 

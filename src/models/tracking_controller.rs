@@ -491,7 +491,7 @@ impl Model for TrackingControllerFmu {
                 (f.margin, f.margin_time, f.violation)
             }
         };
-        if let Some(violation) = result.2 {
+        if let Some(violation) = result.2.as_ref().map(message) {
             if values.get_bool(CtrlVar::TrajectoryAllowInfeasible) {
                 context.warnings.push(format!(
                     "{violation}; flying it because trajectory.allowInfeasible = true: the \

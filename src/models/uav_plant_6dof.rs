@@ -209,9 +209,8 @@ impl Model for UavPlant6DofFmu {
 
     fn new(values: &Values, _start_time: f64) -> Result<Self, String> {
         let config = plant_6dof_config(values);
-        config.validate().map_err(|e| message(&e))?;
         Ok(UavPlant6DofFmu {
-            plant: Plant6Dof::new(&config)?,
+            plant: Plant6Dof::new(&config).map_err(|e| message(&e))?,
         })
     }
 

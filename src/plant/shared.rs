@@ -63,12 +63,13 @@ impl Surroundings {
         step: f64,
         link_latency: f64,
         hold: Commands,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, Invalid> {
         let delay = CommandLink::samples_for(Field::LinkLatency, link_latency, step)?;
         Ok(Self {
             steady_wind,
             turbulence: turbulence.map(DrydenTurbulence::new),
-            link: CommandLink::new(delay, hold)?,
+            link: CommandLink::new(delay, hold)
+                .map_err(|why| Invalid::new(Field::LinkLatency, format!(": {why}")))?,
             step,
             time: 0.0,
         })

@@ -243,10 +243,16 @@ impl Plant6Dof {
 
     /// Validates `config`, trims for level flight at the initial airspeed (an `Err` names the
     /// condition that prevents it), chooses the internal step and starts trimmed at time 0.
-    pub fn new(config: &Plant6DofConfig) -> Result<Self, String> {
+    pub fn new(config: &Plant6DofConfig) -> Result<Self, Invalid> {
         config.validate()?;
         let i = &config.initial;
-        let trim = trim::trim_level(&config.airframe, i.airspeed)?;
+        let trim = trim::trim_level(&config.airframe, i.airspeed).map_err(|why| {
+            Invalid::starting(
+                "no trim: ",
+                Field::Shared(crate::plant::Field::InitialAirspeed),
+            )
+            .text(format!(" = {why}"))
+        })?;
         let step = internal_step(trim::fastest_mode(&config.airframe, &trim));
         let state = trim.state(
             Vector3::new(i.north, i.east, -i.altitude),
@@ -272,11 +278,17 @@ impl Plant6Dof {
                     course: wrap_angle(i.heading),
                     altitude: i.altitude,
                 },
-            )?,
+            )
+            .map_err(|e| e.map(Field::Shared))?,
         };
         // Before the first command crosses the link, the autopilot holds the trim.
         let hold = plant.hold_commands();
-        plant.surroundings.hold(hold)?;
+        plant.surroundings.hold(hold).map_err(|why| {
+            Invalid::new(
+                Field::Shared(crate::plant::Field::LinkLatency),
+                format!(": {why}"),
+            )
+        })?;
         Ok(plant)
     }
 

@@ -1,5 +1,6 @@
 use super::*;
 use crate::plant::Commands;
+use crate::test_names::Named;
 use approx::assert_relative_eq;
 
 fn aerosonde() -> Plant6Dof {
@@ -109,7 +110,7 @@ fn no_trim_names_the_condition() {
     assert!(e.contains("throttle saturated"), "{e}");
     let mut c = Plant6DofConfig::aerosonde();
     c.initial.airspeed = 40.0;
-    let e = Plant6Dof::new(&c).unwrap_err();
+    let e = Plant6Dof::new(&c).unwrap_err().n();
     assert!(
         e.contains("initial.airspeed = 40") && e.contains("throttle"),
         "{e}"

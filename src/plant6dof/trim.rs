@@ -125,8 +125,8 @@ pub fn stall_speed(airframe: &RigidAirframe) -> f64 {
     (2.0 * airframe.mass * GRAVITY / (airframe.air_density * airframe.wing_area * cl_max)).sqrt()
 }
 
-/// Solves wings-level constant-altitude flight at `airspeed`. `Err` names the condition that
-/// prevents it: below the stall speed, a surface or the throttle beyond its limit, or no
+/// Solves wings-level constant-altitude flight at `airspeed`. `Err` (starting with the
+/// airspeed, "25 m/s needs ...") names the condition that prevents it: below the stall speed, a surface or the throttle beyond its limit, or no
 /// convergence.
 pub fn trim_level(airframe: &RigidAirframe, airspeed: f64) -> Result<Trim, String> {
     airframe
@@ -136,7 +136,7 @@ pub fn trim_level(airframe: &RigidAirframe, airspeed: f64) -> Result<Trim, Strin
     let v_stall = stall_speed(airframe);
     if !(airspeed.is_finite() && airspeed > v_stall) {
         return Err(format!(
-            "no trim: initial.airspeed = {airspeed} m/s is below the stall speed of the airframe \
+            "{airspeed} m/s is below the stall speed of the airframe \
              ({v_stall:.2} m/s, C_L,max = {:.3})",
             max_lift(airframe).0
         ));
@@ -213,21 +213,21 @@ pub fn trim_level(airframe: &RigidAirframe, airspeed: f64) -> Result<Trim, Strin
     let (_, surfaces) = unpack(&x, airspeed);
     if residual.is_nan() || residual > TRIM_TOLERANCE {
         return Err(format!(
-            "no trim found at initial.airspeed = {airspeed} m/s: the body accelerations stay at \
+            "{airspeed} m/s: no trim found, the body accelerations stay at \
              {residual:.3e} after {iterations} Newton iterations"
         ));
     }
     let limits = &airframe.limits;
     if surfaces.throttle > 1.0 {
         return Err(format!(
-            "no trim: initial.airspeed = {airspeed} m/s needs throttle {:.3} > 1 (throttle \
+            "{airspeed} m/s needs throttle {:.3} > 1 (throttle \
              saturated: faster than the airframe's top speed in level flight)",
             surfaces.throttle
         ));
     }
     if surfaces.throttle < 0.0 {
         return Err(format!(
-            "no trim: initial.airspeed = {airspeed} m/s needs throttle {:.3} < 0",
+            "{airspeed} m/s needs throttle {:.3} < 0",
             surfaces.throttle
         ));
     }
@@ -238,7 +238,7 @@ pub fn trim_level(airframe: &RigidAirframe, airspeed: f64) -> Result<Trim, Strin
     ] {
         if value.abs() > limit {
             return Err(format!(
-                "no trim: initial.airspeed = {airspeed} m/s needs {name} {value:.3} rad, beyond \
+                "{airspeed} m/s needs {name} {value:.3} rad, beyond \
                  its limit {limit:.3} rad ({name} saturated)"
             ));
         }

@@ -3,9 +3,11 @@
 
 use nalgebra::Vector3;
 
+use crate::airframe::AirframeField;
 use crate::airframe::{Airframe, GRAVITY};
 use crate::control::envelope::Envelope;
 use crate::control::reference::Reference;
+use crate::control::{Field, Invalid};
 
 /// Spacing of the samples, s (at most [`MAX_SAMPLES`] samples; longer spans are sampled
 /// more coarsely).
@@ -79,7 +81,7 @@ pub struct Feasibility {
     /// When it occurred, s.
     pub margin_time: f64,
     /// The first violation in time, as a sentence naming the time, the limit and by how much.
-    pub violation: Option<String>,
+    pub violation: Option<Invalid>,
 }
 
 /// The relative margins (limit − need)/limit of [`limits`], without the sentences.
@@ -103,110 +105,159 @@ fn margins(d: &Demand, env: &Envelope, airframe: &Airframe) -> [f64; 7] {
 }
 
 /// One limit at one instant: relative margin and, when violated, the sentence.
-fn limits(d: &Demand, env: &Envelope, airframe: &Airframe, t: f64) -> [(f64, Option<String>); 7] {
+fn limits(d: &Demand, env: &Envelope, airframe: &Airframe, t: f64) -> [(f64, Option<Invalid>); 7] {
     // Called for violations only (see `instant`): formatting costs more than the check.
     let deg = f64::to_degrees;
     let stall = airframe.max_load_factor(d.airspeed);
-    let (n_max, n_max_name) = if stall < env.load_factor_max {
+    // The upper load-factor limit that acts: (text before its field, the field, text after).
+    let (n_max, n_max_limit) = if stall < env.load_factor_max {
         (
             stall,
-            format!(
-                "the stall limit at {:.1} m/s airspeed (airframe.maxLiftCoefficient) = {stall:.2}",
-                d.airspeed
+            (
+                format!("the stall limit at {:.1} m/s airspeed (", d.airspeed),
+                Field::Airframe(AirframeField::MaxLiftCoefficient),
+                format!(") = {stall:.2}"),
             ),
         )
     } else {
         (
             env.load_factor_max,
-            format!("envelope.maxLoadFactor = {}", env.load_factor_max),
+            (
+                String::new(),
+                Field::MaxLoadFactor,
+                format!(" = {}", env.load_factor_max),
+            ),
         )
     };
     let gamma = d.flight_path_angle.abs();
     let bank = d.bank.abs();
     let rel = |limit: f64, slack: f64| slack / limit.abs().max(1e-12);
-    let over = |slack: f64, text: String| (slack < 0.0).then_some(text);
+    let over = |slack: f64, text: Invalid| (slack < 0.0).then_some(text);
     [
         (
             rel(env.airspeed_max, env.airspeed_max - d.airspeed),
             over(
                 env.airspeed_max - d.airspeed,
-                format!(
-                    "trajectory needs {:.2} m/s airspeed at t = {t:.1} s; envelope.maxAirspeed = {} ({:.2} m/s over)",
-                    d.airspeed,
+                Invalid::starting(
+                    format!(
+                        "trajectory needs {:.2} m/s airspeed at t = {t:.1} s; ",
+                        d.airspeed
+                    ),
+                    Field::MaxAirspeed,
+                )
+                .text(format!(
+                    " = {} ({:.2} m/s over)",
                     env.airspeed_max,
                     d.airspeed - env.airspeed_max
-                ),
+                )),
             ),
         ),
         (
             rel(env.airspeed_min, d.airspeed - env.airspeed_min),
             over(
                 d.airspeed - env.airspeed_min,
-                format!(
-                    "trajectory needs {:.2} m/s airspeed at t = {t:.1} s; envelope.minAirspeed = {} ({:.2} m/s under)",
-                    d.airspeed,
+                Invalid::starting(
+                    format!(
+                        "trajectory needs {:.2} m/s airspeed at t = {t:.1} s; ",
+                        d.airspeed
+                    ),
+                    Field::MinAirspeed,
+                )
+                .text(format!(
+                    " = {} ({:.2} m/s under)",
                     env.airspeed_min,
                     env.airspeed_min - d.airspeed
-                ),
+                )),
             ),
         ),
         (
             rel(env.flight_path_max, env.flight_path_max - gamma),
             over(
                 env.flight_path_max - gamma,
-                format!(
-                    "trajectory needs a flight-path angle of {:.1} deg at t = {t:.1} s; envelope.maxFlightPathAngle = {:.1} deg ({:.1} deg over)",
-                    deg(d.flight_path_angle),
+                Invalid::starting(
+                    format!(
+                        "trajectory needs a flight-path angle of {:.1} deg at t = {t:.1} s; ",
+                        deg(d.flight_path_angle)
+                    ),
+                    Field::MaxFlightPathAngle,
+                )
+                .text(format!(
+                    " = {:.1} deg ({:.1} deg over)",
                     deg(env.flight_path_max),
                     deg(gamma - env.flight_path_max)
-                ),
+                )),
             ),
         ),
         (
             rel(env.roll_max, env.roll_max - bank),
             over(
                 env.roll_max - bank,
-                format!(
-                    "trajectory needs a {:.1} deg bank at t = {t:.1} s; envelope.maxRoll = {:.1} deg ({:.1} deg over)",
-                    deg(bank),
+                Invalid::starting(
+                    format!(
+                        "trajectory needs a {:.1} deg bank at t = {t:.1} s; ",
+                        deg(bank)
+                    ),
+                    Field::MaxRoll,
+                )
+                .text(format!(
+                    " = {:.1} deg ({:.1} deg over)",
                     deg(env.roll_max),
                     deg(bank - env.roll_max)
-                ),
+                )),
             ),
         ),
         (
             rel(n_max, n_max - d.load_factor),
             over(
                 n_max - d.load_factor,
-                format!(
-                    "trajectory needs a load factor of {:.2} at t = {t:.1} s; {n_max_name} ({:.2} over)",
-                    d.load_factor,
+                Invalid::starting(
+                    format!(
+                        "trajectory needs a load factor of {:.2} at t = {t:.1} s; {}",
+                        d.load_factor, n_max_limit.0
+                    ),
+                    n_max_limit.1,
+                )
+                .text(format!(
+                    "{} ({:.2} over)",
+                    n_max_limit.2,
                     d.load_factor - n_max
-                ),
+                )),
             ),
         ),
         (
             rel(env.load_factor_min, d.load_factor - env.load_factor_min),
             over(
                 d.load_factor - env.load_factor_min,
-                format!(
-                    "trajectory needs a load factor of {:.2} at t = {t:.1} s; envelope.minLoadFactor = {} ({:.2} under)",
-                    d.load_factor,
+                Invalid::starting(
+                    format!(
+                        "trajectory needs a load factor of {:.2} at t = {t:.1} s; ",
+                        d.load_factor
+                    ),
+                    Field::MinLoadFactor,
+                )
+                .text(format!(
+                    " = {} ({:.2} under)",
                     env.load_factor_min,
                     env.load_factor_min - d.load_factor
-                ),
+                )),
             ),
         ),
         (
             rel(airframe.max_thrust, airframe.max_thrust - d.thrust),
             over(
                 airframe.max_thrust - d.thrust,
-                format!(
-                    "trajectory needs {:.2} N of thrust at t = {t:.1} s; airframe.maxThrust = {} ({:.2} N over)",
-                    d.thrust,
+                Invalid::starting(
+                    format!(
+                        "trajectory needs {:.2} N of thrust at t = {t:.1} s; ",
+                        d.thrust
+                    ),
+                    Field::Airframe(AirframeField::MaxThrust),
+                )
+                .text(format!(
+                    " = {} ({:.2} N over)",
                     airframe.max_thrust,
                     d.thrust - airframe.max_thrust
-                ),
+                )),
             ),
         ),
     ]
@@ -220,7 +271,7 @@ pub fn instant(
     airframe: &Airframe,
     wind: &Vector3<f64>,
     t: f64,
-) -> (f64, Option<String>) {
+) -> (f64, Option<Invalid>) {
     margin_at(reference, envelope, airframe, wind, t, true)
 }
 
@@ -231,7 +282,7 @@ fn margin_at(
     wind: &Vector3<f64>,
     t: f64,
     explain: bool,
-) -> (f64, Option<String>) {
+) -> (f64, Option<Invalid>) {
     let r = reference.at(t);
     let d = Demand::of(&r.velocity, &r.acceleration, wind, airframe);
     let margin = margins(&d, envelope, airframe)
@@ -247,7 +298,10 @@ fn margin_at(
         .flatten()
         .or_else(|| {
             (explain && margin < 0.0).then(|| {
-                format!("trajectory has no defined flight condition at t = {t:.1} s: {d:?}")
+                Invalid::new(
+                    Field::TrajectoryKind,
+                    format!(" gives no defined flight condition at t = {t:.1} s: {d:?}"),
+                )
             })
         });
     (margin, violation)
@@ -294,10 +348,12 @@ pub fn check(
             .min_by(|a, b| a.0.total_cmp(&b.0));
         if let Some((_, text)) = worst {
             if &text != first {
-                out.violation = Some(format!(
-                    "{first}; worst at t = {:.1} s: {text}",
-                    out.margin_time
-                ));
+                out.violation = Some(
+                    first
+                        .clone()
+                        .text(format!("; worst at t = {:.1} s: ", out.margin_time))
+                        .then(text),
+                );
             }
         }
     }

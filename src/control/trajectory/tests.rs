@@ -501,7 +501,7 @@ fn feasibility_names_the_first_time_the_limit_and_by_how_much() {
     };
     let f = check(&fast, &env, &airframe, &-wind, 0.0, 60.0);
     assert_eq!(
-        f.violation.as_deref(),
+        f.violation.map(Named::n).as_deref(),
         Some("trajectory needs 31.00 m/s airspeed at t = 0.0 s; envelope.maxAirspeed = 25 (6.00 m/s over)")
     );
     assert_relative_eq!(f.margin, (25.0 - 31.0) / 25.0, epsilon = 1e-12);
@@ -512,7 +512,8 @@ fn feasibility_names_the_first_time_the_limit_and_by_how_much() {
     };
     let e = check(&steep, &env, &airframe, &Vector3::zeros(), 0.0, 60.0)
         .violation
-        .unwrap();
+        .unwrap()
+        .n();
     assert!(e.starts_with("trajectory needs a flight-path angle of 21.8 deg at t = 0.0 s; envelope.maxFlightPathAngle = 15.0 deg"), "{e}");
     // Too tight an orbit: the bank it needs, first reached at some time in the wind.
     let tight = InclinedOrbit {
@@ -522,7 +523,8 @@ fn feasibility_names_the_first_time_the_limit_and_by_how_much() {
     };
     let e = check(&tight, &env, &airframe, &wind, 0.0, 60.0)
         .violation
-        .unwrap();
+        .unwrap()
+        .n();
     assert!(
         e.starts_with("trajectory needs a ")
             && e.contains("deg bank at t = ")
