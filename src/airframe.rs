@@ -7,6 +7,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::invalid::Invalid;
 
+/// The airspeed the paper flies the Zagi at, m/s (its 15 m/s orbit): the point the plant's
+/// autopilot is designed at, the controller's fallback and the compensation's reference
+/// airspeed are this one number.
+pub const NOMINAL_AIRSPEED: f64 = 15.0;
+
 /// Standard gravity g_c, m/s² (the paper's "gravitational constant at Earth sea level").
 pub const GRAVITY: f64 = 9.806_65;
 

@@ -18,7 +18,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 /// Airspeed the design model starts at when the measured airspeed is unusable, m/s.
-pub const FALLBACK_AIRSPEED: f64 = 15.0;
+pub const FALLBACK_AIRSPEED: f64 = crate::airframe::NOMINAL_AIRSPEED;
 /// Default internal RK4 step (`integration.step`), s: the largest step whose design model stays
 /// within 0.1 mm of a 0.5 ms reference over the paper's flight at 5 Hz, approach and envelope
 /// included (4 RK4 steps per 0.2 s link step; 0.1 s gives 0.19 mm, 0.2 s 3.7 mm, against a
@@ -234,7 +234,7 @@ impl TrackingController {
         let speed = air.norm();
         let use_measured = self.config.velocity_source == VelocitySource::Input
             && speed.is_finite()
-            && speed >= env.airspeed_min;
+            && speed >= env.min_airspeed;
         let xi = if use_measured {
             Vector3::new(
                 speed,

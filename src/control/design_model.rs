@@ -278,7 +278,7 @@ impl FixedWingUav {
             parasitic,
             induced: airframe.drag(1.0, 1.0) - parasitic,
             stall_per_v2: airframe.max_load_factor(1.0),
-            cos_roll_max: envelope.roll_max.cos(),
+            cos_roll_max: envelope.max_roll.cos(),
         }
     }
 
@@ -298,8 +298,8 @@ impl FixedWingUav {
     fn load_factor_ceiling<S: Real>(&self, airspeed: S) -> S {
         let env = &self.envelope;
         self.stall_load_factor(airspeed)
-            .min(S::cst(env.load_factor_max))
-            .max(S::cst(env.load_factor_min))
+            .min(S::cst(env.max_load_factor))
+            .max(S::cst(env.min_load_factor))
     }
 }
 
@@ -411,8 +411,8 @@ impl DesignModel for FixedWingUav {
         let lv = c(env.airspeed_recovery_rate);
         let (v_dot_gov, hit) = clamp_flag(
             v_dot,
-            lv * (c(env.airspeed_min) - v),
-            lv * (c(env.airspeed_max) - v),
+            lv * (c(env.min_airspeed) - v),
+            lv * (c(env.max_airspeed) - v),
         );
         sat.set_if(hit, Saturation::AIRSPEED);
 
@@ -427,13 +427,13 @@ impl DesignModel for FixedWingUav {
         // governor of layer 1. What does not depend on the load factor is computed once here
         // (the same operations, in the same order, as inline).
         let gamma_row = GammaRow {
-            gam_dot_lo: lg * (c(-env.flight_path_max) - gam),
-            gam_dot_hi: lg * (c(env.flight_path_max) - gam),
+            gam_dot_lo: lg * (c(-env.max_flight_path_angle) - gam),
+            gam_dot_hi: lg * (c(env.max_flight_path_angle) - gam),
             v_s,
             gc,
             cg,
             cphi_s,
-            n_lo: c(env.load_factor_min),
+            n_lo: c(env.min_load_factor),
             n_hi,
         };
         // self.drag(v_s, n) with V² and its parasitic term once.
@@ -470,7 +470,7 @@ impl DesignModel for FixedWingUav {
         let n_s = n.max(c(LOAD_FACTOR_EPS));
 
         // Wanted sinφ from the ψ-row, ψ' = g_c u_n sinφ/(V cosγ). The bank limit is the
-        // smaller of roll_max and the bank at which a level turn reaches the load-factor ceiling.
+        // smaller of max_roll and the bank at which a level turn reaches the load-factor ceiling.
         let sin_wanted = v_s * cg_s * psi_dot / (gc * n_s);
         let (cos_lim, _) = clamp_flag(cg / n_hi, c(self.cos_roll_max), c(1.0));
         let sin_lim = (c(1.0) - cos_lim * cos_lim).sqrt();
@@ -485,10 +485,10 @@ impl DesignModel for FixedWingUav {
 
     fn limit_attitude_rate(&self, _xi: &Vector3<f64>, phi: f64, u3: f64) -> (f64, Saturation) {
         let env = &self.envelope;
-        let lo = (-env.roll_rate_max).max(env.roll_recovery_rate * (-env.roll_max - phi));
+        let lo = (-env.max_roll_rate).max(env.roll_recovery_rate * (-env.max_roll - phi));
         let hi = env
-            .roll_rate_max
-            .min(env.roll_recovery_rate * (env.roll_max - phi));
+            .max_roll_rate
+            .min(env.roll_recovery_rate * (env.max_roll - phi));
         let (p, hit) = clamp_flag(u3, lo, hi);
         let sat = if hit {
             Saturation::ROLL_RATE
@@ -501,11 +501,11 @@ impl DesignModel for FixedWingUav {
     fn project(&self, xi: &mut Vector3<f64>, phi: &mut f64) -> Saturation {
         let env = &self.envelope;
         let mut sat = Saturation::NONE;
-        let (v, hit) = clamp_flag(xi[0], env.airspeed_min, env.airspeed_max);
+        let (v, hit) = clamp_flag(xi[0], env.min_airspeed, env.max_airspeed);
         sat.set_if(hit, Saturation::AIRSPEED);
-        let (gam, hit) = clamp_flag(xi[1], -env.flight_path_max, env.flight_path_max);
+        let (gam, hit) = clamp_flag(xi[1], -env.max_flight_path_angle, env.max_flight_path_angle);
         sat.set_if(hit, Saturation::FLIGHT_PATH);
-        let (p, hit) = clamp_flag(*phi, -env.roll_max, env.roll_max);
+        let (p, hit) = clamp_flag(*phi, -env.max_roll, env.max_roll);
         sat.set_if(hit, Saturation::ROLL);
         *xi = Vector3::new(v, gam, wrap_angle(xi[2]));
         *phi = p;

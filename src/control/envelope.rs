@@ -28,19 +28,19 @@ use super::{Field, Invalid};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Envelope {
     /// Lowest commanded airspeed, m/s.
-    pub airspeed_min: f64,
+    pub min_airspeed: f64,
     /// Highest commanded airspeed, m/s.
-    pub airspeed_max: f64,
+    pub max_airspeed: f64,
     /// Largest |roll| φ̂, rad.
-    pub roll_max: f64,
+    pub max_roll: f64,
     /// Largest |flight-path angle| γ̂, rad.
-    pub flight_path_max: f64,
+    pub max_flight_path_angle: f64,
     /// Smallest load factor u_n (> 0 keeps L_g f1 invertible), 1.
-    pub load_factor_min: f64,
+    pub min_load_factor: f64,
     /// Largest load factor u_n (also capped by the stall limit at the current airspeed), 1.
-    pub load_factor_max: f64,
+    pub max_load_factor: f64,
     /// Largest |roll rate| û₃ = φ̂', rad/s.
-    pub roll_rate_max: f64,
+    pub max_roll_rate: f64,
     /// Rate λ_V with which V̂_a may approach its limits, 1/s.
     pub airspeed_recovery_rate: f64,
     /// Rate λ_γ with which γ̂ may approach its limits, 1/s.
@@ -52,13 +52,13 @@ pub struct Envelope {
 impl Default for Envelope {
     fn default() -> Self {
         Self {
-            airspeed_min: 10.0,
-            airspeed_max: 25.0,
-            roll_max: 45f64.to_radians(),
-            flight_path_max: 15f64.to_radians(),
-            load_factor_min: 0.5,
-            load_factor_max: 3.0,
-            roll_rate_max: 1.0,
+            min_airspeed: 10.0,
+            max_airspeed: 25.0,
+            max_roll: 45f64.to_radians(),
+            max_flight_path_angle: 15f64.to_radians(),
+            min_load_factor: 0.5,
+            max_load_factor: 3.0,
+            max_roll_rate: 1.0,
             airspeed_recovery_rate: 0.5,
             flight_path_recovery_rate: 1.0,
             roll_recovery_rate: 5.0,
@@ -73,9 +73,9 @@ impl Envelope {
     pub fn validate(&self) -> Result<(), Invalid> {
         use Field::*;
         let positive = [
-            (MinAirspeed, self.airspeed_min),
-            (MinLoadFactor, self.load_factor_min),
-            (MaxRollRate, self.roll_rate_max),
+            (MinAirspeed, self.min_airspeed),
+            (MinLoadFactor, self.min_load_factor),
+            (MaxRollRate, self.max_roll_rate),
             (AirspeedRecoveryRate, self.airspeed_recovery_rate),
             (FlightPathRecoveryRate, self.flight_path_recovery_rate),
             (RollRecoveryRate, self.roll_recovery_rate),
@@ -90,8 +90,8 @@ impl Envelope {
         }
         let half_pi = std::f64::consts::FRAC_PI_2;
         for (field, value) in [
-            (MaxRoll, self.roll_max),
-            (MaxFlightPathAngle, self.flight_path_max),
+            (MaxRoll, self.max_roll),
+            (MaxFlightPathAngle, self.max_flight_path_angle),
         ] {
             if !(value.is_finite() && value > 0.0 && value < half_pi) {
                 return Err(Invalid::new(
@@ -103,15 +103,15 @@ impl Envelope {
         for (high, value, low, bound) in [
             (
                 MaxAirspeed,
-                self.airspeed_max,
+                self.max_airspeed,
                 MinAirspeed,
-                self.airspeed_min,
+                self.min_airspeed,
             ),
             (
                 MaxLoadFactor,
-                self.load_factor_max,
+                self.max_load_factor,
                 MinLoadFactor,
-                self.load_factor_min,
+                self.min_load_factor,
             ),
         ] {
             if !(value.is_finite() && value > bound) {
@@ -216,17 +216,17 @@ mod tests {
     fn defaults_are_valid_and_bad_values_are_named() {
         assert_eq!(Envelope::default().validate(), Ok(()));
         let e = Envelope {
-            airspeed_max: 5.0,
+            max_airspeed: 5.0,
             ..Envelope::default()
         };
         assert_eq!(e.validate().unwrap_err().subject(), Field::MaxAirspeed);
         let e = Envelope {
-            roll_max: f64::NAN,
+            max_roll: f64::NAN,
             ..Envelope::default()
         };
         assert_eq!(e.validate().unwrap_err().subject(), Field::MaxRoll);
         let e = Envelope {
-            load_factor_min: 0.0,
+            min_load_factor: 0.0,
             ..Envelope::default()
         };
         assert_eq!(e.validate().unwrap_err().subject(), Field::MinLoadFactor);
@@ -254,9 +254,9 @@ mod tests {
         };
         let not_finite = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
         let positive: [(Field, Set); 6] = [
-            (MinAirspeed, |e, v| e.airspeed_min = v),
-            (MinLoadFactor, |e, v| e.load_factor_min = v),
-            (MaxRollRate, |e, v| e.roll_rate_max = v),
+            (MinAirspeed, |e, v| e.min_airspeed = v),
+            (MinLoadFactor, |e, v| e.min_load_factor = v),
+            (MaxRollRate, |e, v| e.max_roll_rate = v),
             (AirspeedRecoveryRate, |e, v| e.airspeed_recovery_rate = v),
             (FlightPathRecoveryRate, |e, v| {
                 e.flight_path_recovery_rate = v
@@ -268,8 +268,8 @@ mod tests {
             check(name, set, &not_finite, &[]);
         }
         let angles: [(Field, Set); 2] = [
-            (MaxRoll, |e, v| e.roll_max = v),
-            (MaxFlightPathAngle, |e, v| e.flight_path_max = v),
+            (MaxRoll, |e, v| e.max_roll = v),
+            (MaxFlightPathAngle, |e, v| e.max_flight_path_angle = v),
         ];
         for (name, set) in angles {
             check(
@@ -281,23 +281,23 @@ mod tests {
             check(name, set, &not_finite, &[]);
         }
         // The upper bounds: finite and above the lower bound (equal is refused).
-        let (v0, n0) = (d.airspeed_min, d.load_factor_min);
+        let (v0, n0) = (d.min_airspeed, d.min_load_factor);
         check(
             MaxAirspeed,
-            |e, v| e.airspeed_max = v,
+            |e, v| e.max_airspeed = v,
             &[v0, v0 - 1.0],
             &[v0 + 1e-9, 1e6],
         );
-        check(MaxAirspeed, |e, v| e.airspeed_max = v, &not_finite, &[]);
+        check(MaxAirspeed, |e, v| e.max_airspeed = v, &not_finite, &[]);
         check(
             MaxLoadFactor,
-            |e, v| e.load_factor_max = v,
+            |e, v| e.max_load_factor = v,
             &[n0, n0 - 0.1],
             &[n0 + 1e-9, 50.0],
         );
         check(
             MaxLoadFactor,
-            |e, v| e.load_factor_max = v,
+            |e, v| e.max_load_factor = v,
             &not_finite,
             &[],
         );

@@ -30,7 +30,7 @@ fn agile_uav() -> FixedWingUav {
     FixedWingUav::new(
         Airframe::ZAGI,
         Envelope {
-            roll_rate_max: 4.0,
+            max_roll_rate: 4.0,
             roll_recovery_rate: 20.0,
             ..Envelope::default()
         },
@@ -545,9 +545,9 @@ fn ideal_autopilot(
             values.iter().all(|v| v.is_finite()),
             "non-finite output at t = {t}"
         );
-        assert!((env.airspeed_min..=env.airspeed_max).contains(&o.command_airspeed));
-        assert!(o.model_roll.abs() <= env.roll_max + 1e-12);
-        assert!(o.model_flight_path_angle.abs() <= env.flight_path_max + 1e-12);
+        assert!((env.min_airspeed..=env.max_airspeed).contains(&o.command_airspeed));
+        assert!(o.model_roll.abs() <= env.max_roll + 1e-12);
+        assert!(o.model_flight_path_angle.abs() <= env.max_flight_path_angle + 1e-12);
         vmin = vmin.min(o.command_airspeed);
         vmax = vmax.max(o.command_airspeed);
         if o.error_model < tol {
@@ -1077,8 +1077,8 @@ fn the_roll_singularity_guard_keeps_the_sign_of_the_roll_rate() {
     let m = FixedWingUav::new(
         Airframe::ZAGI,
         Envelope {
-            roll_max: 60f64.to_radians(),
-            roll_rate_max: 1e9,
+            max_roll: 60f64.to_radians(),
+            max_roll_rate: 1e9,
             roll_recovery_rate: 1e9,
             ..Envelope::default()
         },

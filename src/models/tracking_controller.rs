@@ -237,13 +237,13 @@ pub fn controller_config(values: &Values) -> ControllerConfig {
         },
         airframe: airframe_from(values, &CtrlVar::AIRFRAME),
         envelope: Envelope {
-            airspeed_min: values.get(EnvelopeMinAirspeed),
-            airspeed_max: values.get(EnvelopeMaxAirspeed),
-            roll_max: values.get(EnvelopeMaxRoll),
-            flight_path_max: values.get(EnvelopeMaxFlightPathAngle),
-            load_factor_min: values.get(EnvelopeMinLoadFactor),
-            load_factor_max: values.get(EnvelopeMaxLoadFactor),
-            roll_rate_max: values.get(EnvelopeMaxRollRate),
+            min_airspeed: values.get(EnvelopeMinAirspeed),
+            max_airspeed: values.get(EnvelopeMaxAirspeed),
+            max_roll: values.get(EnvelopeMaxRoll),
+            max_flight_path_angle: values.get(EnvelopeMaxFlightPathAngle),
+            min_load_factor: values.get(EnvelopeMinLoadFactor),
+            max_load_factor: values.get(EnvelopeMaxLoadFactor),
+            max_roll_rate: values.get(EnvelopeMaxRollRate),
             ..Envelope::default()
         },
         // Built-in kinds are built here; `file` is read once, by new_in, where the resources

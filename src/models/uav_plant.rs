@@ -7,7 +7,7 @@ use super::{airframe_from, airframe_range, check_substeps};
 use crate::fmu::{Model, Values, Variable};
 use crate::plant::autopilot::{
     AutopilotKind, ClimbRateAltitudeHold, GeneralAviation, ProportionalAirspeedHold,
-    ProportionalCourseHold,
+    ProportionalCourseHold, MAX_BANK_LIMIT, MAX_CLIMB_RATE_LIMIT, MAX_GAIN,
 };
 use crate::plant::AutopilotConfig;
 use crate::plant::{Field, Invalid, PlantConfig, UavPlant, INITIAL_AIRSPEED_RANGE};
@@ -40,25 +40,25 @@ plant_variables! {
                 "1", GA.course.bank_per_course_error,
                 "General-aviation autopilot: bank command K per rad of wrapped course error; course \
                  time constant T = V/(g K), 5 s at 15 m/s")
-                .range(1e-3, 100.0),
+                .range(1e-3, MAX_GAIN),
             GaMaxBank = Variable::parameter("autopilot.generalAviation.maxBank", "rad",
                 GA.course.max_bank, "General-aviation autopilot: bank limit (30 deg)")
-                .range(1e-3, 1.0471975511965976),
+                .range(1e-3, MAX_BANK_LIMIT),
             GaClimbRatePerAltitudeError = Variable::parameter(
                 "autopilot.generalAviation.climbRatePerAltitudeError", "1/s",
                 GA.altitude.climb_rate_per_altitude_error,
                 "General-aviation autopilot: climb-rate command K_h per m of altitude error (time \
                  constant 1/K_h)")
-                .range(1e-3, 100.0),
+                .range(1e-3, MAX_GAIN),
             GaMaxClimbRate = Variable::parameter("autopilot.generalAviation.maxClimbRate", "m/s",
                 GA.altitude.max_climb_rate,
                 "General-aviation autopilot: limit of the climb- and descent-rate command")
-                .range(1e-3, 50.0),
+                .range(1e-3, MAX_CLIMB_RATE_LIMIT),
             GaAirspeedGain = Variable::parameter("autopilot.generalAviation.airspeedGain", "1/s",
                 GA.airspeed.airspeed_gain,
                 "General-aviation autopilot: throttle gain k_V, V_a' = k_V (V_c - V_a) (time \
                  constant 1/k_V)")
-                .range(1e-3, 100.0),
+                .range(1e-3, MAX_GAIN),
         }
     }
 }

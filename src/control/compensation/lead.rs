@@ -62,7 +62,7 @@ pub fn lead(
     let mut cut = false;
     if lags[0] > 0.0 || t2[0] != 0.0 {
         let wanted = plain[0] + led(0);
-        out[0] = wanted.clamp(envelope.airspeed_min, envelope.airspeed_max);
+        out[0] = wanted.clamp(envelope.min_airspeed, envelope.max_airspeed);
         cut |= out[0] != wanted;
     }
     if lags[1] > 0.0 || t2[1] != 0.0 {
@@ -77,7 +77,7 @@ pub fn lead(
         } else {
             lags[2]
         };
-        let bound = span * x.xi[0].abs() * envelope.flight_path_max.sin();
+        let bound = span * x.xi[0].abs() * envelope.max_flight_path_angle.sin();
         let wanted = led(2);
         let limited = wanted.clamp(-bound, bound);
         cut |= limited != wanted;
@@ -179,7 +179,7 @@ impl<R: Reference> At<'_, R> {
         // The model's airspeed at mid-step was inside the envelope; its first-order estimate
         // can step past it (JSBSim c172x: 55.01 m/s for 55): clamped, as the true value is.
         let env = &self.model.envelope;
-        shifted[0] = shifted[0].clamp(env.airspeed_min, env.airspeed_max);
+        shifted[0] = shifted[0].clamp(env.min_airspeed, env.max_airspeed);
         shifted
     }
 

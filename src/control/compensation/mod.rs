@@ -66,7 +66,7 @@ pub const ESTIMATOR_MIN_CONFIDENCE: f64 = 3.0;
 pub const ESTIMATOR_MIN_CORRELATION: f64 = 0.3;
 
 /// Default airspeed at which a heading-rate course time constant is given, m/s.
-pub const COURSE_REFERENCE_AIRSPEED: f64 = 15.0;
+pub const COURSE_REFERENCE_AIRSPEED: f64 = crate::airframe::NOMINAL_AIRSPEED;
 
 /// When the plant flies the command the controller outputs at a communication point t_k, for
 /// the compensation of the link's sample-and-hold (`link.hold`; docs/autopilot-compensation.md

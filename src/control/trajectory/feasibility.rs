@@ -88,18 +88,18 @@ pub struct Feasibility {
 fn margins(d: &Demand, env: &Envelope, airframe: &Airframe) -> [f64; 7] {
     let n_max = airframe
         .max_load_factor(d.airspeed)
-        .min(env.load_factor_max);
+        .min(env.max_load_factor);
     let rel = |limit: f64, slack: f64| slack / limit.abs().max(1e-12);
     [
-        rel(env.airspeed_max, env.airspeed_max - d.airspeed),
-        rel(env.airspeed_min, d.airspeed - env.airspeed_min),
+        rel(env.max_airspeed, env.max_airspeed - d.airspeed),
+        rel(env.min_airspeed, d.airspeed - env.min_airspeed),
         rel(
-            env.flight_path_max,
-            env.flight_path_max - d.flight_path_angle.abs(),
+            env.max_flight_path_angle,
+            env.max_flight_path_angle - d.flight_path_angle.abs(),
         ),
-        rel(env.roll_max, env.roll_max - d.bank.abs()),
+        rel(env.max_roll, env.max_roll - d.bank.abs()),
         rel(n_max, n_max - d.load_factor),
-        rel(env.load_factor_min, d.load_factor - env.load_factor_min),
+        rel(env.min_load_factor, d.load_factor - env.min_load_factor),
         rel(airframe.max_thrust, airframe.max_thrust - d.thrust),
     ]
 }
@@ -110,7 +110,7 @@ fn limits(d: &Demand, env: &Envelope, airframe: &Airframe, t: f64) -> [(f64, Opt
     let deg = f64::to_degrees;
     let stall = airframe.max_load_factor(d.airspeed);
     // The upper load-factor limit that acts: (text before its field, the field, text after).
-    let (n_max, n_max_limit) = if stall < env.load_factor_max {
+    let (n_max, n_max_limit) = if stall < env.max_load_factor {
         (
             stall,
             (
@@ -121,11 +121,11 @@ fn limits(d: &Demand, env: &Envelope, airframe: &Airframe, t: f64) -> [(f64, Opt
         )
     } else {
         (
-            env.load_factor_max,
+            env.max_load_factor,
             (
                 String::new(),
                 Field::MaxLoadFactor,
-                format!(" = {}", env.load_factor_max),
+                format!(" = {}", env.max_load_factor),
             ),
         )
     };
@@ -135,9 +135,9 @@ fn limits(d: &Demand, env: &Envelope, airframe: &Airframe, t: f64) -> [(f64, Opt
     let over = |slack: f64, text: Invalid| (slack < 0.0).then_some(text);
     [
         (
-            rel(env.airspeed_max, env.airspeed_max - d.airspeed),
+            rel(env.max_airspeed, env.max_airspeed - d.airspeed),
             over(
-                env.airspeed_max - d.airspeed,
+                env.max_airspeed - d.airspeed,
                 Invalid::starting(
                     format!(
                         "trajectory needs {:.2} m/s airspeed at t = {t:.1} s; ",
@@ -147,15 +147,15 @@ fn limits(d: &Demand, env: &Envelope, airframe: &Airframe, t: f64) -> [(f64, Opt
                 )
                 .text(format!(
                     " = {} ({:.2} m/s over)",
-                    env.airspeed_max,
-                    d.airspeed - env.airspeed_max
+                    env.max_airspeed,
+                    d.airspeed - env.max_airspeed
                 )),
             ),
         ),
         (
-            rel(env.airspeed_min, d.airspeed - env.airspeed_min),
+            rel(env.min_airspeed, d.airspeed - env.min_airspeed),
             over(
-                d.airspeed - env.airspeed_min,
+                d.airspeed - env.min_airspeed,
                 Invalid::starting(
                     format!(
                         "trajectory needs {:.2} m/s airspeed at t = {t:.1} s; ",
@@ -165,15 +165,15 @@ fn limits(d: &Demand, env: &Envelope, airframe: &Airframe, t: f64) -> [(f64, Opt
                 )
                 .text(format!(
                     " = {} ({:.2} m/s under)",
-                    env.airspeed_min,
-                    env.airspeed_min - d.airspeed
+                    env.min_airspeed,
+                    env.min_airspeed - d.airspeed
                 )),
             ),
         ),
         (
-            rel(env.flight_path_max, env.flight_path_max - gamma),
+            rel(env.max_flight_path_angle, env.max_flight_path_angle - gamma),
             over(
-                env.flight_path_max - gamma,
+                env.max_flight_path_angle - gamma,
                 Invalid::starting(
                     format!(
                         "trajectory needs a flight-path angle of {:.1} deg at t = {t:.1} s; ",
@@ -183,15 +183,15 @@ fn limits(d: &Demand, env: &Envelope, airframe: &Airframe, t: f64) -> [(f64, Opt
                 )
                 .text(format!(
                     " = {:.1} deg ({:.1} deg over)",
-                    deg(env.flight_path_max),
-                    deg(gamma - env.flight_path_max)
+                    deg(env.max_flight_path_angle),
+                    deg(gamma - env.max_flight_path_angle)
                 )),
             ),
         ),
         (
-            rel(env.roll_max, env.roll_max - bank),
+            rel(env.max_roll, env.max_roll - bank),
             over(
-                env.roll_max - bank,
+                env.max_roll - bank,
                 Invalid::starting(
                     format!(
                         "trajectory needs a {:.1} deg bank at t = {t:.1} s; ",
@@ -201,8 +201,8 @@ fn limits(d: &Demand, env: &Envelope, airframe: &Airframe, t: f64) -> [(f64, Opt
                 )
                 .text(format!(
                     " = {:.1} deg ({:.1} deg over)",
-                    deg(env.roll_max),
-                    deg(bank - env.roll_max)
+                    deg(env.max_roll),
+                    deg(bank - env.max_roll)
                 )),
             ),
         ),
@@ -225,9 +225,9 @@ fn limits(d: &Demand, env: &Envelope, airframe: &Airframe, t: f64) -> [(f64, Opt
             ),
         ),
         (
-            rel(env.load_factor_min, d.load_factor - env.load_factor_min),
+            rel(env.min_load_factor, d.load_factor - env.min_load_factor),
             over(
-                d.load_factor - env.load_factor_min,
+                d.load_factor - env.min_load_factor,
                 Invalid::starting(
                     format!(
                         "trajectory needs a load factor of {:.2} at t = {t:.1} s; ",
@@ -237,8 +237,8 @@ fn limits(d: &Demand, env: &Envelope, airframe: &Airframe, t: f64) -> [(f64, Opt
                 )
                 .text(format!(
                     " = {} ({:.2} under)",
-                    env.load_factor_min,
-                    env.load_factor_min - d.load_factor
+                    env.min_load_factor,
+                    env.min_load_factor - d.load_factor
                 )),
             ),
         ),

@@ -112,6 +112,11 @@ impl Default for GeneralAviation {
     }
 }
 
+/// Largest gain of the general-aviation autopilot (K, K_h, k_V), 1, 1/s, 1/s.
+pub const MAX_GAIN: f64 = 100.0;
+/// Largest limit of its climb- and descent-rate command, m/s.
+pub const MAX_CLIMB_RATE_LIMIT: f64 = 50.0;
+
 impl GeneralAviation {
     /// T = V/(g K) = 5 s at 15 m/s (K = 0.306), bank limit 30°; altitude K_h = 0.2 1/s (5 s)
     /// limited to ±2 m/s; airspeed k_V = 0.5 1/s (2 s).
@@ -135,18 +140,23 @@ impl GeneralAviation {
             (
                 BankPerCourseError,
                 self.course.bank_per_course_error,
-                100.0,
+                MAX_GAIN,
                 "",
             ),
-            (MaxBank, self.course.max_bank, 60f64.to_radians(), " rad"),
+            (MaxBank, self.course.max_bank, MAX_BANK_LIMIT, " rad"),
             (
                 ClimbRatePerAltitudeError,
                 self.altitude.climb_rate_per_altitude_error,
-                100.0,
+                MAX_GAIN,
                 " 1/s",
             ),
-            (MaxClimbRate, self.altitude.max_climb_rate, 50.0, " m/s"),
-            (AirspeedGain, self.airspeed.airspeed_gain, 100.0, " 1/s"),
+            (
+                MaxClimbRate,
+                self.altitude.max_climb_rate,
+                MAX_CLIMB_RATE_LIMIT,
+                " m/s",
+            ),
+            (AirspeedGain, self.airspeed.airspeed_gain, MAX_GAIN, " 1/s"),
         ];
         for (field, value, max, unit) in checks {
             if !(value.is_finite() && value > 0.0 && value <= max) {

@@ -37,7 +37,9 @@ use super::dynamics::ActuatorCommands;
 use super::wrap_angle;
 
 /// Nominal airspeed the default gains are designed at, m/s (the paper's 15 m/s orbit).
-pub const DESIGN_AIRSPEED: f64 = 15.0;
+pub const DESIGN_AIRSPEED: f64 = crate::airframe::NOMINAL_AIRSPEED;
+/// Largest bank limit either autopilot accepts, rad (60°: a 2 g level turn).
+pub const MAX_BANK_LIMIT: f64 = 60f64.to_radians();
 
 /// Smallest cos φ the flight-path loop divides by (|φ| ≤ 60°): the course loop limits bank to
 /// 45°, this only guards the division.
@@ -191,7 +193,7 @@ impl AutopilotConfig {
                 self.altitude.max_flight_path_angle,
                 std::f64::consts::FRAC_PI_4,
             ),
-            (CourseMaxRoll, self.course.max_roll, 60f64.to_radians()),
+            (CourseMaxRoll, self.course.max_roll, MAX_BANK_LIMIT),
         ];
         for (field, value, max) in angles {
             if !(value.is_finite() && value > 0.0 && value <= max) {
