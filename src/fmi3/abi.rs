@@ -71,6 +71,10 @@ fn check_scalar_count(nvr: usize, n_values: usize) -> Result<(), String> {
     }
 }
 
+/// The name of the independent variable FMI 3.0 requires, which this shell declares for every
+/// model (`model_description.rs`) and names in its refusals.
+pub const TIME: &str = "time";
+
 /// The value reference of the independent variable `time` (FMI 3.0 requires one): the first
 /// after the declared variables. Readable with `fmi3GetFloat64`, never settable.
 pub fn time_reference<M: Model>() -> fmi3ValueReference {
@@ -82,8 +86,10 @@ pub fn time_reference<M: Model>() -> fmi3ValueReference {
 fn time_refusal<M: Model>(function: &str) -> String {
     let r = time_reference::<M>();
     match function.strip_prefix("Get") {
-        Some(wanted) => format!("valueReference {r} (time) is of type Float64, not {wanted}"),
-        None => format!("valueReference {r} (time) is the independent variable: it cannot be set"),
+        Some(wanted) => format!("valueReference {r} ({TIME}) is of type Float64, not {wanted}"),
+        None => {
+            format!("valueReference {r} ({TIME}) is the independent variable: it cannot be set")
+        }
     }
 }
 

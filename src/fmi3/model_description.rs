@@ -58,7 +58,7 @@ fn write<M: Model>(w: &mut XmlWriter) -> io::Result<()> {
                     // reference after the declared ones (see `abi::time_reference`).
                     w.create_element("Float64")
                         .with_attributes([
-                            ("name", "time"),
+                            ("name", super::abi::TIME),
                             (
                                 "valueReference",
                                 super::abi::time_reference::<M>().to_string().as_str(),
