@@ -357,7 +357,7 @@ impl TrackingController {
     }
 
     /// A warning raised since the last call, once per instance (for the master's logger).
-    pub fn take_warning(&mut self) -> Option<&'static str> {
+    pub fn take_warning(&mut self) -> Option<super::compensation::Warning> {
         self.compensator.take_warning()
     }
 

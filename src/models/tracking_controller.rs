@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{airframe_from, airframe_range, check_substeps};
 use crate::control::compensation::{
-    Hold, COURSE_REFERENCE_AIRSPEED, MAX_ALTITUDE_FEEDBACK, MAX_ALTITUDE_INTEGRAL_GAIN,
+    Hold, Warning, COURSE_REFERENCE_AIRSPEED, MAX_ALTITUDE_FEEDBACK, MAX_ALTITUDE_INTEGRAL_GAIN,
     MAX_SECOND_ORDER, MAX_TIME_CONSTANT,
 };
 use crate::control::controller::horizontal;
@@ -547,7 +547,24 @@ impl Model for TrackingControllerFmu {
     }
 
     fn take_warning(&mut self) -> Option<&'static str> {
-        self.controller.take_warning()
+        Some(match self.controller.take_warning()? {
+            Warning::CompensationCut => {
+                "a latency/autopilot-lag compensation hit a limit (airspeed envelope, course lead \
+                 of 90 deg or the altitude lead's climb limit): the commands are not fully led \
+                 and 'saturated' is true while it lasts"
+            }
+            Warning::DelayMargin => {
+                "ell * link.latency > 1/e: the observer bound N/ell of Theorem 1 no longer holds \
+                 with this latency (the error loop oscillates; unstable at pi/2), see \
+                 docs/autopilot-compensation.md (C4)"
+            }
+            Warning::EstimateClipped => {
+                "autopilot.estimateLag: a fitted channel time constant exceeds 30 s and is \
+                 clipped (the commands are led with 30 s; 'saturated' is true while it lasts): \
+                 the lag model does not fit this autopilot, see docs/autopilot-compensation.md \
+                 section 3"
+            }
+        })
     }
 
     fn calculate_outputs(&self, values: &mut Values) {

@@ -117,6 +117,7 @@ fn variable(field: Field) -> Option<PlantVar> {
         Field::MaxClimbRate => GaMaxClimbRate,
         Field::AirspeedGain => GaAirspeedGain,
         Field::Airframe(f) => PlantVar::AIRFRAME.of(f),
+        Field::AutopilotKind => AutopilotKindVar,
         shared => return PlantVar::INTERFACE.of(shared),
     })
 }
@@ -143,7 +144,7 @@ impl Model for UavPlantFmu {
 
     fn do_step(&mut self, values: &Values, _time: f64, step: f64) -> Result<(), String> {
         check_substeps(step, PlantConfig::default().step, "the plant's RK4")?;
-        self.plant.check_step(step)?;
+        self.plant.check_step(step).map_err(|e| message(&e))?;
         self.plant
             .advance(&PlantVar::INTERFACE.commands(values), step);
         Ok(())

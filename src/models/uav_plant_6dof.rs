@@ -216,7 +216,7 @@ impl Model for UavPlant6DofFmu {
 
     fn do_step(&mut self, values: &Values, _time: f64, step: f64) -> Result<(), String> {
         check_substeps(step, self.plant.step(), "the 6-DOF plant's RK4")?;
-        self.plant.check_step(step)?;
+        self.plant.check_step(step).map_err(|e| message(&e))?;
         self.plant
             .advance(&Plant6DofVar::INTERFACE.commands(values), step);
         Ok(())

@@ -52,6 +52,8 @@ pub enum Field {
     ThrustTimeConstant,
     LoadFactorTimeConstant,
     DynamicsMaxRollRate,
+    /// [`AutopilotConfig::kind`].
+    AutopilotKind,
     /// [`AutopilotConfig`]'s successive loops.
     AirspeedKp,
     AirspeedKi,
@@ -392,7 +394,7 @@ impl UavPlant {
 
     /// Whether [`Self::advance`] may take `duration` ([`Surroundings::check_step`]): with a
     /// link latency the duration must be a whole number of internal steps.
-    pub fn check_step(&self, duration: f64) -> Result<(), String> {
+    pub fn check_step(&self, duration: f64) -> Result<(), Invalid> {
         self.surroundings.check_step(duration, "plant")
     }
 

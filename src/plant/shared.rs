@@ -150,17 +150,17 @@ impl Surroundings {
     /// Whether [`advance`] may take `duration`: with a link latency it must be a whole number of
     /// internal steps (within 1e-9 of one), so that the delay of d steps is d·h seconds. Any
     /// duration is accepted without one. `plant` names the plant in the message.
-    pub fn check_step(&self, duration: f64, plant: &str) -> Result<(), String> {
+    pub fn check_step(&self, duration: f64, plant: &str) -> Result<(), Invalid> {
         if self.link.delay() == 0 {
             return Ok(());
         }
         let n = duration / self.step;
         if (n - n.round()).abs() > 1e-9 * n.max(1.0) || n.round() < 1.0 {
-            return Err(format!(
-                "with link.latency > 0 the communication step must be a whole multiple of the \
-                 {plant}'s internal step {} s (the link is sampled at it), got {duration} s",
+            return Err(Invalid::starting("with ", Field::LinkLatency).text(format!(
+                " > 0 the communication step must be a whole multiple of the {plant}'s internal \
+                 step {} s (the link is sampled at it), got {duration} s",
                 self.step
-            ));
+            )));
         }
         Ok(())
     }

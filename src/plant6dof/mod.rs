@@ -299,8 +299,10 @@ impl Plant6Dof {
 
     /// Whether [`Self::advance`] may take `duration` ([`Surroundings::check_step`]): with a
     /// link latency it must be a whole number of internal steps.
-    pub fn check_step(&self, duration: f64) -> Result<(), String> {
-        self.surroundings.check_step(duration, "6-DOF plant")
+    pub fn check_step(&self, duration: f64) -> Result<(), Invalid> {
+        self.surroundings
+            .check_step(duration, "6-DOF plant")
+            .map_err(|e| e.map(Field::Shared))
     }
 
     /// The trim solved at initialization.

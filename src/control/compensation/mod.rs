@@ -331,26 +331,24 @@ impl<R: Reference> At<'_, R> {
 const WARN_COMPENSATION_CUT: u8 = 1 << 0;
 const WARN_DELAY_MARGIN: u8 = 1 << 1;
 const WARN_ESTIMATE_CLIPPED: u8 = 1 << 2;
-const WARNINGS: [(u8, &str); 3] = [
-    (
-        WARN_COMPENSATION_CUT,
-        "a latency/autopilot-lag compensation hit a limit (airspeed envelope, course lead of \
-         90 deg or the altitude lead's climb limit): the commands are not fully led and \
-         'saturated' is true while it lasts",
-    ),
-    (
-        WARN_DELAY_MARGIN,
-        "ell * link.latency > 1/e: the observer bound N/ell of Theorem 1 no longer holds with \
-         this latency (the error loop oscillates; unstable at pi/2), see \
-         docs/autopilot-compensation.md (C4)",
-    ),
-    (
-        WARN_ESTIMATE_CLIPPED,
-        "autopilot.estimateLag: a fitted channel time constant exceeds 30 s and is clipped \
-         (the commands are led with 30 s; 'saturated' is true while it lasts): the lag model \
-         does not fit this autopilot, see docs/autopilot-compensation.md section 3",
-    ),
+const WARNINGS: [(u8, Warning); 3] = [
+    (WARN_COMPENSATION_CUT, Warning::CompensationCut),
+    (WARN_DELAY_MARGIN, Warning::DelayMargin),
+    (WARN_ESTIMATE_CLIPPED, Warning::EstimateClipped),
 ];
+
+/// What the compensation warns of, once per instance; the FMU adapter says it in its
+/// variables' names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Warning {
+    /// A lead hit a limit (airspeed envelope, the course lead's 90°, the altitude lead's climb
+    /// limit): the commands are not fully led while it lasts.
+    CompensationCut,
+    /// ℓ τ > 1/e: the observer bound N/ℓ of Theorem 1 no longer holds with this latency.
+    DelayMargin,
+    /// The estimator fitted a channel time constant over 30 s, and it is clipped.
+    EstimateClipped,
+}
 
 /// The latency and lag compensation of one controller: what it keeps (all unused at the
 /// defaults) and the whole pipeline. The controller calls it at its start ([`Self::start`]),
@@ -573,14 +571,14 @@ impl Compensator {
     }
 
     /// A warning raised since the last call, once per instance (for the master's logger).
-    pub fn take_warning(&mut self) -> Option<&'static str> {
+    pub fn take_warning(&mut self) -> Option<Warning> {
         let new = self.pending & !self.reported;
         self.pending = 0;
         let (flag, message) = WARNINGS.iter().find(|(flag, _)| new & flag != 0)?;
         self.reported |= flag;
         // Any other new warning stays pending for the next call.
         self.pending = new & !flag;
-        Some(message)
+        Some(*message)
     }
 
     /// True if the history, the estimator and η̂(t − τ) in the `held` measurement could have

@@ -84,16 +84,18 @@ pub enum AutopilotKind {
 }
 
 impl AutopilotKind {
-    /// The kind of FMU value `value` (0 or 1); `Err` names `autopilot.kind`.
-    pub fn from_value(value: f64) -> Result<Self, String> {
+    /// The kind of FMU value `value` (0 or 1); `Err` is about the field `AutopilotKind`.
+    pub fn from_value(value: f64) -> Result<Self, crate::plant::Invalid> {
         if value == 0.0 {
             Ok(Self::SuccessiveLoopClosure)
         } else if value == 1.0 {
             Ok(Self::GeneralAviation)
         } else {
-            Err(format!(
-                "autopilot.kind must be 0 (successive loop closure) or 1 (general aviation), \
-                 got {value}"
+            Err(crate::plant::Invalid::new(
+                crate::plant::Field::AutopilotKind,
+                format!(
+                    " must be 0 (successive loop closure) or 1 (general aviation), got {value}"
+                ),
             ))
         }
     }
