@@ -12,12 +12,13 @@ use super::envelope::{Envelope, Saturation};
 use super::law::{integrate_step, Gains, Held, LawOutput, ModelState};
 use super::reference::{Blend, Blended, RefPoint, Reference};
 use super::trajectory::{InputHold, Trajectory};
+use super::{Field, Invalid};
 use crate::airframe::Airframe;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 /// Airspeed the design model starts at when the measured airspeed is unusable, m/s.
-pub const FALLBACK_AIRSPEED: f64 = 15.0;
+pub const FALLBACK_AIRSPEED: f64 = crate::airframe::NOMINAL_AIRSPEED;
 /// Default internal RK4 step (`integration.step`), s: the largest step whose design model stays
 /// within 0.1 mm of a 0.5 ms reference over the paper's flight at 5 Hz, approach and envelope
 /// included (4 RK4 steps per 0.2 s link step; 0.1 s gives 0.19 mm, 0.2 s 3.7 mm, against a
@@ -97,23 +98,25 @@ impl Default for ControllerConfig {
 }
 
 impl ControllerConfig {
-    /// Checks every parameter; the message names the FMU parameter.
-    pub fn validate(&self) -> Result<(), String> {
+    /// Checks every field; the error names the first that is not usable.
+    pub fn validate(&self) -> Result<(), Invalid> {
         self.gains.validate()?;
         self.trajectory.validate()?;
-        self.airframe.validate()?;
+        self.airframe
+            .validate()
+            .map_err(|e| e.map(Field::Airframe))?;
         self.envelope.validate()?;
         self.compensation.validate()?;
         if !(self.blend_time.is_finite() && self.blend_time >= 0.0) {
-            return Err(format!(
-                "trajectory.blendTime must be >= 0, got {}",
-                self.blend_time
+            return Err(Invalid::new(
+                Field::BlendTime,
+                format!(" must be >= 0, got {}", self.blend_time),
             ));
         }
         if !(self.step.is_finite() && self.step > 0.0 && self.step <= 1.0) {
-            return Err(format!(
-                "integration.step must be in (0, 1], got {}",
-                self.step
+            return Err(Invalid::new(
+                Field::Step,
+                format!(" must be in (0, 1], got {}", self.step),
             ));
         }
         Ok(())
@@ -231,7 +234,7 @@ impl TrackingController {
         let speed = air.norm();
         let use_measured = self.config.velocity_source == VelocitySource::Input
             && speed.is_finite()
-            && speed >= env.airspeed_min;
+            && speed >= env.min_airspeed;
         let xi = if use_measured {
             Vector3::new(
                 speed,
@@ -354,7 +357,7 @@ impl TrackingController {
     }
 
     /// A warning raised since the last call, once per instance (for the master's logger).
-    pub fn take_warning(&mut self) -> Option<&'static str> {
+    pub fn take_warning(&mut self) -> Option<super::compensation::Warning> {
         self.compensator.take_warning()
     }
 

@@ -9,7 +9,7 @@ use crate::control::compensation::cross::{
     CROSS_DAMPING_RANGE, CROSS_FREQUENCY_RANGE, MAX_CROSS_GAIN,
 };
 use crate::control::compensation::{
-    CrossCoupling, Hold, COURSE_REFERENCE_AIRSPEED, MAX_ALTITUDE_FEEDBACK,
+    CrossCoupling, Hold, Warning, COURSE_REFERENCE_AIRSPEED, MAX_ALTITUDE_FEEDBACK,
     MAX_ALTITUDE_INTEGRAL_GAIN, MAX_SECOND_ORDER, MAX_TIME_CONSTANT,
 };
 use crate::control::controller::horizontal;
@@ -17,8 +17,8 @@ use crate::control::trajectory::{
     check_feasibility, feasibility, FigureEight, InputHold, Line, Racetrack, Waypoints, KINDS,
 };
 use crate::control::{
-    Compensation, ControllerConfig, Envelope, Gains, InclinedOrbit, Measurement, RefPoint,
-    TrackingController, Trajectory, VelocitySource,
+    Compensation, ControllerConfig, Envelope, Field, Gains, InclinedOrbit, Invalid, Measurement,
+    RefPoint, TrackingController, Trajectory, VelocitySource,
 };
 use crate::fmu::{Context, Model, Values, Variable, Vector3Vars};
 use crate::link::MAX_LATENCY;
@@ -251,13 +251,13 @@ pub fn controller_config(values: &Values) -> ControllerConfig {
         },
         airframe: airframe_from(values, &CtrlVar::AIRFRAME),
         envelope: Envelope {
-            airspeed_min: values.get(EnvelopeMinAirspeed),
-            airspeed_max: values.get(EnvelopeMaxAirspeed),
-            roll_max: values.get(EnvelopeMaxRoll),
-            flight_path_max: values.get(EnvelopeMaxFlightPathAngle),
-            load_factor_min: values.get(EnvelopeMinLoadFactor),
-            load_factor_max: values.get(EnvelopeMaxLoadFactor),
-            roll_rate_max: values.get(EnvelopeMaxRollRate),
+            min_airspeed: values.get(EnvelopeMinAirspeed),
+            max_airspeed: values.get(EnvelopeMaxAirspeed),
+            max_roll: values.get(EnvelopeMaxRoll),
+            max_flight_path_angle: values.get(EnvelopeMaxFlightPathAngle),
+            min_load_factor: values.get(EnvelopeMinLoadFactor),
+            max_load_factor: values.get(EnvelopeMaxLoadFactor),
+            max_roll_rate: values.get(EnvelopeMaxRollRate),
             ..Envelope::default()
         },
         // Built-in kinds are built here; `file` is read once, by new_in, where the resources
@@ -299,6 +299,61 @@ pub fn controller_config(values: &Values) -> ControllerConfig {
             ..Compensation::default()
         },
     }
+}
+
+/// The variable that sets `field`, `None` for the fields no variable sets (the envelope's
+/// recovery rates keep their built-in values).
+fn variable(field: Field) -> Option<CtrlVar> {
+    use CtrlVar::*;
+    Some(match field {
+        Field::K1 => K1,
+        Field::K2 => K2,
+        Field::K3 => K3,
+        Field::Ell => Ell,
+        Field::TrajectoryKind => TrajectoryKind,
+        Field::Radius => TrajectoryRadius,
+        Field::GroundSpeed => TrajectoryGroundSpeed,
+        Field::Altitude => TrajectoryAltitude,
+        Field::AltitudeAmplitude => TrajectoryAltitudeAmplitude,
+        Field::CenterNorth => TrajectoryCenterNorth,
+        Field::CenterEast => TrajectoryCenterEast,
+        Field::Course => TrajectoryCourse,
+        Field::ClimbRate => TrajectoryClimbRate,
+        Field::Length => TrajectoryLength,
+        Field::Width => TrajectoryWidth,
+        Field::Period => TrajectoryPeriod,
+        Field::File => TrajectoryFile,
+        Field::Loop => TrajectoryLoop,
+        Field::BlendTime => TrajectoryBlendTime,
+        Field::Step => IntegrationStep,
+        Field::MinAirspeed => EnvelopeMinAirspeed,
+        Field::MaxAirspeed => EnvelopeMaxAirspeed,
+        Field::MaxRoll => EnvelopeMaxRoll,
+        Field::MaxFlightPathAngle => EnvelopeMaxFlightPathAngle,
+        Field::MinLoadFactor => EnvelopeMinLoadFactor,
+        Field::MaxLoadFactor => EnvelopeMaxLoadFactor,
+        Field::MaxRollRate => EnvelopeMaxRollRate,
+        Field::AirspeedRecoveryRate | Field::FlightPathRecoveryRate | Field::RollRecoveryRate => {
+            return None
+        }
+        Field::CourseReferenceAirspeed => AutopilotCourseReferenceAirspeed,
+        Field::Latency => LinkLatency,
+        Field::AirspeedTimeConstant => AutopilotAirspeedTimeConstant,
+        Field::CourseTimeConstant => AutopilotCourseTimeConstant,
+        Field::AltitudeTimeConstant => AutopilotAltitudeTimeConstant,
+        Field::AirspeedSecondOrderLead => AutopilotAirspeedSecondOrderLead,
+        Field::CourseSecondOrderLead => AutopilotCourseSecondOrderLead,
+        Field::AltitudeSecondOrderLead => AutopilotAltitudeSecondOrderLead,
+        Field::AirspeedToAltitudeGain => AutopilotAirspeedToAltitudeGain,
+        Field::AirspeedToAltitudeFrequency => AutopilotAirspeedToAltitudeFrequency,
+        Field::AirspeedToAltitudeDamping => AutopilotAirspeedToAltitudeDamping,
+        Field::Airframe(f) => CtrlVar::AIRFRAME.of(f),
+    })
+}
+
+/// The controller's message with each field named by its variable.
+pub fn message(e: &Invalid) -> String {
+    super::named(e, CONTROLLER_VARIABLES, variable)
 }
 
 /// The `link.hold` the parameter names; an unknown name is refused naming the ones that exist.
@@ -347,16 +402,19 @@ pub fn trajectory_from(
             ground_speed: speed,
             climb_rate: values.get(TrajectoryClimbRate),
         }),
-        "racetrack" => Trajectory::Racetrack(Racetrack::new(
-            values.get(TrajectoryLength),
-            values.get(TrajectoryWidth),
-            speed,
-            altitude,
-            north,
-            east,
-            course,
-            clockwise,
-        )?),
+        "racetrack" => Trajectory::Racetrack(
+            Racetrack::new(
+                values.get(TrajectoryLength),
+                values.get(TrajectoryWidth),
+                speed,
+                altitude,
+                north,
+                east,
+                course,
+                clockwise,
+            )
+            .map_err(|e| message(&e))?,
+        ),
         "figureEight" => Trajectory::FigureEight(FigureEight {
             length: values.get(TrajectoryLength),
             width: values.get(TrajectoryWidth),
@@ -368,11 +426,14 @@ pub fn trajectory_from(
             course,
             clockwise,
         }),
-        "file" => Trajectory::File(Waypoints::load(
-            values.string(TrajectoryFile),
-            resources,
-            values.get_bool(TrajectoryLoop),
-        )?),
+        "file" => Trajectory::File(
+            Waypoints::load(
+                values.string(TrajectoryFile),
+                resources,
+                values.get_bool(TrajectoryLoop),
+            )
+            .map_err(|e| message(&e))?,
+        ),
         "input" => Trajectory::Input(InputHold::default()),
         other => {
             return Err(format!(
@@ -429,6 +490,7 @@ impl Model for TrackingControllerFmu {
         let mut config = controller_config(values);
         config.compensation.hold = hold_from(values)?;
         config.trajectory = trajectory_from(values, context.resources)?;
+        config.validate().map_err(|e| message(&e))?;
         let mut controller = TrackingController::new(&config)?;
         let measured = measurement(values);
         controller.hold_trajectory_input(start_time, &trajectory_input(values));
@@ -451,7 +513,7 @@ impl Model for TrackingControllerFmu {
                 (f.margin, f.margin_time, f.violation)
             }
         };
-        if let Some(violation) = result.2 {
+        if let Some(violation) = result.2.as_ref().map(message) {
             if values.get_bool(CtrlVar::TrajectoryAllowInfeasible) {
                 context.warnings.push(format!(
                     "{violation}; flying it because trajectory.allowInfeasible = true: the \
@@ -507,7 +569,24 @@ impl Model for TrackingControllerFmu {
     }
 
     fn take_warning(&mut self) -> Option<&'static str> {
-        self.controller.take_warning()
+        Some(match self.controller.take_warning()? {
+            Warning::CompensationCut => {
+                "a latency/autopilot-lag compensation hit a limit (airspeed envelope, course lead \
+                 of 90 deg or the altitude lead's climb limit): the commands are not fully led \
+                 and 'saturated' is true while it lasts"
+            }
+            Warning::DelayMargin => {
+                "ell * link.latency > 1/e: the observer bound N/ell of Theorem 1 no longer holds \
+                 with this latency (the error loop oscillates; unstable at pi/2), see \
+                 docs/autopilot-compensation.md (C4)"
+            }
+            Warning::EstimateClipped => {
+                "autopilot.estimateLag: a fitted channel time constant exceeds 30 s and is \
+                 clipped (the commands are led with 30 s; 'saturated' is true while it lasts): \
+                 the lag model does not fit this autopilot, see docs/autopilot-compensation.md \
+                 section 3"
+            }
+        })
     }
 
     fn calculate_outputs(&self, values: &mut Values) {

@@ -7,10 +7,10 @@ use super::{airframe_from, airframe_range, check_substeps};
 use crate::fmu::{Model, Values, Variable};
 use crate::plant::autopilot::{
     AutopilotKind, ClimbRateAltitudeHold, GeneralAviation, ProportionalAirspeedHold,
-    ProportionalCourseHold,
+    ProportionalCourseHold, MAX_BANK_LIMIT, MAX_CLIMB_RATE_LIMIT, MAX_GAIN,
 };
 use crate::plant::AutopilotConfig;
-use crate::plant::{PlantConfig, UavPlant, INITIAL_AIRSPEED_RANGE};
+use crate::plant::{Field, Invalid, PlantConfig, UavPlant, INITIAL_AIRSPEED_RANGE};
 
 plant_variables! {
     /// The variables of `UavPlant.fmu`, in value-reference order: the interface every plant
@@ -40,25 +40,25 @@ plant_variables! {
                 "1", GA.course.bank_per_course_error,
                 "General-aviation autopilot: bank command K per rad of wrapped course error; course \
                  time constant T = V/(g K), 5 s at 15 m/s")
-                .range(1e-3, 100.0),
+                .range(1e-3, MAX_GAIN),
             GaMaxBank = Variable::parameter("autopilot.generalAviation.maxBank", "rad",
                 GA.course.max_bank, "General-aviation autopilot: bank limit (30 deg)")
-                .range(1e-3, 1.0471975511965976),
+                .range(1e-3, MAX_BANK_LIMIT),
             GaClimbRatePerAltitudeError = Variable::parameter(
                 "autopilot.generalAviation.climbRatePerAltitudeError", "1/s",
                 GA.altitude.climb_rate_per_altitude_error,
                 "General-aviation autopilot: climb-rate command K_h per m of altitude error (time \
                  constant 1/K_h)")
-                .range(1e-3, 100.0),
+                .range(1e-3, MAX_GAIN),
             GaMaxClimbRate = Variable::parameter("autopilot.generalAviation.maxClimbRate", "m/s",
                 GA.altitude.max_climb_rate,
                 "General-aviation autopilot: limit of the climb- and descent-rate command")
-                .range(1e-3, 50.0),
+                .range(1e-3, MAX_CLIMB_RATE_LIMIT),
             GaAirspeedGain = Variable::parameter("autopilot.generalAviation.airspeedGain", "1/s",
                 GA.airspeed.airspeed_gain,
                 "General-aviation autopilot: throttle gain k_V, V_a' = k_V (V_c - V_a) (time \
                  constant 1/k_V)")
-                .range(1e-3, 100.0),
+                .range(1e-3, MAX_GAIN),
         }
     }
 }
@@ -106,6 +106,27 @@ pub fn plant_config(values: &Values) -> PlantConfig {
     }
 }
 
+/// The variable that sets `field`, `None` for the fields no variable sets (the
+/// successive-loop autopilot's gains and the lags keep their built-in values).
+fn variable(field: Field) -> Option<PlantVar> {
+    use PlantVar::*;
+    Some(match field {
+        Field::BankPerCourseError => GaBankPerCourseError,
+        Field::MaxBank => GaMaxBank,
+        Field::ClimbRatePerAltitudeError => GaClimbRatePerAltitudeError,
+        Field::MaxClimbRate => GaMaxClimbRate,
+        Field::AirspeedGain => GaAirspeedGain,
+        Field::Airframe(f) => PlantVar::AIRFRAME.of(f),
+        Field::AutopilotKind => AutopilotKindVar,
+        shared => return PlantVar::INTERFACE.of(shared),
+    })
+}
+
+/// The plant's message with each field named by its variable.
+pub fn message(e: &Invalid) -> String {
+    super::named(e, PLANT_VARIABLES, variable)
+}
+
 impl Model for UavPlantFmu {
     const MODEL_IDENTIFIER: &'static str = "UavPlant";
     const DESCRIPTION: &'static str = "Fixed-wing UAV (Zagi-class point mass, coordinated flight, \
@@ -114,14 +135,16 @@ impl Model for UavPlantFmu {
     const DEFAULT_EXPERIMENT: (f64, f64, f64) = (0.0, 300.0, 0.2);
 
     fn new(values: &Values, _start_time: f64) -> Result<Self, String> {
+        let config = plant_config(values);
+        config.validate().map_err(|e| message(&e))?;
         Ok(UavPlantFmu {
-            plant: UavPlant::new(&plant_config(values))?,
+            plant: UavPlant::new(&config)?,
         })
     }
 
     fn do_step(&mut self, values: &Values, _time: f64, step: f64) -> Result<(), String> {
         check_substeps(step, PlantConfig::default().step, "the plant's RK4")?;
-        self.plant.check_step(step)?;
+        self.plant.check_step(step).map_err(|e| message(&e))?;
         self.plant
             .advance(&PlantVar::INTERFACE.commands(values), step);
         Ok(())

@@ -14,6 +14,7 @@
 //! (the identify command fits C/G_hh), so that what reaches the aircraft's altitude is the
 //! led design model.
 
+use crate::control::Field;
 use nalgebra::{Complex, Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 
@@ -65,14 +66,14 @@ impl CrossCoupling {
 
     /// The field outside its range, if any (the FMU's declaration already refuses these; this
     /// keeps the filter finite when the Rust API is used directly).
-    pub fn invalid_field(&self) -> Option<&'static str> {
+    pub fn invalid_field(&self) -> Option<Field> {
         let within = |x: f64, (lo, hi): (f64, f64)| x.is_finite() && (lo..=hi).contains(&x);
-        if !(self.gain.is_finite() && self.gain.abs() <= MAX_CROSS_GAIN) {
-            Some("gain")
+        if !within(self.gain, (-MAX_CROSS_GAIN, MAX_CROSS_GAIN)) {
+            Some(Field::AirspeedToAltitudeGain)
         } else if !within(self.frequency, CROSS_FREQUENCY_RANGE) {
-            Some("frequency")
+            Some(Field::AirspeedToAltitudeFrequency)
         } else if !within(self.damping, CROSS_DAMPING_RANGE) {
-            Some("damping")
+            Some(Field::AirspeedToAltitudeDamping)
         } else {
             None
         }
@@ -216,9 +217,21 @@ mod tests {
             c.invalid_field()
         };
         assert_eq!(COUPLING.invalid_field(), None);
-        assert_eq!(bad(|c| c.gain = f64::NAN), Some("gain"));
-        assert_eq!(bad(|c| c.gain = -2.0 * MAX_CROSS_GAIN), Some("gain"));
-        assert_eq!(bad(|c| c.frequency = 0.0), Some("frequency"));
-        assert_eq!(bad(|c| c.damping = f64::INFINITY), Some("damping"));
+        assert_eq!(
+            bad(|c| c.gain = f64::NAN),
+            Some(Field::AirspeedToAltitudeGain)
+        );
+        assert_eq!(
+            bad(|c| c.gain = -2.0 * MAX_CROSS_GAIN),
+            Some(Field::AirspeedToAltitudeGain)
+        );
+        assert_eq!(
+            bad(|c| c.frequency = 0.0),
+            Some(Field::AirspeedToAltitudeFrequency)
+        );
+        assert_eq!(
+            bad(|c| c.damping = f64::INFINITY),
+            Some(Field::AirspeedToAltitudeDamping)
+        );
     }
 }

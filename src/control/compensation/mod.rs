@@ -30,6 +30,7 @@ use super::design_model::FixedWingUav;
 use super::envelope::Saturation;
 use super::law::{evaluate, DelayedModel, Gains, Held, LawOutput, ModelState};
 use super::reference::{RefPoint, Reference};
+use super::{Field, Invalid};
 use crate::link::MAX_LATENCY;
 use cross::MAX_CROSS_CORRECTION;
 use nalgebra::Vector3;
@@ -70,7 +71,7 @@ pub const ESTIMATOR_MIN_CONFIDENCE: f64 = 3.0;
 pub const ESTIMATOR_MIN_CORRELATION: f64 = 0.3;
 
 /// Default airspeed at which a heading-rate course time constant is given, m/s.
-pub const COURSE_REFERENCE_AIRSPEED: f64 = 15.0;
+pub const COURSE_REFERENCE_AIRSPEED: f64 = crate::airframe::NOMINAL_AIRSPEED;
 
 /// When the plant flies the command the controller outputs at a communication point t_k, for
 /// the compensation of the link's sample-and-hold (`link.hold`; docs/autopilot-compensation.md
@@ -196,51 +197,59 @@ impl Compensation {
             .then_some(self.course_reference_airspeed)
     }
 
-    /// Checks every value; the message names the FMU parameter.
-    pub fn validate(&self) -> Result<(), String> {
+    /// Checks every field; the error names the first that is not usable.
+    pub fn validate(&self) -> Result<(), Invalid> {
+        use Field::*;
         let v = self.course_reference_airspeed;
         if !(v.is_finite() && v > 0.0 && v <= 1e3) {
-            return Err(format!(
-                "autopilot.courseReferenceAirspeed must be in (0, 1000] m/s, got {v}"
+            return Err(Invalid::new(
+                CourseReferenceAirspeed,
+                format!(" must be in (0, 1000] m/s, got {v}"),
             ));
         }
         if !(self.latency.is_finite() && (0.0..=MAX_LATENCY).contains(&self.latency)) {
-            return Err(format!(
-                "link.latency must be in [0, {MAX_LATENCY}] s, got {}",
-                self.latency
+            return Err(Invalid::new(
+                Latency,
+                format!(" must be in [0, {MAX_LATENCY}] s, got {}", self.latency),
             ));
         }
-        for (name, value) in [
-            (
-                "autopilot.airspeedTimeConstant",
-                self.airspeed_time_constant,
-            ),
-            ("autopilot.courseTimeConstant", self.course_time_constant),
-            (
-                "autopilot.altitudeTimeConstant",
-                self.altitude_time_constant,
-            ),
+        for (field, value) in [
+            (AirspeedTimeConstant, self.airspeed_time_constant),
+            (CourseTimeConstant, self.course_time_constant),
+            (AltitudeTimeConstant, self.altitude_time_constant),
         ] {
             if !(value.is_finite() && (0.0..=MAX_TIME_CONSTANT).contains(&value)) {
-                return Err(format!(
-                    "{name} must be in [0, {MAX_TIME_CONSTANT}] s, got {value}"
+                return Err(Invalid::new(
+                    field,
+                    format!(" must be in [0, {MAX_TIME_CONSTANT}] s, got {value}"),
                 ));
             }
         }
-        for (name, value) in ["airspeed", "course", "altitude"]
-            .iter()
-            .zip(self.second_order.iter())
+        for (field, value) in [
+            AirspeedSecondOrderLead,
+            CourseSecondOrderLead,
+            AltitudeSecondOrderLead,
+        ]
+        .into_iter()
+        .zip(self.second_order.iter())
         {
             if !(value.is_finite() && value.abs() <= MAX_SECOND_ORDER) {
-                return Err(format!(
-                    "autopilot.{name}SecondOrderLead must be in [-{MAX_SECOND_ORDER}, {MAX_SECOND_ORDER}] s2, got {value}"
+                return Err(Invalid::new(
+                    field,
+                    format!(
+                        " must be in [-{MAX_SECOND_ORDER}, {MAX_SECOND_ORDER}] s2, got {value}"
+                    ),
                 ));
             }
         }
         if let Some(field) = self.airspeed_to_altitude.invalid_field() {
-            return Err(format!(
-                "the airspeed-to-altitude coupling's {field} is out of range: {:?}",
-                self.airspeed_to_altitude
+            let c = &self.airspeed_to_altitude;
+            return Err(Invalid::new(
+                field,
+                format!(
+                    " is out of range (gain {}, frequency {}, damping {})",
+                    c.gain, c.frequency, c.damping
+                ),
             ));
         }
         Ok(())
@@ -342,26 +351,24 @@ impl<R: Reference> At<'_, R> {
 const WARN_COMPENSATION_CUT: u8 = 1 << 0;
 const WARN_DELAY_MARGIN: u8 = 1 << 1;
 const WARN_ESTIMATE_CLIPPED: u8 = 1 << 2;
-const WARNINGS: [(u8, &str); 3] = [
-    (
-        WARN_COMPENSATION_CUT,
-        "a latency/autopilot-lag compensation hit a limit (airspeed envelope, course lead of \
-         90 deg or the altitude lead's climb limit): the commands are not fully led and \
-         'saturated' is true while it lasts",
-    ),
-    (
-        WARN_DELAY_MARGIN,
-        "ell * link.latency > 1/e: the observer bound N/ell of Theorem 1 no longer holds with \
-         this latency (the error loop oscillates; unstable at pi/2), see \
-         docs/autopilot-compensation.md (C4)",
-    ),
-    (
-        WARN_ESTIMATE_CLIPPED,
-        "autopilot.estimateLag: a fitted channel time constant exceeds 30 s and is clipped \
-         (the commands are led with 30 s; 'saturated' is true while it lasts): the lag model \
-         does not fit this autopilot, see docs/autopilot-compensation.md section 3",
-    ),
+const WARNINGS: [(u8, Warning); 3] = [
+    (WARN_COMPENSATION_CUT, Warning::CompensationCut),
+    (WARN_DELAY_MARGIN, Warning::DelayMargin),
+    (WARN_ESTIMATE_CLIPPED, Warning::EstimateClipped),
 ];
+
+/// What the compensation warns of, once per instance; the FMU adapter says it in its
+/// variables' names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Warning {
+    /// A lead hit a limit (airspeed envelope, the course lead's 90°, the altitude lead's climb
+    /// limit): the commands are not fully led while it lasts.
+    CompensationCut,
+    /// ℓ τ > 1/e: the observer bound N/ℓ of Theorem 1 no longer holds with this latency.
+    DelayMargin,
+    /// The estimator fitted a channel time constant over 30 s, and it is clipped.
+    EstimateClipped,
+}
 
 /// The latency and lag compensation of one controller: what it keeps (all unused at the
 /// defaults) and the whole pipeline. The controller calls it at its start ([`Self::start`]),
@@ -620,14 +627,14 @@ impl Compensator {
     }
 
     /// A warning raised since the last call, once per instance (for the master's logger).
-    pub fn take_warning(&mut self) -> Option<&'static str> {
+    pub fn take_warning(&mut self) -> Option<Warning> {
         let new = self.pending & !self.reported;
         self.pending = 0;
         let (flag, message) = WARNINGS.iter().find(|(flag, _)| new & flag != 0)?;
         self.reported |= flag;
         // Any other new warning stays pending for the next call.
         self.pending = new & !flag;
-        Some(message)
+        Some(*message)
     }
 
     /// True if the history, the estimator and η̂(t − τ) in the `held` measurement could have
@@ -647,6 +654,7 @@ impl Compensator {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_names::Named;
 
     #[test]
     fn the_course_reference_airspeed_must_be_positive_and_at_most_1000() {
@@ -691,7 +699,7 @@ mod tests {
             latency: 5.5,
             ..Compensation::default()
         };
-        assert!(c.validate().unwrap_err().contains("link.latency"));
+        assert!(c.validate().unwrap_err().n().contains("link.latency"));
         let c = Compensation {
             course_time_constant: f64::NAN,
             ..Compensation::default()
@@ -699,6 +707,7 @@ mod tests {
         assert!(c
             .validate()
             .unwrap_err()
+            .n()
             .contains("autopilot.courseTimeConstant"));
         let c = Compensation {
             altitude_time_constant: -1.0,
@@ -707,6 +716,7 @@ mod tests {
         assert!(c
             .validate()
             .unwrap_err()
+            .n()
             .contains("autopilot.altitudeTimeConstant"));
     }
 }
