@@ -567,4 +567,183 @@ mod tests {
         assert!(est.clipped[2] && !est.refused[2]);
         assert!(est.is_consistent());
     }
+
+    /// An estimator told `told` that has flown 30 s of an airspeed ramp of `slope` m/s², the
+    /// command `ahead` m/s ahead of the airspeed: the lag behind the step's mean airspeed is
+    /// x = ahead + slope · 0.1 s, so T = x / slope exactly.
+    fn ramp_flown(told: f64, ahead: f64, slope: f64, how: LagFit) -> LagEstimator {
+        let mut est = LagEstimator::new(&Vector3::new(told, 0.0, 0.0));
+        est.restart(flying_north(0.0, 15.0));
+        for k in 1..=150 {
+            let t = k as f64 * 0.2;
+            est.update(
+                flying_north(t, 15.0 + slope * t),
+                &Vector3::new(15.0 + ahead + slope * t, 0.0, 100.0),
+                &Vector3::new(slope, 0.0, 0.0),
+                None,
+                how,
+            );
+        }
+        est
+    }
+
+    /// [`ramp_flown`] with T = 2.1 s, instrumental (every sum non-zero).
+    fn after_a_ramp() -> LagEstimator {
+        ramp_flown(0.0, 0.1, 0.05, LagFit::Instrumental)
+    }
+
+    /// Issue 8's first fit (kept for comparison), T̂ = 1/â with â = Σxr/Σx²: on a ramp exact,
+    /// clipped to [`MAX_TIME_CONSTANT`] and reported beyond it, and the last estimate held (not
+    /// dropped to 0) while the lag is too small to excite it (RMS x < 0.1 m/s) or of the wrong
+    /// sign.
+    #[test]
+    fn the_inverse_rate_fit_is_exact_on_a_ramp_clipped_beyond_the_limit_and_held_unexcited() {
+        let inverse = |ahead: f64, slope: f64| ramp_flown(7.0, ahead, slope, LagFit::InverseRate);
+        let fitted = inverse(0.1, 0.05);
+        assert_relative_eq!(fitted.estimate[0], 2.1, max_relative = 1e-9);
+        assert!(!fitted.clipped[0]);
+        let long = inverse(5.99, 0.1);
+        assert_eq!(long.estimate[0], MAX_TIME_CONSTANT);
+        assert!(long.clipped[0]);
+        // x = 0.025 m/s: RMS below 0.1 m/s. x = −0.105 m/s: â < 0. Both hold the told 7 s.
+        for (ahead, slope) in [(0.02, 0.05), (-0.11, 0.05)] {
+            let held = inverse(ahead, slope);
+            assert_eq!((held.estimate[0], held.clipped[0]), (7.0, false));
+        }
+    }
+
+    /// The first update flies the step from the observation the estimator was restarted at;
+    /// without a restart it only starts the clock.
+    #[test]
+    fn the_first_step_is_flown_from_the_restarts_observation() {
+        let mut fresh = LagEstimator::new(&Vector3::zeros());
+        let mut restarted = fresh;
+        restarted.restart(flying_north(2.0, 15.0));
+        for e in [&mut fresh, &mut restarted] {
+            e.update(
+                flying_north(2.2, 15.01),
+                &Vector3::new(15.1, 0.0, 100.0),
+                &Vector3::new(0.05, 0.0, 0.0),
+                None,
+                LagFit::Instrumental,
+            );
+        }
+        assert_eq!((fresh.flown, fresh.weight), (0.0, [0.0; 3]));
+        assert_relative_eq!(restarted.flown, 0.2, epsilon = 1e-12);
+        // One step of weight 1 in every channel.
+        assert_eq!(restarted.weight, [1.0; 3]);
+    }
+
+    /// An observation earlier than the previous one (time went back), at the same time or
+    /// without a time (NaN) adds nothing: the estimator is unchanged bit for bit but for the
+    /// observation it remembers.
+    #[test]
+    fn a_step_back_in_time_of_no_length_or_without_a_time_adds_nothing() {
+        let est = after_a_ramp();
+        let forgetting_previous = |e: &LagEstimator| LagEstimator {
+            previous: None,
+            ..*e
+        };
+        for t in [29.0, 30.0, f64::NAN] {
+            let mut e = est;
+            e.update(
+                flying_north(t, 16.0),
+                &Vector3::new(16.2, 0.1, 101.0),
+                &Vector3::new(0.05, 0.01, 0.2),
+                None,
+                LagFit::Instrumental,
+            );
+            assert_eq!(
+                forgetting_previous(&e),
+                forgetting_previous(&est),
+                "t = {t}"
+            );
+        }
+    }
+
+    /// An airspeed ramp of 0.05 m/s² flown 0.105 m/s behind its command: x = T r exactly with
+    /// T = 2.1 s, fitted with no residual, used and not reported clipped; the course and the
+    /// altitude never move and are refused, led with 0.
+    #[test]
+    fn a_lag_inside_the_clip_is_used_and_not_reported_clipped() {
+        let est = after_a_ramp();
+        assert_relative_eq!(est.estimate[0], 2.1, max_relative = 1e-9);
+        assert_eq!((est.refused[0], est.clipped[0]), (false, false));
+        assert_eq!([est.estimate[1], est.estimate[2]], [0.0, 0.0]);
+        assert!(est.refused[1] && est.refused[2] && !est.clipped[1] && !est.clipped[2]);
+    }
+
+    /// The same ramp with a command that also alternates ±1 m/s from step to step: the fit is
+    /// still T̂ ≈ 2.1 s > 0, but its standard error is ≈ 1/(√n · 0.05 m/s²) ≈ 1.8 s with the
+    /// n ≈ 118 steps the forgetting leaves, so T̂ is ≈ 1.2 < [`ESTIMATOR_MIN_CONFIDENCE`]
+    /// standard errors from 0: refused, led with 0 (docs (C7)).
+    #[test]
+    fn a_positive_lag_the_fit_cannot_tell_from_zero_is_refused() {
+        let mut est = LagEstimator::new(&Vector3::zeros());
+        est.restart(flying_north(0.0, 15.0));
+        for k in 1..=150 {
+            let t = k as f64 * 0.2;
+            let wobble = if k % 2 == 0 { 1.0 } else { -1.0 };
+            est.update(
+                flying_north(t, 15.0 + 0.05 * t),
+                &Vector3::new(15.1 + 0.05 * t + wobble, 0.0, 100.0),
+                &Vector3::new(0.05, 0.0, 0.0),
+                None,
+                LagFit::Instrumental,
+            );
+        }
+        let (fit, confidence) = est.fit(0, LagFit::Instrumental);
+        assert!(fit > 1.5 && fit < 2.7, "fit {fit}");
+        assert!(
+            confidence < ESTIMATOR_MIN_CONFIDENCE,
+            "confidence {confidence}"
+        );
+        assert!(est.refused[0] && !est.clipped[0]);
+        assert_eq!(est.estimate[0], 0.0);
+    }
+
+    /// A step with a non-finite lag (a NaN command) or a non-finite instrument (a NaN model
+    /// rate) in one channel adds nothing to that channel — its sums stay bit for bit — while
+    /// the other channels take the step; the estimator stays consistent.
+    #[test]
+    fn a_non_finite_channel_skips_the_step_and_leaves_the_others_to_take_it() {
+        let before = after_a_ramp();
+        let sums = |e: &LagEstimator, i: usize| {
+            [
+                e.sxy[i],
+                e.syy[i],
+                e.sxx[i],
+                e.sxz[i],
+                e.syz[i],
+                e.szz[i],
+                e.weight[i],
+            ]
+        };
+        let (good_command, good_rate) =
+            (Vector3::new(16.7, 0.0, 100.0), Vector3::new(0.05, 0.0, 0.0));
+        for (i, command, rate) in [
+            (0, Vector3::new(f64::NAN, 0.0, 100.0), good_rate),
+            (0, good_command, Vector3::new(f64::NAN, 0.0, 0.0)),
+            (2, Vector3::new(16.7, 0.0, f64::INFINITY), good_rate),
+            (1, good_command, Vector3::new(0.05, f64::NAN, 0.0)),
+        ] {
+            let mut e = before;
+            e.update(
+                flying_north(30.2, 16.51),
+                &command,
+                &rate,
+                None,
+                LagFit::Instrumental,
+            );
+            assert_eq!(sums(&e, i), sums(&before, i), "channel {i}");
+            for j in (0..3).filter(|&j| j != i) {
+                assert_relative_eq!(
+                    e.weight[j],
+                    before.weight[j] * (-0.2 / ESTIMATOR_MEMORY).exp() + 1.0,
+                    max_relative = 1e-12
+                );
+            }
+            assert!(e.is_consistent());
+        }
+    }
 }

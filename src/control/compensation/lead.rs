@@ -293,4 +293,80 @@ mod tests {
         let (only, _) = lead(&envelope, &x, &rates, &plain, &zero, Some((&t2, &accel)));
         assert_relative_eq!(only[2], plain[2] + t2[2] * accel[2], epsilon = 1e-12);
     }
+
+    /// (C5) with T = 0 and T₂ = 0 is no lead: each such channel is returned bit for bit, even
+    /// an airspeed outside the envelope, an unwrapped course and a non-finite rate, and nothing
+    /// is reported cut.
+    #[test]
+    fn a_channel_without_a_lag_is_returned_unchanged_whatever_its_value_and_rate() {
+        let envelope = Envelope::default();
+        let x = ModelState {
+            position: Vector3::zeros(),
+            xi: Vector3::new(15.0, 0.0, 0.0),
+            phi: 0.0,
+        };
+        let plain = Vector3::new(envelope.airspeed_max + 50.0, 4.0, 100.0);
+        let zero = Vector3::zeros();
+        for rates in [
+            Vector3::new(0.1, 0.02, 0.3),
+            Vector3::new(f64::INFINITY, f64::NAN, f64::NEG_INFINITY),
+        ] {
+            for second in [None, Some((&zero, &rates))] {
+                let (out, cut) = lead(&envelope, &x, &rates, &plain, &zero, second);
+                assert_eq!(out, plain, "rates {rates:?}");
+                assert!(!cut.any());
+            }
+        }
+    }
+
+    /// Each channel's lead alone beyond its limit (the airspeed envelope, a quarter turn of
+    /// course, the climb (T_h + √|T₂|) V̂_a sin γ_max) is cut exactly to the limit and reported
+    /// as COMPENSATION, whichever channel it is; the others are returned unchanged.
+    #[test]
+    fn a_lead_beyond_its_limit_is_cut_to_it_and_reported_in_every_channel() {
+        let envelope = Envelope::default();
+        let x = ModelState {
+            position: Vector3::zeros(),
+            xi: Vector3::new(15.0, 0.0, 0.0),
+            phi: 0.0,
+        };
+        let plain = Vector3::new(15.0, 0.5, 100.0);
+        let climb = 15.0 * envelope.flight_path_max.sin();
+        let t2 = Vector3::new(0.0, 0.0, 4.0);
+        let accel = Vector3::new(0.0, 0.0, 1.0);
+        for sign in [1.0, -1.0] {
+            for i in 0..3 {
+                let mut lags = Vector3::zeros();
+                lags[i] = 5.0;
+                let rates = Vector3::new(20.0, 1.0, 50.0) * sign;
+                let mut limit = plain;
+                limit[0] = if sign > 0.0 {
+                    envelope.airspeed_max
+                } else {
+                    envelope.airspeed_min
+                };
+                limit[1] = wrap(0.5 + sign * MAX_COURSE_LEAD);
+                limit[2] = 100.0 + sign * 5.0 * climb;
+                let (out, cut) = lead(&envelope, &x, &rates, &plain, &lags, None);
+                assert!(cut.contains(Saturation::COMPENSATION), "channel {i}");
+                for j in 0..3 {
+                    let want = if j == i { limit[j] } else { plain[j] };
+                    assert_relative_eq!(out[j], want, epsilon = 1e-12);
+                }
+                if i == 2 {
+                    // With T₂ the altitude bound widens to (T_h + √|T₂|) V̂_a sin γ_max.
+                    let (out, cut) =
+                        lead(&envelope, &x, &rates, &plain, &lags, Some((&t2, &accel)));
+                    assert!(cut.any());
+                    assert_relative_eq!(out[2], 100.0 + sign * 7.0 * climb, epsilon = 1e-12);
+                }
+            }
+        }
+        // Inside every limit: nothing is cut.
+        let lags = Vector3::new(1.0, 1.0, 1.0);
+        let rates = Vector3::new(0.5, 0.1, 1.0);
+        let (out, cut) = lead(&envelope, &x, &rates, &plain, &lags, None);
+        assert!(!cut.any());
+        assert_relative_eq!(out, plain + rates, epsilon = 1e-12);
+    }
 }
