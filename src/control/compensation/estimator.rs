@@ -570,8 +570,9 @@ mod tests {
 
     /// An estimator told `told` that has flown 30 s of an airspeed ramp of `slope` m/s², the
     /// command `ahead` m/s ahead of the airspeed: the lag behind the step's mean airspeed is
-    /// x = ahead + slope · 0.1 s, so T = x / slope exactly.
-    fn ramp_flown(told: f64, ahead: f64, slope: f64, how: LagFit) -> LagEstimator {
+    /// x = ahead + slope · 0.1 s, so T = x / slope exactly. The design model's rate is
+    /// `instrument` · slope.
+    fn ramp_flown(told: f64, ahead: f64, slope: f64, instrument: f64, how: LagFit) -> LagEstimator {
         let mut est = LagEstimator::new(&Vector3::new(told, 0.0, 0.0));
         est.restart(flying_north(0.0, 15.0));
         for k in 1..=150 {
@@ -579,7 +580,7 @@ mod tests {
             est.update(
                 flying_north(t, 15.0 + slope * t),
                 &Vector3::new(15.0 + ahead + slope * t, 0.0, 100.0),
-                &Vector3::new(slope, 0.0, 0.0),
+                &Vector3::new(instrument * slope, 0.0, 0.0),
                 None,
                 how,
             );
@@ -589,7 +590,7 @@ mod tests {
 
     /// [`ramp_flown`] with T = 2.1 s, instrumental (every sum non-zero).
     fn after_a_ramp() -> LagEstimator {
-        ramp_flown(0.0, 0.1, 0.05, LagFit::Instrumental)
+        ramp_flown(0.0, 0.1, 0.05, 1.0, LagFit::Instrumental)
     }
 
     /// Issue 8's first fit (kept for comparison), T̂ = 1/â with â = Σxr/Σx²: on a ramp exact,
@@ -598,15 +599,17 @@ mod tests {
     /// sign.
     #[test]
     fn the_inverse_rate_fit_is_exact_on_a_ramp_clipped_beyond_the_limit_and_held_unexcited() {
-        let inverse = |ahead: f64, slope: f64| ramp_flown(7.0, ahead, slope, LagFit::InverseRate);
+        let inverse =
+            |ahead: f64, slope: f64| ramp_flown(7.0, ahead, slope, 1.0, LagFit::InverseRate);
         let fitted = inverse(0.1, 0.05);
         assert_relative_eq!(fitted.estimate[0], 2.1, max_relative = 1e-9);
         assert!(!fitted.clipped[0]);
         let long = inverse(5.99, 0.1);
         assert_eq!(long.estimate[0], MAX_TIME_CONSTANT);
         assert!(long.clipped[0]);
-        // x = 0.025 m/s: RMS below 0.1 m/s. x = −0.105 m/s: â < 0. Both hold the told 7 s.
-        for (ahead, slope) in [(0.02, 0.05), (-0.11, 0.05)] {
+        // x = 0.025 m/s: RMS below 0.1 m/s. x = −0.105 m/s: â < 0. x = 0.5 m/s at a constant
+        // airspeed: â = 0 (no 1/0). All hold the told 7 s.
+        for (ahead, slope) in [(0.02, 0.05), (-0.11, 0.05), (0.5, 0.0)] {
             let held = inverse(ahead, slope);
             assert_eq!((held.estimate[0], held.clipped[0]), (7.0, false));
         }
@@ -744,6 +747,48 @@ mod tests {
                 );
             }
             assert!(e.is_consistent());
+        }
+    }
+
+    /// A channel flown exactly on its command (x ≡ 0 while its rate swings ±5 m/s² with the
+    /// model's: T̂ = 0 with no residual) has no lag to lead: refused and led with 0, and no
+    /// time of use is counted towards the memory that keeps a later fit.
+    #[test]
+    fn a_channel_flown_exactly_on_its_command_is_refused_and_counts_no_use() {
+        let mut est = LagEstimator::new(&Vector3::zeros());
+        est.restart(flying_north(0.0, 15.0));
+        for k in 1..=150 {
+            let (v, r) = if k % 2 == 0 {
+                (15.0, -5.0)
+            } else {
+                (16.0, 5.0)
+            };
+            est.update(
+                flying_north(k as f64 * 0.2, v),
+                &Vector3::new(15.5, 0.0, 100.0),
+                &Vector3::new(r, 0.0, 0.0),
+                None,
+                LagFit::Instrumental,
+            );
+        }
+        assert_eq!(est.fit(0, LagFit::Instrumental).0, 0.0);
+        assert!(est.refused[0]);
+        assert_eq!((est.estimate[0], est.used_for[0]), (0.0, 0.0));
+    }
+
+    /// Least squares Σxr/Σr² needs only the measured rate: on the T = 2.1 s ramp with a design
+    /// model that does not move (z ≡ 0) it still finds T, where the instrumental and the
+    /// model-rate fits have no instrument and refuse.
+    #[test]
+    fn least_squares_needs_only_the_measured_rate_to_be_excited() {
+        let fitted = |how| ramp_flown(0.0, 0.1, 0.05, 0.0, how);
+        let least_squares = fitted(LagFit::LeastSquares);
+        assert_relative_eq!(least_squares.estimate[0], 2.1, max_relative = 1e-9);
+        assert!(!least_squares.refused[0]);
+        for how in [LagFit::Instrumental, LagFit::ModelRate] {
+            let e = fitted(how);
+            assert!(e.refused[0], "{how:?}");
+            assert_eq!(e.estimate[0], 0.0);
         }
     }
 }

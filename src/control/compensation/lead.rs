@@ -369,4 +369,53 @@ mod tests {
         assert!(!cut.any());
         assert_relative_eq!(out, plain + rates, epsilon = 1e-12);
     }
+
+    /// The same identity on a path whose ground track turns at a varying rate (on the orbit
+    /// χ″ is nearly 0, so the course term was not exercised): η = (12t + 20 sin 0.2t,
+    /// 0.3t² + 5 cos 0.3t, −100 − 2 sin 0.25t), against central second differences of
+    /// (‖η′ − w‖, atan2(η′_e, η′_n), −η₃), in wind and without.
+    #[test]
+    fn reference_accelerations_match_second_differences_on_a_path_with_a_varying_turn() {
+        let at = |t: f64| {
+            let (s2, c2) = (0.2 * t).sin_cos();
+            let (s3, c3) = (0.3 * t).sin_cos();
+            let (s4, c4) = (0.25 * t).sin_cos();
+            RefPoint {
+                position: Vector3::new(
+                    12.0 * t + 20.0 * s2,
+                    0.3 * t * t + 5.0 * c3,
+                    -100.0 - 2.0 * s4,
+                ),
+                velocity: Vector3::new(12.0 + 4.0 * c2, 0.6 * t - 1.5 * s3, -0.5 * c4),
+                acceleration: Vector3::new(-0.8 * s2, 0.6 - 0.45 * c3, 0.125 * s4),
+                jerk: Vector3::new(-0.16 * c2, 0.135 * s3, 0.03125 * c4),
+            }
+        };
+        for wind in [Vector3::zeros(), Vector3::new(1.0, 3.0, 0.0)] {
+            let commands = |t: f64| {
+                let r = at(t);
+                let a = r.velocity - wind;
+                Vector3::new(a.norm(), r.velocity[1].atan2(r.velocity[0]), -r.position[2])
+            };
+            for t in [5.0, 23.0, 41.0] {
+                let e = 1e-3;
+                let (m, c, p) = (commands(t - e), commands(t), commands(t + e));
+                let mut d2 = (p - 2.0 * c + m) / (e * e);
+                d2[1] = (wrap(p[1] - c[1]) - wrap(c[1] - m[1])) / (e * e);
+                assert!(
+                    d2[1].abs() > 1e-3,
+                    "t = {t}: the course must turn at a varying rate"
+                );
+                let exact = reference_accelerations(&at(t), &wind);
+                for i in 0..3 {
+                    assert!(
+                        (exact[i] - d2[i]).abs() < 1e-4 * (1.0 + d2[i].abs()),
+                        "t = {t}, channel {i}: {} vs finite difference {}",
+                        exact[i],
+                        d2[i]
+                    );
+                }
+            }
+        }
+    }
 }
