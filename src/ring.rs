@@ -174,4 +174,45 @@ mod tests {
             }
         }
     }
+
+    /// The ring is generic in its capacity, and the slot arithmetic must not rely on N dividing
+    /// 2⁶⁴: at N = 1, 3, 5, 7, after every number of pushes m up to 3N, `get` reads the last
+    /// min(m, N) values oldest first, `back(k)` the value pushed k before the newest,
+    /// `latest(k)` the k newest oldest first, and a ring those k were copied into reads them.
+    #[test]
+    fn every_read_is_right_at_capacities_that_are_not_powers_of_two() {
+        fn check<const N: usize>() {
+            let mut ring = Ring::<usize, N>::default();
+            for m in 1..=3 * N {
+                ring.push(m);
+                let held = m.min(N);
+                assert_eq!(ring.len(), held);
+                let oldest = m + 1 - held;
+                for i in 0..held {
+                    assert_eq!(*ring.get(i), oldest + i, "N = {N}, m = {m}, i = {i}");
+                }
+                for k in 0..held {
+                    assert_eq!(*ring.back(k), m - k, "N = {N}, m = {m}, k = {k}");
+                    let latest: Vec<usize> = ring.latest(k + 1).copied().collect();
+                    assert_eq!(latest, (m - k..=m).collect::<Vec<_>>());
+                    // A copy of the k + 1 newest reads them, and the same after a push.
+                    let mut copy = Ring::<usize, N>::default();
+                    ring.copy_latest_to(k + 1, &mut copy);
+                    for j in 0..=k {
+                        assert_eq!(copy.back(j), ring.back(j), "N = {N}, m = {m}, k = {k}");
+                    }
+                    let mut pushed = ring;
+                    pushed.push(0);
+                    copy.push(0);
+                    for j in 0..=(k + 1).min(N - 1) {
+                        assert_eq!(copy.back(j), pushed.back(j), "N = {N}, m = {m}, k = {k}");
+                    }
+                }
+            }
+        }
+        check::<1>();
+        check::<3>();
+        check::<5>();
+        check::<7>();
+    }
 }
