@@ -293,4 +293,129 @@ mod tests {
         let (only, _) = lead(&envelope, &x, &rates, &plain, &zero, Some((&t2, &accel)));
         assert_relative_eq!(only[2], plain[2] + t2[2] * accel[2], epsilon = 1e-12);
     }
+
+    /// (C5) with T = 0 and T₂ = 0 is no lead: each such channel is returned bit for bit, even
+    /// an airspeed outside the envelope, an unwrapped course and a non-finite rate, and nothing
+    /// is reported cut.
+    #[test]
+    fn a_channel_without_a_lag_is_returned_unchanged_whatever_its_value_and_rate() {
+        let envelope = Envelope::default();
+        let x = ModelState {
+            position: Vector3::zeros(),
+            xi: Vector3::new(15.0, 0.0, 0.0),
+            phi: 0.0,
+        };
+        let plain = Vector3::new(envelope.airspeed_max + 50.0, 4.0, 100.0);
+        let zero = Vector3::zeros();
+        for rates in [
+            Vector3::new(0.1, 0.02, 0.3),
+            Vector3::new(f64::INFINITY, f64::NAN, f64::NEG_INFINITY),
+        ] {
+            for second in [None, Some((&zero, &rates))] {
+                let (out, cut) = lead(&envelope, &x, &rates, &plain, &zero, second);
+                assert_eq!(out, plain, "rates {rates:?}");
+                assert!(!cut.any());
+            }
+        }
+    }
+
+    /// Each channel's lead alone beyond its limit (the airspeed envelope, a quarter turn of
+    /// course, the climb (T_h + √|T₂|) V̂_a sin γ_max) is cut exactly to the limit and reported
+    /// as COMPENSATION, whichever channel it is; the others are returned unchanged.
+    #[test]
+    fn a_lead_beyond_its_limit_is_cut_to_it_and_reported_in_every_channel() {
+        let envelope = Envelope::default();
+        let x = ModelState {
+            position: Vector3::zeros(),
+            xi: Vector3::new(15.0, 0.0, 0.0),
+            phi: 0.0,
+        };
+        let plain = Vector3::new(15.0, 0.5, 100.0);
+        let climb = 15.0 * envelope.flight_path_max.sin();
+        let t2 = Vector3::new(0.0, 0.0, 4.0);
+        let accel = Vector3::new(0.0, 0.0, 1.0);
+        for sign in [1.0, -1.0] {
+            for i in 0..3 {
+                let mut lags = Vector3::zeros();
+                lags[i] = 5.0;
+                let rates = Vector3::new(20.0, 1.0, 50.0) * sign;
+                let mut limit = plain;
+                limit[0] = if sign > 0.0 {
+                    envelope.airspeed_max
+                } else {
+                    envelope.airspeed_min
+                };
+                limit[1] = wrap(0.5 + sign * MAX_COURSE_LEAD);
+                limit[2] = 100.0 + sign * 5.0 * climb;
+                let (out, cut) = lead(&envelope, &x, &rates, &plain, &lags, None);
+                assert!(cut.contains(Saturation::COMPENSATION), "channel {i}");
+                for j in 0..3 {
+                    let want = if j == i { limit[j] } else { plain[j] };
+                    assert_relative_eq!(out[j], want, epsilon = 1e-12);
+                }
+                if i == 2 {
+                    // With T₂ the altitude bound widens to (T_h + √|T₂|) V̂_a sin γ_max.
+                    let (out, cut) =
+                        lead(&envelope, &x, &rates, &plain, &lags, Some((&t2, &accel)));
+                    assert!(cut.any());
+                    assert_relative_eq!(out[2], 100.0 + sign * 7.0 * climb, epsilon = 1e-12);
+                }
+            }
+        }
+        // Inside every limit: nothing is cut.
+        let lags = Vector3::new(1.0, 1.0, 1.0);
+        let rates = Vector3::new(0.5, 0.1, 1.0);
+        let (out, cut) = lead(&envelope, &x, &rates, &plain, &lags, None);
+        assert!(!cut.any());
+        assert_relative_eq!(out, plain + rates, epsilon = 1e-12);
+    }
+
+    /// The same identity on a path whose ground track turns at a varying rate (on the orbit
+    /// χ″ is nearly 0, so the course term was not exercised): η = (12t + 20 sin 0.2t,
+    /// 0.3t² + 5 cos 0.3t, −100 − 2 sin 0.25t), against central second differences of
+    /// (‖η′ − w‖, atan2(η′_e, η′_n), −η₃), in wind and without.
+    #[test]
+    fn reference_accelerations_match_second_differences_on_a_path_with_a_varying_turn() {
+        let at = |t: f64| {
+            let (s2, c2) = (0.2 * t).sin_cos();
+            let (s3, c3) = (0.3 * t).sin_cos();
+            let (s4, c4) = (0.25 * t).sin_cos();
+            RefPoint {
+                position: Vector3::new(
+                    12.0 * t + 20.0 * s2,
+                    0.3 * t * t + 5.0 * c3,
+                    -100.0 - 2.0 * s4,
+                ),
+                velocity: Vector3::new(12.0 + 4.0 * c2, 0.6 * t - 1.5 * s3, -0.5 * c4),
+                acceleration: Vector3::new(-0.8 * s2, 0.6 - 0.45 * c3, 0.125 * s4),
+                jerk: Vector3::new(-0.16 * c2, 0.135 * s3, 0.03125 * c4),
+            }
+        };
+        for wind in [Vector3::zeros(), Vector3::new(1.0, 3.0, 0.0)] {
+            let commands = |t: f64| {
+                let r = at(t);
+                let a = r.velocity - wind;
+                Vector3::new(a.norm(), r.velocity[1].atan2(r.velocity[0]), -r.position[2])
+            };
+            for t in [5.0, 23.0, 41.0] {
+                let e = 1e-3;
+                let (m, c, p) = (commands(t - e), commands(t), commands(t + e));
+                let mut d2 = (p - 2.0 * c + m) / (e * e);
+                d2[1] = (wrap(p[1] - c[1]) - wrap(c[1] - m[1])) / (e * e);
+                assert!(
+                    d2[1].abs() > 1e-3,
+                    "t = {t}: the course must turn at a varying rate"
+                );
+                let exact = reference_accelerations(&at(t), &wind);
+                for i in 0..3 {
+                    assert!(
+                        (exact[i] - d2[i]).abs() < 1e-4 * (1.0 + d2[i].abs()),
+                        "t = {t}, channel {i}: {} vs finite difference {}",
+                        exact[i],
+                        d2[i]
+                    );
+                }
+            }
+        }
+    }
 }
