@@ -305,7 +305,7 @@ mod tests {
             xi: Vector3::new(15.0, 0.0, 0.0),
             phi: 0.0,
         };
-        let plain = Vector3::new(envelope.airspeed_max + 50.0, 4.0, 100.0);
+        let plain = Vector3::new(envelope.max_airspeed + 50.0, 4.0, 100.0);
         let zero = Vector3::zeros();
         for rates in [
             Vector3::new(0.1, 0.02, 0.3),
@@ -331,7 +331,7 @@ mod tests {
             phi: 0.0,
         };
         let plain = Vector3::new(15.0, 0.5, 100.0);
-        let climb = 15.0 * envelope.flight_path_max.sin();
+        let climb = 15.0 * envelope.max_flight_path_angle.sin();
         let t2 = Vector3::new(0.0, 0.0, 4.0);
         let accel = Vector3::new(0.0, 0.0, 1.0);
         for sign in [1.0, -1.0] {
@@ -341,9 +341,9 @@ mod tests {
                 let rates = Vector3::new(20.0, 1.0, 50.0) * sign;
                 let mut limit = plain;
                 limit[0] = if sign > 0.0 {
-                    envelope.airspeed_max
+                    envelope.max_airspeed
                 } else {
-                    envelope.airspeed_min
+                    envelope.min_airspeed
                 };
                 limit[1] = wrap(0.5 + sign * MAX_COURSE_LEAD);
                 limit[2] = 100.0 + sign * 5.0 * climb;
