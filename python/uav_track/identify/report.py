@@ -1,10 +1,9 @@
 """The identify command's report and plot: what was flown, what was fitted, what is written
-and why (uav_track.identify.autopilot)."""
+and why. ``result`` is the uav_track.identify.autopilot.Identification (a layer above)."""
 
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -12,11 +11,8 @@ from uav_track.identify.altitude_loop import GAIN_NAME
 from uav_track.identify.experiments import CHANNELS, UNITS, delayed, shown
 from uav_track.identify.fits import CourseForm
 
-if TYPE_CHECKING:
-    from uav_track.identify.autopilot import Identification
 
-
-def report(result: Identification, parameters: dict | None = None, notes=()) -> str:
+def report(result, parameters: dict | None = None, notes=()) -> str:
     s = result.settle_times
     lines = [f"settled on the hold commands after {s[0]:.1f} s (over all {len(s)} flights {min(s):.1f}-{max(s):.1f} s)",
              "limits (largest rate held 5 s after a small / a big step; course: the steady turn rate with the error held 90 / 150 deg; 'limit' when it did not grow with the step):"]
@@ -74,7 +70,7 @@ def report(result: Identification, parameters: dict | None = None, notes=()) -> 
     return "\n".join(lines)
 
 
-def plot(result: Identification, path: str) -> None:
+def plot(result, path: str) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
