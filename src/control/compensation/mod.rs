@@ -199,7 +199,7 @@ impl Compensator {
             self.history = History::new(at.latency);
             self.estimator = LagEstimator::new(&comp.time_constants());
             self.estimator.restart(observed);
-            self.record(at, Some(velocity));
+            self.record(at, Some(velocity), None);
         }
         let cross = &comp.airspeed_to_altitude;
         if cross.is_active() {
@@ -255,17 +255,20 @@ impl Compensator {
     /// history), or only whether a lead is cut (the outputs lead the commands again).
     pub fn sent<R: Reference>(&mut self, at: &At<R>) {
         let cross = &at.config.airspeed_to_altitude;
-        if cross.is_active() {
+        let leads = self.leads(at.config);
+        // The law at `at`, evaluated once for all that reads it (nothing at the defaults).
+        let law = (cross.is_active() || at.config.needs_history() || leads).then(|| at.law());
+        if let Some(law) = law.filter(|_| cross.is_active()) {
             // C(s) flies the airspeed command sent now over the step just integrated (the
             // Gauss–Seidel hold; with a hold over the coming step it is h early, a phase of
             // ω_n h, 0.01 rad at 0.05 rad/s and 5 Hz).
-            let airspeed = self.commands(at, &at.law()).0[0];
+            let airspeed = self.commands(at, &law).0[0];
             self.cross.advance(cross, airspeed, at.time - at.held.time);
         }
         if at.config.needs_history() {
-            self.record(at, None);
-        } else if self.leads(at.config) {
-            let (_, cut) = self.commands(at, &at.law());
+            self.record(at, None, law);
+        } else if let Some(law) = law.filter(|_| leads) {
+            let (_, cut) = self.commands(at, &law);
             if cut.any() {
                 self.pending |= WARN_COMPENSATION_CUT;
             }
@@ -273,10 +276,15 @@ impl Compensator {
     }
 
     /// Stores the design model's position and velocity η̂′ (`velocity`, or the law's) and the
-    /// commands sent at `at` (the course unwrapped against the previous one); raises the
-    /// warning if a lead was cut.
-    fn record<R: Reference>(&mut self, at: &At<R>, velocity: Option<Vector3<f64>>) {
-        let law = at.law();
+    /// commands sent at `at` (the course unwrapped against the previous one), with `law` the
+    /// law at `at` if already evaluated; raises the warning if a lead was cut.
+    fn record<R: Reference>(
+        &mut self,
+        at: &At<R>,
+        velocity: Option<Vector3<f64>>,
+        law: Option<LawOutput>,
+    ) {
+        let law = law.unwrap_or_else(|| at.law());
         let model_rate = if at.config.estimate_lag || self.leads(at.config) {
             at.lead_rates(&law)
         } else {
