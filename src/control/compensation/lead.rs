@@ -267,14 +267,18 @@ mod tests {
         }
     }
 
-    #[test]
-    fn a_second_order_lead_adds_t2_times_the_acceleration_and_nothing_at_t2_zero() {
-        let envelope = Envelope::default();
-        let x = ModelState {
+    /// The design model at the origin, flying north at 15 m/s, level.
+    fn straight_and_level() -> ModelState {
+        ModelState {
             position: Vector3::zeros(),
             xi: Vector3::new(15.0, 0.0, 0.0),
             phi: 0.0,
-        };
+        }
+    }
+
+    #[test]
+    fn a_second_order_lead_adds_t2_times_the_acceleration_and_nothing_at_t2_zero() {
+        let (envelope, x) = (Envelope::default(), straight_and_level());
         let rates = Vector3::new(0.1, 0.02, 0.3);
         let plain = Vector3::new(15.0, 0.5, 100.0);
         let lags = Vector3::new(2.0, 5.0, 3.0);
@@ -299,12 +303,7 @@ mod tests {
     /// is reported cut.
     #[test]
     fn a_channel_without_a_lag_is_returned_unchanged_whatever_its_value_and_rate() {
-        let envelope = Envelope::default();
-        let x = ModelState {
-            position: Vector3::zeros(),
-            xi: Vector3::new(15.0, 0.0, 0.0),
-            phi: 0.0,
-        };
+        let (envelope, x) = (Envelope::default(), straight_and_level());
         let plain = Vector3::new(envelope.max_airspeed + 50.0, 4.0, 100.0);
         let zero = Vector3::zeros();
         for rates in [
@@ -324,12 +323,7 @@ mod tests {
     /// as COMPENSATION, whichever channel it is; the others are returned unchanged.
     #[test]
     fn a_lead_beyond_its_limit_is_cut_to_it_and_reported_in_every_channel() {
-        let envelope = Envelope::default();
-        let x = ModelState {
-            position: Vector3::zeros(),
-            xi: Vector3::new(15.0, 0.0, 0.0),
-            phi: 0.0,
-        };
+        let (envelope, x) = (Envelope::default(), straight_and_level());
         let plain = Vector3::new(15.0, 0.5, 100.0);
         let climb = 15.0 * envelope.max_flight_path_angle.sin();
         let t2 = Vector3::new(0.0, 0.0, 4.0);
