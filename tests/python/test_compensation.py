@@ -93,6 +93,8 @@ def test_a_lead_cut_by_a_limit_is_saturated_and_warned_once(plant_fmu, controlle
     ("autopilot.courseTimeConstant", 31.0), ("autopilot.airspeedTimeConstant", -1.0),
     ("autopilot.altitudeTimeConstant", 1e9),
     ("autopilot.altitudeIntegralGain", 0.5), ("autopilot.altitudeIntegralGain", -0.01),
+    ("autopilot.airspeedToAltitudeGain", 101.0), ("autopilot.airspeedToAltitudeFrequency", 0.0),
+    ("autopilot.airspeedToAltitudeFrequency", 2.0), ("autopilot.airspeedToAltitudeDamping", 0.01),
 ])
 def test_out_of_range_compensation_parameters_are_refused_naming_them(controller_fmu, name, value):
     with Slave(controller_fmu) as s:
@@ -101,10 +103,12 @@ def test_out_of_range_compensation_parameters_are_refused_naming_them(controller
 
 
 def test_a_compensating_controller_restores_its_state_bit_for_bit(plant_fmu, controller_fmu):
-    # The integral outer loop (C13) too: its integral is part of the state.
+    # The integral outer loop (C13) and the airspeed coupling's band-pass (C14) too: their
+    # states are part of the FMU state.
     start = {"link.latency": 1.6, "autopilot.courseTimeConstant": 5.0,
              "autopilot.headingRateForm": True, "autopilot.estimateLag": True,
-             "autopilot.altitudeIntegralGain": 0.05}
+             "autopilot.altitudeIntegralGain": 0.05, "autopilot.airspeedToAltitudeGain": 5.0,
+             "autopilot.airspeedToAltitudeFrequency": 0.1}
 
     def drive(s: Slave, k: int) -> list:
         t = 0.2 * k
