@@ -88,11 +88,12 @@ class Coupling:
     responses: list[Response]
     fit: Fit | None
     why: str
+    refused: bool = False  # the fit does not describe the coupling
     written: dict = field(default_factory=dict)  # the parameters to write, once confirmed
 
     @property
     def candidate(self) -> bool:
-        return self.fit is not None and not self.written and "refused" not in self.why
+        return self.fit is not None and not self.refused and not self.written
 
 
 def fit_band_pass(omegas, ratios) -> Fit:
@@ -174,7 +175,8 @@ def identify_coupling(plant, turn_rate: float, lead: float, say) -> Coupling:
                  f"zeta {fit.damping:.2g} (residual {100 * fit.residual:.0f} %)")
     if fit.residual > MAX_RESIDUAL:
         return Coupling(turn_rate, responses, fit, f"{found}; {described}: above {100 * MAX_RESIDUAL:.0f} %, "
-                                                   "the band-pass does not describe it: refused, nothing written")
+                                                   "the band-pass does not describe it: refused, nothing written",
+                        refused=True)
     return Coupling(turn_rate, responses, fit, f"{found}; {described}")
 
 
