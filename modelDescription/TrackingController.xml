@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TrackingController" guid="{63301a61-504d-d70f-e419-24fc7e2d7cb9}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TrackingController" guid="{a2a032c4-2d1e-078d-8965-c4d87f980022}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TrackingController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -302,7 +302,7 @@
     <ScalarVariable name="autopilot.courseReferenceAirspeed" valueReference="82" description="Heading-rate form: the airspeed V at which autopilot.courseTimeConstant T holds (bank per course error K = V/(g T))" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="0.001" max="1000.0" start="15.0"/>
     </ScalarVariable>
-    <ScalarVariable name="autopilot.estimateLag" valueReference="83" description="Estimate the three channel time constants online from the commands sent and the measured velocity and altitude, and lead with the estimates" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="autopilot.estimateLag" valueReference="83" description="Estimate the three channel time constants online from the commands sent and the measured velocity and altitude, and lead with the estimates (and the airspeed command&apos;s effect on the altitude: autopilot.estimateAirspeedToAltitude)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
     <ScalarVariable name="estimate.airspeedTimeConstant" valueReference="84" description="Airspeed time constant the commands are led with now (told, or estimated with autopilot.estimateLag)" causality="output" variability="continuous" initial="calculated">
@@ -344,28 +344,34 @@
     <ScalarVariable name="autopilot.airspeedToAltitudeDamping" valueReference="96" description="Damping ratio zeta of C(s)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.05" max="5.0" start="0.7"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.mass" valueReference="97" description="Design-model mass m" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="autopilot.estimateAirspeedToAltitude" valueReference="97" description="With autopilot.estimateLag and autopilot.airspeedToAltitudeGain 0: estimate the gain G_p of C(s) online too (its frequency and damping as given) and correct the altitude command with it once it is at least 1 m per m/s; false = the lags only" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="estimate.airspeedToAltitudeGain" valueReference="98" description="G_p of C(s) the altitude command is corrected with now (told, or estimated with autopilot.estimateLag when autopilot.airspeedToAltitudeGain is 0; 0 = none)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="airframe.mass" valueReference="99" description="Design-model mass m" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0.001" max="100000.0" start="1.56"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.wingArea" valueReference="98" description="Design-model wing area S" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.wingArea" valueReference="100" description="Design-model wing area S" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m2" min="0.0001" max="1000.0" start="0.2589"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.wingSpan" valueReference="99" description="Design-model wing span b" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.wingSpan" valueReference="101" description="Design-model wing span b" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.01" max="100.0" start="1.4224"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.airDensity" valueReference="100" description="Design-model air density rho" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.airDensity" valueReference="102" description="Design-model air density rho" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg/m3" min="0.001" max="10.0" start="1.2682"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.parasiticDrag" valueReference="101" description="Design-model parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.parasiticDrag" valueReference="103" description="Design-model parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.0" max="10.0" start="0.025"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.oswaldEfficiency" valueReference="102" description="Design-model Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.oswaldEfficiency" valueReference="104" description="Design-model Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.01" max="1.0" start="0.9"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.maxLiftCoefficient" valueReference="103" description="Design-model maximum lift coefficient (stall)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.maxLiftCoefficient" valueReference="105" description="Design-model maximum lift coefficient (stall)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" min="0.01" max="10.0" start="1.2"/>
     </ScalarVariable>
-    <ScalarVariable name="airframe.maxThrust" valueReference="104" description="Design-model thrust limit" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="airframe.maxThrust" valueReference="106" description="Design-model thrust limit" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" min="0.0" max="1000000.0" start="10.0"/>
     </ScalarVariable>
   </ModelVariables>
@@ -401,6 +407,7 @@
       <Unknown index="86" dependencies="" dependenciesKind=""/>
       <Unknown index="87" dependencies="" dependenciesKind=""/>
       <Unknown index="89" dependencies="" dependenciesKind=""/>
+      <Unknown index="99" dependencies="" dependenciesKind=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="10"/>
@@ -433,6 +440,7 @@
       <Unknown index="86"/>
       <Unknown index="87"/>
       <Unknown index="89"/>
+      <Unknown index="99"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

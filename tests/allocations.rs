@@ -194,7 +194,11 @@ fn an_instance_is_small_and_its_serialized_state_too() {
     let trajectory = std::mem::size_of::<uav_track_fmu::control::Trajectory>();
     assert!(trajectory <= 512, "{trajectory}");
     assert!(std::mem::size_of::<UavPlantFmu>() <= 1024 + link);
-    assert!(std::mem::size_of::<TrackingControllerFmu>() <= 1024 + history + trajectory);
+    let controller = std::mem::size_of::<TrackingControllerFmu>();
+    assert!(
+        controller <= 1024 + history + trajectory,
+        "{controller} - {history} - {trajectory}"
+    );
     // The 6-DOF plant: two kilobytes besides the same link (it keeps its trim and transfer
     // functions for its outputs).
     assert!(std::mem::size_of::<UavPlant6DofFmu>() <= 2048 + link);

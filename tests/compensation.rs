@@ -180,6 +180,8 @@ struct Flight {
     /// Max |h − h_d| over the same time, m.
     max_vertical: f64,
     time_constants: Vector3<f64>,
+    /// G_p of (C14) in use at the end, m per m/s.
+    coupling_gain: f64,
 }
 
 /// The paper's scenario at 5 Hz (Gauss–Seidel, as `scenario::fly`), max ‖η − η_d‖ from `from`.
@@ -195,6 +197,7 @@ fn fly(plant: LagPlant, delay: usize, told: Compensation, duration: f64, from: f
     let mut in_flight = VecDeque::from(vec![command; delay]);
     let mut max_error: f64 = 0.0;
     let mut max_vertical: f64 = 0.0;
+    let mut coupling_gain = 0.0;
     let steps = (duration / step).round() as usize;
     for k in 0..=steps {
         let t = k as f64 * step;
@@ -209,6 +212,7 @@ fn fly(plant: LagPlant, delay: usize, told: Compensation, duration: f64, from: f
         }
         controller.advance(t, step, &measured);
         let o = controller.outputs(&measured);
+        coupling_gain = o.airspeed_to_altitude_gain;
         in_flight.push_back(Vector3::new(
             o.command_airspeed,
             o.command_course,
@@ -221,6 +225,7 @@ fn fly(plant: LagPlant, delay: usize, told: Compensation, duration: f64, from: f
         max_error,
         max_vertical,
         time_constants: controller.time_constants(),
+        coupling_gain,
     }
 }
 
@@ -514,5 +519,67 @@ fn the_airspeed_coupling_is_taken_out_of_the_altitude_command() {
     assert!(
         (0.3 * all..0.7 * all).contains(&left),
         "{left} m of {all} m"
+    );
+}
+
+/// docs/autopilot-compensation.md §3, (C14) estimated: the aircraft of the test above flown
+/// with `estimateLag` and C's band-pass told without its gain. The estimator finds G_p within
+/// 20 %, and the vertical error falls to within a fifth of the way from the uncoupled flight
+/// to the flight that estimates the lags only; with the default band-pass (half C's frequency)
+/// it is still better than the lags only. On the same aircraft without the coupling it finds
+/// nothing (gain 0: the altitude command of the plain estimator, bit for bit).
+#[test]
+fn the_airspeed_coupling_is_estimated_online() {
+    let lags = [2.0, 2.0, 3.0];
+    let coupling = CrossCoupling {
+        gain: 5.0,
+        frequency: 0.1,
+        damping: 0.5,
+    };
+    let coupled = LagPlant {
+        airspeed_coupling: coupling,
+        ..LagPlant::new(lags, false)
+    };
+    let estimating = Compensation {
+        estimate_lag: true,
+        ..Compensation::default()
+    };
+    let band_only = Compensation {
+        airspeed_to_altitude: coupling.with_gain(0.0),
+        ..estimating
+    };
+    let clean = fly(LagPlant::new(lags, false), 0, band_only, 420.0, 300.0);
+    let left_in = fly(coupled, 0, estimating, 420.0, 300.0);
+    let estimated = fly(coupled, 0, band_only, 420.0, 300.0);
+    let clean_default = fly(LagPlant::new(lags, false), 0, estimating, 420.0, 300.0);
+    let lags_only = Compensation {
+        estimate_coupling: false,
+        ..band_only
+    };
+    let lags_only = fly(coupled, 0, lags_only, 420.0, 300.0);
+    eprintln!(
+        "vertical: uncoupled {:.3} m; coupled, C's band-pass told {:.3} m (G_p {:.2}), \
+         the default band-pass {:.3} m (G_p {:.2}), the lags only {:.3} m",
+        clean.max_vertical,
+        estimated.max_vertical,
+        estimated.coupling_gain,
+        left_in.max_vertical,
+        left_in.coupling_gain,
+        lags_only.max_vertical
+    );
+    assert_eq!(clean.coupling_gain, 0.0);
+    assert_eq!(clean_default.coupling_gain, 0.0);
+    assert_eq!(clean.max_error, clean_default.max_error);
+    let relative = (estimated.coupling_gain - coupling.gain).abs() / coupling.gain;
+    assert!(relative < 0.2, "G_p {}", estimated.coupling_gain);
+    assert_eq!(lags_only.coupling_gain, 0.0);
+    let all = lags_only.max_vertical;
+    assert!(left_in.max_vertical < all, "{} m", left_in.max_vertical);
+    assert!(
+        estimated.max_vertical < clean.max_vertical + 0.2 * (all - clean.max_vertical),
+        "{} m against {} m uncoupled, {} m coupled",
+        estimated.max_vertical,
+        clean.max_vertical,
+        all
     );
 }

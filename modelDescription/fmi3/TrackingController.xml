@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="TrackingController" instantiationToken="{63301a61-504d-d70f-e419-24fc7e2d7cb9}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="TrackingController" instantiationToken="{a2a032c4-2d1e-078d-8965-c4d87f980022}" description="Trajectory-tracking backstepping controller with an autopilot in the loop (Sun, Beard and Pack): integrates its design model, pulled toward the measured position, and commands its airspeed, course and altitude" generationTool="uav-track-fmu 0.1.0" version="0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="TrackingController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -53,7 +53,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="300.0" stepSize="0.2"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="105" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="time" valueReference="107" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
     <Float64 name="position.north" valueReference="0" description="Measured UAV position eta, north" causality="input" variability="continuous" unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     <Float64 name="position.east" valueReference="1" description="Measured UAV position eta, east" causality="input" variability="continuous" unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     <Float64 name="position.down" valueReference="2" description="Measured UAV position eta, down" causality="input" variability="continuous" unit="m" min="-10000000.0" max="10000000.0" start="-100.0"/>
@@ -141,7 +141,7 @@
     <Float64 name="autopilot.altitudeTimeConstant" valueReference="80" description="First-order lag of the autopilot&apos;s altitude channel, led by h_c = h_hat + T h_hat&apos;; 0 = none" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.0" max="30.0" start="0.0"/>
     <Boolean name="autopilot.headingRateForm" valueReference="81" description="The course lag acts on the heading: the autopilot banks in proportion to the course error and turns at psi&apos; = (g/V) tan(bank), as general-aviation autopilots do" causality="parameter" variability="fixed" initial="exact" start="false"/>
     <Float64 name="autopilot.courseReferenceAirspeed" valueReference="82" description="Heading-rate form: the airspeed V at which autopilot.courseTimeConstant T holds (bank per course error K = V/(g T))" causality="parameter" variability="fixed" initial="exact" unit="m/s" min="0.001" max="1000.0" start="15.0"/>
-    <Boolean name="autopilot.estimateLag" valueReference="83" description="Estimate the three channel time constants online from the commands sent and the measured velocity and altitude, and lead with the estimates" causality="parameter" variability="fixed" initial="exact" start="false"/>
+    <Boolean name="autopilot.estimateLag" valueReference="83" description="Estimate the three channel time constants online from the commands sent and the measured velocity and altitude, and lead with the estimates (and the airspeed command&apos;s effect on the altitude: autopilot.estimateAirspeedToAltitude)" causality="parameter" variability="fixed" initial="exact" start="false"/>
     <Float64 name="estimate.airspeedTimeConstant" valueReference="84" description="Airspeed time constant the commands are led with now (told, or estimated with autopilot.estimateLag)" causality="output" variability="continuous" initial="calculated" unit="s"/>
     <Float64 name="estimate.courseTimeConstant" valueReference="85" description="Course time constant the commands are led with now" causality="output" variability="continuous" initial="calculated" unit="s"/>
     <Float64 name="estimate.altitudeTimeConstant" valueReference="86" description="Altitude time constant the commands are led with now" causality="output" variability="continuous" initial="calculated" unit="s"/>
@@ -157,14 +157,16 @@
     <Float64 name="autopilot.airspeedToAltitudeGain" valueReference="94" description="Peak gain G_p (m of altitude per m/s of airspeed command) of the airspeed command&apos;s effect on the altitude, C(s) = G_p 2 zeta w s/(s^2 + 2 zeta w s + w^2) (the aircraft climbs as its airspeed command rises: throttle against a weak altitude hold); the altitude command is corrected by -C(s) V_c, held within +-50 m (docs/autopilot-compensation.md (C14)); 0 = none" causality="parameter" variability="fixed" initial="exact" unit="s" min="-100.0" max="100.0" start="0.0"/>
     <Float64 name="autopilot.airspeedToAltitudeFrequency" valueReference="95" description="Natural frequency w of C(s), where its gain is G_p" causality="parameter" variability="fixed" initial="exact" unit="rad/s" min="0.001" max="1.0" start="0.05"/>
     <Float64 name="autopilot.airspeedToAltitudeDamping" valueReference="96" description="Damping ratio zeta of C(s)" causality="parameter" variability="fixed" initial="exact" unit="1" min="0.05" max="5.0" start="0.7"/>
-    <Float64 name="airframe.mass" valueReference="97" description="Design-model mass m" causality="parameter" variability="fixed" initial="exact" unit="kg" min="0.001" max="100000.0" start="1.56"/>
-    <Float64 name="airframe.wingArea" valueReference="98" description="Design-model wing area S" causality="parameter" variability="fixed" initial="exact" unit="m2" min="0.0001" max="1000.0" start="0.2589"/>
-    <Float64 name="airframe.wingSpan" valueReference="99" description="Design-model wing span b" causality="parameter" variability="fixed" initial="exact" unit="m" min="0.01" max="100.0" start="1.4224"/>
-    <Float64 name="airframe.airDensity" valueReference="100" description="Design-model air density rho" causality="parameter" variability="fixed" initial="exact" unit="kg/m3" min="0.001" max="10.0" start="1.2682"/>
-    <Float64 name="airframe.parasiticDrag" valueReference="101" description="Design-model parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact" unit="1" min="0.0" max="10.0" start="0.025"/>
-    <Float64 name="airframe.oswaldEfficiency" valueReference="102" description="Design-model Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)" causality="parameter" variability="fixed" initial="exact" unit="1" min="0.01" max="1.0" start="0.9"/>
-    <Float64 name="airframe.maxLiftCoefficient" valueReference="103" description="Design-model maximum lift coefficient (stall)" causality="parameter" variability="fixed" initial="exact" unit="1" min="0.01" max="10.0" start="1.2"/>
-    <Float64 name="airframe.maxThrust" valueReference="104" description="Design-model thrust limit" causality="parameter" variability="fixed" initial="exact" unit="N" min="0.0" max="1000000.0" start="10.0"/>
+    <Boolean name="autopilot.estimateAirspeedToAltitude" valueReference="97" description="With autopilot.estimateLag and autopilot.airspeedToAltitudeGain 0: estimate the gain G_p of C(s) online too (its frequency and damping as given) and correct the altitude command with it once it is at least 1 m per m/s; false = the lags only" causality="parameter" variability="fixed" initial="exact" start="true"/>
+    <Float64 name="estimate.airspeedToAltitudeGain" valueReference="98" description="G_p of C(s) the altitude command is corrected with now (told, or estimated with autopilot.estimateLag when autopilot.airspeedToAltitudeGain is 0; 0 = none)" causality="output" variability="continuous" initial="calculated" unit="s"/>
+    <Float64 name="airframe.mass" valueReference="99" description="Design-model mass m" causality="parameter" variability="fixed" initial="exact" unit="kg" min="0.001" max="100000.0" start="1.56"/>
+    <Float64 name="airframe.wingArea" valueReference="100" description="Design-model wing area S" causality="parameter" variability="fixed" initial="exact" unit="m2" min="0.0001" max="1000.0" start="0.2589"/>
+    <Float64 name="airframe.wingSpan" valueReference="101" description="Design-model wing span b" causality="parameter" variability="fixed" initial="exact" unit="m" min="0.01" max="100.0" start="1.4224"/>
+    <Float64 name="airframe.airDensity" valueReference="102" description="Design-model air density rho" causality="parameter" variability="fixed" initial="exact" unit="kg/m3" min="0.001" max="10.0" start="1.2682"/>
+    <Float64 name="airframe.parasiticDrag" valueReference="103" description="Design-model parasitic drag coefficient C_D0" causality="parameter" variability="fixed" initial="exact" unit="1" min="0.0" max="10.0" start="0.025"/>
+    <Float64 name="airframe.oswaldEfficiency" valueReference="104" description="Design-model Oswald efficiency e of the polar C_D = C_D0 + C_L^2/(pi e AR)" causality="parameter" variability="fixed" initial="exact" unit="1" min="0.01" max="1.0" start="0.9"/>
+    <Float64 name="airframe.maxLiftCoefficient" valueReference="105" description="Design-model maximum lift coefficient (stall)" causality="parameter" variability="fixed" initial="exact" unit="1" min="0.01" max="10.0" start="1.2"/>
+    <Float64 name="airframe.maxThrust" valueReference="106" description="Design-model thrust limit" causality="parameter" variability="fixed" initial="exact" unit="N" min="0.0" max="1000000.0" start="10.0"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="9" dependencies=""/>
@@ -197,6 +199,7 @@
     <Output valueReference="85" dependencies=""/>
     <Output valueReference="86" dependencies=""/>
     <Output valueReference="88" dependencies=""/>
+    <Output valueReference="98" dependencies=""/>
     <InitialUnknown valueReference="9" dependencies=""/>
     <InitialUnknown valueReference="10" dependencies=""/>
     <InitialUnknown valueReference="11" dependencies=""/>
@@ -227,5 +230,6 @@
     <InitialUnknown valueReference="85" dependencies=""/>
     <InitialUnknown valueReference="86" dependencies=""/>
     <InitialUnknown valueReference="88" dependencies=""/>
+    <InitialUnknown valueReference="98" dependencies=""/>
   </ModelStructure>
 </fmiModelDescription>

@@ -177,6 +177,8 @@ pub struct ControllerOutputs {
     pub roll_rate: f64,
     /// (T_V, T_χ, T_h) the commands are led with now (told, or estimated), s.
     pub time_constants: Vector3<f64>,
+    /// G_p of (C14) the altitude command is corrected with now (told, or estimated), m per m/s.
+    pub airspeed_to_altitude_gain: f64,
 }
 
 /// Finite-difference velocity estimate (used with [`VelocitySource::FiniteDifference`]).
@@ -409,6 +411,7 @@ impl TrackingController {
             load_factor: law.inputs[1],
             roll_rate: law.inputs[2],
             time_constants: self.time_constants(),
+            airspeed_to_altitude_gain: self.compensator.coupling(&self.config.compensation).gain,
         }
     }
 

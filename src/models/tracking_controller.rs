@@ -189,7 +189,7 @@ variables_with_airframe! {
             "Heading-rate form: the airspeed V at which autopilot.courseTimeConstant T holds (bank per course error K = V/(g T))")
             .range(1e-3, 1e3),
         AutopilotEstimateLag = Variable::parameter("autopilot.estimateLag", "", 0.0,
-            "Estimate the three channel time constants online from the commands sent and the measured velocity and altitude, and lead with the estimates")
+            "Estimate the three channel time constants online from the commands sent and the measured velocity and altitude, and lead with the estimates (and the airspeed command's effect on the altitude: autopilot.estimateAirspeedToAltitude)")
             .boolean(),
         EstimateAirspeedTimeConstant = Variable::output("estimate.airspeedTimeConstant", "s",
             "Airspeed time constant the commands are led with now (told, or estimated with autopilot.estimateLag)"),
@@ -229,6 +229,11 @@ variables_with_airframe! {
             CrossCoupling::NONE.damping,
             "Damping ratio zeta of C(s)")
             .range(CROSS_DAMPING_RANGE.0, CROSS_DAMPING_RANGE.1),
+        AutopilotEstimateAirspeedToAltitude = Variable::parameter("autopilot.estimateAirspeedToAltitude", "", 1.0,
+            "With autopilot.estimateLag and autopilot.airspeedToAltitudeGain 0: estimate the gain G_p of C(s) online too (its frequency and damping as given) and correct the altitude command with it once it is at least 1 m per m/s; false = the lags only")
+            .boolean(),
+        EstimateAirspeedToAltitudeGain = Variable::output("estimate.airspeedToAltitudeGain", "s",
+            "G_p of C(s) the altitude command is corrected with now (told, or estimated with autopilot.estimateLag when autopilot.airspeedToAltitudeGain is 0; 0 = none)"),
     }
 }
 
@@ -387,6 +392,7 @@ impl Model for TrackingControllerFmu {
         values.set3(&CtrlVar::ESTIMATED_TIME_CONSTANTS, &o.time_constants);
         for (var, value) in [
             (CommandAirspeed, o.command_airspeed),
+            (EstimateAirspeedToAltitudeGain, o.airspeed_to_altitude_gain),
             (CommandCourse, o.command_course),
             (CommandAltitude, o.command_altitude),
             (ModelAirspeed, o.model_airspeed),

@@ -61,6 +61,9 @@ pub struct Compensation {
     pub course_reference_airspeed: f64,
     /// Estimate T_V, T_χ, T_h online (`autopilot.estimateLag`).
     pub estimate_lag: bool,
+    /// With `estimate_lag` and no told G_p, estimate G_p of (C14) too
+    /// (`autopilot.estimateAirspeedToAltitude`).
+    pub estimate_coupling: bool,
     /// How the online estimate is fitted (not an FMU parameter: the earlier fits are kept for
     /// the comparison in `examples/lag_estimator_turbulence.rs`).
     pub lag_fit: LagFit,
@@ -115,6 +118,7 @@ impl Default for Compensation {
             heading_rate_form: false,
             course_reference_airspeed: COURSE_REFERENCE_AIRSPEED,
             estimate_lag: false,
+            estimate_coupling: true,
             lag_fit: LagFit::default(),
             hold: Hold::Off,
             second_order: Vector3::zeros(),

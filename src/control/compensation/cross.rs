@@ -14,6 +14,7 @@
 //! (the identify command fits C/G_hh), so that what reaches the aircraft's altitude is the
 //! led design model.
 
+use super::{ESTIMATOR_MIN_CONFIDENCE, ESTIMATOR_SETTLING};
 use crate::control::Field;
 use nalgebra::{Complex, Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
@@ -29,6 +30,15 @@ pub const CROSS_DAMPING_RANGE: (f64, f64) = (0.05, 5.0);
 /// and `saturated` reports it (an airspeed command stuck at an envelope limit must not walk the
 /// altitude command away).
 pub const MAX_CROSS_CORRECTION: f64 = 50.0;
+/// Smallest |Ĝ_p| the online estimate corrects with, m per m/s: below, the coupling moves the
+/// altitude by less than a metre per m/s of airspeed command, as on every plant whose altitude
+/// hold holds (the identify command's floor too).
+pub const MIN_ESTIMATED_CROSS_GAIN: f64 = 1.0;
+/// Smallest RMS of the unit band-pass B(s) V_c over the memory for the online estimate, m/s:
+/// below, the airspeed commands do not swing enough at ω_n to tell the coupling.
+pub const CROSS_MIN_EXCITATION: f64 = 0.1;
+/// Memory of the online estimate of G_p, s: two periods of a 0.05 rad/s band-pass.
+pub const CROSS_ESTIMATOR_MEMORY: f64 = 250.0;
 
 /// C(s) of (C14) as told (`autopilot.airspeedToAltitude*`); gain 0 = none, the altitude command
 /// of the law bit for bit.
@@ -59,6 +69,11 @@ impl Default for CrossCoupling {
 }
 
 impl CrossCoupling {
+    /// The same band-pass with gain `gain`.
+    pub fn with_gain(&self, gain: f64) -> Self {
+        Self { gain, ..*self }
+    }
+
     /// True if the altitude command is corrected.
     pub fn is_active(&self) -> bool {
         self.gain != 0.0
@@ -125,6 +140,71 @@ impl CrossState {
     /// True if the state is finite (a check for deserialized FMU states).
     pub fn is_finite(&self) -> bool {
         self.x.iter().all(|v| v.is_finite())
+    }
+}
+
+/// Online estimate of G_p of (C14) with `autopilot.estimateLag` (docs §3): per step, the
+/// altitude the aircraft missed its sent command by, less what its lag explains,
+/// e = (h_c − C V_c) − h̄ − T̂_h h′, against the unit band-pass b = B(s) V_c: the hold holds
+/// h_c + G_p b, so e ≈ −G_p b and Ĝ_p = −Σeb/Σb², forgotten exponentially. Used when b swung
+/// (RMS ≥ [`CROSS_MIN_EXCITATION`]), Ĝ_p is [`ESTIMATOR_MIN_CONFIDENCE`] standard errors from 0
+/// and |Ĝ_p| ≥ [`MIN_ESTIMATED_CROSS_GAIN`]; otherwise 0, the law's altitude command.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct CrossEstimator {
+    /// Σeb, Σb², Σe², Σ1.
+    seb: f64,
+    sbb: f64,
+    see: f64,
+    weight: f64,
+    /// Ĝ_p in use, m per m/s (0: none).
+    pub gain: f64,
+}
+
+impl CrossEstimator {
+    /// Adds a step of `dt` s with the altitude residual `e`, m, and the unit band-pass `b`, m/s,
+    /// after `flown` s of estimation (the lag estimator's clock: nothing is used before
+    /// [`ESTIMATOR_SETTLING`]).
+    pub fn update(&mut self, e: f64, b: f64, dt: f64, flown: f64) {
+        if !(e.is_finite() && b.is_finite() && dt > 0.0 && dt.is_finite()) {
+            return;
+        }
+        let forget = (-dt / CROSS_ESTIMATOR_MEMORY).exp();
+        self.seb = forget * self.seb + e * b;
+        self.sbb = forget * self.sbb + b * b;
+        self.see = forget * self.see + e * e;
+        self.weight = forget * self.weight + 1.0;
+        self.gain = if flown < ESTIMATOR_SETTLING {
+            0.0
+        } else {
+            self.fit()
+        };
+    }
+
+    /// Ĝ_p if the data tell it, else 0.
+    fn fit(&self) -> f64 {
+        let (n, sbb) = (self.weight, self.sbb);
+        let excited = n > 2.0 && sbb / n >= CROSS_MIN_EXCITATION * CROSS_MIN_EXCITATION;
+        if !excited {
+            return 0.0;
+        }
+        let a = self.seb / sbb;
+        // Σ (e − a b)² = Σe² − a Σeb; se(a)² = residual/(n − 1)/Σb².
+        let se = ((self.see - a * self.seb).max(0.0) / (n - 1.0) / sbb).sqrt();
+        let gain = -a;
+        let confident = se == 0.0 || gain.abs() >= ESTIMATOR_MIN_CONFIDENCE * se;
+        if confident && gain.abs() >= MIN_ESTIMATED_CROSS_GAIN {
+            gain.clamp(-MAX_CROSS_GAIN, MAX_CROSS_GAIN)
+        } else {
+            0.0
+        }
+    }
+
+    /// True if every number is finite and the gain in range (deserialized FMU states).
+    pub fn is_consistent(&self) -> bool {
+        [self.seb, self.sbb, self.see, self.weight]
+            .iter()
+            .all(|x| x.is_finite())
+            && self.gain.abs() <= MAX_CROSS_GAIN
     }
 }
 
@@ -233,5 +313,73 @@ mod tests {
             bad(|c| c.damping = f64::INFINITY),
             Some(Field::AirspeedToAltitudeDamping)
         );
+    }
+
+    /// Feeds `seconds` of e = −G b + noise at 5 Hz, b = a sin(0.05 t), the noise a slower
+    /// sine (a wander the estimate must see through) of amplitude `wander`.
+    fn estimated(gain: f64, a: f64, wander: f64, seconds: f64) -> CrossEstimator {
+        let mut estimator = CrossEstimator::default();
+        let dt = 0.2;
+        for k in 0..(seconds / dt) as usize {
+            let t = k as f64 * dt;
+            let b = a * (0.05 * t).sin();
+            estimator.update(-gain * b + wander * (0.013 * t).sin(), b, dt, t + dt);
+        }
+        estimator
+    }
+
+    #[test]
+    fn the_online_estimate_finds_the_gain_through_a_wander() {
+        for gain in [-12.0, 3.0, 9.45] {
+            let e = estimated(gain, 2.0, 10.0, 600.0);
+            assert_relative_eq!(e.gain, gain, max_relative = 0.1);
+            assert!(e.is_consistent());
+        }
+    }
+
+    #[test]
+    fn the_online_estimate_uses_nothing_it_cannot_tell() {
+        // Below the floor, unexcited, buried in the wander, or before the settling time: 0.
+        assert_eq!(
+            estimated(0.9 * MIN_ESTIMATED_CROSS_GAIN, 2.0, 0.0, 600.0).gain,
+            0.0
+        );
+        assert_eq!(
+            estimated(9.45, 0.5 * CROSS_MIN_EXCITATION, 0.0, 600.0).gain,
+            0.0
+        );
+        assert_eq!(estimated(1.5, 0.2, 50.0, 600.0).gain, 0.0);
+        assert_eq!(
+            estimated(9.45, 2.0, 0.0, 0.9 * ESTIMATOR_SETTLING).gain,
+            0.0
+        );
+        assert_relative_eq!(
+            estimated(9.45, 2.0, 0.0, 1.1 * ESTIMATOR_SETTLING).gain,
+            9.45,
+            max_relative = 1e-9
+        );
+        // A gain beyond the declared range is clipped to it.
+        assert_eq!(
+            estimated(3.0 * MAX_CROSS_GAIN, 2.0, 0.0, 600.0).gain,
+            MAX_CROSS_GAIN
+        );
+    }
+
+    #[test]
+    fn the_online_estimate_skips_steps_it_cannot_use() {
+        let before = estimated(9.45, 2.0, 10.0, 300.0);
+        for (e, b, dt) in [
+            (f64::NAN, 1.0, 0.2),
+            (1.0, f64::INFINITY, 0.2),
+            (1.0, 1.0, 0.0),
+            (1.0, 1.0, -0.2),
+        ] {
+            let mut after = before;
+            after.update(e, b, dt, 300.0);
+            assert_eq!(after, before);
+        }
+        let mut broken = before;
+        broken.gain = 2.0 * MAX_CROSS_GAIN;
+        assert!(!broken.is_consistent());
     }
 }

@@ -98,7 +98,8 @@ impl LagEstimator {
 
     /// Adds the step from the previous observation to `now`, during which the aircraft was
     /// flying `command` = (V_c, χ_c, h_c) led at the model rates `model_rate`
-    /// ([`super::lead_rates`]).
+    /// ([`super::lead_rates`]). Returns the altitude channel's x = h_c − h̄ and rate h′ over
+    /// the step (for the coupling estimate, [`super::cross::CrossEstimator`]).
     pub fn update(
         &mut self,
         now: Observed,
@@ -106,13 +107,11 @@ impl LagEstimator {
         model_rate: &Vector3<f64>,
         heading_rate_airspeed: Option<f64>,
         how: LagFit,
-    ) {
-        let Some(before) = self.previous.replace(now) else {
-            return;
-        };
+    ) -> Option<(f64, f64)> {
+        let before = self.previous.replace(now)?;
         let dt = now.time - before.time;
         if dt.is_nan() || dt <= 0.0 {
-            return;
+            return None;
         }
         let d_course = wrap(now.course - before.course);
         let d_heading = wrap(now.heading - before.heading);
@@ -180,6 +179,7 @@ impl LagEstimator {
             // when the fit later loses confidence (docs §3): dropping it to 0 is the untold
             // controller's error again.
         }
+        Some((lags[2], rates[2]))
     }
 
     /// Channel `i`'s fitted T, s, and its ratio to its standard error (0 without excitation).
@@ -249,6 +249,11 @@ impl LagEstimator {
                 .estimate
                 .iter()
                 .all(|t| (0.0..=MAX_TIME_CONSTANT).contains(t))
+    }
+
+    /// Time flown since the estimator started, s.
+    pub fn flown(&self) -> f64 {
+        self.flown
     }
 
     /// (T_V, T_χ, T_h) in use, s.

@@ -24,7 +24,7 @@ pub mod history;
 pub mod lead;
 
 pub use config::{Compensation, Hold, LagFit};
-pub use cross::{CrossCoupling, CrossState};
+pub use cross::{CrossCoupling, CrossEstimator, CrossState};
 pub use estimator::{LagEstimator, Observed};
 pub use history::{History, Sample};
 pub use lead::{course_rate, full_course_rate, lead, lead_rates, reference_accelerations};
@@ -174,6 +174,9 @@ pub struct Compensator {
     /// C(s)'s state, driven by the airspeed commands sent (C14).
     #[serde(default)]
     cross: CrossState,
+    /// G_p of (C14) estimated online (with `estimateLag` and no told gain).
+    #[serde(default)]
+    coupling: CrossEstimator,
     /// Warnings raised and not yet reported, and those reported.
     pending: u8,
     reported: u8,
@@ -201,10 +204,9 @@ impl Compensator {
             self.estimator.restart(observed);
             self.record(at, Some(velocity), None);
         }
-        let cross = &comp.airspeed_to_altitude;
-        if cross.is_active() {
+        if Self::drives_cross(comp) {
             let airspeed = self.commands(at, &at.law()).0[0];
-            self.cross = CrossState::at_rest(cross, airspeed);
+            self.cross = CrossState::at_rest(&comp.airspeed_to_altitude, airspeed);
         }
         if at.gains.ell * at.latency > (-1.0f64).exp() {
             self.pending |= WARN_DELAY_MARGIN;
@@ -236,13 +238,22 @@ impl Compensator {
                 Hold::Off | Hold::NextStep => 0.5 * (at.held.time + time),
             };
             let (command, model_rate) = self.history.linear(flown - at.latency).unwrap_or_default();
-            self.estimator.update(
+            let altitude = self.estimator.update(
                 o,
                 &command,
                 &model_rate,
                 comp.heading_rate_airspeed(),
                 comp.lag_fit,
             );
+            if let Some((lag, rate)) = altitude.filter(|_| Self::estimates_coupling(comp)) {
+                // The altitude missed by what the sent command asked, less what its lag explains.
+                let residual = lag - self.correction(comp).0 - self.estimator.estimate[2] * rate;
+                let unit = comp.airspeed_to_altitude.with_gain(1.0);
+                let step = time - at.held.time;
+                let b = self.cross.correction(&unit);
+                self.coupling
+                    .update(residual, b, step, self.estimator.flown());
+            }
             if self.estimator.clipped.iter().any(|&c| c) {
                 saturation.set_if(true, Saturation::COMPENSATION);
                 self.pending |= WARN_ESTIMATE_CLIPPED;
@@ -255,10 +266,11 @@ impl Compensator {
     /// history), or only whether a lead is cut (the outputs lead the commands again).
     pub fn sent<R: Reference>(&mut self, at: &At<R>) {
         let cross = &at.config.airspeed_to_altitude;
+        let drives = Self::drives_cross(at.config);
         let leads = self.leads(at.config);
         // The law at `at`, evaluated once for all that reads it (nothing at the defaults).
-        let law = (cross.is_active() || at.config.needs_history() || leads).then(|| at.law());
-        if let Some(law) = law.filter(|_| cross.is_active()) {
+        let law = (drives || at.config.needs_history() || leads).then(|| at.law());
+        if let Some(law) = law.filter(|_| drives) {
             // C(s) flies the airspeed command sent now over the step just integrated (the
             // Gauss–Seidel hold; with a hold over the coming step it is h early, a phase of
             // ω_n h, 0.01 rad at 0.05 rad/s and 5 Hz).
@@ -347,16 +359,45 @@ impl Compensator {
         config: &Compensation,
         (mut c, mut s): (Vector3<f64>, Saturation),
     ) -> (Vector3<f64>, Saturation) {
-        let cross = &config.airspeed_to_altitude;
-        if cross.is_active() {
-            let correction = self.cross.correction(cross);
-            c[2] -= correction.clamp(-MAX_CROSS_CORRECTION, MAX_CROSS_CORRECTION);
-            s.set_if(
-                correction.abs() > MAX_CROSS_CORRECTION,
-                Saturation::COMPENSATION,
-            );
-        }
+        let (correction, cut) = self.correction(config);
+        c[2] -= correction;
+        s.set_if(cut, Saturation::COMPENSATION);
         (c, s)
+    }
+
+    /// C(s) V_c now within ±[`MAX_CROSS_CORRECTION`], m, and whether it was cut: with the told
+    /// C, or with the estimated gain (0 until it is used).
+    fn correction(&self, config: &Compensation) -> (f64, bool) {
+        let cross = self.coupling(config);
+        if !cross.is_active() {
+            return (0.0, false);
+        }
+        let correction = self.cross.correction(&cross);
+        (
+            correction.clamp(-MAX_CROSS_CORRECTION, MAX_CROSS_CORRECTION),
+            correction.abs() > MAX_CROSS_CORRECTION,
+        )
+    }
+
+    /// C(s) of (C14) in use: the told one, or with `estimateLag` the told band-pass with the
+    /// estimated gain.
+    pub fn coupling(&self, config: &Compensation) -> CrossCoupling {
+        let told = config.airspeed_to_altitude;
+        if told.is_active() || !Self::estimates_coupling(config) {
+            told
+        } else {
+            told.with_gain(self.coupling.gain)
+        }
+    }
+
+    /// True if C(s)'s state follows the airspeed commands: (C14) told, or estimated.
+    fn drives_cross(config: &Compensation) -> bool {
+        config.airspeed_to_altitude.is_active() || Self::estimates_coupling(config)
+    }
+
+    /// True if G_p of (C14) is estimated (with the lags, and not told).
+    fn estimates_coupling(config: &Compensation) -> bool {
+        config.estimate_lag && config.estimate_coupling && !config.airspeed_to_altitude.is_active()
     }
 
     /// The altitude command's outer loop (C12), k (ĥ(t − τ) − h(t)) with h the held
@@ -442,6 +483,7 @@ impl Compensator {
         delayed_finite
             && self.altitude_integral.is_finite()
             && self.cross.is_finite()
+            && self.coupling.is_consistent()
             && self.history.is_consistent()
             && self.estimator.is_consistent()
     }

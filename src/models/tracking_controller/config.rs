@@ -47,6 +47,7 @@ pub fn controller_config(values: &Values) -> ControllerConfig {
             heading_rate_form: values.get_bool(AutopilotHeadingRateForm),
             course_reference_airspeed: values.get(AutopilotCourseReferenceAirspeed),
             estimate_lag: values.get_bool(AutopilotEstimateLag),
+            estimate_coupling: values.get_bool(AutopilotEstimateAirspeedToAltitude),
             hold: hold_from(values).unwrap_or_default(),
             second_order: nalgebra::Vector3::new(
                 values.get(AutopilotAirspeedSecondOrderLead),
