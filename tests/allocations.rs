@@ -194,10 +194,12 @@ fn an_instance_is_small_and_its_serialized_state_too() {
     let trajectory = std::mem::size_of::<uav_track_fmu::control::Trajectory>();
     assert!(trajectory <= 512, "{trajectory}");
     assert!(std::mem::size_of::<UavPlantFmu>() <= 1024 + link);
+    // The sums of the online coupling estimate (docs (C14)) come on top, 64 bytes.
+    let coupling = std::mem::size_of::<uav_track_fmu::control::compensation::CrossEstimator>();
     let controller = std::mem::size_of::<TrackingControllerFmu>();
     assert!(
-        controller <= 1024 + history + trajectory,
-        "{controller} - {history} - {trajectory}"
+        controller <= 1024 + history + trajectory + coupling,
+        "{controller} B: {history} B of history, {trajectory} B of trajectory, {coupling} B of coupling estimate"
     );
     // The 6-DOF plant: two kilobytes besides the same link (it keeps its trim and transfer
     // functions for its outputs).

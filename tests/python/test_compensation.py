@@ -168,6 +168,8 @@ def test_a_general_aviation_autopilot_estimated_online(plant_fmu, controller_fmu
     figures("general aviation, estimates T_V, T_chi, T_h at 420 s (s)", " ".join(f"{t:.2f}" for t in estimates))
     assert error <= 5.0
     assert estimates == pytest.approx([2.0, 5.0, 5.0], rel=0.2)
+    # Its altitude does not answer the airspeed command: no coupling is estimated (C14).
+    assert c["estimate.airspeedToAltitudeGain"].max() == 0.0
 
 
 def test_estimating_on_todays_autopilot_changes_little(plant_fmu, controller_fmu, figures):
@@ -181,6 +183,7 @@ def test_estimating_on_todays_autopilot_changes_little(plant_fmu, controller_fmu
     # Its course and altitude loops are type 2: the estimator must see (almost) no lag there.
     assert max(largest[1:]) <= 1.0
     assert error <= 1.5
+    assert c["estimate.airspeedToAltitudeGain"].max() == 0.0
 
 
 def test_a_general_aviation_autopilot_behind_a_latency_both_told(plant_fmu, controller_fmu, figures):

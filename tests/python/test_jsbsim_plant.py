@@ -219,6 +219,37 @@ def test_closed_loop_with_the_tracking_controller_converges_on_the_c172(jsbsim_f
     assert np.all(np.abs(result.plant["altitude"][last] - 1000.0) < 80.0)
 
 
+def test_estimate_lag_finds_the_c172s_airspeed_to_altitude_coupling_and_flies_better(
+        jsbsim_fmu, controller_fmu):
+    # docs/autopilot-compensation.md (C14) estimated: in a 5 m/s wind the orbit asks the
+    # c172x for +-5 m/s of airspeed, and its altitude follows (its throttle against the
+    # c172ap's weak hold). With estimateLag the controller finds that coupling and takes it out
+    # of its altitude command; with the coupling estimate switched off it keeps it.
+    parameters = read_parameter_set(str(ROOT / "scenarios" / "jsbsim_c172x.json"))
+    plant = {**parameters.plant, "environment.windEast": 5.0}
+    flights = {}
+    for estimate in (True, False):
+        controller = {**parameters.controller, "autopilot.estimateLag": True,
+                      "autopilot.estimateAirspeedToAltitude": estimate}
+        result = connect_by_name(jsbsim_fmu, controller_fmu, step=0.2, duration=500.0,
+                                 plant_start=plant, controller_start=controller,
+                                 plant_signals=["altitude"],
+                                 controller_signals=["error.tracking", "reference.down",
+                                                     "estimate.airspeedToAltitudeGain"])
+        late = result.time >= 300.0
+        vertical = np.abs(result.plant["altitude"] + result.controller["reference.down"])[late]
+        flights[estimate] = (result.controller["error.tracking"][late].max(), vertical.max(),
+                             result.controller["estimate.airspeedToAltitudeGain"][-1])
+    (with_max, with_vertical, gain), (without_max, without_vertical, no_gain) = flights[True], flights[False]
+    print(f"c172x 5 m/s, estimateLag: max {with_max:.1f} m (vertical {with_vertical:.1f} m, G_p {gain:.2f} m per m/s); "
+          f"lags only: max {without_max:.1f} m (vertical {without_vertical:.1f} m)")
+    assert no_gain == 0.0
+    # The identify command measured 12-14 m per m/s at the orbit's rate in this wind.
+    assert 4.0 < gain < 30.0, gain
+    assert with_vertical < 0.5 * without_vertical
+    assert with_max < 0.6 * without_max
+
+
 def test_the_c310_trims_at_its_speed_and_flies_its_own_autopilot(jsbsim_fmu):
     slave = started(jsbsim_fmu, {"jsbsim.aircraft": "c310", "initial.airspeed": 60.0, "environment.windEast": 5.0})
     try:

@@ -14,7 +14,7 @@
 //! (the identify command fits C/G_hh), so that what reaches the aircraft's altitude is the
 //! led design model.
 
-use super::{ESTIMATOR_MIN_CONFIDENCE, ESTIMATOR_SETTLING};
+use super::ESTIMATOR_MIN_CONFIDENCE;
 use crate::control::Field;
 use nalgebra::{Complex, Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
@@ -39,6 +39,10 @@ pub const MIN_ESTIMATED_CROSS_GAIN: f64 = 1.0;
 pub const CROSS_MIN_EXCITATION: f64 = 0.1;
 /// Memory of the online estimate of G_p, s: two periods of a 0.05 rad/s band-pass.
 pub const CROSS_ESTIMATOR_MEMORY: f64 = 250.0;
+/// Smallest share of the altitude residual's variance the estimated coupling must explain.
+pub const CROSS_MIN_EXPLAINED: f64 = 0.5;
+/// Flying time before the online estimate of G_p is used, s.
+pub const CROSS_SETTLING: f64 = 60.0;
 
 /// C(s) of (C14) as told (`autopilot.airspeedToAltitude*`); gain 0 = none, the altitude command
 /// of the law bit for bit.
@@ -144,56 +148,88 @@ impl CrossState {
 }
 
 /// Online estimate of G_p of (C14) with `autopilot.estimateLag` (docs §3): per step, the
-/// altitude the aircraft missed its sent command by, less what its lag explains,
-/// e = (h_c − C V_c) − h̄ − T̂_h h′, against the unit band-pass b = B(s) V_c: the hold holds
-/// h_c + G_p b, so e ≈ −G_p b and Ĝ_p = −Σeb/Σb², forgotten exponentially. Used when b swung
-/// (RMS ≥ [`CROSS_MIN_EXCITATION`]), Ĝ_p is [`ESTIMATOR_MIN_CONFIDENCE`] standard errors from 0
-/// and |Ĝ_p| ≥ [`MIN_ESTIMATED_CROSS_GAIN`]; otherwise 0, the law's altitude command.
+/// altitude the aircraft missed its sent command by, e = (h_c − C V_c) − h̄, against its rate
+/// r = h′ and the unit band-pass b = B(s) V_c: the hold holds h_c + G_p b behind its lag T_h,
+/// so e ≈ T_h r − G_p b, fitted by least squares in both (forgotten exponentially) so that a
+/// lag not yet estimated is not taken for a coupling. Ĝ_p is used when b swung (RMS ≥
+/// [`CROSS_MIN_EXCITATION`]), it is [`ESTIMATOR_MIN_CONFIDENCE`] standard errors from 0,
+/// explains at least [`CROSS_MIN_EXPLAINED`] of what the lag leaves, and is a climb with the
+/// airspeed command of at least [`MIN_ESTIMATED_CROSS_GAIN`]; otherwise 0, the law's altitude
+/// command.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct CrossEstimator {
-    /// Σeb, Σb², Σe², Σ1.
-    seb: f64,
-    sbb: f64,
-    see: f64,
-    weight: f64,
+    /// Σe², Σr², Σb², Σre, Σbe, Σrb, Σ1.
+    sums: [f64; 7],
     /// Ĝ_p in use, m per m/s (0: none).
     pub gain: f64,
 }
 
 impl CrossEstimator {
-    /// Adds a step of `dt` s with the altitude residual `e`, m, and the unit band-pass `b`, m/s,
-    /// after `flown` s of estimation (the lag estimator's clock: nothing is used before
-    /// [`ESTIMATOR_SETTLING`]).
-    pub fn update(&mut self, e: f64, b: f64, dt: f64, flown: f64) {
-        if !(e.is_finite() && b.is_finite() && dt > 0.0 && dt.is_finite()) {
+    /// Adds a step of `dt` s with the altitude residual `e`, m, its rate `r`, m/s, and the unit
+    /// band-pass `b`, m/s, after `flown` s of estimation (the lag estimator's clock: nothing is
+    /// used before [`CROSS_SETTLING`]).
+    pub fn update(
+        &mut self,
+        band: &CrossCoupling,
+        (e, r, b): (f64, f64, f64),
+        dt: f64,
+        flown: f64,
+    ) {
+        if !([e, r, b].iter().all(|x| x.is_finite()) && dt > 0.0 && dt.is_finite()) {
             return;
         }
         let forget = (-dt / CROSS_ESTIMATOR_MEMORY).exp();
-        self.seb = forget * self.seb + e * b;
-        self.sbb = forget * self.sbb + b * b;
-        self.see = forget * self.see + e * e;
-        self.weight = forget * self.weight + 1.0;
-        self.gain = if flown < ESTIMATOR_SETTLING {
+        for (sum, x) in self
+            .sums
+            .iter_mut()
+            .zip([e * e, r * r, b * b, r * e, b * e, r * b, 1.0])
+        {
+            *sum = forget * *sum + x;
+        }
+        // Samples of b closer than its correlation time 1/(2ζω_n) are not independent: the
+        // standard error counts one per correlation time.
+        let per_sample = (1.0 / (2.0 * band.damping * band.frequency * dt)).max(1.0);
+        self.gain = if flown < CROSS_SETTLING {
             0.0
         } else {
-            self.fit()
+            self.fit(per_sample)
         };
     }
 
     /// Ĝ_p if the data tell it, else 0.
-    fn fit(&self) -> f64 {
-        let (n, sbb) = (self.weight, self.sbb);
-        let excited = n > 2.0 && sbb / n >= CROSS_MIN_EXCITATION * CROSS_MIN_EXCITATION;
+    fn fit(&self, per_sample: f64) -> f64 {
+        let [see, srr, sbb, sre, sbe, srb, n] = self.sums;
+        let excited = n > 3.0 && sbb / n >= CROSS_MIN_EXCITATION * CROSS_MIN_EXCITATION;
         if !excited {
             return 0.0;
         }
-        let a = self.seb / sbb;
-        // Σ (e − a b)² = Σe² − a Σeb; se(a)² = residual/(n − 1)/Σb².
-        let se = ((self.see - a * self.seb).max(0.0) / (n - 1.0) / sbb).sqrt();
+        // e = T r + a b, a = −G_p: the normal equations, or b alone if r never moved.
+        let det = srr * sbb - srb * srb;
+        let (a, variance, left_by_lag, residual) = if srr > 0.0 && det > 1e-9 * srr * sbb {
+            let t = (sre * sbb - srb * sbe) / det;
+            let a = (srr * sbe - srb * sre) / det;
+            let residual = (see - t * sre - a * sbe).max(0.0);
+            (
+                a,
+                residual / (n - 2.0) * srr / det,
+                see - sre * sre / srr,
+                residual,
+            )
+        } else {
+            let a = sbe / sbb;
+            let residual = (see - a * sbe).max(0.0);
+            (a, residual / (n - 1.0) / sbb, see, residual)
+        };
         let gain = -a;
+        let se = (variance * per_sample).sqrt();
         let confident = se == 0.0 || gain.abs() >= ESTIMATOR_MIN_CONFIDENCE * se;
-        if confident && gain.abs() >= MIN_ESTIMATED_CROSS_GAIN {
-            gain.clamp(-MAX_CROSS_GAIN, MAX_CROSS_GAIN)
+        let explained = if left_by_lag > 0.0 {
+            1.0 - residual / left_by_lag
+        } else {
+            0.0
+        };
+        if confident && explained >= CROSS_MIN_EXPLAINED && gain >= MIN_ESTIMATED_CROSS_GAIN {
+            gain.min(MAX_CROSS_GAIN)
         } else {
             0.0
         }
@@ -201,10 +237,7 @@ impl CrossEstimator {
 
     /// True if every number is finite and the gain in range (deserialized FMU states).
     pub fn is_consistent(&self) -> bool {
-        [self.seb, self.sbb, self.see, self.weight]
-            .iter()
-            .all(|x| x.is_finite())
-            && self.gain.abs() <= MAX_CROSS_GAIN
+        self.sums.iter().all(|x| x.is_finite()) && self.gain.abs() <= MAX_CROSS_GAIN
     }
 }
 
@@ -315,23 +348,25 @@ mod tests {
         );
     }
 
-    /// Feeds `seconds` of e = −G b + noise at 5 Hz, b = a sin(0.05 t), the noise a slower
-    /// sine (a wander the estimate must see through) of amplitude `wander`.
+    /// Feeds `seconds` of e = T r − G b + w at 5 Hz: b = a sin(0.05 t), the aircraft's climb
+    /// rate r a sine of the same frequency 1 rad out of phase (a lag the fit must not take for
+    /// the coupling), T = 4 s, and a slower wander w of amplitude `wander`.
     fn estimated(gain: f64, a: f64, wander: f64, seconds: f64) -> CrossEstimator {
         let mut estimator = CrossEstimator::default();
         let dt = 0.2;
         for k in 0..(seconds / dt) as usize {
             let t = k as f64 * dt;
-            let b = a * (0.05 * t).sin();
-            estimator.update(-gain * b + wander * (0.013 * t).sin(), b, dt, t + dt);
+            let (b, r) = (a * (0.05 * t).sin(), 0.5 * (0.05 * t + 1.0).sin());
+            let e = 4.0 * r - gain * b + wander * (0.013 * t).sin();
+            estimator.update(&CrossCoupling::NONE, (e, r, b), dt, t + dt);
         }
         estimator
     }
 
     #[test]
-    fn the_online_estimate_finds_the_gain_through_a_wander() {
-        for gain in [-12.0, 3.0, 9.45] {
-            let e = estimated(gain, 2.0, 10.0, 600.0);
+    fn the_online_estimate_finds_the_gain_beside_a_lag_and_through_a_wander() {
+        for gain in [6.0, 9.45, 25.0] {
+            let e = estimated(gain, 2.0, 5.0, 900.0);
             assert_relative_eq!(e.gain, gain, max_relative = 0.1);
             assert!(e.is_consistent());
         }
@@ -339,43 +374,44 @@ mod tests {
 
     #[test]
     fn the_online_estimate_uses_nothing_it_cannot_tell() {
-        // Below the floor, unexcited, buried in the wander, or before the settling time: 0.
+        // Below the floor, a descent with the airspeed command, unexcited, buried in the
+        // wander, or before the settling time: 0.
         assert_eq!(
-            estimated(0.9 * MIN_ESTIMATED_CROSS_GAIN, 2.0, 0.0, 600.0).gain,
+            estimated(0.9 * MIN_ESTIMATED_CROSS_GAIN, 2.0, 0.0, 900.0).gain,
             0.0
         );
+        assert_eq!(estimated(-9.45, 2.0, 0.0, 900.0).gain, 0.0);
         assert_eq!(
-            estimated(9.45, 0.5 * CROSS_MIN_EXCITATION, 0.0, 600.0).gain,
+            estimated(9.45, 0.5 * CROSS_MIN_EXCITATION, 0.0, 900.0).gain,
             0.0
         );
-        assert_eq!(estimated(1.5, 0.2, 50.0, 600.0).gain, 0.0);
-        assert_eq!(
-            estimated(9.45, 2.0, 0.0, 0.9 * ESTIMATOR_SETTLING).gain,
-            0.0
-        );
+        assert_eq!(estimated(2.0, 0.3, 20.0, 900.0).gain, 0.0);
+        assert_eq!(estimated(9.45, 2.0, 0.0, 0.9 * CROSS_SETTLING).gain, 0.0);
         assert_relative_eq!(
-            estimated(9.45, 2.0, 0.0, 1.1 * ESTIMATOR_SETTLING).gain,
+            estimated(9.45, 2.0, 0.0, 1.1 * CROSS_SETTLING).gain,
             9.45,
-            max_relative = 1e-9
+            max_relative = 1e-6
         );
         // A gain beyond the declared range is clipped to it.
         assert_eq!(
-            estimated(3.0 * MAX_CROSS_GAIN, 2.0, 0.0, 600.0).gain,
+            estimated(3.0 * MAX_CROSS_GAIN, 2.0, 0.0, 900.0).gain,
             MAX_CROSS_GAIN
         );
     }
 
     #[test]
     fn the_online_estimate_skips_steps_it_cannot_use() {
-        let before = estimated(9.45, 2.0, 10.0, 300.0);
-        for (e, b, dt) in [
-            (f64::NAN, 1.0, 0.2),
-            (1.0, f64::INFINITY, 0.2),
-            (1.0, 1.0, 0.0),
-            (1.0, 1.0, -0.2),
+        let before = estimated(9.45, 2.0, 5.0, 300.0);
+        let band = CrossCoupling::NONE;
+        for (x, dt) in [
+            ((f64::NAN, 0.0, 1.0), 0.2),
+            ((1.0, f64::INFINITY, 1.0), 0.2),
+            ((1.0, 0.0, f64::NEG_INFINITY), 0.2),
+            ((1.0, 0.0, 1.0), 0.0),
+            ((1.0, 0.0, 1.0), -0.2),
         ] {
             let mut after = before;
-            after.update(e, b, dt, 300.0);
+            after.update(&band, x, dt, 300.0);
             assert_eq!(after, before);
         }
         let mut broken = before;

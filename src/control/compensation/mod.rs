@@ -246,13 +246,12 @@ impl Compensator {
                 comp.lag_fit,
             );
             if let Some((lag, rate)) = altitude.filter(|_| Self::estimates_coupling(comp)) {
-                // The altitude missed by what the sent command asked, less what its lag explains.
-                let residual = lag - self.correction(comp).0 - self.estimator.estimate[2] * rate;
+                // The altitude missed by what the sent command asked (its lag is fitted beside).
+                let missed = lag - self.correction(comp).0;
                 let unit = comp.airspeed_to_altitude.with_gain(1.0);
-                let step = time - at.held.time;
                 let b = self.cross.correction(&unit);
-                self.coupling
-                    .update(residual, b, step, self.estimator.flown());
+                let (step, flown) = (time - at.held.time, self.estimator.flown());
+                self.coupling.update(&unit, (missed, rate, b), step, flown);
             }
             if self.estimator.clipped.iter().any(|&c| c) {
                 saturation.set_if(true, Saturation::COMPENSATION);
