@@ -75,6 +75,8 @@ PARAMETERS = {
     "autothrottle.kp": (0.05, "Autothrottle proportional gain (throttle per m/s of airspeed error)"),
     "autothrottle.ki": (0.005, "Autothrottle integral gain (throttle per m of integrated airspeed error)"),
     "autothrottle.altitudeGain": (0.01, "Autothrottle gain on the altitude error (throttle per m)"),
+    "autothrottle.altitudeIntegralGain": (0.0, "Autothrottle integral gain on the altitude error (throttle per m s; "
+                                          "0.001 with the defaults integrates the energy mix; docs/real-aircraft.md)"),
 }
 
 INPUTS = {
@@ -182,6 +184,7 @@ class Aircraft:
         self.throttle_trim = self.fdm["fcs/throttle-cmd-norm"]
         self.throttle = self.throttle_trim
         self.integral = 0.0
+        self.height_integral = 0.0
         self.command = (p["initial.airspeed"], self.course(), p["initial.altitude"])
         self.heading_setpoint = self.heading()
         self.fdm["ap/altitude_setpoint"] = p["initial.altitude"] / FT
@@ -305,17 +308,20 @@ class Aircraft:
             self.start = time
         target = int(round((time + step_size - self.start) / self.dt))
         kp, ki = p["autothrottle.kp"], p["autothrottle.ki"]
-        kh = p["autothrottle.altitudeGain"]
+        kh, kih = p["autothrottle.altitudeGain"], p["autothrottle.altitudeIntegralGain"]
         while self.steps < target:
             # PI on the airspeed error about the trim throttle, plus a proportional share of the
             # altitude error: a climb needs power the elevator-only altitude hold cannot find, and
             # without it the c172's weak hold lets speed and height swap in a +-20 m phugoid.
             error = airspeed_c - self.airspeed()
+            height = altitude_c - self.altitude()
             unclipped = (self.throttle_trim + kp * error + ki * self.integral
-                         + kh * (altitude_c - self.altitude()))
+                         + kh * height + kih * self.height_integral)
             # Anti-windup: integrate only when that does not push a saturated throttle further.
-            if not ((unclipped >= 1.0 and error > 0) or (unclipped <= 0.0 and error < 0)):
+            pushing = ki * error + kih * height
+            if not ((unclipped >= 1.0 and pushing > 0) or (unclipped <= 0.0 and pushing < 0)):
                 self.integral += error * self.dt
+                self.height_integral += height * self.dt
             self.throttle = min(1.0, max(0.0, unclipped))
             for i in range(self.engines):
                 fdm[f"fcs/throttle-cmd-norm[{i}]"] = self.throttle
