@@ -475,13 +475,9 @@ fn the_integral_outer_loop_is_held_at_its_limit() {
     assert!(saturated_at_end);
 }
 
-/// docs/autopilot-compensation.md (C14): an aircraft whose altitude hold also answers the
-/// airspeed command, h = hold(h_c + C(s) V_c), flown on the paper's orbit in a 3 m/s wind (the
-/// airspeed command swings by ±3 m/s around it): told C, the controller takes C(s) V_c out of
-/// its altitude command and flies as on the same aircraft without the coupling; told nothing of
-/// it, the coupling is in the vertical error. Told half of it, half of it is left.
-#[test]
-fn the_airspeed_coupling_is_taken_out_of_the_altitude_command() {
+/// The lags, C(s) and the aircraft of the (C14) tests: first-order channels whose altitude hold
+/// also answers the airspeed command through C.
+fn coupled_aircraft() -> ([f64; 3], CrossCoupling, LagPlant) {
     let lags = [2.0, 2.0, 3.0];
     let coupling = CrossCoupling {
         gain: 5.0,
@@ -492,6 +488,17 @@ fn the_airspeed_coupling_is_taken_out_of_the_altitude_command() {
         airspeed_coupling: coupling,
         ..LagPlant::new(lags, false)
     };
+    (lags, coupling, coupled)
+}
+
+/// docs/autopilot-compensation.md (C14): an aircraft whose altitude hold also answers the
+/// airspeed command, h = hold(h_c + C(s) V_c), flown on the paper's orbit in a 3 m/s wind (the
+/// airspeed command swings by ±3 m/s around it): told C, the controller takes C(s) V_c out of
+/// its altitude command and flies as on the same aircraft without the coupling; told nothing of
+/// it, the coupling is in the vertical error. Told half of it, half of it is left.
+#[test]
+fn the_airspeed_coupling_is_taken_out_of_the_altitude_command() {
+    let (lags, coupling, coupled) = coupled_aircraft();
     let led = told(0.0, lags, false);
     let decoupled = Compensation {
         airspeed_to_altitude: coupling,
@@ -526,20 +533,11 @@ fn the_airspeed_coupling_is_taken_out_of_the_altitude_command() {
 /// with `estimateLag` and C's band-pass told without its gain. The estimator finds G_p within
 /// 20 %, and the vertical error falls to within a fifth of the way from the uncoupled flight
 /// to the flight that estimates the lags only; with the default band-pass (half C's frequency)
-/// it is no worse than the lags only (within a millimetre). On the same aircraft without the coupling it finds
-/// nothing (gain 0: the altitude command of the plain estimator, bit for bit).
+/// it is no worse than the lags only (within a millimetre). On the same aircraft without the
+/// coupling it finds nothing (gain 0: the altitude command of the plain estimator, bit for bit).
 #[test]
 fn the_airspeed_coupling_is_estimated_online() {
-    let lags = [2.0, 2.0, 3.0];
-    let coupling = CrossCoupling {
-        gain: 5.0,
-        frequency: 0.1,
-        damping: 0.5,
-    };
-    let coupled = LagPlant {
-        airspeed_coupling: coupling,
-        ..LagPlant::new(lags, false)
-    };
+    let (lags, coupling, coupled) = coupled_aircraft();
     let estimating = Compensation {
         estimate_lag: true,
         ..Compensation::default()
