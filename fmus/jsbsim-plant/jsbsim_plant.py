@@ -153,6 +153,10 @@ class Aircraft:
         for name in ("initial.north", "initial.east", "initial.altitude", "initial.airspeed", "initial.heading"):
             if not math.isfinite(p[name]):
                 raise PlantError(f"{name} = {p[name]} is not finite")
+        for name in ("autothrottle.kp", "autothrottle.ki", "autothrottle.altitudeGain",
+                     "autothrottle.altitudeIntegralGain"):
+            if not (math.isfinite(p[name]) and p[name] >= 0.0):
+                raise PlantError(f"{name} = {p[name]} must be a finite gain >= 0")
         if not p["initial.altitude"] > 50.0:
             raise PlantError(f"initial.altitude = {p['initial.altitude']:g} m: the plant starts in flight, above 50 m")
         if not p["initial.airspeed"] > 0.0:

@@ -110,6 +110,8 @@ def test_trims_and_starts_where_told(jsbsim_fmu):
     ({"jsbsim.aircraft": "c999"}, "jsbsim.aircraft = 'c999': no aircraft/c999/c999.xml"),
     ({"jsbsim.autopilot": "no_such_autopilot"}, "jsbsim.autopilot = 'no_such_autopilot': no such file"),
     ({"jsbsim.aircraft": "ball"}, "has no ap/heading_setpoint"),
+    ({"autothrottle.ki": float("nan")}, "autothrottle.ki = nan must be a finite gain >= 0"),
+    ({"autothrottle.altitudeIntegralGain": -0.001}, "autothrottle.altitudeIntegralGain = -0.001 must be a finite gain >= 0"),
 ])
 def test_refuses_at_exit_initialization_naming_the_condition(jsbsim_fmu, values, condition):
     message = refusal(jsbsim_fmu, values)
