@@ -7,7 +7,8 @@ use std::cell::Cell;
 use std::ffi::CString;
 use std::ptr;
 
-use uav_track_fmu::fmi3::abi::{self, Values};
+use uav_track_fmu::fmi3::abi;
+use uav_track_fmu::fmi3::values::{self, Values};
 use uav_track_fmu::fmu::{Kind, Model, Status};
 use uav_track_fmu::models::TrackingControllerFmu;
 
@@ -75,7 +76,7 @@ fn fmi3_steps_through_the_c_bodies_allocate_nothing() {
     let mut step = |k: usize| unsafe {
         let t = k as f64 * 0.2;
         let position = [-60.0 + 15.0 * t, -40.0, -100.0];
-        let s = abi::set_values::<M, f64>(
+        let s = values::set_values::<M, f64>(
             c,
             "SetFloat64",
             Kind::Float64,
@@ -99,7 +100,7 @@ fn fmi3_steps_through_the_c_bodies_allocate_nothing() {
             &mut last,
         );
         assert_eq!(s, Status::OK);
-        let s = abi::get_values::<M, f64>(
+        let s = values::get_values::<M, f64>(
             c,
             "GetFloat64",
             Kind::Float64,

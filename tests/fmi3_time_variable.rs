@@ -7,8 +7,9 @@ use std::cell::RefCell;
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::ptr;
 
-use uav_track_fmu::fmi3::abi::{self, time_reference, Values};
+use uav_track_fmu::fmi3::abi;
 use uav_track_fmu::fmi3::ffi::fmi3Instance;
+use uav_track_fmu::fmi3::values::{self, time_reference, Values};
 use uav_track_fmu::fmu::{Kind, Model, Status};
 use uav_track_fmu::models::UavPlantFmu;
 
@@ -75,7 +76,7 @@ fn time_is_read_as_float64_and_named_in_every_refusal() {
             n_values: 1,
         };
         assert_eq!(
-            abi::get_values::<M, f64>(c, "GetFloat64", Kind::Float64, read, |x| x),
+            values::get_values::<M, f64>(c, "GetFloat64", Kind::Float64, read, |x| x),
             Status::OK
         );
         assert_eq!(t[0], 0.0);
@@ -87,7 +88,7 @@ fn time_is_read_as_float64_and_named_in_every_refusal() {
             values: i.as_mut_ptr(),
             n_values: 1,
         };
-        let s = abi::get_values::<M, i32>(c, "GetInt32", Kind::Int32, read, |x| x as i32);
+        let s = values::get_values::<M, i32>(c, "GetInt32", Kind::Int32, read, |x| x as i32);
         assert_eq!(s, Status::Error);
         assert_eq!(
             last_message(),
@@ -102,13 +103,13 @@ fn time_is_read_as_float64_and_named_in_every_refusal() {
             values: one.as_ptr(),
             n_values: 1,
         };
-        let s = abi::set_values::<M, f64>(c, "SetFloat64", Kind::Float64, write, |x| x);
+        let s = values::set_values::<M, f64>(c, "SetFloat64", Kind::Float64, write, |x| x);
         assert_eq!(s, Status::Error);
         assert!(last_message().contains(&format!(
             "valueReference {time} (time) is the independent variable"
         )));
 
-        let s = abi::wrong_type::<M>(c, "GetFloat32", "Float32", vr.as_ptr(), 1);
+        let s = values::wrong_type::<M>(c, "GetFloat32", "Float32", vr.as_ptr(), 1);
         assert_eq!(s, Status::Error);
         assert!(last_message().ends_with(&format!(
             "valueReference {time} (time) is of type Float64, not Float32"
@@ -139,7 +140,7 @@ fn an_unknown_reference_is_counted_as_the_fmi3_description_lists_the_variables()
             values: x.as_mut_ptr(),
             n_values: 1,
         };
-        let s = abi::get_values::<M, f64>(c, "GetFloat64", Kind::Float64, read, |x| x);
+        let s = values::get_values::<M, f64>(c, "GetFloat64", Kind::Float64, read, |x| x);
         assert_eq!(s, Status::Error);
         assert_eq!(
             last_message(),
@@ -151,7 +152,7 @@ fn an_unknown_reference_is_counted_as_the_fmi3_description_lists_the_variables()
         );
         abi::free_instance::<M>(c);
         let c = initialized();
-        let s = abi::wrong_type::<M>(c, "GetFloat32", "Float32", vr.as_ptr(), 1);
+        let s = values::wrong_type::<M>(c, "GetFloat32", "Float32", vr.as_ptr(), 1);
         assert_eq!(s, Status::Error);
         assert!(last_message().contains(&format!("UavPlant has {listed} variables")));
         let mut n = 0usize;

@@ -10,9 +10,10 @@ use std::ptr;
 
 use super::ffi::*;
 use super::state::Function;
+use super::values::time_reference;
 use crate::fmu::c_api::{self, c_str, slice, slice_mut};
 use crate::fmu::instance::{Api, Emit, Logger, Outcome};
-use crate::fmu::variables::{Causality, Kind};
+use crate::fmu::variables::Causality;
 use crate::fmu::{Instance, Model};
 
 /// The core's messages in FMI 3.0's words, which are the core's own (`Float64`, `Int32`).
@@ -48,7 +49,7 @@ fn logger_of(callback: fmi3LogMessageCallback, environment: fmi3InstanceEnvironm
 ///
 /// # Safety
 /// `c` must be null or a handle returned by `instantiate_co_simulation::<M>` and not yet freed.
-unsafe fn call<M: Model>(
+pub(super) unsafe fn call<M: Model>(
     c: fmi3Instance,
     function: Function,
     name: &str,
@@ -58,47 +59,6 @@ unsafe fn call<M: Model>(
         return fmi3Status::Error;
     };
     instance.run_checked(name, |state| function.is_allowed_in(state), body)
-}
-
-/// All variables here are scalars: one value per value reference.
-fn check_scalar_count(nvr: usize, n_values: usize) -> Result<(), String> {
-    if nvr == n_values {
-        Ok(())
-    } else {
-        Err(format!(
-            "nValues = {n_values} but nvr = {nvr}: every variable of this FMU is a scalar"
-        ))
-    }
-}
-
-/// The name of the independent variable FMI 3.0 requires, which this shell declares for every
-/// model (`model_description.rs`) and names in its refusals.
-pub const TIME: &str = "time";
-
-/// The value reference of the independent variable `time` (FMI 3.0 requires one): the first
-/// after the declared variables. Readable with `fmi3GetFloat64`, never settable.
-pub fn time_reference<M: Model>() -> fmi3ValueReference {
-    M::VARIABLES.len() as fmi3ValueReference
-}
-
-/// The refusal of `function` (`GetInt32`, `SetFloat64`, ...) on `time`: the model description
-/// declares it, so it is named, not called an unknown value reference.
-fn time_refusal<M: Model>(function: &str) -> String {
-    let r = time_reference::<M>();
-    match function.strip_prefix("Get") {
-        Some(wanted) => format!("valueReference {r} ({TIME}) is of type Float64, not {wanted}"),
-        None => {
-            format!("valueReference {r} ({TIME}) is the independent variable: it cannot be set")
-        }
-    }
-}
-
-/// The arguments of one `fmi3Get*`/`fmi3Set*` call.
-pub struct Values<P> {
-    pub vr: *const fmi3ValueReference,
-    pub nvr: usize,
-    pub values: P,
-    pub n_values: usize,
 }
 
 // ---- the generic bodies behind the exported symbols ----
@@ -280,153 +240,6 @@ pub unsafe fn terminate<M: Model>(c: fmi3Instance) -> fmi3Status {
 /// `c` as returned by `instantiate_co_simulation::<M>`, or null.
 pub unsafe fn reset<M: Model>(c: fmi3Instance) -> fmi3Status {
     call::<M>(c, Function::Reset, "Reset", |i| i.reset())
-}
-
-/// `fmi3Get<type>` for a type the declaration uses (`Float64`, `Int32`, `Boolean`).
-///
-/// # Safety
-/// Arrays of at least `nvr` / `n_values` elements, or null when empty.
-pub unsafe fn get_values<M: Model, T>(
-    c: fmi3Instance,
-    name: &str,
-    kind: Kind,
-    args: Values<*mut T>,
-    convert: impl Fn(f64) -> T,
-) -> fmi3Status {
-    let Values {
-        vr,
-        nvr,
-        values,
-        n_values,
-    } = args;
-    call::<M>(c, Function::Get, name, |i| {
-        check_scalar_count(nvr, n_values)?;
-        let vrs = slice(vr, nvr, "valueReferences")?;
-        let out = slice_mut(values, nvr, "values")?;
-        let time = time_reference::<M>();
-        if kind != Kind::Float64 && vrs.contains(&time) {
-            return Err(time_refusal::<M>(name));
-        }
-        if kind == Kind::Float64 && vrs.contains(&time) {
-            for (k, &r) in vrs.iter().enumerate() {
-                if r == time {
-                    out[k] = convert(i.time());
-                } else {
-                    i.read(kind, &[r], |_, v| out[k] = convert(v))?;
-                }
-            }
-            return Ok(fmi3Status::OK);
-        }
-        i.read(kind, vrs, |k, v| out[k] = convert(v))
-    })
-}
-
-/// `fmi3Set<type>`, all or nothing.
-///
-/// # Safety
-/// Arrays of at least `nvr` / `n_values` elements, or null when empty.
-pub unsafe fn set_values<M: Model, T: Copy>(
-    c: fmi3Instance,
-    name: &str,
-    kind: Kind,
-    args: Values<*const T>,
-    convert: impl Fn(T) -> f64,
-) -> fmi3Status {
-    let Values {
-        vr,
-        nvr,
-        values,
-        n_values,
-    } = args;
-    call::<M>(c, Function::Set, name, |i| {
-        check_scalar_count(nvr, n_values)?;
-        let vrs = slice(vr, nvr, "valueReferences")?;
-        let values = slice(values, nvr, "values")?;
-        i.log_call(|| format!("fmi3{name}(nvr = {nvr})"));
-        if vrs.contains(&time_reference::<M>()) {
-            return Err(time_refusal::<M>(name));
-        }
-        c_api::set_converted(i, kind, vrs, values, convert)
-    })
-}
-
-/// `fmi3Get`/`fmi3Set` of a type no variable of this FMU has (`Float32`, `Int8`, …, `Binary`,
-/// `Clock`): an empty call is OK, any value reference is refused, naming its real type.
-///
-/// # Safety
-/// `vr` an array of at least `nvr` elements, or null when `nvr` is 0.
-pub unsafe fn wrong_type<M: Model>(
-    c: fmi3Instance,
-    name: &str,
-    wanted: &str,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-) -> fmi3Status {
-    let function = if name.starts_with("Get") {
-        Function::Get
-    } else {
-        Function::Set
-    };
-    call::<M>(c, function, name, |_| {
-        let vrs = slice(vr, nvr, "valueReferences")?;
-        match vrs.first() {
-            None => Ok(fmi3Status::OK),
-            Some(&r) if r == time_reference::<M>() => Err(time_refusal::<M>(name)),
-            Some(&r) => Err(match M::VARIABLES.get(r as usize) {
-                None => Api::FMI3.unknown_reference(r, M::MODEL_IDENTIFIER, M::VARIABLES.len()),
-                Some(v) => format!(
-                    "valueReference {r} ({}) is of type {}, not {wanted}",
-                    v.name,
-                    v.kind.name()
-                ),
-            }),
-        }
-    })
-}
-
-/// `fmi3GetString`: pointers to the instance's own copies.
-///
-/// # Safety
-/// Arrays of at least `nvr` elements, or null when `nvr` is 0.
-pub unsafe fn get_strings<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *mut fmi3String,
-    n_values: usize,
-) -> fmi3Status {
-    call::<M>(c, Function::Get, "GetString", |i| {
-        check_scalar_count(nvr, n_values)?;
-        let vrs = slice(vr, nvr, "valueReferences")?;
-        let out = slice_mut(values, nvr, "values")?;
-        if vrs.contains(&time_reference::<M>()) {
-            return Err(time_refusal::<M>("GetString"));
-        }
-        i.read_strings(vrs, |k, s| out[k] = s.as_ptr())
-    })
-}
-
-/// `fmi3SetString`, all or nothing, each string read at most one byte past the limit.
-///
-/// # Safety
-/// Arrays of at least `nvr` elements, or null when `nvr` is 0.
-pub unsafe fn set_strings<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *const fmi3String,
-    n_values: usize,
-) -> fmi3Status {
-    call::<M>(c, Function::Set, "SetString", |i| {
-        check_scalar_count(nvr, n_values)?;
-        let vrs = slice(vr, nvr, "valueReferences")?;
-        let pointers = slice(values, nvr, "values")?;
-        i.log_call(|| format!("fmi3SetString(nvr = {nvr})"));
-        if vrs.contains(&time_reference::<M>()) {
-            return Err(time_refusal::<M>("SetString"));
-        }
-        c_api::set_strings(i, vrs, pointers)
-    })
 }
 
 fn output_dependencies<M: Model>(vr: fmi3ValueReference) -> Result<&'static [u32], String> {

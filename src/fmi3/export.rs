@@ -14,7 +14,7 @@ macro_rules! export_fmi3 {
             use super::*;
             use $crate::fmi3::abi;
             use $crate::fmi3::ffi::*;
-            use $crate::fmu::Kind;
+            use $crate::fmi3::values;
             type M = $model;
             const NO_EVENTS: &str =
                 "a Co-Simulation FMU without event mode (hasEventMode=\"false\")";
@@ -134,133 +134,20 @@ macro_rules! export_fmi3 {
             pub unsafe extern "C" fn fmi3Reset(c: fmi3Instance) -> fmi3Status {
                 abi::reset::<M>(c)
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetFloat64(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                values: *mut fmi3Float64,
-                n_values: usize,
-            ) -> fmi3Status {
-                abi::get_values::<M, _>(
-                    c,
-                    "GetFloat64",
-                    Kind::Float64,
-                    abi::Values {
-                        vr,
-                        nvr,
-                        values,
-                        n_values,
-                    },
-                    |x| x,
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetFloat64(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                values: *const fmi3Float64,
-                n_values: usize,
-            ) -> fmi3Status {
-                abi::set_values::<M, _>(
-                    c,
-                    "SetFloat64",
-                    Kind::Float64,
-                    abi::Values {
-                        vr,
-                        nvr,
-                        values,
-                        n_values,
-                    },
-                    |x: fmi3Float64| x,
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetInt32(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                values: *mut fmi3Int32,
-                n_values: usize,
-            ) -> fmi3Status {
-                abi::get_values::<M, _>(
-                    c,
-                    "GetInt32",
-                    Kind::Int32,
-                    abi::Values {
-                        vr,
-                        nvr,
-                        values,
-                        n_values,
-                    },
-                    |x| x as fmi3Int32,
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetInt32(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                values: *const fmi3Int32,
-                n_values: usize,
-            ) -> fmi3Status {
-                abi::set_values::<M, _>(
-                    c,
-                    "SetInt32",
-                    Kind::Int32,
-                    abi::Values {
-                        vr,
-                        nvr,
-                        values,
-                        n_values,
-                    },
-                    |x: fmi3Int32| x as f64,
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetBoolean(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                values: *mut fmi3Boolean,
-                n_values: usize,
-            ) -> fmi3Status {
-                abi::get_values::<M, _>(
-                    c,
-                    "GetBoolean",
-                    Kind::Boolean,
-                    abi::Values {
-                        vr,
-                        nvr,
-                        values,
-                        n_values,
-                    },
-                    |x| x != 0.0,
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetBoolean(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
+            $crate::fmi3_values! {
+                M;
+                get {
+                fmi3GetFloat64(fmi3Float64) => Float64, |x| x;
+                fmi3GetInt32(fmi3Int32) => Int32, |x| x as fmi3Int32;
+                fmi3GetBoolean(fmi3Boolean) => Boolean, |x| x != 0.0;
+                }
+                set {
+                fmi3SetFloat64(fmi3Float64) => Float64, |x: fmi3Float64| x;
+                fmi3SetInt32(fmi3Int32) => Int32, |x: fmi3Int32| x as f64;
                 // Read as bytes: a C `bool` array from a careless master may hold 2 or 255,
                 // which a Rust `bool` must never (any nonzero byte is true, as in C).
-                values: *const u8,
-                n_values: usize,
-            ) -> fmi3Status {
-                abi::set_values::<M, _>(
-                    c,
-                    "SetBoolean",
-                    Kind::Boolean,
-                    abi::Values {
-                        vr,
-                        nvr,
-                        values,
-                        n_values,
-                    },
-                    |x: u8| if x != 0 { 1.0 } else { 0.0 },
-                )
+                fmi3SetBoolean(u8) => Boolean, |x: u8| if x != 0 { 1.0 } else { 0.0 };
+                }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetString(
@@ -270,7 +157,7 @@ macro_rules! export_fmi3 {
                 values: *mut fmi3String,
                 n_values: usize,
             ) -> fmi3Status {
-                abi::get_strings::<M>(c, vr, nvr, values, n_values)
+                values::get_strings::<M>(c, vr, nvr, values, n_values)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetString(
@@ -280,7 +167,7 @@ macro_rules! export_fmi3 {
                 values: *const fmi3String,
                 n_values: usize,
             ) -> fmi3Status {
-                abi::set_strings::<M>(c, vr, nvr, values, n_values)
+                values::set_strings::<M>(c, vr, nvr, values, n_values)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
@@ -583,7 +470,7 @@ macro_rules! fmi3_refusals {
                 $nvr: usize,
                 $($wa: $wt),*
             ) -> $crate::fmi3::ffi::fmi3Status {
-                $crate::fmi3::abi::wrong_type::<$M>($wc, &stringify!($wf)[4..], $wanted, $vr, $nvr)
+                $crate::fmi3::values::wrong_type::<$M>($wc, &stringify!($wf)[4..], $wanted, $vr, $nvr)
             }
         )*
         $(
@@ -593,6 +480,48 @@ macro_rules! fmi3_refusals {
                 $($ua: $ut),*
             ) -> $crate::fmi3::ffi::fmi3Status {
                 $crate::fmi3::abi::unsupported::<$M>($uc, &stringify!($uf)[4..], $why)
+            }
+        )*
+    };
+}
+
+/// The value calls of [`export_fmi3!`](crate::export_fmi3) as one table: each row is
+/// `fmi3Get<T>(element type) => kind, conversion from f64` (or `fmi3Set<T>`, conversion to f64),
+/// expanded to the C signature `(instance, valueReferences, nValueReferences, values, nValues)`.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! fmi3_values {
+    (
+        $M:ty;
+        get { $( $gf:ident($gt:ty) => $gk:ident, $gconv:expr; )* }
+        set { $( $sf:ident($st:ty) => $sk:ident, $sconv:expr; )* }
+    ) => {
+        $(
+            #[no_mangle]
+            pub unsafe extern "C" fn $gf(
+                c: $crate::fmi3::ffi::fmi3Instance,
+                vr: *const $crate::fmi3::ffi::fmi3ValueReference,
+                nvr: usize,
+                values: *mut $gt,
+                n_values: usize,
+            ) -> $crate::fmi3::ffi::fmi3Status {
+                let args = $crate::fmi3::values::Values { vr, nvr, values, n_values };
+                let kind = $crate::fmu::Kind::$gk;
+                $crate::fmi3::values::get_values::<$M, _>(c, &stringify!($gf)[4..], kind, args, $gconv)
+            }
+        )*
+        $(
+            #[no_mangle]
+            pub unsafe extern "C" fn $sf(
+                c: $crate::fmi3::ffi::fmi3Instance,
+                vr: *const $crate::fmi3::ffi::fmi3ValueReference,
+                nvr: usize,
+                values: *const $st,
+                n_values: usize,
+            ) -> $crate::fmi3::ffi::fmi3Status {
+                let args = $crate::fmi3::values::Values { vr, nvr, values, n_values };
+                let kind = $crate::fmu::Kind::$sk;
+                $crate::fmi3::values::set_values::<$M, _>(c, &stringify!($sf)[4..], kind, args, $sconv)
             }
         )*
     };

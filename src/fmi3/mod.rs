@@ -12,3 +12,4 @@ mod export;
 pub mod ffi;
 pub mod model_description;
 pub mod state;
+pub mod values;

@@ -55,13 +55,13 @@ fn write<M: Model>(w: &mut XmlWriter) -> io::Result<()> {
             w.create_element("ModelVariables")
                 .write_inner_content(|w| {
                     // FMI 3.0 requires the independent variable; it takes the first value
-                    // reference after the declared ones (see `abi::time_reference`).
+                    // reference after the declared ones (see `values::time_reference`).
                     w.create_element("Float64")
                         .with_attributes([
-                            ("name", super::abi::TIME),
+                            ("name", super::values::TIME),
                             (
                                 "valueReference",
-                                super::abi::time_reference::<M>().to_string().as_str(),
+                                super::values::time_reference::<M>().to_string().as_str(),
                             ),
                             ("description", "Simulation time"),
                             ("causality", "independent"),
