@@ -26,6 +26,7 @@ LAYERS = {
     "uav_track.identify": 4, "uav_track.identify.experiments": 4, "uav_track.identify.fits": 5,
     "uav_track.identify.write": 5, "uav_track.identify.altitude_loop": 5.5, "uav_track.identify.coupling": 5.6,
     "uav_track.identify.report": 5.6, "uav_track.identify.autopilot": 6, "uav_track.identify.check": 7,
+    "uav_track.campaign.values": 3.8, "uav_track.campaign.factors": 3.9,
     "uav_track.campaign": 4, "uav_track.campaign.spec": 4, "uav_track.campaign.run": 4,
     "uav_track.campaign.ship": 5, "uav_track.campaign.report": 5, "uav_track.campaign.runner": 6,
     "uav_track.cli": 8, "uav_track.__main__": 9,
