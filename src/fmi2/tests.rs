@@ -191,6 +191,36 @@ fn step(c: fmi2Component, t: f64, h: f64) -> fmi2Status {
     unsafe { abi::do_step::<Toy>(c, t, h, 1) }
 }
 
+/// `state` of instance `c` serialized (`fmi2SerializedFMUstateSize`, then `fmi2SerializeFMUstate`).
+fn serialized(c: fmi2Component, state: fmi2FMUstate) -> Vec<c_char> {
+    let mut size = 0usize;
+    unsafe {
+        assert_eq!(
+            abi::serialized_fmu_state_size::<Toy>(c, state, &mut size),
+            fmi2Status::OK
+        );
+        let mut bytes = vec![0 as c_char; size];
+        assert_eq!(
+            abi::serialize_fmu_state::<Toy>(c, state, bytes.as_mut_ptr(), size),
+            fmi2Status::OK
+        );
+        bytes
+    }
+}
+
+/// `bytes` deserialized by instance `c` and set as its state; the new state, for the caller to free.
+fn restored_from(c: fmi2Component, bytes: &[c_char]) -> fmi2FMUstate {
+    let mut restored: fmi2FMUstate = ptr::null_mut();
+    unsafe {
+        assert_eq!(
+            abi::deserialize_fmu_state::<Toy>(c, bytes.as_ptr(), bytes.len(), &mut restored),
+            fmi2Status::OK
+        );
+        assert_eq!(abi::set_fmu_state::<Toy>(c, restored), fmi2Status::OK);
+    }
+    restored
+}
+
 fn state_of(c: fmi2Component) -> State {
     unsafe { (*(c as *mut Instance<Toy>)).state() }
 }
@@ -205,32 +235,25 @@ fn wrong_guid_and_bad_instance_names_are_refused_with_a_message() {
     assert!(m.instantiate_with("", &Toy::guid()).is_null());
     assert!(m.last_message().contains("empty"));
     let guid = CString::new(Toy::guid()).unwrap();
-    let c = unsafe {
-        abi::instantiate::<Toy>(
-            ptr::null(),
-            1,
-            guid.as_ptr(),
-            ptr::null(),
-            &m.functions,
-            0,
-            0,
-        )
-    };
-    assert!(c.is_null());
-    assert!(m.last_message().contains("NULL"));
-    let c = unsafe {
-        abi::instantiate::<Toy>(
-            c"me".as_ptr(),
-            FMI2_MODEL_EXCHANGE,
-            guid.as_ptr(),
-            ptr::null(),
-            &m.functions,
-            0,
-            0,
-        )
-    };
-    assert!(c.is_null());
-    assert!(m.last_message().contains("Co-Simulation"));
+    // A NULL instance name, and the Model Exchange interface this FMU does not provide.
+    for (name, fmu_type, needle) in [
+        (ptr::null(), 1, "NULL"),
+        (c"me".as_ptr(), FMI2_MODEL_EXCHANGE, "Co-Simulation"),
+    ] {
+        let c = unsafe {
+            abi::instantiate::<Toy>(
+                name,
+                fmu_type,
+                guid.as_ptr(),
+                ptr::null(),
+                &m.functions,
+                0,
+                0,
+            )
+        };
+        assert!(c.is_null(), "{needle}");
+        assert!(m.last_message().contains(needle), "{}", m.last_message());
+    }
 }
 
 #[test]
@@ -418,28 +441,10 @@ fn state_round_trip_is_bit_exact_through_memory_and_bytes() {
         "rollback reproduces the trajectory bit for bit"
     );
 
-    let mut size = 0usize;
-    let mut bytes;
-    unsafe {
-        assert_eq!(
-            abi::serialized_fmu_state_size::<Toy>(c, saved, &mut size),
-            fmi2Status::OK
-        );
-        bytes = vec![0 as c_char; size];
-        assert_eq!(
-            abi::serialize_fmu_state::<Toy>(c, saved, bytes.as_mut_ptr(), size),
-            fmi2Status::OK
-        );
-    }
+    let bytes = serialized(c, saved);
+    let size = bytes.len();
     let other = m.initialized();
-    let mut restored: fmi2FMUstate = ptr::null_mut();
-    unsafe {
-        assert_eq!(
-            abi::deserialize_fmu_state::<Toy>(other, bytes.as_ptr(), size, &mut restored),
-            fmi2Status::OK
-        );
-        assert_eq!(abi::set_fmu_state::<Toy>(other, restored), fmi2Status::OK);
-    }
+    let mut restored = restored_from(other, &bytes);
     assert_eq!(
         run(other, t),
         first,
@@ -692,29 +697,10 @@ fn string_values_are_part_of_the_fmu_state_and_its_serialization() {
     unsafe { abi::enter_initialization_mode::<Toy>(c) };
     assert_eq!(get_string(c, label).1.as_deref(), Some("saved"));
 
-    let mut size = 0usize;
-    let mut bytes;
-    unsafe {
-        assert_eq!(
-            abi::serialized_fmu_state_size::<Toy>(c, saved, &mut size),
-            fmi2Status::OK
-        );
-        bytes = vec![0 as c_char; size];
-        assert_eq!(
-            abi::serialize_fmu_state::<Toy>(c, saved, bytes.as_mut_ptr(), size),
-            fmi2Status::OK
-        );
-    }
+    let bytes = serialized(c, saved);
     let other = m.instantiate();
-    let mut restored: fmi2FMUstate = ptr::null_mut();
-    unsafe {
-        assert_eq!(
-            abi::deserialize_fmu_state::<Toy>(other, bytes.as_ptr(), size, &mut restored),
-            fmi2Status::OK
-        );
-        assert_eq!(abi::set_fmu_state::<Toy>(other, restored), fmi2Status::OK);
-        abi::enter_initialization_mode::<Toy>(other);
-    }
+    let mut restored = restored_from(other, &bytes);
+    unsafe { abi::enter_initialization_mode::<Toy>(other) };
     assert_eq!(get_string(other, label).1.as_deref(), Some("saved"));
 
     // A well-formed blob whose string is over the limit is refused (checksum recomputed).

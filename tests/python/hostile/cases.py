@@ -375,30 +375,42 @@ def call_any(inst: Instance, fn: str, state_ptr=None):
     raise ValueError(fn)
 
 
-@case(per_fmu=True)
-def state_machine(name):
-    l = lib(name)
-    # A state snapshot to hand to the state functions: taken from a second, stepped instance.
+def every_call_in_every_state(l, states, calls, bring_to, call_any, snapshot_state, check):
+    """Each function of `calls` (name -> the states it is allowed in) called in each of `states`
+    on a fresh instance brought there with `bring_to`; `call_any(inst, fn, snap)` makes the call
+    (`snap`: a state taken from a second, stepped instance, for the state functions) and
+    `check(inst, state, fn, allowed, status)` judges it, returning 1 for a refusal it checked.
+    Returns how many refusals were checked."""
     donor = Instance(l, "donor")
-    bring_to(donor, "StepComplete")
+    bring_to(donor, snapshot_state)
     _, snap = donor.get_state()
     checked = 0
-    for state in STATES:
-        for fn, allowed in ALLOWED.items():
+    for state in states:
+        for fn, allowed in calls.items():
             inst = Instance(l, f"{state}-{fn}")
             bring_to(inst, state)
             inst.log.clear()
             s = call_any(inst, fn, snap)
-            assert 0 <= s <= 4, f"fmi2{fn} in {state}: status {s}"
-            if state not in allowed:
-                expect_refused(s, inst.log, f"fmi2{fn}", what=f"fmi2{fn} in {state}")
-                assert any("illegal call sequence" in m or "not supported" in m for m in inst.log.errors()), inst.log
-                if fn not in ("Reset", "SetFMUstate"):
-                    assert still_in(inst, state), f"refused fmi2{fn} changed the state {state}: {inst.log}"
-                checked += 1
+            assert 0 <= s <= 4, f"fmi{l.version}{fn} in {state}: status {s}"
+            checked += check(inst, state, fn, allowed, s)
             inst.free()
     donor.free_state(snap)
     donor.free()
+    return checked
+
+
+@case(per_fmu=True)
+def state_machine(name):
+    def check(inst, state, fn, allowed, s):
+        if state in allowed:
+            return 0
+        expect_refused(s, inst.log, f"fmi2{fn}", what=f"fmi2{fn} in {state}")
+        assert any("illegal call sequence" in m or "not supported" in m for m in inst.log.errors()), inst.log
+        if fn not in ("Reset", "SetFMUstate"):
+            assert still_in(inst, state), f"refused fmi2{fn} changed the state {state}: {inst.log}"
+        return 1
+
+    checked = every_call_in_every_state(lib(name), STATES, ALLOWED, bring_to, call_any, "StepComplete", check)
     assert checked > 50, checked
 
 
@@ -732,74 +744,94 @@ def many_instances_interleaved(v):
         c.free()
 
 
-@case(versions=(2, 3))
-def threads(v):
-    """8 threads, each driving 3 pairs of its own; ctypes releases the GIL in foreign calls."""
-    lp, lc = lib("UavPlant", v), lib("TrackingController", v)
-    steps, per = 60, 3
-    keys = list(range(8 * per))
+def fly_alone_then_on_threads(pairs: dict, n_threads: int, steps: int):
+    """Each pair of `pairs` (key -> (k, plant library, controller library, thread)) flown alone,
+    then all of them at once, each thread driving its own pairs from a common start (ctypes
+    releases the GIL in foreign calls). Returns the outputs of both flights, by key."""
     alone = {}
-    for k in keys:
+    for key, (k, lp, lc, _) in pairs.items():
         p, c = new_pair(k, lp, lc, "alone")
-        alone[k] = run_pair(p, c, steps)
+        alone[key] = run_pair(p, c, steps)
         p.free()
         c.free()
     results, errors = {}, []
-    barrier = threading.Barrier(8)
+    barrier = threading.Barrier(n_threads)
 
     def worker(t):
         try:
-            mine = keys[t * per:(t + 1) * per]
+            mine = [key for key, spec in pairs.items() if spec[3] == t]
             barrier.wait()
-            pairs = {k: new_pair(k, lp, lc, f"t{t}-") for k in mine}
-            tr = {k: [] for k in mine}
+            flying = {key: new_pair(*pairs[key][:3], f"t{t}-") for key in mine}
+            tr = {key: [] for key in mine}
             for _ in range(steps):
-                for k, (p, c) in pairs.items():
-                    tr[k] += run_pair(p, c, 1)
-            for p, c in pairs.values():
+                for key, (p, c) in flying.items():
+                    tr[key] += run_pair(p, c, 1)
+            for p, c in flying.values():
                 p.free()
                 c.free()
             results.update(tr)
         except BaseException as e:  # noqa: BLE001
             errors.append(repr(e))
 
-    ts = [threading.Thread(target=worker, args=(t,)) for t in range(8)]
+    ts = [threading.Thread(target=worker, args=(t,)) for t in range(n_threads)]
     for t in ts:
         t.start()
     for t in ts:
         t.join()
     assert not errors, errors
-    for k in keys:
+    return alone, results
+
+
+@case(versions=(2, 3))
+def threads(v):
+    """8 threads, each driving 3 pairs of its own."""
+    lp, lc = lib("UavPlant", v), lib("TrackingController", v)
+    per = 3
+    alone, results = fly_alone_then_on_threads({k: (k, lp, lc, k // per) for k in range(8 * per)}, 8, 60)
+    for k in alone:
         assert results[k] == alone[k], f"pair {k} differs when run on a thread"
 
 
-@case
-def load_unload_cycles():
-    """200 x (load, instantiate, step, free, dlclose) through fmpy's FMU2Slave: resident size
-    must not grow linearly."""
-    from fmpy.fmi2 import FMU2Slave
+def rss_kib():
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * (os.sysconf("SC_PAGE_SIZE") // 1024)
 
-    def rss_kib():
-        with open("/proc/self/statm") as f:
-            return int(f.read().split()[1]) * (os.sysconf("SC_PAGE_SIZE") // 1024)
 
+def fly_through_fmpy(v, name, instance_name):
+    """One life of FMU `name` (FMI version v) through fmpy's FMU2Slave / FMU3Slave: load,
+    instantiate, initialize, 5 steps, a state got, serialized and freed, terminate, free and
+    dlclose."""
+    if v == 2:
+        from fmpy.fmi2 import FMU2Slave as Slave
+    else:
+        from fmpy.fmi3 import FMU3Slave as Slave
+    fmu = Slave(guid=BINDINGS[v].description(name).guid, unzipDirectory=str(extracted(name, version=v)),
+                modelIdentifier=name, instanceName=instance_name)
+    fmu.instantiate()
+    if v == 2:
+        fmu.setupExperiment(startTime=0.0)
+        fmu.enterInitializationMode()
+    else:
+        fmu.enterInitializationMode(startTime=0.0)
+    fmu.exitInitializationMode()
+    for j in range(5):
+        fmu.doStep(currentCommunicationPoint=0.2 * j, communicationStepSize=0.2)
+    state = "FMUstate" if v == 2 else "FMUState"
+    st = getattr(fmu, f"get{state}")()
+    getattr(fmu, f"serialize{state}")(st)
+    getattr(fmu, f"free{state}")(st)
+    fmu.terminate()
+    fmu.freeInstance()  # fmi2FreeInstance / fmi3FreeInstance + dlclose
+
+
+@case(versions=(2, 3))
+def load_unload_cycles(v):
+    """200 x (load, instantiate, step, state, free, dlclose) of every unit of FMI version v through
+    fmpy: resident size must not grow linearly."""
     rss = []
     for k in range(200):
         for name in NAMES:
-            md = description(name)
-            fmu = FMU2Slave(guid=md.guid, unzipDirectory=str(extracted(name)), modelIdentifier=name,
-                            instanceName=f"{name}{k}")
-            fmu.instantiate()
-            fmu.setupExperiment(startTime=0.0)
-            fmu.enterInitializationMode()
-            fmu.exitInitializationMode()
-            for j in range(5):
-                fmu.doStep(currentCommunicationPoint=0.2 * j, communicationStepSize=0.2)
-            _, st = None, fmu.getFMUstate()
-            fmu.serializeFMUstate(st)
-            fmu.freeFMUstate(st)
-            fmu.terminate()
-            fmu.freeInstance()  # fmi2FreeInstance + dlclose
+            fly_through_fmpy(v, name, f"{name}{k}")
         rss.append(rss_kib())
     early, mid, late = rss[40], rss[120], rss[199]
     print(f"RSS KiB at cycles 40/120/200: {early} {mid} {late}")

@@ -17,22 +17,20 @@ from __future__ import annotations
 import ctypes as C
 import math
 import os
-import threading
 
 import fmi3 as F
 from cases import (
     ERROR,
-    NAMES,
     OK,
     Guarded,
     Instance,
     bits,
     case,
+    every_call_in_every_state,
     expect_refused,
+    fly_alone_then_on_threads,
     lib,
     other_fmu,
-    run_pair,
-    new_pair,
 )
 from fmi3 import TYPES, UNSUPPORTED, Log3, vr_array
 
@@ -273,33 +271,22 @@ def call_any(inst: F.Instance, fn: str, snap):
 
 @case(per_fmu=True, versions=(3,))
 def state_machine(name, v):
-    l = lib(name, 3)
-    donor = Instance(l, "donor")
-    bring_to(donor, "StepMode")
-    _, snap = donor.get_state()
-    checked = 0
-    for state in STATES:
-        for fn, allowed in ALLOWED.items():
-            inst = Instance(l, f"{state}-{fn}")
-            bring_to(inst, state)
-            inst.log.clear()
-            s = call_any(inst, fn, snap)
-            assert 0 <= s <= 4, f"fmi3{fn} in {state}: status {s}"
-            if fn in UNSUPPORTED:
-                expect_refused(s, inst.log, f"fmi3{fn}", "not supported", what=f"fmi3{fn} in {state}")
-                # An fmi3Error: the unit is now in Terminated.
-                assert still_in(inst, "Error"), f"fmi3{fn} in {state}: not Terminated after the error: {inst.log}"
-                checked += 1
-            elif state not in allowed:
-                expect_refused(s, inst.log, f"fmi3{fn}", "illegal call sequence", what=f"fmi3{fn} in {state}")
-                # No other effect (the layer's promise; the standard allows Terminated).
-                assert still_in(inst, state), f"refused fmi3{fn} changed the state {state}: {inst.log}"
-                checked += 1
-            elif fn not in ("DeserializeFMUState",):
-                assert s == OK, f"fmi3{fn} in {state} refused: {inst.log}"
-            inst.free()
-    donor.free_state(snap)
-    donor.free()
+    def check(inst, state, fn, allowed, s):
+        if fn in UNSUPPORTED:
+            expect_refused(s, inst.log, f"fmi3{fn}", "not supported", what=f"fmi3{fn} in {state}")
+            # An fmi3Error: the unit is now in Terminated.
+            assert still_in(inst, "Error"), f"fmi3{fn} in {state}: not Terminated after the error: {inst.log}"
+            return 1
+        if state not in allowed:
+            expect_refused(s, inst.log, f"fmi3{fn}", "illegal call sequence", what=f"fmi3{fn} in {state}")
+            # No other effect (the layer's promise; the standard allows Terminated).
+            assert still_in(inst, state), f"refused fmi3{fn} changed the state {state}: {inst.log}"
+            return 1
+        if fn not in ("DeserializeFMUState",):
+            assert s == OK, f"fmi3{fn} in {state} refused: {inst.log}"
+        return 0
+
+    checked = every_call_in_every_state(lib(name, 3), STATES, ALLOWED, bring_to, call_any, "StepMode", check)
     assert checked > 150, checked
 
 
@@ -592,73 +579,8 @@ def states_of_the_other_version(name, v):
 def mixed_versions_on_threads(v):
     """FMI 2.0 and FMI 3.0 instances of the same FMUs in one process, on 4 threads at once:
     each pair flies bit for bit as it does alone (the two copies of a library share nothing)."""
-    steps = 40
     libs = {ver: (lib("UavPlant", ver), lib("TrackingController", ver)) for ver in (2, 3)}
-    keys = [(ver, k) for ver in (2, 3) for k in range(4)]
-    alone = {}
-    for ver, k in keys:
-        p, c = new_pair(k, *libs[ver], "alone")
-        alone[(ver, k)] = run_pair(p, c, steps)
-        p.free()
-        c.free()
-    results, errors = {}, []
-    barrier = threading.Barrier(4)
-
-    def worker(t):
-        try:
-            mine = [key for key in keys if key[1] == t]
-            barrier.wait()
-            pairs = {key: new_pair(key[1], *libs[key[0]], f"t{t}-") for key in mine}
-            tr = {key: [] for key in mine}
-            for _ in range(steps):
-                for key, (p, c) in pairs.items():
-                    tr[key] += run_pair(p, c, 1)
-            for p, c in pairs.values():
-                p.free()
-                c.free()
-            results.update(tr)
-        except BaseException as e:  # noqa: BLE001
-            errors.append(repr(e))
-
-    ts = [threading.Thread(target=worker, args=(t,)) for t in range(4)]
-    for t in ts:
-        t.start()
-    for t in ts:
-        t.join()
-    assert not errors, errors
-    for key in keys:
+    pairs = {(ver, k): (k, *libs[ver], k) for ver in (2, 3) for k in range(4)}
+    alone, results = fly_alone_then_on_threads(pairs, 4, 40)
+    for key in pairs:
         assert results[key] == alone[key], f"pair {key} differs when run beside the other version"
-
-
-@case(versions=(3,))
-def load_unload_cycles(v):
-    """200 x (load, instantiate, step, state, free, dlclose) of every FMI 3.0 unit through fmpy's
-    FMU3Slave: resident size must not grow linearly."""
-    from fmpy.fmi3 import FMU3Slave
-
-    def rss_kib():
-        with open("/proc/self/statm") as f:
-            return int(f.read().split()[1]) * (os.sysconf("SC_PAGE_SIZE") // 1024)
-
-    rss = []
-    for k in range(200):
-        for name in NAMES:
-            md = F.description(name)
-            fmu = FMU3Slave(guid=md.guid, unzipDirectory=str(F.unpacked(name)), modelIdentifier=name,
-                            instanceName=f"{name}{k}")
-            fmu.instantiate()
-            fmu.enterInitializationMode(startTime=0.0)
-            fmu.exitInitializationMode()
-            for j in range(5):
-                fmu.doStep(currentCommunicationPoint=0.2 * j, communicationStepSize=0.2)
-            st = fmu.getFMUState()
-            fmu.serializeFMUState(st)
-            fmu.freeFMUState(st)
-            fmu.terminate()
-            fmu.freeInstance()  # fmi3FreeInstance + dlclose
-        rss.append(rss_kib())
-    early, mid, late = rss[40], rss[120], rss[199]
-    print(f"RSS KiB at cycles 40/120/200: {early} {mid} {late}")
-    assert late - early < 4096, f"RSS grew {late - early} KiB over 160 cycles: {rss[::20]}"
-    assert late - mid <= max(1024, 2 * (mid - early) + 512), f"RSS growth not levelling off: {rss[::20]}"
-

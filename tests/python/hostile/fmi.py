@@ -12,6 +12,7 @@ $HOSTILE_FMU_DIR, set by the pytest fixture), so that child processes share one 
 from __future__ import annotations
 
 import ctypes as C
+import functools
 import hashlib
 import os
 import sys
@@ -167,13 +168,9 @@ class Description:
         ]
 
 
-_descriptions: dict[str, Description] = {}
-
-
+@functools.cache
 def description(name: str) -> Description:
-    if name not in _descriptions:
-        _descriptions[name] = Description(name)
-    return _descriptions[name]
+    return Description(name)
 
 
 class Library:
@@ -257,10 +254,49 @@ def real_array(values):
     return (C.c_double * len(values))(*values)
 
 
-class FmuStateCalls:
-    """The FMU-state calls of an instance (`self.lib`, `self.c`), spelled as its library's FMI
-    version spells them (`Library.fmu_state`, `Library.deserialize`): shared by fmi.Instance and
-    fmi3.Instance."""
+class CommonCalls:
+    """The calls of an instance (`self.lib`, `self.c`) that both versions have, shared by
+    fmi.Instance and fmi3.Instance: the call sequence around the version's own `setup`, `enter`
+    and `do_step`, reading one Real, and the FMU-state calls, spelled as its library's FMI version
+    spells them (`Library.fmu_state`, `Library.deserialize`)."""
+
+    # --- sequence helpers ---
+    def exit(self):
+        return self.lib.ExitInitializationMode(self.c)
+
+    def init(self, params: dict | None = None, start=0.0, stop=None):
+        s = [self.setup(start, stop)]
+        if params:
+            s.append(self.set_reals(params))
+        s += [self.enter(), self.exit()]
+        assert all(x == OK for x in s), f"initialization failed {s}: {self.log}"
+        self.time = start
+        return OK
+
+    def step(self, h, t=None):
+        t = self.time if t is None else t
+        s = self.do_step(t, h)
+        if s == OK:
+            self.time = t + h
+        return s
+
+    def reset(self):
+        return self.lib.Reset(self.c)
+
+    def terminate(self):
+        return self.lib.Terminate(self.c)
+
+    def free(self):
+        if self.c:
+            self.lib.FreeInstance(self.c)
+            self.c = None
+
+    def get(self, name):
+        s, v = self.get_reals([name])
+        assert s == OK, f"fmi{self.version}Get{self.REAL}({name}) = {s}: {self.log}"
+        return v[0]
+
+    # --- FMU state ---
 
     def _state_fn(self, pattern: str):
         return getattr(self.lib, pattern.format(self.lib.fmu_state))
@@ -305,7 +341,7 @@ class FmuStateCalls:
         return self.deserialize_at(buf, len(blob))
 
 
-class Instance(FmuStateCalls):
+class Instance(CommonCalls):
     """An instance of one FMU, with helpers that return the raw status (never raise). fmi3.Instance
     has the same helpers, so that a case written with them runs against both versions."""
 
@@ -340,38 +376,8 @@ class Instance(FmuStateCalls):
     def enter(self):
         return self.lib.EnterInitializationMode(self.c)
 
-    def exit(self):
-        return self.lib.ExitInitializationMode(self.c)
-
-    def init(self, params: dict | None = None, start=0.0, stop=None):
-        s = [self.setup(start, stop)]
-        if params:
-            s.append(self.set_reals(params))
-        s += [self.enter(), self.exit()]
-        assert all(x == OK for x in s), f"initialization failed {s}: {self.log}"
-        self.time = start
-        return OK
-
-    def step(self, h, t=None):
-        t = self.time if t is None else t
-        s = self.lib.DoStep(self.c, t, h, 1)
-        if s == OK:
-            self.time = t + h
-        return s
-
     def do_step(self, t, h, no_set_prior=True):
         return self.lib.DoStep(self.c, t, h, int(no_set_prior))
-
-    def reset(self):
-        return self.lib.Reset(self.c)
-
-    def terminate(self):
-        return self.lib.Terminate(self.c)
-
-    def free(self):
-        if self.c:
-            self.lib.FreeInstance(self.c)
-            self.c = None
 
     def current_time(self):
         """(status, the instance's time): fmi2GetRealStatus(fmi2LastSuccessfulTime)."""
@@ -385,11 +391,6 @@ class Instance(FmuStateCalls):
         out = (C.c_double * len(vrs))()
         s = self.lib.GetReal(self.c, vr_array(vrs), len(vrs), out)
         return s, list(out)
-
-    def get(self, name):
-        s, v = self.get_reals([name])
-        assert s == OK, f"fmi2GetReal({name}) = {s}: {self.log}"
-        return v[0]
 
     def set_reals(self, mapping: dict):
         names = list(mapping)

@@ -17,11 +17,12 @@ time is the independent variable `time` (read with fmi3GetFloat64), not fmi2GetR
 from __future__ import annotations
 
 import ctypes as C
+import functools
 import os
 from pathlib import Path
 
 from fmi import NAMES, OK, Log, extracted  # noqa: F401  (re-exported for the cases)
-from fmi import FmuStateCalls
+from fmi import CommonCalls
 from fmi import Library as FmiLibrary
 
 VERSION = 3
@@ -205,13 +206,9 @@ class Description:
                 if (causality is None or v.causality == causality) and (type_ is None or v.kind == type_)]
 
 
-_descriptions: dict[str, Description] = {}
-
-
+@functools.cache
 def description(name: str) -> Description:
-    if name not in _descriptions:
-        _descriptions[name] = Description(name)
-    return _descriptions[name]
+    return Description(name)
 
 
 class Library(FmiLibrary):
@@ -261,7 +258,7 @@ class StepOut:
         return self.event.value, self.terminate.value, self.early.value
 
 
-class Instance(FmuStateCalls):
+class Instance(CommonCalls):
     """An FMI 3.0 Co-Simulation instance with the helpers of fmi.Instance; raw statuses, never
     raises except where a helper asserts a precondition (init)."""
 
@@ -297,39 +294,9 @@ class Instance(FmuStateCalls):
         return self.lib.EnterInitializationMode(self.c, False, 0.0, start, stop is not None,
                                                 0.0 if stop is None else stop)
 
-    def exit(self):
-        return self.lib.ExitInitializationMode(self.c)
-
-    def init(self, params: dict | None = None, start=0.0, stop=None):
-        s = [self.setup(start, stop)]
-        if params:
-            s.append(self.set_reals(params))
-        s += [self.enter(), self.exit()]
-        assert all(x == OK for x in s), f"initialization failed {s}: {self.log}"
-        self.time = start
-        return OK
-
     def do_step(self, t, h, no_set_prior=True):
         self.last_step = StepOut()
         return self.lib.DoStep(self.c, t, h, no_set_prior, *self.last_step.refs())
-
-    def step(self, h, t=None):
-        t = self.time if t is None else t
-        s = self.do_step(t, h)
-        if s == OK:
-            self.time = t + h
-        return s
-
-    def reset(self):
-        return self.lib.Reset(self.c)
-
-    def terminate(self):
-        return self.lib.Terminate(self.c)
-
-    def free(self):
-        if self.c:
-            self.lib.FreeInstance(self.c)
-            self.c = None
 
     def current_time(self):
         """(status, the instance's time): the independent variable."""
@@ -343,11 +310,6 @@ class Instance(FmuStateCalls):
         out = (C.c_double * len(vrs))()
         s = self.lib.GetFloat64(self.c, vr_array(vrs), len(vrs), out, len(vrs))
         return s, list(out)
-
-    def get(self, name):
-        s, v = self.get_reals([name])
-        assert s == OK, f"fmi3GetFloat64({name}) = {s}: {self.log}"
-        return v[0]
 
     def set_reals(self, mapping: dict):
         names = list(mapping)

@@ -157,18 +157,44 @@ class Fuzzer:
             ptr = C.byref(cb)
         res = self.rng.choice([b"file:///tmp/a%20b/resources", b"", None, b"file:///nonexistent"])
         c = lib.Instantiate(iname, ftype, guid, res, ptr, self.rng.randint(0, 1), self.rng.choice([0, 0, 1]))
-        self.stats["calls"] += 1
         what = f"fmi2Instantiate({name}, mode={mode}, guid ok={guid == md.guid.encode()}, type={ftype})"
+        if not self.instantiated(what, c, expect_null):
+            return None
+        return Inst(lib, c, log if mode == "default" else None, keep)
+
+    def instantiated(self, what, c, expect_null) -> bool:
+        """Checks what an instantiate call returned (NULL exactly when expected): True when it
+        created an instance."""
+        self.stats["calls"] += 1
         if self.verbose:
             print(f"    {what} -> {c}")
         if expect_null and c:
             raise Failure(f"{what}: created an instance")
         if not expect_null and not c:
             raise Failure(f"{what}: refused a valid instantiation")
-        if not c:
-            return None
-        self.stats["instances"] += 1
-        return Inst(lib, c, log if mode == "default" else None, keep)
+        if c:
+            self.stats["instances"] += 1
+        return bool(c)
+
+    def flag(self):
+        """A random Boolean argument as the version passes it (fmi2Boolean; fuzz_fmi3: a C bool)."""
+        return self.rng.randint(0, 1)
+
+    def sequence_call(self, inst: Inst, kind: str, fn):
+        """exit, terminate, reset (and enter in FMI 2.0): `fn(instance)`; a reset instance is back at 0."""
+        s = self.call(inst, f"{self.API}{kind}", lambda: fn(inst.c))
+        if kind == "reset" and s == OK:
+            inst.time = 0.0
+            inst.tainted = False
+
+    def set_debug_logging(self, inst: Inst):
+        rng, l, c = self.rng, inst.lib, inst.c
+        cats = rng.choice([[], [b"logCalls"], [b"logStatusError", b"logStatusWarning"], [b"nope"], [None], [b"%s%n"]])
+        n = len(cats)
+        arr = (C.c_char_p * max(1, n))(*cats)
+        nulls = rng.random() < 0.1
+        self.call(inst, f"{self.API}SetDebugLogging({cats})",
+                  lambda: l.SetDebugLogging(c, self.flag(), n + (1 if nulls else 0), None if nulls else arr))
 
     def states_of(self, lib):
         return [s for s in self.states if s[0] is lib]
@@ -192,10 +218,7 @@ class Fuzzer:
         elif kind in ("enter", "exit", "terminate", "reset"):
             fn = {"enter": l.EnterInitializationMode, "exit": l.ExitInitializationMode,
                   "terminate": l.Terminate, "reset": l.Reset}[kind]
-            s = self.call(inst, f"fmi2{kind}", lambda: fn(c))
-            if kind == "reset" and s == OK:
-                inst.time = 0.0
-                inst.tainted = False
+            self.sequence_call(inst, kind, fn)
         elif kind == "step":
             h = self.step_size()
             r = rng.random()
@@ -235,12 +258,7 @@ class Fuzzer:
             fn = rng.choice([l.GetString, l.SetString])
             self.call(inst, f"fmi2{fn.__name__[4:]}({vrs})", lambda: fn(c, arr, len(vrs), out))
         elif kind == "logging":
-            cats = rng.choice([[], [b"logCalls"], [b"logStatusError", b"logStatusWarning"], [b"nope"], [None], [b"%s%n"]])
-            n = len(cats)
-            arr = (C.c_char_p * max(1, n))(*cats)
-            nulls = rng.random() < 0.1
-            self.call(inst, f"fmi2SetDebugLogging({cats})",
-                      lambda: l.SetDebugLogging(c, rng.randint(0, 1), n + (1 if nulls else 0), None if nulls else arr))
+            self.set_debug_logging(inst)
         elif kind in self.STATE_KINDS:
             self.state_action(inst, kind)
         elif kind == "unsupported":
@@ -431,16 +449,18 @@ class Fuzzer:
         lib.FreeInstance(c)
 
     def recover(self, inst: Inst):
-        """Leaves the Error state the two ways the standard allows: a state of this FMU or a reset."""
+        """Leaves the Error state (FMI 3.0: Terminated) the two ways the standard allows: a state
+        of this FMU or a reset."""
         l, c = inst.lib, inst.c
         mine = self.states_of(l)
         if mine and self.rng.random() < 0.5:
             st = self.rng.choice(mine)[1]
-            s = self.call(inst, "fmi2SetFMUstate [recover]", lambda: l.SetFMUstate(c, st))
+            s = self.call(inst, f"{self.API}Set{self.FMU_STATE} [recover]",
+                          lambda: getattr(l, f"Set{self.FMU_STATE}")(c, st))
             if s == OK:
                 inst.tainted = st in self.forged
                 return
-        if self.call(inst, "fmi2Reset [recover]", lambda: l.Reset(c)) == OK:
+        if self.call(inst, f"{self.API}Reset [recover]", lambda: l.Reset(c)) == OK:
             inst.time = 0.0
             inst.tainted = False
 

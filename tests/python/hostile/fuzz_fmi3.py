@@ -42,6 +42,9 @@ class Fuzzer3(Fuzzer):
         # Never to be called: the units declare providesIntermediateUpdate="false".
         self.intermediate = F.INTERMEDIATE_UPDATE(lambda *a: self.callbacks.append(a))
 
+    def flag(self):
+        return self.rng.random() < 0.5
+
     # --- instances ---
     def instantiate(self):
         rng = self.rng
@@ -81,17 +84,9 @@ class Fuzzer3(Fuzzer):
         c = lib.InstantiateCoSimulation(iname, token, res, rng.random() < 0.5, rng.random() < 0.3, event_mode,
                                         rng.random() < 0.5, required, 2 if required else 0, None, cb,
                                         self.intermediate if rng.random() < 0.5 else None)
-        self.stats["calls"] += 1
         what = f"fmi3InstantiateCoSimulation({name}, logger={logger}, token ok={token == md.guid.encode()})"
-        if self.verbose:
-            print(f"    {what} -> {c}")
-        if expect_null and c:
-            raise Failure(f"{what}: created an instance")
-        if not expect_null and not c:
-            raise Failure(f"{what}: refused a valid instantiation")
-        if not c:
+        if not self.instantiated(what, c, expect_null):
             return None
-        self.stats["instances"] += 1
         inst = Inst(lib, c, log if logger else None, cb)
         inst.md = md
         return inst
@@ -142,10 +137,7 @@ class Fuzzer3(Fuzzer):
                 inst.time = start
         elif kind in ("exit", "terminate", "reset"):
             fn = {"exit": l.ExitInitializationMode, "terminate": l.Terminate, "reset": l.Reset}[kind]
-            s = self.call(inst, f"fmi3{kind}", lambda: fn(c))
-            if kind == "reset" and s == OK:
-                inst.time = 0.0
-                inst.tainted = False
+            self.sequence_call(inst, kind, fn)
         elif kind == "step":
             h = self.step_size()
             t = inst.time if rng.random() < 0.85 else rng.choice([inst.time + 0.2, inst.time - 0.2, 0.0, math.nan,
@@ -201,12 +193,7 @@ class Fuzzer3(Fuzzer):
             fn = rng.choice([l.GetString, l.SetString])
             self.call(inst, f"fmi3{fn.__name__[4:]}({vrs})", lambda: fn(c, arr, n, out, n))
         elif kind == "logging":
-            cats = rng.choice([[], [b"logCalls"], [b"logStatusError", b"logStatusWarning"], [b"nope"], [None], [b"%s%n"]])
-            n = len(cats)
-            arr = (C.c_char_p * max(1, n))(*cats)
-            nulls = rng.random() < 0.1
-            self.call(inst, f"fmi3SetDebugLogging({cats})",
-                      lambda: l.SetDebugLogging(c, rng.random() < 0.5, n + (1 if nulls else 0), None if nulls else arr))
+            self.set_debug_logging(inst)
         elif kind in self.STATE_KINDS:
             self.state_action(inst, kind)
         elif kind == "unsupported":
@@ -241,19 +228,6 @@ class Fuzzer3(Fuzzer):
                           lambda: l.GetFloat64(c, F.vr_array([inst.md.time.valueReference]), 1, out, 1))
             if s == OK and not (math.isfinite(out[0]) or inst.tainted):
                 raise Failure(f"time = {out[0]} returned with fmi3OK")
-
-    def recover(self, inst: Inst):
-        """Leaves the error (Terminated) state the two ways the standard allows."""
-        l, c = inst.lib, inst.c
-        mine = self.states_of(l)
-        if mine and self.rng.random() < 0.5:
-            st = self.rng.choice(mine)[1]
-            if self.call(inst, "fmi3SetFMUState [recover]", lambda: l.SetFMUState(c, st)) == OK:
-                inst.tainted = st in self.forged
-                return
-        if self.call(inst, "fmi3Reset [recover]", lambda: l.Reset(c)) == OK:
-            inst.time = 0.0
-            inst.tainted = False
 
     def advance(self, inst: Inst):
         """One call along the normal sequence from wherever the instance is."""
