@@ -6,9 +6,9 @@ use super::abi::call;
 use super::ffi::*;
 use super::state::Function;
 use crate::fmu::c_api::{self, slice, slice_mut};
-use crate::fmu::instance::Api;
+use crate::fmu::instance::{Api, Outcome};
 use crate::fmu::variables::Kind;
-use crate::fmu::Model;
+use crate::fmu::{Instance, Model};
 
 /// All variables here are scalars: one value per value reference.
 fn check_scalar_count(nvr: usize, n_values: usize) -> Result<(), String> {
@@ -51,7 +51,45 @@ pub struct Values<P> {
     pub n_values: usize,
 }
 
-/// `fmi3Get<type>` for a type the declaration uses (`Float64`, `Int32`, `Boolean`).
+/// One `fmi3Get*`/`fmi3Set*` call (a setter by its name): the call sequence, one value per
+/// reference, the arrays (NULL refused unless empty; `values` makes the value array of `nvr`
+/// elements), a setter's call logged, `time` refused unless `time_allowed`; then `body` with the
+/// instance, the references and the values.
+///
+/// # Safety
+/// Arrays of at least `nvr` / `n_values` elements, or null when empty.
+unsafe fn value_call<M: Model, P, S>(
+    c: fmi3Instance,
+    name: &str,
+    args: Values<P>,
+    time_allowed: bool,
+    values: impl FnOnce(P, usize) -> Result<S, String>,
+    body: impl FnOnce(&mut Instance<M>, &[fmi3ValueReference], S) -> Outcome,
+) -> fmi3Status {
+    let Values {
+        vr,
+        nvr,
+        values: pointer,
+        n_values,
+    } = args;
+    let setter = name.starts_with("Set");
+    let function = if setter { Function::Set } else { Function::Get };
+    call::<M>(c, function, name, |i| {
+        check_scalar_count(nvr, n_values)?;
+        let vrs = slice(vr, nvr, "valueReferences")?;
+        let values = values(pointer, nvr)?;
+        if setter {
+            i.log_call(|| format!("fmi3{name}(nvr = {nvr})"));
+        }
+        if !time_allowed && vrs.contains(&time_reference::<M>()) {
+            return Err(time_refusal::<M>(name));
+        }
+        body(i, vrs, values)
+    })
+}
+
+/// `fmi3Get<type>` for a type the declaration uses (`Float64`, `Int32`, `Boolean`); `time` is
+/// read with `Float64`.
 ///
 /// # Safety
 /// Arrays of at least `nvr` / `n_values` elements, or null when empty.
@@ -62,31 +100,21 @@ pub unsafe fn get_values<M: Model, T>(
     args: Values<*mut T>,
     convert: impl Fn(f64) -> T,
 ) -> fmi3Status {
-    let Values {
-        vr,
-        nvr,
-        values,
-        n_values,
-    } = args;
-    call::<M>(c, Function::Get, name, |i| {
-        check_scalar_count(nvr, n_values)?;
-        let vrs = slice(vr, nvr, "valueReferences")?;
-        let out = slice_mut(values, nvr, "values")?;
+    let time_allowed = kind == Kind::Float64;
+    let values = |p, n| slice_mut(p, n, "values");
+    value_call::<M, _, _>(c, name, args, time_allowed, values, |i, vrs, out| {
         let time = time_reference::<M>();
-        if kind != Kind::Float64 && vrs.contains(&time) {
-            return Err(time_refusal::<M>(name));
+        if !vrs.contains(&time) {
+            return i.read(kind, vrs, |k, v| out[k] = convert(v));
         }
-        if kind == Kind::Float64 && vrs.contains(&time) {
-            for (k, &r) in vrs.iter().enumerate() {
-                if r == time {
-                    out[k] = convert(i.time());
-                } else {
-                    i.read(kind, &[r], |_, v| out[k] = convert(v))?;
-                }
+        for (k, &r) in vrs.iter().enumerate() {
+            if r == time {
+                out[k] = convert(i.time());
+            } else {
+                i.read(kind, &[r], |_, v| out[k] = convert(v))?;
             }
-            return Ok(fmi3Status::OK);
         }
-        i.read(kind, vrs, |k, v| out[k] = convert(v))
+        Ok(fmi3Status::OK)
     })
 }
 
@@ -101,20 +129,8 @@ pub unsafe fn set_values<M: Model, T: Copy>(
     args: Values<*const T>,
     convert: impl Fn(T) -> f64,
 ) -> fmi3Status {
-    let Values {
-        vr,
-        nvr,
-        values,
-        n_values,
-    } = args;
-    call::<M>(c, Function::Set, name, |i| {
-        check_scalar_count(nvr, n_values)?;
-        let vrs = slice(vr, nvr, "valueReferences")?;
-        let values = slice(values, nvr, "values")?;
-        i.log_call(|| format!("fmi3{name}(nvr = {nvr})"));
-        if vrs.contains(&time_reference::<M>()) {
-            return Err(time_refusal::<M>(name));
-        }
+    let values = |p, n| slice(p, n, "values");
+    value_call::<M, _, _>(c, name, args, false, values, |i, vrs, values| {
         c_api::set_converted(i, kind, vrs, values, convert)
     })
 }
@@ -164,13 +180,14 @@ pub unsafe fn get_strings<M: Model>(
     values: *mut fmi3String,
     n_values: usize,
 ) -> fmi3Status {
-    call::<M>(c, Function::Get, "GetString", |i| {
-        check_scalar_count(nvr, n_values)?;
-        let vrs = slice(vr, nvr, "valueReferences")?;
-        let out = slice_mut(values, nvr, "values")?;
-        if vrs.contains(&time_reference::<M>()) {
-            return Err(time_refusal::<M>("GetString"));
-        }
+    let args = Values {
+        vr,
+        nvr,
+        values,
+        n_values,
+    };
+    let values = |p, n| slice_mut(p, n, "values");
+    value_call::<M, _, _>(c, "GetString", args, false, values, |i, vrs, out| {
         i.read_strings(vrs, |k, s| out[k] = s.as_ptr())
     })
 }
@@ -186,14 +203,14 @@ pub unsafe fn set_strings<M: Model>(
     values: *const fmi3String,
     n_values: usize,
 ) -> fmi3Status {
-    call::<M>(c, Function::Set, "SetString", |i| {
-        check_scalar_count(nvr, n_values)?;
-        let vrs = slice(vr, nvr, "valueReferences")?;
-        let pointers = slice(values, nvr, "values")?;
-        i.log_call(|| format!("fmi3SetString(nvr = {nvr})"));
-        if vrs.contains(&time_reference::<M>()) {
-            return Err(time_refusal::<M>("SetString"));
-        }
+    let args = Values {
+        vr,
+        nvr,
+        values,
+        n_values,
+    };
+    let values = |p, n| slice(p, n, "values");
+    value_call::<M, _, _>(c, "SetString", args, false, values, |i, vrs, pointers| {
         c_api::set_strings(i, vrs, pointers)
     })
 }
