@@ -3,8 +3,7 @@
 
 mod support;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+use support::allocations;
 
 use uav_track_fmu::fmu::{Instance, Kind, Model, VariableId};
 use uav_track_fmu::models::tracking_controller::CtrlVar;
@@ -12,29 +11,29 @@ use uav_track_fmu::models::uav_plant::PlantVar;
 use uav_track_fmu::models::uav_plant_6dof::Plant6DofVar;
 use uav_track_fmu::models::{TrackingControllerFmu, UavPlant6DofFmu, UavPlantFmu};
 
-struct Counting;
-
-thread_local! {
-    // Per thread: the test harness runs other tests, which allocate, on other threads.
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-        System.alloc(layout)
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        System.dealloc(ptr, layout)
-    }
+/// What a plant enum `$P` exchanges with the controller: its 9 outputs (position, velocity,
+/// wind) and its 3 command inputs.
+macro_rules! exchanged {
+    ($P:ident) => {
+        (
+            [
+                $P::PositionNorth,
+                $P::PositionEast,
+                $P::PositionDown,
+                $P::VelocityNorth,
+                $P::VelocityEast,
+                $P::VelocityDown,
+                $P::WindNorth,
+                $P::WindEast,
+                $P::WindDown,
+            ],
+            [$P::CommandAirspeed, $P::CommandCourse, $P::CommandAltitude],
+        )
+    };
 }
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: support::Counting = support::Counting;
 
 #[test]
 fn closed_loop_steps_allocate_nothing() {
@@ -83,18 +82,7 @@ fn closed_loop_steps_with_the_6dof_plant_allocate_nothing() {
     use Plant6DofVar as P;
     closed_loop_with::<UavPlant6DofFmu, P>(
         &[(P::EnvironmentWindEast, 3.0), (P::LinkLatency, 0.4)],
-        [
-            P::PositionNorth,
-            P::PositionEast,
-            P::PositionDown,
-            P::VelocityNorth,
-            P::VelocityEast,
-            P::VelocityDown,
-            P::WindNorth,
-            P::WindEast,
-            P::WindDown,
-        ],
-        [P::CommandAirspeed, P::CommandCourse, P::CommandAltitude],
+        exchanged!(P),
         support::initialized::<TrackingControllerFmu, CtrlVar>(&[]),
     );
 }
@@ -104,30 +92,14 @@ fn closed_loop_allocates_nothing(
     controller: Instance<TrackingControllerFmu>,
 ) {
     use PlantVar as P;
-    closed_loop_with::<UavPlantFmu, P>(
-        plant_start,
-        [
-            P::PositionNorth,
-            P::PositionEast,
-            P::PositionDown,
-            P::VelocityNorth,
-            P::VelocityEast,
-            P::VelocityDown,
-            P::WindNorth,
-            P::WindEast,
-            P::WindDown,
-        ],
-        [P::CommandAirspeed, P::CommandCourse, P::CommandAltitude],
-        controller,
-    );
+    closed_loop_with::<UavPlantFmu, P>(plant_start, exchanged!(P), controller);
 }
 
 /// `M`'s plant (outputs `from_plant`, inputs `plant_inputs`) in the closed loop with
 /// `controller`: no allocation in 500 communication steps at each step size.
 fn closed_loop_with<M: Model, V: VariableId>(
     plant_start: &[(V, f64)],
-    from_plant: [V; 9],
-    plant_inputs: [V; 3],
+    (from_plant, plant_inputs): ([V; 9], [V; 3]),
     mut controller: Instance<TrackingControllerFmu>,
 ) {
     let mut plant = support::initialized::<M, V>(plant_start);

@@ -3,9 +3,10 @@
 //! it an unknown value reference; it is read with `fmi3GetFloat64` only, never set, and depends
 //! on nothing. (The packaged units are driven the same way by tests/python/hostile/cases_fmi3.py.)
 
+mod support;
+
 use std::cell::RefCell;
-use std::ffi::{c_char, c_void, CStr, CString};
-use std::ptr;
+use std::ffi::{c_char, c_void, CStr};
 
 use uav_track_fmu::fmi3::abi;
 use uav_track_fmu::fmi3::ffi::fmi3Instance;
@@ -34,31 +35,7 @@ fn last_message() -> String {
 }
 
 fn initialized() -> fmi3Instance {
-    let name = CString::new("plant").unwrap();
-    let token = CString::new(M::guid()).unwrap();
-    unsafe {
-        let c = abi::instantiate_co_simulation::<M>(
-            name.as_ptr(),
-            token.as_ptr(),
-            ptr::null(),
-            false,
-            false,
-            false,
-            false,
-            ptr::null(),
-            0,
-            ptr::null_mut(),
-            Some(log),
-            None,
-        );
-        assert!(!c.is_null());
-        assert_eq!(
-            abi::enter_initialization_mode::<M>(c, false, 0.0, 0.0, false, 0.0),
-            Status::OK
-        );
-        assert_eq!(abi::exit_initialization_mode::<M>(c), Status::OK);
-        c
-    }
+    support::fmi3_initialized::<M>("plant", Some(log))
 }
 
 #[test]
