@@ -136,18 +136,14 @@ macro_rules! export_fmi3 {
             }
             $crate::fmi3_values! {
                 M;
-                get {
-                fmi3GetFloat64(fmi3Float64) => Float64, |x| x;
-                fmi3GetInt32(fmi3Int32) => Int32, |x| x as fmi3Int32;
-                fmi3GetBoolean(fmi3Boolean) => Boolean, |x| x != 0.0;
-                }
-                set {
-                fmi3SetFloat64(fmi3Float64) => Float64, |x: fmi3Float64| x;
-                fmi3SetInt32(fmi3Int32) => Int32, |x: fmi3Int32| x as f64;
+                fmi3GetFloat64(*mut fmi3Float64) => get_values(Float64, |x| x);
+                fmi3GetInt32(*mut fmi3Int32) => get_values(Int32, |x| x as fmi3Int32);
+                fmi3GetBoolean(*mut fmi3Boolean) => get_values(Boolean, |x| x != 0.0);
+                fmi3SetFloat64(*const fmi3Float64) => set_values(Float64, |x: fmi3Float64| x);
+                fmi3SetInt32(*const fmi3Int32) => set_values(Int32, |x: fmi3Int32| x as f64);
                 // Read as bytes: a C `bool` array from a careless master may hold 2 or 255,
                 // which a Rust `bool` must never (any nonzero byte is true, as in C).
-                fmi3SetBoolean(u8) => Boolean, |x: u8| if x != 0 { 1.0 } else { 0.0 };
-                }
+                fmi3SetBoolean(*const u8) => set_values(Boolean, |x: u8| if x != 0 { 1.0 } else { 0.0 });
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetString(
@@ -486,42 +482,25 @@ macro_rules! fmi3_refusals {
 }
 
 /// The value calls of [`export_fmi3!`](crate::export_fmi3) as one table: each row is
-/// `fmi3Get<T>(element type) => kind, conversion from f64` (or `fmi3Set<T>`, conversion to f64),
-/// expanded to the C signature `(instance, valueReferences, nValueReferences, values, nValues)`.
+/// `fmi3Get<T>(values pointer) => get_values(kind, conversion from f64)` (or `fmi3Set<T>` with
+/// `set_values` and a conversion to f64), expanded to the C signature `(instance,
+/// valueReferences, nValueReferences, values, nValues)`.
 #[doc(hidden)]
 #[macro_export]
 macro_rules! fmi3_values {
-    (
-        $M:ty;
-        get { $( $gf:ident($gt:ty) => $gk:ident, $gconv:expr; )* }
-        set { $( $sf:ident($st:ty) => $sk:ident, $sconv:expr; )* }
-    ) => {
+    ($M:ty; $( $f:ident($p:ty) => $body:ident($kind:ident, $convert:expr); )*) => {
         $(
             #[no_mangle]
-            pub unsafe extern "C" fn $gf(
+            pub unsafe extern "C" fn $f(
                 c: $crate::fmi3::ffi::fmi3Instance,
                 vr: *const $crate::fmi3::ffi::fmi3ValueReference,
                 nvr: usize,
-                values: *mut $gt,
+                values: $p,
                 n_values: usize,
             ) -> $crate::fmi3::ffi::fmi3Status {
                 let args = $crate::fmi3::values::Values { vr, nvr, values, n_values };
-                let kind = $crate::fmu::Kind::$gk;
-                $crate::fmi3::values::get_values::<$M, _>(c, &stringify!($gf)[4..], kind, args, $gconv)
-            }
-        )*
-        $(
-            #[no_mangle]
-            pub unsafe extern "C" fn $sf(
-                c: $crate::fmi3::ffi::fmi3Instance,
-                vr: *const $crate::fmi3::ffi::fmi3ValueReference,
-                nvr: usize,
-                values: *const $st,
-                n_values: usize,
-            ) -> $crate::fmi3::ffi::fmi3Status {
-                let args = $crate::fmi3::values::Values { vr, nvr, values, n_values };
-                let kind = $crate::fmu::Kind::$sk;
-                $crate::fmi3::values::set_values::<$M, _>(c, &stringify!($sf)[4..], kind, args, $sconv)
+                let kind = $crate::fmu::Kind::$kind;
+                $crate::fmi3::values::$body::<$M, _>(c, &stringify!($f)[4..], kind, args, $convert)
             }
         )*
     };

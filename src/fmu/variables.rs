@@ -132,14 +132,11 @@ impl Variable {
         start: f64,
         description: &'static str,
     ) -> Self {
-        Self::base(
-            name,
-            Causality::Parameter,
-            Variability::Fixed,
-            unit,
-            start,
-            description,
-        )
+        Variable {
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            ..Self::input(name, unit, start, description)
+        }
     }
 
     /// A continuous `Float64` output, calculated by the model.

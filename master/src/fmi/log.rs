@@ -72,19 +72,30 @@ extern "C" fn uav_master_log_text(
     category: *const c_char,
     message: *const c_char,
 ) {
-    let _ = std::panic::catch_unwind(|| {
-        if environment.is_null() {
-            return;
+    // SAFETY: the environment pointer is the Box<LogSink> of the Unit that instantiated.
+    unsafe {
+        deliver(environment, |sink: &LogSink| {
+            sink.push(LogMessage {
+                instance: text(instance),
+                status,
+                category: text(category),
+                message: text(message),
+            })
+        })
+    }
+}
+
+/// Runs `push` with the environment a C logger was given back, unless it is NULL; a panic
+/// stops here, at the C boundary.
+///
+/// # Safety
+/// `environment` is null or points to a live `E`.
+unsafe fn deliver<E>(environment: *mut c_void, push: impl FnOnce(&E)) {
+    let _ = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        if let Some(sink) = (environment as *const E).as_ref() {
+            push(sink)
         }
-        // SAFETY: the environment pointer is the Box<LogSink> of the Unit that instantiated.
-        let sink = unsafe { &*(environment as *const LogSink) };
-        sink.push(LogMessage {
-            instance: text(instance),
-            status,
-            category: text(category),
-            message: text(message),
-        });
-    });
+    }));
 }
 
 pub(super) extern "C" fn fmi3_log(
@@ -93,19 +104,18 @@ pub(super) extern "C" fn fmi3_log(
     category: *const c_char,
     message: *const c_char,
 ) {
-    let _ = std::panic::catch_unwind(|| {
-        if environment.is_null() {
-            return;
-        }
-        // SAFETY: as above; FMI 3.0 passes no instance name, the sink knows it.
-        let sink = unsafe { &*(environment as *const Fmi3Environment) };
-        sink.sink.push(LogMessage {
-            instance: sink.instance.clone(),
-            status,
-            category: text(category),
-            message: text(message),
-        });
-    });
+    // SAFETY: the Box<Fmi3Environment> of the Unit that instantiated; FMI 3.0 passes no
+    // instance name, the environment knows it.
+    unsafe {
+        deliver(environment, |e: &Fmi3Environment| {
+            e.sink.push(LogMessage {
+                instance: e.instance.clone(),
+                status,
+                category: text(category),
+                message: text(message),
+            })
+        })
+    }
 }
 
 /// FMI 3.0's environment: the sink and the instance name (its logger is not told the name).
