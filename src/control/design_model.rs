@@ -638,6 +638,64 @@ pub(crate) mod tests {
         }
     }
 
+    /// A point mass (f1 = ξ, L_g f1 = I) whose ξ̂' is NaN, everything else it supplies finite and
+    /// its α̂ a constant: the law must not pass the NaN on (control/tests.rs).
+    pub(crate) struct NanRate;
+    impl DesignModel for NanRate {
+        fn f1_with<S: Real>(&self, xi: &Vector3<S>, _: &Trig<S>) -> Vector3<S> {
+            *xi
+        }
+        fn df1_with<S: Real>(&self, _xi: &Vector3<S>, _: &Trig<S>) -> Matrix3<S> {
+            let (o, z) = (S::cst(1.0), S::cst(0.0));
+            Matrix3::new(o, z, z, z, o, z, z, z, o)
+        }
+        fn f2_with<S: Real>(
+            &self,
+            _: &Vector3<S>,
+            _: S,
+            _: &Vector3<S>,
+            _: &Trig<S>,
+        ) -> Vector3<S> {
+            Vector3::new(S::cst(0.0), S::cst(0.0), S::cst(0.0))
+        }
+        fn g_with<S: Real>(
+            &self,
+            xi: &Vector3<S>,
+            _: S,
+            _: &Vector3<S>,
+            t: &Trig<S>,
+        ) -> Matrix3<S> {
+            self.df1_with(xi, t)
+        }
+        fn sigma_with<S: Real>(&self, phi: S, _: &Trig<S>) -> S {
+            phi
+        }
+        fn dsigma_with<S: Real>(&self, _phi: S, _: &Trig<S>) -> S {
+            S::cst(1.0)
+        }
+        fn xi_dot_with<S: Real>(
+            &self,
+            _: &Vector3<S>,
+            _: S,
+            _: &Vector3<S>,
+            _: &Trig<S>,
+        ) -> Vector3<S> {
+            Vector3::new(S::cst(f64::NAN), S::cst(0.0), S::cst(0.0))
+        }
+        fn solve_alpha_with<S: Real>(
+            &self,
+            _: &Vector3<S>,
+            _: S,
+            _: &Vector3<S>,
+            _: &Trig<S>,
+        ) -> (Vector3<S>, Saturation) {
+            (
+                Vector3::new(S::cst(0.5), S::cst(-0.2), S::cst(0.1)),
+                Saturation::NONE,
+            )
+        }
+    }
+
     fn uav() -> FixedWingUav {
         FixedWingUav::new(Airframe::ZAGI, Envelope::default())
     }

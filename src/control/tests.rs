@@ -1,6 +1,6 @@
 //! Property tests of the law and the controller (derive first, then check numerically).
 
-use super::design_model::tests::PointMass;
+use super::design_model::tests::{NanRate, PointMass};
 use super::design_model::{DesignModel, FixedWingUav};
 use super::law::{
     evaluate, evaluate_with, integrate_step, integrate_step_with, Gains, Held, LawOutput,
@@ -195,28 +195,35 @@ fn lemma1_lyapunov_derivative_and_rate() {
 /// The law is generic: the same code drives a different vehicle with V3' = eq. (12).
 #[test]
 fn lemma1_holds_for_another_vehicle() {
+    let run = point_mass_obeys_eq12(&gains(0.0), 5_000);
+    assert!(run[5_000].1.lyapunov < 1e-3 * run[0].1.lyapunov);
+}
+
+/// The point mass flying the orbit from 3.7 m off it, `steps` steps of 2 ms with gains `g`
+/// (cancelling the cross terms): V3' along the run is eq. (12) (relative mismatch < 1e-4).
+/// Returns the run.
+fn point_mass_obeys_eq12(g: &Gains, steps: usize) -> Vec<(f64, LawOutput)> {
     let orbit = InclinedOrbit::default();
     let x0 = ModelState {
         position: orbit.at(0.0).position + Vector3::new(3.0, -2.0, 1.0),
         xi: Vector3::new(14.0, 1.0, 0.0),
         phi: 0.1,
     };
-    let g = gains(0.0);
     let h = 0.002;
     let run = simulate(
         &PointMass,
-        &g,
+        g,
         &orbit,
         &held(Vector3::zeros()),
         x0,
         0.0,
         h,
-        5_000,
+        steps,
         true,
     );
     let mismatch = lyapunov_mismatch(&run, h, 1e-6 * run[0].1.lyapunov);
     assert!(mismatch < 1e-4, "relative V3' mismatch {mismatch}");
-    assert!(run[5_000].1.lyapunov < 1e-3 * run[0].1.lyapunov);
+    run
 }
 
 /// Eq. (12) with gains other than the paper's: k2 = 1 there, so a law with k1/k2 for k1·k2 in
@@ -224,32 +231,13 @@ fn lemma1_holds_for_another_vehicle() {
 /// breaks V3' = −k1|e|² − k2|z|² − k3 z_φ².
 #[test]
 fn lemma1_holds_for_gains_other_than_the_papers() {
-    let orbit = InclinedOrbit::default();
-    let x0 = ModelState {
-        position: orbit.at(0.0).position + Vector3::new(3.0, -2.0, 1.0),
-        xi: Vector3::new(14.0, 1.0, 0.0),
-        phi: 0.1,
-    };
     let g = Gains {
         k1: 0.5,
         k2: 2.0,
         k3: 4.0,
         ell: 0.0,
     };
-    let h = 0.002;
-    let run = simulate(
-        &PointMass,
-        &g,
-        &orbit,
-        &held(Vector3::zeros()),
-        x0,
-        0.0,
-        h,
-        2_000,
-        true,
-    );
-    let mismatch = lyapunov_mismatch(&run, h, 1e-6 * run[0].1.lyapunov);
-    assert!(mismatch < 1e-4, "relative V3' mismatch {mismatch}");
+    let run = point_mass_obeys_eq12(&g, 2_000);
     assert!(run[2_000].1.lyapunov < run[0].1.lyapunov * (-2.0 * 0.5 * 4.0f64).exp());
 }
 
@@ -416,10 +404,7 @@ fn observer_error_stays_within_the_ultimate_bound() {
             "limit at t = {t}: {:?}",
             o.saturation.names().collect::<Vec<_>>()
         );
-        max_obs = max_obs.max(o.error_observer);
-        if t > 200.0 {
-            late_obs = late_obs.max(o.error_observer);
-        }
+        (max_obs, late_obs) = observed(max_obs, late_obs, t, o.error_observer);
         last = Some(o);
     }
     let o = last.unwrap();
@@ -432,6 +417,15 @@ fn observer_error_stays_within_the_ultimate_bound() {
     // Close to the analytic steady state 1/√(ℓ² + ω²) = 8.9 m: the bound is not vacuous.
     assert!(late_obs > 8.0, "late ẽ = {late_obs}");
     assert!(o.error_model < 0.05, "e = {}", o.error_model);
+}
+
+/// The largest observer error so far, over the whole flight and after t = 200 s, with `error`
+/// at time `t` taken in.
+fn observed(max: f64, late: f64, t: f64, error: f64) -> (f64, f64) {
+    (
+        max.max(error),
+        if t > 200.0 { late.max(error) } else { late },
+    )
 }
 
 /// Theorem 1 with a link latency τ told to the controller (docs (C4)): a fake UAV that flies
@@ -482,10 +476,7 @@ fn with_a_told_latency_the_observer_error_keeps_the_ultimate_bound() {
         };
         let o = c.outputs(&m);
         assert!(!o.saturated || t < 5.0, "limit at t = {t}");
-        max_obs = max_obs.max(o.error_observer);
-        if t > 200.0 {
-            late_obs = late_obs.max(o.error_observer);
-        }
+        (max_obs, late_obs) = observed(max_obs, late_obs, t, o.error_observer);
         last = Some(o);
     }
     let o = last.unwrap();
@@ -1198,65 +1189,6 @@ fn every_limit_acting_at_the_start_of_a_step_is_reported_by_the_step() {
 /// flies on at f1(ξ̂) + w_c, every input zero, SINGULAR set — never the NaN.
 #[test]
 fn a_single_non_finite_output_of_any_design_model_is_never_passed_on() {
-    use super::design_model::Trig;
-    use super::dual::Real;
-    use nalgebra::Matrix3;
-    /// A point mass (f1 = ξ, L_g f1 = I) whose ξ̂' is NaN.
-    struct NanRate;
-    impl DesignModel for NanRate {
-        fn f1_with<S: Real>(&self, xi: &Vector3<S>, _: &Trig<S>) -> Vector3<S> {
-            *xi
-        }
-        fn df1_with<S: Real>(&self, _xi: &Vector3<S>, _: &Trig<S>) -> Matrix3<S> {
-            let (o, z) = (S::cst(1.0), S::cst(0.0));
-            Matrix3::new(o, z, z, z, o, z, z, z, o)
-        }
-        fn f2_with<S: Real>(
-            &self,
-            _: &Vector3<S>,
-            _: S,
-            _: &Vector3<S>,
-            _: &Trig<S>,
-        ) -> Vector3<S> {
-            Vector3::new(S::cst(0.0), S::cst(0.0), S::cst(0.0))
-        }
-        fn g_with<S: Real>(
-            &self,
-            xi: &Vector3<S>,
-            _: S,
-            _: &Vector3<S>,
-            t: &Trig<S>,
-        ) -> Matrix3<S> {
-            self.df1_with(xi, t)
-        }
-        fn sigma_with<S: Real>(&self, phi: S, _: &Trig<S>) -> S {
-            phi
-        }
-        fn dsigma_with<S: Real>(&self, _phi: S, _: &Trig<S>) -> S {
-            S::cst(1.0)
-        }
-        fn xi_dot_with<S: Real>(
-            &self,
-            _: &Vector3<S>,
-            _: S,
-            _: &Vector3<S>,
-            _: &Trig<S>,
-        ) -> Vector3<S> {
-            Vector3::new(S::cst(f64::NAN), S::cst(0.0), S::cst(0.0))
-        }
-        fn solve_alpha_with<S: Real>(
-            &self,
-            _: &Vector3<S>,
-            _: S,
-            _: &Vector3<S>,
-            _: &Trig<S>,
-        ) -> (Vector3<S>, Saturation) {
-            (
-                Vector3::new(S::cst(0.5), S::cst(-0.2), S::cst(0.1)),
-                Saturation::NONE,
-            )
-        }
-    }
     let orbit = InclinedOrbit::default();
     let wind = Vector3::new(0.0, 3.0, 0.0);
     let hold = Held {
