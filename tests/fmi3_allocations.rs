@@ -35,13 +35,13 @@ fn fmi3_steps_through_the_c_bodies_allocate_nothing() {
         let s = values::set_values::<M, f64>(
             c,
             "SetFloat64",
-            Kind::Float64,
             Values {
                 vr: inputs.as_ptr(),
                 nvr: 3,
                 values: position.as_ptr(),
                 n_values: 3,
             },
+            Kind::Float64,
             |x| x,
         );
         assert_eq!(s, Status::OK);
@@ -59,13 +59,13 @@ fn fmi3_steps_through_the_c_bodies_allocate_nothing() {
         let s = values::get_values::<M, f64>(
             c,
             "GetFloat64",
-            Kind::Float64,
             Values {
                 vr: outputs.as_ptr(),
                 nvr: 3,
                 values: out.as_mut_ptr(),
                 n_values: 3,
             },
+            Kind::Float64,
             |x| x,
         );
         assert_eq!(s, Status::OK);

@@ -53,7 +53,7 @@ fn time_is_read_as_float64_and_named_in_every_refusal() {
             n_values: 1,
         };
         assert_eq!(
-            values::get_values::<M, f64>(c, "GetFloat64", Kind::Float64, read, |x| x),
+            values::get_values::<M, f64>(c, "GetFloat64", read, Kind::Float64, |x| x),
             Status::OK
         );
         assert_eq!(t[0], 0.0);
@@ -65,7 +65,7 @@ fn time_is_read_as_float64_and_named_in_every_refusal() {
             values: i.as_mut_ptr(),
             n_values: 1,
         };
-        let s = values::get_values::<M, i32>(c, "GetInt32", Kind::Int32, read, |x| x as i32);
+        let s = values::get_values::<M, i32>(c, "GetInt32", read, Kind::Int32, |x| x as i32);
         assert_eq!(s, Status::Error);
         assert_eq!(
             last_message(),
@@ -80,7 +80,7 @@ fn time_is_read_as_float64_and_named_in_every_refusal() {
             values: one.as_ptr(),
             n_values: 1,
         };
-        let s = values::set_values::<M, f64>(c, "SetFloat64", Kind::Float64, write, |x| x);
+        let s = values::set_values::<M, f64>(c, "SetFloat64", write, Kind::Float64, |x| x);
         assert_eq!(s, Status::Error);
         assert!(last_message().contains(&format!(
             "valueReference {time} (time) is the independent variable"
@@ -117,7 +117,7 @@ fn an_unknown_reference_is_counted_as_the_fmi3_description_lists_the_variables()
             values: x.as_mut_ptr(),
             n_values: 1,
         };
-        let s = values::get_values::<M, f64>(c, "GetFloat64", Kind::Float64, read, |x| x);
+        let s = values::get_values::<M, f64>(c, "GetFloat64", read, Kind::Float64, |x| x);
         assert_eq!(s, Status::Error);
         assert_eq!(
             last_message(),

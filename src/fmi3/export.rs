@@ -14,7 +14,7 @@ macro_rules! export_fmi3 {
             use super::*;
             use $crate::fmi3::abi;
             use $crate::fmi3::ffi::*;
-            use $crate::fmi3::values;
+            use $crate::fmu::Kind;
             type M = $model;
             const NO_EVENTS: &str =
                 "a Co-Simulation FMU without event mode (hasEventMode=\"false\")";
@@ -135,35 +135,16 @@ macro_rules! export_fmi3 {
                 abi::reset::<M>(c)
             }
             $crate::fmi3_values! {
-                M;
-                fmi3GetFloat64(*mut fmi3Float64) => get_values(Float64, |x| x);
-                fmi3GetInt32(*mut fmi3Int32) => get_values(Int32, |x| x as fmi3Int32);
-                fmi3GetBoolean(*mut fmi3Boolean) => get_values(Boolean, |x| x != 0.0);
-                fmi3SetFloat64(*const fmi3Float64) => set_values(Float64, |x: fmi3Float64| x);
-                fmi3SetInt32(*const fmi3Int32) => set_values(Int32, |x: fmi3Int32| x as f64);
+                fmi3GetFloat64(*mut fmi3Float64) => get_values::<M, _>(Kind::Float64, |x| x);
+                fmi3GetInt32(*mut fmi3Int32) => get_values::<M, _>(Kind::Int32, |x| x as fmi3Int32);
+                fmi3GetBoolean(*mut fmi3Boolean) => get_values::<M, _>(Kind::Boolean, |x| x != 0.0);
+                fmi3GetString(*mut fmi3String) => get_strings::<M>();
+                fmi3SetFloat64(*const fmi3Float64) => set_values::<M, _>(Kind::Float64, |x: fmi3Float64| x);
+                fmi3SetInt32(*const fmi3Int32) => set_values::<M, _>(Kind::Int32, |x: fmi3Int32| x as f64);
                 // Read as bytes: a C `bool` array from a careless master may hold 2 or 255,
                 // which a Rust `bool` must never (any nonzero byte is true, as in C).
-                fmi3SetBoolean(*const u8) => set_values(Boolean, |x: u8| if x != 0 { 1.0 } else { 0.0 });
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetString(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                values: *mut fmi3String,
-                n_values: usize,
-            ) -> fmi3Status {
-                values::get_strings::<M>(c, vr, nvr, values, n_values)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetString(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                values: *const fmi3String,
-                n_values: usize,
-            ) -> fmi3Status {
-                values::set_strings::<M>(c, vr, nvr, values, n_values)
+                fmi3SetBoolean(*const u8) => set_values::<M, _>(Kind::Boolean, |x: u8| if x != 0 { 1.0 } else { 0.0 });
+                fmi3SetString(*const fmi3String) => set_strings::<M>();
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
@@ -482,13 +463,13 @@ macro_rules! fmi3_refusals {
 }
 
 /// The value calls of [`export_fmi3!`](crate::export_fmi3) as one table: each row is
-/// `fmi3Get<T>(values pointer) => get_values(kind, conversion from f64)` (or `fmi3Set<T>` with
-/// `set_values` and a conversion to f64), expanded to the C signature `(instance,
-/// valueReferences, nValueReferences, values, nValues)`.
+/// `fmi3Get<T>(values pointer) => function of fmi3::values::<generics>(arguments after the
+/// call's name and its arrays)`, expanded to the C signature `(instance, valueReferences,
+/// nValueReferences, values, nValues)`.
 #[doc(hidden)]
 #[macro_export]
 macro_rules! fmi3_values {
-    ($M:ty; $( $f:ident($p:ty) => $body:ident($kind:ident, $convert:expr); )*) => {
+    ($( $f:ident($p:ty) => $body:ident::<$($g:ty),*>($($extra:expr),*); )*) => {
         $(
             #[no_mangle]
             pub unsafe extern "C" fn $f(
@@ -499,8 +480,7 @@ macro_rules! fmi3_values {
                 n_values: usize,
             ) -> $crate::fmi3::ffi::fmi3Status {
                 let args = $crate::fmi3::values::Values { vr, nvr, values, n_values };
-                let kind = $crate::fmu::Kind::$kind;
-                $crate::fmi3::values::$body::<$M, _>(c, &stringify!($f)[4..], kind, args, $convert)
+                $crate::fmi3::values::$body::<$($g),*>(c, &stringify!($f)[4..], args $(, $extra)*)
             }
         )*
     };

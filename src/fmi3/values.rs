@@ -96,8 +96,8 @@ unsafe fn value_call<M: Model, P, S>(
 pub unsafe fn get_values<M: Model, T>(
     c: fmi3Instance,
     name: &str,
-    kind: Kind,
     args: Values<*mut T>,
+    kind: Kind,
     convert: impl Fn(f64) -> T,
 ) -> fmi3Status {
     let time_allowed = kind == Kind::Float64;
@@ -125,8 +125,8 @@ pub unsafe fn get_values<M: Model, T>(
 pub unsafe fn set_values<M: Model, T: Copy>(
     c: fmi3Instance,
     name: &str,
-    kind: Kind,
     args: Values<*const T>,
+    kind: Kind,
     convert: impl Fn(T) -> f64,
 ) -> fmi3Status {
     let values = |p, n| slice(p, n, "values");
@@ -175,19 +175,11 @@ pub unsafe fn wrong_type<M: Model>(
 /// Arrays of at least `nvr` elements, or null when `nvr` is 0.
 pub unsafe fn get_strings<M: Model>(
     c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *mut fmi3String,
-    n_values: usize,
+    name: &str,
+    args: Values<*mut fmi3String>,
 ) -> fmi3Status {
-    let args = Values {
-        vr,
-        nvr,
-        values,
-        n_values,
-    };
     let values = |p, n| slice_mut(p, n, "values");
-    value_call::<M, _, _>(c, "GetString", args, false, values, |i, vrs, out| {
+    value_call::<M, _, _>(c, name, args, false, values, |i, vrs, out| {
         i.read_strings(vrs, |k, s| out[k] = s.as_ptr())
     })
 }
@@ -198,19 +190,11 @@ pub unsafe fn get_strings<M: Model>(
 /// Arrays of at least `nvr` elements, or null when `nvr` is 0.
 pub unsafe fn set_strings<M: Model>(
     c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *const fmi3String,
-    n_values: usize,
+    name: &str,
+    args: Values<*const fmi3String>,
 ) -> fmi3Status {
-    let args = Values {
-        vr,
-        nvr,
-        values,
-        n_values,
-    };
     let values = |p, n| slice(p, n, "values");
-    value_call::<M, _, _>(c, "SetString", args, false, values, |i, vrs, pointers| {
+    value_call::<M, _, _>(c, name, args, false, values, |i, vrs, pointers| {
         c_api::set_strings(i, vrs, pointers)
     })
 }
