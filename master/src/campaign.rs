@@ -7,7 +7,7 @@ use serde::de::{MapAccess, Visitor};
 use serde::{Deserialize, Deserializer};
 use serde_json::{Map, Value as Json};
 
-use crate::flight::{Column, FlightError, Options, Pair, Recorded};
+use crate::flight::{mapped_name, Column, FlightError, Options, Pair, Recorded};
 use crate::metrics::{measure, Orbit, Scenario, Signals};
 use crate::value::{py_g, Value};
 
@@ -166,13 +166,7 @@ fn fly_measured(
         })
         .transpose()?
         .unwrap_or_default();
-    let mapped = |name: &str| -> String {
-        name_map
-            .iter()
-            .rev()
-            .find(|(k, _)| k == name)
-            .map_or_else(|| name.to_string(), |(_, v)| v.clone())
-    };
+    let mapped = |name: &str| mapped_name(&name_map, name);
     let positions: Vec<String> = AXES
         .iter()
         .map(|a| mapped(&format!("position.{a}")))

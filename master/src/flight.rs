@@ -278,13 +278,7 @@ impl Pair {
                 ));
             }
         }
-        let mapped = |name: &str| -> String {
-            name_map
-                .iter()
-                .rev()
-                .find(|(k, _)| k == name)
-                .map_or_else(|| name.to_string(), |(_, v)| v.clone())
-        };
+        let mapped = |name: &str| mapped_name(name_map, name);
         let (mut to_controller, mut to_plant, mut unconnected) =
             (Vec::new(), Vec::new(), Vec::new());
         for v in controller
@@ -492,4 +486,14 @@ impl Pair {
             }
         }
     }
+}
+
+/// The plant-side name of the controller-side `name` under `name_map` (controller name, plant
+/// name; a later entry wins, as in a Python dict): `name` itself when unmapped.
+pub(crate) fn mapped_name(name_map: &[(String, String)], name: &str) -> String {
+    name_map
+        .iter()
+        .rev()
+        .find(|(k, _)| k == name)
+        .map_or_else(|| name.to_string(), |(_, v)| v.clone())
 }
