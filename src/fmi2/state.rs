@@ -43,34 +43,13 @@ pub enum Function {
 use State::*;
 
 const ANY_BUT_FATAL: u16 = mask(&State::ALL) & !Fatal.bit();
-const CAN_FREE: u16 = mask(&[
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    StepCanceled,
-    Terminated,
-    Error,
-    Fatal,
-]);
-const CAN_GET: u16 = mask(&[
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    StepCanceled,
-    Terminated,
-    Error,
-]);
+// Every state but the transient StepInProgress (no call returns into it).
+const CAN_FREE: u16 = mask(&State::ALL) & !StepInProgress.bit();
+// The FMU-state functions: as fmi2FreeInstance, but not after a fatal error.
+const STATE_FUNCTIONS: u16 = CAN_FREE & !Fatal.bit();
+// The getters: as the FMU-state functions, but not before initialization.
+const CAN_GET: u16 = STATE_FUNCTIONS & !Instantiated.bit();
 const CAN_SET: u16 = mask(&[Instantiated, InitializationMode, StepComplete]);
-const STATE_FUNCTIONS: u16 = mask(&[
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    StepCanceled,
-    Terminated,
-    Error,
-]);
 
 impl Function {
     /// The states in which the standard allows this function.

@@ -251,14 +251,20 @@ def test_the_commands_refuse_bad_arguments_in_one_line(command, arguments, says)
     assert says in run.stderr and len(run.stderr.strip().splitlines()) == 1, run.stderr
 
 
-def test_the_main_job_flies_the_c310(jsbsim_fmu, controller_fmu, tmp_path):
+def fly_the_c310(jsbsim_fmu, controller_fmu, tmp_path, *arguments):
+    """The main job flying the JSBSim c310 with the two FMUs copied to a folder of their own,
+    writing to tmp_path/out: the finished process."""
     fmus = tmp_path / "fmu"
     fmus.mkdir()
     shutil.copy(jsbsim_fmu, fmus)
     shutil.copy(controller_fmu, fmus)
-    run = subprocess.run([sys.executable, *MAIN_JOB, "--plant", "jsbsim", "--aircraft", "c310", "--duration", "20",
-                          "--fmu-dir", str(fmus), "--out", str(tmp_path / "out")],
-                         capture_output=True, text=True, timeout=300)
+    return subprocess.run([sys.executable, *MAIN_JOB, "--plant", "jsbsim", "--aircraft", "c310", *arguments,
+                           "--fmu-dir", str(fmus), "--out", str(tmp_path / "out")],
+                          capture_output=True, text=True, timeout=300)
+
+
+def test_the_main_job_flies_the_c310(jsbsim_fmu, controller_fmu, tmp_path):
+    run = fly_the_c310(jsbsim_fmu, controller_fmu, tmp_path, "--duration", "20")
     assert run.returncode == 0, run.stderr
     assert "parameters from scenarios/jsbsim_c310.json" in run.stdout
     assert "all signals finite: True" in run.stdout
@@ -266,15 +272,9 @@ def test_the_main_job_flies_the_c310(jsbsim_fmu, controller_fmu, tmp_path):
 
 
 def test_a_flight_that_cannot_trim_says_why_in_one_line(jsbsim_fmu, controller_fmu, tmp_path):
-    fmus = tmp_path / "fmu"
-    fmus.mkdir()
-    shutil.copy(jsbsim_fmu, fmus)
-    shutil.copy(controller_fmu, fmus)
     # The c310 with the c172's parameter set starts at 45 m/s, where JSBSim does not trim it.
-    run = subprocess.run([sys.executable, *MAIN_JOB, "--plant", "jsbsim", "--aircraft", "c310", "--duration", "5",
-                          "--params", str(ROOT / "scenarios" / "jsbsim_c172x.json"),
-                          "--fmu-dir", str(fmus), "--out", str(tmp_path / "out")],
-                         capture_output=True, text=True, timeout=300)
+    run = fly_the_c310(jsbsim_fmu, controller_fmu, tmp_path, "--duration", "5",
+                       "--params", str(ROOT / "scenarios" / "jsbsim_c172x.json"))
     assert run.returncode == 1
     assert "JSBSim does not trim c310 at initial.airspeed = 45 m/s" in run.stderr
     assert len(run.stderr.strip().splitlines()) == 1, run.stderr

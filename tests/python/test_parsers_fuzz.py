@@ -104,24 +104,30 @@ def test_parameter_set_documents_are_read_or_refused_with_a_message(scratch, fig
     figures("parameter-set JSON documents tried", tried)
 
 
-def test_parameter_set_texts_and_bytes_are_read_or_refused_with_a_message(scratch, figures):
+def fuzz_files(data, path, check) -> int:
+    """`check(path)` with `path` holding each byte string Hypothesis draws from `data`; how
+    many it tried."""
     tried = 0
-    deep = st.integers(1, 5000).map(lambda n: "[" * n + "]" * n)
-    wide = st.integers(4290, 4400).map(lambda n: '{"plant": {"x": ' + "9" * n + "}}")
 
     @FUZZ
-    @given(st.binary(max_size=200) | st.text(max_size=200).map(str.encode)
-           | deep.map(str.encode) | wide.map(str.encode)
-           | documents.map(lambda d: json.dumps(d)[: len(json.dumps(d)) // 2].encode()))
+    @given(data)
     def prop(data):
         nonlocal tried
         tried += 1
-        path = scratch / "bytes.json"
         path.write_bytes(data)
-        check_parameter_file(path)
+        check(path)
 
     prop()
-    figures("parameter-set texts and bytes tried", tried)
+    return tried
+
+
+def test_parameter_set_texts_and_bytes_are_read_or_refused_with_a_message(scratch, figures):
+    deep = st.integers(1, 5000).map(lambda n: "[" * n + "]" * n)
+    wide = st.integers(4290, 4400).map(lambda n: '{"plant": {"x": ' + "9" * n + "}}")
+    data = (st.binary(max_size=200) | st.text(max_size=200).map(str.encode)
+            | deep.map(str.encode) | wide.map(str.encode)
+            | documents.map(lambda d: json.dumps(d)[: len(json.dumps(d)) // 2].encode()))
+    figures("parameter-set texts and bytes tried", fuzz_files(data, scratch / "bytes.json", check_parameter_file))
 
 
 def test_written_parameter_sets_read_back_as_written(scratch, figures):
@@ -320,22 +326,12 @@ def test_campaign_specs_are_read_or_refused_with_a_message(scratch, built_fmus, 
 def test_campaign_spec_texts_are_read_or_refused_with_a_message(scratch, built_fmus, fast_model_descriptions,
                                                                  figures):
     plant_fmu, controller_fmu = built_fmus
-    tried = 0
     valid = toml_document({"fmus": {"plant": str(plant_fmu), "controller": str(controller_fmu)},
                            "factors": {"wind.speed": {"values": [0, 2]},
                                        "wind.from": {"range": [0, 90], "step": 45}}})
 
-    @FUZZ
-    @given(st.binary(max_size=300)
-           | st.tuples(st.integers(0, len(valid)), text_no_surrogates).map(
-               lambda a: (valid[: a[0]] + a[1] + valid[a[0]:]).encode())
-           | st.integers(0, len(valid)).map(lambda n: valid[:n].encode()))
-    def prop(data):
-        nonlocal tried
-        tried += 1
-        path = scratch / "text.toml"
-        path.write_bytes(data)
-        check_spec(path)
-
-    prop()
-    figures("campaign spec texts and bytes tried", tried)
+    data = (st.binary(max_size=300)
+            | st.tuples(st.integers(0, len(valid)), text_no_surrogates).map(
+                lambda a: (valid[: a[0]] + a[1] + valid[a[0]:]).encode())
+            | st.integers(0, len(valid)).map(lambda n: valid[:n].encode()))
+    figures("campaign spec texts and bytes tried", fuzz_files(data, scratch / "text.toml", check_spec))

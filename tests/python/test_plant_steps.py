@@ -45,14 +45,22 @@ def test_level_flight_holds_altitude(plant_fmu, figures):
     assert r["position.north"][-1] - r["position.north"][0] == pytest.approx(900.0, rel=0.01)
 
 
+def step_figures(figures, r, error, band: str, limited: str):
+    """The settling time of `error` into `band` ("3 deg"), recorded with its overshoot and the
+    largest |r[limited]| (an angle, in degrees); returns (settling time, that largest angle)."""
+    tolerance, unit = band.split()
+    settle = settling_time(r["time"], error, float(tolerance))
+    largest = np.degrees(np.max(np.abs(r[limited])))
+    figures(f"settling time to {band} (s)", settle)
+    figures(f"overshoot ({unit})", float(np.max(error)))
+    figures(f"max |{limited}| (deg)", largest)
+    return settle, largest
+
+
 def test_course_step_of_90_degrees(plant_fmu, figures):
     r = simulate(plant_fmu, 60.0, {"command.course": math.pi / 2})
     error = np.degrees(wrap(r["course"] - math.pi / 2))
-    settle = settling_time(r["time"], error, 3.0)
-    max_roll = np.degrees(np.max(np.abs(r["roll"])))
-    figures("settling time to 3 deg (s)", settle)
-    figures("overshoot (deg)", float(np.max(error)))
-    figures("max |roll| (deg)", max_roll)
+    settle, max_roll = step_figures(figures, r, error, "3 deg", "roll")
     assert settle <= 20.0
     assert max_roll <= 45.0 + 1e-6
     # It turns the short way, to the right (positive roll first).
@@ -62,11 +70,7 @@ def test_course_step_of_90_degrees(plant_fmu, figures):
 def test_altitude_step_of_20_m(plant_fmu, figures):
     r = simulate(plant_fmu, 80.0, {"command.altitude": 120.0})
     error = r["altitude"] - 120.0
-    settle = settling_time(r["time"], error, 2.0)
-    max_gamma = np.degrees(np.max(np.abs(r["flightPathAngle"])))
-    figures("settling time to 2 m (s)", settle)
-    figures("overshoot (m)", float(np.max(error)))
-    figures("max |flightPathAngle| (deg)", max_gamma)
+    settle, max_gamma = step_figures(figures, r, error, "2 m", "flightPathAngle")
     assert settle <= 40.0
     assert max_gamma <= 15.0 + 1e-6
     # Climbing means a negative down velocity.
