@@ -3,9 +3,4 @@
 # `uav-track campaign` (python/uav_track/campaign; subcommands run, check, report; see --help), e.g.
 #   bash scripts/campaign.sh run examples/campaign_winds.toml
 #   bash scripts/campaign.sh report out/campaign/campaign_winds.csv
-set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
-cd "$root"
-bash scripts/python-env.sh
-cargo run --release --quiet -p fmu-build
-.venv/bin/uav-track campaign "$@"
+exec bash "$(dirname "$0")/uav-track.sh" campaign "$@"

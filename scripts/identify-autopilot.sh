@@ -10,9 +10,4 @@
 # fly-paper-scenario.sh --params) and out/identified_autopilot.png.
 # Example: --plant autopilot.kind=1 --plant environment.windEast=3
 # For an aircraft with its own parameter set (airframe, envelope, orbit): --params FILE.
-set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
-cd "$root"
-bash scripts/python-env.sh
-cargo run --release --quiet -p fmu-build
-.venv/bin/uav-track identify "$@"
+exec bash "$(dirname "$0")/uav-track.sh" identify "$@"
