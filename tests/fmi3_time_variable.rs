@@ -34,6 +34,16 @@ fn last_message() -> String {
     MESSAGES.with(|m| m.borrow().last().cloned().unwrap_or_default())
 }
 
+/// The arguments of a call on the one value reference `vr`.
+fn single<P>(vr: &[u32; 1], values: P) -> Values<P> {
+    Values {
+        vr: vr.as_ptr(),
+        nvr: 1,
+        values,
+        n_values: 1,
+    }
+}
+
 fn initialized() -> fmi3Instance {
     support::fmi3_initialized::<M>("plant", Some(log))
 }
@@ -46,12 +56,7 @@ fn time_is_read_as_float64_and_named_in_every_refusal() {
     unsafe {
         let c = initialized();
         let mut t = [f64::NAN];
-        let read = Values {
-            vr: vr.as_ptr(),
-            nvr: 1,
-            values: t.as_mut_ptr(),
-            n_values: 1,
-        };
+        let read = single(&vr, t.as_mut_ptr());
         assert_eq!(
             values::get_values::<M, f64>(c, "GetFloat64", read, Kind::Float64, |x| x),
             Status::OK
@@ -59,12 +64,7 @@ fn time_is_read_as_float64_and_named_in_every_refusal() {
         assert_eq!(t[0], 0.0);
 
         let mut i = [0i32];
-        let read = Values {
-            vr: vr.as_ptr(),
-            nvr: 1,
-            values: i.as_mut_ptr(),
-            n_values: 1,
-        };
+        let read = single(&vr, i.as_mut_ptr());
         let s = values::get_values::<M, i32>(c, "GetInt32", read, Kind::Int32, |x| x as i32);
         assert_eq!(s, Status::Error);
         assert_eq!(
@@ -74,12 +74,7 @@ fn time_is_read_as_float64_and_named_in_every_refusal() {
         abi::reset::<M>(c);
 
         let one = [1.0];
-        let write = Values {
-            vr: vr.as_ptr(),
-            nvr: 1,
-            values: one.as_ptr(),
-            n_values: 1,
-        };
+        let write = single(&vr, one.as_ptr());
         let s = values::set_values::<M, f64>(c, "SetFloat64", write, Kind::Float64, |x| x);
         assert_eq!(s, Status::Error);
         assert!(last_message().contains(&format!(
@@ -111,12 +106,7 @@ fn an_unknown_reference_is_counted_as_the_fmi3_description_lists_the_variables()
     unsafe {
         let c = initialized();
         let mut x = [0.0];
-        let read = Values {
-            vr: vr.as_ptr(),
-            nvr: 1,
-            values: x.as_mut_ptr(),
-            n_values: 1,
-        };
+        let read = single(&vr, x.as_mut_ptr());
         let s = values::get_values::<M, f64>(c, "GetFloat64", read, Kind::Float64, |x| x);
         assert_eq!(s, Status::Error);
         assert_eq!(

@@ -218,26 +218,21 @@ fn start_values_are_the_rust_defaults() {
 }
 
 fn assert_kept_description_is_current<M: Model>() {
-    let path = format!(
-        "{}/modelDescription/{}.xml",
-        env!("CARGO_MANIFEST_DIR"),
-        M::MODEL_IDENTIFIER
-    );
-    let kept = std::fs::read_to_string(&path).unwrap_or_default();
-    assert!(
-        kept == model_description::<M>(),
-        "{path} is stale: run `cargo run -p fmu-build -- --update-model-descriptions`"
-    );
-    let path = format!(
-        "{}/modelDescription/fmi3/{}.xml",
-        env!("CARGO_MANIFEST_DIR"),
-        M::MODEL_IDENTIFIER
-    );
-    let kept = std::fs::read_to_string(&path).unwrap_or_default();
-    assert!(
-        kept == fmi3::model_description::model_description::<M>(),
-        "{path} is stale: run `cargo run -p fmu-build -- --update-model-descriptions`"
-    );
+    for (folder, written) in [
+        ("", model_description::<M>()),
+        ("fmi3/", fmi3::model_description::model_description::<M>()),
+    ] {
+        let path = format!(
+            "{}/modelDescription/{folder}{}.xml",
+            env!("CARGO_MANIFEST_DIR"),
+            M::MODEL_IDENTIFIER
+        );
+        let kept = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            kept == written,
+            "{path} is stale: run `cargo run -p fmu-build -- --update-model-descriptions`"
+        );
+    }
 }
 
 #[test]
