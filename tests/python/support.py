@@ -91,3 +91,24 @@ def simulated_flight(step: float, commands: list, altitudes: list, trim: dict):
     sent = {c: u[:, i] for i, c in enumerate(CHANNELS)}
     return Flight(t=t, command=sent, output={**sent, "altitude": np.asarray(altitudes)}, t0=0.0,
                   trim=trim, settled=dict(trim))
+
+
+def assert_state_restores_bit_for_bit(slave: Slave, path: str, rest: Callable[[Slave], list]):
+    """The state `slave` (of the FMU at `path`) is in, got and serialized: `rest(slave)` flies on
+    identically after setting it again, and after deserializing it into a fresh instance; no
+    error logged by the first instance."""
+    t = slave.time
+    state = slave.get_state()
+    blob = slave.serialize_state(state)
+    expected = rest(slave)
+    slave.set_state(state, time=t)
+    assert rest(slave) == expected
+    slave.free_state(state)
+    assert slave.errors() == []
+    with Slave(path, "second") as second:
+        second.instantiate()
+        restored = second.deserialize_state(blob)
+        second.set_state(restored, time=t)
+        assert rest(second) == expected
+        second.free_state(restored)
+        assert second.errors() == []

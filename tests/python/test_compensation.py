@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from uav_track.master import Slave, connect_by_name
-from support import expect_parameter_refused
+from support import assert_state_restores_bit_for_bit, expect_parameter_refused
 from test_closed_loop import PAPER_WIND, TWO_ORBITS, plant_distance
 
 WARNING = 1  # fmi2Warning
@@ -123,20 +123,7 @@ def test_a_compensating_controller_restores_its_state_bit_for_bit(plant_fmu, con
         s.initialize(start)
         for k in range(20):  # 4 s: the 1.6 s history is full
             drive(s, k)
-        t = s.time
-        state = s.get_state()
-        blob = s.serialize_state(state)
-        expected = [drive(s, k) for k in range(20, 40)]
-        s.set_state(state, time=t)
-        assert [drive(s, k) for k in range(20, 40)] == expected
-        s.free_state(state)
-        assert s.errors() == []
-    with Slave(controller_fmu, "second") as s:
-        s.instantiate()
-        restored = s.deserialize_state(blob)
-        s.set_state(restored, time=t)
-        assert [drive(s, k) for k in range(20, 40)] == expected
-        s.free_state(restored)
+        assert_state_restores_bit_for_bit(s, controller_fmu, lambda s: [drive(s, k) for k in range(20, 40)])
 
 
 GENERAL_AVIATION = {"autopilot.kind": 1}

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from uav_track.master import Slave
-from support import expect_error, expect_parameter_refused, initialized
+from support import assert_state_restores_bit_for_bit, expect_error, expect_parameter_refused, initialized
 
 H = 0.2
 INTERNAL = 0.01
@@ -74,21 +74,7 @@ def test_a_state_with_a_full_link_restores_and_serializes_bit_for_bit(plant_fmu)
     start = {"link.latency": 1.6, "environment.windEast": 3.0}
     with initialized(plant_fmu, start, name="first") as first:
         run(first, 0, 15)  # 3 s > 1.6 s: the link holds 160 distinct samples
-        t = first.time
-        state = first.get_state()
-        blob = first.serialize_state(state)
-        expected = run(first, 15, 30)
-        first.set_state(state, time=t)
-        assert run(first, 15, 30) == expected
-        first.free_state(state)
-        assert first.errors() == []
-    with Slave(plant_fmu, "second") as second:
-        second.instantiate()
-        restored = second.deserialize_state(blob)
-        second.set_state(restored, time=t)
-        assert run(second, 15, 30) == expected
-        second.free_state(restored)
-        assert second.errors() == []
+        assert_state_restores_bit_for_bit(first, plant_fmu, lambda s: run(s, 15, 30))
 
 
 @pytest.mark.parametrize("value", [5.5, -0.2, 1e6])
