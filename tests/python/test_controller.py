@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from uav_track.master import Slave
-from support import expect_error, expect_parameter_refused, initialized, real_outputs
+from support import PAPER, expect_error, expect_parameter_refused, initialized, real_outputs
 
 H = 0.2
 POSITION = ["position.north", "position.east", "position.down"]
@@ -23,9 +23,10 @@ VELOCITY = ["velocity.north", "velocity.east", "velocity.down"]
 MODEL_POSITION = ["model.north", "model.east", "model.down"]
 MODEL_VELOCITY = ["model.velocity.north", "model.velocity.east", "model.velocity.down"]
 
-# The default orbit (trajectory.* parameters): R = 200 m, V_g = 15 m/s, h0 = 100 m, h_c = 5 m,
-# so eta_d(0) = (0, R, -h0) and eta_d'(0) = (R w0, 0, h_c w0) with w0 = V_g / R.
-R, VG, H0, HC = 200.0, 15.0, 100.0, 5.0
+# The default orbit, the paper's (trajectory.* parameters of scenarios/paper.json: R = 200 m,
+# V_g = 15 m/s, h0 = 100 m, h_c = 5 m), so eta_d(0) = (0, R, -h0) and eta_d'(0) = (R w0, 0,
+# h_c w0) with w0 = V_g / R.
+R, VG, H0, HC = (PAPER.controller[f"trajectory.{n}"] for n in ("radius", "groundSpeed", "altitude", "altitudeAmplitude"))
 W0 = VG / R
 ETA_D0 = (0.0, R, -H0)
 ETA_D0_DOT = (R * W0, 0.0, HC * W0)

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from uav_track.master import CoSimulationError, connect_by_name
+from support import PAPER_WIND  # scenarios/paper.json
 
 AXES = ("north", "east", "down")
 MEASURED = [f"{g}.{a}" for g in ("position", "velocity", "wind") for a in AXES]
@@ -23,7 +24,7 @@ COMMANDS = ["command.airspeed", "command.course", "command.altitude"]
 def paper_run(plant_fmu, controller_fmu):
     """The paper's scenario: 3 m/s wind from the west, 300 s at h = 0.2 s."""
     return connect_by_name(plant_fmu, controller_fmu, step=0.2, duration=300.0,
-                           plant_start={"environment.windEast": 3.0})
+                           plant_start=PAPER_WIND)
 
 
 pytestmark = pytest.mark.slow  # the 300 s paper scenario (about a second)
@@ -80,7 +81,7 @@ def test_the_closed_loop_tracks_the_orbit(paper_run, figures):
 
 def test_the_run_is_deterministic(plant_fmu, controller_fmu, paper_run):
     again = connect_by_name(plant_fmu, controller_fmu, step=0.2, duration=60.0,
-                            plant_start={"environment.windEast": 3.0})
+                            plant_start=PAPER_WIND)
     n = len(again)
     for name, values in again.plant.items():
         assert np.array_equal(values, paper_run.plant[name][:n]), name
@@ -118,7 +119,7 @@ def renamed_plant(plant_fmu: str, folder: Path, renames: dict[str, str]) -> str:
 def test_a_plant_with_other_names_is_connected_through_the_name_map(plant_fmu, controller_fmu, tmp_path, paper_run):
     other = renamed_plant(plant_fmu, tmp_path, RENAMES)
     r = connect_by_name(other, controller_fmu, step=0.2, duration=60.0,
-                        plant_start={"environment.windEast": 3.0}, name_map=RENAMES)
+                        plant_start=PAPER_WIND, name_map=RENAMES)
     assert r.unconnected == []
     assert sorted((c.source, c.target) for c in r.connections) == sorted(
         [(RENAMES[n], n) for n in MEASURED] + [(n, RENAMES[n]) for n in COMMANDS])
@@ -132,7 +133,7 @@ def test_unmatched_controller_inputs_are_reported_and_keep_their_start(plant_fmu
     renames = {f"wind.{a}": f"w_{a[0]}" for a in AXES}
     other = renamed_plant(plant_fmu, tmp_path, renames)
     r = connect_by_name(other, controller_fmu, step=0.2, duration=2.0,
-                        plant_start={"environment.windEast": 3.0})
+                        plant_start=PAPER_WIND)
     assert r.unconnected == [f"wind.{a}" for a in AXES]
     assert np.all(r.controller["wind.east"] == 0.0)
     assert np.all(r.plant["w_e"][5:] > 0.0)  # the plant does have an estimate, unconnected
@@ -170,13 +171,13 @@ def test_reused_instances_fly_the_same_loop_after_reset(plant_fmu, controller_fm
             return connect_by_name(plant, controller, step=0.2, duration=60.0, plant_signals=wanted,
                                    controller_signals=["command.course"], plant_start=start)
 
-        first = fly(**{"environment.windEast": 3.0})
+        first = fly(**PAPER_WIND)
         assert set(first.plant) == set(wanted) and set(first.controller) == {"command.course"}
         other = fly(**{"environment.windNorth": -5.0})
         assert not np.array_equal(other.plant["position.north"], first.plant["position.north"])
         with pytest.raises(CoSimulationError, match=r"initial\.airspeed"):
             fly(**{"initial.airspeed": 2.0})
-        again = fly(**{"environment.windEast": 3.0})
+        again = fly(**PAPER_WIND)
         n = len(again)
         for name in wanted:
             assert np.array_equal(first.plant[name], paper_run.plant[name][:n]), name
