@@ -109,15 +109,27 @@ pub struct Orbit {
     pub center_east: f64,
 }
 
+/// The paper's scenario, `scenarios/paper.json`, whose orbit is the default one.
+const PAPER_SCENARIO: &str = include_str!("../../scenarios/paper.json");
+
 impl Default for Orbit {
+    /// The orbit of the paper's scenario (its `trajectory.*` controller values, which are the
+    /// controller's start values).
     fn default() -> Self {
+        let scenario: serde_json::Value =
+            serde_json::from_str(PAPER_SCENARIO).expect("scenarios/paper.json is JSON");
+        let value = |name: &str| {
+            scenario["controller"][format!("trajectory.{name}")]
+                .as_f64()
+                .unwrap_or_else(|| panic!("scenarios/paper.json: no number trajectory.{name}"))
+        };
         Self {
-            radius: 200.0,
-            ground_speed: 15.0,
-            altitude: 100.0,
-            amplitude: 5.0,
-            center_north: 0.0,
-            center_east: 0.0,
+            radius: value("radius"),
+            ground_speed: value("groundSpeed"),
+            altitude: value("altitude"),
+            amplitude: value("altitudeAmplitude"),
+            center_north: value("centerNorth"),
+            center_east: value("centerEast"),
         }
     }
 }
