@@ -240,21 +240,28 @@ mod tests {
         assert_eq!(ground_track_rate(&Vector3::new(1e-4, 0.0, 0.0), &dv), 0.0);
     }
 
+    /// The commands (airspeed, course, altitude) that fly the reference point `r` in `wind`.
+    fn commands_of(r: &RefPoint, wind: &Vector3<f64>) -> Vector3<f64> {
+        let a = r.velocity - wind;
+        Vector3::new(a.norm(), r.velocity[1].atan2(r.velocity[0]), -r.position[2])
+    }
+
+    /// The central second difference of `commands` at `t` (step 1 ms, the course unwrapped).
+    fn second_difference(commands: impl Fn(f64) -> Vector3<f64>, t: f64) -> Vector3<f64> {
+        let e = 1e-3;
+        let (m, c, p) = (commands(t - e), commands(t), commands(t + e));
+        let mut d2 = (p - 2.0 * c + m) / (e * e);
+        d2[1] = (wrap(p[1] - c[1]) - wrap(c[1] - m[1])) / (e * e);
+        d2
+    }
+
     #[test]
     fn reference_accelerations_are_the_second_derivatives_of_the_commands_on_the_reference() {
         use crate::control::InclinedOrbit;
         let orbit = InclinedOrbit::default();
         let wind = Vector3::new(1.0, 3.0, 0.0);
-        let commands = |t: f64| {
-            let r = orbit.at(t);
-            let a = r.velocity - wind;
-            Vector3::new(a.norm(), r.velocity[1].atan2(r.velocity[0]), -r.position[2])
-        };
         for t in [3.0, 17.0, 40.0] {
-            let e = 1e-3;
-            let (m, c, p) = (commands(t - e), commands(t), commands(t + e));
-            let mut d2 = (p - 2.0 * c + m) / (e * e);
-            d2[1] = (wrap(p[1] - c[1]) - wrap(c[1] - m[1])) / (e * e);
+            let d2 = second_difference(|t| commands_of(&orbit.at(t), &wind), t);
             let exact = reference_accelerations(&orbit.at(t), &wind);
             for i in 0..3 {
                 assert!(
@@ -386,16 +393,8 @@ mod tests {
             }
         };
         for wind in [Vector3::zeros(), Vector3::new(1.0, 3.0, 0.0)] {
-            let commands = |t: f64| {
-                let r = at(t);
-                let a = r.velocity - wind;
-                Vector3::new(a.norm(), r.velocity[1].atan2(r.velocity[0]), -r.position[2])
-            };
             for t in [5.0, 23.0, 41.0] {
-                let e = 1e-3;
-                let (m, c, p) = (commands(t - e), commands(t), commands(t + e));
-                let mut d2 = (p - 2.0 * c + m) / (e * e);
-                d2[1] = (wrap(p[1] - c[1]) - wrap(c[1] - m[1])) / (e * e);
+                let d2 = second_difference(|t| commands_of(&at(t), &wind), t);
                 assert!(
                     d2[1].abs() > 1e-3,
                     "t = {t}: the course must turn at a varying rate"
