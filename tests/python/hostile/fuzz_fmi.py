@@ -438,14 +438,20 @@ class Fuzzer:
         for i in insts:
             i.lib.FreeInstance(i.c)
 
-    def free_states(self, name, lib, states):
+    def cleanup_instance(self, name, lib):
+        """An instance of FMU `name` to free states with, and what keeps its callbacks alive."""
         cb, keep = make_callbacks(Log())
         c = lib.Instantiate(b"cleanup", CO_SIMULATION, description(name).guid.encode(), None, C.byref(cb), 0, 0)
+        return c, (cb, keep)
+
+    def free_states(self, name, lib, states):
+        c, _alive = self.cleanup_instance(name, lib)
+        free = f"Free{self.FMU_STATE}"
         for st in states:
             p = C.c_void_p(st)
-            s = lib.FreeFMUstate(c, C.byref(p))
+            s = getattr(lib, free)(c, C.byref(p))
             if s != OK:
-                raise Failure(f"cleanup: fmi2FreeFMUstate = {s}")
+                raise Failure(f"cleanup: {self.API}{free} = {s}")
         lib.FreeInstance(c)
 
     def recover(self, inst: Inst):
@@ -475,18 +481,20 @@ class Fuzzer:
                 inst.time = v.value + h
             return
         for fn in (l.SetupExperiment, l.EnterInitializationMode, l.ExitInitializationMode):
-            before = len(inst.log.records) if inst.log else 0
-            if fn is l.SetupExperiment:
-                s = fn(c, 0, 0.0, 0.0, 0, 0.0)
-            else:
-                s = fn(c)
-            if inst.log:
-                del inst.log.records[before:]  # probing refusals are expected
-            self.check(None, s, "advance")
+            s = self.probe(inst, lambda: fn(c, 0, 0.0, 0.0, 0, 0.0) if fn is l.SetupExperiment else fn(c))
             if s == OK:
                 if fn is l.SetupExperiment:
                     inst.time = 0.0
                 return
+
+    def probe(self, inst: Inst, call):
+        """`call()` on the way along the normal sequence: what it logs is dropped (probing
+        refusals are expected), its status checked and returned."""
+        before = len(inst.log.records) if inst.log else 0
+        s = call()
+        if inst.log:
+            del inst.log.records[before:]
+        return self.check(None, s, "advance")
 
     def run(self, first: int, count: int):
         for k in range(first, first + count):

@@ -233,38 +233,30 @@ class Fuzzer3(Fuzzer):
         """One call along the normal sequence from wherever the instance is."""
         l, c = inst.lib, inst.c
         for fn in ("step", "enter", "exit"):
-            before = len(inst.log.records) if inst.log else 0
             if fn == "step":
+                before = len(inst.log.records) if inst.log else 0
                 ts, now = self.time_of(inst)
                 if inst.log:
                     del inst.log.records[before:]
                 if ts != OK:
                     continue
                 out = F.StepOut()
-                s = l.DoStep(c, now, 0.2, True, *out.refs())
+                s = self.probe(inst, lambda: l.DoStep(c, now, 0.2, True, *out.refs()))
                 if s == OK:
                     inst.time = out.last.value
             elif fn == "enter":
-                s = l.EnterInitializationMode(c, False, 0.0, 0.0, False, 0.0)
+                s = self.probe(inst, lambda: l.EnterInitializationMode(c, False, 0.0, 0.0, False, 0.0))
                 if s == OK:
                     inst.time = 0.0
             else:
-                s = l.ExitInitializationMode(c)
-            if inst.log:
-                del inst.log.records[before:]  # probing refusals are expected
-            self.check(None, s, "advance")
+                s = self.probe(inst, lambda: l.ExitInitializationMode(c))
             if s == OK:
                 return
 
-    def free_states(self, name, lib, states):
+    def cleanup_instance(self, name, lib):
         c = lib.InstantiateCoSimulation(b"cleanup", F.description(name).guid.encode(), None, False, False, False,
                                         False, None, 0, None, None, None)
-        for st in states:
-            p = C.c_void_p(st)
-            s = lib.FreeFMUState(c, C.byref(p))
-            if s != OK:
-                raise Failure(f"cleanup: fmi3FreeFMUState = {s}")
-        lib.FreeInstance(c)
+        return c, None
 
 
 if __name__ == "__main__":
