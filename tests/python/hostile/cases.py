@@ -82,6 +82,14 @@ def Instance(l, *args, **kwargs):  # noqa: N802  (stands for the class of the li
     return BINDINGS[l.version].Instance(l, *args, **kwargs)
 
 
+def state_got_and_freed(inst) -> int:
+    """The status of getting a state of `inst` (the state it got, if any, freed)."""
+    s, st = inst.get_state()
+    if st:
+        inst.free_state(st)
+    return s
+
+
 def bits(values):
     return struct.pack(f"<{len(values)}d", *values)
 
@@ -338,10 +346,7 @@ def call_any(inst: Instance, fn: str, state_ptr=None):
     if fn == "SetBoolean":
         return l.SetBoolean(c, None, 0, None)
     if fn == "GetFMUstate":
-        st, ptr = inst.get_state()
-        if ptr:
-            inst.free_state(ptr)
-        return st
+        return state_got_and_freed(inst)
     if fn == "SetFMUstate":
         return l.SetFMUstate(c, state_ptr)
     if fn == "FreeFMUstate":

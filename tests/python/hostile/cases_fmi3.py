@@ -31,6 +31,7 @@ from cases import (
     fly_alone_then_on_threads,
     lib,
     other_fmu,
+    state_got_and_freed,
 )
 from fmi3 import TYPES, UNSUPPORTED, Log3, vr_array
 
@@ -248,10 +249,7 @@ def call_any(inst: F.Instance, fn: str, snap):
     if fn in ("GetBinary", "SetBinary"):
         return getattr(l, fn)(c, None, 0, None, None, 0)
     if fn == "GetFMUState":
-        s, st = inst.get_state()
-        if st:
-            inst.free_state(st)
-        return s
+        return state_got_and_freed(inst)
     if fn == "SetFMUState":
         return l.SetFMUState(c, snap)
     if fn == "FreeFMUState":

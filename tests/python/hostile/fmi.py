@@ -57,6 +57,18 @@ I = C.c_int
 D = C.c_double
 Z = C.c_size_t
 
+
+
+def fmu_state_signatures(api: str, state: str, deserialize: str) -> dict:
+    """The six FMU-state functions as FMI version `api` spells them (`state`: FMUstate or
+    FMUState; `deserialize`: the name of its deserialize function): (restype, argtypes)."""
+    return {
+        f"{api}Get{state}": (I, [P, P]), f"{api}Set{state}": (I, [P, P]), f"{api}Free{state}": (I, [P, P]),
+        f"{api}Serialized{state}Size": (I, [P, P, P]), f"{api}Serialize{state}": (I, [P, P, P, Z]),
+        f"{api}{deserialize}": (I, [P, P, Z, P]),
+    }
+
+
 # name: (restype, argtypes)
 SIGNATURES = {
     "fmi2GetTypesPlatform": (C.c_char_p, []),
@@ -65,10 +77,7 @@ SIGNATURES = {
     "fmi2Instantiate": (P, [C.c_char_p, I, C.c_char_p, C.c_char_p, P, I, I]),
     "fmi2FreeInstance": (None, [P]),
     "fmi2SetupExperiment": (I, [P, I, D, D, I, D]),
-    "fmi2EnterInitializationMode": (I, [P]),
-    "fmi2ExitInitializationMode": (I, [P]),
-    "fmi2Terminate": (I, [P]),
-    "fmi2Reset": (I, [P]),
+    **{f"fmi2{f}": (I, [P]) for f in ("EnterInitializationMode", "ExitInitializationMode", "Terminate", "Reset")},
     "fmi2GetReal": (I, [P, P, Z, P]),
     "fmi2GetInteger": (I, [P, P, Z, P]),
     "fmi2GetBoolean": (I, [P, P, Z, P]),
@@ -77,12 +86,7 @@ SIGNATURES = {
     "fmi2SetInteger": (I, [P, P, Z, P]),
     "fmi2SetBoolean": (I, [P, P, Z, P]),
     "fmi2SetString": (I, [P, P, Z, P]),
-    "fmi2GetFMUstate": (I, [P, P]),
-    "fmi2SetFMUstate": (I, [P, P]),
-    "fmi2FreeFMUstate": (I, [P, P]),
-    "fmi2SerializedFMUstateSize": (I, [P, P, P]),
-    "fmi2SerializeFMUstate": (I, [P, P, P, Z]),
-    "fmi2DeSerializeFMUstate": (I, [P, P, Z, P]),
+    **fmu_state_signatures("fmi2", "FMUstate", "DeSerializeFMUstate"),
     "fmi2GetDirectionalDerivative": (I, [P, P, Z, P, Z, P, P]),
     "fmi2SetRealInputDerivatives": (I, [P, P, Z, P, P]),
     "fmi2GetRealOutputDerivatives": (I, [P, P, Z, P, P]),

@@ -22,7 +22,7 @@ import os
 from pathlib import Path
 
 from fmi import NAMES, OK, Log, extracted  # noqa: F401  (re-exported for the cases)
-from fmi import CommonCalls
+from fmi import CommonCalls, fmu_state_signatures
 from fmi import Library as FmiLibrary
 
 VERSION = 3
@@ -67,12 +67,7 @@ SIGNATURES = {
     "fmi3SetClock": (I, [P, P, Z, P]),
     "fmi3GetNumberOfVariableDependencies": (I, [P, U, P]),
     "fmi3GetVariableDependencies": (I, [P, U, P, P, P, P, Z]),
-    "fmi3GetFMUState": (I, [P, P]),
-    "fmi3SetFMUState": (I, [P, P]),
-    "fmi3FreeFMUState": (I, [P, P]),
-    "fmi3SerializedFMUStateSize": (I, [P, P, P]),
-    "fmi3SerializeFMUState": (I, [P, P, P, Z]),
-    "fmi3DeserializeFMUState": (I, [P, P, Z, P]),
+    **fmu_state_signatures("fmi3", "FMUState", "DeserializeFMUState"),
     "fmi3GetDirectionalDerivative": (I, [P, P, Z, P, Z, P, Z, P, Z]),
     "fmi3GetAdjointDerivative": (I, [P, P, Z, P, Z, P, Z, P, Z]),
     "fmi3EnterConfigurationMode": (I, [P]),
