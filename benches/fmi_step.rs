@@ -11,7 +11,7 @@ mod support;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::time::{Duration, Instant};
 
-use uav_track_fmu::fmu::{Instance, Kind};
+use uav_track_fmu::fmu::{Instance, Kind, Model};
 use uav_track_fmu::models::tracking_controller::CtrlVar;
 use uav_track_fmu::models::uav_plant::PlantVar;
 use uav_track_fmu::models::{TrackingControllerFmu, UavPlant6DofFmu, UavPlantFmu};
@@ -65,24 +65,17 @@ impl ClosedLoop {
         let plant_inputs: [u32; 3] =
             std::array::from_fn(|k| PlantVar::CommandAirspeed.vr() + k as u32);
         let (mut measured, mut command) = ([0.0; 9], [0.0; 3]);
-        self.plant
-            .read(Kind::Float64, &from_plant, |k, v| measured[k] = v)
-            .unwrap();
-        self.controller
-            .set(Kind::Float64, &to_controller, &measured)
-            .unwrap();
-        let started = Instant::now();
-        self.controller.do_step(self.t, self.h).unwrap();
-        let controller_time = started.elapsed();
-        self.controller
-            .read(Kind::Float64, &commands, |k, v| command[k] = v)
-            .unwrap();
-        self.plant
-            .set(Kind::Float64, &plant_inputs, &command)
-            .unwrap();
-        let started = Instant::now();
-        self.plant.do_step(self.t, self.h).unwrap();
-        let plant_time = started.elapsed();
+        let (plant, controller) = (&mut self.plant, &mut self.controller);
+        pass(
+            plant,
+            &from_plant,
+            controller,
+            &to_controller,
+            &mut measured,
+        );
+        let controller_time = timed(|| controller.do_step(self.t, self.h).unwrap());
+        pass(controller, &commands, plant, &plant_inputs, &mut command);
+        let plant_time = timed(|| plant.do_step(self.t, self.h).unwrap());
         self.t += self.h;
         if time_controller {
             controller_time
@@ -196,6 +189,26 @@ fn paper_scenario(c: &mut Criterion) {
         });
     }
     group.finish();
+}
+
+/// How long `f` takes.
+fn timed<T>(f: impl FnOnce() -> T) -> Duration {
+    let started = Instant::now();
+    let _ = f();
+    started.elapsed()
+}
+
+/// The Float64 values `from_vrs` of `from` set as `to_vrs` of `to`, through `buffer`.
+fn pass<A: Model, B: Model>(
+    from: &mut Instance<A>,
+    from_vrs: &[u32],
+    to: &mut Instance<B>,
+    to_vrs: &[u32],
+    buffer: &mut [f64],
+) {
+    from.read(Kind::Float64, from_vrs, |k, v| buffer[k] = v)
+        .unwrap();
+    to.set(Kind::Float64, to_vrs, buffer).unwrap();
 }
 
 criterion_group!(benches, fmu_steps, plant_6dof_steps, paper_scenario);
