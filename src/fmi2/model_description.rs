@@ -4,10 +4,7 @@
 use std::io;
 
 use super::ffi::type_name;
-use crate::fmu::description::{
-    self, bound_text, root_attributes, write_default_experiment, write_log_categories,
-    write_unit_definitions, xml_document, XmlWriter,
-};
+use crate::fmu::description::{self, bound_text, root_attributes, xml_document, XmlWriter};
 use crate::fmu::variables::{Causality, Kind, Variable};
 use crate::fmu::Model;
 
@@ -49,16 +46,12 @@ fn write_model_description<M: Model>(w: &mut XmlWriter) -> io::Result<()> {
                     ("providesDirectionalDerivative", "false"),
                 ])
                 .write_empty()?;
-            write_unit_definitions(w, &units_used(variables))?;
-            write_log_categories(w)?;
-            write_default_experiment::<M>(w)?;
-            w.create_element("ModelVariables")
-                .write_inner_content(|w| {
-                    for (vr, v) in variables.iter().enumerate() {
-                        write_variable(w, vr, v)?;
-                    }
-                    Ok::<_, io::Error>(())
-                })?;
+            description::write_units_to_variables::<M>(w, &units_used(variables), |w| {
+                for (vr, v) in variables.iter().enumerate() {
+                    write_variable(w, vr, v)?;
+                }
+                Ok(())
+            })?;
             w.create_element("ModelStructure")
                 .write_inner_content(|w| {
                     let outputs: Vec<(usize, &Variable)> = variables

@@ -2,10 +2,7 @@
 
 use std::io;
 
-use crate::fmu::description::{
-    self, bound_text, root_attributes, write_default_experiment, write_log_categories,
-    write_unit_definitions, xml_document, XmlWriter,
-};
+use crate::fmu::description::{self, bound_text, root_attributes, xml_document, XmlWriter};
 use crate::fmu::variables::{Causality, Kind, Variable};
 use crate::fmu::Model;
 
@@ -49,31 +46,27 @@ fn write<M: Model>(w: &mut XmlWriter) -> io::Result<()> {
                     ("providesEvaluateDiscreteStates", "false"),
                 ])
                 .write_empty()?;
-            write_unit_definitions(w, &units_used(variables))?;
-            write_log_categories(w)?;
-            write_default_experiment::<M>(w)?;
-            w.create_element("ModelVariables")
-                .write_inner_content(|w| {
-                    // FMI 3.0 requires the independent variable; it takes the first value
-                    // reference after the declared ones (see `values::time_reference`).
-                    w.create_element("Float64")
-                        .with_attributes([
-                            ("name", super::values::TIME),
-                            (
-                                "valueReference",
-                                super::values::time_reference::<M>().to_string().as_str(),
-                            ),
-                            ("description", "Simulation time"),
-                            ("causality", "independent"),
-                            ("variability", "continuous"),
-                            ("unit", "s"),
-                        ])
-                        .write_empty()?;
-                    for (vr, v) in variables.iter().enumerate() {
-                        write_variable(w, vr, v)?;
-                    }
-                    Ok::<_, io::Error>(())
-                })?;
+            description::write_units_to_variables::<M>(w, &units_used(variables), |w| {
+                // FMI 3.0 requires the independent variable; it takes the first value
+                // reference after the declared ones (see `values::time_reference`).
+                w.create_element("Float64")
+                    .with_attributes([
+                        ("name", super::values::TIME),
+                        (
+                            "valueReference",
+                            super::values::time_reference::<M>().to_string().as_str(),
+                        ),
+                        ("description", "Simulation time"),
+                        ("causality", "independent"),
+                        ("variability", "continuous"),
+                        ("unit", "s"),
+                    ])
+                    .write_empty()?;
+                for (vr, v) in variables.iter().enumerate() {
+                    write_variable(w, vr, v)?;
+                }
+                Ok(())
+            })?;
             w.create_element("ModelStructure")
                 .write_inner_content(|w| {
                     // FMI 3.0 names value references here (FMI 2.0: indices from 1).

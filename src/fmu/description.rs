@@ -76,6 +76,22 @@ pub fn write_unit_definitions(w: &mut XmlWriter, units: &[&'static str]) -> io::
     Ok(())
 }
 
+/// What both versions write alike after their interface element: `UnitDefinitions` (of
+/// `units`), `LogCategories`, `DefaultExperiment`, then `ModelVariables` with what `variables`
+/// writes in it.
+pub fn write_units_to_variables<M: Model>(
+    w: &mut XmlWriter,
+    units: &[&'static str],
+    variables: impl FnOnce(&mut XmlWriter) -> io::Result<()>,
+) -> io::Result<()> {
+    write_unit_definitions(w, units)?;
+    write_log_categories(w)?;
+    write_default_experiment::<M>(w)?;
+    w.create_element("ModelVariables")
+        .write_inner_content(variables)?;
+    Ok(())
+}
+
 /// `LogCategories`: [`LOG_CATEGORIES`] with their descriptions.
 pub fn write_log_categories(w: &mut XmlWriter) -> io::Result<()> {
     w.create_element("LogCategories").write_inner_content(|w| {
