@@ -74,21 +74,13 @@ macro_rules! export_fmi2 {
                     stop_time,
                 )
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-                abi::enter_initialization_mode::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-                abi::exit_initialization_mode::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-                abi::terminate::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-                abi::reset::<M>(c)
+            // The calls that take the instance alone.
+            $crate::fmi_instance_calls! {
+                fmi2Component => fmi2Status;
+                fmi2EnterInitializationMode => enter_initialization_mode;
+                fmi2ExitInitializationMode => exit_initialization_mode;
+                fmi2Terminate => terminate;
+                fmi2Reset => reset;
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetReal(

@@ -122,18 +122,6 @@ macro_rules! export_fmi3 {
                     stop_time,
                 )
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3ExitInitializationMode(c: fmi3Instance) -> fmi3Status {
-                abi::exit_initialization_mode::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3Terminate(c: fmi3Instance) -> fmi3Status {
-                abi::terminate::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3Reset(c: fmi3Instance) -> fmi3Status {
-                abi::reset::<M>(c)
-            }
             $crate::fmi3_values! {
                 fmi3GetFloat64(*mut fmi3Float64) => get_values::<M, _>(Kind::Float64, |x| x);
                 fmi3GetInt32(*mut fmi3Int32) => get_values::<M, _>(Kind::Int32, |x| x as fmi3Int32);
@@ -242,6 +230,13 @@ macro_rules! export_fmi3 {
                     early_return,
                     last_successful_time,
                 )
+            }
+            // The calls that take the instance alone.
+            $crate::fmi_instance_calls! {
+                fmi3Instance => fmi3Status;
+                fmi3ExitInitializationMode => exit_initialization_mode;
+                fmi3Terminate => terminate;
+                fmi3Reset => reset;
             }
             $crate::fmi3_refusals! {
                 M;

@@ -311,6 +311,23 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     Ok(Status::OK)
 }
 
+/// The exported calls that take the instance alone, for either version's export macro
+/// ([`export_fmi2!`](crate::export_fmi2), [`export_fmi3!`](crate::export_fmi3)): each row
+/// `fmiXName => body;` becomes `fmiXName(instance) -> status`, a call of `abi::body::<M>`, with
+/// `abi` and `M` as the export module names them.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! fmi_instance_calls {
+    ($instance:ty => $status:ty; $( $f:ident => $body:ident; )*) => {
+        $(
+            #[no_mangle]
+            pub unsafe extern "C" fn $f(c: $instance) -> $status {
+                abi::$body::<M>(c)
+            }
+        )*
+    };
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
