@@ -274,64 +274,35 @@ macro_rules! export_fmi2 {
                     "steps run synchronously (canRunAsynchronuously = false)",
                 )
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStatus(
-                c: fmi2Component,
-                kind: fmi2StatusKind,
-                value: *mut fmi2Status,
-            ) -> fmi2Status {
-                abi::get_status::<M, _>(
-                    c,
-                    Function::GetStatus,
-                    kind,
-                    value,
-                    abi::status_answer::<M>,
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetRealStatus(
-                c: fmi2Component,
-                kind: fmi2StatusKind,
-                value: *mut fmi2Real,
-            ) -> fmi2Status {
-                abi::get_status::<M, _>(
-                    c,
-                    Function::GetRealStatus,
-                    kind,
-                    value,
-                    abi::real_status_answer::<M>,
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetIntegerStatus(
-                c: fmi2Component,
-                kind: fmi2StatusKind,
-                value: *mut fmi2Integer,
-            ) -> fmi2Status {
-                abi::get_status::<M, _>(c, Function::GetIntegerStatus, kind, value, |_, _| None)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetBooleanStatus(
-                c: fmi2Component,
-                kind: fmi2StatusKind,
-                value: *mut fmi2Boolean,
-            ) -> fmi2Status {
-                abi::get_status::<M, _>(
-                    c,
-                    Function::GetBooleanStatus,
-                    kind,
-                    value,
-                    abi::boolean_status_answer::<M>,
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStringStatus(
-                c: fmi2Component,
-                kind: fmi2StatusKind,
-                value: *mut fmi2String,
-            ) -> fmi2Status {
-                abi::get_status::<M, _>(c, Function::GetStringStatus, kind, value, |_, _| None)
+            // The status queries: which Function each is, its value type and its answer.
+            $crate::fmi2_status_calls! {
+                fmi2GetStatus(fmi2Status) => GetStatus, abi::status_answer::<M>;
+                fmi2GetRealStatus(fmi2Real) => GetRealStatus, abi::real_status_answer::<M>;
+                fmi2GetIntegerStatus(fmi2Integer) => GetIntegerStatus, |_, _| None;
+                fmi2GetBooleanStatus(fmi2Boolean) => GetBooleanStatus, abi::boolean_status_answer::<M>;
+                fmi2GetStringStatus(fmi2String) => GetStringStatus, |_, _| None;
             }
         }
+    };
+}
+
+/// The `fmi2Get<Type>Status` functions of [`export_fmi2!`](crate::export_fmi2) as one table:
+/// each row `fmi2Get<Type>Status(value type) => its Function, its answer;` expands to
+/// `(instance, kind, *mut value) -> fmi2Status`.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! fmi2_status_calls {
+    ($( $f:ident($t:ty) => $function:ident, $answer:expr; )*) => {
+        $(
+            #[no_mangle]
+            pub unsafe extern "C" fn $f(
+                c: $crate::fmi2::ffi::fmi2Component,
+                kind: $crate::fmi2::ffi::fmi2StatusKind,
+                value: *mut $t,
+            ) -> $crate::fmi2::ffi::fmi2Status {
+                let function = $crate::fmi2::state::Function::$function;
+                $crate::fmi2::abi::get_status::<M, _>(c, function, kind, value, $answer)
+            }
+        )*
     };
 }

@@ -276,28 +276,6 @@ macro_rules! export_fmi3 {
                 // Interface types and modes it does not provide: refused naming why.
                 unsupported {
                 fmi3EnterEventMode(c) => NO_EVENTS;
-                fmi3GetDirectionalDerivative(
-                    c,
-                    _unknowns: *const fmi3ValueReference,
-                    _n_unknowns: usize,
-                    _knowns: *const fmi3ValueReference,
-                    _n_knowns: usize,
-                    _seed: *const fmi3Float64,
-                    _n_seed: usize,
-                    _sensitivity: *mut fmi3Float64,
-                    _n_sensitivity: usize,
-                ) => "providesDirectionalDerivatives=\"false\"";
-                fmi3GetAdjointDerivative(
-                    c,
-                    _unknowns: *const fmi3ValueReference,
-                    _n_unknowns: usize,
-                    _knowns: *const fmi3ValueReference,
-                    _n_knowns: usize,
-                    _seed: *const fmi3Float64,
-                    _n_seed: usize,
-                    _sensitivity: *mut fmi3Float64,
-                    _n_sensitivity: usize,
-                ) => "providesAdjointDerivatives=\"false\"";
                 fmi3EnterConfigurationMode(c) => "this FMU has no structural parameters";
                 fmi3ExitConfigurationMode(c) => "this FMU has no structural parameters";
                 fmi3GetIntervalDecimal(
@@ -416,6 +394,11 @@ macro_rules! export_fmi3 {
                     _activation_time: fmi3Float64,
                 ) => "Scheduled Execution is not provided";
                 }
+                // The two derivatives, of one signature.
+                derivatives {
+                fmi3GetDirectionalDerivative => "providesDirectionalDerivatives=\"false\"";
+                fmi3GetAdjointDerivative => "providesAdjointDerivatives=\"false\"";
+                }
             }
         }
     };
@@ -424,7 +407,8 @@ macro_rules! export_fmi3 {
 /// The refusals of [`export_fmi3!`](crate::export_fmi3) as one table: each row is a C signature
 /// and what the function answers. `wrong_type` rows (`fmi3Get<T>`/`fmi3Set<T>` of a type no
 /// variable has) take the instance, the value references and their count first and refuse
-/// naming the referenced variable's type; `unsupported` rows refuse with `not supported: why`.
+/// naming the referenced variable's type; `unsupported` rows refuse with `not supported: why`,
+/// and so do the `derivatives` rows (`fmi3GetDirectionalDerivative`'s signature, written once).
 /// The function's name in the message is the C name without its `fmi3` prefix.
 #[doc(hidden)]
 #[macro_export]
@@ -433,6 +417,7 @@ macro_rules! fmi3_refusals {
         $M:ty;
         wrong_type { $( $wf:ident($wc:ident, $vr:ident, $nvr:ident $(, $wa:ident: $wt:ty)* $(,)?) => $wanted:literal; )* }
         unsupported { $( $uf:ident($uc:ident $(, $ua:ident: $ut:ty)* $(,)?) => $why:expr; )* }
+        derivatives { $( $df:ident => $dwhy:expr; )* }
     ) => {
         $(
             #[no_mangle]
@@ -452,6 +437,22 @@ macro_rules! fmi3_refusals {
                 $($ua: $ut),*
             ) -> $crate::fmi3::ffi::fmi3Status {
                 $crate::fmi3::abi::unsupported::<$M>($uc, &stringify!($uf)[4..], $why)
+            }
+        )*
+        $(
+            #[no_mangle]
+            pub unsafe extern "C" fn $df(
+                c: $crate::fmi3::ffi::fmi3Instance,
+                _unknowns: *const $crate::fmi3::ffi::fmi3ValueReference,
+                _n_unknowns: usize,
+                _knowns: *const $crate::fmi3::ffi::fmi3ValueReference,
+                _n_knowns: usize,
+                _seed: *const $crate::fmi3::ffi::fmi3Float64,
+                _n_seed: usize,
+                _sensitivity: *mut $crate::fmi3::ffi::fmi3Float64,
+                _n_sensitivity: usize,
+            ) -> $crate::fmi3::ffi::fmi3Status {
+                $crate::fmi3::abi::unsupported::<$M>(c, &stringify!($df)[4..], $dwhy)
             }
         )*
     };
