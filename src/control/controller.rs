@@ -6,16 +6,17 @@
 //! controller is plain data (a waypoint spline is shared, not copied): cloning is the FMU state,
 //! nothing allocates.
 
-use super::compensation::{At, Compensation, Compensator, Hold, Observed};
+use super::compensation::{At, Compensator, Hold, Observed};
 use super::design_model::{DesignModel, FixedWingUav};
-use super::envelope::{Envelope, Saturation};
-use super::law::{integrate_step, Gains, Held, LawOutput, ModelState};
+use super::envelope::Saturation;
+use super::law::{integrate_step, Held, LawOutput, ModelState};
 use super::reference::{Blend, Blended, RefPoint, Reference};
 use super::trajectory::{InputHold, Trajectory};
-use super::{Field, Invalid};
-use crate::airframe::Airframe;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
+
+mod config;
+pub use config::{ControllerConfig, VelocitySource};
 
 /// Airspeed the design model starts at when the measured airspeed is unusable, m/s.
 pub const FALLBACK_AIRSPEED: f64 = crate::airframe::NOMINAL_AIRSPEED;
@@ -47,80 +48,6 @@ pub const VELOCITY_FILTER_TIME_CONSTANT: f64 = 0.5;
 /// steady updraft it helps (w_d = −1 m/s: 20.3 m → 9.8 m).
 pub fn horizontal(wind: &Vector3<f64>) -> Vector3<f64> {
     Vector3::new(wind[0], wind[1], 0.0)
-}
-
-/// Where δ' = ℓ(η' − η̂') gets the UAV's ground velocity η' from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-pub enum VelocitySource {
-    /// The measured ground-velocity input (`velocity.*`).
-    #[default]
-    Input,
-    /// Finite differences of successive sampled positions, low-pass filtered with
-    /// [`VELOCITY_FILTER_TIME_CONSTANT`] (for plants that give no velocity; the velocity input
-    /// is then ignored, also at start).
-    FiniteDifference,
-}
-
-/// Every parameter of the controller.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ControllerConfig {
-    /// k1, k2, k3, ℓ.
-    pub gains: Gains,
-    /// Airframe of the design model (mass, drag polar, stall, thrust limit).
-    pub airframe: Airframe,
-    /// Flight envelope of the design model.
-    pub envelope: Envelope,
-    /// η_d: the paper's orbit of eq. (16) by default, or any other kind.
-    pub trajectory: Trajectory,
-    /// T_b of the initial-offset fade, s (0 = track η_d from the start).
-    pub blend_time: f64,
-    /// Internal RK4 step, s.
-    pub step: f64,
-    /// Source of η' for δ'.
-    pub velocity_source: VelocitySource,
-    /// Link latency and autopilot lags to compensate (docs/autopilot-compensation.md).
-    pub compensation: Compensation,
-}
-
-impl Default for ControllerConfig {
-    fn default() -> Self {
-        Self {
-            gains: Gains::default(),
-            airframe: Airframe::ZAGI,
-            envelope: Envelope::default(),
-            trajectory: Trajectory::default(),
-            blend_time: 60.0,
-            step: DEFAULT_STEP,
-            velocity_source: VelocitySource::Input,
-            compensation: Compensation::default(),
-        }
-    }
-}
-
-impl ControllerConfig {
-    /// Checks every field; the error names the first that is not usable.
-    pub fn validate(&self) -> Result<(), Invalid> {
-        self.gains.validate()?;
-        self.trajectory.validate()?;
-        self.airframe
-            .validate()
-            .map_err(|e| e.map(Field::Airframe))?;
-        self.envelope.validate()?;
-        self.compensation.validate()?;
-        if !(self.blend_time.is_finite() && self.blend_time >= 0.0) {
-            return Err(Invalid::new(
-                Field::BlendTime,
-                format!(" must be >= 0, got {}", self.blend_time),
-            ));
-        }
-        if !(self.step.is_finite() && self.step > 0.0 && self.step <= 1.0) {
-            return Err(Invalid::new(
-                Field::Step,
-                format!(" must be in (0, 1], got {}", self.step),
-            ));
-        }
-        Ok(())
-    }
 }
 
 /// One sample of the UAV as the controller receives it (NED, m, m/s).
@@ -339,7 +266,7 @@ impl TrackingController {
         compensator.sent(&at);
     }
 
-    /// τ, s ([`Compensation::tau`]): h is known once the first [`Self::advance`] tells it (it
+    /// τ, s ([`Compensation::tau`](super::Compensation::tau)): h is known once the first [`Self::advance`] tells it (it
     /// restarts the model then, so that it runs ahead by the whole τ; later steps keep that h).
     pub fn latency(&self) -> f64 {
         self.config.compensation.tau(self.communication_step)
