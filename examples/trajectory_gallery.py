@@ -16,7 +16,7 @@ import tempfile
 import numpy as np
 
 from uav_track import trajectory_curves as curves
-from uav_track.master import Slave, connect_by_name
+from uav_track.master import connect_by_name, fly_generated
 from uav_track.parameter_sets import paper_scenario
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -33,36 +33,8 @@ def fly(start):
 
 
 def fly_input():
-    plant = Slave(os.path.join(FMU, "UavPlant.fmu"), "plant")
-    controller = Slave(os.path.join(FMU, "TrackingController.fmu"), "controller")
-    generator = Slave(os.path.join(FMU, "TrajectoryGenerator.fmu"), "generator")
-    try:
-        links = generator.names("output")
-        measured = [n for n in controller.names("input") if not n.startswith("trajectory.")]
-        commands = [n for n in plant.names("input") if n.startswith("command.")]
-        generator.initialize({}, 0.0, DURATION)
-        plant.initialize(WIND, 0.0, DURATION)
-        controller.instantiate()
-        controller.setup_experiment(0.0, DURATION)
-        controller.set_many({"trajectory.kind": "input"})
-        controller.enter_initialization_mode()
-        controller.set_many({**dict(zip(measured, plant.get_many(measured))), **dict(zip(links, generator.get_many(links)))})
-        controller.exit_initialization_mode()
-        times, eta = [0.0], [plant.get_many(POSITION)]
-        for k in range(round(DURATION / STEP)):
-            t = k * STEP
-            plant.set_many(dict(zip(commands, controller.get_many(commands))))
-            generator.do_step(t, STEP)
-            controller.do_step(t, STEP)
-            plant.set_many(dict(zip(commands, controller.get_many(commands))))
-            plant.do_step(t, STEP)
-            controller.set_many({**dict(zip(measured, plant.get_many(measured))), **dict(zip(links, generator.get_many(links)))})
-            times.append((k + 1) * STEP)
-            eta.append(plant.get_many(POSITION))
-    finally:
-        for s in (plant, controller, generator):
-            s.close()
-    return np.array(times), np.array(eta)
+    return fly_generated(os.path.join(FMU, "UavPlant.fmu"), os.path.join(FMU, "TrackingController.fmu"),
+                         os.path.join(FMU, "TrajectoryGenerator.fmu"), STEP, DURATION, WIND)
 
 
 def main():

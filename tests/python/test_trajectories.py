@@ -16,7 +16,7 @@ import pytest
 from fmpy.fmi1 import FMICallException
 
 from uav_track import trajectory_curves as curves
-from uav_track.master import CoSimulationError, Slave, connect_by_name
+from uav_track.master import CoSimulationError, Slave, connect_by_name, fly_generated
 
 from support import PAPER_WIND as WIND  # scenarios/paper.json
 
@@ -179,37 +179,7 @@ def test_the_input_kind_flies_a_generator_fmu_in_one_master(plant_fmu, controlle
     """TrajectoryGenerator.fmu emits a figure-eight on outputs named like the controller's
     trajectory.* inputs; the three FMUs are stepped by one master loop at 5 Hz."""
     generator_fmu = str(Path(controller_fmu).with_name("TrajectoryGenerator.fmu"))
-    plant, controller, generator = Slave(plant_fmu, "plant"), Slave(controller_fmu, "controller"), Slave(generator_fmu, "generator")
-    try:
-        links = [n for n in generator.names("output")]
-        measured = [n for n in controller.names("input") if not n.startswith("trajectory.")]
-        commands = [n for n in plant.names("input") if n.startswith("command.")]
-        generator.initialize({}, 0.0, DURATION)
-        plant.initialize(WIND, 0.0, DURATION)
-        controller.instantiate()
-        controller.setup_experiment(0.0, DURATION)
-        controller.set_many({"trajectory.kind": "input"})
-        controller.enter_initialization_mode()
-        controller.set_many(dict(zip(measured, plant.get_many(measured))))
-        controller.set_many(dict(zip(links, generator.get_many(links))))
-        controller.exit_initialization_mode()
-        plant.set_many(dict(zip(commands, controller.get_many(commands))))
-        t, times, eta = 0.0, [0.0], [plant.get_many(["position.north", "position.east", "position.down"])]
-        n = round(DURATION / STEP)
-        for k in range(n):
-            generator.do_step(t, STEP)
-            controller.do_step(t, STEP)
-            plant.set_many(dict(zip(commands, controller.get_many(commands))))
-            plant.do_step(t, STEP)
-            t = (k + 1) * STEP
-            controller.set_many(dict(zip(measured, plant.get_many(measured))))
-            controller.set_many(dict(zip(links, generator.get_many(links))))
-            times.append(t)
-            eta.append(plant.get_many(["position.north", "position.east", "position.down"]))
-    finally:
-        for s in (plant, controller, generator):
-            s.close()
-    times, eta = np.array(times), np.array(eta)
+    times, eta = fly_generated(plant_fmu, controller_fmu, generator_fmu, STEP, DURATION, WIND)
     truth = curves.figure_eight(times, amplitude=0.0)
     d = np.linalg.norm(eta - truth, axis=1)[times >= CONVERGED].max()
     figures("input (TrajectoryGenerator figure-eight): max |eta - eta_d| 170-300 s (m)", d)

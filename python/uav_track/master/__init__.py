@@ -43,6 +43,7 @@ from uav_track.master.connect import (
     Connection,
     _connections,
     connect_by_name,
+    fly_generated,
 )
 from uav_track.master.fmi3 import StepResult
 from uav_track.master.log import STATUS_NAMES, LogMessage, _sinks
@@ -58,6 +59,7 @@ __all__ = [
     "CoSimulationResult",
     "CoSimulationError",
     "connect_by_name",
+    "fly_generated",
     "inclined_orbit",
     "wind_vector",
     "CONNECTED_PREFIXES",

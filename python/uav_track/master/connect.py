@@ -233,3 +233,45 @@ def connect_by_name(
             plant.free()
         if owned[1]:
             controller.free()
+
+
+def fly_generated(plant_fmu: str, controller_fmu: str, generator_fmu: str, step: float, duration: float,
+                  plant_start: Mapping[str, Any] | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The controller's ``input`` trajectory kind flown: a trajectory generator FMU (outputs named
+    like the controller's ``trajectory.*`` inputs), the controller and the plant in one master
+    loop, Gauss-Seidel (generator, controller, then the plant with the controller's commands).
+    Returns the times and the plant's positions (north, east, down) at them."""
+    position = ["position.north", "position.east", "position.down"]
+    plant, controller = Slave(plant_fmu, "plant"), Slave(controller_fmu, "controller")
+    generator = Slave(generator_fmu, "generator")
+    try:
+        links = generator.names("output")
+        measured = [n for n in controller.names("input") if not n.startswith("trajectory.")]
+        commands = [n for n in plant.names("input") if n.startswith(COMMAND_PREFIX)]
+
+        def feed_controller():
+            controller.set_many(dict(zip(measured, plant.get_many(measured))))
+            controller.set_many(dict(zip(links, generator.get_many(links))))
+
+        generator.initialize({}, 0.0, duration)
+        plant.initialize(dict(plant_start or {}), 0.0, duration)
+        controller.instantiate()
+        controller.setup_experiment(0.0, duration)
+        controller.set_many({"trajectory.kind": "input"})
+        controller.enter_initialization_mode()
+        feed_controller()
+        controller.exit_initialization_mode()
+        times, eta = [0.0], [plant.get_many(position)]
+        for k in range(round(duration / step)):
+            t = k * step
+            generator.do_step(t, step)
+            controller.do_step(t, step)
+            plant.set_many(dict(zip(commands, controller.get_many(commands))))
+            plant.do_step(t, step)
+            feed_controller()
+            times.append((k + 1) * step)
+            eta.append(plant.get_many(position))
+    finally:
+        for s in (plant, controller, generator):
+            s.close()
+    return np.array(times), np.array(eta)
