@@ -3,12 +3,14 @@
 //! it an unknown value reference; it is read with `fmi3GetFloat64` only, never set, and depends
 //! on nothing. (The packaged units are driven the same way by tests/python/hostile/cases_fmi3.py.)
 
-use std::cell::RefCell;
-use std::ffi::{c_char, c_void, CStr, CString};
-use std::ptr;
+mod support;
 
-use uav_track_fmu::fmi3::abi::{self, time_reference, Values};
+use std::cell::RefCell;
+use std::ffi::{c_char, c_void, CStr};
+
+use uav_track_fmu::fmi3::abi;
 use uav_track_fmu::fmi3::ffi::fmi3Instance;
+use uav_track_fmu::fmi3::values::{self, time_reference, Values};
 use uav_track_fmu::fmu::{Kind, Model, Status};
 use uav_track_fmu::models::UavPlantFmu;
 
@@ -32,32 +34,18 @@ fn last_message() -> String {
     MESSAGES.with(|m| m.borrow().last().cloned().unwrap_or_default())
 }
 
-fn initialized() -> fmi3Instance {
-    let name = CString::new("plant").unwrap();
-    let token = CString::new(M::guid()).unwrap();
-    unsafe {
-        let c = abi::instantiate_co_simulation::<M>(
-            name.as_ptr(),
-            token.as_ptr(),
-            ptr::null(),
-            false,
-            false,
-            false,
-            false,
-            ptr::null(),
-            0,
-            ptr::null_mut(),
-            Some(log),
-            None,
-        );
-        assert!(!c.is_null());
-        assert_eq!(
-            abi::enter_initialization_mode::<M>(c, false, 0.0, 0.0, false, 0.0),
-            Status::OK
-        );
-        assert_eq!(abi::exit_initialization_mode::<M>(c), Status::OK);
-        c
+/// The arguments of a call on the one value reference `vr`.
+fn single<P>(vr: &[u32; 1], values: P) -> Values<P> {
+    Values {
+        vr: vr.as_ptr(),
+        nvr: 1,
+        values,
+        n_values: 1,
     }
+}
+
+fn initialized() -> fmi3Instance {
+    support::fmi3_initialized::<M>("plant", Some(log))
 }
 
 #[test]
@@ -68,26 +56,16 @@ fn time_is_read_as_float64_and_named_in_every_refusal() {
     unsafe {
         let c = initialized();
         let mut t = [f64::NAN];
-        let read = Values {
-            vr: vr.as_ptr(),
-            nvr: 1,
-            values: t.as_mut_ptr(),
-            n_values: 1,
-        };
+        let read = single(&vr, t.as_mut_ptr());
         assert_eq!(
-            abi::get_values::<M, f64>(c, "GetFloat64", Kind::Float64, read, |x| x),
+            values::get_values::<M, f64>(c, "GetFloat64", read, Kind::Float64, |x| x),
             Status::OK
         );
         assert_eq!(t[0], 0.0);
 
         let mut i = [0i32];
-        let read = Values {
-            vr: vr.as_ptr(),
-            nvr: 1,
-            values: i.as_mut_ptr(),
-            n_values: 1,
-        };
-        let s = abi::get_values::<M, i32>(c, "GetInt32", Kind::Int32, read, |x| x as i32);
+        let read = single(&vr, i.as_mut_ptr());
+        let s = values::get_values::<M, i32>(c, "GetInt32", read, Kind::Int32, |x| x as i32);
         assert_eq!(s, Status::Error);
         assert_eq!(
             last_message(),
@@ -96,19 +74,14 @@ fn time_is_read_as_float64_and_named_in_every_refusal() {
         abi::reset::<M>(c);
 
         let one = [1.0];
-        let write = Values {
-            vr: vr.as_ptr(),
-            nvr: 1,
-            values: one.as_ptr(),
-            n_values: 1,
-        };
-        let s = abi::set_values::<M, f64>(c, "SetFloat64", Kind::Float64, write, |x| x);
+        let write = single(&vr, one.as_ptr());
+        let s = values::set_values::<M, f64>(c, "SetFloat64", write, Kind::Float64, |x| x);
         assert_eq!(s, Status::Error);
         assert!(last_message().contains(&format!(
             "valueReference {time} (time) is the independent variable"
         )));
 
-        let s = abi::wrong_type::<M>(c, "GetFloat32", "Float32", vr.as_ptr(), 1);
+        let s = values::wrong_type::<M>(c, "GetFloat32", "Float32", vr.as_ptr(), 1);
         assert_eq!(s, Status::Error);
         assert!(last_message().ends_with(&format!(
             "valueReference {time} (time) is of type Float64, not Float32"
@@ -133,13 +106,8 @@ fn an_unknown_reference_is_counted_as_the_fmi3_description_lists_the_variables()
     unsafe {
         let c = initialized();
         let mut x = [0.0];
-        let read = Values {
-            vr: vr.as_ptr(),
-            nvr: 1,
-            values: x.as_mut_ptr(),
-            n_values: 1,
-        };
-        let s = abi::get_values::<M, f64>(c, "GetFloat64", Kind::Float64, read, |x| x);
+        let read = single(&vr, x.as_mut_ptr());
+        let s = values::get_values::<M, f64>(c, "GetFloat64", read, Kind::Float64, |x| x);
         assert_eq!(s, Status::Error);
         assert_eq!(
             last_message(),
@@ -151,7 +119,7 @@ fn an_unknown_reference_is_counted_as_the_fmi3_description_lists_the_variables()
         );
         abi::free_instance::<M>(c);
         let c = initialized();
-        let s = abi::wrong_type::<M>(c, "GetFloat32", "Float32", vr.as_ptr(), 1);
+        let s = values::wrong_type::<M>(c, "GetFloat32", "Float32", vr.as_ptr(), 1);
         assert_eq!(s, Status::Error);
         assert!(last_message().contains(&format!("UavPlant has {listed} variables")));
         let mut n = 0usize;

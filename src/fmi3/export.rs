@@ -122,165 +122,17 @@ macro_rules! export_fmi3 {
                     stop_time,
                 )
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3ExitInitializationMode(c: fmi3Instance) -> fmi3Status {
-                abi::exit_initialization_mode::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3Terminate(c: fmi3Instance) -> fmi3Status {
-                abi::terminate::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3Reset(c: fmi3Instance) -> fmi3Status {
-                abi::reset::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetFloat64(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                values: *mut fmi3Float64,
-                n_values: usize,
-            ) -> fmi3Status {
-                abi::get_values::<M, _>(
-                    c,
-                    "GetFloat64",
-                    Kind::Float64,
-                    abi::Values {
-                        vr,
-                        nvr,
-                        values,
-                        n_values,
-                    },
-                    |x| x,
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetFloat64(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                values: *const fmi3Float64,
-                n_values: usize,
-            ) -> fmi3Status {
-                abi::set_values::<M, _>(
-                    c,
-                    "SetFloat64",
-                    Kind::Float64,
-                    abi::Values {
-                        vr,
-                        nvr,
-                        values,
-                        n_values,
-                    },
-                    |x: fmi3Float64| x,
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetInt32(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                values: *mut fmi3Int32,
-                n_values: usize,
-            ) -> fmi3Status {
-                abi::get_values::<M, _>(
-                    c,
-                    "GetInt32",
-                    Kind::Int32,
-                    abi::Values {
-                        vr,
-                        nvr,
-                        values,
-                        n_values,
-                    },
-                    |x| x as fmi3Int32,
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetInt32(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                values: *const fmi3Int32,
-                n_values: usize,
-            ) -> fmi3Status {
-                abi::set_values::<M, _>(
-                    c,
-                    "SetInt32",
-                    Kind::Int32,
-                    abi::Values {
-                        vr,
-                        nvr,
-                        values,
-                        n_values,
-                    },
-                    |x: fmi3Int32| x as f64,
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetBoolean(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                values: *mut fmi3Boolean,
-                n_values: usize,
-            ) -> fmi3Status {
-                abi::get_values::<M, _>(
-                    c,
-                    "GetBoolean",
-                    Kind::Boolean,
-                    abi::Values {
-                        vr,
-                        nvr,
-                        values,
-                        n_values,
-                    },
-                    |x| x != 0.0,
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetBoolean(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
+            $crate::fmi3_values! {
+                fmi3GetFloat64(*mut fmi3Float64) => get_values::<M, _>(Kind::Float64, |x| x);
+                fmi3GetInt32(*mut fmi3Int32) => get_values::<M, _>(Kind::Int32, |x| x as fmi3Int32);
+                fmi3GetBoolean(*mut fmi3Boolean) => get_values::<M, _>(Kind::Boolean, |x| x != 0.0);
+                fmi3GetString(*mut fmi3String) => get_strings::<M>();
+                fmi3SetFloat64(*const fmi3Float64) => set_values::<M, _>(Kind::Float64, |x: fmi3Float64| x);
+                fmi3SetInt32(*const fmi3Int32) => set_values::<M, _>(Kind::Int32, |x: fmi3Int32| x as f64);
                 // Read as bytes: a C `bool` array from a careless master may hold 2 or 255,
                 // which a Rust `bool` must never (any nonzero byte is true, as in C).
-                values: *const u8,
-                n_values: usize,
-            ) -> fmi3Status {
-                abi::set_values::<M, _>(
-                    c,
-                    "SetBoolean",
-                    Kind::Boolean,
-                    abi::Values {
-                        vr,
-                        nvr,
-                        values,
-                        n_values,
-                    },
-                    |x: u8| if x != 0 { 1.0 } else { 0.0 },
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetString(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                values: *mut fmi3String,
-                n_values: usize,
-            ) -> fmi3Status {
-                abi::get_strings::<M>(c, vr, nvr, values, n_values)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetString(
-                c: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                values: *const fmi3String,
-                n_values: usize,
-            ) -> fmi3Status {
-                abi::set_strings::<M>(c, vr, nvr, values, n_values)
+                fmi3SetBoolean(*const u8) => set_values::<M, _>(Kind::Boolean, |x: u8| if x != 0 { 1.0 } else { 0.0 });
+                fmi3SetString(*const fmi3String) => set_strings::<M>();
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
@@ -379,6 +231,13 @@ macro_rules! export_fmi3 {
                     last_successful_time,
                 )
             }
+            // The calls that take the instance alone.
+            $crate::fmi_instance_calls! {
+                fmi3Instance => fmi3Status;
+                fmi3ExitInitializationMode => exit_initialization_mode;
+                fmi3Terminate => terminate;
+                fmi3Reset => reset;
+            }
             $crate::fmi3_refusals! {
                 M;
                 // Types this FMU does not declare: refused naming the variable's type.
@@ -417,28 +276,6 @@ macro_rules! export_fmi3 {
                 // Interface types and modes it does not provide: refused naming why.
                 unsupported {
                 fmi3EnterEventMode(c) => NO_EVENTS;
-                fmi3GetDirectionalDerivative(
-                    c,
-                    _unknowns: *const fmi3ValueReference,
-                    _n_unknowns: usize,
-                    _knowns: *const fmi3ValueReference,
-                    _n_knowns: usize,
-                    _seed: *const fmi3Float64,
-                    _n_seed: usize,
-                    _sensitivity: *mut fmi3Float64,
-                    _n_sensitivity: usize,
-                ) => "providesDirectionalDerivatives=\"false\"";
-                fmi3GetAdjointDerivative(
-                    c,
-                    _unknowns: *const fmi3ValueReference,
-                    _n_unknowns: usize,
-                    _knowns: *const fmi3ValueReference,
-                    _n_knowns: usize,
-                    _seed: *const fmi3Float64,
-                    _n_seed: usize,
-                    _sensitivity: *mut fmi3Float64,
-                    _n_sensitivity: usize,
-                ) => "providesAdjointDerivatives=\"false\"";
                 fmi3EnterConfigurationMode(c) => "this FMU has no structural parameters";
                 fmi3ExitConfigurationMode(c) => "this FMU has no structural parameters";
                 fmi3GetIntervalDecimal(
@@ -557,6 +394,11 @@ macro_rules! export_fmi3 {
                     _activation_time: fmi3Float64,
                 ) => "Scheduled Execution is not provided";
                 }
+                // The two derivatives, of one signature.
+                derivatives {
+                fmi3GetDirectionalDerivative => "providesDirectionalDerivatives=\"false\"";
+                fmi3GetAdjointDerivative => "providesAdjointDerivatives=\"false\"";
+                }
             }
         }
     };
@@ -565,7 +407,8 @@ macro_rules! export_fmi3 {
 /// The refusals of [`export_fmi3!`](crate::export_fmi3) as one table: each row is a C signature
 /// and what the function answers. `wrong_type` rows (`fmi3Get<T>`/`fmi3Set<T>` of a type no
 /// variable has) take the instance, the value references and their count first and refuse
-/// naming the referenced variable's type; `unsupported` rows refuse with `not supported: why`.
+/// naming the referenced variable's type; `unsupported` rows refuse with `not supported: why`,
+/// and so do the `derivatives` rows (`fmi3GetDirectionalDerivative`'s signature, written once).
 /// The function's name in the message is the C name without its `fmi3` prefix.
 #[doc(hidden)]
 #[macro_export]
@@ -574,6 +417,7 @@ macro_rules! fmi3_refusals {
         $M:ty;
         wrong_type { $( $wf:ident($wc:ident, $vr:ident, $nvr:ident $(, $wa:ident: $wt:ty)* $(,)?) => $wanted:literal; )* }
         unsupported { $( $uf:ident($uc:ident $(, $ua:ident: $ut:ty)* $(,)?) => $why:expr; )* }
+        derivatives { $( $df:ident => $dwhy:expr; )* }
     ) => {
         $(
             #[no_mangle]
@@ -583,7 +427,7 @@ macro_rules! fmi3_refusals {
                 $nvr: usize,
                 $($wa: $wt),*
             ) -> $crate::fmi3::ffi::fmi3Status {
-                $crate::fmi3::abi::wrong_type::<$M>($wc, &stringify!($wf)[4..], $wanted, $vr, $nvr)
+                $crate::fmi3::values::wrong_type::<$M>($wc, &stringify!($wf)[4..], $wanted, $vr, $nvr)
             }
         )*
         $(
@@ -593,6 +437,46 @@ macro_rules! fmi3_refusals {
                 $($ua: $ut),*
             ) -> $crate::fmi3::ffi::fmi3Status {
                 $crate::fmi3::abi::unsupported::<$M>($uc, &stringify!($uf)[4..], $why)
+            }
+        )*
+        $(
+            #[no_mangle]
+            pub unsafe extern "C" fn $df(
+                c: $crate::fmi3::ffi::fmi3Instance,
+                _unknowns: *const $crate::fmi3::ffi::fmi3ValueReference,
+                _n_unknowns: usize,
+                _knowns: *const $crate::fmi3::ffi::fmi3ValueReference,
+                _n_knowns: usize,
+                _seed: *const $crate::fmi3::ffi::fmi3Float64,
+                _n_seed: usize,
+                _sensitivity: *mut $crate::fmi3::ffi::fmi3Float64,
+                _n_sensitivity: usize,
+            ) -> $crate::fmi3::ffi::fmi3Status {
+                $crate::fmi3::abi::unsupported::<$M>(c, &stringify!($df)[4..], $dwhy)
+            }
+        )*
+    };
+}
+
+/// The value calls of [`export_fmi3!`](crate::export_fmi3) as one table: each row is
+/// `fmi3Get<T>(values pointer) => function of fmi3::values::<generics>(arguments after the
+/// call's name and its arrays)`, expanded to the C signature `(instance, valueReferences,
+/// nValueReferences, values, nValues)`.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! fmi3_values {
+    ($( $f:ident($p:ty) => $body:ident::<$($g:ty),*>($($extra:expr),*); )*) => {
+        $(
+            #[no_mangle]
+            pub unsafe extern "C" fn $f(
+                c: $crate::fmi3::ffi::fmi3Instance,
+                vr: *const $crate::fmi3::ffi::fmi3ValueReference,
+                nvr: usize,
+                values: $p,
+                n_values: usize,
+            ) -> $crate::fmi3::ffi::fmi3Status {
+                let args = $crate::fmi3::values::Values { vr, nvr, values, n_values };
+                $crate::fmi3::values::$body::<$($g),*>(c, &stringify!($f)[4..], args $(, $extra)*)
             }
         )*
     };
