@@ -234,4 +234,28 @@ mod tests {
             Some(Field::AirspeedToAltitudeDamping)
         );
     }
+
+    /// A step that is not a finite positive length — none, backwards, unbounded, NaN — flies
+    /// nothing: the state is left bit for bit (it is not run backwards, or to NaN), and the
+    /// next real step goes on from it.
+    #[test]
+    fn a_step_of_no_finite_positive_length_leaves_the_state_as_it_was() {
+        // A state partway through the answer to a step from 0.1 to 50 m/s.
+        let mut state = CrossState::at_rest(&COUPLING, 0.1);
+        state.advance(&COUPLING, 50.0, 7.0);
+        assert!(state.correction(&COUPLING).abs() > 1.0);
+        for dt in [
+            0.0,
+            -0.0,
+            -0.2,
+            -1e3,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NAN,
+        ] {
+            let mut s = state;
+            s.advance(&COUPLING, 50.0, dt);
+            assert_eq!(s, state, "dt = {dt}");
+        }
+    }
 }

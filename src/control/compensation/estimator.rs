@@ -791,4 +791,57 @@ mod tests {
             assert_eq!(e.estimate[0], 0.0);
         }
     }
+
+    /// A flown estimator is consistent (with the unused channels' times of use at 0, and before
+    /// any observation); each single number that flying could not have made — a non-finite
+    /// remembered observation, flown time, time of use or sum, a negative time of use, an
+    /// estimate outside [0, MAX_TIME_CONSTANT] — makes it inconsistent (a restored FMU state).
+    #[test]
+    fn an_estimator_that_flying_could_not_have_made_is_inconsistent() {
+        let flown = after_a_ramp();
+        assert!(flown.is_consistent());
+        assert!(flown.used_for[0] > 0.0 && flown.used_for[1] == 0.0);
+        assert!(LagEstimator::new(&Vector3::new(0.0, MAX_TIME_CONSTANT, 1.0)).is_consistent());
+        type Fault = fn(&mut LagEstimator, f64);
+        fn previous(e: &mut LagEstimator) -> &mut Observed {
+            e.previous.as_mut().unwrap()
+        }
+        let faults: [(&str, Fault); 15] = [
+            ("previous time", |e, x| previous(e).time = x),
+            ("previous airspeed", |e, x| previous(e).airspeed = x),
+            ("previous course", |e, x| previous(e).course = x),
+            ("previous heading", |e, x| previous(e).heading = x),
+            ("previous altitude", |e, x| previous(e).altitude = x),
+            ("flown", |e, x| e.flown = x),
+            ("used_for", |e, x| e.used_for[2] = x),
+            ("sxy", |e, x| e.sxy[1] = x),
+            ("syy", |e, x| e.syy[2] = x),
+            ("sxx", |e, x| e.sxx[0] = x),
+            ("sxz", |e, x| e.sxz[1] = x),
+            ("syz", |e, x| e.syz[2] = x),
+            ("szz", |e, x| e.szz[0] = x),
+            ("weight", |e, x| e.weight[1] = x),
+            ("estimate", |e, x| e.estimate[1] = x),
+        ];
+        for (what, fault) in faults {
+            for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                let mut e = flown;
+                fault(&mut e, x);
+                assert!(!e.is_consistent(), "{what} = {x}: taken as consistent");
+            }
+        }
+        for (what, fault, x) in [
+            ("a negative time of use", faults[6].1, -1e-9),
+            ("a negative estimate", faults[14].1, -1e-9),
+            (
+                "an estimate beyond the clip",
+                faults[14].1,
+                MAX_TIME_CONSTANT + 1e-9,
+            ),
+        ] {
+            let mut e = flown;
+            fault(&mut e, x);
+            assert!(!e.is_consistent(), "{what}: taken as consistent");
+        }
+    }
 }

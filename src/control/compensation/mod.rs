@@ -515,4 +515,93 @@ mod tests {
             .n()
             .contains("autopilot.altitudeTimeConstant"));
     }
+
+    /// Flies a compensator told `config` for 10 s of 0.2 s steps on the paper's orbit (the
+    /// design model on the reference, the aircraft on the model, a 3 m/s wind), calling it as
+    /// the controller does.
+    fn flown(config: &Compensation) -> Compensator {
+        use crate::airframe::Airframe;
+        use crate::control::{Envelope, InclinedOrbit};
+        let orbit = InclinedOrbit::default();
+        let (gains, wind) = (Gains::default(), Vector3::new(0.0, 3.0, 0.0));
+        // The design model and the held measurement at t, both on the orbit.
+        let on_orbit = |t: f64| {
+            let r = orbit.at(t);
+            let air = r.velocity - wind;
+            let v = air.norm();
+            let state = ModelState {
+                position: r.position,
+                xi: Vector3::new(v, (-air[2] / v).asin(), air[1].atan2(air[0])),
+                phi: 0.0,
+            };
+            let held = Held {
+                time: t,
+                position: r.position,
+                velocity: r.velocity,
+                wind,
+                delayed_model: None,
+            };
+            (state, held)
+        };
+        fn at<'a>(
+            config: &'a Compensation,
+            gains: &'a Gains,
+            time: f64,
+            (state, held): &'a (ModelState, Held),
+        ) -> At<'a, InclinedOrbit> {
+            At {
+                config,
+                model: FixedWingUav::new(Airframe::ZAGI, Envelope::default()),
+                gains,
+                time,
+                latency: config.tau(0.2),
+                state,
+                held,
+                reference: InclinedOrbit::default(),
+            }
+        }
+        let observed = |h: &Held| Observed::new(h.time, &h.position, &h.velocity, &wind);
+        let mut c = Compensator::default();
+        let mut now = on_orbit(0.0);
+        c.start(
+            &at(config, &gains, 0.0, &now),
+            observed(&now.1),
+            now.1.velocity,
+        );
+        for k in 1..=50 {
+            let t = k as f64 * 0.2;
+            let next = on_orbit(t);
+            c.measured(&at(config, &gains, t - 0.2, &now), t, || observed(&next.1));
+            now = next;
+            c.sent(&at(config, &gains, t, &now));
+        }
+        c
+    }
+
+    /// Everything the compensator keeps is unused at the defaults, and told a coupling C(s) of
+    /// gain 0 (none, whatever its frequency and damping): flown, it is still the default one —
+    /// no history, no fit, no integral, C(s) at rest, no warning.
+    #[test]
+    fn at_the_defaults_the_compensator_keeps_nothing() {
+        assert_eq!(flown(&Compensation::default()), Compensator::default());
+        let zero_gain = Compensation {
+            airspeed_to_altitude: CrossCoupling {
+                gain: 0.0,
+                frequency: 0.2,
+                damping: 0.3,
+            },
+            ..Compensation::default()
+        };
+        assert_eq!(flown(&zero_gain), Compensator::default());
+        // Told a gain, C(s) runs.
+        let coupled = Compensation {
+            airspeed_to_altitude: CrossCoupling {
+                gain: 5.0,
+                ..zero_gain.airspeed_to_altitude
+            },
+            ..zero_gain
+        };
+        let c = flown(&coupled);
+        assert!(c.cross != CrossState::default() && c.cross.is_finite());
+    }
 }
