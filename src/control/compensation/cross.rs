@@ -258,4 +258,21 @@ mod tests {
             assert_eq!(s, state, "dt = {dt}");
         }
     }
+
+    /// A state that flying finite commands makes is finite; one with a non-finite y or y′ (a
+    /// corrupted FMU state) is not, and the controller refuses it.
+    #[test]
+    fn a_state_with_a_non_finite_component_is_not_finite() {
+        let mut state = CrossState::at_rest(&COUPLING, 45.0);
+        assert!(state.is_finite());
+        state.advance(&COUPLING, 47.0, 3.0);
+        assert!(state.is_finite() && state.x[1] != 0.0);
+        for i in 0..2 {
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                let mut s = state;
+                s.x[i] = bad;
+                assert!(!s.is_finite(), "x[{i}] = {bad}");
+            }
+        }
+    }
 }
