@@ -844,4 +844,80 @@ mod tests {
             assert!(!e.is_consistent(), "{what}: taken as consistent");
         }
     }
+
+    /// Each fit's T̂ and confidence T̂/se(T̂), from the exponentially forgotten sums, against
+    /// the same computed directly from the steps' lags x, measured rates r and model rates z
+    /// (weights e^{−(t_N − t_k)/memory}): instrumental T̂ = Σxz/Σrz with se² = Σ(x − T̂r)²/(n − 1)
+    /// · Σz²/(Σrz)², model rate T̂ = Σxz/Σz² with se² = Σ(x − T̂z)²/(n − 1)/Σz², least squares
+    /// T̂ = Σxr/Σr² with se² = Σ(x − T̂r)²/(n − 1)/Σr², n = Σ weights. The airspeed swings, the
+    /// command lags it by ≈ 2.1 s plus an irregular error, and the model's rate is not the
+    /// measured one, so the three fits and their residuals all differ.
+    #[test]
+    fn each_fit_and_its_confidence_are_those_of_its_weighted_residuals() {
+        let (dt, steps) = (0.2, 150);
+        let airspeed = |k: usize| 15.0 + 0.5 * (0.3 * k as f64).sin() + 0.01 * k as f64;
+        let lag = |k: usize, r: f64| 2.1 * r + 0.3 * (1.7 * k as f64).sin();
+        let model_rate = |k: usize, r: f64| 0.8 * r + 0.2 * (0.9 * k as f64).cos();
+        for how in [
+            LagFit::Instrumental,
+            LagFit::ModelRate,
+            LagFit::LeastSquares,
+        ] {
+            let mut est = LagEstimator::new(&Vector3::zeros());
+            est.restart(flying_north(0.0, airspeed(0)));
+            let mut steps_taken = Vec::new();
+            for k in 1..=steps {
+                let now = flying_north(k as f64 * dt, airspeed(k));
+                let before = flying_north((k - 1) as f64 * dt, airspeed(k - 1));
+                let r = (now.airspeed - before.airspeed) / dt;
+                let mean = 0.5 * (now.airspeed + before.airspeed);
+                let (x, z) = (lag(k, r), model_rate(k, r));
+                est.update(
+                    now,
+                    &Vector3::new(mean + x, 0.0, 100.0),
+                    &Vector3::new(z, 0.0, 0.0),
+                    None,
+                    how,
+                );
+                steps_taken.push((k, x, r, z));
+            }
+            let forget = (-dt / ESTIMATOR_MEMORY).exp();
+            let w = |k: usize| forget.powi((steps - k) as i32);
+            let sum = |f: &dyn Fn(f64, f64, f64) -> f64| -> f64 {
+                steps_taken
+                    .iter()
+                    .map(|&(k, x, r, z)| w(k) * f(x, r, z))
+                    .sum()
+            };
+            let n = sum(&|_, _, _| 1.0);
+            let (t, se2) = match how {
+                LagFit::Instrumental => {
+                    let t = sum(&|x, _, z| x * z) / sum(&|_, r, z| r * z);
+                    let res = sum(&|x, r, _| (x - t * r).powi(2));
+                    let rz = sum(&|_, r, z| r * z);
+                    (t, res / (n - 1.0) * sum(&|_, _, z| z * z) / (rz * rz))
+                }
+                LagFit::ModelRate => {
+                    let t = sum(&|x, _, z| x * z) / sum(&|_, _, z| z * z);
+                    let res = sum(&|x, _, z| (x - t * z).powi(2));
+                    (t, res / (n - 1.0) / sum(&|_, _, z| z * z))
+                }
+                _ => {
+                    let t = sum(&|x, r, _| x * r) / sum(&|_, r, _| r * r);
+                    let res = sum(&|x, r, _| (x - t * r).powi(2));
+                    (t, res / (n - 1.0) / sum(&|_, r, _| r * r))
+                }
+            };
+            let (fit, confidence) = est.fit(0, how);
+            assert_relative_eq!(fit, t, max_relative = 1e-9);
+            assert_relative_eq!(confidence, t.abs() / se2.sqrt(), max_relative = 1e-6);
+            // An informative case: a lag well inside the clip, told apart from 0, and used.
+            assert!(fit > 1.0 && fit < 4.0, "{how:?}: {fit}");
+            assert!(
+                confidence > ESTIMATOR_MIN_CONFIDENCE,
+                "{how:?}: {confidence}"
+            );
+            assert_eq!(est.estimate[0], fit, "{how:?}");
+        }
+    }
 }
