@@ -412,4 +412,59 @@ mod tests {
             }
         }
     }
+
+    /// The controller at `time`, told `config`, with the design model in state `x` and the
+    /// measurement held since `held_time` in the wind `wind` (on the paper's orbit).
+    fn at<'a>(
+        config: &'a super::super::Compensation,
+        gains: &'a crate::control::Gains,
+        (time, held_time): (f64, f64),
+        x: &'a ModelState,
+        held: &'a mut crate::control::Held,
+        wind: Vector3<f64>,
+    ) -> At<'a, crate::control::InclinedOrbit> {
+        use crate::airframe::Airframe;
+        *held = crate::control::Held {
+            time: held_time,
+            position: x.position,
+            velocity: crate::control::FixedWingUav::new(Airframe::ZAGI, Envelope::default())
+                .f1(&x.xi)
+                + wind,
+            wind,
+            delayed_model: None,
+        };
+        At {
+            config,
+            model: crate::control::FixedWingUav::new(Airframe::ZAGI, Envelope::default()),
+            gains,
+            time,
+            latency: 0.0,
+            state: x,
+            held,
+            reference: crate::control::InclinedOrbit::default(),
+        }
+    }
+
+    /// Without a hold the unled commands are the design model's airspeed V̂_a, the course of its
+    /// ground velocity f1(ξ̂) + w (climbing or sinking, in a wind across both axes) and its
+    /// altitude −p̂_d.
+    #[test]
+    fn the_unled_commands_are_the_models_airspeed_ground_course_and_altitude() {
+        let (config, gains) = (super::super::Compensation::default(), Default::default());
+        let mut held = Default::default();
+        let wind = Vector3::new(-4.0, 3.0, 0.5);
+        for (gamma, psi) in [(-0.2, 0.3), (0.15, 2.5), (0.3, -2.0), (-0.1, -0.7)] {
+            let x = ModelState {
+                position: Vector3::new(10.0, -20.0, -130.0),
+                xi: Vector3::new(17.0, gamma, psi),
+                phi: 0.1,
+            };
+            let at = at(&config, &gains, (5.0, 4.8), &x, &mut held, wind);
+            let ground = at.model.f1(&x.xi) + wind;
+            let got = at.plain_commands(&at.law());
+            assert_eq!(got[0], 17.0);
+            assert_relative_eq!(got[1], ground[1].atan2(ground[0]), epsilon = 1e-12);
+            assert_eq!(got[2], 130.0);
+        }
+    }
 }
