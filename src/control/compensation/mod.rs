@@ -516,51 +516,59 @@ mod tests {
             .contains("autopilot.altitudeTimeConstant"));
     }
 
-    /// Flies a compensator told `config` for 10 s of 0.2 s steps on the paper's orbit (the
-    /// design model on the reference, the aircraft on the model, a 3 m/s wind), calling it as
-    /// the controller does.
-    fn flown(config: &Compensation) -> Compensator {
-        use crate::airframe::Airframe;
-        use crate::control::{Envelope, InclinedOrbit};
-        let orbit = InclinedOrbit::default();
-        let (gains, wind) = (Gains::default(), Vector3::new(0.0, 3.0, 0.0));
-        // The design model and the held measurement at t, both on the orbit.
-        let on_orbit = |t: f64| {
-            let r = orbit.at(t);
-            let air = r.velocity - wind;
-            let v = air.norm();
-            let state = ModelState {
-                position: r.position,
-                xi: Vector3::new(v, (-air[2] / v).asin(), air[1].atan2(air[0])),
-                phi: 0.0,
-            };
-            let held = Held {
-                time: t,
-                position: r.position,
-                velocity: r.velocity,
-                wind,
-                delayed_model: None,
-            };
-            (state, held)
+    /// The design model and the held measurement at `t`, both on the paper's orbit in a 3 m/s
+    /// wind.
+    fn on_orbit(t: f64) -> (ModelState, Held) {
+        let r = crate::control::InclinedOrbit::default().at(t);
+        let wind = Vector3::new(0.0, 3.0, 0.0);
+        let air = r.velocity - wind;
+        let v = air.norm();
+        let state = ModelState {
+            position: r.position,
+            xi: Vector3::new(v, (-air[2] / v).asin(), air[1].atan2(air[0])),
+            phi: 0.0,
         };
-        fn at<'a>(
-            config: &'a Compensation,
-            gains: &'a Gains,
-            time: f64,
-            (state, held): &'a (ModelState, Held),
-        ) -> At<'a, InclinedOrbit> {
-            At {
-                config,
-                model: FixedWingUav::new(Airframe::ZAGI, Envelope::default()),
-                gains,
-                time,
-                latency: config.tau(0.2),
-                state,
-                held,
-                reference: InclinedOrbit::default(),
-            }
+        let held = Held {
+            time: t,
+            position: r.position,
+            velocity: r.velocity,
+            wind,
+            delayed_model: None,
+        };
+        (state, held)
+    }
+
+    /// The controller at `time` told `config`, with the model and measurement `now`.
+    fn at<'a>(
+        config: &'a Compensation,
+        gains: &'a Gains,
+        time: f64,
+        (state, held): &'a (ModelState, Held),
+    ) -> At<'a, crate::control::InclinedOrbit> {
+        At {
+            config,
+            model: FixedWingUav::new(
+                crate::airframe::Airframe::ZAGI,
+                crate::control::Envelope::default(),
+            ),
+            gains,
+            time,
+            latency: config.tau(0.2),
+            state,
+            held,
+            reference: crate::control::InclinedOrbit::default(),
         }
-        let observed = |h: &Held| Observed::new(h.time, &h.position, &h.velocity, &wind);
+    }
+
+    fn observed(h: &Held) -> Observed {
+        Observed::new(h.time, &h.position, &h.velocity, &h.wind)
+    }
+
+    /// Flies a compensator told `config` for 10 s of 0.2 s steps on the paper's orbit (the
+    /// design model on the reference, the aircraft on the model), calling it as the controller
+    /// does.
+    fn flown(config: &Compensation) -> Compensator {
+        let gains = Gains::default();
         let mut c = Compensator::default();
         let mut now = on_orbit(0.0);
         c.start(
@@ -603,5 +611,57 @@ mod tests {
         };
         let c = flown(&coupled);
         assert!(c.cross != CrossState::default() && c.cross.is_finite());
+    }
+
+    /// ℓ τ > 1/e (the observer bound of Theorem 1 no longer holds with the latency): a start
+    /// warns of the delay margin, once per instance — not again after a restart; at ℓ τ below
+    /// 1/e it does not warn.
+    #[test]
+    fn the_delay_margin_is_warned_of_once_when_ell_tau_exceeds_one_over_e() {
+        let gains = Gains {
+            ell: 1.0,
+            ..Gains::default()
+        };
+        let now = on_orbit(0.0);
+        for (latency, warned) in [
+            (0.3, false),
+            (0.36, false),
+            (0.37, true),
+            (0.5, true),
+            (3.0, true),
+        ] {
+            let config = Compensation {
+                latency,
+                ..Compensation::default()
+            };
+            let mut c = Compensator::default();
+            let at = at(&config, &gains, 0.0, &now);
+            c.start(&at, observed(&now.1), now.1.velocity);
+            let want = warned.then_some(Warning::DelayMargin);
+            assert_eq!(c.take_warning(), want, "ℓτ = {latency}");
+            assert_eq!(c.take_warning(), None);
+            c.start(&at, observed(&now.1), now.1.velocity);
+            assert_eq!(c.take_warning(), None, "ℓτ = {latency}, restarted");
+        }
+    }
+
+    /// The three warnings are distinct: raised together, each is reported once, one per call
+    /// (in the order of [`WARNINGS`]); raised again, none is reported again.
+    #[test]
+    fn each_warning_is_reported_once_one_per_call() {
+        let mut c = Compensator::default();
+        let all = WARN_COMPENSATION_CUT | WARN_DELAY_MARGIN | WARN_ESTIMATE_CLIPPED;
+        c.pending = all;
+        let reported: Vec<_> = std::iter::from_fn(|| c.take_warning()).collect();
+        assert_eq!(
+            reported,
+            [
+                Warning::CompensationCut,
+                Warning::DelayMargin,
+                Warning::EstimateClipped
+            ]
+        );
+        c.pending = all;
+        assert_eq!(c.take_warning(), None);
     }
 }
