@@ -295,6 +295,65 @@ fn the_lags_are_estimated_online() {
     assert!(f.max_error < 3.0, "{} m", f.max_error);
 }
 
+/// The estimator through a link latency τ = 1 s (the plant flies each command 5 steps after it
+/// was sent): it must fit the aircraft against the commands sent τ before each step's middle,
+/// read from the history. Against the newest command instead, every lag x = u − ȳ would carry
+/// the command's change over τ − h/2 = 0.9 s, biasing each T̂ by about that (45 % of T_V).
+#[test]
+fn the_lags_are_estimated_online_through_a_link_latency() {
+    let plant = LagPlant::new(LAGS, true);
+    let estimating = Compensation {
+        latency: 1.0,
+        heading_rate_form: true,
+        estimate_lag: true,
+        ..Compensation::default()
+    };
+    let f = fly(plant, 5, estimating, 420.0, 300.0);
+    eprintln!(
+        "estimating through τ = 1 s: {:.2} m after 300 s, T = {:.2?} s",
+        f.max_error, f.time_constants
+    );
+    for (i, truth) in LAGS.iter().enumerate() {
+        let relative = (f.time_constants[i] - truth).abs() / truth;
+        assert!(relative < 0.1, "channel {i}: {:?}", f.time_constants);
+    }
+}
+
+/// An altitude hold of T_h = 80 s, beyond the estimator's limit: the estimate is clipped to
+/// [`MAX_TIME_CONSTANT`], and the controller warns of it, once.
+#[test]
+fn a_lag_estimated_beyond_the_limit_is_clipped_and_warned_of_once() {
+    use uav_track_fmu::control::compensation::{Warning, MAX_TIME_CONSTANT};
+    let plant = LagPlant::new([2.0, 5.0, 80.0], true);
+    let config = ControllerConfig {
+        compensation: Compensation {
+            heading_rate_form: true,
+            estimate_lag: true,
+            ..Compensation::default()
+        },
+        ..ControllerConfig::default()
+    };
+    let mut plant = plant;
+    let mut controller = TrackingController::new(&config).unwrap();
+    let mut command = Vector3::new(plant.airspeed, plant.course(), plant.altitude);
+    let mut warnings = Vec::new();
+    for k in 0..=1500 {
+        let t = k as f64 * 0.2;
+        let measured = plant.measurement(&command);
+        controller.advance(t, 0.2, &measured);
+        warnings.extend(std::iter::from_fn(|| controller.take_warning()));
+        let o = controller.outputs(&measured);
+        command = Vector3::new(o.command_airspeed, o.command_course, o.command_altitude);
+        plant.advance(&command, 0.2);
+    }
+    eprintln!(
+        "T = {:.2?} s, warnings {warnings:?}",
+        controller.time_constants()
+    );
+    assert_eq!(controller.time_constants()[2], MAX_TIME_CONSTANT);
+    assert_eq!(warnings, [Warning::EstimateClipped]);
+}
+
 /// docs/autopilot-compensation.md §2b: a course loop of second order that clips its bank, and a
 /// slow throttle (ℓ T_V = 2: the along-track observer loop T_V s² + s + ℓ has ζ = 0.35). The
 /// first-order leads and the estimate must never fly it worse than telling nothing.

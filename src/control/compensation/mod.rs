@@ -516,17 +516,20 @@ mod tests {
             .contains("autopilot.altitudeTimeConstant"));
     }
 
-    /// The design model and the held measurement at `t`, both on the paper's orbit in a 3 m/s
-    /// wind.
+    /// The design model (banked for the turn) and the held measurement at `t`, both on the
+    /// paper's orbit in a 3 m/s wind.
     fn on_orbit(t: f64) -> (ModelState, Held) {
         let r = crate::control::InclinedOrbit::default().at(t);
         let wind = Vector3::new(0.0, 3.0, 0.0);
         let air = r.velocity - wind;
         let v = air.norm();
+        // Banked for the orbit's turn, tan φ = V χ′/g.
+        let (g, a) = (r.velocity, r.acceleration);
+        let turn = (g[0] * a[1] - g[1] * a[0]) / (g[0] * g[0] + g[1] * g[1]);
         let state = ModelState {
             position: r.position,
             xi: Vector3::new(v, (-air[2] / v).asin(), air[1].atan2(air[0])),
-            phi: 0.0,
+            phi: (v * turn / crate::airframe::GRAVITY).atan(),
         };
         let held = Held {
             time: t,
@@ -538,12 +541,14 @@ mod tests {
         (state, held)
     }
 
-    /// The controller at `time` told `config`, with the model and measurement `now`.
+    /// The controller at `time` told `config`, its design model in `state` and `held` the
+    /// measurement held over the last step.
     fn at<'a>(
         config: &'a Compensation,
         gains: &'a Gains,
         time: f64,
-        (state, held): &'a (ModelState, Held),
+        state: &'a ModelState,
+        held: &'a Held,
     ) -> At<'a, crate::control::InclinedOrbit> {
         At {
             config,
@@ -570,18 +575,21 @@ mod tests {
     fn flown(config: &Compensation) -> Compensator {
         let gains = Gains::default();
         let mut c = Compensator::default();
-        let mut now = on_orbit(0.0);
+        let (state, mut held) = on_orbit(0.0);
         c.start(
-            &at(config, &gains, 0.0, &now),
-            observed(&now.1),
-            now.1.velocity,
+            &at(config, &gains, 0.0, &state, &held),
+            observed(&held),
+            held.velocity,
         );
-        for k in 1..=50 {
+        for k in 0..50 {
+            // As `TrackingController::advance(t, h)`: the step to t flown, the measurement at t
+            // held, the model integrated to t + h, the commands sent.
             let t = k as f64 * 0.2;
-            let next = on_orbit(t);
-            c.measured(&at(config, &gains, t - 0.2, &now), t, || observed(&next.1));
-            now = next;
-            c.sent(&at(config, &gains, t, &now));
+            let (state, now) = on_orbit(t);
+            c.measured(&at(config, &gains, t, &state, &held), t, || observed(&now));
+            held = now;
+            let (next, _) = on_orbit(t + 0.2);
+            c.sent(&at(config, &gains, t + 0.2, &next, &held));
         }
         c
     }
@@ -610,7 +618,16 @@ mod tests {
             ..zero_gain
         };
         let c = flown(&coupled);
-        assert!(c.cross != CrossState::default() && c.cross.is_finite());
+        // Told a gain, C(s) is driven by the airspeed commands (which swing in the wind): its
+        // correction is no longer the 0 of its rest state.
+        let correction = c.cross.correction(&coupled.airspeed_to_altitude);
+        assert!(correction != 0.0 && correction.is_finite(), "{correction}");
+        // Estimating alone keeps no altitude integral (k_I = 0: none).
+        let estimating = Compensation {
+            estimate_lag: true,
+            ..Compensation::default()
+        };
+        assert_eq!(flown(&estimating).altitude_integral, 0.0);
     }
 
     /// ℓ τ > 1/e (the observer bound of Theorem 1 no longer holds with the latency): a start
@@ -622,7 +639,7 @@ mod tests {
             ell: 1.0,
             ..Gains::default()
         };
-        let now = on_orbit(0.0);
+        let (state, held) = on_orbit(0.0);
         for (latency, warned) in [
             (0.3, false),
             (0.36, false),
@@ -635,12 +652,12 @@ mod tests {
                 ..Compensation::default()
             };
             let mut c = Compensator::default();
-            let at = at(&config, &gains, 0.0, &now);
-            c.start(&at, observed(&now.1), now.1.velocity);
+            let at = at(&config, &gains, 0.0, &state, &held);
+            c.start(&at, observed(&held), held.velocity);
             let want = warned.then_some(Warning::DelayMargin);
             assert_eq!(c.take_warning(), want, "ℓτ = {latency}");
             assert_eq!(c.take_warning(), None);
-            c.start(&at, observed(&now.1), now.1.velocity);
+            c.start(&at, observed(&held), held.velocity);
             assert_eq!(c.take_warning(), None, "ℓτ = {latency}, restarted");
         }
     }
@@ -663,5 +680,31 @@ mod tests {
         );
         c.pending = all;
         assert_eq!(c.take_warning(), None);
+    }
+
+    /// A course lead past its quarter turn (T_χ = 30 s on the orbit's turn) is cut, and the cut
+    /// is warned of whether the compensator keeps a history (a latency) or not; a lead inside
+    /// its limits is not.
+    #[test]
+    fn a_cut_lead_is_warned_of_with_or_without_a_history() {
+        for latency in [0.0, 0.5] {
+            let config = Compensation {
+                latency,
+                course_time_constant: 30.0,
+                ..Compensation::default()
+            };
+            assert_eq!(config.needs_history(), latency > 0.0);
+            let mut c = flown(&config);
+            assert_eq!(
+                c.take_warning(),
+                Some(Warning::CompensationCut),
+                "τ = {latency}"
+            );
+        }
+        let within = Compensation {
+            course_time_constant: 0.5,
+            ..Compensation::default()
+        };
+        assert_eq!(flown(&within).take_warning(), None);
     }
 }
