@@ -220,3 +220,153 @@ impl Compensation {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::compensation::cross::{
+        CROSS_DAMPING_RANGE, CROSS_FREQUENCY_RANGE, MAX_CROSS_GAIN,
+    };
+
+    /// The field a configuration is refused for, or `None` if accepted.
+    fn refused(c: Compensation) -> Option<Field> {
+        c.validate().err().map(|e| e.subject())
+    }
+
+    /// Every numeric field at each edge of its range is accepted and just beyond it, NaN or
+    /// ±∞ refused naming that field.
+    #[test]
+    fn each_field_is_accepted_at_its_edges_and_refused_beyond_them() {
+        use Field::*;
+        type Set = fn(&mut Compensation, f64);
+        let fields: [(Field, Set, f64, f64); 9] = [
+            (Latency, |c, x| c.latency = x, 0.0, MAX_LATENCY),
+            (
+                AirspeedTimeConstant,
+                |c, x| c.airspeed_time_constant = x,
+                0.0,
+                MAX_TIME_CONSTANT,
+            ),
+            (
+                CourseTimeConstant,
+                |c, x| c.course_time_constant = x,
+                0.0,
+                MAX_TIME_CONSTANT,
+            ),
+            (
+                AltitudeTimeConstant,
+                |c, x| c.altitude_time_constant = x,
+                0.0,
+                MAX_TIME_CONSTANT,
+            ),
+            (
+                AirspeedSecondOrderLead,
+                |c, x| c.second_order[0] = x,
+                -MAX_SECOND_ORDER,
+                MAX_SECOND_ORDER,
+            ),
+            (
+                CourseSecondOrderLead,
+                |c, x| c.second_order[1] = x,
+                -MAX_SECOND_ORDER,
+                MAX_SECOND_ORDER,
+            ),
+            (
+                AltitudeSecondOrderLead,
+                |c, x| c.second_order[2] = x,
+                -MAX_SECOND_ORDER,
+                MAX_SECOND_ORDER,
+            ),
+            (
+                AirspeedToAltitudeFrequency,
+                |c, x| c.airspeed_to_altitude.frequency = x,
+                CROSS_FREQUENCY_RANGE.0,
+                CROSS_FREQUENCY_RANGE.1,
+            ),
+            (
+                AirspeedToAltitudeGain,
+                |c, x| c.airspeed_to_altitude.gain = x,
+                -MAX_CROSS_GAIN,
+                MAX_CROSS_GAIN,
+            ),
+        ];
+        let with = |set: Set, x: f64| {
+            let mut c = Compensation::default();
+            set(&mut c, x);
+            c
+        };
+        for (field, set, lo, hi) in fields {
+            for x in [lo, hi, 0.5 * (lo + hi)] {
+                assert_eq!(refused(with(set, x)), None, "{field:?} = {x}");
+            }
+            let beyond = 1e-9 * (hi - lo);
+            for x in [
+                lo - beyond,
+                hi + beyond,
+                f64::NAN,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+            ] {
+                assert_eq!(refused(with(set, x)), Some(field), "{field:?} = {x}");
+            }
+        }
+        let damping = |x: f64| {
+            let mut c = Compensation::default();
+            c.airspeed_to_altitude.damping = x;
+            refused(c)
+        };
+        assert_eq!(damping(CROSS_DAMPING_RANGE.0), None);
+        assert_eq!(damping(f64::NAN), Some(AirspeedToAltitudeDamping));
+    }
+
+    /// The derived quantities: V_ref only in heading-rate form; T₂ in use if any channel has
+    /// one; histories kept for a latency, an estimate or a hold over the coming step; τ adds h/2
+    /// only for that hold; the told time constants in channel order.
+    #[test]
+    fn what_the_configuration_implies() {
+        let told = Compensation {
+            airspeed_time_constant: 2.0,
+            course_time_constant: 5.0,
+            altitude_time_constant: 3.0,
+            course_reference_airspeed: 22.0,
+            ..Compensation::default()
+        };
+        assert_eq!(told.time_constants(), Vector3::new(2.0, 5.0, 3.0));
+        assert_eq!(told.heading_rate_airspeed(), None);
+        let heading_rate = Compensation {
+            heading_rate_form: true,
+            ..told
+        };
+        assert_eq!(heading_rate.heading_rate_airspeed(), Some(22.0));
+        assert!(!told.has_second_order() && !told.needs_history());
+        for i in 0..3 {
+            let mut c = told;
+            c.second_order[i] = -0.5;
+            assert!(c.has_second_order(), "channel {i}");
+        }
+        for c in [
+            Compensation {
+                latency: 1e-3,
+                ..told
+            },
+            Compensation {
+                estimate_lag: true,
+                ..told
+            },
+        ] {
+            assert!(c.needs_history());
+        }
+        for (hold, tau) in [
+            (Hold::Off, 0.7),
+            (Hold::SameStep, 0.7),
+            (Hold::NextStep, 0.8),
+        ] {
+            let c = Compensation {
+                latency: 0.7,
+                hold,
+                ..told
+            };
+            assert!((c.tau(0.2) - tau).abs() < 1e-15, "{hold:?}");
+        }
+    }
+}
