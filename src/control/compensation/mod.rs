@@ -707,4 +707,42 @@ mod tests {
         };
         assert_eq!(flown(&within).take_warning(), None);
     }
+
+    /// C(s) V_c is taken out of the altitude command as it is within ±[`MAX_CROSS_CORRECTION`]
+    /// and nothing reported; beyond, the command moves by the limit only, with the sign of the
+    /// correction, and `COMPENSATION` is reported.
+    #[test]
+    fn the_coupling_correction_is_cut_at_its_limit_and_reported() {
+        let coupling = CrossCoupling {
+            gain: 100.0,
+            frequency: 0.1,
+            damping: 0.5,
+        };
+        let config = Compensation {
+            airspeed_to_altitude: coupling,
+            ..Compensation::default()
+        };
+        let commands = (Vector3::new(15.0, 0.3, 100.0), Saturation::NONE);
+        let mut seen = [false; 3];
+        for (to, dt) in [(15.3, 1.0), (14.7, 1.0), (25.0, 3.0), (5.0, 3.0)] {
+            let mut cross = CrossState::at_rest(&coupling, 15.0);
+            cross.advance(&coupling, to, dt);
+            let correction = cross.correction(&coupling);
+            let c = Compensator {
+                cross,
+                ..Compensator::default()
+            };
+            let (got, s) = c.decoupled(&config, commands);
+            assert_eq!((got[0], got[1]), (15.0, 0.3));
+            if correction.abs() <= MAX_CROSS_CORRECTION {
+                assert_eq!((got[2], s), (100.0 - correction, Saturation::NONE));
+                seen[0] = true;
+            } else {
+                let cut = MAX_CROSS_CORRECTION.copysign(correction);
+                assert_eq!((got[2], s), (100.0 - cut, Saturation::COMPENSATION));
+                seen[if correction > 0.0 { 1 } else { 2 }] = true;
+            }
+        }
+        assert_eq!(seen, [true; 3], "inside, above and below the limit");
+    }
 }
