@@ -745,4 +745,57 @@ mod tests {
         }
         assert_eq!(seen, [true; 3], "inside, above and below the limit");
     }
+
+    /// A compensator flown with every part in use (a latency, estimation, the integral loop,
+    /// C(s)) is consistent with η̂(t − τ) held, or none; a single non-finite number in η̂(t − τ),
+    /// the integral or C(s), an impossible history sample or estimate, makes it inconsistent
+    /// (a restored FMU state).
+    #[test]
+    fn a_compensator_that_flying_could_not_have_made_is_inconsistent() {
+        let coupling = CrossCoupling {
+            gain: 5.0,
+            ..CrossCoupling::NONE
+        };
+        let config = Compensation {
+            latency: 0.5,
+            estimate_lag: true,
+            altitude_integral_gain: 0.01,
+            airspeed_to_altitude: coupling,
+            ..Compensation::default()
+        };
+        let flown = flown(&config);
+        let mut held = on_orbit(10.0).1;
+        held.delayed_model = flown.delayed_model(10.0, config.tau(0.2));
+        assert!(held.delayed_model.is_some());
+        assert!(flown.is_consistent(&held));
+        assert!(flown.is_consistent(&Held {
+            delayed_model: None,
+            ..held
+        }));
+        let faults: [(&str, fn(&mut Compensator, &mut Held)); 7] = [
+            ("η̂(t − τ)", |_, h| {
+                h.delayed_model.as_mut().unwrap().position[1] = f64::NAN
+            }),
+            ("η̂′(t − τ)", |_, h| {
+                h.delayed_model.as_mut().unwrap().velocity[2] = f64::INFINITY
+            }),
+            ("the integral", |c, _| c.altitude_integral = f64::NAN),
+            ("C(s)", |c, _| {
+                c.cross = CrossState::at_rest(&CrossCoupling::NONE, f64::INFINITY)
+            }),
+            ("a history sample", |c, _| {
+                let mut s = *c.history.newest().unwrap();
+                s.time += 1.0;
+                s.command[0] = f64::NAN;
+                c.history.push(s);
+            }),
+            ("an estimate", |c, _| c.estimator.estimate[1] = -1.0),
+            ("nothing", |_, _| ()),
+        ];
+        for (what, fault) in faults {
+            let (mut c, mut h) = (flown, held);
+            fault(&mut c, &mut h);
+            assert_eq!(c.is_consistent(&h), what == "nothing", "{what}");
+        }
+    }
 }
