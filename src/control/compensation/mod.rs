@@ -798,4 +798,27 @@ mod tests {
             assert_eq!(c.is_consistent(&h), what == "nothing", "{what}");
         }
     }
+
+    /// (C12): the outer loop adds k (ĥ − h) with h the held measurement extrapolated along its
+    /// climb rate to now (here 0.3 s after it, climbing at 2 m/s, 4 m below the model); 0 at
+    /// k = 0.
+    #[test]
+    fn the_altitude_feedback_compares_the_model_with_the_measurement_extrapolated_to_now() {
+        let gains = Gains::default();
+        let (state, mut held) = on_orbit(10.0);
+        held.time = 9.7;
+        held.position[2] = state.position[2] + 4.0;
+        held.velocity[2] = -2.0;
+        let c = Compensator::default();
+        let measured = -(held.position[2] - 2.0 * 0.3);
+        for k in [0.0, 0.5, 2.0] {
+            let config = Compensation {
+                altitude_feedback: k,
+                ..Compensation::default()
+            };
+            let at = at(&config, &gains, 10.0, &state, &held);
+            let want = k * (-state.position[2] - measured);
+            assert!((c.altitude_feedback(&at) - want).abs() < 1e-9, "k = {k}");
+        }
+    }
 }
