@@ -821,4 +821,56 @@ mod tests {
             assert!((c.altitude_feedback(&at) - want).abs() < 1e-9, "k = {k}");
         }
     }
+
+    /// (C13): over each step flown, from the held measurement's time to the new one, the
+    /// integral grows by (ĥ − h) Δt exactly (here 3 m for 0.2 s, then −1 m for 0.5 s), and is
+    /// held at ± the correction limit over k_I (reported) rather than beyond it.
+    #[test]
+    fn the_altitude_integral_adds_the_model_less_the_aircraft_times_the_step() {
+        let gains = Gains::default();
+        let config = Compensation {
+            altitude_integral_gain: 0.01,
+            ..Compensation::default()
+        };
+        let (state, mut held) = on_orbit(10.0);
+        let model_altitude = -state.position[2];
+        let mut c = Compensator::default();
+        held.time = 9.8;
+        let s = c.integrate_altitude(
+            &at(&config, &gains, 9.8, &state, &held),
+            10.0,
+            model_altitude - 3.0,
+        );
+        assert_eq!(s, Saturation::NONE);
+        assert!(
+            (c.altitude_integral - 0.6).abs() < 1e-12,
+            "{}",
+            c.altitude_integral
+        );
+        held.time = 10.0;
+        c.integrate_altitude(
+            &at(&config, &gains, 10.0, &state, &held),
+            10.5,
+            model_altitude + 1.0,
+        );
+        assert!(
+            (c.altitude_integral - 0.1).abs() < 1e-12,
+            "{}",
+            c.altitude_integral
+        );
+        // 600 m below the model for 10 s: 6000 m s, beyond 50 m / 0.01 1/s = 5000 m s.
+        let limit = MAX_ALTITUDE_INTEGRAL_CORRECTION / config.altitude_integral_gain;
+        let s = c.integrate_altitude(
+            &at(&config, &gains, 10.0, &state, &held),
+            20.0,
+            model_altitude - 600.0,
+        );
+        assert_eq!((c.altitude_integral, s), (limit, Saturation::COMPENSATION));
+        let s = c.integrate_altitude(
+            &at(&config, &gains, 10.0, &state, &held),
+            40.0,
+            model_altitude + 600.0,
+        );
+        assert_eq!((c.altitude_integral, s), (-limit, Saturation::COMPENSATION));
+    }
 }
