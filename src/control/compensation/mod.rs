@@ -772,7 +772,8 @@ mod tests {
             delayed_model: None,
             ..held
         }));
-        let faults: [(&str, fn(&mut Compensator, &mut Held)); 7] = [
+        type Fault = fn(&mut Compensator, &mut Held);
+        let faults: [(&str, Fault); 7] = [
             ("η̂(t − τ)", |_, h| {
                 h.delayed_model.as_mut().unwrap().position[1] = f64::NAN
             }),
