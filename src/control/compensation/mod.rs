@@ -516,8 +516,8 @@ mod tests {
             .contains("autopilot.altitudeTimeConstant"));
     }
 
-    /// The design model (banked for the turn) and the held measurement at `t`, both on the
-    /// paper's orbit in a 3 m/s wind.
+    /// The design model (banked for the turn) and the held measurement at `t` (1 m below it),
+    /// on the paper's orbit in a 3 m/s wind.
     fn on_orbit(t: f64) -> (ModelState, Held) {
         let r = crate::control::InclinedOrbit::default().at(t);
         let wind = Vector3::new(0.0, 3.0, 0.0);
@@ -533,7 +533,8 @@ mod tests {
         };
         let held = Held {
             time: t,
-            position: r.position,
+            // The aircraft 1 m below the model.
+            position: r.position + Vector3::new(0.0, 0.0, 1.0),
             velocity: r.velocity,
             wind,
             delayed_model: None,
