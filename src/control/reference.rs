@@ -260,4 +260,49 @@ mod tests {
         let s = smoothstep7(0.5);
         assert_relative_eq!(s[0], 0.5, epsilon = 1e-12);
     }
+
+    /// The clockwise orbit is the same circle and plane flown the other way round: ω0 = −V_g/R,
+    /// its position at t that of the counter-clockwise orbit at −t, its velocity reversed, at
+    /// the same ground speed, with consistent derivatives.
+    #[test]
+    fn the_clockwise_orbit_is_the_same_orbit_flown_backwards() {
+        let ccw = InclinedOrbit::default();
+        let cw = InclinedOrbit {
+            clockwise: true,
+            ..ccw
+        };
+        assert_eq!(cw.angular_rate(), -ccw.ground_speed / ccw.radius);
+        assert_eq!(ccw.angular_rate(), ccw.ground_speed / ccw.radius);
+        for t in [0.0, 3.3, 50.0, 123.4] {
+            let (a, b) = (cw.at(t), ccw.at(-t));
+            assert_relative_eq!(a.position, b.position, epsilon = 1e-9);
+            assert_relative_eq!(a.velocity, -b.velocity, epsilon = 1e-9);
+            assert_relative_eq!(a.velocity.xy().norm(), 15.0, epsilon = 1e-12);
+        }
+        check_derivatives(&cw, &[0.0, 3.3, 50.0, 123.4]);
+    }
+
+    /// T_b = 0 (or not a positive number) disables the blend: the reference bit for bit; before
+    /// t0 the blend is held at its start value (η_d + e0, η_d′ + ė0).
+    #[test]
+    fn no_blend_without_a_positive_duration_and_held_before_its_start() {
+        let o = InclinedOrbit::default();
+        let blend = |duration| Blend {
+            start_time: 2.0,
+            duration,
+            offset: Vector3::new(-60.0, -240.0, 0.0),
+            velocity_offset: Vector3::new(0.0, 3.0, -0.375),
+        };
+        for duration in [0.0, -0.0, -5.0, f64::NAN] {
+            let b = blend(duration);
+            for t in [1.0, 2.0, 10.0] {
+                assert_eq!(b.apply(t, o.at(t)), o.at(t), "T_b = {duration}, t = {t}");
+            }
+        }
+        let b = blend(60.0);
+        let (a, base) = (b.apply(-3.0, o.at(-3.0)), o.at(-3.0));
+        assert_eq!(a.position, base.position + b.offset);
+        assert_eq!(a.velocity, base.velocity + b.velocity_offset);
+        assert_eq!((a.acceleration, a.jerk), (base.acceleration, base.jerk));
+    }
 }
