@@ -305,4 +305,27 @@ mod tests {
         assert_eq!(a.velocity, base.velocity + b.velocity_offset);
         assert_eq!((a.acceleration, a.jerk), (base.acceleration, base.jerk));
     }
+
+    /// Inside the blend, η_r − η_d = (e0 + (t − t0) ė0) (1 − S7((t − t0)/T_b)) with
+    /// S7(x) = 35x⁴ − 84x⁵ + 70x⁶ − 20x⁷ (docs/control-law.md §5): at a quarter, half and
+    /// three quarters of T_b.
+    #[test]
+    fn the_blend_fades_the_offsets_by_one_minus_s7() {
+        let o = InclinedOrbit::default();
+        let blend = Blend {
+            start_time: 2.0,
+            duration: 60.0,
+            offset: Vector3::new(-60.0, -240.0, 0.0),
+            velocity_offset: Vector3::new(0.0, 3.0, -0.375),
+        };
+        let s7 = |x: f64| 35.0 * x.powi(4) - 84.0 * x.powi(5) + 70.0 * x.powi(6) - 20.0 * x.powi(7);
+        assert_relative_eq!(s7(0.5), 0.5, epsilon = 1e-15);
+        for x in [0.25, 0.5, 0.75] {
+            let tau = x * blend.duration;
+            let t = blend.start_time + tau;
+            let want = (blend.offset + blend.velocity_offset * tau) * (1.0 - s7(x));
+            let got = blend.apply(t, o.at(t)).position - o.at(t).position;
+            assert_relative_eq!(got, want, epsilon = 1e-9);
+        }
+    }
 }
