@@ -260,4 +260,72 @@ mod tests {
         let s = smoothstep7(0.5);
         assert_relative_eq!(s[0], 0.5, epsilon = 1e-12);
     }
+
+    /// The clockwise orbit is the same circle and plane flown the other way round: ω0 = −V_g/R,
+    /// its position at t that of the counter-clockwise orbit at −t, its velocity reversed, at
+    /// the same ground speed, with consistent derivatives.
+    #[test]
+    fn the_clockwise_orbit_is_the_same_orbit_flown_backwards() {
+        let ccw = InclinedOrbit::default();
+        let cw = InclinedOrbit {
+            clockwise: true,
+            ..ccw
+        };
+        assert_eq!(cw.angular_rate(), -ccw.ground_speed / ccw.radius);
+        assert_eq!(ccw.angular_rate(), ccw.ground_speed / ccw.radius);
+        for t in [0.0, 3.3, 50.0, 123.4] {
+            let (a, b) = (cw.at(t), ccw.at(-t));
+            assert_relative_eq!(a.position, b.position, epsilon = 1e-9);
+            assert_relative_eq!(a.velocity, -b.velocity, epsilon = 1e-9);
+            assert_relative_eq!(a.velocity.xy().norm(), 15.0, epsilon = 1e-12);
+        }
+        check_derivatives(&cw, &[0.0, 3.3, 50.0, 123.4]);
+    }
+
+    /// T_b = 0 (or not a positive number) disables the blend: the reference bit for bit; before
+    /// t0 the blend is held at its start value (η_d + e0, η_d′ + ė0).
+    #[test]
+    fn no_blend_without_a_positive_duration_and_held_before_its_start() {
+        let o = InclinedOrbit::default();
+        let blend = |duration| Blend {
+            start_time: 2.0,
+            duration,
+            offset: Vector3::new(-60.0, -240.0, 0.0),
+            velocity_offset: Vector3::new(0.0, 3.0, -0.375),
+        };
+        for duration in [0.0, -0.0, -5.0, f64::NAN] {
+            let b = blend(duration);
+            for t in [1.0, 2.0, 10.0] {
+                assert_eq!(b.apply(t, o.at(t)), o.at(t), "T_b = {duration}, t = {t}");
+            }
+        }
+        let b = blend(60.0);
+        let (a, base) = (b.apply(-3.0, o.at(-3.0)), o.at(-3.0));
+        assert_eq!(a.position, base.position + b.offset);
+        assert_eq!(a.velocity, base.velocity + b.velocity_offset);
+        assert_eq!((a.acceleration, a.jerk), (base.acceleration, base.jerk));
+    }
+
+    /// Inside the blend, η_r − η_d = (e0 + (t − t0) ė0) (1 − S7((t − t0)/T_b)) with
+    /// S7(x) = 35x⁴ − 84x⁵ + 70x⁶ − 20x⁷ (docs/control-law.md §5): at a quarter, half and
+    /// three quarters of T_b.
+    #[test]
+    fn the_blend_fades_the_offsets_by_one_minus_s7() {
+        let o = InclinedOrbit::default();
+        let blend = Blend {
+            start_time: 2.0,
+            duration: 60.0,
+            offset: Vector3::new(-60.0, -240.0, 0.0),
+            velocity_offset: Vector3::new(0.0, 3.0, -0.375),
+        };
+        let s7 = |x: f64| 35.0 * x.powi(4) - 84.0 * x.powi(5) + 70.0 * x.powi(6) - 20.0 * x.powi(7);
+        assert_relative_eq!(s7(0.5), 0.5, epsilon = 1e-15);
+        for x in [0.25, 0.5, 0.75] {
+            let tau = x * blend.duration;
+            let t = blend.start_time + tau;
+            let want = (blend.offset + blend.velocity_offset * tau) * (1.0 - s7(x));
+            let got = blend.apply(t, o.at(t)).position - o.at(t).position;
+            assert_relative_eq!(got, want, epsilon = 1e-9);
+        }
+    }
 }

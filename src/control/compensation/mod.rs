@@ -556,4 +556,364 @@ mod tests {
             .n()
             .contains("autopilot.altitudeTimeConstant"));
     }
+
+    /// The design model (banked for the turn) and the held measurement at `t` (1 m below it),
+    /// on the paper's orbit in a 3 m/s wind.
+    fn on_orbit(t: f64) -> (ModelState, Held) {
+        let r = crate::control::InclinedOrbit::default().at(t);
+        let wind = Vector3::new(0.0, 3.0, 0.0);
+        let air = r.velocity - wind;
+        let v = air.norm();
+        // Banked for the orbit's turn, tan φ = V χ′/g.
+        let (g, a) = (r.velocity, r.acceleration);
+        let turn = (g[0] * a[1] - g[1] * a[0]) / (g[0] * g[0] + g[1] * g[1]);
+        let state = ModelState {
+            position: r.position,
+            xi: Vector3::new(v, (-air[2] / v).asin(), air[1].atan2(air[0])),
+            phi: (v * turn / crate::airframe::GRAVITY).atan(),
+        };
+        let held = Held {
+            time: t,
+            // The aircraft 1 m below the model.
+            position: r.position + Vector3::new(0.0, 0.0, 1.0),
+            velocity: r.velocity,
+            wind,
+            delayed_model: None,
+        };
+        (state, held)
+    }
+
+    /// The controller at `time` told `config`, its design model in `state` and `held` the
+    /// measurement held over the last step.
+    fn at<'a>(
+        config: &'a Compensation,
+        gains: &'a Gains,
+        time: f64,
+        state: &'a ModelState,
+        held: &'a Held,
+    ) -> At<'a, crate::control::InclinedOrbit> {
+        At {
+            config,
+            model: FixedWingUav::new(
+                crate::airframe::Airframe::ZAGI,
+                crate::control::Envelope::default(),
+            ),
+            gains,
+            time,
+            latency: config.tau(0.2),
+            state,
+            held,
+            reference: crate::control::InclinedOrbit::default(),
+        }
+    }
+
+    fn observed(h: &Held) -> Observed {
+        Observed::new(h.time, &h.position, &h.velocity, &h.wind)
+    }
+
+    /// Flies a compensator told `config` for 10 s of 0.2 s steps on the paper's orbit (the
+    /// design model on the reference, the aircraft on the model), calling it as the controller
+    /// does.
+    fn flown(config: &Compensation) -> Compensator {
+        let gains = Gains::default();
+        let mut c = Compensator::default();
+        let (state, mut held) = on_orbit(0.0);
+        c.start(
+            &at(config, &gains, 0.0, &state, &held),
+            observed(&held),
+            held.velocity,
+        );
+        for k in 0..50 {
+            // As `TrackingController::advance(t, h)`: the step to t flown, the measurement at t
+            // held, the model integrated to t + h, the commands sent.
+            let t = k as f64 * 0.2;
+            let (state, now) = on_orbit(t);
+            c.measured(&at(config, &gains, t, &state, &held), t, || observed(&now));
+            held = now;
+            let (next, _) = on_orbit(t + 0.2);
+            c.sent(&at(config, &gains, t + 0.2, &next, &held));
+        }
+        c
+    }
+
+    /// Everything the compensator keeps is unused at the defaults, and told a coupling C(s) of
+    /// gain 0 (none, whatever its frequency and damping): flown, it is still the default one —
+    /// no history, no fit, no integral, C(s) at rest, no warning.
+    #[test]
+    fn at_the_defaults_the_compensator_keeps_nothing() {
+        assert_eq!(flown(&Compensation::default()), Compensator::default());
+        let zero_gain = Compensation {
+            airspeed_to_altitude: CrossCoupling {
+                gain: 0.0,
+                frequency: 0.2,
+                damping: 0.3,
+            },
+            ..Compensation::default()
+        };
+        assert_eq!(flown(&zero_gain), Compensator::default());
+        // Told a gain, C(s) runs.
+        let coupled = Compensation {
+            airspeed_to_altitude: CrossCoupling {
+                gain: 5.0,
+                ..zero_gain.airspeed_to_altitude
+            },
+            ..zero_gain
+        };
+        let c = flown(&coupled);
+        // Told a gain, C(s) is driven by the airspeed commands (which swing in the wind): its
+        // correction is no longer the 0 of its rest state.
+        let correction = c.cross.correction(&coupled.airspeed_to_altitude);
+        assert!(correction != 0.0 && correction.is_finite(), "{correction}");
+        // Estimating alone keeps no altitude integral (k_I = 0: none).
+        let estimating = Compensation {
+            estimate_lag: true,
+            ..Compensation::default()
+        };
+        assert_eq!(flown(&estimating).altitude_integral, 0.0);
+    }
+
+    /// ℓ τ > 1/e (the observer bound of Theorem 1 no longer holds with the latency): a start
+    /// warns of the delay margin, once per instance — not again after a restart; at ℓ τ below
+    /// 1/e it does not warn.
+    #[test]
+    fn the_delay_margin_is_warned_of_once_when_ell_tau_exceeds_one_over_e() {
+        let gains = Gains {
+            ell: 1.0,
+            ..Gains::default()
+        };
+        let (state, held) = on_orbit(0.0);
+        for (latency, warned) in [
+            (0.3, false),
+            (0.36, false),
+            (0.37, true),
+            (0.5, true),
+            (3.0, true),
+        ] {
+            let config = Compensation {
+                latency,
+                ..Compensation::default()
+            };
+            let mut c = Compensator::default();
+            let at = at(&config, &gains, 0.0, &state, &held);
+            c.start(&at, observed(&held), held.velocity);
+            let want = warned.then_some(Warning::DelayMargin);
+            assert_eq!(c.take_warning(), want, "ℓτ = {latency}");
+            assert_eq!(c.take_warning(), None);
+            c.start(&at, observed(&held), held.velocity);
+            assert_eq!(c.take_warning(), None, "ℓτ = {latency}, restarted");
+        }
+    }
+
+    /// The three warnings are distinct: raised together, each is reported once, one per call
+    /// (in the order of [`WARNINGS`]); raised again, none is reported again.
+    #[test]
+    fn each_warning_is_reported_once_one_per_call() {
+        let mut c = Compensator::default();
+        let all = WARN_COMPENSATION_CUT | WARN_DELAY_MARGIN | WARN_ESTIMATE_CLIPPED;
+        c.pending = all;
+        let reported: Vec<_> = std::iter::from_fn(|| c.take_warning()).collect();
+        assert_eq!(
+            reported,
+            [
+                Warning::CompensationCut,
+                Warning::DelayMargin,
+                Warning::EstimateClipped
+            ]
+        );
+        c.pending = all;
+        assert_eq!(c.take_warning(), None);
+    }
+
+    /// A course lead past its quarter turn (T_χ = 30 s on the orbit's turn) is cut, and the cut
+    /// is warned of whether the compensator keeps a history (a latency) or not; a lead inside
+    /// its limits is not.
+    #[test]
+    fn a_cut_lead_is_warned_of_with_or_without_a_history() {
+        for latency in [0.0, 0.5] {
+            let config = Compensation {
+                latency,
+                course_time_constant: 30.0,
+                ..Compensation::default()
+            };
+            assert_eq!(config.needs_history(), latency > 0.0);
+            let mut c = flown(&config);
+            assert_eq!(
+                c.take_warning(),
+                Some(Warning::CompensationCut),
+                "τ = {latency}"
+            );
+        }
+        let within = Compensation {
+            course_time_constant: 0.5,
+            ..Compensation::default()
+        };
+        assert_eq!(flown(&within).take_warning(), None);
+    }
+
+    /// C(s) V_c is taken out of the altitude command as it is within ±[`MAX_CROSS_CORRECTION`]
+    /// and nothing reported; beyond, the command moves by the limit only, with the sign of the
+    /// correction, and `COMPENSATION` is reported.
+    #[test]
+    fn the_coupling_correction_is_cut_at_its_limit_and_reported() {
+        let coupling = CrossCoupling {
+            gain: 100.0,
+            frequency: 0.1,
+            damping: 0.5,
+        };
+        let config = Compensation {
+            airspeed_to_altitude: coupling,
+            ..Compensation::default()
+        };
+        let commands = (Vector3::new(15.0, 0.3, 100.0), Saturation::NONE);
+        let mut seen = [false; 3];
+        for (to, dt) in [(15.3, 1.0), (14.7, 1.0), (25.0, 3.0), (5.0, 3.0)] {
+            let mut cross = CrossState::at_rest(&coupling, 15.0);
+            cross.advance(&coupling, to, dt);
+            let correction = cross.correction(&coupling);
+            let c = Compensator {
+                cross,
+                ..Compensator::default()
+            };
+            let (got, s) = c.decoupled(&config, commands);
+            assert_eq!((got[0], got[1]), (15.0, 0.3));
+            if correction.abs() <= MAX_CROSS_CORRECTION {
+                assert_eq!((got[2], s), (100.0 - correction, Saturation::NONE));
+                seen[0] = true;
+            } else {
+                let cut = MAX_CROSS_CORRECTION.copysign(correction);
+                assert_eq!((got[2], s), (100.0 - cut, Saturation::COMPENSATION));
+                seen[if correction > 0.0 { 1 } else { 2 }] = true;
+            }
+        }
+        assert_eq!(seen, [true; 3], "inside, above and below the limit");
+    }
+
+    /// A compensator flown with every part in use (a latency, estimation, the integral loop,
+    /// C(s)) is consistent with η̂(t − τ) held, or none; a single non-finite number in η̂(t − τ),
+    /// the integral or C(s), an impossible history sample or estimate, makes it inconsistent
+    /// (a restored FMU state).
+    #[test]
+    fn a_compensator_that_flying_could_not_have_made_is_inconsistent() {
+        let coupling = CrossCoupling {
+            gain: 5.0,
+            ..CrossCoupling::NONE
+        };
+        let config = Compensation {
+            latency: 0.5,
+            estimate_lag: true,
+            altitude_integral_gain: 0.01,
+            airspeed_to_altitude: coupling,
+            ..Compensation::default()
+        };
+        let flown = flown(&config);
+        let mut held = on_orbit(10.0).1;
+        held.delayed_model = flown.delayed_model(10.0, config.tau(0.2));
+        assert!(held.delayed_model.is_some());
+        assert!(flown.is_consistent(&held));
+        assert!(flown.is_consistent(&Held {
+            delayed_model: None,
+            ..held
+        }));
+        type Fault = fn(&mut Compensator, &mut Held);
+        let faults: [(&str, Fault); 7] = [
+            ("η̂(t − τ)", |_, h| {
+                h.delayed_model.as_mut().unwrap().position[1] = f64::NAN
+            }),
+            ("η̂′(t − τ)", |_, h| {
+                h.delayed_model.as_mut().unwrap().velocity[2] = f64::INFINITY
+            }),
+            ("the integral", |c, _| c.altitude_integral = f64::NAN),
+            ("C(s)", |c, _| {
+                c.cross = CrossState::at_rest(&CrossCoupling::NONE, f64::INFINITY)
+            }),
+            ("a history sample", |c, _| {
+                let mut s = *c.history.newest().unwrap();
+                s.time += 1.0;
+                s.command[0] = f64::NAN;
+                c.history.push(s);
+            }),
+            ("an estimate", |c, _| c.estimator.estimate[1] = -1.0),
+            ("nothing", |_, _| ()),
+        ];
+        for (what, fault) in faults {
+            let (mut c, mut h) = (flown, held);
+            fault(&mut c, &mut h);
+            assert_eq!(c.is_consistent(&h), what == "nothing", "{what}");
+        }
+    }
+
+    /// (C12): the outer loop adds k (ĥ − h) with h the held measurement extrapolated along its
+    /// climb rate to now (here 0.3 s after it, climbing at 2 m/s, 4 m below the model); 0 at
+    /// k = 0.
+    #[test]
+    fn the_altitude_feedback_compares_the_model_with_the_measurement_extrapolated_to_now() {
+        let gains = Gains::default();
+        let (state, mut held) = on_orbit(10.0);
+        held.time = 9.7;
+        held.position[2] = state.position[2] + 4.0;
+        held.velocity[2] = -2.0;
+        let c = Compensator::default();
+        let measured = -(held.position[2] - 2.0 * 0.3);
+        for k in [0.0, 0.5, 2.0] {
+            let config = Compensation {
+                altitude_feedback: k,
+                ..Compensation::default()
+            };
+            let at = at(&config, &gains, 10.0, &state, &held);
+            let want = k * (-state.position[2] - measured);
+            assert!((c.altitude_feedback(&at) - want).abs() < 1e-9, "k = {k}");
+        }
+    }
+
+    /// (C13): over each step flown, from the held measurement's time to the new one, the
+    /// integral grows by (ĥ − h) Δt exactly (here 3 m for 0.2 s, then −1 m for 0.5 s), and is
+    /// held at ± the correction limit over k_I (reported) rather than beyond it.
+    #[test]
+    fn the_altitude_integral_adds_the_model_less_the_aircraft_times_the_step() {
+        let gains = Gains::default();
+        let config = Compensation {
+            altitude_integral_gain: 0.01,
+            ..Compensation::default()
+        };
+        let (state, mut held) = on_orbit(10.0);
+        let model_altitude = -state.position[2];
+        let mut c = Compensator::default();
+        held.time = 9.8;
+        let s = c.integrate_altitude(
+            &at(&config, &gains, 9.8, &state, &held),
+            10.0,
+            model_altitude - 3.0,
+        );
+        assert_eq!(s, Saturation::NONE);
+        assert!(
+            (c.altitude_integral - 0.6).abs() < 1e-12,
+            "{}",
+            c.altitude_integral
+        );
+        held.time = 10.0;
+        c.integrate_altitude(
+            &at(&config, &gains, 10.0, &state, &held),
+            10.5,
+            model_altitude + 1.0,
+        );
+        assert!(
+            (c.altitude_integral - 0.1).abs() < 1e-12,
+            "{}",
+            c.altitude_integral
+        );
+        // 600 m below the model for 10 s: 6000 m s, beyond 50 m / 0.01 1/s = 5000 m s.
+        let limit = MAX_ALTITUDE_INTEGRAL_CORRECTION / config.altitude_integral_gain;
+        let s = c.integrate_altitude(
+            &at(&config, &gains, 10.0, &state, &held),
+            20.0,
+            model_altitude - 600.0,
+        );
+        assert_eq!((c.altitude_integral, s), (limit, Saturation::COMPENSATION));
+        let s = c.integrate_altitude(
+            &at(&config, &gains, 10.0, &state, &held),
+            40.0,
+            model_altitude + 600.0,
+        );
+        assert_eq!((c.altitude_integral, s), (-limit, Saturation::COMPENSATION));
+    }
 }
