@@ -234,15 +234,21 @@ mod tests {
         assert!(o.at(1e9).position.iter().all(|x| x.is_finite()));
     }
 
-    #[test]
-    fn blend_starts_on_the_model_and_ends_on_the_orbit() {
-        let o = InclinedOrbit::default();
-        let blend = Blend {
+    /// The blend of a start 60 m south and 240 m west of the orbit, 2 s into the flight, over
+    /// 60 s.
+    fn far_start_blend() -> Blend {
+        Blend {
             start_time: 2.0,
             duration: 60.0,
             offset: Vector3::new(-60.0, -240.0, 0.0),
             velocity_offset: Vector3::new(0.0, 3.0, -0.375),
-        };
+        }
+    }
+
+    #[test]
+    fn blend_starts_on_the_model_and_ends_on_the_orbit() {
+        let o = InclinedOrbit::default();
+        let blend = far_start_blend();
         let r = Blended {
             base: &o,
             blend: &blend,
@@ -312,12 +318,7 @@ mod tests {
     #[test]
     fn the_blend_fades_the_offsets_by_one_minus_s7() {
         let o = InclinedOrbit::default();
-        let blend = Blend {
-            start_time: 2.0,
-            duration: 60.0,
-            offset: Vector3::new(-60.0, -240.0, 0.0),
-            velocity_offset: Vector3::new(0.0, 3.0, -0.375),
-        };
+        let blend = far_start_blend();
         let s7 = |x: f64| 35.0 * x.powi(4) - 84.0 * x.powi(5) + 70.0 * x.powi(6) - 20.0 * x.powi(7);
         assert_relative_eq!(s7(0.5), 0.5, epsilon = 1e-15);
         for x in [0.25, 0.5, 0.75] {
