@@ -21,6 +21,7 @@ import sys
 
 import numpy as np
 
+from uav_track.arguments import assignment
 from uav_track.master import FMICallException, Slave
 from uav_track.parameter_sets import ParameterSetError, read_parameter_set
 
@@ -43,7 +44,7 @@ def main(argv=None) -> int:
     parser.add_argument("--settle", type=number, default=200.0, help="s left out of the statistics (default 200)")
     parser.add_argument("--every", type=number, default=25.0, help="print interval, s (default 25)")
     parser.add_argument("--step", type=number, default=0.2, help="communication step, s")
-    parser.add_argument("--plant", action="append", metavar="NAME=VALUE", default=[],
+    parser.add_argument("--plant", type=assignment, action="append", metavar="NAME=VALUE", default=[],
                         help="a plant start value beyond the parameter set's, e.g. autothrottle.ki=0; repeatable")
     args = parser.parse_args(argv)
     if not os.path.isfile(args.fmu):
@@ -54,14 +55,11 @@ def main(argv=None) -> int:
         start = read_parameter_set(args.params).plant if args.params else {}
     except ParameterSetError as error:
         parser.error(str(error))
-    for pair in args.plant:
-        name, sep, value = pair.partition("=")
+    for name, value in args.plant:
         try:
-            start[name] = number(value) if sep else None
+            start[name] = number(value)
         except (ValueError, argparse.ArgumentTypeError):
-            start[name] = None
-        if not (sep and name and start[name] is not None):
-            parser.error(f"--plant {pair}: expected NAME=NUMBER")
+            parser.error(f"--plant {name}={value}: the value is not a finite number")
     n = int(round(args.duration / args.step))
     t = np.arange(1, n + 1) * args.step
     altitude, airspeed = np.empty(n), np.empty(n)

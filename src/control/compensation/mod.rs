@@ -382,10 +382,10 @@ impl Compensator {
     /// estimated gain.
     pub fn coupling(&self, config: &Compensation) -> CrossCoupling {
         let told = config.airspeed_to_altitude;
-        if told.is_active() || !Self::estimates_coupling(config) {
-            told
-        } else {
+        if Self::estimates_coupling(config) {
             told.with_gain(self.coupling.gain)
+        } else {
+            told
         }
     }
 
